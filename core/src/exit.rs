@@ -1,0 +1,122 @@
+//! Alg. 2b of the paper (Sec. IV-B): the SD-based EXIT algorithm.
+//!
+//! The car with priority crosses and, once its position estimate shows it left `S`, switches
+//! back to SD. A car without priority waits for the proceeding cars to exit, then re-competes
+//! with the remaining cars (a new ENTER round). The wait is bounded (DESIGN.md §3.4): if the
+//! sensors do not show every proceeding car gone by the deadline, the car returns to SD.
+
+use crate::message::LaneSet;
+use crate::sensor::{DetectedCar, Light, Zone};
+
+/// What the waiting car should do this slot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum ExitStatus {
+    /// A proceeding car is still approaching or inside.
+    Waiting,
+    /// Every proceeding car has exited: start a new ENTER round.
+    Released,
+    /// The deadline passed first: fall back to SD.
+    TimedOut,
+}
+
+/// The bounded wait of a car without priority.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct ExitWait {
+    /// Lanes of the proceeding cars.
+    pub wait_for: LaneSet,
+    /// Last slot to wait in.
+    pub deadline_slot: u32,
+}
+
+impl ExitWait {
+    /// Waits for the cars on `wait_for` until `deadline_slot`.
+    pub fn new(wait_for: LaneSet, deadline_slot: u32) -> ExitWait {
+        ExitWait {
+            wait_for,
+            deadline_slot,
+        }
+    }
+
+    /// The deadline for a wait that starts at `slot`: the latest proceeding car's `τ_MTI`, plus
+    /// its time to clear the intersection, plus the margin, in slots.
+    pub fn deadline(
+        slot: u32,
+        max_tau_s: f32,
+        clear_time_s: f32,
+        slot_s: f32,
+        margin_slots: u16,
+    ) -> u32 {
+        let t = (max_tau_s + clear_time_s) / slot_s;
+        let slots = if t.is_finite() && t > 0.0 {
+            libm::ceilf(t).min(1.0e6) as u32
+        } else {
+            0
+        };
+        slot.saturating_add(slots)
+            .saturating_add(u32::from(margin_slots))
+    }
+
+    /// True if the sensors show no lit, non-exited car on a lane of `wait_for`. A proceeding car
+    /// keeps its light on ([`Light::Decided`], then [`Light::Crossing`]) until it leaves `S`.
+    pub fn all_exited(&self, others: &[DetectedCar]) -> bool {
+        !others.iter().any(|c| {
+            self.wait_for.contains(c.arm)
+                && c.zone != Zone::Exited
+                && matches!(c.light, Light::Decided | Light::Crossing)
+        })
+    }
+
+    /// Polls the wait in `slot`.
+    pub fn poll(&self, slot: u32, others: &[DetectedCar]) -> ExitStatus {
+        if self.all_exited(others) {
+            ExitStatus::Released
+        } else if slot > self.deadline_slot {
+            ExitStatus::TimedOut
+        } else {
+            ExitStatus::Waiting
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Arm;
+
+    #[test]
+    fn released_when_the_priority_car_exits_and_bounded_otherwise() {
+        let w = ExitWait::new(
+            LaneSet::single(Arm::A2),
+            ExitWait::deadline(10, 2.0, 3.0, 0.1, 5),
+        );
+        assert_eq!(w.deadline_slot, 65);
+        let mut c = DetectedCar {
+            track: 1,
+            arm: Arm::A2,
+            distance_m: 5.0,
+            speed: 8.0,
+            zone: Zone::Approaching,
+            light: Light::Decided,
+        };
+        assert_eq!(w.poll(11, &[c]), ExitStatus::Waiting);
+        c.zone = Zone::Inside;
+        c.light = Light::Crossing;
+        assert_eq!(w.poll(30, &[c]), ExitStatus::Waiting);
+        assert_eq!(w.poll(66, &[c]), ExitStatus::TimedOut);
+        c.zone = Zone::Exited;
+        assert_eq!(w.poll(40, &[c]), ExitStatus::Released);
+        // a car on another lane does not hold the wait
+        let other = DetectedCar {
+            arm: Arm::A3,
+            zone: Zone::Inside,
+            ..c
+        };
+        assert_eq!(w.poll(40, &[other]), ExitStatus::Released);
+        assert_eq!(
+            ExitWait::deadline(u32::MAX - 1, f32::NAN, 1.0, 0.1, 5),
+            u32::MAX
+        );
+    }
+}

@@ -1,0 +1,69 @@
+//! # ftic-core
+//!
+//! The protocol core of **ftic**: the distributed, fault-tolerant V2V intersection-crossing
+//! algorithm of Savic, Schiller and Papatriantafilou, *"Aiding Autonomous Vehicles with
+//! Fault-tolerant V2V Communication"*, as a `#![no_std]`, allocation-free, panic-free,
+//! sans-IO library.
+//!
+//! One module per concept of the paper:
+//!
+//! | module | paper |
+//! | --- | --- |
+//! | [`geometry`] | Sec. III-A: arms, lanes `H_kR`/`H_kL`, subsections `S1..S4`, routes, `COL` |
+//! | [`message`] | Sec. III-B: `MSGENTER`, `MSGACK`, the frame on the wire |
+//! | [`kinematics`] | eq. (3) MTI, eq. (5) `a_NOPR`, eq. (6) `τ_COL`, the capture area |
+//! | [`estimator`] | eq. (2): Kalman predictive distribution and the send-ENTER condition |
+//! | [`sensor`] | the sensor-detector (SD) inputs of Alg. 1 |
+//! | [`sd`] | Alg. 1: COND1–COND3 and the SD-mode crossing rule |
+//! | [`enter`] | Alg. 2a: the ENTER/ACK exchange with counters `t`, `f` and threshold `F` |
+//! | [`mainctrl`] | Sec. III-C: `MAINCTRL`, FCFS by MTI with the UID tie-break |
+//! | [`exit`] | Alg. 2b: the (bounded) EXIT wait |
+//! | [`params`] | the protocol constants `T, F, ε, τ_TH, D, R` and the dynamics limits |
+//! | [`controller`] | one car: composes all of the above behind [`Controller::step`] |
+//!
+//! The core never reads a clock, never allocates and owns no I/O: the slot index, the sensor
+//! frame and the bytes received by the radio are passed into [`Controller::step`], which returns
+//! the bytes to broadcast and the acceleration command. A run is a pure function of its inputs.
+//!
+//! See `docs/PROTOCOL.md` for our reading of the paper and every place we differ from it.
+#![no_std]
+#![forbid(unsafe_code)]
+#![cfg_attr(
+    not(test),
+    deny(
+        clippy::unwrap_used,
+        clippy::expect_used,
+        clippy::panic,
+        clippy::indexing_slicing
+    )
+)]
+#![cfg_attr(
+    test,
+    allow(
+        clippy::unwrap_used,
+        clippy::expect_used,
+        clippy::indexing_slicing,
+        clippy::panic
+    )
+)]
+
+#[cfg(test)]
+extern crate std;
+
+pub mod controller;
+pub mod enter;
+pub mod estimator;
+pub mod exit;
+pub mod geometry;
+pub mod kinematics;
+pub mod mainctrl;
+pub mod message;
+pub mod params;
+pub mod sd;
+pub mod sensor;
+
+pub use controller::{Controller, ControllerError, Event, Mode, Phase, SlotOutput};
+pub use geometry::{Arm, Route, RouteError, Subsection, SubsectionSet};
+pub use message::{Frame, MessageError, MsgAck, MsgEnter, MsgType, MAX_FRAME};
+pub use params::{Params, ParamsError};
+pub use sensor::{DetectedCar, FrontObstacle, Light, OwnMeasurement, SensorFrame, Zone};

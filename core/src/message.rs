@@ -1,0 +1,528 @@
+//! `MSGENTER`, `MSGACK` and the radio frame (paper Sec. III-B), encoded with postcard.
+//!
+//! # On the wire
+//!
+//! A [`Frame`] is one broadcast packet of one car in one slot. postcard encodes it as:
+//!
+//! | field | encoding | bytes |
+//! | --- | --- | --- |
+//! | `version` | `u8` | 1 |
+//! | `sender` (UID) | varint `u32` | 1–5 |
+//! | `enter` tag | `0` none / `1` some | 1 |
+//! | `enter` = [`MsgEnter`] | `uid` varint, `msg_type` varint, `clane` varint, `nlane` varint, `tau_mti` `f32` LE | 8–12 |
+//! | `ack` tag | `0` / `1` | 1 |
+//! | `ack` = [`MsgAck`] | `uid` varint, `msg_type` varint, `held` `u8` | 3–7 |
+//!
+//! So `MSGENTER` is 8 bytes for a UID below 128 and at most 12 bytes for any UID; `MSGACK` is
+//! 3 bytes for a UID below 128, at most 6 bytes for a UID below 2^28 and 7 for any `u32`.
+//! A whole frame is at most 27 bytes ([`MAX_FRAME`] = 32 leaves headroom).
+//!
+//! `MSGACK` carries one field the paper does not have: `held`, the set of lanes whose
+//! `MSGENTER`s the sender holds. A receiver counts an `MSGACK` only if `held` equals its own set,
+//! which makes the agreement property hold even when cars' competitor sets differ
+//! (`docs/PROTOCOL.md`, "ACK carries the held set").
+//!
+//! Decoding never panics: every malformed input maps to a [`MessageError`].
+
+use crate::geometry::{Arm, Route, RouteError};
+use core::fmt;
+use serde::{Deserialize, Serialize};
+
+/// Protocol version carried in the first byte of every frame.
+pub const PROTOCOL_VERSION: u8 = 1;
+
+/// Largest encoded frame in bytes; decoding rejects longer input as [`MessageError::Oversize`].
+pub const MAX_FRAME: usize = 32;
+
+/// Largest possible postcard encoding of a [`Frame`] (computed from the layout above).
+pub const FRAME_MAX_ENCODED: usize = 1 + 5 + 1 + MSG_ENTER_MAX_ENCODED + 1 + MSG_ACK_MAX_ENCODED;
+/// Largest possible encoding of a [`MsgEnter`]: varint UID (5) + 3 one-byte enums + `f32`.
+pub const MSG_ENTER_MAX_ENCODED: usize = 5 + 1 + 1 + 1 + 4;
+/// Largest possible encoding of a [`MsgAck`]: varint UID (5) + enum + mask.
+pub const MSG_ACK_MAX_ENCODED: usize = 5 + 1 + 1;
+
+const _: () = assert!(
+    FRAME_MAX_ENCODED <= MAX_FRAME,
+    "MAX_FRAME must hold the largest frame"
+);
+const _: () = assert!(
+    MSG_ENTER_MAX_ENCODED <= 12,
+    "MSGENTER must stay within 12 bytes"
+);
+
+/// `MSGTYPE ∈ {'ENTER', 'ACK'}` (paper Sec. III-B).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum MsgType {
+    /// `'ENTER'`.
+    Enter,
+    /// `'ACK'`.
+    Ack,
+}
+
+/// A set of arms (lanes) as a 4-bit mask; bit `k` is arm `k`. Used in [`MsgAck::held`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct LaneSet(u8);
+
+impl LaneSet {
+    /// The empty set.
+    pub const EMPTY: LaneSet = LaneSet(0);
+
+    /// The set holding exactly `arm`.
+    pub const fn single(arm: Arm) -> LaneSet {
+        LaneSet(1 << arm.index())
+    }
+
+    /// This set with `arm` added.
+    pub const fn with(self, arm: Arm) -> LaneSet {
+        LaneSet(self.0 | (1 << arm.index()))
+    }
+
+    /// True if `arm` is in the set.
+    pub const fn contains(self, arm: Arm) -> bool {
+        self.0 & (1 << arm.index()) != 0
+    }
+
+    /// The raw mask.
+    pub const fn bits(self) -> u8 {
+        self.0
+    }
+
+    /// A set from a raw mask; `None` if bits above the four arms are set.
+    pub const fn from_bits(bits: u8) -> Option<LaneSet> {
+        if bits & !0b1111 != 0 {
+            None
+        } else {
+            Some(LaneSet(bits))
+        }
+    }
+
+    /// Number of arms in the set.
+    pub const fn len(self) -> u32 {
+        self.0.count_ones()
+    }
+
+    /// True if the set is empty.
+    pub const fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+}
+
+/// `MSGENTER_j = {UID_j, MSGTYPE_j, CLANE_j, NLANE_j, τ_MTI,j}` (paper Sec. III-B).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct MsgEnter {
+    /// `UID_j`.
+    pub uid: u32,
+    /// Always [`MsgType::Enter`]; anything else is rejected on decode.
+    pub msg_type: MsgType,
+    /// `CLANE_j`: the arm of the incoming lane.
+    pub clane: Arm,
+    /// `NLANE_j`: the arm of the outgoing lane.
+    pub nlane: Arm,
+    /// `τ_MTI,j` in seconds (eq. (3)); finite and non-negative.
+    pub tau_mti: f32,
+}
+
+impl MsgEnter {
+    /// A well-formed `MSGENTER` for `uid` on `route` with mean time to intersection `tau_mti`.
+    pub fn new(uid: u32, route: Route, tau_mti: f32) -> Result<MsgEnter, MessageError> {
+        let m = MsgEnter {
+            uid,
+            msg_type: MsgType::Enter,
+            clane: route.clane(),
+            nlane: route.nlane(),
+            tau_mti,
+        };
+        m.validate()?;
+        Ok(m)
+    }
+
+    /// The route `(CLANE, NLANE)`.
+    pub fn route(&self) -> Result<Route, MessageError> {
+        Route::new(self.clane, self.nlane).map_err(MessageError::BadRoute)
+    }
+
+    /// Checks the invariants a decoded message must satisfy.
+    pub fn validate(&self) -> Result<(), MessageError> {
+        if self.msg_type != MsgType::Enter {
+            return Err(MessageError::WrongMsgType);
+        }
+        if !self.tau_mti.is_finite() {
+            return Err(MessageError::NonFiniteTau);
+        }
+        if self.tau_mti < 0.0 {
+            return Err(MessageError::NegativeTau);
+        }
+        self.route().map(|_| ())
+    }
+}
+
+/// `MSGACK_j = {UID_j, MSGTYPE_j}` (paper Sec. III-B) plus `held`, the lanes whose `MSGENTER`s
+/// the sender holds (our addition; see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct MsgAck {
+    /// `UID_j`.
+    pub uid: u32,
+    /// Always [`MsgType::Ack`]; anything else is rejected on decode.
+    pub msg_type: MsgType,
+    /// Lanes (including the sender's own) whose `MSGENTER`s the sender holds.
+    pub held: LaneSet,
+}
+
+impl MsgAck {
+    /// A well-formed `MSGACK`.
+    pub fn new(uid: u32, held: LaneSet) -> MsgAck {
+        MsgAck {
+            uid,
+            msg_type: MsgType::Ack,
+            held,
+        }
+    }
+}
+
+/// One car's broadcast in one slot: the sender, a protocol version, and at most one `MSGENTER`
+/// and one `MSGACK` (the paper's "send both", Sec. IV-B).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Frame {
+    /// Must equal [`PROTOCOL_VERSION`].
+    pub version: u8,
+    /// UID of the sending car; must equal the UID inside each message.
+    pub sender: u32,
+    /// The sender's `MSGENTER`, if it sends one this slot.
+    pub enter: Option<MsgEnter>,
+    /// The sender's `MSGACK`, if it sends one this slot.
+    pub ack: Option<MsgAck>,
+}
+
+/// Everything that can be wrong with a frame, on encode or decode.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum MessageError {
+    /// The input ends before the frame does.
+    Truncated,
+    /// Bytes remain after a complete frame.
+    TrailingBytes,
+    /// The input is longer than [`MAX_FRAME`].
+    Oversize,
+    /// The first byte is not [`PROTOCOL_VERSION`] (the byte found).
+    BadVersion(u8),
+    /// An enum discriminant (message type or lane) out of range.
+    BadEnum,
+    /// An `Option` tag other than 0 or 1.
+    BadOption,
+    /// A malformed varint.
+    BadVarint,
+    /// Any other postcard decoding error.
+    Malformed,
+    /// `τ_MTI` is NaN or infinite.
+    NonFiniteTau,
+    /// `τ_MTI` is negative.
+    NegativeTau,
+    /// A message carries the other message's `MSGTYPE`.
+    WrongMsgType,
+    /// A message's UID differs from the frame's sender.
+    UidMismatch,
+    /// The `held` lane set has bits outside the four arms.
+    BadLaneSet,
+    /// `(CLANE, NLANE)` is not a route.
+    BadRoute(RouteError),
+    /// A frame with neither message.
+    Empty,
+    /// The output buffer is too small to encode the frame.
+    BufferTooSmall,
+}
+
+impl fmt::Display for MessageError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            MessageError::Truncated => write!(f, "frame truncated"),
+            MessageError::TrailingBytes => write!(f, "trailing bytes after frame"),
+            MessageError::Oversize => write!(f, "frame longer than {MAX_FRAME} bytes"),
+            MessageError::BadVersion(v) => {
+                write!(f, "protocol version {v}, expected {PROTOCOL_VERSION}")
+            }
+            MessageError::BadEnum => write!(f, "enum discriminant out of range"),
+            MessageError::BadOption => write!(f, "bad option tag"),
+            MessageError::BadVarint => write!(f, "malformed varint"),
+            MessageError::Malformed => write!(f, "malformed frame"),
+            MessageError::NonFiniteTau => write!(f, "tau_MTI is not finite"),
+            MessageError::NegativeTau => write!(f, "tau_MTI is negative"),
+            MessageError::WrongMsgType => write!(f, "message carries the wrong MSGTYPE"),
+            MessageError::UidMismatch => write!(f, "message UID differs from the frame sender"),
+            MessageError::BadLaneSet => write!(f, "lane set has bits outside the four arms"),
+            MessageError::BadRoute(e) => write!(f, "bad route: {e}"),
+            MessageError::Empty => write!(f, "frame carries no message"),
+            MessageError::BufferTooSmall => write!(f, "output buffer too small"),
+        }
+    }
+}
+
+impl core::error::Error for MessageError {}
+
+fn map_postcard(e: postcard::Error) -> MessageError {
+    use postcard::Error as E;
+    match e {
+        E::DeserializeUnexpectedEnd => MessageError::Truncated,
+        // serde's derived enums report an unknown variant index as a custom error
+        E::DeserializeBadEnum | E::SerdeDeCustom => MessageError::BadEnum,
+        E::DeserializeBadOption => MessageError::BadOption,
+        E::DeserializeBadVarint => MessageError::BadVarint,
+        E::SerializeBufferFull => MessageError::BufferTooSmall,
+        _ => MessageError::Malformed,
+    }
+}
+
+impl Frame {
+    /// A frame from `sender` carrying the given messages.
+    pub fn new(sender: u32, enter: Option<MsgEnter>, ack: Option<MsgAck>) -> Frame {
+        Frame {
+            version: PROTOCOL_VERSION,
+            sender,
+            enter,
+            ack,
+        }
+    }
+
+    /// Checks every invariant of a frame (also applied to decoded frames).
+    pub fn validate(&self) -> Result<(), MessageError> {
+        if self.version != PROTOCOL_VERSION {
+            return Err(MessageError::BadVersion(self.version));
+        }
+        if self.enter.is_none() && self.ack.is_none() {
+            return Err(MessageError::Empty);
+        }
+        if let Some(e) = &self.enter {
+            e.validate()?;
+            if e.uid != self.sender {
+                return Err(MessageError::UidMismatch);
+            }
+        }
+        if let Some(a) = &self.ack {
+            if a.msg_type != MsgType::Ack {
+                return Err(MessageError::WrongMsgType);
+            }
+            if LaneSet::from_bits(a.held.bits()).is_none() {
+                return Err(MessageError::BadLaneSet);
+            }
+            if a.uid != self.sender {
+                return Err(MessageError::UidMismatch);
+            }
+        }
+        Ok(())
+    }
+
+    /// Encodes into `buf`, returning the used prefix. Validates first, so a frame that would be
+    /// rejected by [`Frame::decode`] is never sent.
+    pub fn encode<'b>(&self, buf: &'b mut [u8]) -> Result<&'b mut [u8], MessageError> {
+        self.validate()?;
+        postcard::to_slice(self, buf).map_err(map_postcard)
+    }
+
+    /// Encodes into a fixed-capacity vector of [`MAX_FRAME`] bytes.
+    pub fn encode_vec(&self) -> Result<heapless::Vec<u8, MAX_FRAME>, MessageError> {
+        let mut buf = [0u8; MAX_FRAME];
+        let used = self.encode(&mut buf)?;
+        heapless::Vec::from_slice(used).map_err(|_| MessageError::BufferTooSmall)
+    }
+
+    /// Decodes one frame from exactly `bytes`, rejecting every malformed input with a typed error.
+    pub fn decode(bytes: &[u8]) -> Result<Frame, MessageError> {
+        if bytes.len() > MAX_FRAME {
+            return Err(MessageError::Oversize);
+        }
+        match bytes.first() {
+            None => return Err(MessageError::Truncated),
+            Some(&v) if v != PROTOCOL_VERSION => return Err(MessageError::BadVersion(v)),
+            Some(_) => {}
+        }
+        let (frame, rest): (Frame, &[u8]) =
+            postcard::take_from_bytes(bytes).map_err(map_postcard)?;
+        if !rest.is_empty() {
+            return Err(MessageError::TrailingBytes);
+        }
+        frame.validate()?;
+        Ok(frame)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Turn;
+
+    fn route() -> Route {
+        Route::with_turn(Arm::A2, Turn::Left)
+    }
+
+    fn full(uid: u32) -> Frame {
+        Frame::new(
+            uid,
+            Some(MsgEnter::new(uid, route(), 3.25).unwrap()),
+            Some(MsgAck::new(uid, LaneSet::single(Arm::A2).with(Arm::A1))),
+        )
+    }
+
+    fn enc(f: &Frame) -> heapless::Vec<u8, MAX_FRAME> {
+        f.encode_vec().unwrap()
+    }
+
+    #[test]
+    fn round_trips_every_shape() {
+        for uid in [0, 1, 127, 128, 300_000, u32::MAX] {
+            let e = MsgEnter::new(uid, route(), 12.5).unwrap();
+            let a = MsgAck::new(uid, LaneSet::single(Arm::A4));
+            for f in [
+                Frame::new(uid, Some(e), None),
+                Frame::new(uid, None, Some(a)),
+                Frame::new(uid, Some(e), Some(a)),
+            ] {
+                let bytes = enc(&f);
+                assert_eq!(Frame::decode(&bytes).unwrap(), f);
+            }
+        }
+    }
+
+    #[test]
+    fn wire_sizes() {
+        let mut buf = [0u8; 64];
+        let small = MsgEnter::new(7, route(), 1.0).unwrap();
+        assert_eq!(postcard::to_slice(&small, &mut buf).unwrap().len(), 8);
+        let big = MsgEnter::new(u32::MAX, route(), 1.0).unwrap();
+        assert_eq!(postcard::to_slice(&big, &mut buf).unwrap().len(), 12);
+        assert_eq!(
+            postcard::to_slice(&MsgAck::new(7, LaneSet::EMPTY), &mut buf)
+                .unwrap()
+                .len(),
+            3
+        );
+        assert_eq!(
+            postcard::to_slice(&MsgAck::new((1 << 28) - 1, LaneSet::EMPTY), &mut buf)
+                .unwrap()
+                .len(),
+            6
+        );
+        assert_eq!(
+            postcard::to_slice(&MsgAck::new(u32::MAX, LaneSet::EMPTY), &mut buf)
+                .unwrap()
+                .len(),
+            7
+        );
+        assert_eq!(enc(&full(7)).len(), 1 + 1 + 1 + 8 + 1 + 3);
+        assert_eq!(enc(&full(u32::MAX)).len(), FRAME_MAX_ENCODED);
+        assert!(FRAME_MAX_ENCODED <= MAX_FRAME);
+    }
+
+    #[test]
+    fn every_truncation_is_rejected() {
+        let bytes = enc(&full(300));
+        for n in 0..bytes.len() {
+            assert_eq!(
+                Frame::decode(&bytes[..n]),
+                Err(MessageError::Truncated),
+                "prefix {n}"
+            );
+        }
+    }
+
+    #[test]
+    fn trailing_and_oversize_are_rejected() {
+        let mut bytes = std::vec::Vec::from(enc(&full(5)).as_slice());
+        bytes.push(0);
+        assert_eq!(Frame::decode(&bytes), Err(MessageError::TrailingBytes));
+        let long = [PROTOCOL_VERSION; MAX_FRAME + 1];
+        assert_eq!(Frame::decode(&long), Err(MessageError::Oversize));
+    }
+
+    #[test]
+    fn bad_version_enum_option_varint() {
+        let mut bytes = enc(&full(5));
+        bytes[0] = 9;
+        assert_eq!(Frame::decode(&bytes), Err(MessageError::BadVersion(9)));
+        // [ver, sender, tag, uid, msg_type, clane, nlane, tau x4, tag, uid, msg_type, held]
+        let good = enc(&full(5));
+        let mut b = good.clone();
+        b[4] = 7; // msg_type discriminant
+        assert_eq!(Frame::decode(&b), Err(MessageError::BadEnum));
+        let mut b = good.clone();
+        b[5] = 4; // clane out of range
+        assert_eq!(Frame::decode(&b), Err(MessageError::BadEnum));
+        let mut b = good.clone();
+        b[2] = 2; // option tag
+        assert_eq!(Frame::decode(&b), Err(MessageError::BadOption));
+        let b = [PROTOCOL_VERSION, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0];
+        assert_eq!(Frame::decode(&b), Err(MessageError::BadVarint));
+    }
+
+    #[test]
+    fn semantic_errors() {
+        let mut f = full(5);
+        f.enter.as_mut().unwrap().tau_mti = f32::NAN;
+        assert_eq!(f.encode_vec(), Err(MessageError::NonFiniteTau));
+        // bypass encode-side validation to put bad values on the wire
+        let raw =
+            |f: &Frame| -> heapless::Vec<u8, 64> { postcard::heapless_v0_9::to_vec(f).unwrap() };
+        for (tau, err) in [
+            (f32::NAN, MessageError::NonFiniteTau),
+            (f32::INFINITY, MessageError::NonFiniteTau),
+            (f32::NEG_INFINITY, MessageError::NonFiniteTau),
+            (-1.0, MessageError::NegativeTau),
+        ] {
+            let mut f = full(5);
+            f.enter.as_mut().unwrap().tau_mti = tau;
+            assert_eq!(Frame::decode(&raw(&f)), Err(err));
+        }
+        let mut f = full(5);
+        f.enter.as_mut().unwrap().msg_type = MsgType::Ack;
+        assert_eq!(Frame::decode(&raw(&f)), Err(MessageError::WrongMsgType));
+        let mut f = full(5);
+        f.ack.as_mut().unwrap().msg_type = MsgType::Enter;
+        assert_eq!(Frame::decode(&raw(&f)), Err(MessageError::WrongMsgType));
+        let mut f = full(5);
+        f.ack.as_mut().unwrap().uid = 6;
+        assert_eq!(Frame::decode(&raw(&f)), Err(MessageError::UidMismatch));
+        let mut f = full(5);
+        f.enter.as_mut().unwrap().uid = 6;
+        assert_eq!(Frame::decode(&raw(&f)), Err(MessageError::UidMismatch));
+        let mut f = full(5);
+        f.ack.as_mut().unwrap().held = LaneSet(0x10);
+        assert_eq!(Frame::decode(&raw(&f)), Err(MessageError::BadLaneSet));
+        let mut f = full(5);
+        f.enter.as_mut().unwrap().nlane = Arm::A2; // clane is A2: a U-turn
+        assert_eq!(
+            Frame::decode(&raw(&f)),
+            Err(MessageError::BadRoute(RouteError::UTurn))
+        );
+        let f = Frame::new(5, None, None);
+        assert_eq!(Frame::decode(&raw(&f)), Err(MessageError::Empty));
+        let mut small = [0u8; 4];
+        assert_eq!(
+            full(5).encode(&mut small),
+            Err(MessageError::BufferTooSmall)
+        );
+    }
+
+    #[test]
+    fn decode_never_panics_on_any_short_input() {
+        // exhaustive over all 1- and 2-byte inputs, plus single-byte corruptions of a valid frame
+        for a in 0..=255u8 {
+            let _ = Frame::decode(&[a]);
+            for b in 0..=255u8 {
+                let _ = Frame::decode(&[a, b]);
+            }
+        }
+        let good = enc(&full(1234));
+        for i in 0..good.len() {
+            for v in 0..=255u8 {
+                let mut b = good.clone();
+                b[i] = v;
+                if let Ok(f) = Frame::decode(&b) {
+                    assert!(f.validate().is_ok());
+                }
+            }
+        }
+    }
+}

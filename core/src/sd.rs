@@ -1,0 +1,270 @@
+//! Alg. 1 of the paper (Sec. IV-A): the sensor-detector (SD) conditions COND1–COND3, the switch
+//! to V2V, and the SD-mode crossing rule the paper leaves open (DESIGN.md §3.3).
+//!
+//! * COND1 — no vehicle within the radius on the other incoming lanes: cross in SD.
+//! * COND2 — an obstacle ahead on the own lane: follow it in SD.
+//! * COND3 — another car is already competing (its light shows it has decided or is crossing):
+//!   wait in SD until at least one lit car exits; after that the car may join the next V2V round.
+//! * none — switch to V2V (start Alg. 2a).
+//!
+//! The SD crossing rule treats the intersection as one critical section guarded by what the
+//! sensors see (every other arm is assumed to conflict: SD does not know other cars' routes):
+//! a car may commit to entering only if no car on another arm is inside or committed (light
+//! [`Light::Crossing`]), and no car on another arm that has precedence is close enough to claim
+//! the intersection. Precedence: lit cars (V2V) first, then lower arm index.
+
+use crate::geometry::Arm;
+use crate::kinematics::stopping_distance;
+use crate::message::LaneSet;
+use crate::params::Params;
+use crate::sensor::{DetectedCar, Light, SensorFrame, Zone};
+
+/// COND1–COND3 evaluated on one sensor frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Conditions {
+    /// COND1: nobody to compete with.
+    pub cond1: bool,
+    /// COND2: an obstacle ahead on the own lane.
+    pub cond2: bool,
+    /// COND3: another car is already competing (after the latch of [`Cond3Latch`]).
+    pub cond3: bool,
+}
+
+impl Conditions {
+    /// True if none holds: Alg. 1 switches to V2V.
+    pub fn switch_to_v2v(&self) -> bool {
+        !(self.cond1 || self.cond2 || self.cond3)
+    }
+}
+
+/// Distance within which a car on another arm competes with us: `R` plus its stopping distance
+/// plus the sensing margin (the same look-ahead as its own send-ENTER condition, eq. (2)).
+pub fn competitor_radius(speed: f32, p: &Params) -> f32 {
+    p.range_m + stopping_distance(speed, p.brake_max) + p.sense_margin_m
+}
+
+/// The competitors of a car on `own`: per other arm, the front-most approaching car that is not
+/// committed and is within [`competitor_radius`] (DESIGN.md §3.2). Returned as a lane set.
+pub fn competitors(own: Arm, others: &[DetectedCar], p: &Params) -> LaneSet {
+    let mut set = LaneSet::EMPTY;
+    for arm in Arm::ALL {
+        if arm == own {
+            continue;
+        }
+        let front = others
+            .iter()
+            .filter(|c| {
+                c.arm == arm
+                    && c.is_finite()
+                    && c.zone == Zone::Approaching
+                    && c.light != Light::Crossing
+            })
+            .min_by(|a, b| a.distance_m.total_cmp(&b.distance_m));
+        if let Some(c) = front {
+            if c.distance_m <= competitor_radius(c.speed, p) {
+                set = set.with(arm);
+            }
+        }
+    }
+    set
+}
+
+/// Arms (any, including the own) with a lit car that has decided or is crossing and has not
+/// exited: the cars COND3 waits for.
+pub fn decided_arms(others: &[DetectedCar]) -> LaneSet {
+    let mut set = LaneSet::EMPTY;
+    for c in others {
+        if c.zone != Zone::Exited && matches!(c.light, Light::Decided | Light::Crossing) {
+            set = set.with(c.arm);
+        }
+    }
+    set
+}
+
+/// The COND3 latch: once a car sees others competing it waits "for at least one vehicle to exit
+/// the intersection" (Sec. IV-A). An exit is a lit car seen in one slot and gone (or exited) the
+/// next. After an exit the latch is released for good and COND3 no longer holds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Cond3Latch {
+    prev_lit: LaneSet,
+    latched: bool,
+    released: bool,
+}
+
+impl Cond3Latch {
+    /// Updates with this slot's sensing; returns COND3.
+    pub fn update(&mut self, own: Arm, others: &[DetectedCar]) -> bool {
+        let lit = decided_arms(others);
+        let exit_seen = self.prev_lit.bits() & !lit.bits() != 0;
+        self.prev_lit = lit;
+        if self.released {
+            return false;
+        }
+        let competing_other = lit.bits() & !LaneSet::single(own).bits() != 0;
+        if exit_seen && (self.latched || competing_other) {
+            self.released = true;
+            self.latched = false;
+            return false;
+        }
+        if competing_other {
+            self.latched = true;
+        }
+        self.latched
+    }
+
+    /// Releases the latch for good (a car that already took part in a round re-competes).
+    pub fn release(&mut self) {
+        self.released = true;
+        self.latched = false;
+    }
+
+    /// True once released.
+    pub fn is_released(&self) -> bool {
+        self.released
+    }
+}
+
+/// Evaluates COND1–COND3 (COND3 through `latch`).
+pub fn conditions(
+    own: Arm,
+    frame: &SensorFrame<'_>,
+    p: &Params,
+    latch: &mut Cond3Latch,
+) -> Conditions {
+    let cond3 = latch.update(own, frame.others);
+    Conditions {
+        cond1: competitors(own, frame.others, p).is_empty(),
+        cond2: frame.front.is_some(),
+        cond3,
+    }
+}
+
+/// How close a car at `speed` must be to its stop line to claim the intersection: it could
+/// enter within the next two slots at full acceleration, or cannot stop any more; plus the
+/// sensing margin.
+pub fn claim_distance(speed: f32, p: &Params) -> f32 {
+    let v = if speed > 0.0 { speed } else { 0.0 };
+    let v2 = v + 2.0 * p.accel_max * p.slot_s;
+    stopping_distance(v2, p.brake_max) + 2.0 * v2 * p.slot_s + p.sense_margin_m + p.stop_gap_m
+}
+
+fn blocks_as_committed(c: &DetectedCar) -> bool {
+    if !c.is_finite() {
+        return true; // unknown state: assume the worst
+    }
+    c.zone == Zone::Inside || (c.zone == Zone::Approaching && c.light == Light::Crossing)
+}
+
+/// The SD-mode crossing rule (DESIGN.md §3.3): may a car on `own` commit to entering now?
+///
+/// Blocked by any car on another arm that is inside or committed, by any lit (V2V) car on
+/// another arm within its claim distance, and by any car on a lower-index arm within its claim
+/// distance. Safe with no radio at all; deadlock-free because the precedence is a total order and
+/// committed cars never wait.
+pub fn sd_clear(own: Arm, others: &[DetectedCar], p: &Params) -> bool {
+    for c in others {
+        if c.arm == own {
+            continue;
+        }
+        if blocks_as_committed(c) {
+            return false;
+        }
+        if c.zone != Zone::Approaching {
+            continue;
+        }
+        let near = c.distance_m <= claim_distance(c.speed, p);
+        if near && (c.light.is_on() || c.arm.index() < own.index()) {
+            return false;
+        }
+    }
+    true
+}
+
+/// The guard a V2V car with priority applies before committing: no car on another arm outside
+/// its round (`members`) is inside or committed. Members are ordered by MAINCTRL.
+pub fn v2v_clear(own: Arm, members: LaneSet, others: &[DetectedCar]) -> bool {
+    others
+        .iter()
+        .all(|c| c.arm == own || members.contains(c.arm) || !blocks_as_committed(c))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn car(arm: Arm, d: f32, v: f32, zone: Zone, light: Light) -> DetectedCar {
+        DetectedCar {
+            track: arm.index() as u16,
+            arm,
+            distance_m: d,
+            speed: v,
+            zone,
+            light,
+        }
+    }
+
+    #[test]
+    fn competitors_take_the_front_car_per_arm_within_the_radius() {
+        let p = Params::default();
+        let others = [
+            car(Arm::A2, 100.0, 12.0, Zone::Approaching, Light::Off),
+            car(Arm::A2, 120.0, 12.0, Zone::Approaching, Light::Off),
+            car(Arm::A3, 500.0, 12.0, Zone::Approaching, Light::Off),
+            car(Arm::A4, 5.0, 3.0, Zone::Approaching, Light::Crossing),
+            car(Arm::A1, 10.0, 3.0, Zone::Approaching, Light::Off), // own arm
+        ];
+        let s = competitors(Arm::A1, &others, &p);
+        assert_eq!(s, LaneSet::single(Arm::A2));
+    }
+
+    #[test]
+    fn sd_rule_yields_to_committed_lit_and_lower_arms() {
+        let p = Params::default();
+        let far = car(Arm::A1, 80.0, 12.0, Zone::Approaching, Light::Off);
+        assert!(sd_clear(Arm::A2, &[far], &p));
+        let near_low = car(Arm::A1, 2.0, 0.0, Zone::Approaching, Light::Off);
+        assert!(!sd_clear(Arm::A2, &[near_low], &p));
+        // the lower arm does not yield to the higher one
+        let near_high = car(Arm::A2, 2.0, 0.0, Zone::Approaching, Light::Off);
+        assert!(sd_clear(Arm::A1, &[near_high], &p));
+        let lit = car(Arm::A3, 2.0, 0.0, Zone::Approaching, Light::Decided);
+        assert!(!sd_clear(Arm::A1, &[lit], &p));
+        let inside = car(Arm::A4, -2.0, 5.0, Zone::Inside, Light::Off);
+        assert!(!sd_clear(Arm::A1, &[inside], &p));
+        let committed = car(Arm::A4, 30.0, 12.0, Zone::Approaching, Light::Crossing);
+        assert!(!sd_clear(Arm::A1, &[committed], &p));
+        let nan = car(Arm::A4, f32::NAN, 12.0, Zone::Approaching, Light::Off);
+        assert!(!sd_clear(Arm::A1, &[nan], &p));
+        let exited = car(Arm::A4, -20.0, 12.0, Zone::Exited, Light::Off);
+        assert!(sd_clear(Arm::A1, &[exited], &p));
+    }
+
+    #[test]
+    fn v2v_guard_ignores_members() {
+        let inside = car(Arm::A3, -2.0, 5.0, Zone::Inside, Light::Crossing);
+        assert!(v2v_clear(Arm::A1, LaneSet::single(Arm::A3), &[inside]));
+        assert!(!v2v_clear(Arm::A1, LaneSet::single(Arm::A2), &[inside]));
+    }
+
+    #[test]
+    fn cond3_latches_until_a_lit_car_exits() {
+        let mut l = Cond3Latch::default();
+        let decided = [
+            car(Arm::A2, 10.0, 5.0, Zone::Approaching, Light::Decided),
+            car(Arm::A3, 12.0, 5.0, Zone::Approaching, Light::Decided),
+        ];
+        assert!(!l.update(Arm::A1, &[]));
+        assert!(l.update(Arm::A1, &decided));
+        assert!(l.update(Arm::A1, &decided));
+        // A2 exits, A3 still decided: released anyway (waited for at least one exit)
+        let after = [
+            car(Arm::A2, -20.0, 5.0, Zone::Exited, Light::Off),
+            decided[1],
+        ];
+        assert!(!l.update(Arm::A1, &after));
+        assert!(l.is_released());
+        assert!(!l.update(Arm::A1, &decided));
+    }
+}

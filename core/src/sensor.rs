@@ -1,0 +1,99 @@
+//! The sensor-detector (SD) inputs of one slot (paper Sec. III-A and Alg. 1).
+//!
+//! The core does not model sensors; the driver (simulator or ECU) fills a [`SensorFrame`] every
+//! slot. The detected cars are a borrowed slice, so the frame costs no fixed capacity.
+
+use crate::geometry::Arm;
+
+/// Noisy measurements of the car's own state. Position is metres along its route with the stop
+/// line at 0 (negative before the intersection).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct OwnMeasurement {
+    /// Measured position, metres.
+    pub position: f32,
+    /// Measured velocity, m/s, if the sensors give one.
+    pub velocity: Option<f32>,
+    /// Measured acceleration, m/s², if the sensors give one.
+    pub acceleration: Option<f32>,
+}
+
+/// Where a detected car is relative to the intersection.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Zone {
+    /// On its incoming lane before the stop line.
+    Approaching,
+    /// In the intersection (any part of the car in `S`).
+    Inside,
+    /// Has left the intersection.
+    Exited,
+}
+
+/// The "specific light" of Alg. 1 by which a car signals what it is doing (COND3). We use four
+/// states (the paper has one); see `docs/PROTOCOL.md`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Light {
+    /// Not competing (SD mode, or done).
+    Off,
+    /// In the V2V ENTER algorithm (ENTER or ACK state).
+    Negotiating,
+    /// Has initiated MAINCTRL and holds an agreed order (with or without priority).
+    Decided,
+    /// Has committed to entering the intersection (or is in it).
+    Crossing,
+}
+
+impl Light {
+    /// True for any state but [`Light::Off`]: the paper's "competing" light.
+    pub fn is_on(self) -> bool {
+        self != Light::Off
+    }
+}
+
+/// Another car detected by the SD (camera, radar, lidar).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct DetectedCar {
+    /// Sensor track id: stable while the car is tracked; not the V2V UID.
+    pub track: u16,
+    /// The arm whose incoming lane the car is (or was) on.
+    pub arm: Arm,
+    /// Distance of its front to its stop line, metres (negative once past the line).
+    pub distance_m: f32,
+    /// Its speed, m/s.
+    pub speed: f32,
+    /// Where it is.
+    pub zone: Zone,
+    /// Its light.
+    pub light: Light,
+}
+
+impl DetectedCar {
+    /// True if every numeric field is finite.
+    pub fn is_finite(&self) -> bool {
+        self.distance_m.is_finite() && self.speed.is_finite()
+    }
+}
+
+/// An obstacle (usually a car) ahead on the car's own lane: COND2 of Alg. 1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct FrontObstacle {
+    /// Bumper-to-bumper gap, metres.
+    pub gap_m: f32,
+    /// Its speed, m/s.
+    pub speed: f32,
+}
+
+/// Everything the sensors report in one slot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorFrame<'a> {
+    /// Own state measurements.
+    pub own: OwnMeasurement,
+    /// The nearest obstacle ahead on the own lane before the intersection (COND2), if any.
+    pub front: Option<FrontObstacle>,
+    /// Other cars detected within the sensing horizon, on the other arms.
+    pub others: &'a [DetectedCar],
+}
