@@ -474,6 +474,44 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         self.decision = Some(d);
     }
 
+    /// Kalman time and measurement updates for one slot; rejected inputs become events.
+    fn estimate(
+        &mut self,
+        own: &crate::sensor::OwnMeasurement,
+        elapsed: u32,
+        out: &mut SlotOutput,
+    ) {
+        let p = self.params;
+        if !self.kf.is_initialized() {
+            // first fix: initialize from every measurement the sensors give
+            let (v, sv) = match own.velocity {
+                Some(v) if v.is_finite() => (v, p.sigma_vel),
+                _ => (0.0, 30.0),
+            };
+            let (a, sa) = match own.acceleration {
+                Some(a) if a.is_finite() => (a, p.sigma_acc),
+                _ => (0.0, 5.0),
+            };
+            if let Err(e) = self.kf.init(own.position, v, a, p.sigma_pos_m, sv, sa) {
+                out.push(Event::Estimator(e));
+            }
+            return;
+        }
+        let results = [
+            self.kf.predict(p.slot_s * elapsed as f32, p.jerk_psd),
+            self.kf.update_position(own.position, p.sigma_pos_m),
+            own.velocity
+                .map_or(Ok(()), |v| self.kf.update_velocity(v, p.sigma_vel)),
+            own.acceleration
+                .map_or(Ok(()), |a| self.kf.update_acceleration(a, p.sigma_acc)),
+        ];
+        for r in results {
+            if let Err(e) = r {
+                out.push(Event::Estimator(e));
+            }
+        }
+    }
+
     /// Runs slot `slot`: `sense` is this slot's sensor frame, `rx` the frames the radio received
     /// during the previous slot (postcard bytes, in any order, possibly malformed).
     pub fn step(&mut self, slot: u32, sense: &SensorFrame<'_>, rx: &[&[u8]]) -> SlotOutput {
@@ -500,21 +538,11 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         self.last_slot = Some(slot);
 
         // --- estimator
-        if let Err(e) = self.kf.predict(p.slot_s * elapsed as f32, p.jerk_psd) {
-            out.push(Event::Estimator(e));
-        }
-        if let Err(e) = self.kf.update_position(sense.own.position, p.sigma_pos_m) {
-            out.push(Event::Estimator(e));
-        }
-        if let Some(v) = sense.own.velocity {
-            if let Err(e) = self.kf.update_velocity(v, p.sigma_vel) {
-                out.push(Event::Estimator(e));
-            }
-        }
-        if let Some(a) = sense.own.acceleration {
-            if let Err(e) = self.kf.update_acceleration(a, p.sigma_acc) {
-                out.push(Event::Estimator(e));
-            }
+        self.estimate(&sense.own, elapsed, &mut out);
+        if !self.kf.is_initialized() {
+            out.push(Event::NoEstimate);
+            let brake = -p.brake_max;
+            return self.finish(out, brake);
         }
         if sense.others.iter().any(|c| !c.is_finite()) {
             out.push(Event::BadDetection);

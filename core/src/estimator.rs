@@ -167,7 +167,7 @@ impl Kalman {
         }
         let ph = self.p * h.transpose();
         let s = (h * ph).x + r;
-        if !(s > 0.0) {
+        if s.is_nan() || s <= 0.0 {
             return Err(EstimatorError::NonFinite);
         }
         let k = ph / s;
@@ -253,11 +253,11 @@ impl Kalman {
 
 /// `t_j = ⌈R / (v·T)⌉` slots (Sec. III-B), capped at `tj_max` (a car at rest never gets there).
 pub fn look_ahead_slots(range_m: f32, v: f32, slot_s: f32, tj_max: u32) -> u32 {
-    if !(v > 0.0) || !(slot_s > 0.0) {
+    if v.is_nan() || v <= 0.0 || slot_s.is_nan() || slot_s <= 0.0 {
         return tj_max;
     }
     let t = libm::ceilf(range_m / (v * slot_s));
-    if !(t < tj_max as f32) {
+    if t.is_nan() || t >= tj_max as f32 {
         tj_max
     } else if t < 0.0 {
         0

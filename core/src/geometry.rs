@@ -261,13 +261,13 @@ impl Route {
     }
 
     /// Number of subsections crossed (1, 2 or 3).
-    pub const fn len(self) -> u8 {
+    pub const fn subsection_count(self) -> u8 {
         self.turn().subsections()
     }
 
     /// The `i`-th subsection crossed (0-based), in driving order.
     pub const fn subsection(self, i: u8) -> Option<Subsection> {
-        if i >= self.len() {
+        if i >= self.subsection_count() {
             return None;
         }
         Some(Subsection::entry_of(self.clane.rotate(i)))
@@ -277,7 +277,7 @@ impl Route {
     pub const fn subsections(self) -> SubsectionSet {
         let mut set = SubsectionSet::EMPTY;
         let mut i = 0;
-        while i < self.len() {
+        while i < self.subsection_count() {
             set = set.union(SubsectionSet::single(Subsection::entry_of(
                 self.clane.rotate(i),
             )));
@@ -319,14 +319,18 @@ impl Route {
     }
 
     /// True if the two routes can collide (`COL ≠ ∅`), looked up in [`CONFLICTS`].
-    pub const fn conflicts(self, other: Route) -> bool {
-        CONFLICTS[self.index()][other.index()]
+    pub fn conflicts(self, other: Route) -> bool {
+        CONFLICTS
+            .get(self.index())
+            .and_then(|row| row.get(other.index()))
+            .copied()
+            .unwrap_or(true)
     }
 
     /// Path length through the intersection in metres: `len()` subsections of one lane width
     /// each (an approximation of the turning arcs; see `docs/PROTOCOL.md`).
     pub fn path_length(self, lane_width_m: f32) -> f32 {
-        f32::from(self.len()) * lane_width_m
+        f32::from(self.subsection_count()) * lane_width_m
     }
 
     /// Distance from the stop line to the entry of the `i`-th subsection along the route.
@@ -338,7 +342,7 @@ impl Route {
     /// with `col` (eq. (6)); `None` if the route does not cross `col`.
     pub fn col_entry(self, col: SubsectionSet, lane_width_m: f32) -> Option<f32> {
         let mut i = 0;
-        while i < self.len() {
+        while i < self.subsection_count() {
             if let Some(s) = self.subsection(i) {
                 if col.contains(s) {
                     return Some(self.subsection_entry(i, lane_width_m));
@@ -355,7 +359,7 @@ impl Route {
         let rear = front_m - car_length_m;
         let mut set = SubsectionSet::EMPTY;
         let mut i = 0;
-        while i < self.len() {
+        while i < self.subsection_count() {
             let start = self.subsection_entry(i, lane_width_m);
             let end = start + lane_width_m;
             if front_m > start && rear < end {
@@ -375,6 +379,8 @@ impl fmt::Display for Route {
     }
 }
 
+// Evaluated at compile time only: an out-of-range index would be a build error, not a panic.
+#[allow(clippy::indexing_slicing)]
 const fn conflict_table() -> [[bool; ROUTES]; ROUTES] {
     let mut t = [[false; ROUTES]; ROUTES];
     let mut i = 0;
@@ -437,14 +443,14 @@ mod tests {
     fn turns_cross_one_two_three_subsections_in_order() {
         let south = Arm::A1;
         let r = Route::with_turn(south, Turn::Right);
-        assert_eq!((r.nlane(), r.len()), (Arm::A2, 1));
+        assert_eq!((r.nlane(), r.subsection_count()), (Arm::A2, 1));
         let s = Route::with_turn(south, Turn::Straight);
-        assert_eq!((s.nlane(), s.len()), (Arm::A3, 2));
+        assert_eq!((s.nlane(), s.subsection_count()), (Arm::A3, 2));
         assert_eq!(s.subsection(0), Some(Subsection::S1));
         assert_eq!(s.subsection(1), Some(Subsection::S2));
         assert_eq!(s.subsection(2), None);
         let l = Route::with_turn(south, Turn::Left);
-        assert_eq!((l.nlane(), l.len()), (Arm::A4, 3));
+        assert_eq!((l.nlane(), l.subsection_count()), (Arm::A4, 3));
         assert_eq!(l.subsections().bits(), 0b0111);
     }
 
@@ -454,7 +460,9 @@ mod tests {
     fn conflict_table_for_every_route_pair() {
         let rs = all_routes();
         let list = |r: &Route| -> Vec<Subsection> {
-            (0..r.len()).map(|i| r.subsection(i).unwrap()).collect()
+            (0..r.subsection_count())
+                .map(|i| r.subsection(i).unwrap())
+                .collect()
         };
         let mut conflicting = 0;
         for a in &rs {

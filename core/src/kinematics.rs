@@ -117,7 +117,7 @@ pub fn stop_within(distance: f32, v: f32, brake_max: f32) -> f32 {
     if v <= 0.0 {
         return 0.0;
     }
-    if !(distance > 1e-3) {
+    if distance.is_nan() || distance <= 1e-3 {
         return -brake_max;
     }
     clamp(-(v * v) / (2.0 * distance), -brake_max, 0.0)

@@ -135,8 +135,8 @@ mod tests {
             2.0,
         );
         assert_eq!(a.order[0].uid, 2);
-        assert_eq!(a.decision(2).unwrap().proceed, true);
-        assert_eq!(a.decision(1).unwrap().proceed, false);
+        assert!(a.decision(2).unwrap().proceed);
+        assert!(!a.decision(1).unwrap().proceed);
         // equal MTI: the higher UID goes first (paper: UID_j > min UID_i)
         let a = Agreement::new(
             [

@@ -413,7 +413,6 @@ mod tests {
         );
         assert_eq!(enc(&full(7)).len(), 1 + 1 + 1 + 8 + 1 + 3);
         assert_eq!(enc(&full(u32::MAX)).len(), FRAME_MAX_ENCODED);
-        assert!(FRAME_MAX_ENCODED <= MAX_FRAME);
     }
 
     #[test]

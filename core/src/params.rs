@@ -150,7 +150,8 @@ mod tests {
 
     #[test]
     fn each_bad_field_is_named() {
-        let cases: [(fn(&mut Params), ParamsError); 8] = [
+        type Case = (fn(&mut Params), ParamsError);
+        let cases: [Case; 8] = [
             (|p| p.slot_s = f32::NAN, ParamsError::NonFinite("slot_s")),
             (|p| p.slot_s = 0.0, ParamsError::OutOfRange("slot_s")),
             (|p| p.epsilon = 0.0, ParamsError::OutOfRange("epsilon")),
