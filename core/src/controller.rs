@@ -21,7 +21,7 @@ use crate::enter::{EnterRound, Progress, RoundError, RoundState, RxOutcome};
 use crate::estimator::{self, EstimatorError, Kalman};
 use crate::exit::{ExitStatus, ExitWait};
 use crate::geometry::Route;
-use crate::kinematics::{self, Arrival};
+use crate::kinematics;
 use crate::mainctrl::{Agreement, Decision};
 use crate::message::{Frame, LaneSet, MessageError, MsgEnter, MAX_FRAME};
 use crate::params::{Params, ParamsError};
@@ -337,8 +337,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
 
     /// Desired acceleration `a_PR` (eq. (4)): steer towards the cruise speed.
     fn a_pr(&self, v: f32) -> f32 {
-        let p = &self.params;
-        kinematics::clamp(0.5 * (p.cruise_speed - v), -1.0, p.accel_max)
+        kinematics::cruise_accel(v, self.params.cruise_speed, self.params.accel_max)
     }
 
     /// Car following (COND2): keep a gap of 2 m + 1 s.
@@ -371,22 +370,25 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         d - dx <= kinematics::stopping_distance(vn, p.brake_max) + 0.1
     }
 
-    /// `τ_MTI` for the own `MSGENTER` (eq. (3)); a car that would stop first is sent with the
-    /// time it needs from its current speed at full acceleration.
+    /// `τ_MTI` for the own `MSGENTER`: eq. (3) for the acceleration the car will really apply,
+    /// the cruise law `a_PR` (see [`kinematics::time_to_cover_cruise`]); a car at rest or braking
+    /// is sent with the time it needs when it resumes. The paper's eq. (3) with the current
+    /// (estimated) acceleration extrapolates noise over many seconds and made MAINCTRL unsafe in
+    /// our simulations (`docs/PROTOCOL.md`).
     fn own_mti(&self) -> f32 {
         let p = &self.params;
-        let (x, v, a) = (
-            self.kf.position(),
+        let d = p.lane_width_m - self.kf.position(); // x_S: the centre of S, one lane width past the line
+        let max_steps = p.tj_max_slots.saturating_mul(4);
+        let t = kinematics::time_to_cover_cruise(
+            d,
             self.kf.velocity(),
-            self.kf.acceleration(),
-        );
-        let x_s = p.lane_width_m; // the centre of S, one lane width past the line
-        let t = match kinematics::mti(x_s, x, v, a) {
-            Arrival::After(t) => t,
-            Arrival::Never => kinematics::mti(x_s, x, v, p.accel_max)
-                .time()
-                .unwrap_or(TAU_CAP_S),
-        };
+            p.cruise_speed,
+            p.accel_max,
+            p.slot_s,
+            max_steps,
+        )
+        .time()
+        .unwrap_or(TAU_CAP_S);
         kinematics::clamp(t, 0.0, TAU_CAP_S)
     }
 
@@ -472,6 +474,24 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         }
         self.agreement = Some(agreement);
         self.decision = Some(d);
+    }
+
+    /// [`sd::member_cleared`] for every conflicting proceeding car ahead in the agreed order.
+    fn earlier_members_clear(&self, sense: &SensorFrame<'_>) -> bool {
+        let (Some(a), Some(d)) = (self.agreement.as_ref(), self.decision.as_ref()) else {
+            return true;
+        };
+        a.order
+            .iter()
+            .enumerate()
+            .take(usize::from(d.rank))
+            .all(|(k, m)| {
+                let Ok(r) = m.route() else { return false };
+                let col = self.route.col(r);
+                a.proceed & (1 << k) == 0
+                    || col.is_empty()
+                    || sd::member_cleared(r, col, sense.others, &self.params)
+            })
     }
 
     /// Kalman time and measurement updates for one slot; rejected inputs become events.
@@ -653,6 +673,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
                             let members =
                                 self.decision.map(|d| d.members).unwrap_or(LaneSet::EMPTY);
                             sd::v2v_clear(own_arm, members, sense.others)
+                                && self.earlier_members_clear(sense)
                         }
                         _ => false,
                     };

@@ -6,7 +6,7 @@
 //! sensors do not show every proceeding car gone by the deadline, the car returns to SD.
 
 use crate::message::LaneSet;
-use crate::sensor::{DetectedCar, Light, Zone};
+use crate::sensor::{DetectedCar, Zone};
 
 /// What the waiting car should do this slot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -59,13 +59,12 @@ impl ExitWait {
     }
 
     /// True if the sensors show no lit, non-exited car on a lane of `wait_for`. A proceeding car
-    /// keeps its light on ([`Light::Decided`], then [`Light::Crossing`]) until it leaves `S`.
+    /// keeps its light on ([`crate::sensor::Light::Decided`], then `Crossing`) until it leaves
+    /// `S`; any light counts, since the sensors may still show last slot's `Negotiating`.
     pub fn all_exited(&self, others: &[DetectedCar]) -> bool {
-        !others.iter().any(|c| {
-            self.wait_for.contains(c.arm)
-                && c.zone != Zone::Exited
-                && matches!(c.light, Light::Decided | Light::Crossing)
-        })
+        !others
+            .iter()
+            .any(|c| self.wait_for.contains(c.arm) && c.zone != Zone::Exited && c.light.is_on())
     }
 
     /// Polls the wait in `slot`.
@@ -84,6 +83,7 @@ impl ExitWait {
 mod tests {
     use super::*;
     use crate::geometry::Arm;
+    use crate::sensor::Light;
 
     #[test]
     fn released_when_the_priority_car_exits_and_bounded_otherwise() {
@@ -101,6 +101,17 @@ mod tests {
             light: Light::Decided,
         };
         assert_eq!(w.poll(11, &[c]), ExitStatus::Waiting);
+        // last slot's light may still read Negotiating
+        assert_eq!(
+            w.poll(
+                11,
+                &[DetectedCar {
+                    light: Light::Negotiating,
+                    ..c
+                }]
+            ),
+            ExitStatus::Waiting
+        );
         c.zone = Zone::Inside;
         c.light = Light::Crossing;
         assert_eq!(w.poll(30, &[c]), ExitStatus::Waiting);

@@ -353,6 +353,23 @@ impl Route {
         None
     }
 
+    /// Distance from the stop line to the end of the last subsection of `col` along the route:
+    /// once the car's rear is past it, the car has cleared `col`. `None` if the route does not
+    /// cross `col`.
+    pub fn col_exit(self, col: SubsectionSet, lane_width_m: f32) -> Option<f32> {
+        let mut exit = None;
+        let mut i = 0;
+        while i < self.subsection_count() {
+            if let Some(s) = self.subsection(i) {
+                if col.contains(s) {
+                    exit = Some(self.subsection_entry(i + 1, lane_width_m));
+                }
+            }
+            i += 1;
+        }
+        exit
+    }
+
     /// The subsections occupied by a car of length `car_length_m` whose front is `front_m`
     /// metres past the stop line along this route (negative: before the line).
     pub fn occupied(self, front_m: f32, car_length_m: f32, lane_width_m: f32) -> SubsectionSet {

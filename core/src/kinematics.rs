@@ -138,6 +138,54 @@ pub fn advance(x: f32, v: f32, a: f32, dt: f32) -> (f32, f32) {
     }
 }
 
+/// Gain of the cruise law, 1/s.
+pub const CRUISE_GAIN: f32 = 0.5;
+/// Deceleration limit of the cruise law (comfort), m/s².
+pub const CRUISE_DECEL: f32 = 1.0;
+
+/// The desired acceleration `a_PR` (eq. (4)). The paper keeps the current acceleration
+/// constant; a real car steers to a cruise speed, so ours is the proportional law
+/// `a_PR(v) = clamp(k·(v_des − v), −1 m/s², a_max)`.
+pub fn cruise_accel(v: f32, cruise_speed: f32, accel_max: f32) -> f32 {
+    clamp(CRUISE_GAIN * (cruise_speed - v), -CRUISE_DECEL, accel_max)
+}
+
+/// Eq. (3) generalised to the cruise law: the time for a car at speed `v` that follows
+/// [`cruise_accel`] (integrated with [`advance`] in steps of `dt`) to cover `distance`. Equals
+/// eq. (3) when the law's output is constant. `Never` if not covered within `max_steps`.
+pub fn time_to_cover_cruise(
+    distance: f32,
+    v: f32,
+    cruise_speed: f32,
+    accel_max: f32,
+    dt: f32,
+    max_steps: u32,
+) -> Arrival {
+    if !(distance.is_finite() && v.is_finite() && dt.is_finite()) || dt <= 0.0 {
+        return Arrival::Never;
+    }
+    if distance <= 0.0 {
+        return Arrival::After(0.0);
+    }
+    let (mut x, mut v) = (0.0f32, v.max(0.0));
+    for k in 0..max_steps {
+        let a = cruise_accel(v, cruise_speed, accel_max);
+        let (nx, nv) = advance(x, v, a, dt);
+        if nx >= distance {
+            // interpolate inside the last step
+            let frac = if nx > x {
+                (distance - x) / (nx - x)
+            } else {
+                1.0
+            };
+            return Arrival::After((k as f32 + frac) * dt);
+        }
+        x = nx;
+        v = nv;
+    }
+    Arrival::Never
+}
+
 /// `min(max(x, lo), hi)`, returning `lo` for NaN.
 pub fn clamp(x: f32, lo: f32, hi: f32) -> f32 {
     if x.is_nan() {
@@ -207,6 +255,31 @@ mod tests {
         assert_eq!(a_nopr(1.0, 5.0, Arrival::After(0.0), 2.0, 6.0), -6.0);
         assert_eq!(a_nopr(1.0, 5.0, Arrival::Never, 2.0, 6.0), 1.0);
         assert_eq!(a_nopr(1.0, 1e6, Arrival::After(1.0), 2.0, 6.0), -6.0);
+    }
+
+    #[test]
+    fn cruise_time_equals_eq3_at_constant_speed_and_from_rest() {
+        // at cruise speed the law is a = 0: eq. (3) with a = 0
+        let t = time_to_cover_cruise(120.0, 12.0, 12.0, 2.0, 0.1, 10_000)
+            .time()
+            .unwrap();
+        assert!(close(t, 10.0, 1e-3), "{t}");
+        // from rest the law saturates at a_max for a while: eq. (3) with a = a_max
+        let t = time_to_cover_cruise(4.0, 0.0, 12.0, 2.0, 0.1, 10_000)
+            .time()
+            .unwrap();
+        assert!(
+            close(t, time_to_cover(4.0, 0.0, 2.0).time().unwrap(), 0.05),
+            "{t}"
+        );
+        assert_eq!(
+            time_to_cover_cruise(1e9, 12.0, 12.0, 2.0, 0.1, 10),
+            Arrival::Never
+        );
+        assert_eq!(
+            time_to_cover_cruise(-1.0, 12.0, 12.0, 2.0, 0.1, 10),
+            Arrival::After(0.0)
+        );
     }
 
     #[test]

@@ -13,7 +13,7 @@
 //! [`Light::Crossing`]), and no car on another arm that has precedence is close enough to claim
 //! the intersection. Precedence: lit cars (V2V) first, then lower arm index.
 
-use crate::geometry::Arm;
+use crate::geometry::{Arm, Route, SubsectionSet};
 use crate::kinematics::stopping_distance;
 use crate::message::LaneSet;
 use crate::params::Params;
@@ -190,9 +190,32 @@ pub fn v2v_clear(own: Arm, members: LaneSet, others: &[DetectedCar]) -> bool {
         .all(|c| c.arm == own || members.contains(c.arm) || !blocks_as_committed(c))
 }
 
+/// The guard between two cars of one round that both proceed: a car may commit only once every
+/// conflicting car ahead of it in the crossing order has committed and its rear has left the
+/// collision area `col` (sensed on the member's lane; an exited member is clear). This keeps
+/// MAINCTRL's order even when the earlier car was delayed (e.g. by its own guard).
+pub fn member_cleared(
+    member: Route,
+    col: SubsectionSet,
+    others: &[DetectedCar],
+    p: &Params,
+) -> bool {
+    let exit = member.col_exit(col, p.lane_width_m).unwrap_or(0.0);
+    others
+        .iter()
+        .filter(|c| c.arm == member.clane() && c.zone != Zone::Exited && c.light.is_on())
+        .all(|c| {
+            c.is_finite()
+                && c.light == Light::Crossing
+                && c.zone == Zone::Inside
+                && -c.distance_m - p.car_length_m >= exit + p.sense_margin_m
+        })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::Turn;
 
     fn car(arm: Arm, d: f32, v: f32, zone: Zone, light: Light) -> DetectedCar {
         DetectedCar {
@@ -246,6 +269,46 @@ mod tests {
         let inside = car(Arm::A3, -2.0, 5.0, Zone::Inside, Light::Crossing);
         assert!(v2v_clear(Arm::A1, LaneSet::single(Arm::A3), &[inside]));
         assert!(!v2v_clear(Arm::A1, LaneSet::single(Arm::A2), &[inside]));
+    }
+
+    #[test]
+    fn member_cleared_waits_for_commit_and_for_the_rear_to_leave_col() {
+        let p = Params::default();
+        let m = Route::with_turn(Arm::A1, Turn::Straight);
+        let col = m.col(Route::with_turn(Arm::A2, Turn::Straight)); // S2: 3.5..7 m along m
+        let at = |d: f32, zone, light| [car(Arm::A1, d, 10.0, zone, light)];
+        assert!(!member_cleared(
+            m,
+            col,
+            &at(20.0, Zone::Approaching, Light::Decided),
+            &p
+        ));
+        assert!(!member_cleared(
+            m,
+            col,
+            &at(5.0, Zone::Approaching, Light::Crossing),
+            &p
+        ));
+        assert!(!member_cleared(
+            m,
+            col,
+            &at(-8.0, Zone::Inside, Light::Crossing),
+            &p
+        ));
+        // rear at 13.5 - 4.5 = 9 m >= 7 + 2 m margin
+        assert!(member_cleared(
+            m,
+            col,
+            &at(-13.5, Zone::Inside, Light::Crossing),
+            &p
+        ));
+        assert!(member_cleared(
+            m,
+            col,
+            &at(-20.0, Zone::Exited, Light::Off),
+            &p
+        ));
+        assert!(member_cleared(m, col, &[], &p));
     }
 
     #[test]

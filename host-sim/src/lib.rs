@@ -1,1 +1,19 @@
-//! placeholder
+//! # ftic-host-sim
+//!
+//! A deterministic host simulator for the ftic protocol core: a virtual slot clock, true vehicle
+//! kinematics, noisy sensors, radio channel models, a safety/liveness monitor, scenario files
+//! and the `ftic-sim` CLI. Every random draw comes from the scenario's seed, so the same seed
+//! gives the same trace, byte for byte.
+
+pub mod diagram;
+pub mod monitor;
+pub mod radio;
+pub mod scenario;
+pub mod sensors;
+pub mod trace;
+pub mod vehicle;
+pub mod world;
+
+pub use monitor::{CarReport, RunReport};
+pub use scenario::{Scenario, ScenarioError};
+pub use world::{run, World};

@@ -1,1 +1,162 @@
-fn main() {}
+//! `ftic-sim`: run, draw and sweep ftic scenarios on the host.
+
+use clap::{Args, Parser, Subcommand};
+use ftic_host_sim::{diagram, run, RunReport, Scenario};
+use std::io::Write;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "ftic-sim",
+    version,
+    about = "Simulate the fault-tolerant V2V intersection-crossing protocol (Savic, Schiller, Papatriantafilou)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Args)]
+struct Source {
+    /// Scenario file (TOML).
+    file: Option<PathBuf>,
+    /// A built-in scenario: fig6a, fig6b, fig6c, fig6d, fig6-fallback, crossroads.
+    #[arg(long, conflicts_with = "file")]
+    builtin: Option<String>,
+    /// Override the scenario's seed.
+    #[arg(long)]
+    seed: Option<u64>,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Run one scenario and print a summary (or JSON).
+    Run {
+        #[command(flatten)]
+        src: Source,
+        /// Write the per-slot trace as JSON lines.
+        #[arg(long)]
+        trace: Option<PathBuf>,
+        /// Print one JSON object instead of the summary.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print the slot-by-slot time diagram of the ENTER exchange (paper Fig. 6).
+    Diagram {
+        #[command(flatten)]
+        src: Source,
+        /// Also write it as SVG.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+        /// Last slot to draw (default: a few slots past the last MAINCTRL).
+        #[arg(long)]
+        slots: Option<u32>,
+    },
+    /// List the built-in scenarios.
+    List,
+}
+
+fn load(src: &Source) -> Result<Scenario, String> {
+    let mut s = match (&src.file, &src.builtin) {
+        (_, Some(name)) => Scenario::builtin(name)
+            .ok_or_else(|| format!("unknown built-in scenario `{name}` (try `ftic-sim list`)"))?,
+        (Some(path), None) => {
+            let text =
+                std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+            Scenario::from_toml(&text).map_err(|e| format!("{}: {e}", path.display()))?
+        }
+        (None, None) => return Err("give a scenario file or --builtin NAME".into()),
+    };
+    if let Some(seed) = src.seed {
+        s.seed = seed;
+    }
+    Ok(s)
+}
+
+fn summary(r: &RunReport) -> String {
+    let mut out = format!(
+        "scenario {}  seed {}  slots {}\ncollisions {}  rear-end {}  liveness violations {}  longest V2V/SD inconsistency {} slots\n",
+        r.scenario, r.seed, r.slots, r.collisions, r.rear_end, r.liveness_violations, r.max_inconsistency_slots
+    );
+    out.push_str("  uid  route        t_EN  rounds  mode  crossed  delay[s]  max f  fallbacks\n");
+    for c in &r.cars {
+        let opt = |v: Option<u32>| v.map_or("-".to_string(), |x| x.to_string());
+        out.push_str(&format!(
+            "  {:>3}  {:<11}  {:>4}  {:>6}  {:<4}  {:>7}  {:>8}  {:>5}  {:>9}\n",
+            c.uid,
+            c.route,
+            opt(c.t_en),
+            c.rounds,
+            c.mode.as_deref().unwrap_or("-"),
+            opt(c.crossed_slot),
+            c.delay_s.map_or("-".to_string(), |d| format!("{d:.1}")),
+            c.max_f,
+            c.fallbacks
+        ));
+    }
+    out
+}
+
+fn real_main() -> Result<ExitCode, String> {
+    let cli = Cli::parse();
+    match cli.cmd {
+        Cmd::Run { src, trace, json } => {
+            let s = load(&src)?;
+            let (report, records) = run(&s, trace.is_some()).map_err(|e| e.to_string())?;
+            if let Some(path) = trace {
+                let mut f = std::io::BufWriter::new(
+                    std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?,
+                );
+                for r in &records {
+                    let line = serde_json::to_string(r).map_err(|e| e.to_string())?;
+                    writeln!(f, "{line}").map_err(|e| e.to_string())?;
+                }
+            }
+            if json {
+                println!(
+                    "{}",
+                    serde_json::to_string(&report).map_err(|e| e.to_string())?
+                );
+            } else {
+                print!("{}", summary(&report));
+            }
+            Ok(
+                if report.collisions == 0 && report.liveness_violations == 0 {
+                    ExitCode::SUCCESS
+                } else {
+                    ExitCode::from(2)
+                },
+            )
+        }
+        Cmd::Diagram { src, svg, slots } => {
+            let s = load(&src)?;
+            let (_, records) = run(&s, true).map_err(|e| e.to_string())?;
+            let d = diagram::Diagram::from_trace(&s, &records, slots);
+            print!("{}", d.to_text());
+            if let Some(path) = svg {
+                std::fs::write(&path, d.to_svg())
+                    .map_err(|e| format!("{}: {e}", path.display()))?;
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Cmd::List => {
+            for name in Scenario::BUILTINS {
+                if let Some(s) = Scenario::builtin(name) {
+                    println!("{name:<14} {}", s.description);
+                }
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+    }
+}
+
+fn main() -> ExitCode {
+    match real_main() {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("ftic-sim: {e}");
+            ExitCode::from(1)
+        }
+    }
+}

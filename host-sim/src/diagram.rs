@@ -1,0 +1,183 @@
+//! Time diagrams of the ENTER exchange like the paper's Fig. 6: per car and slot, what it sent
+//! (`E` MSGENTER, `A` MSGACK, `EA` both), whether what others sent in that slot was lost at it
+//! (`x`), and the slot in which it initiated MAINCTRL (`M`) or fell back to SD (`SD`).
+
+use crate::scenario::Scenario;
+use crate::trace::TraceRecord;
+use std::collections::BTreeMap;
+use std::fmt::Write;
+
+/// One cell of the diagram.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Cell {
+    /// Sent `MSGENTER`.
+    pub enter: bool,
+    /// Sent `MSGACK`.
+    pub ack: bool,
+    /// Frames sent by others in this slot were lost here.
+    pub lost: bool,
+    /// MAINCTRL was initiated in this slot.
+    pub mainctrl: bool,
+    /// Fell back to SD in this slot.
+    pub fallback: bool,
+}
+
+impl Cell {
+    fn label(&self) -> String {
+        let mut s = String::new();
+        if self.mainctrl {
+            s.push('M');
+        }
+        if self.fallback {
+            s.push_str("SD");
+        }
+        if self.enter {
+            s.push('E');
+        }
+        if self.ack {
+            s.push('A');
+        }
+        if s.is_empty() {
+            s.push('.');
+        }
+        if self.lost {
+            s.push('x');
+        }
+        s
+    }
+}
+
+/// The diagram: one row per car, one column per slot.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Diagram {
+    /// Title.
+    pub title: String,
+    /// First and last slot shown.
+    pub slots: (u32, u32),
+    /// UID → cells from `slots.0`.
+    pub rows: BTreeMap<u32, Vec<Cell>>,
+}
+
+impl Diagram {
+    /// Builds the diagram from a run's trace, from the first slot anyone sent until `last`
+    /// (default: two slots past the last MAINCTRL or fallback).
+    pub fn from_trace(s: &Scenario, trace: &[TraceRecord], last: Option<u32>) -> Diagram {
+        let first = trace
+            .iter()
+            .filter(|r| r.tx_bytes > 0)
+            .map(|r| r.slot)
+            .min()
+            .unwrap_or(1);
+        let end_evt = trace
+            .iter()
+            .filter(|r| {
+                r.events
+                    .iter()
+                    .any(|e| e.starts_with("MainCtrl") || e.starts_with("Fallback"))
+            })
+            .map(|r| r.slot)
+            .max()
+            .unwrap_or(first);
+        let last = last.unwrap_or(end_evt + 1).max(first);
+        let mut rows: BTreeMap<u32, Vec<Cell>> = s
+            .cars
+            .iter()
+            .map(|c| (c.uid, vec![Cell::default(); (last - first + 1) as usize]))
+            .collect();
+        for r in trace.iter().filter(|r| r.slot >= first && r.slot <= last) {
+            let Some(row) = rows.get_mut(&r.uid) else {
+                continue;
+            };
+            let Some(cell) = row.get_mut((r.slot - first) as usize) else {
+                continue;
+            };
+            cell.enter = r.sent_enter;
+            cell.ack = r.sent_ack;
+            cell.lost = !r.lost_from.is_empty();
+            cell.mainctrl = r.events.iter().any(|e| e.starts_with("MainCtrl"));
+            cell.fallback = r.events.iter().any(|e| e.starts_with("Fallback"));
+        }
+        Diagram {
+            title: format!("{}: {}", s.name, s.description),
+            slots: (first, last),
+            rows,
+        }
+    }
+
+    /// The diagram as text.
+    pub fn to_text(&self) -> String {
+        let mut out = format!("{}\nE = MSGENTER sent, A = MSGACK sent, x = others' frames of this slot lost here, M = MAINCTRL initiated, SD = fell back\n", self.title);
+        let _ = write!(out, "slot ");
+        for t in self.slots.0..=self.slots.1 {
+            let _ = write!(out, "{t:>5}");
+        }
+        out.push('\n');
+        for (uid, row) in &self.rows {
+            let _ = write!(out, "C{uid:<3} ");
+            for c in row {
+                let _ = write!(out, "{:>5}", c.label());
+            }
+            out.push('\n');
+        }
+        out
+    }
+
+    /// The diagram as a standalone SVG document.
+    pub fn to_svg(&self) -> String {
+        let cols = (self.slots.1 - self.slots.0 + 1) as usize;
+        let (cw, rh, left, top) = (44usize, 36usize, 60usize, 50usize);
+        let width = left + cols * cw + 20;
+        let height = top + self.rows.len() * rh + 40;
+        let mut s = format!("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{width}\" height=\"{height}\" font-family=\"monospace\" font-size=\"12\">\n");
+        let _ = writeln!(s, "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>");
+        let _ = writeln!(
+            s,
+            "<text x=\"10\" y=\"20\" font-size=\"13\">{}</text>",
+            xml(&self.title)
+        );
+        for k in 0..cols {
+            let _ = writeln!(
+                s,
+                "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
+                left + k * cw + cw / 2,
+                top - 8,
+                self.slots.0 as usize + k
+            );
+        }
+        for (r, (uid, row)) in self.rows.iter().enumerate() {
+            let y = top + r * rh;
+            let _ = writeln!(s, "<text x=\"10\" y=\"{}\">C{uid}</text>", y + rh / 2 + 4);
+            for (k, c) in row.iter().enumerate() {
+                let x = left + k * cw;
+                let fill = if c.mainctrl {
+                    "#9be39b"
+                } else if c.fallback {
+                    "#f4b183"
+                } else if c.lost {
+                    "#f8d0d0"
+                } else if c.enter || c.ack {
+                    "#dde8f8"
+                } else {
+                    "#f4f4f4"
+                };
+                let _ = writeln!(s, "<rect x=\"{x}\" y=\"{y}\" width=\"{}\" height=\"{}\" fill=\"{fill}\" stroke=\"#888\"/>", cw - 2, rh - 4);
+                let _ = writeln!(
+                    s,
+                    "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
+                    x + cw / 2,
+                    y + rh / 2 + 2,
+                    xml(&c.label())
+                );
+            }
+        }
+        let _ = writeln!(s, "<text x=\"10\" y=\"{}\">E MSGENTER, A MSGACK, x lost here, M MAINCTRL, SD fallback</text>", height - 12);
+        s.push_str("</svg>\n");
+        s
+    }
+}
+
+fn xml(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}

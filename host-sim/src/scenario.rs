@@ -1,0 +1,401 @@
+//! Scenario files (TOML): parameters, seed, channel model, sensors and cars, validated with
+//! errors that name the offending field; and the built-in scenarios of the paper's Fig. 6.
+
+use crate::radio::{Burst, ChannelConfig};
+use crate::sensors::SensorConfig;
+use ftic_core::{Params, Route};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// One car of a scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CarConfig {
+    /// V2V UID.
+    pub uid: u32,
+    /// Incoming lane number `k` of `H_kR` (1..=4).
+    pub clane: u8,
+    /// Outgoing lane number `l` of `H_lL` (1..=4, `l ≠ k`).
+    pub nlane: u8,
+    /// Distance of the car's front to its stop line when it appears, metres (> 0).
+    pub distance_m: f64,
+    /// Speed when it appears, m/s (≥ 0).
+    pub speed: f64,
+    /// Slot in which it appears (≥ 1).
+    #[serde(default = "one")]
+    pub arrival_slot: u32,
+}
+
+fn one() -> u32 {
+    1
+}
+
+fn default_seed() -> u64 {
+    1
+}
+
+fn default_max_slots() -> u32 {
+    1200
+}
+
+/// Overrides of the core [`Params`]; every field optional.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParamsOverride {
+    /// `T`, seconds.
+    pub slot_s: Option<f32>,
+    /// `F`.
+    pub max_failures: Option<u16>,
+    /// `ε`.
+    pub epsilon: Option<f32>,
+    /// `τ_TH`, seconds.
+    pub tau_th_s: Option<f32>,
+    /// `D`, metres.
+    pub slow_down_m: Option<f32>,
+    /// `R`, metres.
+    pub range_m: Option<f32>,
+    /// Acceleration limit.
+    pub accel_max: Option<f32>,
+    /// Braking limit.
+    pub brake_max: Option<f32>,
+    /// Cruise speed.
+    pub cruise_speed: Option<f32>,
+    /// Lane width.
+    pub lane_width_m: Option<f32>,
+    /// Car length.
+    pub car_length_m: Option<f32>,
+    /// Margin for other cars' sensed positions.
+    pub sense_margin_m: Option<f32>,
+    /// EXIT wait margin in slots.
+    pub exit_margin_slots: Option<u16>,
+}
+
+impl ParamsOverride {
+    /// The core parameters with these overrides (sensor noise comes from `sensors`).
+    pub fn apply(&self, sensors: &SensorConfig) -> Params {
+        let mut p = Params::default();
+        macro_rules! set {
+            ($($f:ident),*) => { $( if let Some(v) = self.$f { p.$f = v; } )* };
+        }
+        set!(
+            slot_s,
+            max_failures,
+            epsilon,
+            tau_th_s,
+            slow_down_m,
+            range_m,
+            accel_max,
+            brake_max,
+            cruise_speed,
+            lane_width_m,
+            car_length_m,
+            sense_margin_m,
+            exit_margin_slots
+        );
+        p.sigma_pos_m = sensors.sigma_pos_m.max(1e-3) as f32;
+        p.sigma_vel = sensors.sigma_vel.max(1e-3) as f32;
+        p.sigma_acc = sensors.sigma_acc.max(1e-3) as f32;
+        p
+    }
+}
+
+/// A whole scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name used in reports.
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// Seed of every random draw of the run.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// Slots to simulate; a car that has not left the intersection by then violates liveness.
+    #[serde(default = "default_max_slots")]
+    pub max_slots: u32,
+    /// Core parameter overrides.
+    #[serde(default)]
+    pub params: ParamsOverride,
+    /// Sensor noise and range.
+    #[serde(default)]
+    pub sensors: SensorConfig,
+    /// Radio channel model.
+    #[serde(default)]
+    pub channel: ChannelConfig,
+    /// The cars.
+    pub cars: Vec<CarConfig>,
+}
+
+/// A scenario that failed to parse or validate; names the field.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ScenarioError {
+    /// Dotted path of the field (`cars[1].speed`), or `toml` for syntax errors.
+    pub field: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "invalid scenario: field `{}`: {}",
+            self.field, self.message
+        )
+    }
+}
+
+impl std::error::Error for ScenarioError {}
+
+fn err(field: impl Into<String>, message: impl Into<String>) -> ScenarioError {
+    ScenarioError {
+        field: field.into(),
+        message: message.into(),
+    }
+}
+
+fn finite_nonneg(field: String, v: f64) -> Result<(), ScenarioError> {
+    if !v.is_finite() {
+        return Err(err(field, "must be a finite number"));
+    }
+    if v < 0.0 {
+        return Err(err(field, "must not be negative"));
+    }
+    Ok(())
+}
+
+impl Scenario {
+    /// Parses and validates TOML text.
+    pub fn from_toml(text: &str) -> Result<Scenario, ScenarioError> {
+        let s: Scenario = toml::from_str(text).map_err(|e| {
+            let msg = e.message().to_string();
+            // toml reports unknown fields as "unknown field `x`, expected ..."
+            let field = msg
+                .strip_prefix("unknown field `")
+                .and_then(|r| r.split('`').next())
+                .map(str::to_string)
+                .unwrap_or_else(|| "toml".to_string());
+            err(field, msg)
+        })?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Serializes to TOML.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).unwrap_or_default()
+    }
+
+    /// Checks every field; the first problem is returned.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        if self.cars.is_empty() {
+            return Err(err("cars", "at least one car is needed"));
+        }
+        if self.max_slots == 0 || self.max_slots > 10_000_000 {
+            return Err(err("max_slots", "must be in 1..=10000000"));
+        }
+        let mut uids = std::collections::BTreeSet::new();
+        for (i, c) in self.cars.iter().enumerate() {
+            let f = |name: &str| format!("cars[{i}].{name}");
+            if !uids.insert(c.uid) {
+                return Err(err(f("uid"), format!("duplicate uid {}", c.uid)));
+            }
+            if !(1..=4).contains(&c.clane) {
+                return Err(err(
+                    f("clane"),
+                    format!("unknown lane {} (lanes are 1..=4)", c.clane),
+                ));
+            }
+            if !(1..=4).contains(&c.nlane) {
+                return Err(err(
+                    f("nlane"),
+                    format!("unknown lane {} (lanes are 1..=4)", c.nlane),
+                ));
+            }
+            Route::from_lane_numbers(c.clane, c.nlane)
+                .map_err(|e| err(f("nlane"), e.to_string()))?;
+            finite_nonneg(f("distance_m"), c.distance_m)?;
+            if c.distance_m <= 0.0 {
+                return Err(err(
+                    f("distance_m"),
+                    "must be positive (cars start before the stop line)",
+                ));
+            }
+            finite_nonneg(f("speed"), c.speed)?;
+            if c.arrival_slot == 0 {
+                return Err(err(f("arrival_slot"), "slots start at 1"));
+            }
+        }
+        self.sensors.validate()?;
+        self.channel.validate(&uids)?;
+        self.params().validate().map_err(|e| {
+            let name = match e {
+                ftic_core::ParamsError::NonFinite(n) | ftic_core::ParamsError::OutOfRange(n) => n,
+            };
+            err(format!("params.{name}"), e.to_string())
+        })?;
+        Ok(())
+    }
+
+    /// The core parameters of this scenario.
+    pub fn params(&self) -> Params {
+        self.params.apply(&self.sensors)
+    }
+
+    /// Names of the built-in scenarios.
+    pub const BUILTINS: [&'static str; 6] = [
+        "fig6a",
+        "fig6b",
+        "fig6c",
+        "fig6d",
+        "fig6-fallback",
+        "crossroads",
+    ];
+
+    /// A built-in scenario by name.
+    pub fn builtin(name: &str) -> Option<Scenario> {
+        let car = |uid, clane, nlane, distance_m, arrival_slot| CarConfig {
+            uid,
+            clane,
+            nlane,
+            distance_m,
+            speed: 12.0,
+            arrival_slot,
+        };
+        let two = |name: &str, desc: &str, bursts: Vec<Burst>| Scenario {
+            name: name.into(),
+            description: desc.into(),
+            seed: 1,
+            max_slots: 600,
+            params: ParamsOverride {
+                max_failures: Some(10),
+                ..Default::default()
+            },
+            sensors: SensorConfig::default(),
+            channel: ChannelConfig::Bursts { bursts },
+            cars: vec![car(1, 1, 3, 140.0, 1), car(2, 2, 4, 150.0, 1)],
+        };
+        let burst = |car, first_slot, len| Burst {
+            car,
+            first_slot,
+            len,
+            from: None,
+        };
+        Some(match name {
+            "fig6a" => Scenario {
+                name: "fig6a".into(),
+                description: "Paper Fig. 6a: 3 cars, no failures; C3 arrives while C1 and C2 compete, waits (COND3) and competes with C2 after C1 exits".into(),
+                seed: 1,
+                max_slots: 600,
+                params: ParamsOverride { max_failures: Some(10), ..Default::default() },
+                sensors: SensorConfig::default(),
+                channel: ChannelConfig::Perfect,
+                cars: vec![car(1, 1, 3, 140.0, 1), car(2, 2, 4, 150.0, 1), car(3, 3, 1, 150.0, 10)],
+            },
+            "fig6b" => two("fig6b", "Paper Fig. 6b: 2 cars, (f1, f2) = (0, 1)", vec![burst(2, 1, 1)]),
+            "fig6c" => two("fig6c", "Paper Fig. 6c: 2 cars, (f1, f2) = (0, 3)", vec![burst(2, 1, 3)]),
+            "fig6d" => two("fig6d", "Paper Fig. 6d: 2 cars, (f1, f2) = (2, 2)", vec![burst(1, 1, 2), burst(2, 1, 2)]),
+            "fig6-fallback" => two("fig6-fallback", "2 cars, (f1, f2) = (0, F + 2) with F = 10: both fall back to SD and cross safely", vec![burst(2, 1, 12)]),
+            "crossroads" => Scenario {
+                name: "crossroads".into(),
+                description: "4 cars, one per arm, left, straight, right and straight, perfect channel".into(),
+                seed: 1,
+                max_slots: 1200,
+                params: ParamsOverride::default(),
+                sensors: SensorConfig::default(),
+                channel: ChannelConfig::Perfect,
+                cars: vec![car(1, 1, 4, 140.0, 1), car(2, 2, 4, 150.0, 1), car(3, 3, 4, 145.0, 1), car(4, 4, 2, 155.0, 1)],
+            },
+            _ => return None,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = r#"
+name = "t"
+seed = 7
+[params]
+max_failures = 5
+[channel]
+model = "bursts"
+bursts = [{ car = 2, first_slot = 1, len = 3 }]
+[[cars]]
+uid = 1
+clane = 1
+nlane = 3
+distance_m = 140.0
+speed = 12.0
+[[cars]]
+uid = 2
+clane = 2
+nlane = 4
+distance_m = 150.0
+speed = 12.0
+"#;
+
+    #[test]
+    fn parses_a_good_file_and_round_trips() {
+        let s = Scenario::from_toml(GOOD).unwrap();
+        assert_eq!(s.cars.len(), 2);
+        assert_eq!(s.params().max_failures, 5);
+        let again = Scenario::from_toml(&s.to_toml()).unwrap();
+        assert_eq!(again, s);
+        for b in Scenario::BUILTINS {
+            Scenario::builtin(b).unwrap().validate().unwrap();
+        }
+    }
+
+    fn field_of(text: &str) -> String {
+        Scenario::from_toml(text).unwrap_err().field
+    }
+
+    #[test]
+    fn each_bad_field_is_named() {
+        assert_eq!(
+            field_of(&GOOD.replace("seed = 7", "seed = 7\ncolour = 3")),
+            "colour"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("uid = 2\n", "uid = 2\nwheels = 4\n")),
+            "wheels"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("clane = 2", "clane = 9")),
+            "cars[1].clane"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("nlane = 4", "nlane = 2")),
+            "cars[1].nlane"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("speed = 12.0\n[[cars]]", "speed = nan\n[[cars]]")),
+            "cars[0].speed"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("speed = 12.0\n[[cars]]", "speed = -3.0\n[[cars]]")),
+            "cars[0].speed"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("distance_m = 140.0", "distance_m = inf")),
+            "cars[0].distance_m"
+        );
+        assert_eq!(field_of(&GOOD.replace("uid = 2", "uid = 1")), "cars[1].uid");
+        assert_eq!(
+            field_of(&GOOD.replace("max_failures = 5", "max_failures = 5\nepsilon = 0.0")),
+            "params.epsilon"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("car = 2,", "car = 9,")),
+            "channel.bursts[0].car"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("model = \"bursts\"", "model = \"telepathy\"")),
+            "toml"
+        );
+    }
+}
