@@ -1,1 +1,93 @@
-//! Shared helpers for the workspace tests.
+//! Shared helpers for the workspace tests: drive real `ftic-core` controllers through the
+//! host simulator with scripted receive-omission bursts and collect what each car decided.
+
+use ftic_core::controller::{Event, FallbackReason};
+use ftic_core::mainctrl::Agreement;
+use ftic_host_sim::radio::{Burst, ChannelConfig};
+use ftic_host_sim::scenario::{CarConfig, ParamsOverride, Scenario};
+use ftic_host_sim::World;
+
+/// How one car's first ENTER round ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// MAINCTRL initiated after `t_EN` slots.
+    TEn(u32),
+    /// Fell back to SD after `f > F` failures.
+    Fallback,
+}
+
+/// What a round gave at every car: the outcome and, for those that initiated MAINCTRL, the
+/// agreed set in crossing order.
+#[derive(Clone, Debug, Default)]
+pub struct RoundResult {
+    /// Per car, in scenario order.
+    pub outcomes: Vec<Option<Outcome>>,
+    /// Per car, the agreement it acted on.
+    pub agreements: Vec<Option<Agreement>>,
+}
+
+/// Two cars on crossing straight routes, 140 m and 150 m out at 12 m/s, both starting V2V in
+/// slot 1, with one burst of `f.0` lost slots at car 1 and `f.1` at car 2 from slot 1.
+pub fn two_cars(f: (u32, u32), max_failures: u16) -> Scenario {
+    let mut bursts = Vec::new();
+    for (uid, len) in [(1, f.0), (2, f.1)] {
+        if len > 0 {
+            bursts.push(Burst { car: uid, first_slot: 1, len, from: None });
+        }
+    }
+    Scenario {
+        name: format!("two-cars-{}-{}", f.0, f.1),
+        description: String::new(),
+        seed: 1,
+        max_slots: 600,
+        params: ParamsOverride { max_failures: Some(max_failures), ..Default::default() },
+        sensors: Default::default(),
+        channel: ChannelConfig::Bursts { bursts },
+        cars: vec![
+            CarConfig { uid: 1, clane: 1, nlane: 3, distance_m: 140.0, speed: 12.0, arrival_slot: 1 },
+            CarConfig { uid: 2, clane: 2, nlane: 4, distance_m: 150.0, speed: 12.0, arrival_slot: 1 },
+        ],
+    }
+}
+
+/// Runs `s` slot by slot until every car's first round has ended (or `max_slots`).
+pub fn first_round(s: &Scenario) -> RoundResult {
+    let mut w = World::new(s, false).expect("valid scenario");
+    let n = w.cars.len();
+    let mut r = RoundResult { outcomes: vec![None; n], agreements: vec![None; n] };
+    while w.slot < s.max_slots && r.outcomes.iter().any(|o| o.is_none()) {
+        w.step();
+        for (i, c) in w.cars.iter().enumerate() {
+            if r.outcomes[i].is_some() {
+                continue;
+            }
+            let Some(out) = c.last.as_ref() else { continue };
+            for e in &out.events {
+                match e {
+                    Event::MainCtrl { t_en, .. } => {
+                        r.outcomes[i] = Some(Outcome::TEn(*t_en));
+                        r.agreements[i] = c.ctrl.agreement().cloned();
+                    }
+                    Event::Fallback(FallbackReason::Failures) => r.outcomes[i] = Some(Outcome::Fallback),
+                    _ => {}
+                }
+            }
+        }
+    }
+    r
+}
+
+/// The paper's formula `t_EN = min(F, 2⌈max_i f_i / 2⌉) + 3` (Sec. IV-C).
+pub fn paper_t_en(f: &[u32], max_failures: u16) -> u32 {
+    let m = f.iter().copied().max().unwrap_or(0);
+    (u32::from(max_failures)).min(2 * m.div_ceil(2)) + 3
+}
+
+/// Agreement: every car that initiated MAINCTRL holds the same set in the same order.
+pub fn agreed(r: &RoundResult) -> bool {
+    let mut held = r.agreements.iter().flatten();
+    match held.next() {
+        None => true,
+        Some(first) => held.all(|a| a == first),
+    }
+}
