@@ -87,6 +87,10 @@ pub enum FallbackReason {
     Failures,
     /// The EXIT wait passed its deadline (DESIGN.md §3.4).
     ExitTimeout,
+    /// A car with priority could not commit by its deadline (an earlier car never cleared).
+    ProceedTimeout,
+    /// Another car on the own lane sent an `MSGENTER`: competitors are no longer identified.
+    SameLane,
 }
 
 /// Something that happened in a slot, for traces, time diagrams and logs.
@@ -219,6 +223,7 @@ pub struct Controller<const MAX_PEERS: usize> {
     decision: Option<Decision>,
     exit_wait: Option<ExitWait>,
     a_nopr: f32,
+    proceed_deadline: u32,
     crossing_mode: Mode,
     last_accel: f32,
     last_t_en: Option<u32>,
@@ -246,6 +251,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             decision: None,
             exit_wait: None,
             a_nopr: 0.0,
+            proceed_deadline: u32::MAX,
             crossing_mode: Mode::Sd,
             last_accel: 0.0,
             last_t_en: None,
@@ -439,11 +445,18 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             proceed: d.proceed,
             members: d.members,
         });
+        let p = &self.params;
+        let clear = libm::sqrtf(2.0 * (3.0 * p.lane_width_m + p.car_length_m) / p.accel_max);
         if d.proceed {
+            let latest = agreement
+                .order
+                .iter()
+                .map(|m| m.tau_mti)
+                .fold(0.0f32, f32::max);
+            self.proceed_deadline =
+                ExitWait::deadline(slot, latest, 2.0 * clear, p.slot_s, p.exit_margin_slots);
             self.phase = Phase::Proceed;
         } else {
-            let p = &self.params;
-            let clear = libm::sqrtf(2.0 * (3.0 * p.lane_width_m + p.car_length_m) / p.accel_max);
             self.exit_wait = Some(ExitWait::new(
                 d.proceeding,
                 ExitWait::deadline(
@@ -474,6 +487,25 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         }
         self.agreement = Some(agreement);
         self.decision = Some(d);
+    }
+
+    /// Lanes the V2V guard trusts MAINCTRL for: proceeding members ahead of this car in the
+    /// order, and proceeding members whose routes do not conflict with this car's.
+    fn trusted_lanes(&self) -> LaneSet {
+        let (Some(a), Some(d)) = (self.agreement.as_ref(), self.decision.as_ref()) else {
+            return LaneSet::EMPTY;
+        };
+        let mut trusted = LaneSet::EMPTY;
+        for (k, m) in a.order.iter().enumerate() {
+            let conflicts = m.route().map_or(true, |r| self.route.conflicts(r));
+            if a.proceed & (1 << k) != 0
+                && m.uid != self.uid
+                && (k < usize::from(d.rank) || !conflicts)
+            {
+                trusted = trusted.with(m.clane);
+            }
+        }
+        trusted
     }
 
     /// [`sd::member_cleared`] for every conflicting proceeding car ahead in the agreed order.
@@ -577,6 +609,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
                 r.miss_slots(gap);
             }
         }
+        let mut same_lane = false;
         for bytes in rx {
             match Frame::decode(bytes) {
                 Err(e) => out.push(Event::Decode(e)),
@@ -594,12 +627,21 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
                                 RxOutcome::Extended => {
                                     out.push(Event::RoundExtended { lanes: r.lanes() })
                                 }
-                                other => out.push(Event::Ignored(other)),
+                                other => {
+                                    same_lane |= other == RxOutcome::OwnLane;
+                                    out.push(Event::Ignored(other))
+                                }
                             }
                         }
                     }
                 }
             }
+        }
+
+        // Another car on the own lane is negotiating: lanes no longer identify the competitors,
+        // so agreement cannot be guaranteed; leave V2V (docs/PROTOCOL.md, "one car per lane").
+        if same_lane && self.round.is_some() {
+            self.fall_back(FallbackReason::SameLane, &mut out);
         }
 
         // --- Alg. 2a transitions
@@ -637,6 +679,10 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             }
         }
 
+        if self.phase == Phase::Proceed && slot > self.proceed_deadline {
+            self.fall_back(FallbackReason::ProceedTimeout, &mut out);
+        }
+
         // --- Alg. 1: COND1–COND3 and the switch to V2V
         let conds = sd::conditions(own_arm, sense, &p, &mut self.cond3);
         if self.phase == Phase::Approach && self.v2v_allowed && conds.switch_to_v2v() {
@@ -670,9 +716,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
                     let permitted = match phase {
                         Phase::Approach | Phase::SdOnly => sd::sd_clear(own_arm, sense.others, &p),
                         Phase::Proceed => {
-                            let members =
-                                self.decision.map(|d| d.members).unwrap_or(LaneSet::EMPTY);
-                            sd::v2v_clear(own_arm, members, sense.others)
+                            sd::v2v_clear(own_arm, self.trusted_lanes(), sense.others)
                                 && self.earlier_members_clear(sense)
                         }
                         _ => false,
@@ -730,17 +774,24 @@ mod tests {
     use super::*;
     use crate::geometry::{Arm, Turn};
 
+    /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 304 + 16·N bytes on a 64-bit
+    /// host (288 + 16·N measured); a 1 KiB budget holds for N ≤ 45.
     #[test]
     fn size_of_controller_within_budget() {
-        // budget: docs/MEMORY.md — Controller<8> ≤ 1 KiB
+        fn budget(n: usize) -> usize {
+            304 + 16 * n
+        }
+        assert!(core::mem::size_of::<Controller<2>>() <= budget(2));
+        assert!(core::mem::size_of::<Controller<4>>() <= budget(4));
+        assert!(core::mem::size_of::<Controller<8>>() <= budget(8));
+        assert!(core::mem::size_of::<Controller<16>>() <= budget(16));
+        assert!(core::mem::size_of::<Controller<8>>() <= 1024);
+        // one more peer costs one Peer slot
+        let per_peer =
+            core::mem::size_of::<Controller<16>>() - core::mem::size_of::<Controller<8>>();
+        assert_eq!(per_peer, 8 * core::mem::size_of::<crate::enter::Peer>());
         assert!(
-            core::mem::size_of::<Controller<8>>() <= 1024,
-            "{}",
-            core::mem::size_of::<Controller<8>>()
-        );
-        assert!(core::mem::size_of::<Controller<2>>() < core::mem::size_of::<Controller<8>>());
-        assert!(
-            core::mem::size_of::<SlotOutput>() <= 256,
+            core::mem::size_of::<SlotOutput>() <= 160,
             "{}",
             core::mem::size_of::<SlotOutput>()
         );

@@ -182,12 +182,15 @@ pub fn sd_clear(own: Arm, others: &[DetectedCar], p: &Params) -> bool {
     true
 }
 
-/// The guard a V2V car with priority applies before committing: no car on another arm outside
-/// its round (`members`) is inside or committed. Members are ordered by MAINCTRL.
-pub fn v2v_clear(own: Arm, members: LaneSet, others: &[DetectedCar]) -> bool {
+/// The guard a V2V car with priority applies before committing: no car on another arm is
+/// inside or committed, except on the `trusted` lanes: round members whose crossing MAINCTRL
+/// already orders (earlier proceeding cars, checked by [`member_cleared`], and proceeding cars
+/// whose routes do not conflict). Every other member that is crossing has left the round
+/// (fallen back to SD) and is treated like any other car.
+pub fn v2v_clear(own: Arm, trusted: LaneSet, others: &[DetectedCar]) -> bool {
     others
         .iter()
-        .all(|c| c.arm == own || members.contains(c.arm) || !blocks_as_committed(c))
+        .all(|c| c.arm == own || trusted.contains(c.arm) || !blocks_as_committed(c))
 }
 
 /// The guard between two cars of one round that both proceed: a car may commit only once every

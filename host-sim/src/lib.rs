@@ -10,7 +10,9 @@ pub mod monitor;
 pub mod radio;
 pub mod scenario;
 pub mod sensors;
+pub mod sweep;
 pub mod trace;
+pub mod traffic;
 pub mod vehicle;
 pub mod world;
 

@@ -24,6 +24,12 @@ struct Source {
     /// A built-in scenario: fig6a, fig6b, fig6c, fig6d, fig6-fallback, crossroads.
     #[arg(long, conflicts_with = "file")]
     builtin: Option<String>,
+    /// The sweep's random round for this seed (see `ftic-sim sweep`).
+    #[arg(long, conflicts_with_all = ["file", "builtin"])]
+    random: Option<u64>,
+    /// Poisson traffic `RATE:SEED` as in `ftic-sim sweep --traffic RATE`.
+    #[arg(long, conflicts_with_all = ["file", "builtin", "random"])]
+    traffic: Option<String>,
     /// Override the scenario's seed.
     #[arg(long)]
     seed: Option<u64>,
@@ -53,12 +59,60 @@ enum Cmd {
         #[arg(long)]
         slots: Option<u32>,
     },
+    /// Run every built-in scenario (the paper's Fig. 6 cases and more): diagrams and summaries.
+    Demo,
+    /// Many seeded random runs over all cores, one CSV row per run, and a summary.
+    Sweep {
+        /// Number of seeds.
+        #[arg(long, default_value_t = 1000)]
+        runs: u64,
+        /// First seed.
+        #[arg(long, default_value_t = 1)]
+        first_seed: u64,
+        /// Generate Poisson traffic with this rate (cars/s per lane) instead of single rounds.
+        #[arg(long)]
+        traffic: Option<f64>,
+        /// Run only shard K of N (1-based), e.g. for a Slurm array job: --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT.
+        #[arg(long)]
+        shard: Option<ftic_host_sim::sweep::Shard>,
+        /// CSV output.
+        #[arg(long, default_value = "sweep.csv")]
+        out: PathBuf,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Join shard CSVs into the file a single sweep writes, and print the summary.
+    Merge {
+        /// Shard CSV files.
+        #[arg(required = true)]
+        inputs: Vec<PathBuf>,
+        /// Merged CSV output.
+        #[arg(long, default_value = "sweep.csv")]
+        out: PathBuf,
+    },
+    /// Print a scenario as TOML (e.g. a sweep's random round, to edit and rerun).
+    Export {
+        #[command(flatten)]
+        src: Source,
+    },
     /// List the built-in scenarios.
     List,
 }
 
 fn load(src: &Source) -> Result<Scenario, String> {
     let mut s = match (&src.file, &src.builtin) {
+        _ if src.random.is_some() => ftic_host_sim::sweep::scenario(
+            ftic_host_sim::sweep::Kind::Rounds,
+            src.random.unwrap_or(0),
+        ),
+        _ if src.traffic.is_some() => {
+            let t = src.traffic.as_deref().unwrap_or_default();
+            let (rate, seed) = t.split_once(':').ok_or("--traffic takes RATE:SEED")?;
+            let rate: f64 = rate.parse().map_err(|_| "bad RATE")?;
+            let seed: u64 = seed.parse().map_err(|_| "bad SEED")?;
+            ftic_host_sim::sweep::scenario(ftic_host_sim::sweep::Kind::Traffic(rate), seed)
+        }
         (_, Some(name)) => Scenario::builtin(name)
             .ok_or_else(|| format!("unknown built-in scenario `{name}` (try `ftic-sim list`)"))?,
         (Some(path), None) => {
@@ -138,6 +192,71 @@ fn real_main() -> Result<ExitCode, String> {
                 std::fs::write(&path, d.to_svg())
                     .map_err(|e| format!("{}: {e}", path.display()))?;
             }
+            Ok(ExitCode::SUCCESS)
+        }
+        Cmd::Demo => {
+            let mut ok = true;
+            for name in Scenario::BUILTINS {
+                let Some(s) = Scenario::builtin(name) else {
+                    continue;
+                };
+                let (report, records) = run(&s, true).map_err(|e| e.to_string())?;
+                println!(
+                    "{}",
+                    diagram::Diagram::from_trace(&s, &records, None).to_text()
+                );
+                println!("{}", summary(&report));
+                ok &= report.collisions == 0 && report.liveness_violations == 0;
+            }
+            Ok(if ok {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(2)
+            })
+        }
+        Cmd::Sweep {
+            runs,
+            first_seed,
+            traffic,
+            shard,
+            out,
+            quiet,
+        } => {
+            use ftic_host_sim::sweep;
+            let kind = traffic.map_or(sweep::Kind::Rounds, sweep::Kind::Traffic);
+            let rows = sweep::sweep(kind, first_seed, runs, shard, !quiet);
+            sweep::write_csv(&out, &rows)?;
+            let s = sweep::summarize(&rows);
+            println!(
+                "{s}
+wrote {}",
+                out.display()
+            );
+            Ok(if s.collisions == 0 && s.liveness_violations == 0 {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(2)
+            })
+        }
+        Cmd::Merge { inputs, out } => {
+            use ftic_host_sim::sweep;
+            let paths: Vec<&std::path::Path> = inputs.iter().map(|p| p.as_path()).collect();
+            let rows = sweep::merge(&paths)?;
+            sweep::write_csv(&out, &rows)?;
+            let s = sweep::summarize(&rows);
+            println!(
+                "{s}
+wrote {}",
+                out.display()
+            );
+            Ok(if s.collisions == 0 && s.liveness_violations == 0 {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(2)
+            })
+        }
+        Cmd::Export { src } => {
+            print!("{}", load(&src)?.to_toml());
             Ok(ExitCode::SUCCESS)
         }
         Cmd::List => {

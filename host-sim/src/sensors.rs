@@ -25,7 +25,8 @@ pub struct SensorConfig {
     pub sigma_other_speed: f64,
     /// Sensing horizon around the intersection, metres (the paper: 100–200 m).
     pub horizon_m: f64,
-    /// Range within which an obstacle ahead on the own lane counts for COND2, metres.
+    /// Range within which an obstacle ahead on the own lane counts for COND2, metres (by default
+    /// the sensing horizon: a follower never competes while its leader is on the lane).
     pub front_range_m: f64,
 }
 
@@ -38,7 +39,7 @@ impl Default for SensorConfig {
             sigma_other_m: 0.3,
             sigma_other_speed: 0.1,
             horizon_m: 200.0,
-            front_range_m: 50.0,
+            front_range_m: 200.0,
         }
     }
 }

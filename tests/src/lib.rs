@@ -32,7 +32,12 @@ pub fn two_cars(f: (u32, u32), max_failures: u16) -> Scenario {
     let mut bursts = Vec::new();
     for (uid, len) in [(1, f.0), (2, f.1)] {
         if len > 0 {
-            bursts.push(Burst { car: uid, first_slot: 1, len, from: None });
+            bursts.push(Burst {
+                car: uid,
+                first_slot: 1,
+                len,
+                from: None,
+            });
         }
     }
     Scenario {
@@ -40,12 +45,29 @@ pub fn two_cars(f: (u32, u32), max_failures: u16) -> Scenario {
         description: String::new(),
         seed: 1,
         max_slots: 600,
-        params: ParamsOverride { max_failures: Some(max_failures), ..Default::default() },
+        params: ParamsOverride {
+            max_failures: Some(max_failures),
+            ..Default::default()
+        },
         sensors: Default::default(),
         channel: ChannelConfig::Bursts { bursts },
         cars: vec![
-            CarConfig { uid: 1, clane: 1, nlane: 3, distance_m: 140.0, speed: 12.0, arrival_slot: 1 },
-            CarConfig { uid: 2, clane: 2, nlane: 4, distance_m: 150.0, speed: 12.0, arrival_slot: 1 },
+            CarConfig {
+                uid: 1,
+                clane: 1,
+                nlane: 3,
+                distance_m: 140.0,
+                speed: 12.0,
+                arrival_slot: 1,
+            },
+            CarConfig {
+                uid: 2,
+                clane: 2,
+                nlane: 4,
+                distance_m: 150.0,
+                speed: 12.0,
+                arrival_slot: 1,
+            },
         ],
     }
 }
@@ -54,7 +76,10 @@ pub fn two_cars(f: (u32, u32), max_failures: u16) -> Scenario {
 pub fn first_round(s: &Scenario) -> RoundResult {
     let mut w = World::new(s, false).expect("valid scenario");
     let n = w.cars.len();
-    let mut r = RoundResult { outcomes: vec![None; n], agreements: vec![None; n] };
+    let mut r = RoundResult {
+        outcomes: vec![None; n],
+        agreements: vec![None; n],
+    };
     while w.slot < s.max_slots && r.outcomes.iter().any(|o| o.is_none()) {
         w.step();
         for (i, c) in w.cars.iter().enumerate() {
@@ -68,7 +93,9 @@ pub fn first_round(s: &Scenario) -> RoundResult {
                         r.outcomes[i] = Some(Outcome::TEn(*t_en));
                         r.agreements[i] = c.ctrl.agreement().cloned();
                     }
-                    Event::Fallback(FallbackReason::Failures) => r.outcomes[i] = Some(Outcome::Fallback),
+                    Event::Fallback(FallbackReason::Failures) => {
+                        r.outcomes[i] = Some(Outcome::Fallback)
+                    }
                     _ => {}
                 }
             }

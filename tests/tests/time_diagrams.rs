@@ -8,13 +8,19 @@ use ftic_tests::{agreed, first_round, paper_t_en, two_cars, Outcome};
 fn outcomes(f: (u32, u32), max_failures: u16) -> (Outcome, Outcome) {
     let r = first_round(&two_cars(f, max_failures));
     assert!(agreed(&r), "agreement broken for {f:?}");
-    (r.outcomes[0].expect("car 1 ended its round"), r.outcomes[1].expect("car 2 ended its round"))
+    (
+        r.outcomes[0].expect("car 1 ended its round"),
+        r.outcomes[1].expect("car 2 ended its round"),
+    )
 }
 
 fn t_en(f: (u32, u32), max_failures: u16) -> u32 {
     match outcomes(f, max_failures) {
         (Outcome::TEn(a), Outcome::TEn(b)) => {
-            assert_eq!(a, b, "both cars initiate MAINCTRL in the same slot for {f:?}");
+            assert_eq!(
+                a, b,
+                "both cars initiate MAINCTRL in the same slot for {f:?}"
+            );
             a
         }
         other => panic!("{f:?} ended in {other:?}"),
@@ -44,7 +50,11 @@ fn paper_formula_for_one_burst_at_one_car() {
 fn past_f_both_cars_fall_back_to_sd_and_still_cross_safely() {
     for big_f in [3u16, 10] {
         let f = u32::from(big_f) + 1;
-        assert_eq!(outcomes((0, f), big_f), (Outcome::Fallback, Outcome::Fallback), "F = {big_f}");
+        assert_eq!(
+            outcomes((0, f), big_f),
+            (Outcome::Fallback, Outcome::Fallback),
+            "F = {big_f}"
+        );
         let (report, _) = run(&two_cars((0, f + 5), big_f), false).unwrap();
         assert_eq!(report.collisions, 0);
         assert_eq!(report.liveness_violations, 0);
@@ -85,7 +95,9 @@ fn every_failure_pair_up_to_f_plus_two() {
     let big_f = 10u16;
     let mut differs = Vec::new();
     for f1 in 0..=u32::from(big_f) + 2 {
-        let row: Vec<String> = (0..=u32::from(big_f) + 2).map(|f2| cell((f1, f2), big_f)).collect();
+        let row: Vec<String> = (0..=u32::from(big_f) + 2)
+            .map(|f2| cell((f1, f2), big_f))
+            .collect();
         assert_eq!(row.join(" "), TABLE_F10[f1 as usize], "row f1 = {f1}");
         for (f2, c) in row.iter().enumerate() {
             let paper = paper_t_en(&[f1, f2 as u32], big_f);
@@ -98,7 +110,10 @@ fn every_failure_pair_up_to_f_plus_two() {
     // even and the larger one within the limit; it is off elsewhere (docs/PROTOCOL.md).
     for &(f1, f2) in &differs {
         let (lo, hi) = (f1.min(f2), f1.max(f2));
-        assert!(lo % 2 == 1 || hi + (hi - lo) % 2 > u32::from(big_f), "unexpected difference at ({f1}, {f2})");
+        assert!(
+            lo % 2 == 1 || hi + (hi - lo) % 2 > u32::from(big_f),
+            "unexpected difference at ({f1}, {f2})"
+        );
     }
     assert_eq!(differs.len(), 103);
 }
@@ -112,8 +127,16 @@ fn closed_form_of_the_state_machine() {
             for f2 in 0..=u32::from(big_f) + 2 {
                 let (m, n) = (f1.max(f2), f1.min(f2));
                 let t = m + 3 + (m - n) % 2;
-                let want = if t - 3 > u32::from(big_f) { (Outcome::Fallback, Outcome::Fallback) } else { (Outcome::TEn(t), Outcome::TEn(t)) };
-                assert_eq!(outcomes((f1, f2), big_f), want, "F = {big_f}, f = ({f1}, {f2})");
+                let want = if t - 3 > u32::from(big_f) {
+                    (Outcome::Fallback, Outcome::Fallback)
+                } else {
+                    (Outcome::TEn(t), Outcome::TEn(t))
+                };
+                assert_eq!(
+                    outcomes((f1, f2), big_f),
+                    want,
+                    "F = {big_f}, f = ({f1}, {f2})"
+                );
             }
         }
     }

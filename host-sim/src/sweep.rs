@@ -1,0 +1,262 @@
+//! Sweeps: many seeded runs over all cores (rayon) with a progress bar (indicatif), one CSV row
+//! per run, a summary, deterministic sharding (`K/N`) for array jobs on a cluster, and merging
+//! shard files back into exactly the file a single run writes.
+
+use crate::monitor::RunReport;
+use crate::scenario::Scenario;
+use crate::traffic;
+use crate::world;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::Path;
+
+/// What to generate per seed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Kind {
+    /// [`traffic::random_round`].
+    Rounds,
+    /// [`traffic::poisson_traffic`] with this rate per lane (cars/s) over 60 s, `F = 10`.
+    Traffic(f64),
+}
+
+/// One run, one CSV row.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Row {
+    /// Seed of the run.
+    pub seed: u64,
+    /// Cars.
+    pub cars: usize,
+    /// Channel model.
+    pub channel: String,
+    /// `F`.
+    pub max_failures: u16,
+    /// Collisions.
+    pub collisions: usize,
+    /// Rear-end contacts.
+    pub rear_end: usize,
+    /// Liveness violations.
+    pub liveness_violations: usize,
+    /// Longest V2V/SD inconsistency, slots.
+    pub max_inconsistency_slots: u32,
+    /// Cars whose crossing V2V decided.
+    pub v2v_cars: usize,
+    /// Cars whose crossing SD decided.
+    pub sd_cars: usize,
+    /// Largest `t_EN`, slots (0 if none).
+    pub max_t_en: u32,
+    /// Mean crossing delay against free flow, seconds.
+    pub mean_delay_s: f64,
+    /// Slots simulated.
+    pub slots: u32,
+}
+
+fn channel_name(s: &Scenario) -> String {
+    let t = toml::to_string(&s.channel).unwrap_or_default();
+    t.lines()
+        .find_map(|l| l.strip_prefix("model = "))
+        .unwrap_or("perfect")
+        .trim_matches('"')
+        .to_string()
+}
+
+/// The scenario a sweep runs for `seed`.
+pub fn scenario(kind: Kind, seed: u64) -> Scenario {
+    match kind {
+        Kind::Rounds => traffic::random_round(seed),
+        Kind::Traffic(rate) => traffic::poisson_traffic(seed, rate, 60.0, 10),
+    }
+}
+
+/// Runs one seed.
+pub fn run_one(kind: Kind, seed: u64) -> Row {
+    let s = scenario(kind, seed);
+    let report = world::run(&s, false)
+        .map(|(r, _)| r)
+        .unwrap_or_else(|_| RunReport {
+            liveness_violations: s.cars.len(),
+            ..Default::default()
+        });
+    row(&s, &report)
+}
+
+fn row(s: &Scenario, r: &RunReport) -> Row {
+    let delays: Vec<f64> = r.cars.iter().filter_map(|c| c.delay_s).collect();
+    Row {
+        seed: s.seed,
+        cars: s.cars.len(),
+        channel: channel_name(s),
+        max_failures: s.params().max_failures,
+        collisions: r.collisions,
+        rear_end: r.rear_end,
+        liveness_violations: r.liveness_violations,
+        max_inconsistency_slots: r.max_inconsistency_slots,
+        v2v_cars: r
+            .cars
+            .iter()
+            .filter(|c| c.mode.as_deref() == Some("v2v"))
+            .count(),
+        sd_cars: r
+            .cars
+            .iter()
+            .filter(|c| c.mode.as_deref() == Some("sd"))
+            .count(),
+        max_t_en: r
+            .cars
+            .iter()
+            .flat_map(|c| c.t_en_all.iter().copied())
+            .max()
+            .unwrap_or(0),
+        mean_delay_s: if delays.is_empty() {
+            0.0
+        } else {
+            (delays.iter().sum::<f64>() / delays.len() as f64 * 1000.0).round() / 1000.0
+        },
+        slots: r.slots,
+    }
+}
+
+/// `K/N`: this process runs the seeds whose index `i` satisfies `i mod N = K − 1`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// 1-based shard number.
+    pub k: u32,
+    /// Number of shards.
+    pub n: u32,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Shard, String> {
+        let (k, n) = s.split_once('/').ok_or("shard must be K/N, e.g. 3/8")?;
+        let k: u32 = k.parse().map_err(|_| "K must be a number")?;
+        let n: u32 = n.parse().map_err(|_| "N must be a number")?;
+        if n == 0 || k == 0 || k > n {
+            return Err("need 1 <= K <= N".into());
+        }
+        Ok(Shard { k, n })
+    }
+}
+
+/// Runs seeds `first .. first + count` (this shard's part), in parallel, sorted by seed.
+pub fn sweep(kind: Kind, first: u64, count: u64, shard: Option<Shard>, progress: bool) -> Vec<Row> {
+    let seeds: Vec<u64> = (0..count)
+        .filter(|i| shard.is_none_or(|s| i % u64::from(s.n) == u64::from(s.k - 1)))
+        .map(|i| first + i)
+        .collect();
+    let bar = if progress {
+        ProgressBar::new(seeds.len() as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {per_sec}  eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let mut rows: Vec<Row> = seeds
+        .par_iter()
+        .map(|&seed| {
+            let r = run_one(kind, seed);
+            bar.inc(1);
+            r
+        })
+        .collect();
+    bar.finish_and_clear();
+    rows.sort_by_key(|r| r.seed);
+    rows
+}
+
+/// Writes rows as CSV.
+pub fn write_csv(path: &Path, rows: &[Row]) -> Result<(), String> {
+    let mut w = csv::Writer::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    for r in rows {
+        w.serialize(r).map_err(|e| e.to_string())?;
+    }
+    w.flush().map_err(|e| e.to_string())
+}
+
+/// Reads rows from CSV.
+pub fn read_csv(path: &Path) -> Result<Vec<Row>, String> {
+    let mut r = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    r.deserialize()
+        .map(|row| row.map_err(|e| format!("{}: {e}", path.display())))
+        .collect()
+}
+
+/// Joins shard files: the union of their rows sorted by seed; a seed twice is an error.
+pub fn merge(paths: &[&Path]) -> Result<Vec<Row>, String> {
+    let mut rows = Vec::new();
+    for p in paths {
+        rows.extend(read_csv(p)?);
+    }
+    rows.sort_by_key(|r| r.seed);
+    if let Some(w) = rows.windows(2).find(|w| w[0].seed == w[1].seed) {
+        return Err(format!("seed {} appears in more than one shard", w[0].seed));
+    }
+    Ok(rows)
+}
+
+/// Totals over a sweep.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Summary {
+    /// Runs.
+    pub runs: usize,
+    /// Cars.
+    pub cars: usize,
+    /// Collisions.
+    pub collisions: usize,
+    /// Rear-end contacts.
+    pub rear_end: usize,
+    /// Liveness violations.
+    pub liveness_violations: usize,
+    /// V2V-decided crossings.
+    pub v2v: usize,
+    /// SD-decided crossings.
+    pub sd: usize,
+    /// Longest inconsistency over all runs.
+    pub max_inconsistency_slots: u32,
+    /// Largest t_EN over all runs.
+    pub max_t_en: u32,
+}
+
+/// Sums rows.
+pub fn summarize(rows: &[Row]) -> Summary {
+    rows.iter().fold(Summary::default(), |mut s, r| {
+        s.runs += 1;
+        s.cars += r.cars;
+        s.collisions += r.collisions;
+        s.rear_end += r.rear_end;
+        s.liveness_violations += r.liveness_violations;
+        s.v2v += r.v2v_cars;
+        s.sd += r.sd_cars;
+        s.max_inconsistency_slots = s.max_inconsistency_slots.max(r.max_inconsistency_slots);
+        s.max_t_en = s.max_t_en.max(r.max_t_en);
+        s
+    })
+}
+
+impl fmt::Display for Summary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let share = |x: usize| {
+            if self.cars == 0 {
+                0.0
+            } else {
+                100.0 * x as f64 / self.cars as f64
+            }
+        };
+        write!(
+            f,
+            "runs {}  cars {}\ncollisions {}  rear-end {}  liveness violations {}\nmode share: V2V {:.1} %  SD {:.1} %\nlongest V2V/SD inconsistency {} slots  largest t_EN {} slots",
+            self.runs,
+            self.cars,
+            self.collisions,
+            self.rear_end,
+            self.liveness_violations,
+            share(self.v2v),
+            share(self.sd),
+            self.max_inconsistency_slots,
+            self.max_t_en
+        )
+    }
+}
