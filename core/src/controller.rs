@@ -26,7 +26,7 @@ use crate::mainctrl::{Agreement, Decision};
 use crate::message::{Frame, LaneSet, MessageError, MsgEnter, MAX_FRAME};
 use crate::params::{Params, ParamsError};
 use crate::sd::{self, Cond3Latch};
-use crate::sensor::{Light, SensorFrame};
+use crate::sensor::{DetectedCar, Light, SensorFrame, TrackMap};
 use core::fmt;
 
 /// Largest number of events one [`SlotOutput`] holds; more are counted in `events_dropped`.
@@ -224,6 +224,7 @@ pub struct Controller<const MAX_PEERS: usize> {
     exit_wait: Option<ExitWait>,
     a_nopr: f32,
     proceed_deadline: u32,
+    tracks: TrackMap,
     crossing_mode: Mode,
     last_accel: f32,
     last_t_en: Option<u32>,
@@ -252,6 +253,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             exit_wait: None,
             a_nopr: 0.0,
             proceed_deadline: u32::MAX,
+            tracks: TrackMap::default(),
             crossing_mode: Mode::Sd,
             last_accel: 0.0,
             last_t_en: None,
@@ -429,7 +431,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         out.push(Event::Fallback(why));
     }
 
-    fn main_ctrl(&mut self, slot: u32, t_en: u32, out: &mut SlotOutput) {
+    fn main_ctrl(&mut self, slot: u32, t_en: u32, others: &[DetectedCar], out: &mut SlotOutput) {
         let Some(round) = self.round.take() else {
             return;
         };
@@ -445,6 +447,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             proceed: d.proceed,
             members: d.members,
         });
+        self.tracks = TrackMap::from_sensors(d.members, others);
         let p = &self.params;
         let clear = libm::sqrtf(2.0 * (3.0 * p.lane_width_m + p.car_length_m) / p.accel_max);
         if d.proceed {
@@ -466,6 +469,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
                     p.slot_s,
                     p.exit_margin_slots,
                 ),
+                self.tracks,
             ));
             // eq. (5)/(6): slow down by D before the collision area with the proceeding cars
             let mut col = crate::geometry::SubsectionSet::EMPTY;
@@ -522,7 +526,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
                 let col = self.route.col(r);
                 a.proceed & (1 << k) == 0
                     || col.is_empty()
-                    || sd::member_cleared(r, col, sense.others, &self.params)
+                    || sd::member_cleared(r, col, &self.tracks, sense.others, &self.params)
             })
     }
 
@@ -562,6 +566,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
                 out.push(Event::Estimator(e));
             }
         }
+        self.kf.constrain_forward();
     }
 
     /// Runs slot `slot`: `sense` is this slot's sensor frame, `rx` the frames the radio received
@@ -653,7 +658,9 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
                             out.push(Event::Failure { f: r.failures() });
                         }
                     }
-                    Progress::Complete { t_en } => self.main_ctrl(slot, t_en, &mut out),
+                    Progress::Complete { t_en } => {
+                        self.main_ctrl(slot, t_en, sense.others, &mut out)
+                    }
                     Progress::Fallback => {
                         let f = r.failures();
                         out.push(Event::Failure { f });
@@ -716,7 +723,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
                     let permitted = match phase {
                         Phase::Approach | Phase::SdOnly => sd::sd_clear(own_arm, sense.others, &p),
                         Phase::Proceed => {
-                            sd::v2v_clear(own_arm, self.trusted_lanes(), sense.others)
+                            sd::v2v_clear(own_arm, self.trusted_lanes(), &self.tracks, sense.others)
                                 && self.earlier_members_clear(sense)
                         }
                         _ => false,
@@ -774,12 +781,12 @@ mod tests {
     use super::*;
     use crate::geometry::{Arm, Turn};
 
-    /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 304 + 16·N bytes on a 64-bit
-    /// host (288 + 16·N measured); a 1 KiB budget holds for N ≤ 45.
+    /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 320 + 16·N bytes on a 64-bit
+    /// host (304 + 16·N measured); a 1 KiB budget holds for N ≤ 44.
     #[test]
     fn size_of_controller_within_budget() {
         fn budget(n: usize) -> usize {
-            304 + 16 * n
+            320 + 16 * n
         }
         assert!(core::mem::size_of::<Controller<2>>() <= budget(2));
         assert!(core::mem::size_of::<Controller<4>>() <= budget(4));

@@ -213,6 +213,17 @@ impl Kalman {
         }
     }
 
+    /// Projects the estimate onto forward motion: a car does not reverse, so a negative velocity
+    /// estimate (and a negative acceleration at rest) is set to zero.
+    pub fn constrain_forward(&mut self) {
+        if self.x.y < 0.0 {
+            self.x.y = 0.0;
+            if self.x.z < 0.0 {
+                self.x.z = 0.0;
+            }
+        }
+    }
+
     /// Estimated position `x̂`.
     pub fn position(&self) -> f32 {
         self.x.x

@@ -6,7 +6,7 @@
 //! sensors do not show every proceeding car gone by the deadline, the car returns to SD.
 
 use crate::message::LaneSet;
-use crate::sensor::{DetectedCar, Zone};
+use crate::sensor::{DetectedCar, TrackMap, Zone};
 
 /// What the waiting car should do this slot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -28,14 +28,17 @@ pub struct ExitWait {
     pub wait_for: LaneSet,
     /// Last slot to wait in.
     pub deadline_slot: u32,
+    /// The sensor tracks of the proceeding cars.
+    pub tracks: TrackMap,
 }
 
 impl ExitWait {
     /// Waits for the cars on `wait_for` until `deadline_slot`.
-    pub fn new(wait_for: LaneSet, deadline_slot: u32) -> ExitWait {
+    pub fn new(wait_for: LaneSet, deadline_slot: u32, tracks: TrackMap) -> ExitWait {
         ExitWait {
             wait_for,
             deadline_slot,
+            tracks,
         }
     }
 
@@ -62,9 +65,12 @@ impl ExitWait {
     /// keeps its light on ([`crate::sensor::Light::Decided`], then `Crossing`) until it leaves
     /// `S`; any light counts, since the sensors may still show last slot's `Negotiating`.
     pub fn all_exited(&self, others: &[DetectedCar]) -> bool {
-        !others
-            .iter()
-            .any(|c| self.wait_for.contains(c.arm) && c.zone != Zone::Exited && c.light.is_on())
+        !others.iter().any(|c| {
+            self.wait_for.contains(c.arm)
+                && self.tracks.may_be_member(c)
+                && c.zone != Zone::Exited
+                && c.light.is_on()
+        })
     }
 
     /// Polls the wait in `slot`.
@@ -90,6 +96,7 @@ mod tests {
         let w = ExitWait::new(
             LaneSet::single(Arm::A2),
             ExitWait::deadline(10, 2.0, 3.0, 0.1, 5),
+            TrackMap::default(),
         );
         assert_eq!(w.deadline_slot, 65);
         let mut c = DetectedCar {

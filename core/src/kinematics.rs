@@ -111,13 +111,11 @@ pub fn tau_col(x_col: f32, x_max: f32, v: f32, a_pr: f32) -> Arrival {
     time_to_cover(x_col - x_max, v, a_pr)
 }
 
-/// Deceleration (negative) that stops a car at speed `v` within `distance` metres; `−brake_max`
-/// if `distance` is not positive; clamped to `[−brake_max, 0]`.
+/// Deceleration (negative) that stops a car at speed `v` within `distance` metres, clamped to
+/// `[−brake_max, 0]`. A car at (or estimated at) rest, or crawling within a metre of the point,
+/// holds the brake (`−brake_max`): commanding 0 would let an estimation error creep it forward.
 pub fn stop_within(distance: f32, v: f32, brake_max: f32) -> f32 {
-    if v <= 0.0 {
-        return 0.0;
-    }
-    if distance.is_nan() || distance <= 1e-3 {
+    if distance.is_nan() || distance <= 1e-3 || v <= 0.0 || (v < 0.5 && distance < 1.0) {
         return -brake_max;
     }
     clamp(-(v * v) / (2.0 * distance), -brake_max, 0.0)
@@ -291,7 +289,8 @@ mod tests {
         let a = stop_within(10.0, 10.0, 6.0);
         assert!(close(a, -5.0, 1e-6));
         assert_eq!(stop_within(0.0, 10.0, 6.0), -6.0);
-        assert_eq!(stop_within(5.0, 0.0, 6.0), 0.0);
+        assert_eq!(stop_within(5.0, 0.0, 6.0), -6.0);
+        assert_eq!(stop_within(0.5, 0.05, 6.0), -6.0);
         assert_eq!(clamp(f32::NAN, -1.0, 1.0), -1.0);
     }
 }

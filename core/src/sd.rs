@@ -17,7 +17,7 @@ use crate::geometry::{Arm, Route, SubsectionSet};
 use crate::kinematics::stopping_distance;
 use crate::message::LaneSet;
 use crate::params::Params;
-use crate::sensor::{DetectedCar, Light, SensorFrame, Zone};
+use crate::sensor::{DetectedCar, Light, SensorFrame, TrackMap, Zone};
 
 /// COND1–COND3 evaluated on one sensor frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -187,26 +187,32 @@ pub fn sd_clear(own: Arm, others: &[DetectedCar], p: &Params) -> bool {
 /// already orders (earlier proceeding cars, checked by [`member_cleared`], and proceeding cars
 /// whose routes do not conflict). Every other member that is crossing has left the round
 /// (fallen back to SD) and is treated like any other car.
-pub fn v2v_clear(own: Arm, trusted: LaneSet, others: &[DetectedCar]) -> bool {
-    others
-        .iter()
-        .all(|c| c.arm == own || trusted.contains(c.arm) || !blocks_as_committed(c))
+pub fn v2v_clear(own: Arm, trusted: LaneSet, tracks: &TrackMap, others: &[DetectedCar]) -> bool {
+    others.iter().all(|c| {
+        c.arm == own || (trusted.contains(c.arm) && tracks.is_member(c)) || !blocks_as_committed(c)
+    })
 }
 
 /// The guard between two cars of one round that both proceed: a car may commit only once every
 /// conflicting car ahead of it in the crossing order has committed and its rear has left the
-/// collision area `col` (sensed on the member's lane; an exited member is clear). This keeps
+/// collision area `col` (sensed as the member's track; an exited member is clear). This keeps
 /// MAINCTRL's order even when the earlier car was delayed (e.g. by its own guard).
 pub fn member_cleared(
     member: Route,
     col: SubsectionSet,
+    tracks: &TrackMap,
     others: &[DetectedCar],
     p: &Params,
 ) -> bool {
     let exit = member.col_exit(col, p.lane_width_m).unwrap_or(0.0);
     others
         .iter()
-        .filter(|c| c.arm == member.clane() && c.zone != Zone::Exited && c.light.is_on())
+        .filter(|c| {
+            c.arm == member.clane()
+                && tracks.may_be_member(c)
+                && c.zone != Zone::Exited
+                && c.light.is_on()
+        })
         .all(|c| {
             c.is_finite()
                 && c.light == Light::Crossing
@@ -270,8 +276,32 @@ mod tests {
     #[test]
     fn v2v_guard_ignores_members() {
         let inside = car(Arm::A3, -2.0, 5.0, Zone::Inside, Light::Crossing);
-        assert!(v2v_clear(Arm::A1, LaneSet::single(Arm::A3), &[inside]));
-        assert!(!v2v_clear(Arm::A1, LaneSet::single(Arm::A2), &[inside]));
+        let tracks = TrackMap::from_sensors(LaneSet::single(Arm::A3), &[inside]);
+        assert!(v2v_clear(
+            Arm::A1,
+            LaneSet::single(Arm::A3),
+            &tracks,
+            &[inside]
+        ));
+        assert!(!v2v_clear(
+            Arm::A1,
+            LaneSet::single(Arm::A2),
+            &tracks,
+            &[inside]
+        ));
+        // a follower on the member's lane is not trusted
+        let follower = DetectedCar {
+            track: 99,
+            distance_m: 3.0,
+            zone: Zone::Approaching,
+            ..inside
+        };
+        assert!(!v2v_clear(
+            Arm::A1,
+            LaneSet::single(Arm::A3),
+            &tracks,
+            &[inside, follower]
+        ));
     }
 
     #[test]
@@ -280,21 +310,25 @@ mod tests {
         let m = Route::with_turn(Arm::A1, Turn::Straight);
         let col = m.col(Route::with_turn(Arm::A2, Turn::Straight)); // S2: 3.5..7 m along m
         let at = |d: f32, zone, light| [car(Arm::A1, d, 10.0, zone, light)];
+        let t = TrackMap::default();
         assert!(!member_cleared(
             m,
             col,
+            &t,
             &at(20.0, Zone::Approaching, Light::Decided),
             &p
         ));
         assert!(!member_cleared(
             m,
             col,
+            &t,
             &at(5.0, Zone::Approaching, Light::Crossing),
             &p
         ));
         assert!(!member_cleared(
             m,
             col,
+            &t,
             &at(-8.0, Zone::Inside, Light::Crossing),
             &p
         ));
@@ -302,16 +336,18 @@ mod tests {
         assert!(member_cleared(
             m,
             col,
+            &t,
             &at(-13.5, Zone::Inside, Light::Crossing),
             &p
         ));
         assert!(member_cleared(
             m,
             col,
+            &t,
             &at(-20.0, Zone::Exited, Light::Off),
             &p
         ));
-        assert!(member_cleared(m, col, &[], &p));
+        assert!(member_cleared(m, col, &t, &[], &p));
     }
 
     #[test]

@@ -56,8 +56,9 @@ impl Vehicle {
         };
         let (x, v) = kinematics::advance(0.0, self.v as f32, a as f32, dt as f32);
         self.x += f64::from(x);
+        // the acceleration the car really had (a car held by its brakes at rest has none)
+        self.a = (f64::from(v) - self.v) / dt;
         self.v = f64::from(v);
-        self.a = a;
     }
 
     /// Position in the plane, metres.
@@ -147,8 +148,13 @@ mod tests {
         let p = Params::default();
         let mut c = car(Arm::A1, Turn::Right, -50.0);
         c.advance(100.0, &p, 0.1);
-        assert_eq!(c.a, 2.0);
+        assert!((c.a - 2.0).abs() < 1e-5);
         c.advance(f64::NAN, &p, 0.1);
-        assert_eq!(c.a, -6.0);
+        assert!((c.a + 6.0).abs() < 1e-5);
+        // at rest, a braking command holds the car: no acceleration, no motion
+        c.v = 0.0;
+        let x = c.x;
+        c.advance(-6.0, &p, 0.1);
+        assert_eq!((c.x, c.v, c.a), (x, 0.0, 0.0));
     }
 }
