@@ -421,9 +421,8 @@ pub const CONFLICTS: [[bool; ROUTES]; ROUTES] = conflict_table();
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::vec::Vec;
 
-    fn all_routes() -> Vec<Route> {
+    fn all_routes() -> std::vec::Vec<Route> {
         (0..ROUTES).map(|i| Route::from_index(i).unwrap()).collect()
     }
 
@@ -476,7 +475,7 @@ mod tests {
     #[test]
     fn conflict_table_for_every_route_pair() {
         let rs = all_routes();
-        let list = |r: &Route| -> Vec<Subsection> {
+        let list = |r: &Route| -> std::vec::Vec<Subsection> {
             (0..r.subsection_count())
                 .map(|i| r.subsection(i).unwrap())
                 .collect()

@@ -26,7 +26,8 @@
 //! the bytes to broadcast and the acceleration command. A run is a pure function of its inputs.
 //!
 //! See `docs/PROTOCOL.md` for our reading of the paper and every place we differ from it.
-#![no_std]
+// no_std for every real build; unit tests run with std's test harness.
+#![cfg_attr(not(test), no_std)]
 #![forbid(unsafe_code)]
 #![cfg_attr(
     not(test),
@@ -46,9 +47,6 @@
         clippy::panic
     )
 )]
-
-#[cfg(test)]
-extern crate std;
 
 pub mod controller;
 pub mod enter;

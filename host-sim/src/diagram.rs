@@ -1,6 +1,7 @@
 //! Time diagrams of the ENTER exchange like the paper's Fig. 6: per car and slot, what it sent
 //! (`E` MSGENTER, `A` MSGACK, `EA` both), whether what others sent in that slot was lost at it
-//! (`x`), and the slot in which it initiated MAINCTRL (`M`) or fell back to SD (`SD`).
+//! (`x`), and the slot in which it initiated MAINCTRL (`M`) or fell back to SD (`SD`). Runs of
+//! more than two idle slots are drawn as one `…` column.
 
 use crate::scenario::Scenario;
 use crate::trace::TraceRecord;
@@ -47,20 +48,20 @@ impl Cell {
     }
 }
 
-/// The diagram: one row per car, one column per slot.
+/// The diagram: one row per car, one column per slot (or per idle run).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Diagram {
     /// Title.
     pub title: String,
-    /// First and last slot shown.
-    pub slots: (u32, u32),
-    /// UID → cells from `slots.0`.
+    /// The slot of each column; `None` is a run of idle slots drawn as `…`.
+    pub columns: Vec<Option<u32>>,
+    /// UID → one cell per column.
     pub rows: BTreeMap<u32, Vec<Cell>>,
 }
 
 impl Diagram {
     /// Builds the diagram from a run's trace, from the first slot anyone sent until `last`
-    /// (default: two slots past the last MAINCTRL or fallback).
+    /// (default: one slot past the last MAINCTRL or fallback).
     pub fn from_trace(s: &Scenario, trace: &[TraceRecord], last: Option<u32>) -> Diagram {
         let first = trace
             .iter()
@@ -79,16 +80,17 @@ impl Diagram {
             .max()
             .unwrap_or(first);
         let last = last.unwrap_or(end_evt + 1).max(first);
-        let mut rows: BTreeMap<u32, Vec<Cell>> = s
+        let n = (last - first + 1) as usize;
+        let mut full: BTreeMap<u32, Vec<Cell>> = s
             .cars
             .iter()
-            .map(|c| (c.uid, vec![Cell::default(); (last - first + 1) as usize]))
+            .map(|c| (c.uid, vec![Cell::default(); n]))
             .collect();
         for r in trace.iter().filter(|r| r.slot >= first && r.slot <= last) {
-            let Some(row) = rows.get_mut(&r.uid) else {
-                continue;
-            };
-            let Some(cell) = row.get_mut((r.slot - first) as usize) else {
+            let Some(cell) = full
+                .get_mut(&r.uid)
+                .and_then(|row| row.get_mut((r.slot - first) as usize))
+            else {
                 continue;
             };
             cell.enter = r.sent_enter;
@@ -97,25 +99,69 @@ impl Diagram {
             cell.mainctrl = r.events.iter().any(|e| e.starts_with("MainCtrl"));
             cell.fallback = r.events.iter().any(|e| e.starts_with("Fallback"));
         }
+        let idle: Vec<bool> = (0..n)
+            .map(|k| {
+                full.values()
+                    .all(|r| r.get(k).is_none_or(|c| *c == Cell::default()))
+            })
+            .collect();
+        let mut keep: Vec<Option<usize>> = Vec::new();
+        let mut k = 0;
+        while k < n {
+            let run = idle.iter().skip(k).take_while(|&&b| b).count();
+            if run > 2 && k + run < n {
+                keep.push(None);
+                k += run;
+            } else {
+                keep.push(Some(k));
+                k += 1;
+            }
+        }
+        let columns = keep.iter().map(|c| c.map(|k| first + k as u32)).collect();
+        let rows = full
+            .into_iter()
+            .map(|(uid, r)| {
+                (
+                    uid,
+                    keep.iter()
+                        .map(|c| c.and_then(|k| r.get(k).cloned()).unwrap_or_default())
+                        .collect(),
+                )
+            })
+            .collect();
         Diagram {
             title: format!("{}: {}", s.name, s.description),
-            slots: (first, last),
+            columns,
             rows,
+        }
+    }
+
+    fn header(col: Option<u32>) -> String {
+        col.map_or("…".to_string(), |t| t.to_string())
+    }
+
+    fn label(&self, k: usize, c: &Cell) -> String {
+        match self.columns.get(k) {
+            Some(Some(_)) => c.label(),
+            _ => "…".to_string(),
         }
     }
 
     /// The diagram as text.
     pub fn to_text(&self) -> String {
-        let mut out = format!("{}\nE = MSGENTER sent, A = MSGACK sent, x = others' frames of this slot lost here, M = MAINCTRL initiated, SD = fell back\n", self.title);
+        let mut out = format!(
+            "{}\nE = MSGENTER sent, A = MSGACK sent, x = others' frames of this slot lost here, M = MAINCTRL initiated, SD = fell back, … = idle slots\n",
+            self.title
+        );
         let _ = write!(out, "slot ");
-        for t in self.slots.0..=self.slots.1 {
-            let _ = write!(out, "{t:>5}");
+        for c in &self.columns {
+            let _ = write!(out, "{:>5}", Self::header(*c));
         }
         out.push('\n');
         for (uid, row) in &self.rows {
             let _ = write!(out, "C{uid:<3} ");
-            for c in row {
-                let _ = write!(out, "{:>5}", c.label());
+            for (k, c) in row.iter().enumerate() {
+                let _ = write!(out, "{:>5}", self.label(k, c));
             }
             out.push('\n');
         }
@@ -124,7 +170,7 @@ impl Diagram {
 
     /// The diagram as a standalone SVG document.
     pub fn to_svg(&self) -> String {
-        let cols = (self.slots.1 - self.slots.0 + 1) as usize;
+        let cols = self.columns.len();
         let (cw, rh, left, top) = (44usize, 36usize, 60usize, 50usize);
         let width = left + cols * cw + 20;
         let height = top + self.rows.len() * rh + 40;
@@ -135,13 +181,13 @@ impl Diagram {
             "<text x=\"10\" y=\"20\" font-size=\"13\">{}</text>",
             xml(&self.title)
         );
-        for k in 0..cols {
+        for (k, c) in self.columns.iter().enumerate() {
+            let x = left + k * cw + cw / 2;
             let _ = writeln!(
                 s,
-                "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
-                left + k * cw + cw / 2,
+                "<text x=\"{x}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
                 top - 8,
-                self.slots.0 as usize + k
+                Self::header(*c)
             );
         }
         for (r, (uid, row)) in self.rows.iter().enumerate() {
@@ -166,11 +212,11 @@ impl Diagram {
                     "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>",
                     x + cw / 2,
                     y + rh / 2 + 2,
-                    xml(&c.label())
+                    xml(&self.label(k, c))
                 );
             }
         }
-        let _ = writeln!(s, "<text x=\"10\" y=\"{}\">E MSGENTER, A MSGACK, x lost here, M MAINCTRL, SD fallback</text>", height - 12);
+        let _ = writeln!(s, "<text x=\"10\" y=\"{}\">E MSGENTER, A MSGACK, x lost here, M MAINCTRL, SD fallback, … idle</text>", height - 12);
         s.push_str("</svg>\n");
         s
     }
