@@ -23,7 +23,7 @@ use crate::exit::{ExitStatus, ExitWait};
 use crate::geometry::Route;
 use crate::kinematics;
 use crate::mainctrl::{Agreement, Decision};
-use crate::message::{Frame, LaneSet, MessageError, MsgEnter, MAX_FRAME};
+use crate::message::{Frame, LaneSet, MessageError, MsgAck, MsgEnter, MAX_FRAME};
 use crate::params::{Params, ParamsError};
 use crate::sd::{self, Cond3Latch};
 use crate::sensor::{DetectedCar, Light, SensorFrame, TrackMap};
@@ -224,6 +224,7 @@ pub struct Controller<const MAX_PEERS: usize> {
     exit_wait: Option<ExitWait>,
     a_nopr: f32,
     proceed_deadline: u32,
+    linger: Option<(MsgAck, u32)>,
     tracks: TrackMap,
     crossing_mode: Mode,
     last_accel: f32,
@@ -253,6 +254,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             exit_wait: None,
             a_nopr: 0.0,
             proceed_deadline: u32::MAX,
+            linger: None,
             tracks: TrackMap::default(),
             crossing_mode: Mode::Sd,
             last_accel: 0.0,
@@ -436,6 +438,11 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             return;
         };
         let agreement = Agreement::new(round.members(), self.params.tau_th_s);
+        // keep confirming the agreed set for F + 1 slots (docs/PROTOCOL.md, "ACK linger")
+        self.linger = Some((
+            MsgAck::new(self.uid, round.held()),
+            slot.saturating_add(u32::from(self.params.max_failures) + 1),
+        ));
         let Some(d) = agreement.decision(self.uid) else {
             self.fall_back(FallbackReason::Failures, out);
             return;
@@ -771,6 +778,17 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
                 Ok(bytes) => out.tx = Some(bytes),
                 Err(e) => out.push(Event::Decode(e)),
             }
+        } else if let Some((ack, until)) = self.linger {
+            if slot <= until
+                && matches!(self.phase, Phase::Proceed | Phase::Yield | Phase::Crossing)
+            {
+                match Frame::new(self.uid, None, Some(ack)).encode_vec() {
+                    Ok(bytes) => out.tx = Some(bytes),
+                    Err(e) => out.push(Event::Decode(e)),
+                }
+            } else {
+                self.linger = None;
+            }
         }
         self.finish(out, accel)
     }
@@ -781,12 +799,12 @@ mod tests {
     use super::*;
     use crate::geometry::{Arm, Turn};
 
-    /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 320 + 16·N bytes on a 64-bit
-    /// host (304 + 16·N measured); a 1 KiB budget holds for N ≤ 44.
+    /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 352 + 16·N bytes on a 64-bit
+    /// host (336 + 16·N measured); a 1 KiB budget holds for N ≤ 42.
     #[test]
     fn size_of_controller_within_budget() {
         fn budget(n: usize) -> usize {
-            320 + 16 * n
+            352 + 16 * n
         }
         assert!(core::mem::size_of::<Controller<2>>() <= budget(2));
         assert!(core::mem::size_of::<Controller<4>>() <= budget(4));

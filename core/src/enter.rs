@@ -163,6 +163,11 @@ impl<const N: usize> EnterRound<N> {
         self.failures
     }
 
+    /// The held set carried by the `MSGACK` of the last frame sent, if it carried one.
+    pub fn sent_ack(&self) -> Option<LaneSet> {
+        self.sent_ack
+    }
+
     /// The slot of the round's first `MSGENTER`.
     pub fn start_slot(&self) -> u32 {
         self.start_slot

@@ -91,6 +91,19 @@ enum Cmd {
         #[arg(long, default_value = "sweep.csv")]
         out: PathBuf,
     },
+    /// Exhaustive protocol check over every receive-omission pattern up to a horizon; exits 2
+    /// on any violation.
+    Check {
+        /// `F` (small, so that the horizon covers bursts longer than it).
+        #[arg(long, default_value_t = 3)]
+        max_failures: u16,
+        /// Lossy slots explored with 2 cars.
+        #[arg(long, default_value_t = 12)]
+        horizon2: u32,
+        /// Lossy slots explored with 3 cars (per link: 64 patterns per slot).
+        #[arg(long, default_value_t = 6)]
+        horizon3: u32,
+    },
     /// Print a scenario as TOML (e.g. a sweep's random round, to edit and rerun).
     Export {
         #[command(flatten)]
@@ -250,6 +263,40 @@ wrote {}",
                 out.display()
             );
             Ok(if s.collisions == 0 && s.liveness_violations == 0 {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(2)
+            })
+        }
+        Cmd::Check {
+            max_failures,
+            horizon2,
+            horizon3,
+        } => {
+            use ftic_host_sim::check;
+            let mut bad = 0;
+            for case in check::standard_cases(max_failures, horizon2, horizon3) {
+                let r = check::check(&case);
+                println!("{r}");
+                bad += r.violation_count;
+            }
+            println!(
+                "single burst at one car (F = {max_failures}), worst t_EN over start slots 1..=8:"
+            );
+            for len in 0..=u32::from(max_failures) + 2 {
+                let from1 = check::single_burst_t_en(1, len, max_failures);
+                let worst = (1..=8)
+                    .map(|s| check::single_burst_t_en(s, len, max_failures))
+                    .max_by_key(|t| t.unwrap_or(u32::MAX));
+                let show = |t: Option<u32>| t.map_or("SD".to_string(), |t| t.to_string());
+                println!(
+                    "  f = {len:>2}: from slot 1 {:>3}   worst start {:>3}",
+                    show(from1),
+                    show(worst.flatten())
+                );
+            }
+            println!("violations {bad}");
+            Ok(if bad == 0 {
                 ExitCode::SUCCESS
             } else {
                 ExitCode::from(2)

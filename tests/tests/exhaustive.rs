@@ -1,0 +1,41 @@
+//! The exhaustive protocol check (also `ftic-sim check`): every receive-omission pattern up to a
+//! horizon, for 2 and 3 cars, conflicting and not, per receiver and per link, at F = 3.
+
+use ftic_host_sim::check;
+
+#[test]
+fn every_loss_pattern_up_to_the_horizon_is_safe_and_live() {
+    let mut explored = 0;
+    for case in check::standard_cases(3, 9, 3) {
+        let r = check::check(&case);
+        println!("{r}");
+        assert_eq!(r.violation_count, 0, "{r}");
+        assert!(r.max_inconsistency <= 2 * 3 + 2);
+        assert!(r.states > 100, "{r}");
+        explored += r.transitions;
+    }
+    assert!(explored > 100_000, "{explored}");
+}
+
+#[test]
+fn single_bursts_from_the_first_slot_follow_the_paper_and_later_ones_are_no_worse() {
+    let f_max = 3u16;
+    for len in 0..=2u32 {
+        let paper = ftic_tests::paper_t_en(&[0, len], f_max);
+        assert_eq!(
+            check::single_burst_t_en(1, len, f_max),
+            Some(paper),
+            "f = {len}"
+        );
+        for start in 2..=10 {
+            let t = check::single_burst_t_en(start, len, f_max);
+            assert!(
+                t.is_some_and(|t| t <= paper),
+                "burst of {len} from slot {start}: {t:?}"
+            );
+        }
+    }
+    // past the limit (t_EN − 3 > F) both cars fall back, wherever the burst starts inside the round
+    assert_eq!(check::single_burst_t_en(1, 3, f_max), None);
+    assert_eq!(check::single_burst_t_en(1, 4, f_max), None);
+}
