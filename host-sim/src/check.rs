@@ -15,6 +15,8 @@
 //! * every car decides or falls back within `2F + 4` slots of its first `MSGENTER`;
 //! * a car that fell back and a car still negotiating coexist for at most `2F + 2` slots.
 
+#![allow(clippy::needless_range_loop)] // parallel per-car arrays read clearer by index
+
 use ftic_core::controller::{Event, Phase};
 use ftic_core::enter::RoundState;
 use ftic_core::mainctrl::Agreement;
@@ -381,7 +383,7 @@ pub fn single_burst_t_en(start: u32, len: u32, max_failures: u16) -> Option<u32>
     let mut t_en = [None, None];
     for slot in 1..=(start + len + 4 * u32::from(max_failures) + 10) {
         let snapshot = cars.clone();
-        let mut sent = vec![None, None];
+        let mut sent: [Option<Vec<u8>>; 2] = [None, None];
         for i in 0..2 {
             let (own, others) = frame_for(i, slot, &snapshot);
             let rx: Vec<&[u8]> = inbox[i].iter().map(|b| b.as_slice()).collect();
