@@ -118,3 +118,114 @@ pub fn agreed(r: &RoundResult) -> bool {
         Some(first) => held.all(|a| a == first),
     }
 }
+
+/// A direct harness over real controllers, with no simulator in between: cars approach at
+/// 12 m/s from 140 m + 10 m·i, sensors exact, and the test decides every slot what each car
+/// receives (so it can inject any bytes).
+pub struct Harness {
+    /// The controllers, car `i` has UID `i + 1`.
+    pub cars: Vec<ftic_core::Controller<4>>,
+    /// The slot last stepped.
+    pub slot: u32,
+    /// What each car sent in the last slot.
+    pub sent: Vec<Option<Vec<u8>>>,
+}
+
+impl Harness {
+    /// Cars on the given routes (lane numbers) with `F = max_failures`.
+    pub fn new(routes: &[(u8, u8)], max_failures: u16) -> Harness {
+        let p = ftic_core::Params {
+            max_failures,
+            ..Default::default()
+        };
+        let cars = routes
+            .iter()
+            .enumerate()
+            .map(|(i, &(c, n))| {
+                ftic_core::Controller::new(
+                    i as u32 + 1,
+                    ftic_core::Route::from_lane_numbers(c, n).expect("route"),
+                    p,
+                )
+                .expect("params")
+            })
+            .collect();
+        Harness {
+            cars,
+            slot: 0,
+            sent: vec![None; routes.len()],
+        }
+    }
+
+    /// The exact sensor frame parts of car `i` in `slot`.
+    pub fn sensors(
+        &self,
+        i: usize,
+        slot: u32,
+    ) -> (ftic_core::OwnMeasurement, Vec<ftic_core::DetectedCar>) {
+        let pos = |j: usize| -(140.0 + 10.0 * j as f32) + 1.2 * slot as f32;
+        let own = ftic_core::OwnMeasurement {
+            position: pos(i),
+            velocity: Some(12.0),
+            acceleration: Some(0.0),
+        };
+        let others = self
+            .cars
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| *j != i)
+            .map(|(j, c)| ftic_core::DetectedCar {
+                track: j as u16,
+                arm: c.route().clane(),
+                distance_m: -pos(j),
+                speed: 12.0,
+                zone: ftic_core::Zone::Approaching,
+                light: c.phase().light(),
+            })
+            .collect();
+        (own, others)
+    }
+
+    /// Steps every car once. Car `i` receives what the others sent last slot unless
+    /// `lose(i)`, plus `extra(i)`. Returns every car's output.
+    pub fn step(
+        &mut self,
+        lose: impl Fn(usize) -> bool,
+        extra: impl Fn(usize) -> Vec<Vec<u8>>,
+    ) -> Vec<ftic_core::SlotOutput> {
+        self.slot += 1;
+        let slot = self.slot;
+        let inputs: Vec<_> = (0..self.cars.len())
+            .map(|i| self.sensors(i, slot))
+            .collect();
+        let mut outs = Vec::new();
+        let mut sent = vec![None; self.cars.len()];
+        for (i, (own, others)) in inputs.into_iter().enumerate() {
+            let mut rx: Vec<Vec<u8>> = if lose(i) {
+                Vec::new()
+            } else {
+                self.sent
+                    .iter()
+                    .enumerate()
+                    .filter(|(j, _)| *j != i)
+                    .filter_map(|(_, b)| b.clone())
+                    .collect()
+            };
+            rx.extend(extra(i));
+            let rx: Vec<&[u8]> = rx.iter().map(|b| b.as_slice()).collect();
+            let out = self.cars[i].step(
+                slot,
+                &ftic_core::SensorFrame {
+                    own,
+                    front: None,
+                    others: &others,
+                },
+                &rx,
+            );
+            sent[i] = out.tx.as_ref().map(|b| b.to_vec());
+            outs.push(out);
+        }
+        self.sent = sent;
+        outs
+    }
+}

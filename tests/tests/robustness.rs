@@ -1,0 +1,416 @@
+//! One test per row of `docs/ROBUSTNESS.md`: every bad input gets a typed error or a safe
+//! fallback, never a panic, and nothing already agreed is lost.
+
+use ftic_core::controller::{Event, FallbackReason, Phase};
+use ftic_core::enter::RxOutcome;
+use ftic_core::message::{LaneSet, MessageError, PROTOCOL_VERSION};
+use ftic_core::{
+    Controller, DetectedCar, Frame, Light, MsgAck, MsgEnter, OwnMeasurement, Params, Route,
+    SensorFrame, Zone,
+};
+use ftic_tests::Harness;
+
+const CROSSING: [(u8, u8); 2] = [(1, 3), (2, 4)];
+
+fn none(_: usize) -> bool {
+    false
+}
+
+fn has(out: &ftic_core::SlotOutput, pred: impl Fn(&Event) -> bool) -> bool {
+    out.events.iter().any(pred)
+}
+
+/// Feeds `bytes` to car 1 in slot 2 of a normal round and returns its output.
+fn inject(bytes: Vec<u8>) -> ftic_core::SlotOutput {
+    let mut h = Harness::new(&CROSSING, 10);
+    h.step(none, |_| Vec::new());
+    let outs = h.step(none, |i| {
+        if i == 0 {
+            vec![bytes.clone()]
+        } else {
+            Vec::new()
+        }
+    });
+    // the genuine exchange is unaffected: car 1 still moved to ACK state with car 2's MSGENTER
+    assert_eq!(outs[0].phase, Phase::Ack);
+    outs[0].clone()
+}
+
+fn valid_frame(uid: u32) -> Vec<u8> {
+    let e = MsgEnter::new(uid, Route::from_lane_numbers(2, 4).unwrap(), 12.0).unwrap();
+    Frame::new(uid, Some(e), None)
+        .encode_vec()
+        .unwrap()
+        .to_vec()
+}
+
+#[test]
+fn truncated_frame() {
+    let mut b = valid_frame(2);
+    b.truncate(5);
+    assert!(has(&inject(b), |e| *e == Event::Decode(MessageError::Truncated)));
+}
+
+#[test]
+fn oversize_frame() {
+    assert!(has(&inject(vec![PROTOCOL_VERSION; 200]), |e| *e
+        == Event::Decode(MessageError::Oversize)));
+}
+
+#[test]
+fn garbage_frames() {
+    let mut seed = 7u32;
+    for len in 0..40 {
+        let b: Vec<u8> = (0..len)
+            .map(|_| {
+                seed = seed.wrapping_mul(1_103_515_245).wrapping_add(12345);
+                (seed >> 16) as u8
+            })
+            .collect();
+        let out = inject(b);
+        assert!(
+            out.events
+                .iter()
+                .all(|e| matches!(e, Event::Decode(_) | Event::Ignored(_) | Event::OwnEcho)),
+            "{:?}",
+            out.events
+        );
+    }
+}
+
+#[test]
+fn wrong_version() {
+    let mut b = valid_frame(2);
+    b[0] = 7;
+    assert!(has(&inject(b), |e| *e
+        == Event::Decode(MessageError::BadVersion(7))));
+}
+
+#[test]
+fn nan_inf_negative_tau() {
+    for (tau, err) in [
+        (f32::NAN, MessageError::NonFiniteTau),
+        (f32::INFINITY, MessageError::NonFiniteTau),
+        (-3.0, MessageError::NegativeTau),
+    ] {
+        let mut e = MsgEnter::new(2, Route::from_lane_numbers(2, 4).unwrap(), 1.0).unwrap();
+        e.tau_mti = tau;
+        let raw: heapless::Vec<u8, 64> =
+            postcard::heapless_v0_9::to_vec(&Frame::new(2, Some(e), None)).unwrap();
+        assert!(has(&inject(raw.to_vec()), |ev| *ev == Event::Decode(err)));
+    }
+}
+
+#[test]
+fn unknown_lane_and_u_turn() {
+    let mut b = valid_frame(2);
+    b[5] = 9; // CLANE discriminant out of range
+    assert!(has(&inject(b), |e| *e == Event::Decode(MessageError::BadEnum)));
+    let mut b = valid_frame(2);
+    b[6] = b[5]; // NLANE = CLANE
+    assert!(has(&inject(b), |e| matches!(
+        e,
+        Event::Decode(MessageError::BadRoute(_))
+    )));
+    assert!(Route::from_lane_numbers(0, 2).is_err() && Route::from_lane_numbers(3, 3).is_err());
+}
+
+#[test]
+fn empty_frame() {
+    let raw: heapless::Vec<u8, 64> =
+        postcard::heapless_v0_9::to_vec(&Frame::new(2, None, None)).unwrap();
+    assert!(has(&inject(raw.to_vec()), |e| *e
+        == Event::Decode(MessageError::Empty)));
+}
+
+#[test]
+fn own_uid_echoed() {
+    assert!(has(&inject(valid_frame(1)), |e| *e == Event::OwnEcho));
+}
+
+#[test]
+fn duplicated_and_replayed_frames() {
+    // car 2's real frame delivered three times in the same slot: counted once
+    let mut h = Harness::new(&CROSSING, 10);
+    h.step(none, |_| Vec::new());
+    let dup = h.sent[1].clone().unwrap();
+    let outs = h.step(none, |i| {
+        if i == 0 {
+            vec![dup.clone(), dup.clone()]
+        } else {
+            Vec::new()
+        }
+    });
+    assert_eq!(outs[0].phase, Phase::Ack);
+    let outs = h.step(none, |_| Vec::new());
+    assert!(has(&outs[0], |e| matches!(
+        e,
+        Event::MainCtrl { t_en: 3, .. }
+    )));
+    // a replayed MSGENTER of the same UID with other content is refused, the first one kept
+    let mut h = Harness::new(&CROSSING, 10);
+    h.step(none, |_| Vec::new());
+    h.step(none, |_| Vec::new());
+    let outs = h.step(none, |i| {
+        if i == 0 {
+            vec![valid_frame(2)]
+        } else {
+            Vec::new()
+        }
+    });
+    assert!(has(&outs[0], |e| *e == Event::Ignored(RxOutcome::Conflicting)));
+    let agreed = h.step(none, |_| Vec::new());
+    assert!(agreed.iter().all(|o| o.phase != Phase::SdOnly));
+    assert_eq!(h.cars[0].agreement(), h.cars[1].agreement());
+}
+
+#[test]
+fn frame_from_a_non_competing_car() {
+    let e = MsgEnter::new(9, Route::from_lane_numbers(3, 1).unwrap(), 2.0).unwrap();
+    let b = Frame::new(9, Some(e), None).encode_vec().unwrap().to_vec();
+    assert!(has(&inject(b), |e| *e
+        == Event::Ignored(RxOutcome::NotCompeting)));
+}
+
+#[test]
+fn ack_for_another_set_does_not_count() {
+    let mut h = Harness::new(&CROSSING, 10);
+    h.step(none, |_| Vec::new());
+    h.step(none, |_| Vec::new());
+    // car 2's genuine ACK is lost; a forged ACK from car 2 claiming lanes {1, 2, 3} arrives instead
+    let forged = Frame::new(
+        2,
+        None,
+        Some(MsgAck::new(
+            2,
+            LaneSet::single(ftic_core::Arm::A1)
+                .with(ftic_core::Arm::A2)
+                .with(ftic_core::Arm::A3),
+        )),
+    )
+    .encode_vec()
+    .unwrap()
+    .to_vec();
+    let outs = h.step(
+        |i| i == 0,
+        |i| {
+            if i == 0 {
+                vec![forged.clone()]
+            } else {
+                Vec::new()
+            }
+        },
+    );
+    assert!(!has(&outs[0], |e| matches!(e, Event::MainCtrl { .. })));
+    assert!(has(&outs[0], |e| matches!(e, Event::Failure { .. })));
+}
+
+#[test]
+fn msgenter_from_the_own_lane_leaves_v2v() {
+    let e = MsgEnter::new(9, Route::from_lane_numbers(1, 2).unwrap(), 2.0).unwrap();
+    let b = Frame::new(9, Some(e), None).encode_vec().unwrap().to_vec();
+    let mut h = Harness::new(&CROSSING, 10);
+    h.step(none, |_| Vec::new());
+    let outs = h.step(none, |i| if i == 0 { vec![b.clone()] } else { Vec::new() });
+    assert!(has(&outs[0], |e| *e
+        == Event::Fallback(FallbackReason::SameLane)));
+    assert_eq!(outs[0].phase, Phase::SdOnly);
+}
+
+#[test]
+fn more_cars_than_capacity_stay_in_sd() {
+    let p = Params::default();
+    let mut c: Controller<1> =
+        Controller::new(1, Route::from_lane_numbers(1, 3).unwrap(), p).unwrap();
+    let others: Vec<DetectedCar> = [ftic_core::Arm::A2, ftic_core::Arm::A3]
+        .iter()
+        .enumerate()
+        .map(|(k, &arm)| DetectedCar {
+            track: k as u16,
+            arm,
+            distance_m: 150.0,
+            speed: 12.0,
+            zone: Zone::Approaching,
+            light: Light::Off,
+        })
+        .collect();
+    let own = OwnMeasurement {
+        position: -140.0,
+        velocity: Some(12.0),
+        acceleration: Some(0.0),
+    };
+    let out = c.step(
+        1,
+        &SensorFrame {
+            own,
+            front: None,
+            others: &others,
+        },
+        &[],
+    );
+    assert!(has(&out, |e| *e == Event::TooManyPeers));
+    assert_eq!(out.phase, Phase::Approach);
+    assert!(out.tx.is_none());
+}
+
+#[test]
+fn a_car_that_falls_silent_mid_round() {
+    let big_f = 4;
+    let mut h = Harness::new(&CROSSING, big_f);
+    h.step(none, |_| Vec::new());
+    // from slot 2 on, car 2's frames never reach car 1
+    let mut fell_back_at = None;
+    for _ in 0..20 {
+        let outs = h.step(|i| i == 0, |_| Vec::new());
+        if has(&outs[0], |e| {
+            *e == Event::Fallback(FallbackReason::Failures)
+        }) {
+            fell_back_at = Some(h.slot);
+            break;
+        }
+    }
+    let at = fell_back_at.expect("car 1 falls back");
+    assert!(at <= 2 * u32::from(big_f) + 4, "{at}");
+    assert_eq!(h.cars[0].phase(), Phase::SdOnly);
+}
+
+#[test]
+fn nan_own_position_and_bad_detections() {
+    let p = Params::default();
+    let r = Route::from_lane_numbers(1, 3).unwrap();
+    let mut c: Controller<4> = Controller::new(1, r, p).unwrap();
+    let bad = OwnMeasurement {
+        position: f32::NAN,
+        velocity: Some(f32::INFINITY),
+        acceleration: None,
+    };
+    // no estimate yet: brake
+    let out = c.step(
+        1,
+        &SensorFrame {
+            own: bad,
+            front: None,
+            others: &[],
+        },
+        &[],
+    );
+    assert!(has(&out, |e| *e == Event::NoEstimate));
+    assert_eq!(out.accel, -p.brake_max);
+    // with an estimate, a NaN measurement is rejected and the estimate kept
+    let good = OwnMeasurement {
+        position: -100.0,
+        velocity: Some(12.0),
+        acceleration: Some(0.0),
+    };
+    c.step(
+        2,
+        &SensorFrame {
+            own: good,
+            front: None,
+            others: &[],
+        },
+        &[],
+    );
+    let out = c.step(
+        3,
+        &SensorFrame {
+            own: bad,
+            front: None,
+            others: &[],
+        },
+        &[],
+    );
+    assert!(has(&out, |e| matches!(e, Event::Estimator(_))));
+    assert!(c.estimator().position().is_finite() && out.accel.is_finite());
+    // a detected car with NaN fields blocks the SD crossing rule
+    let nan = DetectedCar {
+        track: 5,
+        arm: ftic_core::Arm::A2,
+        distance_m: f32::NAN,
+        speed: 1.0,
+        zone: Zone::Approaching,
+        light: Light::Off,
+    };
+    assert!(!ftic_core::sd::sd_clear(ftic_core::Arm::A1, &[nan], &p));
+    let out = c.step(
+        4,
+        &SensorFrame {
+            own: good,
+            front: None,
+            others: &[nan],
+        },
+        &[],
+    );
+    assert!(has(&out, |e| *e == Event::BadDetection));
+}
+
+#[test]
+fn non_monotonic_slots_and_gaps() {
+    let mut h = Harness::new(&CROSSING, 10);
+    h.step(none, |_| Vec::new());
+    let (own, others) = h.sensors(0, 1);
+    let out = h.cars[0].step(
+        1,
+        &SensorFrame {
+            own,
+            front: None,
+            others: &others,
+        },
+        &[],
+    );
+    assert!(has(&out, |e| *e == Event::NonMonotonicSlot));
+    assert!(out.tx.is_none());
+    let (own, others) = h.sensors(0, 5);
+    let out = h.cars[0].step(
+        5,
+        &SensorFrame {
+            own,
+            front: None,
+            others: &others,
+        },
+        &[],
+    );
+    assert!(has(&out, |e| *e == Event::SlotGap(3)));
+    assert!(h.cars[0].round().is_some_and(|r| r.failures() >= 3));
+}
+
+#[test]
+fn invalid_parameters() {
+    let r = Route::from_lane_numbers(1, 3).unwrap();
+    for p in [
+        Params {
+            slot_s: f32::NAN,
+            ..Params::default()
+        },
+        Params {
+            max_failures: 60_000,
+            ..Params::default()
+        },
+        Params {
+            brake_max: 0.0,
+            ..Params::default()
+        },
+        Params {
+            epsilon: 1.5,
+            ..Params::default()
+        },
+    ] {
+        assert!(Controller::<4>::new(1, r, p).is_err());
+    }
+}
+
+#[test]
+fn event_overflow_is_counted_not_lost_silently() {
+    let mut h = Harness::new(&CROSSING, 10);
+    h.step(none, |_| Vec::new());
+    let outs = h.step(none, |i| {
+        if i == 0 {
+            vec![vec![0xEE; 3]; 20]
+        } else {
+            Vec::new()
+        }
+    });
+    assert_eq!(outs[0].events.len(), ftic_core::controller::MAX_EVENTS);
+    assert!(outs[0].events_dropped >= 12, "{}", outs[0].events_dropped);
+    assert_eq!(outs[0].phase, Phase::Ack, "the genuine frame still counted");
+}
