@@ -152,7 +152,11 @@ fn position(i: usize, slot: u32) -> f32 {
     -(140.0 + 10.0 * i as f32) + 12.0 * 0.1 * slot as f32
 }
 
-fn frame_for(i: usize, slot: u32, cars: &[Controller<4>]) -> (OwnMeasurement, Vec<DetectedCar>) {
+pub(crate) fn frame_for<const N: usize>(
+    i: usize,
+    slot: u32,
+    cars: &[Controller<N>],
+) -> (OwnMeasurement, Vec<DetectedCar>) {
     let own = OwnMeasurement {
         position: position(i, slot),
         velocity: Some(12.0),

@@ -5,9 +5,12 @@
 //! and the `ftic-sim` CLI. Every random draw comes from the scenario's seed, so the same seed
 //! gives the same trace, byte for byte.
 
+pub mod analysis;
 pub mod check;
 pub mod diagram;
 pub mod monitor;
+pub mod montecarlo;
+pub mod paper;
 pub mod radio;
 pub mod scenario;
 pub mod sensors;

@@ -104,6 +104,24 @@ enum Cmd {
         #[arg(long, default_value_t = 6)]
         horizon3: u32,
     },
+    /// Reproduce the paper's Sec. V: CSVs and SVG figures (Fig. 7, 8, 9a, 9b) in DIR.
+    Paper {
+        /// Output folder.
+        #[arg(long, default_value = "docs/reproduction")]
+        out: PathBuf,
+        /// Monte Carlo rounds per expected-delay point.
+        #[arg(long, default_value_t = 20_000)]
+        delay_runs: u64,
+        /// Monte Carlo rounds per V2V-probability point.
+        #[arg(long, default_value_t = 20_000)]
+        p_v2v_runs: u64,
+        /// Seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// No progress bar.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Print a scenario as TOML (e.g. a sweep's random round, to edit and rerun).
     Export {
         #[command(flatten)]
@@ -301,6 +319,27 @@ wrote {}",
             } else {
                 ExitCode::from(2)
             })
+        }
+        Cmd::Paper {
+            out,
+            delay_runs,
+            p_v2v_runs,
+            seed,
+            quiet,
+        } => {
+            let b = ftic_host_sim::paper::Budget {
+                delay_runs,
+                p_v2v_runs,
+                seed,
+            };
+            let (d, p) = ftic_host_sim::paper::write_all(&out, b, quiet)?;
+            println!(
+                "wrote {} delay points and {} V2V-probability points, with figures, to {}",
+                d.len(),
+                p.len(),
+                out.display()
+            );
+            Ok(ExitCode::SUCCESS)
         }
         Cmd::Export { src } => {
             print!("{}", load(&src)?.to_toml());
