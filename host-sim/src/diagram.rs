@@ -21,6 +21,8 @@ pub struct Cell {
     pub mainctrl: bool,
     /// Fell back to SD in this slot.
     pub fallback: bool,
+    /// The `MSGACK` was the confirmation sent after MAINCTRL (the ACK linger, drawn `a`).
+    pub linger: bool,
 }
 
 impl Cell {
@@ -36,7 +38,7 @@ impl Cell {
             s.push('E');
         }
         if self.ack {
-            s.push('A');
+            s.push(if self.linger { 'a' } else { 'A' });
         }
         if s.is_empty() {
             s.push('.');
@@ -98,6 +100,7 @@ impl Diagram {
             cell.lost = !r.lost_from.is_empty();
             cell.mainctrl = r.events.iter().any(|e| e.starts_with("MainCtrl"));
             cell.fallback = r.events.iter().any(|e| e.starts_with("Fallback"));
+            cell.linger = r.sent_ack && !matches!(r.phase.as_str(), "Enter" | "Ack");
         }
         let idle: Vec<bool> = (0..n)
             .map(|k| {
@@ -150,7 +153,7 @@ impl Diagram {
     /// The diagram as text.
     pub fn to_text(&self) -> String {
         let mut out = format!(
-            "{}\nE = MSGENTER sent, A = MSGACK sent, x = others' frames of this slot lost here, M = MAINCTRL initiated, SD = fell back, … = idle slots\n",
+            "{}\nE = MSGENTER sent, A = MSGACK sent, x = others' frames of this slot lost here, M = MAINCTRL initiated, a = MSGACK confirmed after MAINCTRL, SD = fell back, … = idle slots\n",
             self.title
         );
         let _ = write!(out, "slot ");

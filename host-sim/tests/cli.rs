@@ -184,8 +184,9 @@ fn diagram_prints_the_exchange_and_writes_svg() {
     assert!(out.status.success());
     let text = String::from_utf8_lossy(&out.stdout);
     let c2 = text.lines().find(|l| l.starts_with("C2")).unwrap();
-    // C2 loses slots 1..3, sends MSGENTER alone until slot 5, MSGACK in 6, MAINCTRL in 7
+    // C2 loses slots 1..3, sends MSGENTER alone until slot 5, MSGACK in 6, MAINCTRL in 7,
+    // then keeps confirming its MSGACK (the ACK linger)
     let cells: Vec<&str> = c2.split_whitespace().skip(1).collect();
-    assert_eq!(cells, ["Ex", "Ex", "Ex", "E", "E", "A", "M", "."]);
+    assert_eq!(cells, ["Ex", "Ex", "Ex", "E", "E", "A", "Ma", "a"]);
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
 }
