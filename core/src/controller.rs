@@ -36,7 +36,7 @@ pub const MAX_EVENTS: usize = 8;
 pub const TAU_CAP_S: f32 = 3600.0;
 
 /// Which system makes the crossing decision.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum Mode {
     /// The sensor detector (Alg. 1, SD crossing rule).
@@ -46,7 +46,7 @@ pub enum Mode {
 }
 
 /// Where the car is in the algorithm.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum Phase {
     /// Approaching under SD (Alg. 1); may switch to V2V.

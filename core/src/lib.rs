@@ -20,6 +20,7 @@
 //! | [`exit`] | Alg. 2b: the (bounded) EXIT wait |
 //! | [`params`] | the protocol constants `T, F, ε, τ_TH, D, R` and the dynamics limits |
 //! | [`controller`] | one car: composes all of the above behind [`Controller::step`] |
+//! | [`conformance`] | golden vectors: replay a host run on another build (the firmware) |
 //!
 //! The core never reads a clock, never allocates and owns no I/O: the slot index, the sensor
 //! frame and the bytes received by the radio are passed into [`Controller::step`], which returns
@@ -48,6 +49,7 @@
     )
 )]
 
+pub mod conformance;
 pub mod controller;
 pub mod enter;
 pub mod estimator;

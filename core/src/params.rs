@@ -4,10 +4,11 @@
 //! NaN, a negative limit or an out-of-range tolerance.
 
 use core::fmt;
+use serde::{Deserialize, Serialize};
 
 /// Every constant the protocol needs. Defaults follow the paper where it gives a value
 /// (`T = 100 ms`, `ε = 1e-9`, `F = 30` in Sec. V) and ordinary passenger-car dynamics otherwise.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Params {
     /// `T`: slot length in seconds (Sec. III-A).

@@ -4,10 +4,11 @@
 //! slot. The detected cars are a borrowed slice, so the frame costs no fixed capacity.
 
 use crate::geometry::Arm;
+use serde::{Deserialize, Serialize};
 
 /// Noisy measurements of the car's own state. Position is metres along its route with the stop
 /// line at 0 (negative before the intersection).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct OwnMeasurement {
     /// Measured position, metres.
@@ -19,7 +20,7 @@ pub struct OwnMeasurement {
 }
 
 /// Where a detected car is relative to the intersection.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum Zone {
     /// On its incoming lane before the stop line.
@@ -32,7 +33,7 @@ pub enum Zone {
 
 /// The "specific light" of Alg. 1 by which a car signals what it is doing (COND3). We use four
 /// states (the paper has one); see `docs/PROTOCOL.md`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum Light {
     /// Not competing (SD mode, or done).
@@ -53,7 +54,7 @@ impl Light {
 }
 
 /// Another car detected by the SD (camera, radar, lidar).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct DetectedCar {
     /// Sensor track id: stable while the car is tracked; not the V2V UID.
@@ -78,7 +79,7 @@ impl DetectedCar {
 }
 
 /// An obstacle (usually a car) ahead on the car's own lane: COND2 of Alg. 1.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct FrontObstacle {
     /// Bumper-to-bumper gap, metres.

@@ -122,6 +122,21 @@ enum Cmd {
         #[arg(long)]
         quiet: bool,
     },
+    /// Export one car's conformance vector (every slot's inputs and expected outputs) for the
+    /// firmware replay.
+    Vector {
+        #[command(flatten)]
+        src: Source,
+        /// UID of the car.
+        #[arg(long)]
+        uid: u32,
+        /// Record at most this many slots.
+        #[arg(long, default_value_t = 10_000)]
+        max_slots: u32,
+        /// Output file.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Print a scenario as TOML (e.g. a sweep's random round, to edit and rerun).
     Export {
         #[command(flatten)]
@@ -339,6 +354,23 @@ wrote {}",
                 p.len(),
                 out.display()
             );
+            Ok(ExitCode::SUCCESS)
+        }
+        Cmd::Vector {
+            src,
+            uid,
+            max_slots,
+            out,
+        } => {
+            let s = load(&src)?;
+            let index = s
+                .cars
+                .iter()
+                .position(|c| c.uid == uid)
+                .ok_or(format!("no car with uid {uid}"))?;
+            let bytes = ftic_host_sim::world::vector(&s, index, max_slots)?;
+            std::fs::write(&out, &bytes).map_err(|e| format!("{}: {e}", out.display()))?;
+            println!("wrote {} bytes to {}", bytes.len(), out.display());
             Ok(ExitCode::SUCCESS)
         }
         Cmd::Export { src } => {

@@ -13,7 +13,7 @@ use crate::sensors;
 use crate::trace::TraceRecord;
 use crate::vehicle::{self, Vehicle};
 use ftic_core::controller::{Phase, SlotOutput};
-use ftic_core::{Controller, Frame, Light, Mode, Params, Route};
+use ftic_core::{conformance, Controller, Frame, Light, Mode, Params, Route};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -51,6 +51,15 @@ pub struct World {
     rng: ChaCha8Rng,
     monitor: Monitor,
     trace: Option<Vec<TraceRecord>>,
+    vector: Option<VectorRecorder>,
+}
+
+/// Records one car's conformance vector while the world runs.
+struct VectorRecorder {
+    car: usize,
+    records: Vec<u8>,
+    count: u32,
+    overflow: bool,
 }
 
 fn mode_str(m: Mode) -> &'static str {
@@ -107,6 +116,7 @@ impl World {
             rng: ChaCha8Rng::seed_from_u64(scenario.seed),
             monitor: Monitor::new(&scenario.name, scenario.seed, reports, free, arrival),
             trace: trace.then(Vec::new),
+            vector: None,
             scenario: scenario.clone(),
             params,
             cars,
@@ -172,6 +182,9 @@ impl World {
             let car = &mut self.cars[i];
             let rx: Vec<&[u8]> = car.inbox.iter().map(|b| b.as_slice()).collect();
             let out = car.ctrl.step(t, &frame, &rx);
+            if let Some(v) = self.vector.as_mut().filter(|v| v.car == i) {
+                v.push(t, &frame, &rx, &out);
+            }
             sent[i] = out.tx.as_ref().map(|b| b.to_vec());
             self.monitor.on_events(i, &out.events);
             car.last = Some(out);
@@ -246,6 +259,42 @@ impl World {
         }
     }
 
+    /// Starts recording the conformance vector of car `index` (scenario order).
+    pub fn record_vector(&mut self, index: usize) {
+        self.vector = Some(VectorRecorder {
+            car: index,
+            records: Vec::new(),
+            count: 0,
+            overflow: false,
+        });
+    }
+
+    /// The recorded vector: header and records, or an error if a slot did not fit the format.
+    pub fn take_vector(&mut self) -> Result<Vec<u8>, String> {
+        let v = self.vector.take().ok_or("no vector was recorded")?;
+        if v.overflow {
+            return Err(format!(
+                "a slot had more than {} detected cars or {} received frames",
+                conformance::MAX_OTHERS,
+                conformance::MAX_RX
+            ));
+        }
+        let c = self.cars.get(v.car).ok_or("no such car")?;
+        let header = conformance::VectorHeader {
+            version: conformance::VECTOR_VERSION,
+            uid: c.vehicle.uid,
+            clane: c.vehicle.route.clane(),
+            nlane: c.vehicle.route.nlane(),
+            params: self.params,
+            slots: v.count,
+        };
+        let mut buf = vec![0u8; 512];
+        let n = conformance::encode_into(&header, &mut buf).map_err(|e| e.to_string())?;
+        buf.truncate(n);
+        buf.extend_from_slice(&v.records);
+        Ok(buf)
+    }
+
     /// Runs until every car is done or `max_slots`, then returns the report.
     pub fn run(mut self) -> (RunReport, Vec<TraceRecord>) {
         while self.slot < self.scenario.max_slots {
@@ -257,6 +306,65 @@ impl World {
         let trace = self.trace.take().unwrap_or_default();
         (self.monitor.finish(), trace)
     }
+}
+
+impl VectorRecorder {
+    fn push(
+        &mut self,
+        slot: u32,
+        frame: &ftic_core::SensorFrame<'_>,
+        rx: &[&[u8]],
+        out: &SlotOutput,
+    ) {
+        let others = heapless::Vec::from_slice(frame.others);
+        let mut rxv: heapless::Vec<
+            heapless::Vec<u8, { ftic_core::MAX_FRAME }>,
+            { conformance::MAX_RX },
+        > = heapless::Vec::new();
+        let mut fits = others.is_ok();
+        for b in rx {
+            match heapless::Vec::from_slice(b) {
+                Ok(v) => fits &= rxv.push(v).is_ok(),
+                Err(_) => fits = false,
+            }
+        }
+        let (Ok(others), true) = (others, fits) else {
+            self.overflow = true;
+            return;
+        };
+        let rec = conformance::SlotRecord {
+            slot,
+            own: frame.own,
+            front: frame.front,
+            others,
+            rx: rxv,
+            tx: out.tx.clone(),
+            accel_bits: out.accel.to_bits(),
+            mode: out.mode,
+            phase: out.phase,
+        };
+        let mut buf = [0u8; 1024];
+        match conformance::encode_into(&rec, &mut buf) {
+            Ok(n) => {
+                self.records.extend_from_slice(&buf[..n]);
+                self.count += 1;
+            }
+            Err(_) => self.overflow = true,
+        }
+    }
+}
+
+/// Runs a scenario, recording the conformance vector of car `index`, for at most `max_slots`.
+pub fn vector(scenario: &Scenario, index: usize, max_slots: u32) -> Result<Vec<u8>, String> {
+    let mut w = World::new(scenario, false).map_err(|e| e.to_string())?;
+    w.record_vector(index);
+    while w.slot < scenario.max_slots.min(max_slots) {
+        w.step();
+        if w.all_done() {
+            break;
+        }
+    }
+    w.take_vector()
 }
 
 /// Runs a scenario to its end.
