@@ -36,14 +36,12 @@ fn vectors_replay_bit_exactly_on_the_host() {
 fn a_corrupted_vector_is_caught() {
     let s = Scenario::builtin("fig6c").unwrap();
     let v = world::vector(&s, 1, 10_000).unwrap();
-    // flip one bit near the end: inside the last records' expected outputs or inputs
+    // the last record ends with accel_bits (varint), mode, phase: flip the low bit of the last
+    // accel byte, which keeps the vector decodable but the expected acceleration wrong
     let mut bad = v.clone();
     let k = bad.len() - 3;
     bad[k] ^= 0x01;
-    match replay(&bad) {
-        Ok((_, mismatches)) => assert!(mismatches > 0),
-        Err(_) => {} // a corrupted length or tag makes the vector undecodable: also caught
-    }
+    assert_eq!(replay(&bad).map(|(_, mismatches)| mismatches), Ok(1));
     assert!(
         replay(&v[..v.len() - 1]).is_err(),
         "a truncated vector is an error"
