@@ -20,6 +20,7 @@
 //! | [`exit`] | Alg. 2b: the (bounded) EXIT wait |
 //! | [`params`] | the protocol constants `T, F, ε, τ_TH, D, R` and the dynamics limits |
 //! | [`controller`] | one car: composes all of the above behind [`Controller::step`] |
+//! | [`link`] | COBS framing of frames for a serial radio modem |
 //! | [`conformance`] | golden vectors: replay a host run on another build (the firmware) |
 //!
 //! The core never reads a clock, never allocates and owns no I/O: the slot index, the sensor
@@ -56,6 +57,7 @@ pub mod estimator;
 pub mod exit;
 pub mod geometry;
 pub mod kinematics;
+pub mod link;
 pub mod mainctrl;
 pub mod message;
 pub mod params;

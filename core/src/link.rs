@@ -1,0 +1,154 @@
+//! Framing for a serial radio modem: each frame's postcard bytes are COBS-encoded (postcard's
+//! own COBS flavour) and terminated by `0x00`; on receive, postcard's `CobsAccumulator` collects
+//! bytes from any number of partial reads and yields whole frames. Corrupt input and oversize
+//! frames are dropped with a typed error and the stream resynchronizes at the next `0x00`.
+
+use crate::message::{Frame, MessageError, MAX_FRAME};
+use postcard::accumulator::{CobsAccumulator, FeedResult};
+
+/// Largest COBS-encoded frame on the serial line, terminator included.
+pub const MAX_WIRE: usize = MAX_FRAME + MAX_FRAME / 254 + 2;
+
+/// What the receiver made of the bytes fed so far.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum LinkEvent {
+    /// A whole, valid frame.
+    Frame(Frame),
+    /// A frame longer than the buffer was skipped up to its terminator.
+    Oversize,
+    /// A terminated chunk that was not a valid frame.
+    Corrupt(MessageError),
+}
+
+/// Encodes `frame` for the serial line into `buf` (COBS + `0x00`).
+pub fn encode(frame: &Frame, buf: &mut [u8]) -> Result<usize, MessageError> {
+    frame.validate()?;
+    postcard::to_slice_cobs(frame, buf)
+        .map(|b| b.len())
+        .map_err(|_| MessageError::BufferTooSmall)
+}
+
+/// The receiving half: feed it bytes as they arrive.
+pub struct LinkRx {
+    acc: CobsAccumulator<MAX_WIRE>,
+}
+
+impl Default for LinkRx {
+    fn default() -> Self {
+        LinkRx::new()
+    }
+}
+
+impl LinkRx {
+    /// An empty receiver.
+    pub const fn new() -> LinkRx {
+        LinkRx {
+            acc: CobsAccumulator::new(),
+        }
+    }
+
+    /// Feeds `bytes`; calls `on` for every frame or error found. Never panics.
+    pub fn feed(&mut self, mut bytes: &[u8], mut on: impl FnMut(LinkEvent)) {
+        while !bytes.is_empty() {
+            bytes = match self.acc.feed_ref::<Frame>(bytes) {
+                FeedResult::Consumed => break,
+                FeedResult::OverFull(rest) => {
+                    on(LinkEvent::Oversize);
+                    rest
+                }
+                FeedResult::DeserError(rest) => {
+                    on(LinkEvent::Corrupt(MessageError::Malformed));
+                    rest
+                }
+                FeedResult::Success { data, remaining } => {
+                    match data.validate() {
+                        Ok(()) => on(LinkEvent::Frame(data)),
+                        Err(e) => on(LinkEvent::Corrupt(e)),
+                    }
+                    remaining
+                }
+            };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Arm, Route, Turn};
+    use crate::message::{LaneSet, MsgAck, MsgEnter};
+
+    fn frame(uid: u32) -> Frame {
+        Frame::new(
+            uid,
+            Some(MsgEnter::new(uid, Route::with_turn(Arm::A1, Turn::Left), 4.5).unwrap()),
+            Some(MsgAck::new(uid, LaneSet::single(Arm::A1))),
+        )
+    }
+
+    fn collect(rx: &mut LinkRx, bytes: &[u8]) -> std::vec::Vec<LinkEvent> {
+        let mut v = std::vec::Vec::new();
+        rx.feed(bytes, |e| v.push(e));
+        v
+    }
+
+    #[test]
+    fn frames_survive_any_split_into_partial_reads() {
+        let mut wire = std::vec::Vec::new();
+        for uid in [1, 300, u32::MAX] {
+            let mut buf = [0u8; MAX_WIRE];
+            let n = encode(&frame(uid), &mut buf).unwrap();
+            assert_eq!(buf[n - 1], 0);
+            assert!(buf[..n - 1].iter().all(|&b| b != 0));
+            wire.extend_from_slice(&buf[..n]);
+        }
+        for chunk in 1..=wire.len() {
+            let mut rx = LinkRx::new();
+            let mut got = std::vec::Vec::new();
+            for part in wire.chunks(chunk) {
+                got.extend(collect(&mut rx, part));
+            }
+            assert_eq!(
+                got,
+                [1, 300, u32::MAX].map(|u| LinkEvent::Frame(frame(u))),
+                "chunk {chunk}"
+            );
+        }
+    }
+
+    #[test]
+    fn corrupt_and_oversize_input_is_dropped_and_the_stream_resynchronizes() {
+        let mut buf = [0u8; MAX_WIRE];
+        let n = encode(&frame(7), &mut buf).unwrap();
+        let good = &buf[..n];
+        // a corrupted byte inside a frame
+        let mut bad = good.to_vec();
+        bad[3] ^= 0x40;
+        // a run of garbage longer than any frame, then a terminator
+        let mut wire = bad.clone();
+        wire.extend(std::iter::repeat_n(0x55u8, 100));
+        wire.push(0);
+        wire.extend_from_slice(good);
+        let mut rx = LinkRx::new();
+        let got = collect(&mut rx, &wire);
+        assert_eq!(got.last(), Some(&LinkEvent::Frame(frame(7))));
+        assert!(got.contains(&LinkEvent::Oversize), "{got:?}");
+        assert!(
+            got.iter()
+                .filter(|e| matches!(e, LinkEvent::Corrupt(_)))
+                .count()
+                >= 1
+                || bad == good,
+            "{got:?}"
+        );
+        // a valid COBS chunk that is not a valid frame (wrong version)
+        let mut rx = LinkRx::new();
+        let got = collect(&mut rx, &[0x03, 0x09, 0x05, 0x00]);
+        assert!(matches!(got.as_slice(), [LinkEvent::Corrupt(_)]), "{got:?}");
+        // empty input and lone terminators are harmless
+        assert!(collect(&mut rx, &[]).is_empty());
+        let got = collect(&mut rx, &[0, 0, 0]);
+        assert!(got.iter().all(|e| matches!(e, LinkEvent::Corrupt(_))));
+    }
+}

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Fixed-memory audit of the release image: compares text/data/bss with the checked-in
+# ftic-firmware.size (fails on growth past MARGIN percent) and checks the budgets:
+# application flash (text minus the golden vectors) <= 64 KiB, static RAM (data + bss) <= 16 KiB.
+# Usage: firmware/check-size.sh [--update]
+set -euo pipefail
+cd "$(dirname "$0")"
+MARGIN="${MARGIN:-5}"
+elf=target/thumbv7em-none-eabihf/release/ftic-firmware
+size_tool=$(command -v arm-none-eabi-size || command -v llvm-size)
+read -r text data bss _ < <("$size_tool" "$elf" | awk 'NR==2 {print $1, $2, $3, $4}')
+vectors=$(cat vectors/*.bin | wc -c)
+app_flash=$((text + data - vectors))
+ram=$((data + bss))
+printf 'text %d  data %d  bss %d  (golden vectors %d)  application flash %d / 65536  static RAM %d / 16384\n' \
+  "$text" "$data" "$bss" "$vectors" "$app_flash" "$ram"
+if [ "${1:-}" = "--update" ]; then
+  "$size_tool" "$elf" | sed 's|target/thumbv7em-none-eabihf/release/||' > ftic-firmware.size
+  echo "updated ftic-firmware.size"
+  exit 0
+fi
+read -r otext odata obss _ < <(awk 'NR==2 {print $1, $2, $3, $4}' ftic-firmware.size)
+fail=0
+for pair in "text $text $otext" "data $data $odata" "bss $bss $obss"; do
+  set -- $pair
+  limit=$(( $3 + $3 * MARGIN / 100 + 64 ))
+  if [ "$2" -gt "$limit" ]; then
+    echo "$1 grew from $3 to $2 bytes (more than ${MARGIN} %): update ftic-firmware.size if intended (check-size.sh --update)" >&2
+    fail=1
+  fi
+done
+[ "$app_flash" -le 65536 ] || { echo "application flash $app_flash > 64 KiB" >&2; fail=1; }
+[ "$ram" -le 16384 ] || { echo "static RAM $ram > 16 KiB" >&2; fail=1; }
+exit "$fail"

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Firmware CI: installs QEMU, binutils, flip-link and defmt-print if missing; checks the golden
+# vectors are what the simulator exports; replays them in QEMU on both boards; checks that a
+# corrupted vector fails; and runs the fixed-memory audit.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SUDO=""
+[ "$(id -u)" = 0 ] || SUDO=sudo
+if ! command -v qemu-system-arm >/dev/null || ! command -v arm-none-eabi-size >/dev/null; then
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq qemu-system-arm binutils-arm-none-eabi >/dev/null
+fi
+command -v flip-link >/dev/null || cargo install --locked flip-link
+command -v defmt-print >/dev/null || cargo install --locked defmt-print
+rustup target add thumbv7em-none-eabihf >/dev/null
+
+echo "--- golden vectors equal a fresh export"
+mkdir -p target/vectors
+sim="cargo run --release -q -p ftic-host-sim --bin ftic-sim --"
+for f in fig6b fig6c fig6d; do
+  $sim vector --builtin "$f" --uid 2 --out "target/vectors/${f}_car2.bin" >/dev/null
+  cmp "target/vectors/${f}_car2.bin" "firmware/vectors/${f}_car2.bin"
+done
+$sim vector --random 15831 --uid 32 --out target/vectors/random15831_car32.bin >/dev/null
+cmp target/vectors/random15831_car32.bin firmware/vectors/random15831_car32.bin
+
+cd firmware
+echo "--- replay on mps2-an386 (Cortex-M4F)"
+FTIC_QEMU_TIMEOUT=120 cargo run --release
+
+echo "--- replay on netduinoplus2 (STM32F405)"
+cargo build --release --no-default-features --features board-netduinoplus2
+FTIC_QEMU_MACHINE=netduinoplus2 FTIC_QEMU_TIMEOUT=120 ./qemu-run.sh target/thumbv7em-none-eabihf/release/ftic-firmware
+
+echo "--- a corrupted vector must fail"
+if FTIC_QEMU_TIMEOUT=120 cargo run --release --features corrupt-vector; then
+  echo "the corrupted vector was accepted" >&2
+  exit 1
+fi
+
+echo "--- fixed-memory audit"
+cargo build --release
+./check-size.sh

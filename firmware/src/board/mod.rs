@@ -1,0 +1,15 @@
+//! Board support: the core clock and memory of each board. Everything board-specific is here;
+//! the slot loop, the radio/sensor traits and the replay are the same for every board.
+
+#[cfg(all(feature = "board-mps2-an386", feature = "board-netduinoplus2"))]
+compile_error!("choose one board feature");
+
+#[cfg(feature = "board-mps2-an386")]
+mod mps2_an386;
+#[cfg(feature = "board-mps2-an386")]
+pub use mps2_an386::*;
+
+#[cfg(all(feature = "board-netduinoplus2", not(feature = "board-mps2-an386")))]
+mod netduinoplus2;
+#[cfg(all(feature = "board-netduinoplus2", not(feature = "board-mps2-an386")))]
+pub use netduinoplus2::*;

@@ -1,0 +1,135 @@
+//! ftic on an ECU-class MCU: one embassy task runs the slot loop — `Ticker::every(T)` → read the
+//! sensors → `Controller::step` → hand the frame to the radio. Under QEMU the board is the
+//! conformance replay: the sensors and radio are fed from golden vectors exported by the host
+//! simulator, every slot's outputs are compared bit for bit, and the exit code says whether all
+//! matched. defmt logs go out over semihosting.
+#![no_std]
+#![no_main]
+
+mod board;
+mod io;
+mod replay;
+mod stack;
+mod time_driver;
+
+use defmt_semihosting as _;
+use embassy_executor::Spawner;
+use embassy_time::{Duration, Instant, Ticker};
+use ftic_core::controller::SlotOutput;
+use ftic_core::{Controller, Route, SensorFrame};
+use io::{Radio, Sensors};
+
+/// Competitor capacity of the controller on the ECU.
+const PEERS: usize = 4;
+/// The replay runs the slot ticker fast (2 ms) so that CI replays hundreds of slots in a second;
+/// on the road the ticker runs at the protocol's `T` (`Params::slot_s`, 100 ms).
+const REPLAY_SLOT: Duration = Duration::from_millis(2);
+
+/// One slot of the application: the whole per-slot work of the ECU.
+fn slot<B: Sensors + Radio>(
+    ctrl: &mut Controller<PEERS>,
+    slot: u32,
+    board: &mut B,
+) -> Option<SlotOutput> {
+    let rx = board.received();
+    let mut refs: heapless::Vec<&[u8], { ftic_core::conformance::MAX_RX }> = heapless::Vec::new();
+    for b in rx.iter() {
+        let _ = refs.push(b.as_slice());
+    }
+    let out = {
+        let r = board.read(slot)?;
+        let frame = SensorFrame {
+            own: r.own,
+            front: r.front,
+            others: r.others,
+        };
+        ctrl.step(slot, &frame, &refs)
+    };
+    if let Some(tx) = &out.tx {
+        board.transmit(tx);
+    }
+    Some(out)
+}
+
+#[embassy_executor::main]
+async fn main(_spawner: Spawner) {
+    stack::paint(board::RAM_START);
+    let Some(cp) = cortex_m::Peripherals::take() else {
+        semihosting::process::exit(3)
+    };
+    time_driver::init(cp.SYST, board::CORE_HZ);
+    defmt::info!(
+        "ftic-firmware on {}: replaying {} vectors",
+        board::NAME,
+        replay::VECTORS.len()
+    );
+
+    let start = Instant::now();
+    let (mut slots, mut mismatches) = (0u32, 0u32);
+    let mut ticker = Ticker::every(REPLAY_SLOT);
+    for (name, bytes) in replay::VECTORS {
+        let Some((h, mut io)) = replay::VectorIo::open(bytes) else {
+            defmt::error!("{}: bad vector header", name);
+            mismatches += 1;
+            continue;
+        };
+        let route = match Route::new(h.clane, h.nlane) {
+            Ok(r) => r,
+            Err(_) => {
+                mismatches += 1;
+                continue;
+            }
+        };
+        let mut ctrl: Controller<PEERS> = match Controller::new(h.uid, route, h.params) {
+            Ok(c) => c,
+            Err(e) => {
+                defmt::error!("{}: {}", name, e);
+                mismatches += 1;
+                continue;
+            }
+        };
+        while let Some(t) = io.advance() {
+            ticker.next().await;
+            if let Some(out) = slot(&mut ctrl, t, &mut io) {
+                io.verify(&out);
+            }
+        }
+        defmt::info!("{}: {} slots, {} mismatches", name, io.slots, io.mismatches);
+        slots += io.slots;
+        mismatches += io.mismatches;
+    }
+    let elapsed = start.elapsed().as_millis();
+    let (hw, size) = stack::high_water(board::RAM_START);
+    defmt::info!(
+        "summary: slots replayed {}, mismatches {}, stack high-water {} of {} bytes, Controller<{}> {} bytes, {} ms",
+        slots,
+        mismatches,
+        hw,
+        size,
+        PEERS,
+        core::mem::size_of::<Controller<PEERS>>(),
+        elapsed
+    );
+    defmt::info!(
+        "sizes: Controller<2> {} B, <4> {} B, <8> {} B, <16> {} B, SlotOutput {} B, frame buffer {} B, vector record {} B",
+        core::mem::size_of::<Controller<2>>(),
+        core::mem::size_of::<Controller<4>>(),
+        core::mem::size_of::<Controller<8>>(),
+        core::mem::size_of::<Controller<16>>(),
+        core::mem::size_of::<SlotOutput>(),
+        ftic_core::MAX_FRAME,
+        core::mem::size_of::<ftic_core::conformance::SlotRecord>()
+    );
+    semihosting::process::exit(if mismatches == 0 && slots > 0 { 0 } else { 1 })
+}
+
+#[panic_handler]
+fn panic(info: &core::panic::PanicInfo) -> ! {
+    defmt::error!("panic: {}", defmt::Display2Format(info));
+    semihosting::process::exit(101)
+}
+
+#[cortex_m_rt::exception]
+unsafe fn HardFault(_frame: &cortex_m_rt::ExceptionFrame) -> ! {
+    semihosting::process::exit(102)
+}
