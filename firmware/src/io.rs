@@ -30,3 +30,64 @@ pub trait Radio {
     /// Broadcasts this slot's frame.
     fn transmit(&mut self, frame: &[u8]);
 }
+
+/// A byte-stream port to a serial radio modem (a UART on a real board).
+pub trait SerialPort {
+    /// Writes all of `bytes`.
+    fn write(&mut self, bytes: &[u8]);
+    /// Reads what has arrived into `buf`, returning how many bytes (0 if none).
+    fn read(&mut self, buf: &mut [u8]) -> usize;
+}
+
+/// A [`Radio`] over a serial modem: frames are COBS-framed postcard bytes
+/// (`ftic_core::link`); the receiver reassembles partial reads and drops corrupt or oversize
+/// input, counting it.
+pub struct ModemRadio<P: SerialPort> {
+    port: P,
+    rx: ftic_core::link::LinkRx,
+    /// Corrupt or oversize chunks dropped so far.
+    pub dropped: u32,
+}
+
+impl<P: SerialPort> ModemRadio<P> {
+    /// A radio on `port`.
+    pub fn new(port: P) -> Self {
+        ModemRadio {
+            port,
+            rx: ftic_core::link::LinkRx::new(),
+            dropped: 0,
+        }
+    }
+}
+
+impl<P: SerialPort> Radio for ModemRadio<P> {
+    fn received(&mut self) -> RxFrames {
+        let mut out = RxFrames::new();
+        let mut buf = [0u8; 64];
+        loop {
+            let n = self.port.read(&mut buf);
+            if n == 0 {
+                break;
+            }
+            let dropped = &mut self.dropped;
+            self.rx.feed(buf.get(..n).unwrap_or(&[]), |e| match e {
+                ftic_core::link::LinkEvent::Frame(f) => {
+                    if let Ok(bytes) = f.encode_vec() {
+                        let _ = out.push(bytes);
+                    }
+                }
+                _ => *dropped += 1,
+            });
+        }
+        out
+    }
+
+    fn transmit(&mut self, frame: &[u8]) {
+        if let Ok(f) = ftic_core::Frame::decode(frame) {
+            let mut buf = [0u8; ftic_core::link::MAX_WIRE];
+            if let Ok(n) = ftic_core::link::encode(&f, &mut buf) {
+                self.port.write(buf.get(..n).unwrap_or(&[]));
+            }
+        }
+    }
+}

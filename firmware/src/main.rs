@@ -7,6 +7,8 @@
 #![no_main]
 
 mod board;
+#[allow(dead_code)]
+// ModemRadio is for boards with a UART modem; the QEMU replay board does not use it
 mod io;
 mod replay;
 mod stack;
