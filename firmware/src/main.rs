@@ -12,6 +12,7 @@ mod board;
 mod io;
 mod replay;
 mod stack;
+mod synthetic;
 mod time_driver;
 
 use defmt_semihosting as _;
@@ -68,6 +69,7 @@ async fn main(_spawner: Spawner) {
 
     let start = Instant::now();
     let (mut slots, mut mismatches) = (0u32, 0u32);
+    let (mut cost_sum, mut cost_max) = (0u64, 0u64);
     let mut ticker = Ticker::every(REPLAY_SLOT);
     for (name, bytes) in replay::VECTORS {
         let Some((h, mut io)) = replay::VectorIo::open(bytes) else {
@@ -92,7 +94,12 @@ async fn main(_spawner: Spawner) {
         };
         while let Some(t) = io.advance() {
             ticker.next().await;
-            if let Some(out) = slot(&mut ctrl, t, &mut io) {
+            let c0 = time_driver::counts();
+            let out = slot(&mut ctrl, t, &mut io);
+            let cost = time_driver::counts() - c0;
+            cost_sum += cost;
+            cost_max = cost_max.max(cost);
+            if let Some(out) = out {
                 io.verify(&out);
             }
         }
@@ -112,6 +119,16 @@ async fn main(_spawner: Spawner) {
         core::mem::size_of::<Controller<PEERS>>(),
         elapsed
     );
+    let ns_per_count = 1_000_000_000 / u64::from(board::CORE_HZ);
+    defmt::info!(
+        "step cost over the replay (Controller<{}>): mean {} max {} SysTick counts = {} / {} instructions at -icount shift=0",
+        PEERS,
+        cost_sum / u64::from(slots.max(1)),
+        cost_max,
+        cost_sum * ns_per_count / u64::from(slots.max(1)),
+        cost_max * ns_per_count
+    );
+    synthetic::report(ns_per_count);
     defmt::info!(
         "sizes: Controller<2> {} B, <4> {} B, <8> {} B, <16> {} B, SlotOutput {} B, frame buffer {} B, vector record {} B",
         core::mem::size_of::<Controller<2>>(),

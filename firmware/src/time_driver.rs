@@ -34,9 +34,28 @@ impl Driver for SysTickDriver {
     }
 }
 
+static RELOAD: Mutex<Cell<u32>> = Mutex::new(Cell::new(0));
+
+/// A fine clock for cost measurements: SysTick counts (core clock periods) since boot. Under QEMU
+/// with `-icount shift=0` one instruction takes 1 ns of virtual time, so a count is
+/// `1e9 / CORE_HZ` instructions.
+pub fn counts() -> u64 {
+    critical_section::with(|cs| {
+        let reload = u64::from(RELOAD.borrow(cs).get());
+        let mut ticks = DRIVER.ticks.borrow(cs).get();
+        let cvr = u64::from(SYST::get_current());
+        // the counter wrapped but the interrupt has not run yet
+        if cortex_m::peripheral::SCB::is_pendst_pending() && cvr > reload / 2 {
+            ticks += 1;
+        }
+        ticks * (reload + 1) + (reload - cvr.min(reload))
+    })
+}
+
 /// Starts SysTick at 1 kHz from a `core_hz` clock.
 pub fn init(mut syst: SYST, core_hz: u32) {
     syst.set_clock_source(SystClkSource::Core);
+    critical_section::with(|cs| RELOAD.borrow(cs).set(core_hz / 1000 - 1));
     syst.set_reload(core_hz / 1000 - 1);
     syst.clear_current();
     syst.enable_counter();

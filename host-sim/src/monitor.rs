@@ -57,6 +57,8 @@ pub struct RunReport {
     pub seed: u64,
     /// Slots simulated.
     pub slots: u32,
+    /// Car-slots simulated (cars on the road, summed over slots): SUMO's vehicle-steps.
+    pub car_slots: u64,
     /// Number of collisions.
     pub collisions: usize,
     /// Every collision.
@@ -159,6 +161,7 @@ impl Monitor {
         p: &Params,
     ) {
         self.report.slots = slot;
+        self.report.car_slots += active.iter().filter(|&&a| a).count() as u64;
         let n = cars.len();
         for i in 0..n {
             let (Some(ci), Some(&ai)) = (cars.get(i), active.get(i)) else {
