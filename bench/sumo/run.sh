@@ -4,11 +4,11 @@
 # DURATION seconds, the same random routes), the same step (100 ms), both headless on this
 # machine. Reports vehicle-steps per second for both and their ratio, for several N.
 #
-#   bench/sumo/run.sh            # N = 10 50 200, DURATION = 120 s, 3 repetitions (median)
+#   bench/sumo/run.sh            # N = 10 25 50, DURATION = 120 s, 3 repetitions (median)
 #   N_LIST="10 100" REPS=5 bench/sumo/run.sh
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-N_LIST="${N_LIST:-10 50 200}"
+N_LIST="${N_LIST:-10 25 50}"
 DURATION="${DURATION:-120}"
 REPS="${REPS:-3}"
 if ! command -v sumo >/dev/null; then
@@ -39,7 +39,7 @@ PY
 netconvert --node-files "$work/nodes.nod.xml" --edge-files "$work/edges.edg.xml" --no-turnarounds true -o "$work/net.net.xml" >/dev/null 2>&1
 
 median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
-printf '%6s %12s %14s %14s %14s %8s\n' N vehicles sumo_veh_steps sumo_steps_s ftic_steps_s ratio
+printf '%6s %12s %14s %14s %8s\n' N vehicles sumo_steps_s ftic_steps_s ratio
 for N in $N_LIST; do
   python3 - "$work" "$N" "$DURATION" <<'PY'
 import sys, random
@@ -62,11 +62,10 @@ with open(f"{w}/scenario.toml", "w") as f:
     for i, (t, c, nl) in enumerate(cars):
         f.write(f'[[cars]]\nuid = {i + 1}\nclane = {c}\nnlane = {nl}\ndistance_m = 200.0\nspeed = 12.0\narrival_slot = {int(t * 10) + 1}\n\n')
 PY
-  sumo_rates=(); ftic_rates=(); vsteps=0
+  sumo_rates=(); ftic_rates=()
   for r in $(seq "$REPS"); do
     out=$(sumo -n "$work/net.net.xml" -r "$work/rou.xml" --step-length 0.1 --no-step-log true --duration-log.statistics true --no-warnings true 2>&1)
     ups=$(printf '%s\n' "$out" | sed -n 's/.*UPS: \([0-9.]*\).*/\1/p' | head -1)
-    vsteps=$(printf '%s\n' "$out" | sed -n 's/.*Vehicle-steps: *\([0-9]*\).*/\1/p;s/.*vehicle-steps: *\([0-9]*\).*/\1/p' | head -1)
     sumo_rates+=("${ups:-0}")
     start=$(date +%s.%N)
     json=$(./target/release/ftic-sim run "$work/scenario.toml" --json || true)
@@ -76,5 +75,5 @@ PY
   done
   s=$(printf '%s\n' "${sumo_rates[@]}" | median)
   f=$(printf '%s\n' "${ftic_rates[@]}" | median)
-  printf '%6s %12s %14s %14.0f %14.0f %8.1f\n' "$N" "$((4 * N))" "${vsteps:-?}" "$s" "$f" "$(python3 -c "print($f / max($s, 1e-9))")"
+  printf '%6s %12s %14.0f %14.0f %8.1f\n' "$N" "$((4 * N))" "$s" "$f" "$(python3 -c "print($f / max($s, 1e-9))")"
 done

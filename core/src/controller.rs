@@ -224,6 +224,7 @@ pub struct Controller<const MAX_PEERS: usize> {
     exit_wait: Option<ExitWait>,
     a_nopr: f32,
     proceed_deadline: u32,
+    z_eps: f32,
     linger: Option<(MsgAck, u32)>,
     tracks: TrackMap,
     crossing_mode: Mode,
@@ -254,6 +255,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             exit_wait: None,
             a_nopr: 0.0,
             proceed_deadline: u32::MAX,
+            z_eps: estimator::tail_quantile(params.epsilon),
             linger: None,
             tracks: TrackMap::default(),
             crossing_mode: Mode::Sd,
@@ -700,15 +702,15 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         // --- Alg. 1: COND1–COND3 and the switch to V2V
         let conds = sd::conditions(own_arm, sense, &p, &mut self.cond3);
         if self.phase == Phase::Approach && self.v2v_allowed && conds.switch_to_v2v() {
-            let trig = estimator::send_enter_condition(
+            let send = estimator::send_enter_fast(
                 &self.kf,
                 p.range_m,
                 p.slot_s,
                 p.brake_max,
-                p.epsilon,
+                self.z_eps,
                 p.tj_max_slots,
             );
-            if trig.send {
+            if send {
                 self.start_round(slot, competitors, &mut out);
             }
         }
@@ -800,7 +802,7 @@ mod tests {
     use crate::geometry::{Arm, Turn};
 
     /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 352 + 16·N bytes on a 64-bit
-    /// host (336 + 16·N measured); a 1 KiB budget holds for N ≤ 42.
+    /// host (340 + 16·N measured); a 1 KiB budget holds for N ≤ 42.
     #[test]
     fn size_of_controller_within_budget() {
         fn budget(n: usize) -> usize {

@@ -317,6 +317,51 @@ pub fn send_enter_condition(
     }
 }
 
+/// `z_ε` with `Q(z_ε) = ε`: eq. (2) holds iff `(x_CA − μ)/σ ≤ z_ε`, since `Q` is decreasing.
+/// Computed once per controller — Abramowitz & Stegun 26.2.23 as the start, then Newton steps on
+/// [`upper_tail`] (f64) — so that the per-slot test needs no `erfc`: on a Cortex-M4F, f64 is
+/// software-emulated. `ε` is clamped to `(0, 0.5]` (the range `Params` allows).
+pub fn tail_quantile(epsilon: f32) -> f32 {
+    let eps = f64::from(epsilon).clamp(1e-300, 0.5);
+    let t = libm::sqrt(-2.0 * libm::log(eps));
+    let mut z = t
+        - (2.515_517 + 0.802_853 * t + 0.010_328 * t * t)
+            / (1.0 + 1.432_788 * t + 0.189_269 * t * t + 0.001_308 * t * t * t);
+    for _ in 0..4 {
+        let density = libm::exp(-0.5 * z * z) / libm::sqrt(2.0 * core::f64::consts::PI);
+        if density <= 0.0 {
+            break;
+        }
+        z += (upper_tail(z) - eps) / density;
+    }
+    z as f32
+}
+
+/// Eq. (2) as [`send_enter_condition`] decides it, in `z`-space with `z_eps = tail_quantile(ε)`:
+/// `f32` arithmetic only.
+pub fn send_enter_fast(
+    kf: &Kalman,
+    range_m: f32,
+    slot_s: f32,
+    brake_max: f32,
+    z_eps: f32,
+    tj_max: u32,
+) -> bool {
+    if !kf.is_initialized() {
+        return true;
+    }
+    let v = kf.velocity();
+    let t_j = look_ahead_slots(range_m, v, slot_s, tj_max);
+    let pred = kf.predict_position(t_j as f32 * slot_s);
+    let threshold = kinematics::capture_area_entry(v, brake_max);
+    let s = pred.std();
+    if s <= 0.0 {
+        return pred.mean >= threshold;
+    }
+    let z = (threshold - pred.mean) / s;
+    z.is_nan() || z <= z_eps
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -411,6 +456,31 @@ mod tests {
         assert_eq!(look_ahead_slots(150.0, 11.0, 0.1, 3000), 137);
         assert_eq!(look_ahead_slots(150.0, 0.0, 0.1, 3000), 3000);
         assert_eq!(look_ahead_slots(150.0, f32::NAN, 0.1, 3000), 3000);
+    }
+
+    #[test]
+    fn fast_condition_agrees_with_the_probability() {
+        for eps in [1e-9f32, 1e-4, 0.01, 0.3] {
+            let z = tail_quantile(eps);
+            assert!(
+                (upper_tail(f64::from(z)) / f64::from(eps) - 1.0).abs() < 1e-4,
+                "eps {eps}: z {z}"
+            );
+            for step in 0..2000 {
+                let x = -400.0 + step as f32 * 0.2;
+                let mut kf = Kalman::new();
+                kf.init(x, 12.0, 0.0, 0.5, 0.1, 0.1).unwrap();
+                let slow = send_enter_condition(&kf, 150.0, 0.1, 6.0, eps, 3000);
+                let fast = send_enter_fast(&kf, 150.0, 0.1, 6.0, z, 3000);
+                // identical except within float rounding of the boundary
+                if slow.send != fast {
+                    assert!(
+                        (slow.prob / f64::from(eps) - 1.0).abs() < 1e-3,
+                        "x {x}: {slow:?}"
+                    );
+                }
+            }
+        }
     }
 
     #[test]

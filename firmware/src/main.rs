@@ -12,6 +12,7 @@ mod board;
 mod io;
 mod replay;
 mod stack;
+#[cfg(feature = "cost")]
 mod synthetic;
 mod time_driver;
 
@@ -128,6 +129,7 @@ async fn main(_spawner: Spawner) {
         cost_sum * ns_per_count / u64::from(slots.max(1)),
         cost_max * ns_per_count
     );
+    #[cfg(feature = "cost")]
     synthetic::report(ns_per_count);
     defmt::info!(
         "sizes: Controller<2> {} B, <4> {} B, <8> {} B, <16> {} B, SlotOutput {} B, frame buffer {} B, vector record {} B",

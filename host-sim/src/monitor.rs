@@ -8,7 +8,6 @@ use ftic_core::controller::{Event, Phase};
 use ftic_core::kinematics;
 use ftic_core::{Mode, Params, Zone};
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
 
 /// Two cars found in one subsection.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -95,9 +94,10 @@ pub fn free_flow_slots(distance_m: f64, speed: f64, clear_m: f64, p: &Params) ->
 pub struct Monitor {
     /// The report being built.
     pub report: RunReport,
-    open_overlaps: BTreeMap<(usize, usize), bool>,
-    open_rear: BTreeMap<(usize, usize), bool>,
-    inconsistency: BTreeMap<(usize, usize), u32>,
+    // per pair (i, j), i < j, at index i * n + j
+    open_overlaps: Vec<bool>,
+    open_rear: Vec<bool>,
+    inconsistency: Vec<u32>,
     free_flow: Vec<u32>,
     arrival: Vec<u32>,
 }
@@ -111,6 +111,7 @@ impl Monitor {
         free_flow: Vec<u32>,
         arrival: Vec<u32>,
     ) -> Monitor {
+        let n = cars.len();
         Monitor {
             report: RunReport {
                 scenario: scenario.into(),
@@ -120,7 +121,9 @@ impl Monitor {
             },
             free_flow,
             arrival,
-            ..Default::default()
+            open_overlaps: vec![false; n * n],
+            open_rear: vec![false; n * n],
+            inconsistency: vec![0; n * n],
         }
     }
 
@@ -190,7 +193,8 @@ impl Monitor {
                 }
                 // collisions in S
                 let shared = ci.occupied(p).intersection(cj.occupied(p));
-                let was = self.open_overlaps.get(&(i, j)).copied().unwrap_or(false);
+                let k = i * n + j;
+                let was = self.open_overlaps[k];
                 if !shared.is_empty() && !was {
                     self.report.collision_list.push(Collision {
                         slot,
@@ -199,15 +203,15 @@ impl Monitor {
                     });
                     self.report.collisions += 1;
                 }
-                self.open_overlaps.insert((i, j), !shared.is_empty());
+                self.open_overlaps[k] = !shared.is_empty();
                 // rear-end on the same incoming lane, before the intersection
                 let same_lane = ci.route.clane() == cj.route.clane() && ci.x <= 0.0 && cj.x <= 0.0;
                 let overlap = same_lane && (ci.x - cj.x).abs() < f64::from(p.car_length_m);
-                let was = self.open_rear.get(&(i, j)).copied().unwrap_or(false);
+                let was = self.open_rear[k];
                 if overlap && !was {
                     self.report.rear_end += 1;
                 }
-                self.open_rear.insert((i, j), overlap);
+                self.open_rear[k] = overlap;
                 // V2V/SD inconsistency between two cars of the same round
                 let (Some(&pi), Some(&pj)) = (phases.get(i), phases.get(j)) else {
                     continue;
@@ -215,7 +219,7 @@ impl Monitor {
                 let negotiating = |ph: Phase| matches!(ph, Phase::Enter | Phase::Ack);
                 let incons = (pi == Phase::SdOnly && negotiating(pj))
                     || (pj == Phase::SdOnly && negotiating(pi));
-                let run = self.inconsistency.entry((i, j)).or_insert(0);
+                let run = &mut self.inconsistency[k];
                 *run = if incons { *run + 1 } else { 0 };
                 self.report.max_inconsistency_slots = self.report.max_inconsistency_slots.max(*run);
             }

@@ -17,6 +17,9 @@ use ftic_core::{conformance, Controller, Frame, Light, Mode, Params, Route};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+/// Distance down the outgoing arm after which a finished car leaves the simulation, metres.
+pub const RETIRE_AFTER_M: f64 = 200.0;
+
 /// Competitor capacity of the simulated controllers (3 other arms + headroom).
 pub const SIM_PEERS: usize = 4;
 
@@ -31,6 +34,8 @@ pub struct SimCar {
     pub arrival_slot: u32,
     /// True while on the road.
     pub active: bool,
+    /// Left the simulated area (done, and 200 m down its outgoing arm, where SUMO's routes end).
+    pub retired: bool,
     /// Frames delivered to it during the last slot.
     pub inbox: Vec<Vec<u8>>,
     /// Its output of the last slot.
@@ -107,6 +112,7 @@ impl World {
                 ctrl,
                 arrival_slot: c.arrival_slot,
                 active: false,
+                retired: false,
                 inbox: Vec::new(),
                 last: None,
             });
@@ -127,9 +133,10 @@ impl World {
     /// True once every car has appeared, left the intersection and finished.
     pub fn all_done(&self) -> bool {
         self.cars.iter().all(|c| {
-            c.active
-                && c.ctrl.phase() == Phase::Done
-                && c.vehicle.zone(&self.params) == ftic_core::Zone::Exited
+            c.retired
+                || (c.active
+                    && c.ctrl.phase() == Phase::Done
+                    && c.vehicle.zone(&self.params) == ftic_core::Zone::Exited)
         })
     }
 
@@ -140,7 +147,7 @@ impl World {
         let p = self.params;
         let dt = f64::from(p.slot_s);
         for c in self.cars.iter_mut() {
-            if !c.active && c.arrival_slot <= t {
+            if !c.active && !c.retired && c.arrival_slot <= t {
                 c.active = true;
             }
         }
@@ -222,6 +229,15 @@ impl World {
             if c.active {
                 let a = c.last.as_ref().map_or(0.0, |o| f64::from(o.accel));
                 c.vehicle.advance(a, &p, dt);
+            }
+        }
+        // cars that are done and 200 m down their outgoing arm leave the simulation
+        for c in self.cars.iter_mut() {
+            let out = f64::from(c.vehicle.route.path_length(p.lane_width_m) + p.car_length_m)
+                + RETIRE_AFTER_M;
+            if c.active && c.ctrl.phase() == Phase::Done && c.vehicle.x > out {
+                c.active = false;
+                c.retired = true;
             }
         }
         // 4. monitor and trace
