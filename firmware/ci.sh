@@ -28,6 +28,10 @@ cd firmware
 echo "--- replay on mps2-an386 (Cortex-M4F)"
 FTIC_QEMU_TIMEOUT=120 cargo run --release
 
+echo "--- fixed-memory audit"
+cargo build --release
+./check-size.sh
+
 echo "--- replay on netduinoplus2 (STM32F405)"
 cargo build --release --no-default-features --features board-netduinoplus2
 FTIC_QEMU_MACHINE=netduinoplus2 FTIC_QEMU_TIMEOUT=120 ./qemu-run.sh target/thumbv7em-none-eabihf/release/ftic-firmware
@@ -38,6 +42,3 @@ if FTIC_QEMU_TIMEOUT=120 cargo run --release --features corrupt-vector; then
   exit 1
 fi
 
-echo "--- fixed-memory audit"
-cargo build --release
-./check-size.sh
