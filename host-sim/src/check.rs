@@ -471,3 +471,69 @@ pub fn standard_cases(max_failures: u16, horizon2: u32, horizon3: u32) -> Vec<Ch
         ),
     ]
 }
+
+/// The physical side of the exhaustive check: two cars on crossing routes, 140 m and 150 m out,
+/// every per-receiver loss pattern of slots `1..=horizon` (`4^horizon` runs of the full
+/// simulator with noisy sensors), then a perfect channel. Every run must end with no two cars in
+/// one subsection and both cars across (liveness once the loss stops), whatever mix of V2V and
+/// SD decided. Returns (runs, collisions, liveness violations, runs that ended in V2V for both).
+pub fn physical(horizon: u32, max_failures: u16) -> (u64, usize, usize, u64) {
+    use crate::radio::{Burst, ChannelConfig};
+    use crate::scenario::{CarConfig, ParamsOverride, Scenario};
+    let bits = 2 * horizon;
+    let mut totals = (0u64, 0usize, 0usize, 0u64);
+    for pat in 0..(1u64 << bits) {
+        let mut bursts = Vec::new();
+        for slot in 0..horizon {
+            for car in 0..2u32 {
+                if pat & (1 << (2 * slot + car)) != 0 {
+                    bursts.push(Burst {
+                        car: car + 1,
+                        first_slot: slot + 1,
+                        len: 1,
+                        from: None,
+                    });
+                }
+            }
+        }
+        let s = Scenario {
+            name: format!("physical-{pat}"),
+            description: String::new(),
+            seed: pat,
+            max_slots: 1200,
+            params: ParamsOverride {
+                max_failures: Some(max_failures),
+                ..Default::default()
+            },
+            sensors: Default::default(),
+            channel: ChannelConfig::Bursts { bursts },
+            cars: vec![
+                CarConfig {
+                    uid: 1,
+                    clane: 1,
+                    nlane: 3,
+                    distance_m: 140.0,
+                    speed: 12.0,
+                    arrival_slot: 1,
+                },
+                CarConfig {
+                    uid: 2,
+                    clane: 2,
+                    nlane: 4,
+                    distance_m: 150.0,
+                    speed: 12.0,
+                    arrival_slot: 1,
+                },
+            ],
+        };
+        let Ok((r, _)) = crate::world::run(&s, false) else {
+            totals.2 += 2;
+            continue;
+        };
+        totals.0 += 1;
+        totals.1 += r.collisions;
+        totals.2 += r.liveness_violations;
+        totals.3 += u64::from(r.cars.iter().all(|c| !c.t_en_all.is_empty()));
+    }
+    totals
+}

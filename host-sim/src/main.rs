@@ -103,6 +103,9 @@ enum Cmd {
         /// Lossy slots explored with 3 cars (per link: 64 patterns per slot).
         #[arg(long, default_value_t = 6)]
         horizon3: u32,
+        /// Lossy slots of the physical check (4^h simulator runs).
+        #[arg(long, default_value_t = 7)]
+        horizon_physical: u32,
     },
     /// Reproduce the paper's Sec. V: CSVs and SVG figures (Fig. 7, 8, 9a, 9b) in DIR.
     Paper {
@@ -305,6 +308,7 @@ wrote {}",
             max_failures,
             horizon2,
             horizon3,
+            horizon_physical,
         } => {
             use ftic_host_sim::check;
             let mut bad = 0;
@@ -328,6 +332,11 @@ wrote {}",
                     show(worst.flatten())
                 );
             }
+            let (runs, collisions, live, v2v) = check::physical(horizon_physical, max_failures);
+            println!(
+                "physical: 2 cars, every per-receiver loss pattern of slots 1..={horizon_physical} through the simulator: {runs} runs, collisions {collisions}, liveness violations {live}, both cars through MAINCTRL in {v2v}"
+            );
+            bad += (collisions + live) as u64;
             println!("violations {bad}");
             Ok(if bad == 0 {
                 ExitCode::SUCCESS

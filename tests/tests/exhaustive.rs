@@ -39,3 +39,11 @@ fn single_bursts_from_the_first_slot_follow_the_paper_and_later_ones_are_no_wors
     assert_eq!(check::single_burst_t_en(1, 3, f_max), None);
     assert_eq!(check::single_burst_t_en(1, 4, f_max), None);
 }
+
+#[test]
+fn every_loss_pattern_of_the_first_slots_crosses_safely_in_the_simulator() {
+    // 4^4 = 256 full-simulator runs: every per-receiver loss pattern of slots 1..=4
+    let (runs, collisions, liveness, _) = check::physical(4, 3);
+    assert_eq!(runs, 256);
+    assert_eq!((collisions, liveness), (0, 0));
+}
