@@ -135,6 +135,8 @@ pub enum Event {
     Overshoot,
     /// A received frame was malformed.
     Decode(MessageError),
+    /// The own frame could not be encoded (it is not sent).
+    Encode(MessageError),
     /// A received frame carried the car's own UID.
     OwnEcho,
     /// A received message was not used.
@@ -408,7 +410,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         let own = match MsgEnter::new(self.uid, self.route, self.own_mti()) {
             Ok(m) => m,
             Err(e) => {
-                out.push(Event::Decode(e));
+                out.push(Event::Encode(e));
                 return false;
             }
         };
@@ -441,10 +443,12 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         };
         let agreement = Agreement::new(round.members(), self.params.tau_th_s);
         // keep confirming the agreed set for F + 1 slots (docs/PROTOCOL.md, "ACK linger")
-        self.linger = Some((
-            MsgAck::new(self.uid, round.held()),
-            slot.saturating_add(u32::from(self.params.max_failures) + 1),
-        ));
+        self.linger = self.params.ack_linger.then(|| {
+            (
+                MsgAck::new(self.uid, round.held()),
+                slot.saturating_add(u32::from(self.params.max_failures) + 1),
+            )
+        });
         let Some(d) = agreement.decision(self.uid) else {
             self.fall_back(FallbackReason::Failures, out);
             return;
@@ -778,7 +782,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             };
             match Frame::new(self.uid, enter, ack).encode_vec() {
                 Ok(bytes) => out.tx = Some(bytes),
-                Err(e) => out.push(Event::Decode(e)),
+                Err(e) => out.push(Event::Encode(e)),
             }
         } else if let Some((ack, until)) = self.linger {
             if slot <= until
@@ -786,7 +790,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             {
                 match Frame::new(self.uid, None, Some(ack)).encode_vec() {
                     Ok(bytes) => out.tx = Some(bytes),
-                    Err(e) => out.push(Event::Decode(e)),
+                    Err(e) => out.push(Event::Encode(e)),
                 }
             } else {
                 self.linger = None;

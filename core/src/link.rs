@@ -135,11 +135,7 @@ mod tests {
         assert_eq!(got.last(), Some(&LinkEvent::Frame(frame(7))));
         assert!(got.contains(&LinkEvent::Oversize), "{got:?}");
         assert!(
-            got.iter()
-                .filter(|e| matches!(e, LinkEvent::Corrupt(_)))
-                .count()
-                >= 1
-                || bad == good,
+            got.iter().any(|e| matches!(e, LinkEvent::Corrupt(_))),
             "{got:?}"
         );
         // a valid COBS chunk that is not a valid frame (wrong version)

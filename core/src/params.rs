@@ -49,6 +49,9 @@ pub struct Params {
     pub stop_gap_m: f32,
     /// Largest look-ahead `t_j` in slots (caps `⌈R/(vT)⌉` for a slow car).
     pub tj_max_slots: u32,
+    /// Keep sending the `MSGACK` for `F + 1` slots after MAINCTRL (ours, docs/PROTOCOL.md §2.2);
+    /// `false` is Alg. 2a exactly as the paper writes it.
+    pub ack_linger: bool,
 }
 
 impl Default for Params {
@@ -73,6 +76,7 @@ impl Default for Params {
             exit_margin_slots: 30,
             stop_gap_m: 0.5,
             tj_max_slots: 3000,
+            ack_linger: true,
         }
     }
 }

@@ -42,6 +42,8 @@ pub struct CheckCase {
     pub routes: Vec<Route>,
     /// `F`.
     pub max_failures: u16,
+    /// [`Params::ack_linger`].
+    pub ack_linger: bool,
     /// Last slot in which losses are explored.
     pub horizon: u32,
     /// Loss enumeration.
@@ -152,7 +154,10 @@ fn position(i: usize, slot: u32) -> f32 {
     -(140.0 + 10.0 * i as f32) + 12.0 * 0.1 * slot as f32
 }
 
-pub(crate) fn frame_for<const N: usize>(
+/// Exact sensors for car `i` of `cars` in `slot`: car `j` is `140 + 10 j` m out at 12 m/s, every
+/// other car detected with its current light. The harness of the exhaustive check, the Monte
+/// Carlo and the workspace tests.
+pub fn frame_for<const N: usize>(
     i: usize,
     slot: u32,
     cars: &[Controller<N>],
@@ -183,6 +188,7 @@ pub fn check(case: &CheckCase) -> CheckReport {
     let n = case.routes.len();
     let params = Params {
         max_failures: case.max_failures,
+        ack_linger: case.ack_linger,
         ..Params::default()
     };
     let f = u32::from(case.max_failures);
@@ -369,13 +375,14 @@ pub fn check(case: &CheckCase) -> CheckReport {
 
 /// The worst `t_EN` of a single burst of `len` lost slots at one car (the other loses nothing)
 /// starting in slot `start`, two cars on crossing routes; `None` if the cars fall back.
-pub fn single_burst_t_en(start: u32, len: u32, max_failures: u16) -> Option<u32> {
+pub fn single_burst_t_en(start: u32, len: u32, max_failures: u16, ack_linger: bool) -> Option<u32> {
     let routes = [
         Route::from_lane_numbers(1, 3).ok()?,
         Route::from_lane_numbers(2, 4).ok()?,
     ];
     let params = Params {
         max_failures,
+        ack_linger,
         ..Params::default()
     };
     let mut cars: Vec<Controller<4>> = routes
@@ -424,7 +431,12 @@ pub fn single_burst_t_en(start: u32, len: u32, max_failures: u16) -> Option<u32>
 }
 
 /// The standard set of cases: 2 and 3 cars, conflicting and not, per receiver and per link.
-pub fn standard_cases(max_failures: u16, horizon2: u32, horizon3: u32) -> Vec<CheckCase> {
+pub fn standard_cases(
+    max_failures: u16,
+    ack_linger: bool,
+    horizon2: u32,
+    horizon3: u32,
+) -> Vec<CheckCase> {
     let r = |c, n| {
         Route::from_lane_numbers(c, n).unwrap_or(Route::with_turn(
             ftic_core::Arm::A1,
@@ -435,6 +447,7 @@ pub fn standard_cases(max_failures: u16, horizon2: u32, horizon3: u32) -> Vec<Ch
         name: name.into(),
         routes,
         max_failures,
+        ack_linger,
         horizon,
         loss,
     };
@@ -477,9 +490,9 @@ pub fn standard_cases(max_failures: u16, horizon2: u32, horizon3: u32) -> Vec<Ch
 /// simulator with noisy sensors), then a perfect channel. Every run must end with no two cars in
 /// one subsection and both cars across (liveness once the loss stops), whatever mix of V2V and
 /// SD decided. Returns (runs, collisions, liveness violations, runs that ended in V2V for both).
-pub fn physical(horizon: u32, max_failures: u16) -> (u64, usize, usize, u64) {
-    use crate::radio::{Burst, ChannelConfig};
-    use crate::scenario::{CarConfig, ParamsOverride, Scenario};
+pub fn physical(horizon: u32, max_failures: u16, ack_linger: bool) -> (u64, usize, usize, u64) {
+    use crate::radio::Burst;
+    use crate::scenario::Scenario;
     let bits = 2 * horizon;
     let mut totals = (0u64, 0usize, 0usize, 0u64);
     for pat in 0..(1u64 << bits) {
@@ -496,36 +509,12 @@ pub fn physical(horizon: u32, max_failures: u16) -> (u64, usize, usize, u64) {
                 }
             }
         }
-        let s = Scenario {
-            name: format!("physical-{pat}"),
-            description: String::new(),
+        let mut s = Scenario {
             seed: pat,
             max_slots: 1200,
-            params: ParamsOverride {
-                max_failures: Some(max_failures),
-                ..Default::default()
-            },
-            sensors: Default::default(),
-            channel: ChannelConfig::Bursts { bursts },
-            cars: vec![
-                CarConfig {
-                    uid: 1,
-                    clane: 1,
-                    nlane: 3,
-                    distance_m: 140.0,
-                    speed: 12.0,
-                    arrival_slot: 1,
-                },
-                CarConfig {
-                    uid: 2,
-                    clane: 2,
-                    nlane: 4,
-                    distance_m: 150.0,
-                    speed: 12.0,
-                    arrival_slot: 1,
-                },
-            ],
+            ..Scenario::two_cars(&format!("physical-{pat}"), bursts, max_failures)
         };
+        s.params.ack_linger = Some(ack_linger);
         let Ok((r, _)) = crate::world::run(&s, false) else {
             totals.2 += 2;
             continue;

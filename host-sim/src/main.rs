@@ -106,6 +106,9 @@ enum Cmd {
         /// Lossy slots of the physical check (4^h simulator runs).
         #[arg(long, default_value_t = 7)]
         horizon_physical: u32,
+        /// Alg. 2a exactly as the paper writes it: no ACK linger after MAINCTRL.
+        #[arg(long)]
+        no_linger: bool,
     },
     /// Reproduce the paper's Sec. V: CSVs and SVG figures (Fig. 7, 8, 9a, 9b) in DIR.
     Paper {
@@ -201,6 +204,22 @@ fn summary(r: &RunReport) -> String {
     out
 }
 
+/// Writes a sweep's CSV, prints its summary; exit 2 on any collision or liveness violation.
+fn write_sweep(
+    out: &std::path::Path,
+    rows: &[ftic_host_sim::sweep::Row],
+) -> Result<ExitCode, String> {
+    use ftic_host_sim::sweep;
+    sweep::write_csv(out, rows)?;
+    let s = sweep::summarize(rows);
+    println!("{s}\nwrote {}", out.display());
+    Ok(if s.collisions == 0 && s.liveness_violations == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(2)
+    })
+}
+
 fn real_main() -> Result<ExitCode, String> {
     let cli = Cli::parse();
     match cli.cmd {
@@ -274,45 +293,25 @@ fn real_main() -> Result<ExitCode, String> {
             use ftic_host_sim::sweep;
             let kind = traffic.map_or(sweep::Kind::Rounds, sweep::Kind::Traffic);
             let rows = sweep::sweep(kind, first_seed, runs, shard, !quiet);
-            sweep::write_csv(&out, &rows)?;
-            let s = sweep::summarize(&rows);
-            println!(
-                "{s}
-wrote {}",
-                out.display()
-            );
-            Ok(if s.collisions == 0 && s.liveness_violations == 0 {
-                ExitCode::SUCCESS
-            } else {
-                ExitCode::from(2)
-            })
+            write_sweep(&out, &rows)
         }
         Cmd::Merge { inputs, out } => {
             use ftic_host_sim::sweep;
             let paths: Vec<&std::path::Path> = inputs.iter().map(|p| p.as_path()).collect();
             let rows = sweep::merge(&paths)?;
-            sweep::write_csv(&out, &rows)?;
-            let s = sweep::summarize(&rows);
-            println!(
-                "{s}
-wrote {}",
-                out.display()
-            );
-            Ok(if s.collisions == 0 && s.liveness_violations == 0 {
-                ExitCode::SUCCESS
-            } else {
-                ExitCode::from(2)
-            })
+            write_sweep(&out, &rows)
         }
         Cmd::Check {
             max_failures,
             horizon2,
             horizon3,
             horizon_physical,
+            no_linger,
         } => {
+            let linger = !no_linger;
             use ftic_host_sim::check;
             let mut bad = 0;
-            for case in check::standard_cases(max_failures, horizon2, horizon3) {
+            for case in check::standard_cases(max_failures, linger, horizon2, horizon3) {
                 let r = check::check(&case);
                 println!("{r}");
                 bad += r.violation_count;
@@ -321,9 +320,9 @@ wrote {}",
                 "single burst at one car (F = {max_failures}), worst t_EN over start slots 1..=8:"
             );
             for len in 0..=u32::from(max_failures) + 2 {
-                let from1 = check::single_burst_t_en(1, len, max_failures);
+                let from1 = check::single_burst_t_en(1, len, max_failures, linger);
                 let worst = (1..=8)
-                    .map(|s| check::single_burst_t_en(s, len, max_failures))
+                    .map(|s| check::single_burst_t_en(s, len, max_failures, linger))
                     .max_by_key(|t| t.unwrap_or(u32::MAX));
                 let show = |t: Option<u32>| t.map_or("SD".to_string(), |t| t.to_string());
                 println!(
@@ -332,7 +331,8 @@ wrote {}",
                     show(worst.flatten())
                 );
             }
-            let (runs, collisions, live, v2v) = check::physical(horizon_physical, max_failures);
+            let (runs, collisions, live, v2v) =
+                check::physical(horizon_physical, max_failures, linger);
             println!(
                 "physical: 2 cars, every per-receiver loss pattern of slots 1..={horizon_physical} through the simulator: {runs} runs, collisions {collisions}, liveness violations {live}, both cars through MAINCTRL in {v2v}"
             );

@@ -138,6 +138,18 @@ fn lambda_of(env: Option<Env>, lambda: Option<f64>) -> f64 {
 }
 
 impl ChannelConfig {
+    /// The `model` name as written in scenario files.
+    pub fn model_name(&self) -> &'static str {
+        match self {
+            ChannelConfig::Perfect => "perfect",
+            ChannelConfig::Bursts { .. } => "bursts",
+            ChannelConfig::Independent { .. } => "independent",
+            ChannelConfig::Correlated { .. } => "correlated",
+            ChannelConfig::GilbertElliott { .. } => "gilbert-elliott",
+            ChannelConfig::Table { .. } => "table",
+        }
+    }
+
     /// Validates against the scenario's UIDs.
     pub fn validate(&self, uids: &BTreeSet<u32>) -> Result<(), ScenarioError> {
         let check_bursts = |bursts: &[Burst]| -> Result<(), ScenarioError> {

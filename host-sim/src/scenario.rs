@@ -68,6 +68,8 @@ pub struct ParamsOverride {
     pub sense_margin_m: Option<f32>,
     /// EXIT wait margin in slots.
     pub exit_margin_slots: Option<u16>,
+    /// The ACK linger after MAINCTRL (`false`: Alg. 2a as the paper writes it).
+    pub ack_linger: Option<bool>,
 }
 
 impl ParamsOverride {
@@ -90,7 +92,8 @@ impl ParamsOverride {
             lane_width_m,
             car_length_m,
             sense_margin_m,
-            exit_margin_slots
+            exit_margin_slots,
+            ack_linger
         );
         p.sigma_pos_m = sensors.sigma_pos_m.max(1e-3) as f32;
         p.sigma_vel = sensors.sigma_vel.max(1e-3) as f32;
@@ -243,6 +246,33 @@ impl Scenario {
         self.params.apply(&self.sensors)
     }
 
+    /// The two-car case of the paper's Fig. 6b–6d: crossing straight routes (`H1R→H3L`,
+    /// `H2R→H4L`), 140 m and 150 m out at 12 m/s, both switching to V2V in slot 1, the given
+    /// receive-omission bursts, `F = max_failures`.
+    pub fn two_cars(name: &str, bursts: Vec<Burst>, max_failures: u16) -> Scenario {
+        let car = |uid, clane, nlane, distance_m| CarConfig {
+            uid,
+            clane,
+            nlane,
+            distance_m,
+            speed: 12.0,
+            arrival_slot: 1,
+        };
+        Scenario {
+            name: name.into(),
+            description: String::new(),
+            seed: 1,
+            max_slots: 600,
+            params: ParamsOverride {
+                max_failures: Some(max_failures),
+                ..Default::default()
+            },
+            sensors: SensorConfig::default(),
+            channel: ChannelConfig::Bursts { bursts },
+            cars: vec![car(1, 1, 3, 140.0), car(2, 2, 4, 150.0)],
+        }
+    }
+
     /// Names of the built-in scenarios.
     pub const BUILTINS: [&'static str; 6] = [
         "fig6a",
@@ -264,17 +294,8 @@ impl Scenario {
             arrival_slot,
         };
         let two = |name: &str, desc: &str, bursts: Vec<Burst>| Scenario {
-            name: name.into(),
             description: desc.into(),
-            seed: 1,
-            max_slots: 600,
-            params: ParamsOverride {
-                max_failures: Some(10),
-                ..Default::default()
-            },
-            sensors: SensorConfig::default(),
-            channel: ChannelConfig::Bursts { bursts },
-            cars: vec![car(1, 1, 3, 140.0, 1), car(2, 2, 4, 150.0, 1)],
+            ..Scenario::two_cars(name, bursts, 10)
         };
         let burst = |car, first_slot, len| Burst {
             car,

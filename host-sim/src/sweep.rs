@@ -52,15 +52,6 @@ pub struct Row {
     pub slots: u32,
 }
 
-fn channel_name(s: &Scenario) -> String {
-    let t = toml::to_string(&s.channel).unwrap_or_default();
-    t.lines()
-        .find_map(|l| l.strip_prefix("model = "))
-        .unwrap_or("perfect")
-        .trim_matches('"')
-        .to_string()
-}
-
 /// The scenario a sweep runs for `seed`.
 pub fn scenario(kind: Kind, seed: u64) -> Scenario {
     match kind {
@@ -86,7 +77,7 @@ fn row(s: &Scenario, r: &RunReport) -> Row {
     Row {
         seed: s.seed,
         cars: s.cars.len(),
-        channel: channel_name(s),
+        channel: s.channel.model_name().to_string(),
         max_failures: s.params().max_failures,
         collisions: r.collisions,
         rear_end: r.rear_end,

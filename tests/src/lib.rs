@@ -3,8 +3,8 @@
 
 use ftic_core::controller::{Event, FallbackReason};
 use ftic_core::mainctrl::Agreement;
-use ftic_host_sim::radio::{Burst, ChannelConfig};
-use ftic_host_sim::scenario::{CarConfig, ParamsOverride, Scenario};
+use ftic_host_sim::radio::Burst;
+use ftic_host_sim::scenario::Scenario;
 use ftic_host_sim::World;
 
 /// How one car's first ENTER round ended.
@@ -29,47 +29,17 @@ pub struct RoundResult {
 /// Two cars on crossing straight routes, 140 m and 150 m out at 12 m/s, both starting V2V in
 /// slot 1, with one burst of `f.0` lost slots at car 1 and `f.1` at car 2 from slot 1.
 pub fn two_cars(f: (u32, u32), max_failures: u16) -> Scenario {
-    let mut bursts = Vec::new();
-    for (uid, len) in [(1, f.0), (2, f.1)] {
-        if len > 0 {
-            bursts.push(Burst {
-                car: uid,
-                first_slot: 1,
-                len,
-                from: None,
-            });
-        }
-    }
-    Scenario {
-        name: format!("two-cars-{}-{}", f.0, f.1),
-        description: String::new(),
-        seed: 1,
-        max_slots: 600,
-        params: ParamsOverride {
-            max_failures: Some(max_failures),
-            ..Default::default()
-        },
-        sensors: Default::default(),
-        channel: ChannelConfig::Bursts { bursts },
-        cars: vec![
-            CarConfig {
-                uid: 1,
-                clane: 1,
-                nlane: 3,
-                distance_m: 140.0,
-                speed: 12.0,
-                arrival_slot: 1,
-            },
-            CarConfig {
-                uid: 2,
-                clane: 2,
-                nlane: 4,
-                distance_m: 150.0,
-                speed: 12.0,
-                arrival_slot: 1,
-            },
-        ],
-    }
+    let bursts = [(1, f.0), (2, f.1)]
+        .into_iter()
+        .filter(|&(_, len)| len > 0)
+        .map(|(car, len)| Burst {
+            car,
+            first_slot: 1,
+            len,
+            from: None,
+        })
+        .collect();
+    Scenario::two_cars(&format!("two-cars-{}-{}", f.0, f.1), bursts, max_failures)
 }
 
 /// Runs `s` slot by slot until every car's first round has ended (or `max_slots`).
@@ -157,33 +127,13 @@ impl Harness {
         }
     }
 
-    /// The exact sensor frame parts of car `i` in `slot`.
+    /// The exact sensor frame parts of car `i` in `slot` ([`ftic_host_sim::check::frame_for`]).
     pub fn sensors(
         &self,
         i: usize,
         slot: u32,
     ) -> (ftic_core::OwnMeasurement, Vec<ftic_core::DetectedCar>) {
-        let pos = |j: usize| -(140.0 + 10.0 * j as f32) + 1.2 * slot as f32;
-        let own = ftic_core::OwnMeasurement {
-            position: pos(i),
-            velocity: Some(12.0),
-            acceleration: Some(0.0),
-        };
-        let others = self
-            .cars
-            .iter()
-            .enumerate()
-            .filter(|(j, _)| *j != i)
-            .map(|(j, c)| ftic_core::DetectedCar {
-                track: j as u16,
-                arm: c.route().clane(),
-                distance_m: -pos(j),
-                speed: 12.0,
-                zone: ftic_core::Zone::Approaching,
-                light: c.phase().light(),
-            })
-            .collect();
-        (own, others)
+        ftic_host_sim::check::frame_for(i, slot, &self.cars)
     }
 
     /// Steps every car once. Car `i` receives what the others sent last slot unless
