@@ -184,7 +184,7 @@ impl<'v, const N: usize> Replay<'v, N> {
         };
         let out = self.controller.step(rec.slot, &frame, &rx);
         SlotCheck {
-            tx: out.tx.as_deref() != rec.tx.as_deref(),
+            tx: out.tx_bytes().as_deref() != rec.tx.as_deref(),
             accel: out.accel.to_bits() != rec.accel_bits,
             mode: out.mode != rec.mode,
             phase: out.phase != rec.phase,

@@ -1,6 +1,6 @@
 //! Alg. 2a of the paper (Sec. IV-B): the V2V ENTER algorithm of one car for one round.
 //!
-//! Our reading, which reproduces every worked case of Sec. IV-C (DESIGN.md §2):
+//! Our reading, which reproduces every worked case of Sec. IV-C (`docs/DESIGN.md` §2):
 //!
 //! * **ENTER state** — send `MSGENTER`, plus `MSGACK` once all competitors' `MSGENTER`s are held.
 //! * **ACK state** — send `MSGACK` only.
@@ -15,12 +15,12 @@
 //! In the round's first slot the car only sends (`t = 0, f = 0`, "attempt to send MSGENTER").
 //! `t_EN` counts slots from that first slot to the slot MAINCTRL is initiated, both included.
 //!
-//! Competitors are identified by lane (one competing car per arm, DESIGN.md §3.2). A round may
+//! Competitors are identified by lane (one competing car per arm, `docs/DESIGN.md` §3.2). A round may
 //! grow: an `MSGENTER` from a lane the sensors show a competitor on is added. The held set is
 //! carried in `MSGACK`, so cars that complete always hold the same set (`docs/PROTOCOL.md`).
 
 use crate::geometry::Arm;
-use crate::message::{Frame, LaneSet, MsgAck, MsgEnter};
+use crate::message::{ArmSet, Frame, MsgAck, MsgEnter};
 use core::fmt;
 
 /// The two states of Alg. 2a.
@@ -42,11 +42,11 @@ pub struct Peer {
     /// Its `MSGENTER`, once received.
     pub enter: Option<MsgEnter>,
     /// The held set of the `MSGACK` it sent in the current slot, if one arrived.
-    pub ack: Option<LaneSet>,
+    pub ack: Option<ArmSet>,
 }
 
 /// What became of one received message.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum RxOutcome {
     /// A new `MSGENTER` was stored.
@@ -91,7 +91,7 @@ pub enum Progress {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum RoundError {
-    /// More competitors than the capacity `N` (DESIGN.md §3.2: stay in SD).
+    /// More competitors than the capacity `N` (`docs/DESIGN.md` §3.2: stay in SD).
     TooManyPeers,
 }
 
@@ -114,13 +114,13 @@ pub struct EnterRound<const N: usize> {
     peers: heapless::Vec<Peer, N>,
     state: RoundState,
     failures: u16,
-    sent_ack: Option<LaneSet>,
+    sent_ack: Option<ArmSet>,
     start_slot: u32,
 }
 
 impl<const N: usize> EnterRound<N> {
     /// Starts a round in `slot` with the car's own (fixed) `MSGENTER` and the competitor lanes.
-    pub fn new(own: MsgEnter, competitors: LaneSet, slot: u32) -> Result<Self, RoundError> {
+    pub fn new(own: MsgEnter, competitors: ArmSet, slot: u32) -> Result<Self, RoundError> {
         let mut r = EnterRound {
             own,
             peers: heapless::Vec::new(),
@@ -164,7 +164,7 @@ impl<const N: usize> EnterRound<N> {
     }
 
     /// The held set carried by the `MSGACK` of the last frame sent, if it carried one.
-    pub fn sent_ack(&self) -> Option<LaneSet> {
+    pub fn sent_ack(&self) -> Option<ArmSet> {
         self.sent_ack
     }
 
@@ -174,18 +174,18 @@ impl<const N: usize> EnterRound<N> {
     }
 
     /// Lanes whose `MSGENTER`s are held, the own included.
-    pub fn held(&self) -> LaneSet {
+    pub fn held(&self) -> ArmSet {
         self.peers
             .iter()
             .filter(|p| p.enter.is_some())
-            .fold(LaneSet::single(self.own.clane), |s, p| s.with(p.arm))
+            .fold(ArmSet::single(self.own.clane), |s, p| s.with(p.arm))
     }
 
     /// Lanes of the round, the own included.
-    pub fn lanes(&self) -> LaneSet {
+    pub fn lanes(&self) -> ArmSet {
         self.peers
             .iter()
-            .fold(LaneSet::single(self.own.clane), |s, p| s.with(p.arm))
+            .fold(ArmSet::single(self.own.clane), |s, p| s.with(p.arm))
     }
 
     /// True if every competitor's `MSGENTER` is held.
@@ -196,6 +196,32 @@ impl<const N: usize> EnterRound<N> {
     /// Every held `MSGENTER`, the own first.
     pub fn members(&self) -> impl Iterator<Item = MsgEnter> + '_ {
         core::iter::once(self.own).chain(self.peers.iter().filter_map(|p| p.enter))
+    }
+
+    /// Feeds the round's state into `h` ([`crate::digest`]): the own `MSGENTER`, every
+    /// competitor's lane and held `MSGENTER`, the ENTER/ACK state, `f`, the last sent held set
+    /// and the first slot. Last slot's `MSGACK`s are left out: [`EnterRound::begin_slot`] clears
+    /// them before anything reads them.
+    pub fn write_digest<H: core::hash::Hasher>(&self, h: &mut H) {
+        self.own.write_digest(h);
+        h.write_usize(self.peers.len());
+        for p in &self.peers {
+            h.write_u8(p.arm.index());
+            match &p.enter {
+                None => h.write_u8(0),
+                Some(e) => {
+                    h.write_u8(1);
+                    e.write_digest(h);
+                }
+            }
+        }
+        h.write_u8(match self.state {
+            RoundState::Enter => 0,
+            RoundState::Ack => 1,
+        });
+        h.write_u16(self.failures);
+        h.write_u8(self.sent_ack.map_or(0x80, |s| s.bits()));
+        h.write_u32(self.start_slot);
     }
 
     /// Clears last slot's `MSGACK`s; call before feeding a slot's frames.
@@ -335,7 +361,7 @@ mod tests {
     fn two_cars_no_failures_complete_in_three_slots() {
         let e1 = enter(1, Arm::A1);
         let e2 = enter(2, Arm::A2);
-        let mut r1: EnterRound<3> = EnterRound::new(e1, LaneSet::single(Arm::A2), 1).unwrap();
+        let mut r1: EnterRound<3> = EnterRound::new(e1, ArmSet::single(Arm::A2), 1).unwrap();
         // slot 1: r1 sends E only
         assert_eq!(r1.transmit(), (Some(e1), None));
         r1.begin_slot();
@@ -344,10 +370,10 @@ mod tests {
         assert_eq!(r1.end_slot(2, 10), Progress::Pending { failure: false });
         let (e, a) = r1.transmit();
         assert!(e.is_none());
-        assert_eq!(a.unwrap().held, LaneSet::single(Arm::A1).with(Arm::A2));
+        assert_eq!(a.unwrap().held, ArmSet::single(Arm::A1).with(Arm::A2));
         r1.begin_slot();
         assert_eq!(
-            r1.on_ack(&MsgAck::new(2, LaneSet::single(Arm::A1).with(Arm::A2))),
+            r1.on_ack(&MsgAck::new(2, ArmSet::single(Arm::A1).with(Arm::A2))),
             RxOutcome::Acked
         );
         assert_eq!(r1.end_slot(3, 10), Progress::Complete { t_en: 3 });
@@ -356,7 +382,7 @@ mod tests {
     #[test]
     fn ack_with_another_held_set_does_not_count() {
         let e1 = enter(1, Arm::A1);
-        let mut r: EnterRound<3> = EnterRound::new(e1, LaneSet::single(Arm::A2), 1).unwrap();
+        let mut r: EnterRound<3> = EnterRound::new(e1, ArmSet::single(Arm::A2), 1).unwrap();
         r.transmit();
         r.begin_slot();
         r.on_enter(&enter(2, Arm::A2), false);
@@ -366,7 +392,7 @@ mod tests {
         // peer 2 claims to hold lanes 1,2,3
         r.on_ack(&MsgAck::new(
             2,
-            LaneSet::single(Arm::A1).with(Arm::A2).with(Arm::A3),
+            ArmSet::single(Arm::A1).with(Arm::A2).with(Arm::A3),
         ));
         assert_eq!(r.end_slot(3, 10), Progress::Pending { failure: true });
         assert_eq!(r.state(), RoundState::Enter);
@@ -375,7 +401,7 @@ mod tests {
     #[test]
     fn rejects_own_lane_conflicts_and_strangers() {
         let mut r: EnterRound<1> =
-            EnterRound::new(enter(1, Arm::A1), LaneSet::single(Arm::A2), 1).unwrap();
+            EnterRound::new(enter(1, Arm::A1), ArmSet::single(Arm::A2), 1).unwrap();
         assert_eq!(r.on_enter(&enter(9, Arm::A1), true), RxOutcome::OwnLane);
         assert_eq!(r.on_enter(&enter(2, Arm::A2), false), RxOutcome::Stored);
         assert_eq!(r.on_enter(&enter(2, Arm::A2), false), RxOutcome::Duplicate);
@@ -389,10 +415,10 @@ mod tests {
         );
         assert_eq!(r.on_enter(&enter(4, Arm::A3), true), RxOutcome::Full);
         assert_eq!(
-            r.on_ack(&MsgAck::new(77, LaneSet::EMPTY)),
+            r.on_ack(&MsgAck::new(77, ArmSet::EMPTY)),
             RxOutcome::UnknownAck
         );
-        let too_many = LaneSet::single(Arm::A2).with(Arm::A3);
+        let too_many = ArmSet::single(Arm::A2).with(Arm::A3);
         assert_eq!(
             EnterRound::<1>::new(enter(1, Arm::A1), too_many, 1),
             Err(RoundError::TooManyPeers)
@@ -402,7 +428,7 @@ mod tests {
     #[test]
     fn silence_falls_back_after_f_plus_one_failures() {
         let mut r: EnterRound<2> =
-            EnterRound::new(enter(1, Arm::A1), LaneSet::single(Arm::A3), 1).unwrap();
+            EnterRound::new(enter(1, Arm::A1), ArmSet::single(Arm::A3), 1).unwrap();
         r.transmit();
         for s in 2..=4 {
             r.begin_slot();

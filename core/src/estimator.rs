@@ -16,7 +16,7 @@ use core::fmt;
 use nalgebra::{Matrix3, RowVector3, Vector3};
 
 /// Why an estimator input was rejected. The state is left unchanged.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum EstimatorError {
     /// A measurement or time step is NaN or infinite.
@@ -82,6 +82,17 @@ pub struct Kalman {
 impl Default for Kalman {
     fn default() -> Self {
         Kalman::new()
+    }
+}
+
+impl Kalman {
+    /// Feeds the whole filter state (mean, covariance, initialized flag) into `h`
+    /// ([`crate::digest`]).
+    pub fn write_digest<H: core::hash::Hasher>(&self, h: &mut H) {
+        h.write_u8(u8::from(self.initialized));
+        for x in self.x.iter().chain(self.p.iter()) {
+            crate::digest::write_f32(h, *x);
+        }
     }
 }
 

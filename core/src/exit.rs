@@ -2,11 +2,12 @@
 //!
 //! The car with priority crosses and, once its position estimate shows it left `S`, switches
 //! back to SD. A car without priority waits for the proceeding cars to exit, then re-competes
-//! with the remaining cars (a new ENTER round). The wait is bounded (DESIGN.md §3.4): if the
+//! with the remaining cars (a new ENTER round). The wait is bounded (`docs/DESIGN.md` §3.4): if the
 //! sensors do not show every proceeding car gone by the deadline, the car returns to SD.
 
-use crate::message::LaneSet;
-use crate::sensor::{DetectedCar, TrackMap, Zone};
+use crate::message::ArmSet;
+use crate::sensor::{DetectedCar, Zone};
+use crate::tracks::TrackMap;
 
 /// What the waiting car should do this slot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -25,7 +26,7 @@ pub enum ExitStatus {
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct ExitWait {
     /// Lanes of the proceeding cars.
-    pub wait_for: LaneSet,
+    pub wait_for: ArmSet,
     /// Last slot to wait in.
     pub deadline_slot: u32,
     /// The sensor tracks of the proceeding cars.
@@ -34,7 +35,7 @@ pub struct ExitWait {
 
 impl ExitWait {
     /// Waits for the cars on `wait_for` until `deadline_slot`.
-    pub fn new(wait_for: LaneSet, deadline_slot: u32, tracks: TrackMap) -> ExitWait {
+    pub fn new(wait_for: ArmSet, deadline_slot: u32, tracks: TrackMap) -> ExitWait {
         ExitWait {
             wait_for,
             deadline_slot,
@@ -73,6 +74,13 @@ impl ExitWait {
         })
     }
 
+    /// Feeds the wait into `h` ([`crate::digest`]).
+    pub fn write_digest<H: core::hash::Hasher>(&self, h: &mut H) {
+        h.write_u8(self.wait_for.bits());
+        h.write_u32(self.deadline_slot);
+        self.tracks.write_digest(h);
+    }
+
     /// Polls the wait in `slot`.
     pub fn poll(&self, slot: u32, others: &[DetectedCar]) -> ExitStatus {
         if self.all_exited(others) {
@@ -94,7 +102,7 @@ mod tests {
     #[test]
     fn released_when_the_priority_car_exits_and_bounded_otherwise() {
         let w = ExitWait::new(
-            LaneSet::single(Arm::A2),
+            ArmSet::single(Arm::A2),
             ExitWait::deadline(10, 2.0, 3.0, 0.1, 5),
             TrackMap::default(),
         );

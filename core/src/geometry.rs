@@ -1,4 +1,4 @@
-//! Intersection geometry (paper Sec. III-A, DESIGN.md §3.6).
+//! Intersection geometry (paper Sec. III-A, `docs/DESIGN.md` §3.6).
 //!
 //! Four arms, right-hand traffic, one incoming lane `H_kR` and one outgoing lane `H_kL` per arm,
 //! and an intersection `S` divided into four subsections `S1..S4`. Arms are numbered
@@ -153,7 +153,7 @@ pub enum Turn {
 }
 
 impl Turn {
-    /// Number of subsections a route with this turn crosses (DESIGN.md §3.6).
+    /// Number of subsections a route with this turn crosses (`docs/DESIGN.md` §3.6).
     pub const fn subsections(self) -> u8 {
         match self {
             Turn::Right => 1,
@@ -164,7 +164,7 @@ impl Turn {
 }
 
 /// Why a `(CLANE, NLANE)` pair is not a route.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum RouteError {
     /// `NLANE = H_kL` for `CLANE = H_kR`: U-turns are excluded by the paper (`NLANE ∈ {..} \ H_jL`).
@@ -417,6 +417,55 @@ const fn conflict_table() -> [[bool; ROUTES]; ROUTES] {
 /// The `const` conflict table: `CONFLICTS[a.index()][b.index()]` is true iff routes `a` and
 /// `b` share a subsection (`COL ≠ ∅`). Computed at compile time from the subsection lists.
 pub const CONFLICTS: [[bool; ROUTES]; ROUTES] = conflict_table();
+
+/// A set of arms (lanes) as a 4-bit mask; bit `k` is arm `k`. Used for competitor sets, rounds and [`crate::message::MsgAck::held`]; the wire carries its mask.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct ArmSet(pub(crate) u8);
+
+impl ArmSet {
+    /// The empty set.
+    pub const EMPTY: ArmSet = ArmSet(0);
+
+    /// The set holding exactly `arm`.
+    pub const fn single(arm: Arm) -> ArmSet {
+        ArmSet(1 << arm.index())
+    }
+
+    /// This set with `arm` added.
+    pub const fn with(self, arm: Arm) -> ArmSet {
+        ArmSet(self.0 | (1 << arm.index()))
+    }
+
+    /// True if `arm` is in the set.
+    pub const fn contains(self, arm: Arm) -> bool {
+        self.0 & (1 << arm.index()) != 0
+    }
+
+    /// The raw mask.
+    pub const fn bits(self) -> u8 {
+        self.0
+    }
+
+    /// A set from a raw mask; `None` if bits above the four arms are set.
+    pub const fn from_bits(bits: u8) -> Option<ArmSet> {
+        if bits & !0b1111 != 0 {
+            None
+        } else {
+            Some(ArmSet(bits))
+        }
+    }
+
+    /// Number of arms in the set.
+    pub const fn len(self) -> u32 {
+        self.0.count_ones()
+    }
+
+    /// True if the set is empty.
+    pub const fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+}
 
 #[cfg(test)]
 mod tests {

@@ -52,10 +52,14 @@
 
 pub mod conformance;
 pub mod controller;
+pub mod digest;
 pub mod enter;
 pub mod estimator;
 pub mod exit;
+#[cfg(any(test, feature = "fixtures"))]
+pub mod fixture;
 pub mod geometry;
+pub mod guard;
 pub mod kinematics;
 pub mod link;
 pub mod mainctrl;
@@ -63,9 +67,10 @@ pub mod message;
 pub mod params;
 pub mod sd;
 pub mod sensor;
+pub mod tracks;
 
 pub use controller::{Controller, ControllerError, Event, Mode, Phase, SlotOutput};
-pub use geometry::{Arm, Route, RouteError, Subsection, SubsectionSet};
+pub use geometry::{Arm, ArmSet, Route, RouteError, Subsection, SubsectionSet};
 pub use message::{Frame, MessageError, MsgAck, MsgEnter, MsgType, MAX_FRAME};
 pub use params::{Params, ParamsError};
 pub use sensor::{DetectedCar, FrontObstacle, Light, OwnMeasurement, SensorFrame, Zone};

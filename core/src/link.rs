@@ -1,20 +1,21 @@
-//! Framing for a serial radio modem: each frame's postcard bytes are COBS-encoded (postcard's
-//! own COBS flavour) and terminated by `0x00`; on receive, postcard's `CobsAccumulator` collects
-//! bytes from any number of partial reads and yields whole frames. Corrupt input and oversize
-//! frames are dropped with a typed error and the stream resynchronizes at the next `0x00`.
+//! Framing for a serial radio modem: each frame's postcard bytes are COBS-encoded (the `cobs`
+//! crate, the same encoding as postcard's COBS flavour) and terminated by `0x00`; on receive,
+//! [`LinkRx`] collects bytes from any number of partial reads and yields each frame's postcard
+//! bytes, checked but not re-encoded. Corrupt input and oversize frames are dropped with a typed
+//! error and the stream resynchronizes at the next `0x00`.
 
 use crate::message::{Frame, MessageError, MAX_FRAME};
-use postcard::accumulator::{CobsAccumulator, FeedResult};
 
 /// Largest COBS-encoded frame on the serial line, terminator included.
 pub const MAX_WIRE: usize = MAX_FRAME + MAX_FRAME / 254 + 2;
 
 /// What the receiver made of the bytes fed so far.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum LinkEvent {
-    /// A whole, valid frame.
-    Frame(Frame),
+    /// A whole frame: its postcard bytes, passed through as received (they decode and validate
+    /// as a [`Frame`]; the controller decodes them again like any radio input).
+    Frame(heapless::Vec<u8, MAX_FRAME>),
     /// A frame longer than the buffer was skipped up to its terminator.
     Oversize,
     /// A terminated chunk that was not a valid frame.
@@ -29,9 +30,23 @@ pub fn encode(frame: &Frame, buf: &mut [u8]) -> Result<usize, MessageError> {
         .map_err(|_| MessageError::BufferTooSmall)
 }
 
+/// Encodes already-encoded postcard frame `bytes` for the serial line into `buf` (COBS +
+/// `0x00`), after checking that they are a valid frame; nothing is decoded and re-encoded.
+pub fn encode_bytes(bytes: &[u8], buf: &mut [u8]) -> Result<usize, MessageError> {
+    Frame::decode(bytes)?;
+    if buf.len() < cobs::max_encoding_length(bytes.len()) + 1 {
+        return Err(MessageError::BufferTooSmall);
+    }
+    let n = cobs::try_encode(bytes, buf).map_err(|_| MessageError::BufferTooSmall)?;
+    let end = buf.get_mut(n).ok_or(MessageError::BufferTooSmall)?;
+    *end = 0;
+    Ok(n + 1)
+}
+
 /// The receiving half: feed it bytes as they arrive.
 pub struct LinkRx {
-    acc: CobsAccumulator<MAX_WIRE>,
+    buf: heapless::Vec<u8, MAX_WIRE>,
+    overflow: bool,
 }
 
 impl Default for LinkRx {
@@ -44,31 +59,42 @@ impl LinkRx {
     /// An empty receiver.
     pub const fn new() -> LinkRx {
         LinkRx {
-            acc: CobsAccumulator::new(),
+            buf: heapless::Vec::new(),
+            overflow: false,
         }
     }
 
     /// Feeds `bytes`; calls `on` for every frame or error found. Never panics.
-    pub fn feed(&mut self, mut bytes: &[u8], mut on: impl FnMut(LinkEvent)) {
-        while !bytes.is_empty() {
-            bytes = match self.acc.feed_ref::<Frame>(bytes) {
-                FeedResult::Consumed => break,
-                FeedResult::OverFull(rest) => {
-                    on(LinkEvent::Oversize);
-                    rest
+    pub fn feed(&mut self, bytes: &[u8], mut on: impl FnMut(LinkEvent)) {
+        for &b in bytes {
+            if b != 0 {
+                if self.buf.push(b).is_err() {
+                    self.overflow = true;
                 }
-                FeedResult::DeserError(rest) => {
-                    on(LinkEvent::Corrupt(MessageError::Malformed));
-                    rest
-                }
-                FeedResult::Success { data, remaining } => {
-                    match data.validate() {
-                        Ok(()) => on(LinkEvent::Frame(data)),
-                        Err(e) => on(LinkEvent::Corrupt(e)),
-                    }
-                    remaining
-                }
-            };
+                continue;
+            }
+            if self.overflow {
+                on(LinkEvent::Oversize);
+            } else {
+                on(self.chunk());
+            }
+            self.buf.clear();
+            self.overflow = false;
+        }
+    }
+
+    /// The terminated chunk in the buffer, COBS-decoded in place and validated.
+    fn chunk(&mut self) -> LinkEvent {
+        let Ok(n) = cobs::decode_in_place(&mut self.buf) else {
+            return LinkEvent::Corrupt(MessageError::Malformed);
+        };
+        let bytes = self.buf.get(..n).unwrap_or(&[]);
+        match Frame::decode(bytes) {
+            Ok(_) => match heapless::Vec::from_slice(bytes) {
+                Ok(v) => LinkEvent::Frame(v),
+                Err(_) => LinkEvent::Oversize,
+            },
+            Err(e) => LinkEvent::Corrupt(e),
         }
     }
 }
@@ -77,13 +103,13 @@ impl LinkRx {
 mod tests {
     use super::*;
     use crate::geometry::{Arm, Route, Turn};
-    use crate::message::{LaneSet, MsgAck, MsgEnter};
+    use crate::message::{ArmSet, MsgAck, MsgEnter};
 
     fn frame(uid: u32) -> Frame {
         Frame::new(
             uid,
             Some(MsgEnter::new(uid, Route::with_turn(Arm::A1, Turn::Left), 4.5).unwrap()),
-            Some(MsgAck::new(uid, LaneSet::single(Arm::A1))),
+            Some(MsgAck::new(uid, ArmSet::single(Arm::A1))),
         )
     }
 
@@ -99,6 +125,10 @@ mod tests {
         for uid in [1, 300, u32::MAX] {
             let mut buf = [0u8; MAX_WIRE];
             let n = encode(&frame(uid), &mut buf).unwrap();
+            let mut again = [0u8; MAX_WIRE];
+            let bytes = frame(uid).encode_vec().unwrap();
+            assert_eq!(encode_bytes(&bytes, &mut again), Ok(n));
+            assert_eq!(again[..n], buf[..n]);
             assert_eq!(buf[n - 1], 0);
             assert!(buf[..n - 1].iter().all(|&b| b != 0));
             wire.extend_from_slice(&buf[..n]);
@@ -111,7 +141,7 @@ mod tests {
             }
             assert_eq!(
                 got,
-                [1, 300, u32::MAX].map(|u| LinkEvent::Frame(frame(u))),
+                [1, 300, u32::MAX].map(|u| LinkEvent::Frame(frame(u).encode_vec().unwrap())),
                 "chunk {chunk}"
             );
         }
@@ -132,7 +162,10 @@ mod tests {
         wire.extend_from_slice(good);
         let mut rx = LinkRx::new();
         let got = collect(&mut rx, &wire);
-        assert_eq!(got.last(), Some(&LinkEvent::Frame(frame(7))));
+        assert_eq!(
+            got.last(),
+            Some(&LinkEvent::Frame(frame(7).encode_vec().unwrap()))
+        );
         assert!(got.contains(&LinkEvent::Oversize), "{got:?}");
         assert!(
             got.iter().any(|e| matches!(e, LinkEvent::Corrupt(_))),

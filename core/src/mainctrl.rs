@@ -13,7 +13,7 @@
 //! (`docs/PROTOCOL.md`).
 
 use crate::geometry::Arm;
-use crate::message::{LaneSet, MsgEnter};
+use crate::message::{ArmSet, MsgEnter};
 use core::cmp::Ordering;
 
 /// Largest round: one car per arm.
@@ -38,9 +38,9 @@ pub struct Decision {
     /// True: proceed with `a_PR`; false: slow down and wait for the proceeding cars to exit.
     pub proceed: bool,
     /// Lanes of the cars that proceed (what a waiting car waits for).
-    pub proceeding: LaneSet,
+    pub proceeding: ArmSet,
     /// Lanes of the whole round.
-    pub members: LaneSet,
+    pub members: ArmSet,
     /// Largest `τ_MTI` among the proceeding cars, seconds.
     pub max_proceeding_tau: f32,
 }
@@ -88,8 +88,8 @@ impl Agreement {
     /// The decision of the car with UID `uid`, if it is a member.
     pub fn decision(&self, uid: u32) -> Option<Decision> {
         let rank = self.order.iter().position(|m| m.uid == uid)?;
-        let mut proceeding = LaneSet::EMPTY;
-        let mut members = LaneSet::EMPTY;
+        let mut proceeding = ArmSet::EMPTY;
+        let mut members = ArmSet::EMPTY;
         let mut max_tau = 0.0f32;
         for (k, m) in self.order.iter().enumerate() {
             members = members.with(m.clane);
@@ -189,7 +189,7 @@ mod tests {
             "paper's rule: |4 - 1| > 2 would proceed"
         );
         let d = a.decision(3).unwrap();
-        assert_eq!(d.proceeding, LaneSet::single(Arm::A1));
+        assert_eq!(d.proceeding, ArmSet::single(Arm::A1));
         assert_eq!(d.members.len(), 3);
     }
 

@@ -24,6 +24,7 @@
 //!
 //! Decoding never panics: every malformed input maps to a [`MessageError`].
 
+pub use crate::geometry::ArmSet;
 use crate::geometry::{Arm, Route, RouteError};
 use core::fmt;
 use serde::{Deserialize, Serialize};
@@ -60,55 +61,6 @@ pub enum MsgType {
     Ack,
 }
 
-/// A set of arms (lanes) as a 4-bit mask; bit `k` is arm `k`. Used in [`MsgAck::held`].
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub struct LaneSet(u8);
-
-impl LaneSet {
-    /// The empty set.
-    pub const EMPTY: LaneSet = LaneSet(0);
-
-    /// The set holding exactly `arm`.
-    pub const fn single(arm: Arm) -> LaneSet {
-        LaneSet(1 << arm.index())
-    }
-
-    /// This set with `arm` added.
-    pub const fn with(self, arm: Arm) -> LaneSet {
-        LaneSet(self.0 | (1 << arm.index()))
-    }
-
-    /// True if `arm` is in the set.
-    pub const fn contains(self, arm: Arm) -> bool {
-        self.0 & (1 << arm.index()) != 0
-    }
-
-    /// The raw mask.
-    pub const fn bits(self) -> u8 {
-        self.0
-    }
-
-    /// A set from a raw mask; `None` if bits above the four arms are set.
-    pub const fn from_bits(bits: u8) -> Option<LaneSet> {
-        if bits & !0b1111 != 0 {
-            None
-        } else {
-            Some(LaneSet(bits))
-        }
-    }
-
-    /// Number of arms in the set.
-    pub const fn len(self) -> u32 {
-        self.0.count_ones()
-    }
-
-    /// True if the set is empty.
-    pub const fn is_empty(self) -> bool {
-        self.0 == 0
-    }
-}
-
 /// `MSGENTER_j = {UID_j, MSGTYPE_j, CLANE_j, NLANE_j, τ_MTI,j}` (paper Sec. III-B).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -137,6 +89,15 @@ impl MsgEnter {
         };
         m.validate()?;
         Ok(m)
+    }
+
+    /// Feeds every field into `h` ([`crate::digest`]).
+    pub fn write_digest<H: core::hash::Hasher>(&self, h: &mut H) {
+        h.write_u32(self.uid);
+        h.write_u8(self.msg_type as u8);
+        h.write_u8(self.clane.index());
+        h.write_u8(self.nlane.index());
+        crate::digest::write_f32(h, self.tau_mti);
     }
 
     /// The route `(CLANE, NLANE)`.
@@ -169,17 +130,24 @@ pub struct MsgAck {
     /// Always [`MsgType::Ack`]; anything else is rejected on decode.
     pub msg_type: MsgType,
     /// Lanes (including the sender's own) whose `MSGENTER`s the sender holds.
-    pub held: LaneSet,
+    pub held: ArmSet,
 }
 
 impl MsgAck {
     /// A well-formed `MSGACK`.
-    pub fn new(uid: u32, held: LaneSet) -> MsgAck {
+    pub fn new(uid: u32, held: ArmSet) -> MsgAck {
         MsgAck {
             uid,
             msg_type: MsgType::Ack,
             held,
         }
+    }
+
+    /// Feeds every field into `h` ([`crate::digest`]).
+    pub fn write_digest<H: core::hash::Hasher>(&self, h: &mut H) {
+        h.write_u32(self.uid);
+        h.write_u8(self.msg_type as u8);
+        h.write_u8(self.held.bits());
     }
 }
 
@@ -199,7 +167,7 @@ pub struct Frame {
 }
 
 /// Everything that can be wrong with a frame, on encode or decode.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum MessageError {
     /// The input ends before the frame does.
@@ -305,7 +273,7 @@ impl Frame {
             if a.msg_type != MsgType::Ack {
                 return Err(MessageError::WrongMsgType);
             }
-            if LaneSet::from_bits(a.held.bits()).is_none() {
+            if ArmSet::from_bits(a.held.bits()).is_none() {
                 return Err(MessageError::BadLaneSet);
             }
             if a.uid != self.sender {
@@ -362,7 +330,7 @@ mod tests {
         Frame::new(
             uid,
             Some(MsgEnter::new(uid, route(), 3.25).unwrap()),
-            Some(MsgAck::new(uid, LaneSet::single(Arm::A2).with(Arm::A1))),
+            Some(MsgAck::new(uid, ArmSet::single(Arm::A2).with(Arm::A1))),
         )
     }
 
@@ -374,7 +342,7 @@ mod tests {
     fn round_trips_every_shape() {
         for uid in [0, 1, 127, 128, 300_000, u32::MAX] {
             let e = MsgEnter::new(uid, route(), 12.5).unwrap();
-            let a = MsgAck::new(uid, LaneSet::single(Arm::A4));
+            let a = MsgAck::new(uid, ArmSet::single(Arm::A4));
             for f in [
                 Frame::new(uid, Some(e), None),
                 Frame::new(uid, None, Some(a)),
@@ -394,19 +362,19 @@ mod tests {
         let big = MsgEnter::new(u32::MAX, route(), 1.0).unwrap();
         assert_eq!(postcard::to_slice(&big, &mut buf).unwrap().len(), 12);
         assert_eq!(
-            postcard::to_slice(&MsgAck::new(7, LaneSet::EMPTY), &mut buf)
+            postcard::to_slice(&MsgAck::new(7, ArmSet::EMPTY), &mut buf)
                 .unwrap()
                 .len(),
             3
         );
         assert_eq!(
-            postcard::to_slice(&MsgAck::new((1 << 28) - 1, LaneSet::EMPTY), &mut buf)
+            postcard::to_slice(&MsgAck::new((1 << 28) - 1, ArmSet::EMPTY), &mut buf)
                 .unwrap()
                 .len(),
             6
         );
         assert_eq!(
-            postcard::to_slice(&MsgAck::new(u32::MAX, LaneSet::EMPTY), &mut buf)
+            postcard::to_slice(&MsgAck::new(u32::MAX, ArmSet::EMPTY), &mut buf)
                 .unwrap()
                 .len(),
             7
@@ -487,7 +455,7 @@ mod tests {
         f.enter.as_mut().unwrap().uid = 6;
         assert_eq!(Frame::decode(&raw(&f)), Err(MessageError::UidMismatch));
         let mut f = full(5);
-        f.ack.as_mut().unwrap().held = LaneSet(0x10);
+        f.ack.as_mut().unwrap().held = ArmSet(0x10);
         assert_eq!(Frame::decode(&raw(&f)), Err(MessageError::BadLaneSet));
         let mut f = full(5);
         f.enter.as_mut().unwrap().nlane = Arm::A2; // clane is A2: a U-turn

@@ -43,7 +43,7 @@ pub struct Params {
     pub jerk_psd: f32,
     /// Margin added to sensed positions of other cars (their sensing error), metres.
     pub sense_margin_m: f32,
-    /// Slots added to the expected exit time before a waiting car gives up (DESIGN.md §3.4).
+    /// Slots added to the expected exit time before a waiting car gives up (`docs/DESIGN.md` §3.4).
     pub exit_margin_slots: u16,
     /// Gap kept to the stop line when stopping, metres.
     pub stop_gap_m: f32,

@@ -1,5 +1,5 @@
 //! Alg. 1 of the paper (Sec. IV-A): the sensor-detector (SD) conditions COND1–COND3, the switch
-//! to V2V, and the SD-mode crossing rule the paper leaves open (DESIGN.md §3.3).
+//! to V2V, and the SD-mode crossing rule the paper leaves open (`docs/DESIGN.md` §3.3).
 //!
 //! * COND1 — no vehicle within the radius on the other incoming lanes: cross in SD.
 //! * COND2 — an obstacle ahead on the own lane: follow it in SD.
@@ -13,11 +13,11 @@
 //! [`Light::Crossing`]), and no car on another arm that has precedence is close enough to claim
 //! the intersection. Precedence: lit cars (V2V) first, then lower arm index.
 
-use crate::geometry::{Arm, Route, SubsectionSet};
+use crate::geometry::Arm;
 use crate::kinematics::stopping_distance;
-use crate::message::LaneSet;
+use crate::message::ArmSet;
 use crate::params::Params;
-use crate::sensor::{DetectedCar, Light, SensorFrame, TrackMap, Zone};
+use crate::sensor::{DetectedCar, Light, SensorFrame, Zone};
 
 /// COND1–COND3 evaluated on one sensor frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -45,9 +45,9 @@ pub fn competitor_radius(speed: f32, p: &Params) -> f32 {
 }
 
 /// The competitors of a car on `own`: per other arm, the front-most approaching car that is not
-/// committed and is within [`competitor_radius`] (DESIGN.md §3.2). Returned as a lane set.
-pub fn competitors(own: Arm, others: &[DetectedCar], p: &Params) -> LaneSet {
-    let mut set = LaneSet::EMPTY;
+/// committed and is within [`competitor_radius`] (`docs/DESIGN.md` §3.2). Returned as a lane set.
+pub fn competitors(own: Arm, others: &[DetectedCar], p: &Params) -> ArmSet {
+    let mut set = ArmSet::EMPTY;
     for arm in Arm::ALL {
         if arm == own {
             continue;
@@ -72,8 +72,8 @@ pub fn competitors(own: Arm, others: &[DetectedCar], p: &Params) -> LaneSet {
 
 /// Arms (any, including the own) with a lit car that has decided or is crossing and has not
 /// exited: the cars COND3 waits for.
-pub fn decided_arms(others: &[DetectedCar]) -> LaneSet {
-    let mut set = LaneSet::EMPTY;
+pub fn decided_arms(others: &[DetectedCar]) -> ArmSet {
+    let mut set = ArmSet::EMPTY;
     for c in others {
         if c.zone != Zone::Exited && matches!(c.light, Light::Decided | Light::Crossing) {
             set = set.with(c.arm);
@@ -88,7 +88,7 @@ pub fn decided_arms(others: &[DetectedCar]) -> LaneSet {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Cond3Latch {
-    prev_lit: LaneSet,
+    prev_lit: ArmSet,
     latched: bool,
     released: bool,
 }
@@ -102,7 +102,7 @@ impl Cond3Latch {
         if self.released {
             return false;
         }
-        let competing_other = lit.bits() & !LaneSet::single(own).bits() != 0;
+        let competing_other = lit.bits() & !ArmSet::single(own).bits() != 0;
         if exit_seen && (self.latched || competing_other) {
             self.released = true;
             self.latched = false;
@@ -123,6 +123,14 @@ impl Cond3Latch {
     /// True once released.
     pub fn is_released(&self) -> bool {
         self.released
+    }
+}
+
+impl Cond3Latch {
+    /// Feeds the latch into `h` ([`crate::digest`]).
+    pub fn write_digest<H: core::hash::Hasher>(&self, h: &mut H) {
+        h.write_u8(self.prev_lit.bits());
+        h.write_u8(u8::from(self.latched) | (u8::from(self.released) << 1));
     }
 }
 
@@ -150,14 +158,16 @@ pub fn claim_distance(speed: f32, p: &Params) -> f32 {
     stopping_distance(v2, p.brake_max) + 2.0 * v2 * p.slot_s + p.sense_margin_m + p.stop_gap_m
 }
 
-fn blocks_as_committed(c: &DetectedCar) -> bool {
+/// True if `c` must be treated as committed: inside, or lit `Crossing` while approaching, or
+/// with non-finite fields (unknown state: assume the worst).
+pub(crate) fn blocks_as_committed(c: &DetectedCar) -> bool {
     if !c.is_finite() {
         return true; // unknown state: assume the worst
     }
     c.zone == Zone::Inside || (c.zone == Zone::Approaching && c.light == Light::Crossing)
 }
 
-/// The SD-mode crossing rule (DESIGN.md §3.3): may a car on `own` commit to entering now?
+/// The SD-mode crossing rule (`docs/DESIGN.md` §3.3): may a car on `own` commit to entering now?
 ///
 /// Blocked by any car on another arm that is inside or committed, by any lit (V2V) car on
 /// another arm within its claim distance, and by any car on a lower-index arm within its claim
@@ -182,49 +192,9 @@ pub fn sd_clear(own: Arm, others: &[DetectedCar], p: &Params) -> bool {
     true
 }
 
-/// The guard a V2V car with priority applies before committing: no car on another arm is
-/// inside or committed, except on the `trusted` lanes: round members whose crossing MAINCTRL
-/// already orders (earlier proceeding cars, checked by [`member_cleared`], and proceeding cars
-/// whose routes do not conflict). Every other member that is crossing has left the round
-/// (fallen back to SD) and is treated like any other car.
-pub fn v2v_clear(own: Arm, trusted: LaneSet, tracks: &TrackMap, others: &[DetectedCar]) -> bool {
-    others.iter().all(|c| {
-        c.arm == own || (trusted.contains(c.arm) && tracks.is_member(c)) || !blocks_as_committed(c)
-    })
-}
-
-/// The guard between two cars of one round that both proceed: a car may commit only once every
-/// conflicting car ahead of it in the crossing order has committed and its rear has left the
-/// collision area `col` (sensed as the member's track; an exited member is clear). This keeps
-/// MAINCTRL's order even when the earlier car was delayed (e.g. by its own guard).
-pub fn member_cleared(
-    member: Route,
-    col: SubsectionSet,
-    tracks: &TrackMap,
-    others: &[DetectedCar],
-    p: &Params,
-) -> bool {
-    let exit = member.col_exit(col, p.lane_width_m).unwrap_or(0.0);
-    others
-        .iter()
-        .filter(|c| {
-            c.arm == member.clane()
-                && tracks.may_be_member(c)
-                && c.zone != Zone::Exited
-                && c.light.is_on()
-        })
-        .all(|c| {
-            c.is_finite()
-                && c.light == Light::Crossing
-                && c.zone == Zone::Inside
-                && -c.distance_m - p.car_length_m >= exit + p.sense_margin_m
-        })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::Turn;
 
     fn car(arm: Arm, d: f32, v: f32, zone: Zone, light: Light) -> DetectedCar {
         DetectedCar {
@@ -248,7 +218,7 @@ mod tests {
             car(Arm::A1, 10.0, 3.0, Zone::Approaching, Light::Off), // own arm
         ];
         let s = competitors(Arm::A1, &others, &p);
-        assert_eq!(s, LaneSet::single(Arm::A2));
+        assert_eq!(s, ArmSet::single(Arm::A2));
     }
 
     #[test]
@@ -271,83 +241,6 @@ mod tests {
         assert!(!sd_clear(Arm::A1, &[nan], &p));
         let exited = car(Arm::A4, -20.0, 12.0, Zone::Exited, Light::Off);
         assert!(sd_clear(Arm::A1, &[exited], &p));
-    }
-
-    #[test]
-    fn v2v_guard_ignores_members() {
-        let inside = car(Arm::A3, -2.0, 5.0, Zone::Inside, Light::Crossing);
-        let tracks = TrackMap::from_sensors(LaneSet::single(Arm::A3), &[inside]);
-        assert!(v2v_clear(
-            Arm::A1,
-            LaneSet::single(Arm::A3),
-            &tracks,
-            &[inside]
-        ));
-        assert!(!v2v_clear(
-            Arm::A1,
-            LaneSet::single(Arm::A2),
-            &tracks,
-            &[inside]
-        ));
-        // a follower on the member's lane is not trusted
-        let follower = DetectedCar {
-            track: 99,
-            distance_m: 3.0,
-            zone: Zone::Approaching,
-            ..inside
-        };
-        assert!(!v2v_clear(
-            Arm::A1,
-            LaneSet::single(Arm::A3),
-            &tracks,
-            &[inside, follower]
-        ));
-    }
-
-    #[test]
-    fn member_cleared_waits_for_commit_and_for_the_rear_to_leave_col() {
-        let p = Params::default();
-        let m = Route::with_turn(Arm::A1, Turn::Straight);
-        let col = m.col(Route::with_turn(Arm::A2, Turn::Straight)); // S2: 3.5..7 m along m
-        let at = |d: f32, zone, light| [car(Arm::A1, d, 10.0, zone, light)];
-        let t = TrackMap::default();
-        assert!(!member_cleared(
-            m,
-            col,
-            &t,
-            &at(20.0, Zone::Approaching, Light::Decided),
-            &p
-        ));
-        assert!(!member_cleared(
-            m,
-            col,
-            &t,
-            &at(5.0, Zone::Approaching, Light::Crossing),
-            &p
-        ));
-        assert!(!member_cleared(
-            m,
-            col,
-            &t,
-            &at(-8.0, Zone::Inside, Light::Crossing),
-            &p
-        ));
-        // rear at 13.5 - 4.5 = 9 m >= 7 + 2 m margin
-        assert!(member_cleared(
-            m,
-            col,
-            &t,
-            &at(-13.5, Zone::Inside, Light::Crossing),
-            &p
-        ));
-        assert!(member_cleared(
-            m,
-            col,
-            &t,
-            &at(-20.0, Zone::Exited, Light::Off),
-            &p
-        ));
-        assert!(member_cleared(m, col, &t, &[], &p));
     }
 
     #[test]

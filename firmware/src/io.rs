@@ -71,9 +71,9 @@ impl<P: SerialPort> Radio for ModemRadio<P> {
             }
             let dropped = &mut self.dropped;
             self.rx.feed(buf.get(..n).unwrap_or(&[]), |e| match e {
-                ftic_core::link::LinkEvent::Frame(f) => {
-                    if let Ok(bytes) = f.encode_vec() {
-                        let _ = out.push(bytes);
+                ftic_core::link::LinkEvent::Frame(bytes) => {
+                    if out.push(bytes).is_err() {
+                        *dropped += 1;
                     }
                 }
                 _ => *dropped += 1,
@@ -83,11 +83,9 @@ impl<P: SerialPort> Radio for ModemRadio<P> {
     }
 
     fn transmit(&mut self, frame: &[u8]) {
-        if let Ok(f) = ftic_core::Frame::decode(frame) {
-            let mut buf = [0u8; ftic_core::link::MAX_WIRE];
-            if let Ok(n) = ftic_core::link::encode(&f, &mut buf) {
-                self.port.write(buf.get(..n).unwrap_or(&[]));
-            }
+        let mut buf = [0u8; ftic_core::link::MAX_WIRE];
+        if let Ok(n) = ftic_core::link::encode_bytes(frame, &mut buf) {
+            self.port.write(buf.get(..n).unwrap_or(&[]));
         }
     }
 }

@@ -49,8 +49,8 @@ fn slot<B: Sensors + Radio>(
         };
         ctrl.step(slot, &frame, &refs)
     };
-    if let Some(tx) = &out.tx {
-        board.transmit(tx);
+    if let Some(tx) = out.tx_bytes() {
+        board.transmit(&tx);
     }
     Some(out)
 }

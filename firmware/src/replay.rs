@@ -83,7 +83,7 @@ impl VectorIo {
             return;
         };
         self.slots += 1;
-        let ok = out.tx.as_deref() == rec.tx.as_deref()
+        let ok = out.tx_bytes().as_deref() == rec.tx.as_deref()
             && self.sent.as_deref() == rec.tx.as_deref()
             && out.accel.to_bits() == rec.accel_bits
             && out.mode == rec.mode

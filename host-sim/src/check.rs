@@ -6,8 +6,10 @@
 //! receiver (a receiver loses all frames of the slot) or per link (each sender→receiver frame
 //! separately). After the horizon the channel is perfect and the run continues until every car
 //! has initiated MAINCTRL or fallen back. Two branches that reach the same protocol state in the
-//! same slot are merged (the key covers every car's phase, ENTER state, failure counter, held
-//! set, last `MSGACK`, outcome, the frames in flight and the running inconsistency lengths).
+//! same slot are merged: the key is every car's protocol digest
+//! ([`ftic_core::Controller::write_digest`]: everything that can influence its future, the ACK
+//! linger, COND3 latch and EXIT wait included), the frames in flight, and the checker's own
+//! outcome and inconsistency counters; so merging is sound whatever slot a car starts in.
 //!
 //! Checked on every path:
 //! * agreement: every car that initiates MAINCTRL holds the same set in the same order;
@@ -17,10 +19,10 @@
 
 #![allow(clippy::needless_range_loop)] // parallel per-car arrays read clearer by index
 
+use crate::lockstep::{Lockstep, StateBytes};
 use ftic_core::controller::{Event, Phase};
-use ftic_core::enter::RoundState;
 use ftic_core::mainctrl::Agreement;
-use ftic_core::{Controller, DetectedCar, OwnMeasurement, Params, Route, SensorFrame, Zone};
+use ftic_core::{Params, Route, SlotOutput};
 use std::collections::HashMap;
 use std::fmt;
 
@@ -40,10 +42,8 @@ pub struct CheckCase {
     pub name: String,
     /// Routes of the cars (UIDs are 1..=n); car `i` starts `140 + 10 i` m out at 12 m/s.
     pub routes: Vec<Route>,
-    /// `F`.
-    pub max_failures: u16,
-    /// [`Params::ack_linger`].
-    pub ack_linger: bool,
+    /// The cars' parameters (`F` small, so that the horizon covers bursts longer than it).
+    pub params: Params,
     /// Last slot in which losses are explored.
     pub horizon: u32,
     /// Loss enumeration.
@@ -87,275 +87,192 @@ impl fmt::Display for CheckReport {
 
 #[derive(Clone)]
 struct Node {
-    cars: Vec<Controller<4>>,
-    inbox: Vec<Vec<Vec<u8>>>,
+    cars: Lockstep<4>,
     outcome: Vec<Option<u32>>, // Some(t_en) or Some(0) for fallback
     start: Vec<u32>,
     incons: Vec<u32>,
 }
 
-#[derive(Clone, PartialEq, Eq, Hash)]
-struct Key {
-    per_car: Vec<(u8, u8, u16, u8, u8, u32)>,
-    inbox: Vec<u32>,
-    incons: Vec<u32>,
+/// The deduplication key: every car's protocol digest and inbox ([`Lockstep::write_digest`]),
+/// plus what the checker itself carries forward (outcomes, running inconsistency lengths).
+fn key(n: &Node) -> StateBytes {
+    use std::hash::Hasher;
+    let mut k = StateBytes::default();
+    n.cars.write_digest(&mut k);
+    for o in &n.outcome {
+        k.write_u32(o.unwrap_or(u32::MAX));
+    }
+    for i in &n.incons {
+        k.write_u32(*i);
+    }
+    k
 }
 
-fn phase_code(p: Phase) -> u8 {
-    p as u8
-}
-
-fn key(n: &Node) -> Key {
-    let per_car = n
-        .cars
-        .iter()
-        .zip(&n.outcome)
-        .map(|(c, o)| {
-            let (st, f, held, sent) = c.round().map_or((9, 0, 0, 0), |r| {
-                (
-                    match r.state() {
-                        RoundState::Enter => 0,
-                        RoundState::Ack => 1,
-                    },
-                    r.failures(),
-                    r.held().bits(),
-                    r.sent_ack().map_or(0x80, |m| m.bits()),
-                )
-            });
-            (
-                phase_code(c.phase()),
-                st,
-                f,
-                held,
-                sent,
-                o.unwrap_or(u32::MAX),
-            )
-        })
-        .collect();
-    // which senders' frames are in each inbox (contents follow from the senders' states)
-    let inbox = n
-        .inbox
-        .iter()
-        .map(|frames| {
-            frames
-                .iter()
-                .filter_map(|b| ftic_core::Frame::decode(b).ok())
-                .fold(0u32, |m, f| m | (1 << (f.sender & 31)))
-        })
-        .collect();
-    Key {
-        per_car,
-        inbox,
-        incons: n.incons.clone(),
+/// Receiver `r` loses sender `s`'s frame under loss pattern `pat` of `loss` with `n` cars.
+fn lost(loss: LossModel, pat: u64, n: usize, s: usize, r: usize) -> bool {
+    match loss {
+        LossModel::PerReceiver => pat & (1 << r) != 0,
+        LossModel::PerLink => {
+            let bit = r * (n - 1) + if s < r { s } else { s - 1 };
+            pat & (1 << bit) != 0
+        }
     }
 }
 
-fn position(i: usize, slot: u32) -> f32 {
-    -(140.0 + 10.0 * i as f32) + 12.0 * 0.1 * slot as f32
+/// The properties checked on one state after its step; violations go to `report`.
+struct Checks<'a> {
+    case: &'a CheckCase,
+    report: &'a mut CheckReport,
 }
 
-/// Exact sensors for car `i` of `cars` in `slot`: car `j` is `140 + 10 j` m out at 12 m/s, every
-/// other car detected with its current light. The harness of the exhaustive check, the Monte
-/// Carlo and the workspace tests.
-pub fn frame_for<const N: usize>(
-    i: usize,
-    slot: u32,
-    cars: &[Controller<N>],
-) -> (OwnMeasurement, Vec<DetectedCar>) {
-    let own = OwnMeasurement {
-        position: position(i, slot),
-        velocity: Some(12.0),
-        acceleration: Some(0.0),
-    };
-    let others = cars
-        .iter()
-        .enumerate()
-        .filter(|(j, _)| *j != i)
-        .map(|(j, c)| DetectedCar {
-            track: j as u16,
-            arm: c.route().clane(),
-            distance_m: -position(j, slot),
-            speed: 12.0,
-            zone: Zone::Approaching,
-            light: c.phase().light(),
-        })
-        .collect();
-    (own, others)
+impl Checks<'_> {
+    fn violate(&mut self, msg: String) {
+        self.report.violation_count += 1;
+        if self.report.violations.len() < 5 {
+            self.report.violations.push(msg);
+        }
+    }
+
+    /// Agreement: every car that initiated MAINCTRL holds the same agreement.
+    fn agreement<'n>(&mut self, slot: u32, node: &'n Node) -> Option<&'n Agreement> {
+        let n = node.cars.cars.len();
+        let agreements: Vec<(usize, &Agreement)> = (0..n)
+            .filter(|&i| matches!(node.outcome[i], Some(t) if t > 0))
+            .filter_map(|i| node.cars.cars[i].agreement().map(|a| (i, a)))
+            .collect();
+        let (i0, a0) = *agreements.first()?;
+        for (i, a) in &agreements {
+            if *a != a0 {
+                self.violate(format!(
+                    "slot {slot}: agreement broken between car {} and car {}",
+                    i0 + 1,
+                    i + 1
+                ));
+            }
+        }
+        Some(a0)
+    }
+
+    /// No two conflicting cars both proceed within `τ_TH`; V2V/SD inconsistency bounded.
+    fn pairs(&mut self, slot: u32, node: &mut Node, agreed: Option<&Agreement>) {
+        let n = node.cars.cars.len();
+        let f = u32::from(self.case.params.max_failures);
+        for x in 0..n {
+            for y in (x + 1)..n {
+                let cars = &node.cars.cars;
+                if let (Some(dx), Some(dy), Some(a)) =
+                    (cars[x].decision(), cars[y].decision(), agreed)
+                {
+                    let tau = |rank: u8| a.order.get(usize::from(rank)).map_or(0.0, |m| m.tau_mti);
+                    if dx.proceed
+                        && dy.proceed
+                        && self.case.routes[x].conflicts(self.case.routes[y])
+                        && (tau(dx.rank) - tau(dy.rank)).abs() <= self.case.params.tau_th_s
+                    {
+                        self.violate(format!(
+                            "slot {slot}: conflicting cars {} and {} both proceed",
+                            x + 1,
+                            y + 1
+                        ));
+                    }
+                }
+                let neg = |p: Phase| matches!(p, Phase::Enter | Phase::Ack);
+                let (px, py) = (cars[x].phase(), cars[y].phase());
+                let inc = (px == Phase::SdOnly && neg(py)) || (py == Phase::SdOnly && neg(px));
+                let run = &mut node.incons[x * n + y];
+                *run = if inc { *run + 1 } else { 0 };
+                let run = *run;
+                self.report.max_inconsistency = self.report.max_inconsistency.max(run);
+                if run > 2 * f + 2 {
+                    self.violate(format!(
+                        "slot {slot}: cars {} and {} disagree on V2V/SD for {run} slots",
+                        x + 1,
+                        y + 1
+                    ));
+                }
+            }
+        }
+    }
+
+    /// Every car decides or falls back within `2F + 4` slots of its first `MSGENTER`.
+    fn liveness(&mut self, slot: u32, node: &Node) {
+        let f = u32::from(self.case.params.max_failures);
+        for i in 0..node.outcome.len() {
+            if node.outcome[i].is_none() && node.start[i] > 0 && slot >= node.start[i] + 2 * f + 4 {
+                self.violate(format!(
+                    "slot {slot}: car {} neither decided nor fell back",
+                    i + 1
+                ));
+            }
+        }
+    }
+}
+
+/// Records round starts, MAINCTRL outcomes and fallbacks of one step.
+fn record(node: &mut Node, slot: u32, outs: &[SlotOutput], report: &mut CheckReport) {
+    for (i, out) in outs.iter().enumerate() {
+        for e in &out.events {
+            match e {
+                Event::RoundStarted { .. } if node.start[i] == 0 => node.start[i] = slot,
+                Event::MainCtrl { t_en, .. } => {
+                    node.outcome[i] = Some(*t_en);
+                    report.max_t_en = report.max_t_en.max(*t_en);
+                }
+                Event::Fallback(_) => node.outcome[i] = Some(0),
+                _ => {}
+            }
+        }
+    }
 }
 
 /// Explores one case exhaustively.
 pub fn check(case: &CheckCase) -> CheckReport {
     let n = case.routes.len();
-    let params = Params {
-        max_failures: case.max_failures,
-        ack_linger: case.ack_linger,
-        ..Params::default()
-    };
-    let f = u32::from(case.max_failures);
-    let cars: Vec<Controller<4>> = case
-        .routes
-        .iter()
-        .enumerate()
-        .filter_map(|(i, r)| Controller::new(i as u32 + 1, *r, params).ok())
-        .collect();
+    let f = u32::from(case.params.max_failures);
     let mut report = CheckReport {
         name: case.name.clone(),
         ..Default::default()
+    };
+    let Ok(cars) = Lockstep::new(&case.routes, case.params) else {
+        report.violation_count = 1;
+        report.violations.push("invalid parameters".into());
+        return report;
     };
     let bits = match case.loss {
         LossModel::PerReceiver => n,
         LossModel::PerLink => n * (n - 1),
     };
     report.patterns = 2f64.powf((bits as u32 * case.horizon) as f64);
-    let mut frontier: HashMap<Key, Node> = HashMap::new();
+    let mut frontier: HashMap<StateBytes, Node> = HashMap::new();
     let root = Node {
         cars,
-        inbox: vec![Vec::new(); n],
         outcome: vec![None; n],
         start: vec![0; n],
         incons: vec![0; n * n],
     };
     frontier.insert(key(&root), root);
     let end = case.horizon + 2 * f + 8;
-    let violate = |report: &mut CheckReport, msg: String| {
-        report.violation_count += 1;
-        if report.violations.len() < 5 {
-            report.violations.push(msg);
-        }
-    };
     for slot in 1..=end {
-        let mut next: HashMap<Key, Node> = HashMap::new();
+        let mut next: HashMap<StateBytes, Node> = HashMap::new();
         report.states += frontier.len() as u64;
-        for node in frontier.into_values() {
-            // every car steps (deterministic)
-            let mut node = node;
-            let mut sent: Vec<Option<Vec<u8>>> = vec![None; n];
-            let snapshot = node.cars.clone();
-            for i in 0..n {
-                let (own, others) = frame_for(i, slot, &snapshot);
-                let frame = SensorFrame {
-                    own,
-                    front: None,
-                    others: &others,
-                };
-                let rx: Vec<&[u8]> = node.inbox[i].iter().map(|b| b.as_slice()).collect();
-                let out = node.cars[i].step(slot, &frame, &rx);
-                sent[i] = out.tx.as_ref().map(|b| b.to_vec());
-                for e in &out.events {
-                    match e {
-                        Event::RoundStarted { .. } if node.start[i] == 0 => node.start[i] = slot,
-                        Event::MainCtrl { t_en, .. } => {
-                            node.outcome[i] = Some(*t_en);
-                            report.max_t_en = report.max_t_en.max(*t_en);
-                        }
-                        Event::Fallback(_) => node.outcome[i] = Some(0),
-                        _ => {}
-                    }
-                }
-            }
-            // checks on this state
-            let agreements: Vec<(usize, &Agreement)> = (0..n)
-                .filter(|&i| matches!(node.outcome[i], Some(t) if t > 0))
-                .filter_map(|i| node.cars[i].agreement().map(|a| (i, a)))
-                .collect();
-            if let Some((i0, a0)) = agreements.first() {
-                for (i, a) in &agreements {
-                    if a != a0 {
-                        violate(
-                            &mut report,
-                            format!(
-                                "slot {slot}: agreement broken between car {} and car {}",
-                                i0 + 1,
-                                i + 1
-                            ),
-                        );
-                    }
-                }
-            }
-            for x in 0..n {
-                for y in (x + 1)..n {
-                    let (dx, dy) = (node.cars[x].decision(), node.cars[y].decision());
-                    if let (Some(dx), Some(dy), Some((_, a))) = (dx, dy, agreements.first()) {
-                        let tx = a
-                            .order
-                            .get(usize::from(dx.rank))
-                            .map(|m| m.tau_mti)
-                            .unwrap_or(0.0);
-                        let ty = a
-                            .order
-                            .get(usize::from(dy.rank))
-                            .map(|m| m.tau_mti)
-                            .unwrap_or(0.0);
-                        if dx.proceed
-                            && dy.proceed
-                            && case.routes[x].conflicts(case.routes[y])
-                            && (tx - ty).abs() <= params.tau_th_s
-                        {
-                            violate(
-                                &mut report,
-                                format!(
-                                    "slot {slot}: conflicting cars {} and {} both proceed",
-                                    x + 1,
-                                    y + 1
-                                ),
-                            );
-                        }
-                    }
-                    let neg = |p: Phase| matches!(p, Phase::Enter | Phase::Ack);
-                    let (px, py) = (node.cars[x].phase(), node.cars[y].phase());
-                    let inc = (px == Phase::SdOnly && neg(py)) || (py == Phase::SdOnly && neg(px));
-                    let run = &mut node.incons[x * n + y];
-                    *run = if inc { *run + 1 } else { 0 };
-                    report.max_inconsistency = report.max_inconsistency.max(*run);
-                    if *run > 2 * f + 2 {
-                        violate(
-                            &mut report,
-                            format!(
-                                "slot {slot}: cars {} and {} disagree on V2V/SD for {} slots",
-                                x + 1,
-                                y + 1,
-                                *run
-                            ),
-                        );
-                    }
-                }
-            }
-            for i in 0..n {
-                if node.outcome[i].is_none()
-                    && node.start[i] > 0
-                    && slot >= node.start[i] + 2 * f + 4
-                {
-                    violate(
-                        &mut report,
-                        format!("slot {slot}: car {} neither decided nor fell back", i + 1),
-                    );
-                }
-            }
+        for mut node in frontier.into_values() {
+            let outs = node.cars.step(|_| Vec::new());
+            record(&mut node, slot, &outs, &mut report);
+            let mut checks = Checks {
+                case,
+                report: &mut report,
+            };
+            let agreed = checks.agreement(slot, &node).cloned();
+            checks.pairs(slot, &mut node, agreed.as_ref());
+            checks.liveness(slot, &node);
             // the air: every loss pattern up to the horizon, none after
             let patterns: u64 = if slot <= case.horizon { 1 << bits } else { 1 };
             for pat in 0..patterns {
                 let mut child = node.clone();
-                let mut bit = 0;
-                for r in 0..n {
-                    child.inbox[r].clear();
-                    let lose_all = case.loss == LossModel::PerReceiver && pat & (1 << r) != 0;
-                    for s in 0..n {
-                        if s == r {
-                            continue;
-                        }
-                        let lost = match case.loss {
-                            LossModel::PerReceiver => lose_all,
-                            LossModel::PerLink => {
-                                let l = pat & (1 << bit) != 0;
-                                bit += 1;
-                                l
-                            }
-                        };
-                        if let (false, Some(b)) = (lost, &sent[s]) {
-                            child.inbox[r].push(b.clone());
-                        }
-                    }
-                }
+                let lossy = slot <= case.horizon;
+                child
+                    .cars
+                    .deliver(&outs, |s, r| lossy && lost(case.loss, pat, n, s, r));
                 report.transitions += 1;
                 next.entry(key(&child)).or_insert(child);
             }
@@ -363,51 +280,32 @@ pub fn check(case: &CheckCase) -> CheckReport {
         frontier = next;
     }
     // liveness: after the lossy horizon everybody has decided or fallen back
-    for node in frontier.values() {
-        for i in 0..n {
-            if node.outcome[i].is_none() {
-                violate(&mut report, format!("car {} never decided", i + 1));
-            }
-        }
+    let never: Vec<usize> = frontier
+        .values()
+        .flat_map(|node| (0..n).filter(|&i| node.outcome[i].is_none()))
+        .collect();
+    let mut checks = Checks {
+        case,
+        report: &mut report,
+    };
+    for i in never {
+        checks.violate(format!("car {} never decided", i + 1));
     }
     report
 }
 
 /// The worst `t_EN` of a single burst of `len` lost slots at one car (the other loses nothing)
 /// starting in slot `start`, two cars on crossing routes; `None` if the cars fall back.
-pub fn single_burst_t_en(start: u32, len: u32, max_failures: u16, ack_linger: bool) -> Option<u32> {
+pub fn single_burst_t_en(start: u32, len: u32, params: Params) -> Option<u32> {
     let routes = [
         Route::from_lane_numbers(1, 3).ok()?,
         Route::from_lane_numbers(2, 4).ok()?,
     ];
-    let params = Params {
-        max_failures,
-        ack_linger,
-        ..Params::default()
-    };
-    let mut cars: Vec<Controller<4>> = routes
-        .iter()
-        .enumerate()
-        .filter_map(|(i, r)| Controller::new(i as u32 + 1, *r, params).ok())
-        .collect();
-    let mut inbox: Vec<Vec<Vec<u8>>> = vec![Vec::new(); 2];
+    let mut cars: Lockstep<4> = Lockstep::new(&routes, params).ok()?;
     let mut t_en = [None, None];
-    for slot in 1..=(start + len + 4 * u32::from(max_failures) + 10) {
-        let snapshot = cars.clone();
-        let mut sent: [Option<Vec<u8>>; 2] = [None, None];
-        for i in 0..2 {
-            let (own, others) = frame_for(i, slot, &snapshot);
-            let rx: Vec<&[u8]> = inbox[i].iter().map(|b| b.as_slice()).collect();
-            let out = cars[i].step(
-                slot,
-                &SensorFrame {
-                    own,
-                    front: None,
-                    others: &others,
-                },
-                &rx,
-            );
-            sent[i] = out.tx.map(|b| b.to_vec());
+    for slot in 1..=(start + len + 4 * u32::from(params.max_failures) + 10) {
+        let outs = cars.step(|_| Vec::new());
+        for (i, out) in outs.iter().enumerate() {
             for e in &out.events {
                 match e {
                     Event::MainCtrl { t_en: t, .. } => t_en[i] = Some(*t),
@@ -419,24 +317,28 @@ pub fn single_burst_t_en(start: u32, len: u32, max_failures: u16, ack_linger: bo
         if let [Some(a), Some(b)] = t_en {
             return Some(a.max(b));
         }
-        for r in 0..2 {
-            inbox[r].clear();
-            let lost = r == 1 && slot >= start && slot < start + len;
-            if let (false, Some(b)) = (lost, &sent[1 - r]) {
-                inbox[r].push(b.clone());
-            }
-        }
+        cars.deliver(&outs, |_, r| r == 1 && slot >= start && slot < start + len);
     }
     None
 }
 
+/// The burst table of `ftic-sim check`: per burst length `0..=F+2`, the `t_EN` of a burst from
+/// slot 1 and the worst over start slots `1..=8` (`None`: SD).
+pub fn burst_table(params: Params) -> Vec<(u32, Option<u32>, Option<u32>)> {
+    (0..=u32::from(params.max_failures) + 2)
+        .map(|len| {
+            let from1 = single_burst_t_en(1, len, params);
+            let worst = (1..=8)
+                .map(|s| single_burst_t_en(s, len, params))
+                .max_by_key(|t| t.unwrap_or(u32::MAX))
+                .flatten();
+            (len, from1, worst)
+        })
+        .collect()
+}
+
 /// The standard set of cases: 2 and 3 cars, conflicting and not, per receiver and per link.
-pub fn standard_cases(
-    max_failures: u16,
-    ack_linger: bool,
-    horizon2: u32,
-    horizon3: u32,
-) -> Vec<CheckCase> {
+pub fn standard_cases(params: Params, horizon2: u32, horizon3: u32) -> Vec<CheckCase> {
     let r = |c, n| {
         Route::from_lane_numbers(c, n).unwrap_or(Route::with_turn(
             ftic_core::Arm::A1,
@@ -446,8 +348,7 @@ pub fn standard_cases(
     let case = |name: &str, routes: Vec<Route>, horizon, loss| CheckCase {
         name: name.into(),
         routes,
-        max_failures,
-        ack_linger,
+        params,
         horizon,
         loss,
     };
@@ -490,7 +391,7 @@ pub fn standard_cases(
 /// simulator with noisy sensors), then a perfect channel. Every run must end with no two cars in
 /// one subsection and both cars across (liveness once the loss stops), whatever mix of V2V and
 /// SD decided. Returns (runs, collisions, liveness violations, runs that ended in V2V for both).
-pub fn physical(horizon: u32, max_failures: u16, ack_linger: bool) -> (u64, usize, usize, u64) {
+pub fn physical(horizon: u32, params: Params) -> (u64, usize, usize, u64) {
     use crate::radio::Burst;
     use crate::scenario::Scenario;
     let bits = 2 * horizon;
@@ -512,9 +413,9 @@ pub fn physical(horizon: u32, max_failures: u16, ack_linger: bool) -> (u64, usiz
         let mut s = Scenario {
             seed: pat,
             max_slots: 1200,
-            ..Scenario::two_cars(&format!("physical-{pat}"), bursts, max_failures)
+            ..Scenario::two_cars(&format!("physical-{pat}"), bursts, params.max_failures)
         };
-        s.params.ack_linger = Some(ack_linger);
+        s.params.ack_linger = Some(params.ack_linger);
         let Ok((r, _)) = crate::world::run(&s, false) else {
             totals.2 += 2;
             continue;
@@ -525,4 +426,104 @@ pub fn physical(horizon: u32, max_failures: u16, ack_linger: bool) -> (u64, usiz
         totals.3 += u64::from(r.cars.iter().all(|c| !c.t_en_all.is_empty()));
     }
     totals
+}
+
+/// What `ftic-sim check` explores.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CheckConfig {
+    /// The cars' parameters (`F` small, so that the horizons cover bursts longer than it).
+    pub params: Params,
+    /// Lossy slots explored with 2 cars.
+    pub horizon2: u32,
+    /// Lossy slots explored with 3 cars.
+    pub horizon3: u32,
+    /// Lossy slots of the physical check (`4^h` simulator runs).
+    pub horizon_physical: u32,
+}
+
+/// The physical check's totals ([`physical`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PhysicalReport {
+    /// Lossy slots explored.
+    pub horizon: u32,
+    /// Simulator runs.
+    pub runs: u64,
+    /// Collisions over all runs.
+    pub collisions: usize,
+    /// Liveness violations over all runs.
+    pub liveness_violations: usize,
+    /// Runs in which both cars went through MAINCTRL.
+    pub both_v2v: u64,
+}
+
+/// Everything `ftic-sim check` found; its `Display` is the command's output.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CheckSummary {
+    /// `F` of the run.
+    pub max_failures: u16,
+    /// One report per standard case.
+    pub cases: Vec<CheckReport>,
+    /// [`burst_table`].
+    pub bursts: Vec<(u32, Option<u32>, Option<u32>)>,
+    /// The physical check.
+    pub physical: PhysicalReport,
+}
+
+impl CheckSummary {
+    /// Violations over the protocol cases and the physical check.
+    pub fn violations(&self) -> u64 {
+        let protocol: u64 = self.cases.iter().map(|c| c.violation_count).sum();
+        protocol + (self.physical.collisions + self.physical.liveness_violations) as u64
+    }
+}
+
+impl fmt::Display for CheckSummary {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for r in &self.cases {
+            writeln!(f, "{r}")?;
+        }
+        writeln!(
+            f,
+            "single burst at one car (F = {}), worst t_EN over start slots 1..=8:",
+            self.max_failures
+        )?;
+        let show = |t: Option<u32>| t.map_or("SD".to_string(), |t| t.to_string());
+        for (len, from1, worst) in &self.bursts {
+            writeln!(
+                f,
+                "  f = {len:>2}: from slot 1 {:>3}   worst start {:>3}",
+                show(*from1),
+                show(*worst)
+            )?;
+        }
+        let p = &self.physical;
+        writeln!(
+            f,
+            "physical: 2 cars, every per-receiver loss pattern of slots 1..={} through the simulator: {} runs, collisions {}, liveness violations {}, both cars through MAINCTRL in {}",
+            p.horizon, p.runs, p.collisions, p.liveness_violations, p.both_v2v
+        )?;
+        write!(f, "violations {}", self.violations())
+    }
+}
+
+/// The whole check: the standard cases, the burst table and the physical check.
+pub fn run_all(cfg: &CheckConfig) -> CheckSummary {
+    let cases = standard_cases(cfg.params, cfg.horizon2, cfg.horizon3)
+        .iter()
+        .map(check)
+        .collect();
+    let (runs, collisions, liveness_violations, both_v2v) =
+        physical(cfg.horizon_physical, cfg.params);
+    CheckSummary {
+        max_failures: cfg.params.max_failures,
+        cases,
+        bursts: burst_table(cfg.params),
+        physical: PhysicalReport {
+            horizon: cfg.horizon_physical,
+            runs,
+            collisions,
+            liveness_violations,
+            both_v2v,
+        },
+    }
 }

@@ -5,6 +5,7 @@
 
 use crate::scenario::Scenario;
 use crate::trace::TraceRecord;
+use ftic_core::controller::{Event, Phase};
 use std::collections::BTreeMap;
 use std::fmt::Write;
 
@@ -76,7 +77,7 @@ impl Diagram {
             .filter(|r| {
                 r.events
                     .iter()
-                    .any(|e| e.starts_with("MainCtrl") || e.starts_with("Fallback"))
+                    .any(|e| matches!(e, Event::MainCtrl { .. } | Event::Fallback(_)))
             })
             .map(|r| r.slot)
             .max()
@@ -98,9 +99,9 @@ impl Diagram {
             cell.enter = r.sent_enter;
             cell.ack = r.sent_ack;
             cell.lost = !r.lost_from.is_empty();
-            cell.mainctrl = r.events.iter().any(|e| e.starts_with("MainCtrl"));
-            cell.fallback = r.events.iter().any(|e| e.starts_with("Fallback"));
-            cell.linger = r.sent_ack && !matches!(r.phase.as_str(), "Enter" | "Ack");
+            cell.mainctrl = r.events.iter().any(|e| matches!(e, Event::MainCtrl { .. }));
+            cell.fallback = r.events.iter().any(|e| matches!(e, Event::Fallback(_)));
+            cell.linger = r.sent_ack && !matches!(r.phase, Phase::Enter | Phase::Ack);
         }
         let idle: Vec<bool> = (0..n)
             .map(|k| {
@@ -229,4 +230,17 @@ fn xml(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
+}
+
+/// Every built-in scenario run with its trace: the time diagram and the report (`ftic-sim demo`).
+pub fn demo() -> Result<Vec<(Diagram, crate::RunReport)>, crate::SimError> {
+    let mut out = Vec::new();
+    for s in Scenario::BUILTINS
+        .iter()
+        .filter_map(|n| Scenario::builtin(n))
+    {
+        let (report, records) = crate::world::run(&s, true)?;
+        out.push((Diagram::from_trace(&s, &records, None), report));
+    }
+    Ok(out)
 }

@@ -8,18 +8,23 @@
 pub mod analysis;
 pub mod check;
 pub mod diagram;
+pub mod error;
+pub mod lockstep;
 pub mod monitor;
 pub mod montecarlo;
 pub mod paper;
+pub mod progress;
 pub mod radio;
 pub mod scenario;
 pub mod sensors;
+pub mod source;
 pub mod sweep;
 pub mod trace;
 pub mod traffic;
 pub mod vehicle;
 pub mod world;
 
+pub use error::{ScenarioError, SimError};
 pub use monitor::{CarReport, RunReport};
-pub use scenario::{Scenario, ScenarioError};
+pub use scenario::Scenario;
 pub use world::{run, World};

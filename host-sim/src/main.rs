@@ -1,9 +1,12 @@
 //! `ftic-sim`: run, draw and sweep ftic scenarios on the host.
 
 use clap::{Args, Parser, Subcommand};
-use ftic_host_sim::{diagram, run, RunReport, Scenario};
-use std::io::Write;
-use std::path::PathBuf;
+use ftic_core::Params;
+use ftic_host_sim::progress::Progress;
+use ftic_host_sim::source::Source;
+use ftic_host_sim::{check, diagram, paper, run, sweep, Scenario, SimError};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -18,7 +21,7 @@ struct Cli {
 }
 
 #[derive(Args)]
-struct Source {
+struct SourceArgs {
     /// Scenario file (TOML).
     file: Option<PathBuf>,
     /// A built-in scenario: fig6a, fig6b, fig6c, fig6d, fig6-fallback, crossroads.
@@ -40,7 +43,7 @@ enum Cmd {
     /// Run one scenario and print a summary (or JSON).
     Run {
         #[command(flatten)]
-        src: Source,
+        src: SourceArgs,
         /// Write the per-slot trace as JSON lines.
         #[arg(long)]
         trace: Option<PathBuf>,
@@ -51,7 +54,7 @@ enum Cmd {
     /// Print the slot-by-slot time diagram of the ENTER exchange (paper Fig. 6).
     Diagram {
         #[command(flatten)]
-        src: Source,
+        src: SourceArgs,
         /// Also write it as SVG.
         #[arg(long)]
         svg: Option<PathBuf>,
@@ -132,7 +135,7 @@ enum Cmd {
     /// firmware replay.
     Vector {
         #[command(flatten)]
-        src: Source,
+        src: SourceArgs,
         /// UID of the car.
         #[arg(long)]
         uid: u32,
@@ -146,141 +149,105 @@ enum Cmd {
     /// Print a scenario as TOML (e.g. a sweep's random round, to edit and rerun).
     Export {
         #[command(flatten)]
-        src: Source,
+        src: SourceArgs,
     },
     /// List the built-in scenarios.
     List,
 }
 
-fn load(src: &Source) -> Result<Scenario, String> {
-    let mut s = match (&src.file, &src.builtin) {
-        _ if src.random.is_some() => ftic_host_sim::sweep::scenario(
-            ftic_host_sim::sweep::Kind::Rounds,
-            src.random.unwrap_or(0),
-        ),
-        _ if src.traffic.is_some() => {
-            let t = src.traffic.as_deref().unwrap_or_default();
-            let (rate, seed) = t.split_once(':').ok_or("--traffic takes RATE:SEED")?;
-            let rate: f64 = rate.parse().map_err(|_| "bad RATE")?;
-            let seed: u64 = seed.parse().map_err(|_| "bad SEED")?;
-            ftic_host_sim::sweep::scenario(ftic_host_sim::sweep::Kind::Traffic(rate), seed)
-        }
-        (_, Some(name)) => Scenario::builtin(name)
-            .ok_or_else(|| format!("unknown built-in scenario `{name}` (try `ftic-sim list`)"))?,
-        (Some(path), None) => {
-            let text =
-                std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
-            Scenario::from_toml(&text).map_err(|e| format!("{}: {e}", path.display()))?
-        }
-        (None, None) => return Err("give a scenario file or --builtin NAME".into()),
-    };
-    if let Some(seed) = src.seed {
-        s.seed = seed;
+impl SourceArgs {
+    fn load(&self) -> Result<Scenario, SimError> {
+        let src = match (&self.file, &self.builtin, self.random, &self.traffic) {
+            (_, _, Some(seed), _) => Source::Random(seed),
+            (_, _, None, Some(spec)) => Source::traffic(spec)?,
+            (_, Some(name), None, None) => Source::Builtin(name.clone()),
+            (Some(path), None, None, None) => Source::File(path.clone()),
+            (None, None, None, None) => {
+                return Err(SimError::Usage(
+                    "give a scenario file or --builtin NAME".into(),
+                ))
+            }
+        };
+        src.load(self.seed)
     }
-    Ok(s)
 }
 
-fn summary(r: &RunReport) -> String {
-    let mut out = format!(
-        "scenario {}  seed {}  slots {}\ncollisions {}  rear-end {}  liveness violations {}  longest V2V/SD inconsistency {} slots\n",
-        r.scenario, r.seed, r.slots, r.collisions, r.rear_end, r.liveness_violations, r.max_inconsistency_slots
-    );
-    out.push_str("  uid  route        t_EN  rounds  mode  crossed  delay[s]  max f  fallbacks\n");
-    for c in &r.cars {
-        let opt = |v: Option<u32>| v.map_or("-".to_string(), |x| x.to_string());
-        out.push_str(&format!(
-            "  {:>3}  {:<11}  {:>4}  {:>6}  {:<4}  {:>7}  {:>8}  {:>5}  {:>9}\n",
-            c.uid,
-            c.route,
-            opt(c.t_en),
-            c.rounds,
-            c.mode.as_deref().unwrap_or("-"),
-            opt(c.crossed_slot),
-            c.delay_s.map_or("-".to_string(), |d| format!("{d:.1}")),
-            c.max_f,
-            c.fallbacks
-        ));
+/// A progress bar on the terminal (hidden with `--quiet`).
+struct Bar(ProgressBar);
+
+impl Bar {
+    fn new(quiet: bool, template: &str) -> Bar {
+        let bar = if quiet {
+            ProgressBar::hidden()
+        } else {
+            ProgressBar::new(0)
+        };
+        bar.set_style(
+            ProgressStyle::with_template(template).unwrap_or_else(|_| ProgressStyle::default_bar()),
+        );
+        Bar(bar)
     }
-    out
 }
 
-/// Writes a sweep's CSV, prints its summary; exit 2 on any collision or liveness violation.
-fn write_sweep(
-    out: &std::path::Path,
-    rows: &[ftic_host_sim::sweep::Row],
-) -> Result<ExitCode, String> {
-    use ftic_host_sim::sweep;
-    sweep::write_csv(out, rows)?;
-    let s = sweep::summarize(rows);
-    println!("{s}\nwrote {}", out.display());
-    Ok(if s.collisions == 0 && s.liveness_violations == 0 {
+impl Progress for Bar {
+    fn start(&self, total: u64) {
+        self.0.set_length(total);
+    }
+    fn advance(&self, n: u64) {
+        self.0.inc(n);
+    }
+    fn finish(&self) {
+        self.0.finish_and_clear();
+    }
+}
+
+fn exit(safe: bool) -> ExitCode {
+    if safe {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(2)
-    })
+    }
 }
 
-fn real_main() -> Result<ExitCode, String> {
-    let cli = Cli::parse();
-    match cli.cmd {
+/// Writes a sweep's CSV and prints its summary; exit 2 on any collision or liveness violation.
+fn write_sweep(out: &Path, rows: &[sweep::Row]) -> Result<ExitCode, SimError> {
+    sweep::write_csv(out, rows)?;
+    let s = sweep::summarize(rows);
+    println!("{s}\nwrote {}", out.display());
+    Ok(exit(s.is_safe()))
+}
+
+fn real_main() -> Result<ExitCode, SimError> {
+    match Cli::parse().cmd {
         Cmd::Run { src, trace, json } => {
-            let s = load(&src)?;
-            let (report, records) = run(&s, trace.is_some()).map_err(|e| e.to_string())?;
+            let (report, records) = run(&src.load()?, trace.is_some())?;
             if let Some(path) = trace {
-                let mut f = std::io::BufWriter::new(
-                    std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?,
-                );
-                for r in &records {
-                    let line = serde_json::to_string(r).map_err(|e| e.to_string())?;
-                    writeln!(f, "{line}").map_err(|e| e.to_string())?;
-                }
+                ftic_host_sim::trace::write_jsonl(&path, &records)?;
             }
             if json {
-                println!(
-                    "{}",
-                    serde_json::to_string(&report).map_err(|e| e.to_string())?
-                );
+                println!("{}", serde_json::to_string(&report)?);
             } else {
-                print!("{}", summary(&report));
+                print!("{report}");
             }
-            Ok(
-                if report.collisions == 0 && report.liveness_violations == 0 {
-                    ExitCode::SUCCESS
-                } else {
-                    ExitCode::from(2)
-                },
-            )
+            Ok(exit(report.is_safe()))
         }
         Cmd::Diagram { src, svg, slots } => {
-            let s = load(&src)?;
-            let (_, records) = run(&s, true).map_err(|e| e.to_string())?;
+            let s = src.load()?;
+            let (_, records) = run(&s, true)?;
             let d = diagram::Diagram::from_trace(&s, &records, slots);
             print!("{}", d.to_text());
             if let Some(path) = svg {
-                std::fs::write(&path, d.to_svg())
-                    .map_err(|e| format!("{}: {e}", path.display()))?;
+                std::fs::write(&path, d.to_svg()).map_err(|e| SimError::io(&path, e))?;
             }
             Ok(ExitCode::SUCCESS)
         }
         Cmd::Demo => {
-            let mut ok = true;
-            for name in Scenario::BUILTINS {
-                let Some(s) = Scenario::builtin(name) else {
-                    continue;
-                };
-                let (report, records) = run(&s, true).map_err(|e| e.to_string())?;
-                println!(
-                    "{}",
-                    diagram::Diagram::from_trace(&s, &records, None).to_text()
-                );
-                println!("{}", summary(&report));
-                ok &= report.collisions == 0 && report.liveness_violations == 0;
+            let runs = diagram::demo()?;
+            for (d, report) in &runs {
+                println!("{}", d.to_text());
+                println!("{report}");
             }
-            Ok(if ok {
-                ExitCode::SUCCESS
-            } else {
-                ExitCode::from(2)
-            })
+            Ok(exit(runs.iter().all(|(_, r)| r.is_safe())))
         }
         Cmd::Sweep {
             runs,
@@ -290,16 +257,14 @@ fn real_main() -> Result<ExitCode, String> {
             out,
             quiet,
         } => {
-            use ftic_host_sim::sweep;
             let kind = traffic.map_or(sweep::Kind::Rounds, sweep::Kind::Traffic);
-            let rows = sweep::sweep(kind, first_seed, runs, shard, !quiet);
+            let bar = Bar::new(quiet, "{bar:40} {pos}/{len} runs  {per_sec}  eta {eta}");
+            let rows = sweep::sweep(kind, first_seed, runs, shard, &bar);
             write_sweep(&out, &rows)
         }
         Cmd::Merge { inputs, out } => {
-            use ftic_host_sim::sweep;
-            let paths: Vec<&std::path::Path> = inputs.iter().map(|p| p.as_path()).collect();
-            let rows = sweep::merge(&paths)?;
-            write_sweep(&out, &rows)
+            let paths: Vec<&Path> = inputs.iter().map(|p| p.as_path()).collect();
+            write_sweep(&out, &sweep::merge(&paths)?)
         }
         Cmd::Check {
             max_failures,
@@ -308,41 +273,19 @@ fn real_main() -> Result<ExitCode, String> {
             horizon_physical,
             no_linger,
         } => {
-            let linger = !no_linger;
-            use ftic_host_sim::check;
-            let mut bad = 0;
-            for case in check::standard_cases(max_failures, linger, horizon2, horizon3) {
-                let r = check::check(&case);
-                println!("{r}");
-                bad += r.violation_count;
-            }
-            println!(
-                "single burst at one car (F = {max_failures}), worst t_EN over start slots 1..=8:"
-            );
-            for len in 0..=u32::from(max_failures) + 2 {
-                let from1 = check::single_burst_t_en(1, len, max_failures, linger);
-                let worst = (1..=8)
-                    .map(|s| check::single_burst_t_en(s, len, max_failures, linger))
-                    .max_by_key(|t| t.unwrap_or(u32::MAX));
-                let show = |t: Option<u32>| t.map_or("SD".to_string(), |t| t.to_string());
-                println!(
-                    "  f = {len:>2}: from slot 1 {:>3}   worst start {:>3}",
-                    show(from1),
-                    show(worst.flatten())
-                );
-            }
-            let (runs, collisions, live, v2v) =
-                check::physical(horizon_physical, max_failures, linger);
-            println!(
-                "physical: 2 cars, every per-receiver loss pattern of slots 1..={horizon_physical} through the simulator: {runs} runs, collisions {collisions}, liveness violations {live}, both cars through MAINCTRL in {v2v}"
-            );
-            bad += (collisions + live) as u64;
-            println!("violations {bad}");
-            Ok(if bad == 0 {
-                ExitCode::SUCCESS
-            } else {
-                ExitCode::from(2)
-            })
+            let params = Params {
+                max_failures,
+                ack_linger: !no_linger,
+                ..Params::default()
+            };
+            let summary = check::run_all(&check::CheckConfig {
+                params,
+                horizon2,
+                horizon3,
+                horizon_physical,
+            });
+            println!("{summary}");
+            Ok(exit(summary.violations() == 0))
         }
         Cmd::Paper {
             out,
@@ -351,12 +294,13 @@ fn real_main() -> Result<ExitCode, String> {
             seed,
             quiet,
         } => {
-            let b = ftic_host_sim::paper::Budget {
+            let b = paper::Budget {
                 delay_runs,
                 p_v2v_runs,
                 seed,
             };
-            let (d, p) = ftic_host_sim::paper::write_all(&out, b, quiet)?;
+            let bar = Bar::new(quiet, "{bar:40} {pos}/{len} Monte Carlo points  eta {eta}");
+            let (d, p) = paper::write_all(&out, b, &bar)?;
             println!(
                 "wrote {} delay points and {} V2V-probability points, with figures, to {}",
                 d.len(),
@@ -371,19 +315,19 @@ fn real_main() -> Result<ExitCode, String> {
             max_slots,
             out,
         } => {
-            let s = load(&src)?;
+            let s = src.load()?;
             let index = s
                 .cars
                 .iter()
                 .position(|c| c.uid == uid)
-                .ok_or(format!("no car with uid {uid}"))?;
+                .ok_or(SimError::Usage(format!("no car with uid {uid}")))?;
             let bytes = ftic_host_sim::world::vector(&s, index, max_slots)?;
-            std::fs::write(&out, &bytes).map_err(|e| format!("{}: {e}", out.display()))?;
+            std::fs::write(&out, &bytes).map_err(|e| SimError::io(&out, e))?;
             println!("wrote {} bytes to {}", bytes.len(), out.display());
             Ok(ExitCode::SUCCESS)
         }
         Cmd::Export { src } => {
-            print!("{}", load(&src)?.to_toml());
+            print!("{}", src.load()?.to_toml());
             Ok(ExitCode::SUCCESS)
         }
         Cmd::List => {

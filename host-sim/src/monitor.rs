@@ -73,6 +73,46 @@ pub struct RunReport {
     pub cars: Vec<CarReport>,
 }
 
+impl RunReport {
+    /// True if the run had no collision and no liveness violation (the exit rule of `run`,
+    /// `demo` and the sweeps).
+    pub fn is_safe(&self) -> bool {
+        self.collisions == 0 && self.liveness_violations == 0
+    }
+}
+
+/// The summary `ftic-sim run` prints: the run's safety figures, then one row per car.
+impl std::fmt::Display for RunReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(
+            f,
+            "scenario {}  seed {}  slots {}\ncollisions {}  rear-end {}  liveness violations {}  longest V2V/SD inconsistency {} slots",
+            self.scenario, self.seed, self.slots, self.collisions, self.rear_end, self.liveness_violations, self.max_inconsistency_slots
+        )?;
+        writeln!(
+            f,
+            "  uid  route        t_EN  rounds  mode  crossed  delay[s]  max f  fallbacks"
+        )?;
+        for c in &self.cars {
+            let opt = |v: Option<u32>| v.map_or("-".to_string(), |x| x.to_string());
+            writeln!(
+                f,
+                "  {:>3}  {:<11}  {:>4}  {:>6}  {:<4}  {:>7}  {:>8}  {:>5}  {:>9}",
+                c.uid,
+                c.route,
+                opt(c.t_en),
+                c.rounds,
+                c.mode.as_deref().unwrap_or("-"),
+                opt(c.crossed_slot),
+                c.delay_s.map_or("-".to_string(), |d| format!("{d:.1}")),
+                c.max_f,
+                c.fallbacks
+            )?;
+        }
+        Ok(())
+    }
+}
+
 /// Slots a car needs in free flow (the cruise law, no stops) to leave the intersection.
 pub fn free_flow_slots(distance_m: f64, speed: f64, clear_m: f64, p: &Params) -> u32 {
     let (mut x, mut v) = (-distance_m as f32, speed as f32);

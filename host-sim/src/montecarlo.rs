@@ -5,9 +5,9 @@
 //! result does not depend on the number of threads.
 
 use crate::analysis::Model;
-use crate::check::frame_for;
+use crate::lockstep::Lockstep;
 use ftic_core::controller::Event;
-use ftic_core::{Controller, Params, Route, SensorFrame};
+use ftic_core::{Params, Route};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -63,45 +63,20 @@ pub fn draw_burst<R: Rng>(pdr: f64, model: Model, cap: u32, rng: &mut R) -> u32 
     f
 }
 
-/// One ENTER round of two real controllers; car 2 loses slots `1..=f`. Returns `Some(t_EN)` if
-/// both cars initiate MAINCTRL, `None` if the round falls back to SD.
-pub fn round(f: u32, max_failures: u16) -> Option<u32> {
-    let params = Params {
-        max_failures,
-        ..Params::default()
-    };
+/// One ENTER round of two real controllers on the ideal approach ([`crate::lockstep`]); car 2
+/// loses slots `1..=f`. Returns `Some(t_EN)` if both cars initiate MAINCTRL, `None` if the round
+/// falls back to SD.
+pub fn round(f: u32, params: Params) -> Option<u32> {
     let routes = [
         Route::from_lane_numbers(1, 3).ok()?,
         Route::from_lane_numbers(2, 4).ok()?,
     ];
-    let mut cars: [Controller<2>; 2] = [
-        Controller::new(1, routes[0], params).ok()?,
-        Controller::new(2, routes[1], params).ok()?,
-    ];
-    let mut inbox: [Option<heapless::Vec<u8, { ftic_core::MAX_FRAME }>>; 2] = [None, None];
+    let mut cars: Lockstep<2> = Lockstep::new(&routes, params).ok()?;
     let mut t_en = [None, None];
-    let limit = f + 4 * u32::from(max_failures) + 12;
+    let limit = f + 4 * u32::from(params.max_failures) + 12;
     for slot in 1..=limit {
-        // both cars sense the world as it was at the start of the slot
-        let frames = [frame_for(0, slot, &cars), frame_for(1, slot, &cars)];
-        let mut sent = [None, None];
-        for (i, (own, others)) in frames.into_iter().enumerate() {
-            let rx_bytes = inbox[i].take();
-            let one: [&[u8]; 1] = [rx_bytes.as_deref().unwrap_or(&[])];
-            let rx = if rx_bytes.is_some() {
-                &one[..]
-            } else {
-                &one[..0]
-            };
-            let out = cars[i].step(
-                slot,
-                &SensorFrame {
-                    own,
-                    front: None,
-                    others: &others,
-                },
-                rx,
-            );
+        let outs = cars.step(|_| Vec::new());
+        for (i, out) in outs.iter().enumerate() {
             for e in &out.events {
                 match e {
                     Event::MainCtrl { t_en: t, .. } => t_en[i] = Some(*t),
@@ -109,23 +84,21 @@ pub fn round(f: u32, max_failures: u16) -> Option<u32> {
                     _ => {}
                 }
             }
-            sent[i] = out.tx;
         }
         if let [Some(a), Some(b)] = t_en {
             return Some(a.max(b));
         }
         // car 1 receives car 2's frame always; car 2 receives car 1's unless in its burst
-        inbox[0] = sent[1].take();
-        inbox[1] = if slot <= f { None } else { sent[0].take() };
+        cars.deliver(&outs, |_, r| r == 1 && slot <= f);
     }
     None
 }
 
 /// `runs` rounds at delivery ratio `pdr` under `model`, seeded by `seed`, over all cores.
-pub fn run(pdr: f64, model: Model, max_failures: u16, runs: u64, seed: u64) -> McResult {
+pub fn run(pdr: f64, model: Model, params: Params, runs: u64, seed: u64) -> McResult {
     const CHUNK: u64 = 4096;
     let chunks = runs.div_ceil(CHUNK);
-    let cap = u32::from(max_failures) + 2;
+    let cap = u32::from(params.max_failures) + 2;
     (0..chunks)
         .into_par_iter()
         .map(|c| {
@@ -135,7 +108,7 @@ pub fn run(pdr: f64, model: Model, max_failures: u16, runs: u64, seed: u64) -> M
             for _ in 0..n {
                 let f = draw_burst(pdr, model, cap, &mut rng);
                 r.runs += 1;
-                if let Some(t) = round(f, max_failures) {
+                if let Some(t) = round(f, params) {
                     r.v2v += 1;
                     r.t_en_sum += u64::from(t);
                 }
@@ -150,14 +123,21 @@ mod tests {
     use super::*;
     use crate::analysis;
 
+    fn f_(max_failures: u16) -> Params {
+        Params {
+            max_failures,
+            ..Params::default()
+        }
+    }
+
     #[test]
     fn rounds_match_the_state_machine() {
-        assert_eq!(round(0, 10), Some(3));
-        assert_eq!(round(1, 10), Some(5));
-        assert_eq!(round(3, 10), Some(7));
-        assert_eq!(round(10, 10), Some(13));
-        assert_eq!(round(11, 10), None);
-        assert_eq!(round(3, 3), None);
+        assert_eq!(round(0, f_(10)), Some(3));
+        assert_eq!(round(1, f_(10)), Some(5));
+        assert_eq!(round(3, f_(10)), Some(7));
+        assert_eq!(round(10, f_(10)), Some(13));
+        assert_eq!(round(11, f_(10)), None);
+        assert_eq!(round(3, f_(3)), None);
     }
 
     /// Monte Carlo within 5 standard errors of the exact model.
@@ -168,7 +148,7 @@ mod tests {
             (0.7, Model::Correlated(0.7), 5),
             (0.5, Model::Correlated(0.9), 6),
         ] {
-            let r = run(pdr, model, f, 60_000, 11);
+            let r = run(pdr, model, f_(f), 60_000, 11);
             let p = analysis::p_v2v_exact(pdr, u32::from(f), model);
             let se = (p * (1.0 - p) / r.runs as f64).sqrt().max(1e-9);
             assert!(

@@ -4,9 +4,10 @@
 //! figures (plotters).
 
 use crate::analysis::{self, Model};
+use crate::error::SimError;
 use crate::montecarlo;
+use crate::progress::Progress;
 use crate::radio::{pdr, Env};
-use indicatif::{ProgressBar, ProgressStyle};
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -26,6 +27,14 @@ pub struct Budget {
 pub const PAPER_F: u16 = 30;
 
 const ENVS: [(Env, &str); 2] = [(Env::Open, "open"), (Env::Harsh, "harsh")];
+
+/// The core's default parameters with `F = max_failures` (the Monte Carlo's cars).
+fn with_f(max_failures: u16) -> ftic_core::Params {
+    ftic_core::Params {
+        max_failures,
+        ..ftic_core::Params::default()
+    }
+}
 
 fn models() -> [Model; 4] {
     [
@@ -81,7 +90,7 @@ pub struct PRow {
 }
 
 /// The expected-delay table: distances 0–500 m in 50 m steps, both environments, all models.
-pub fn delay_rows(b: Budget, bar: &ProgressBar) -> Vec<DelayRow> {
+pub fn delay_rows(b: Budget, progress: &dyn Progress) -> Vec<DelayRow> {
     let mut rows = Vec::new();
     for (k, (env, name)) in ENVS.iter().enumerate() {
         for (j, model) in models().into_iter().enumerate() {
@@ -90,8 +99,8 @@ pub fn delay_rows(b: Budget, bar: &ProgressBar) -> Vec<DelayRow> {
                 let p = pdr(env.lambda(), d);
                 let seed =
                     b.seed ^ ((k * 1000 + j * 100 + i) as u64).wrapping_mul(0x2545_F491_4F6C_DD1D);
-                let mc = montecarlo::run(p, model, PAPER_F, b.delay_runs, seed);
-                bar.inc(1);
+                let mc = montecarlo::run(p, model, with_f(PAPER_F), b.delay_runs, seed);
+                progress.advance(1);
                 rows.push(DelayRow {
                     env: name,
                     distance_m: d,
@@ -108,7 +117,7 @@ pub fn delay_rows(b: Budget, bar: &ProgressBar) -> Vec<DelayRow> {
 }
 
 /// The V2V-probability table: 200 m and 400 m, F = 1..30, both environments, all models.
-pub fn p_v2v_rows(b: Budget, bar: &ProgressBar) -> Vec<PRow> {
+pub fn p_v2v_rows(b: Budget, progress: &dyn Progress) -> Vec<PRow> {
     let mut rows = Vec::new();
     for (k, (env, name)) in ENVS.iter().enumerate() {
         for d in [200.0, 400.0] {
@@ -118,8 +127,8 @@ pub fn p_v2v_rows(b: Budget, bar: &ProgressBar) -> Vec<PRow> {
                     let seed = b.seed
                         ^ ((k * 100_000 + (d as usize) * 100 + j * 50 + usize::from(f)) as u64)
                             .wrapping_mul(0x9E37_79B9_7F4A_7C15);
-                    let mc = montecarlo::run(p, model, f, b.p_v2v_runs, seed);
-                    bar.inc(1);
+                    let mc = montecarlo::run(p, model, with_f(f), b.p_v2v_runs, seed);
+                    progress.advance(1);
                     rows.push(PRow {
                         env: name,
                         distance_m: d,
@@ -208,10 +217,10 @@ fn label(model: Model) -> String {
         .map_or("independent".to_string(), |x| format!("correlated ξ = {x}"))
 }
 
-type PlotResult = Result<(), String>;
+type PlotResult = Result<(), SimError>;
 
-fn e<T: std::fmt::Display>(x: T) -> String {
-    x.to_string()
+fn e<T: std::fmt::Display>(x: T) -> SimError {
+    SimError::Plot(x.to_string())
 }
 
 /// Fig. 7: PDR vs distance.
@@ -376,26 +385,26 @@ pub fn fig9(path: &Path, rows: &[PRow], distance_m: f64, tag: &str) -> PlotResul
     root.present().map_err(e)
 }
 
-/// Writes every CSV and figure into `dir`, with a progress bar unless `quiet`.
-pub fn write_all(dir: &Path, b: Budget, quiet: bool) -> Result<(Vec<DelayRow>, Vec<PRow>), String> {
-    let bar = if quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(88 + 480)
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} Monte Carlo points  eta {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    std::fs::create_dir_all(dir).map_err(|x| format!("{}: {x}", dir.display()))?;
+/// Monte Carlo points of [`write_all`] (for progress reports).
+pub const POINTS: u64 = 88 + 480;
+
+/// Writes every CSV and figure into `dir`, reporting each Monte Carlo point to `progress`.
+pub fn write_all(
+    dir: &Path,
+    b: Budget,
+    progress: &dyn Progress,
+) -> Result<(Vec<DelayRow>, Vec<PRow>), SimError> {
+    progress.start(POINTS);
+    std::fs::create_dir_all(dir).map_err(|x| SimError::io(dir, x))?;
     let w = |name: &str, text: String| {
-        std::fs::write(dir.join(name), text).map_err(|x| format!("{name}: {x}"))
+        let path = dir.join(name);
+        std::fs::write(&path, text).map_err(|x| SimError::io(&path, x))
     };
     w("pdr.csv", pdr_csv())?;
-    let delays = delay_rows(b, &bar);
+    let delays = delay_rows(b, progress);
     w("expected_delay.csv", delay_csv(&delays))?;
-    let probs = p_v2v_rows(b, &bar);
-    bar.finish_and_clear();
+    let probs = p_v2v_rows(b, progress);
+    progress.finish();
     w("p_v2v.csv", p_v2v_csv(&probs))?;
     fig7(&dir.join("fig7_pdr.svg"))?;
     fig8(&dir.join("fig8_expected_delay.svg"), &delays)?;

@@ -7,7 +7,7 @@
 //! correlated loss (after a loss the next slot is lost with probability ξ, paper Sec. V);
 //! Gilbert–Elliott; and a PDR-by-distance table read from CSV.
 
-use crate::scenario::ScenarioError;
+use crate::error::ScenarioError;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};

@@ -1,11 +1,11 @@
 //! Scenario files (TOML): parameters, seed, channel model, sensors and cars, validated with
 //! errors that name the offending field; and the built-in scenarios of the paper's Fig. 6.
 
+pub use crate::error::ScenarioError;
 use crate::radio::{Burst, ChannelConfig};
 use crate::sensors::SensorConfig;
 use ftic_core::{Params, Route};
 use serde::{Deserialize, Serialize};
-use std::fmt;
 
 /// One car of a scenario.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -129,27 +129,6 @@ pub struct Scenario {
     /// The cars.
     pub cars: Vec<CarConfig>,
 }
-
-/// A scenario that failed to parse or validate; names the field.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct ScenarioError {
-    /// Dotted path of the field (`cars[1].speed`), or `toml` for syntax errors.
-    pub field: String,
-    /// What is wrong.
-    pub message: String,
-}
-
-impl fmt::Display for ScenarioError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "invalid scenario: field `{}`: {}",
-            self.field, self.message
-        )
-    }
-}
-
-impl std::error::Error for ScenarioError {}
 
 fn err(field: impl Into<String>, message: impl Into<String>) -> ScenarioError {
     ScenarioError {

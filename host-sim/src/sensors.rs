@@ -2,7 +2,7 @@
 //! sensing horizon (with their zones and lights, the "competing" light of Alg. 1), and the
 //! obstacle ahead on the own lane (COND2). All noise comes from the run's seeded RNG.
 
-use crate::scenario::ScenarioError;
+use crate::error::ScenarioError;
 use crate::vehicle::Vehicle;
 use ftic_core::{DetectedCar, FrontObstacle, OwnMeasurement, Params};
 use rand::Rng;

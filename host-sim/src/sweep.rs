@@ -2,11 +2,12 @@
 //! per run, a summary, deterministic sharding (`K/N`) for array jobs on a cluster, and merging
 //! shard files back into exactly the file a single run writes.
 
+use crate::error::SimError;
 use crate::monitor::RunReport;
+use crate::progress::Progress;
 use crate::scenario::Scenario;
 use crate::traffic;
 use crate::world;
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -131,59 +132,57 @@ impl std::str::FromStr for Shard {
 }
 
 /// Runs seeds `first .. first + count` (this shard's part), in parallel, sorted by seed.
-pub fn sweep(kind: Kind, first: u64, count: u64, shard: Option<Shard>, progress: bool) -> Vec<Row> {
+pub fn sweep(
+    kind: Kind,
+    first: u64,
+    count: u64,
+    shard: Option<Shard>,
+    progress: &dyn Progress,
+) -> Vec<Row> {
     let seeds: Vec<u64> = (0..count)
         .filter(|i| shard.is_none_or(|s| i % u64::from(s.n) == u64::from(s.k - 1)))
         .map(|i| first + i)
         .collect();
-    let bar = if progress {
-        ProgressBar::new(seeds.len() as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {per_sec}  eta {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    progress.start(seeds.len() as u64);
     let mut rows: Vec<Row> = seeds
         .par_iter()
         .map(|&seed| {
             let r = run_one(kind, seed);
-            bar.inc(1);
+            progress.advance(1);
             r
         })
         .collect();
-    bar.finish_and_clear();
+    progress.finish();
     rows.sort_by_key(|r| r.seed);
     rows
 }
 
 /// Writes rows as CSV.
-pub fn write_csv(path: &Path, rows: &[Row]) -> Result<(), String> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+pub fn write_csv(path: &Path, rows: &[Row]) -> Result<(), SimError> {
+    let mut w = csv::Writer::from_path(path).map_err(|e| SimError::csv(path, e))?;
     for r in rows {
-        w.serialize(r).map_err(|e| e.to_string())?;
+        w.serialize(r).map_err(|e| SimError::csv(path, e))?;
     }
-    w.flush().map_err(|e| e.to_string())
+    w.flush().map_err(|e| SimError::io(path, e))
 }
 
 /// Reads rows from CSV.
-pub fn read_csv(path: &Path) -> Result<Vec<Row>, String> {
-    let mut r = csv::Reader::from_path(path).map_err(|e| format!("{}: {e}", path.display()))?;
+pub fn read_csv(path: &Path) -> Result<Vec<Row>, SimError> {
+    let mut r = csv::Reader::from_path(path).map_err(|e| SimError::csv(path, e))?;
     r.deserialize()
-        .map(|row| row.map_err(|e| format!("{}: {e}", path.display())))
+        .map(|row| row.map_err(|e| SimError::csv(path, e)))
         .collect()
 }
 
 /// Joins shard files: the union of their rows sorted by seed; a seed twice is an error.
-pub fn merge(paths: &[&Path]) -> Result<Vec<Row>, String> {
+pub fn merge(paths: &[&Path]) -> Result<Vec<Row>, SimError> {
     let mut rows = Vec::new();
     for p in paths {
         rows.extend(read_csv(p)?);
     }
     rows.sort_by_key(|r| r.seed);
     if let Some(w) = rows.windows(2).find(|w| w[0].seed == w[1].seed) {
-        return Err(format!("seed {} appears in more than one shard", w[0].seed));
+        return Err(SimError::DuplicateSeed(w[0].seed));
     }
     Ok(rows)
 }
@@ -209,6 +208,13 @@ pub struct Summary {
     pub max_inconsistency_slots: u32,
     /// Largest t_EN over all runs.
     pub max_t_en: u32,
+}
+
+impl Summary {
+    /// True if no run had a collision or a liveness violation (the sweep's exit rule).
+    pub fn is_safe(&self) -> bool {
+        self.collisions == 0 && self.liveness_violations == 0
+    }
 }
 
 /// Sums rows.

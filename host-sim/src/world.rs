@@ -2,18 +2,23 @@
 //! commands, the sensors, and the radio. The very same `ftic-core` controllers that run on the
 //! ECU run here, one per car; frames cross the air as postcard bytes.
 //!
-//! Slot `t` (DESIGN.md §2): every car on the road senses, steps its controller with the frames
-//! delivered to it during slot `t−1`, and broadcasts; the channel decides per receiver which
-//! of the slot-`t` frames arrive; then every car moves for `T` under its command.
+//! Slot `t` (`docs/DESIGN.md` §2): every car on the road senses, steps its controller with the
+//! frames delivered to it during slot `t−1`, and broadcasts; the channel decides per receiver
+//! which of the slot-`t` frames arrive; then every car moves for `T` under its command. Each
+//! step yields one [`CarSlot`] per car on the road, which the monitor, the trace and the vector
+//! recorder read.
 
+use crate::error::{ScenarioError, SimError};
 use crate::monitor::{free_flow_slots, CarReport, Monitor, RunReport};
 use crate::radio::Channel;
-use crate::scenario::{Scenario, ScenarioError};
+use crate::scenario::Scenario;
 use crate::sensors;
 use crate::trace::TraceRecord;
 use crate::vehicle::{self, Vehicle};
 use ftic_core::controller::{Phase, SlotOutput};
-use ftic_core::{conformance, Controller, Frame, Light, Mode, Params, Route};
+use ftic_core::{
+    conformance, Controller, DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Route,
+};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
@@ -38,8 +43,34 @@ pub struct SimCar {
     pub retired: bool,
     /// Frames delivered to it during the last slot.
     pub inbox: Vec<Vec<u8>>,
-    /// Its output of the last slot.
-    pub last: Option<SlotOutput>,
+}
+
+/// One car in one slot, as [`World::step`] ran it: what it sensed and received, what its
+/// controller returned, what the air did with its frame, and where it ended up.
+#[derive(Clone, Debug)]
+pub struct CarSlot {
+    /// The car's index in the scenario.
+    pub index: usize,
+    /// The slot.
+    pub slot: u32,
+    /// Own measurements.
+    pub own: OwnMeasurement,
+    /// Obstacle ahead.
+    pub front: Option<FrontObstacle>,
+    /// Detected cars.
+    pub others: Vec<DetectedCar>,
+    /// Frames received during the previous slot, as read by the controller.
+    pub rx: Vec<Vec<u8>>,
+    /// What the controller returned.
+    pub out: SlotOutput,
+    /// The bytes broadcast (the encoding of `out.tx`).
+    pub tx: Option<Vec<u8>>,
+    /// UIDs whose frames of this slot reached this car.
+    pub rx_from: Vec<u32>,
+    /// UIDs whose frames of this slot were lost at this car.
+    pub lost_from: Vec<u32>,
+    /// True state after the slot's motion.
+    pub vehicle: Vehicle,
 }
 
 /// A running simulation.
@@ -57,6 +88,7 @@ pub struct World {
     monitor: Monitor,
     trace: Option<Vec<TraceRecord>>,
     vector: Option<VectorRecorder>,
+    records: Vec<CarSlot>,
 }
 
 /// Records one car's conformance vector while the world runs.
@@ -65,13 +97,6 @@ struct VectorRecorder {
     records: Vec<u8>,
     count: u32,
     overflow: bool,
-}
-
-fn mode_str(m: Mode) -> &'static str {
-    match m {
-        Mode::V2v => "v2v",
-        Mode::Sd => "sd",
-    }
 }
 
 impl World {
@@ -114,7 +139,6 @@ impl World {
                 active: false,
                 retired: false,
                 inbox: Vec::new(),
-                last: None,
             });
         }
         Ok(World {
@@ -123,6 +147,7 @@ impl World {
             monitor: Monitor::new(&scenario.name, scenario.seed, reports, free, arrival),
             trace: trace.then(Vec::new),
             vector: None,
+            records: Vec::new(),
             scenario: scenario.clone(),
             params,
             cars,
@@ -140,137 +165,132 @@ impl World {
         })
     }
 
-    /// Runs one slot.
-    pub fn step(&mut self) {
+    /// Runs one slot and returns one record per car on the road, which the monitor, the trace
+    /// and the vector recorder have consumed.
+    pub fn step(&mut self) -> &[CarSlot] {
         let t = self.slot + 1;
         self.slot = t;
-        let p = self.params;
-        let dt = f64::from(p.slot_s);
         for c in self.cars.iter_mut() {
             if !c.active && !c.retired && c.arrival_slot <= t {
                 c.active = true;
             }
         }
-        // 1. sense (all cars see the world as it was at the start of the slot, lights included)
-        //    and step every car with what it received during slot t-1
-        let n = self.cars.len();
+        let mut records = self.sense_and_decide(t);
+        self.broadcast(t, &mut records);
+        self.motion(&mut records);
+        self.observe(t, &records);
+        self.records = records;
+        &self.records
+    }
+
+    /// 1. Every car on the road senses the world as it was at the start of the slot (lights
+    ///    included) and steps its controller with what it received during slot `t − 1`.
+    fn sense_and_decide(&mut self, t: u32) -> Vec<CarSlot> {
+        let p = self.params;
         let snapshot: Vec<&Vehicle> = self.cars.iter().map(|c| &c.vehicle).collect();
         let active: Vec<bool> = self.cars.iter().map(|c| c.active).collect();
-        let mut frames = Vec::with_capacity(n);
+        let mut sensed = Vec::new();
         for (i, me) in snapshot.iter().enumerate() {
             if !active[i] {
-                frames.push(None);
                 continue;
             }
             let own = sensors::own(me, &self.scenario.sensors, &mut self.rng);
             let mut others = Vec::new();
-            sensors::detect(
-                i,
-                &snapshot,
-                &active,
-                &p,
-                &self.scenario.sensors,
-                &mut self.rng,
-                &mut others,
-            );
-            let front = sensors::front(i, &snapshot, &active, &p, &self.scenario.sensors);
-            frames.push(Some((own, front, others)));
+            let cfg = &self.scenario.sensors;
+            sensors::detect(i, &snapshot, &active, &p, cfg, &mut self.rng, &mut others);
+            let front = sensors::front(i, &snapshot, &active, &p, cfg);
+            sensed.push((i, own, front, others));
         }
-        let mut sent: Vec<Option<Vec<u8>>> = vec![None; n];
-        for (i, f) in frames.into_iter().enumerate() {
-            let Some((own, front, others)) = f else {
-                continue;
-            };
+        let mut records = Vec::with_capacity(sensed.len());
+        for (i, own, front, others) in sensed {
+            let car = &mut self.cars[i];
+            let rx = std::mem::take(&mut car.inbox);
             let frame = ftic_core::SensorFrame {
                 own,
                 front,
                 others: &others,
             };
-            let car = &mut self.cars[i];
-            let rx: Vec<&[u8]> = car.inbox.iter().map(|b| b.as_slice()).collect();
-            let out = car.ctrl.step(t, &frame, &rx);
-            if let Some(v) = self.vector.as_mut().filter(|v| v.car == i) {
-                v.push(t, &frame, &rx, &out);
-            }
-            sent[i] = out.tx.as_ref().map(|b| b.to_vec());
-            self.monitor.on_events(i, &out.events);
-            car.last = Some(out);
+            let rx_refs: Vec<&[u8]> = rx.iter().map(|b| b.as_slice()).collect();
+            let out = car.ctrl.step(t, &frame, &rx_refs);
+            car.vehicle.light = out.light;
+            let tx = out.tx_bytes().map(|b| b.to_vec());
+            records.push(CarSlot {
+                index: i,
+                slot: t,
+                own,
+                front,
+                others,
+                rx,
+                out,
+                tx,
+                rx_from: Vec::new(),
+                lost_from: Vec::new(),
+                vehicle: car.vehicle.clone(),
+            });
         }
-        for c in self.cars.iter_mut() {
-            if let Some(out) = c.last.as_ref().filter(|_| c.active) {
-                c.vehicle.light = out.light;
-            }
-        }
-        // 2. the air: deliver slot-t frames per receiver (processed in step t+1)
-        let mut rx_from = vec![Vec::new(); n];
-        let mut lost_from = vec![Vec::new(); n];
-        for r in 0..n {
+        records
+    }
+
+    /// 2. The air: the channel decides per receiver which slot-`t` frames arrive (read in
+    ///    step `t + 1`).
+    fn broadcast(&mut self, t: u32, records: &mut [CarSlot]) {
+        let p = self.params;
+        for r in 0..records.len() {
+            let ri = records[r].index;
             let mut inbox = Vec::new();
-            if self.cars[r].active {
-                for (s, bytes) in sent.iter().enumerate() {
-                    let Some(bytes) = bytes else { continue };
-                    if s == r {
-                        continue;
-                    }
-                    let d = vehicle::distance(&self.cars[s].vehicle, &self.cars[r].vehicle, &p);
-                    let (su, ru) = (self.cars[s].vehicle.uid, self.cars[r].vehicle.uid);
-                    if self.channel.delivered(t, su, ru, d, &mut self.rng) {
-                        inbox.push(bytes.clone());
-                        rx_from[r].push(su);
-                    } else {
-                        lost_from[r].push(su);
-                    }
+            for s in 0..records.len() {
+                let Some(bytes) = records[s].tx.as_ref().filter(|_| s != r) else {
+                    continue;
+                };
+                let si = records[s].index;
+                let (vs, vr) = (&self.cars[si].vehicle, &self.cars[ri].vehicle);
+                let d = vehicle::distance(vs, vr, &p);
+                if self.channel.delivered(t, vs.uid, vr.uid, d, &mut self.rng) {
+                    inbox.push(bytes.clone());
+                    records[r].rx_from.push(vs.uid);
+                } else {
+                    records[r].lost_from.push(vs.uid);
                 }
             }
-            self.cars[r].inbox = inbox;
+            self.cars[ri].inbox = inbox;
         }
-        // 3. motion
-        for c in self.cars.iter_mut() {
-            if c.active {
-                let a = c.last.as_ref().map_or(0.0, |o| f64::from(o.accel));
-                c.vehicle.advance(a, &p, dt);
-            }
-        }
-        // cars that are done and 200 m down their outgoing arm leave the simulation
-        for c in self.cars.iter_mut() {
+    }
+
+    /// 3. Every car moves for `T` under its command; cars done and 200 m down their outgoing
+    ///    arm leave the simulation.
+    fn motion(&mut self, records: &mut [CarSlot]) {
+        let p = self.params;
+        let dt = f64::from(p.slot_s);
+        for rec in records.iter_mut() {
+            let c = &mut self.cars[rec.index];
+            c.vehicle.advance(f64::from(rec.out.accel), &p, dt);
             let out = f64::from(c.vehicle.route.path_length(p.lane_width_m) + p.car_length_m)
                 + RETIRE_AFTER_M;
-            if c.active && c.ctrl.phase() == Phase::Done && c.vehicle.x > out {
+            if c.ctrl.phase() == Phase::Done && c.vehicle.x > out {
                 c.active = false;
                 c.retired = true;
             }
+            rec.vehicle = c.vehicle.clone();
         }
-        // 4. monitor and trace
+    }
+
+    /// 4. The monitor, the trace and the vector recorder read the slot's records.
+    fn observe(&mut self, t: u32, records: &[CarSlot]) {
+        let p = self.params;
+        for rec in records {
+            self.monitor.on_events(rec.index, &rec.out.events);
+        }
         let vehicles: Vec<Vehicle> = self.cars.iter().map(|c| c.vehicle.clone()).collect();
         let active: Vec<bool> = self.cars.iter().map(|c| c.active).collect();
         let phases: Vec<Phase> = self.cars.iter().map(|c| c.ctrl.phase()).collect();
         self.monitor.on_slot(t, &vehicles, &active, &phases, &p);
         if let Some(trace) = self.trace.as_mut() {
-            for (i, c) in self.cars.iter().enumerate() {
-                let Some(out) = c.last.as_ref().filter(|_| c.active) else {
-                    continue;
-                };
-                let (se, sa) = out
-                    .tx
-                    .as_ref()
-                    .and_then(|b| Frame::decode(b).ok())
-                    .map_or((false, false), |f| (f.enter.is_some(), f.ack.is_some()));
-                trace.push(TraceRecord {
-                    slot: t,
-                    uid: c.vehicle.uid,
-                    x: (c.vehicle.x * 1000.0).round() / 1000.0,
-                    v: (c.vehicle.v * 1000.0).round() / 1000.0,
-                    accel: out.accel,
-                    phase: format!("{:?}", out.phase),
-                    mode: mode_str(out.mode).into(),
-                    light: format!("{:?}", out.light),
-                    sent_enter: se,
-                    sent_ack: sa,
-                    tx_bytes: out.tx.as_ref().map_or(0, |b| b.len()),
-                    rx_from: rx_from[i].clone(),
-                    lost_from: lost_from[i].clone(),
-                    events: out.events.iter().map(|e| format!("{e:?}")).collect(),
-                });
+            let on_road = records.iter().filter(|r| self.cars[r.index].active);
+            trace.extend(on_road.map(TraceRecord::from));
+        }
+        if let Some(v) = self.vector.as_mut() {
+            if let Some(rec) = records.iter().find(|r| r.index == v.car) {
+                v.push(rec);
             }
         }
     }
@@ -286,16 +306,22 @@ impl World {
     }
 
     /// The recorded vector: header and records, or an error if a slot did not fit the format.
-    pub fn take_vector(&mut self) -> Result<Vec<u8>, String> {
-        let v = self.vector.take().ok_or("no vector was recorded")?;
+    pub fn take_vector(&mut self) -> Result<Vec<u8>, SimError> {
+        let v = self
+            .vector
+            .take()
+            .ok_or(SimError::Vector("no vector was recorded".into()))?;
         if v.overflow {
-            return Err(format!(
+            return Err(SimError::Vector(format!(
                 "a slot had more than {} detected cars or {} received frames",
                 conformance::MAX_OTHERS,
                 conformance::MAX_RX
-            ));
+            )));
         }
-        let c = self.cars.get(v.car).ok_or("no such car")?;
+        let c = self
+            .cars
+            .get(v.car)
+            .ok_or(SimError::Vector("no such car".into()))?;
         let header = conformance::VectorHeader {
             version: conformance::VECTOR_VERSION,
             uid: c.vehicle.uid,
@@ -305,7 +331,8 @@ impl World {
             slots: v.count,
         };
         let mut buf = vec![0u8; 512];
-        let n = conformance::encode_into(&header, &mut buf).map_err(|e| e.to_string())?;
+        let n = conformance::encode_into(&header, &mut buf)
+            .map_err(|e| SimError::Vector(e.to_string()))?;
         buf.truncate(n);
         buf.extend_from_slice(&v.records);
         Ok(buf)
@@ -325,20 +352,14 @@ impl World {
 }
 
 impl VectorRecorder {
-    fn push(
-        &mut self,
-        slot: u32,
-        frame: &ftic_core::SensorFrame<'_>,
-        rx: &[&[u8]],
-        out: &SlotOutput,
-    ) {
-        let others = heapless::Vec::from_slice(frame.others);
+    fn push(&mut self, rec: &CarSlot) {
+        let others = heapless::Vec::from_slice(&rec.others);
         let mut rxv: heapless::Vec<
             heapless::Vec<u8, { ftic_core::MAX_FRAME }>,
             { conformance::MAX_RX },
         > = heapless::Vec::new();
         let mut fits = others.is_ok();
-        for b in rx {
+        for b in &rec.rx {
             match heapless::Vec::from_slice(b) {
                 Ok(v) => fits &= rxv.push(v).is_ok(),
                 Err(_) => fits = false,
@@ -348,19 +369,19 @@ impl VectorRecorder {
             self.overflow = true;
             return;
         };
-        let rec = conformance::SlotRecord {
-            slot,
-            own: frame.own,
-            front: frame.front,
+        let record = conformance::SlotRecord {
+            slot: rec.slot,
+            own: rec.own,
+            front: rec.front,
             others,
             rx: rxv,
-            tx: out.tx.clone(),
-            accel_bits: out.accel.to_bits(),
-            mode: out.mode,
-            phase: out.phase,
+            tx: rec.out.tx_bytes(),
+            accel_bits: rec.out.accel.to_bits(),
+            mode: rec.out.mode,
+            phase: rec.out.phase,
         };
         let mut buf = [0u8; 1024];
-        match conformance::encode_into(&rec, &mut buf) {
+        match conformance::encode_into(&record, &mut buf) {
             Ok(n) => {
                 self.records.extend_from_slice(&buf[..n]);
                 self.count += 1;
@@ -371,8 +392,8 @@ impl VectorRecorder {
 }
 
 /// Runs a scenario, recording the conformance vector of car `index`, for at most `max_slots`.
-pub fn vector(scenario: &Scenario, index: usize, max_slots: u32) -> Result<Vec<u8>, String> {
-    let mut w = World::new(scenario, false).map_err(|e| e.to_string())?;
+pub fn vector(scenario: &Scenario, index: usize, max_slots: u32) -> Result<Vec<u8>, SimError> {
+    let mut w = World::new(scenario, false)?;
     w.record_vector(index);
     while w.slot < scenario.max_slots.min(max_slots) {
         w.step();

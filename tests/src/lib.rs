@@ -3,6 +3,7 @@
 
 use ftic_core::controller::{Event, FallbackReason};
 use ftic_core::mainctrl::Agreement;
+use ftic_host_sim::lockstep::Lockstep;
 use ftic_host_sim::radio::Burst;
 use ftic_host_sim::scenario::Scenario;
 use ftic_host_sim::World;
@@ -51,17 +52,17 @@ pub fn first_round(s: &Scenario) -> RoundResult {
         agreements: vec![None; n],
     };
     while w.slot < s.max_slots && r.outcomes.iter().any(|o| o.is_none()) {
-        w.step();
-        for (i, c) in w.cars.iter().enumerate() {
+        let records = w.step().to_vec();
+        for rec in &records {
+            let i = rec.index;
             if r.outcomes[i].is_some() {
                 continue;
             }
-            let Some(out) = c.last.as_ref() else { continue };
-            for e in &out.events {
+            for e in &rec.out.events {
                 match e {
                     Event::MainCtrl { t_en, .. } => {
                         r.outcomes[i] = Some(Outcome::TEn(*t_en));
-                        r.agreements[i] = c.ctrl.agreement().cloned();
+                        r.agreements[i] = w.cars[i].ctrl.agreement().cloned();
                     }
                     Event::Fallback(FallbackReason::Failures) => {
                         r.outcomes[i] = Some(Outcome::Fallback)
@@ -89,16 +90,15 @@ pub fn agreed(r: &RoundResult) -> bool {
     }
 }
 
-/// A direct harness over real controllers, with no simulator in between: cars approach at
-/// 12 m/s from 140 m + 10 m·i, sensors exact, and the test decides every slot what each car
-/// receives (so it can inject any bytes).
+/// A direct harness over real controllers, with no simulator in between: the ideal approach of
+/// [`ftic_host_sim::lockstep`] (12 m/s from 140 m + 10 m·i, exact sensors), and the test decides
+/// every slot what each car receives (so it can inject any bytes).
 pub struct Harness {
-    /// The controllers, car `i` has UID `i + 1`.
-    pub cars: Vec<ftic_core::Controller<4>>,
-    /// The slot last stepped.
-    pub slot: u32,
-    /// What each car sent in the last slot.
+    /// The cars in lockstep; car `i` has UID `i + 1`.
+    pub cars: Lockstep<4>,
+    /// What each car sent in the last slot (its encoded frame).
     pub sent: Vec<Option<Vec<u8>>>,
+    last: Vec<ftic_core::SlotOutput>,
 }
 
 impl Harness {
@@ -108,32 +108,34 @@ impl Harness {
             max_failures,
             ..Default::default()
         };
-        let cars = routes
+        let routes: Vec<ftic_core::Route> = routes
             .iter()
-            .enumerate()
-            .map(|(i, &(c, n))| {
-                ftic_core::Controller::new(
-                    i as u32 + 1,
-                    ftic_core::Route::from_lane_numbers(c, n).expect("route"),
-                    p,
-                )
-                .expect("params")
-            })
+            .map(|&(c, n)| ftic_core::Route::from_lane_numbers(c, n).expect("route"))
             .collect();
         Harness {
-            cars,
-            slot: 0,
+            cars: Lockstep::new(&routes, p).expect("params"),
             sent: vec![None; routes.len()],
+            last: Vec::new(),
         }
     }
 
-    /// The exact sensor frame parts of car `i` in `slot` ([`ftic_host_sim::check::frame_for`]).
+    /// The slot last stepped.
+    pub fn slot(&self) -> u32 {
+        self.cars.slot
+    }
+
+    /// The controller of car `i`.
+    pub fn car(&self, i: usize) -> &ftic_core::Controller<4> {
+        &self.cars.cars[i]
+    }
+
+    /// The exact sensor frame parts of car `i` in `slot`.
     pub fn sensors(
         &self,
         i: usize,
         slot: u32,
     ) -> (ftic_core::OwnMeasurement, Vec<ftic_core::DetectedCar>) {
-        ftic_host_sim::check::frame_for(i, slot, &self.cars)
+        ftic_host_sim::lockstep::exact_sensors(i, slot, &self.cars.cars)
     }
 
     /// Steps every car once. Car `i` receives what the others sent last slot unless
@@ -143,39 +145,14 @@ impl Harness {
         lose: impl Fn(usize) -> bool,
         extra: impl Fn(usize) -> Vec<Vec<u8>>,
     ) -> Vec<ftic_core::SlotOutput> {
-        self.slot += 1;
-        let slot = self.slot;
-        let inputs: Vec<_> = (0..self.cars.len())
-            .map(|i| self.sensors(i, slot))
+        let last = std::mem::take(&mut self.last);
+        self.cars.deliver(&last, |_, r| lose(r));
+        let outs = self.cars.step(extra);
+        self.sent = outs
+            .iter()
+            .map(|o| o.tx_bytes().map(|b| b.to_vec()))
             .collect();
-        let mut outs = Vec::new();
-        let mut sent = vec![None; self.cars.len()];
-        for (i, (own, others)) in inputs.into_iter().enumerate() {
-            let mut rx: Vec<Vec<u8>> = if lose(i) {
-                Vec::new()
-            } else {
-                self.sent
-                    .iter()
-                    .enumerate()
-                    .filter(|(j, _)| *j != i)
-                    .filter_map(|(_, b)| b.clone())
-                    .collect()
-            };
-            rx.extend(extra(i));
-            let rx: Vec<&[u8]> = rx.iter().map(|b| b.as_slice()).collect();
-            let out = self.cars[i].step(
-                slot,
-                &ftic_core::SensorFrame {
-                    own,
-                    front: None,
-                    others: &others,
-                },
-                &rx,
-            );
-            sent[i] = out.tx.as_ref().map(|b| b.to_vec());
-            outs.push(out);
-        }
-        self.sent = sent;
+        self.last = outs.clone();
         outs
     }
 }

@@ -6,7 +6,7 @@ use ftic_host_sim::check;
 #[test]
 fn every_loss_pattern_up_to_the_horizon_is_safe_and_live() {
     let mut explored = 0;
-    for case in check::standard_cases(3, true, 9, 3) {
+    for case in check::standard_cases(params(3, true), 9, 3) {
         let r = check::check(&case);
         println!("{r}");
         assert_eq!(r.violation_count, 0, "{r}");
@@ -23,12 +23,12 @@ fn single_bursts_from_the_first_slot_follow_the_paper_and_later_ones_are_no_wors
     for len in 0..=2u32 {
         let paper = ftic_tests::paper_t_en(&[0, len], f_max);
         assert_eq!(
-            check::single_burst_t_en(1, len, f_max, true),
+            check::single_burst_t_en(1, len, params(f_max, true)),
             Some(paper),
             "f = {len}"
         );
         for start in 2..=10 {
-            let t = check::single_burst_t_en(start, len, f_max, true);
+            let t = check::single_burst_t_en(start, len, params(f_max, true));
             assert!(
                 t.is_some_and(|t| t <= paper),
                 "burst of {len} from slot {start}: {t:?}"
@@ -36,14 +36,14 @@ fn single_bursts_from_the_first_slot_follow_the_paper_and_later_ones_are_no_wors
         }
     }
     // past the limit (t_EN − 3 > F) both cars fall back, wherever the burst starts inside the round
-    assert_eq!(check::single_burst_t_en(1, 3, f_max, true), None);
-    assert_eq!(check::single_burst_t_en(1, 4, f_max, true), None);
+    assert_eq!(check::single_burst_t_en(1, 3, params(f_max, true)), None);
+    assert_eq!(check::single_burst_t_en(1, 4, params(f_max, true)), None);
 }
 
 #[test]
 fn every_loss_pattern_of_the_first_slots_crosses_safely_in_the_simulator() {
     // 4^4 = 256 full-simulator runs: every per-receiver loss pattern of slots 1..=4
-    let (runs, collisions, liveness, _) = check::physical(4, 3, true);
+    let (runs, collisions, liveness, _) = check::physical(4, params(3, true));
     assert_eq!(runs, 256);
     assert_eq!((collisions, liveness), (0, 0));
 }
@@ -54,8 +54,19 @@ fn every_loss_pattern_of_the_first_slots_crosses_safely_in_the_simulator() {
 fn without_the_linger_a_single_lost_final_ack_forces_sd() {
     let f_max = 3u16;
     // the burst from slot 1 behaves as in the paper either way
-    assert_eq!(check::single_burst_t_en(1, 1, f_max, false), Some(5));
+    assert_eq!(
+        check::single_burst_t_en(1, 1, params(f_max, false)),
+        Some(5)
+    );
     // a burst of one slot hitting the ACK exchange: some start slot makes the round fall back
-    assert!((2..=4).any(|start| check::single_burst_t_en(start, 1, f_max, false).is_none()));
-    assert!((2..=4).all(|start| check::single_burst_t_en(start, 1, f_max, true).is_some()));
+    assert!((2..=4).any(|start| check::single_burst_t_en(start, 1, params(f_max, false)).is_none()));
+    assert!((2..=4).all(|start| check::single_burst_t_en(start, 1, params(f_max, true)).is_some()));
+}
+
+fn params(max_failures: u16, ack_linger: bool) -> ftic_core::Params {
+    ftic_core::Params {
+        max_failures,
+        ack_linger,
+        ..ftic_core::Params::default()
+    }
 }

@@ -3,7 +3,7 @@
 
 use ftic_core::controller::{Event, FallbackReason, Phase};
 use ftic_core::enter::RxOutcome;
-use ftic_core::message::{LaneSet, MessageError, PROTOCOL_VERSION};
+use ftic_core::message::{ArmSet, MessageError, PROTOCOL_VERSION};
 use ftic_core::{
     Controller, DetectedCar, Frame, Light, MsgAck, MsgEnter, OwnMeasurement, Params, Route,
     SensorFrame, Zone,
@@ -161,7 +161,7 @@ fn duplicated_and_replayed_frames() {
     assert!(has(&outs[0], |e| *e == Event::Ignored(RxOutcome::Conflicting)));
     let agreed = h.step(none, |_| Vec::new());
     assert!(agreed.iter().all(|o| o.phase != Phase::SdOnly));
-    assert_eq!(h.cars[0].agreement(), h.cars[1].agreement());
+    assert_eq!(h.cars.cars[0].agreement(), h.cars.cars[1].agreement());
 }
 
 #[test]
@@ -183,7 +183,7 @@ fn ack_for_another_set_does_not_count() {
         None,
         Some(MsgAck::new(
             2,
-            LaneSet::single(ftic_core::Arm::A1)
+            ArmSet::single(ftic_core::Arm::A1)
                 .with(ftic_core::Arm::A2)
                 .with(ftic_core::Arm::A3),
         )),
@@ -265,13 +265,13 @@ fn a_car_that_falls_silent_mid_round() {
         if has(&outs[0], |e| {
             *e == Event::Fallback(FallbackReason::Failures)
         }) {
-            fell_back_at = Some(h.slot);
+            fell_back_at = Some(h.slot());
             break;
         }
     }
     let at = fell_back_at.expect("car 1 falls back");
     assert!(at <= 2 * u32::from(big_f) + 4, "{at}");
-    assert_eq!(h.cars[0].phase(), Phase::SdOnly);
+    assert_eq!(h.cars.cars[0].phase(), Phase::SdOnly);
 }
 
 #[test]
@@ -349,7 +349,7 @@ fn non_monotonic_slots_and_gaps() {
     let mut h = Harness::new(&CROSSING, 10);
     h.step(none, |_| Vec::new());
     let (own, others) = h.sensors(0, 1);
-    let out = h.cars[0].step(
+    let out = h.cars.cars[0].step(
         1,
         &SensorFrame {
             own,
@@ -361,7 +361,7 @@ fn non_monotonic_slots_and_gaps() {
     assert!(has(&out, |e| *e == Event::NonMonotonicSlot));
     assert!(out.tx.is_none());
     let (own, others) = h.sensors(0, 5);
-    let out = h.cars[0].step(
+    let out = h.cars.cars[0].step(
         5,
         &SensorFrame {
             own,
@@ -371,7 +371,7 @@ fn non_monotonic_slots_and_gaps() {
         &[],
     );
     assert!(has(&out, |e| *e == Event::SlotGap(3)));
-    assert!(h.cars[0].round().is_some_and(|r| r.failures() >= 3));
+    assert!(h.cars.cars[0].round().is_some_and(|r| r.failures() >= 3));
 }
 
 #[test]

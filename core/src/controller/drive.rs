@@ -1,0 +1,144 @@
+//! The drive stage of a slot: the desired acceleration `a_PR` (eq. (4)), car following
+//! (COND2), the slow-down `a_NOPR` of a car without priority (eq. (5)), and the decision point,
+//! where a car commits if it holds a permission and brakes to stop before the line if not.
+
+use super::output::Mode;
+use super::state::{Priority, State, Transition};
+use super::tuning::{
+    DECISION_MARGIN_M, FOLLOW_GAP_GAIN, FOLLOW_GAP_M, FOLLOW_MIN_GAP_M, FOLLOW_SPEED_GAIN,
+    FOLLOW_TIME_GAP_S, MTI_HORIZON_FACTOR, POSITION_SIGMAS, TAU_CAP_S,
+};
+use super::Controller;
+use crate::sensor::SensorFrame;
+use crate::{guard, kinematics, sd};
+
+impl<const N: usize> Controller<N> {
+    /// Desired acceleration `a_PR` (eq. (4)): steer towards the cruise speed.
+    pub(super) fn a_pr(&self, v: f32) -> f32 {
+        kinematics::cruise_accel(v, self.params.cruise_speed, self.params.accel_max)
+    }
+
+    /// Car following (COND2): keep a gap of [`FOLLOW_GAP_M`] + [`FOLLOW_TIME_GAP_S`]·v.
+    fn a_follow(&self, sense: &SensorFrame<'_>, v: f32) -> Option<f32> {
+        let p = &self.params;
+        let f = sense.front?;
+        if !(f.gap_m.is_finite() && f.speed.is_finite()) {
+            return Some(-p.brake_max);
+        }
+        let gap_des = FOLLOW_GAP_M + FOLLOW_TIME_GAP_S * v;
+        let a = if f.gap_m < FOLLOW_MIN_GAP_M {
+            -p.brake_max
+        } else {
+            FOLLOW_GAP_GAIN * (f.gap_m - gap_des) + FOLLOW_SPEED_GAIN * (f.speed - v)
+        };
+        Some(kinematics::clamp(a, -p.brake_max, p.accel_max))
+    }
+
+    /// The worst-case front position: the estimate plus [`POSITION_SIGMAS`] deviations.
+    pub(super) fn worst_position(&self) -> f32 {
+        self.kf.position() + POSITION_SIGMAS * self.kf.position_std()
+    }
+
+    /// Distance left to the stopping point before the line, from the worst-case position.
+    fn distance_left(&self) -> f32 {
+        -self.worst_position() - self.params.stop_gap_m
+    }
+
+    /// True if, after one more slot at `a`, the car could no longer stop before the line.
+    fn at_decision_point(&self, a: f32) -> bool {
+        let p = &self.params;
+        let v = self.kf.velocity().max(0.0);
+        let d = self.distance_left();
+        let (dx, vn) = kinematics::advance(0.0, v, a, p.slot_s);
+        d - dx <= kinematics::stopping_distance(vn, p.brake_max) + DECISION_MARGIN_M
+    }
+
+    /// `τ_MTI` for the own `MSGENTER`: eq. (3) for the acceleration the car will really apply,
+    /// the cruise law `a_PR` (see [`kinematics::time_to_cover_cruise`]); a car at rest or braking
+    /// is sent with the time it needs when it resumes. The paper's eq. (3) with the current
+    /// (estimated) acceleration extrapolates noise over many seconds and made MAINCTRL unsafe in
+    /// our simulations (`docs/PROTOCOL.md`).
+    pub(super) fn own_mti(&self) -> f32 {
+        let p = &self.params;
+        let d = p.lane_width_m - self.kf.position(); // x_S: the centre of S, one lane width past the line
+        let max_steps = p.tj_max_slots.saturating_mul(MTI_HORIZON_FACTOR);
+        let t = kinematics::time_to_cover_cruise(
+            d,
+            self.kf.velocity(),
+            p.cruise_speed,
+            p.accel_max,
+            p.slot_s,
+            max_steps,
+        )
+        .time()
+        .unwrap_or(TAU_CAP_S);
+        kinematics::clamp(t, 0.0, TAU_CAP_S)
+    }
+
+    /// The V2V permission of a car with priority: [`guard::v2v_clear`] for unordered cars and
+    /// [`guard::member_cleared`] for every conflicting proceeding car ahead in the order.
+    fn v2v_permitted(&self, pr: &Priority, sense: &SensorFrame<'_>) -> bool {
+        let own = self.route.clane();
+        guard::v2v_clear(own, pr.trusted, &pr.tracks, sense.others)
+            && pr.ahead.iter().all(|m| match m {
+                None => false,
+                Some(r) => {
+                    let col = self.route.col(*r);
+                    guard::member_cleared(*r, col, &pr.tracks, sense.others, &self.params)
+                }
+            })
+    }
+
+    /// The permission to commit now, by the current state's rule; `None` if it gives none.
+    fn permission(&self, sense: &SensorFrame<'_>) -> Option<Mode> {
+        let own = self.route.clane();
+        match &self.state {
+            State::Approach | State::SdOnly => {
+                sd::sd_clear(own, sense.others, &self.params).then_some(Mode::Sd)
+            }
+            State::Proceed(pr) => self.v2v_permitted(pr, sense).then_some(Mode::V2v),
+            _ => None,
+        }
+    }
+
+    /// The acceleration command of this slot, and the commit if the car is at its decision
+    /// point with a permission. Without one it brakes to stop before the line.
+    pub(super) fn drive(&self, sense: &SensorFrame<'_>) -> (f32, Option<Transition<N>>) {
+        let p = &self.params;
+        let v = self.kf.velocity().max(0.0);
+        let mut base = self.a_pr(v);
+        if let Some(af) = self.a_follow(sense, v) {
+            base = base.min(af);
+        }
+        if self.state.is_committed() {
+            return (base, None);
+        }
+        let mut accel = base;
+        if let State::Yield(w) = &self.state {
+            accel = accel.min(w.a_nopr);
+        }
+        if !self.at_decision_point(accel) {
+            return (accel, None);
+        }
+        match self.permission(sense) {
+            Some(mode) => (base, Some(Transition::Commit(mode))),
+            None => {
+                let stop = kinematics::stop_within(self.distance_left(), v, p.brake_max);
+                (accel.min(stop), None)
+            }
+        }
+    }
+
+    /// Where the estimate puts the car: past the line without a permission (`Overshoot`), or
+    /// out of the intersection (`Exit`).
+    pub(super) fn position_check(&self) -> Option<Transition<N>> {
+        let p = &self.params;
+        match self.state {
+            State::Done(_) => None,
+            State::Crossing(_) => (self.kf.position() - p.car_length_m
+                >= self.route.path_length(p.lane_width_m))
+            .then_some(Transition::Exit),
+            _ => (self.kf.position() > 0.0).then_some(Transition::Overshoot),
+        }
+    }
+}

@@ -1,0 +1,412 @@
+//! One car: the composition of Alg. 1 (SD override), Alg. 2a (ENTER), MAINCTRL and Alg. 2b
+//! (EXIT) behind one sans-IO call per slot.
+//!
+//! ```text
+//! let mut car: Controller<4> = Controller::new(uid, route, params)?;
+//! // once per slot t, with the sensors of slot t and the frames received during slot t-1:
+//! let out = car.step(t, &sensor_frame, &received);
+//! // out.tx: the frame to broadcast in slot t (out.tx_bytes() for the radio); out.accel: the command
+//! ```
+//!
+//! A slot runs as named stages, in this order ([`Controller::step`]): **clock** (the slot index
+//! must increase), **estimate** (Kalman, eq. (2)), **receive** (last slot's frames into the round),
+//! **round** (Alg. 2a's end-of-slot transition, MAINCTRL), **wait** (Alg. 2b, the commit
+//! deadline), **switch** (Alg. 1: COND1–COND3, eq. (2), a new round), **drive** (a_PR, a_NOPR,
+//! the decision point and the commit), **position** (overshoot, exit) and **transmit**. Stages
+//! return [`state::Transition`]s; `Controller::apply` is the one place the phase changes. The
+//! phase machine and its diagram are in [`state`].
+//!
+//! Whatever the phase, a car never enters the intersection without a permission: an SD commit
+//! ([`crate::sd::sd_clear`]) or a MAINCTRL priority checked by the guards of [`crate::guard`].
+//! Without one, it brakes at its decision point (the last slot in which it can still stop
+//! before the line).
+
+mod drive;
+mod estimate;
+mod negotiate;
+pub mod output;
+pub mod state;
+pub mod transmit;
+pub mod tuning;
+
+pub use output::{Event, FallbackReason, Mode, SlotOutput, MAX_EVENTS};
+pub use state::Phase;
+pub use tuning::TAU_CAP_S;
+
+use crate::enter::EnterRound;
+use crate::estimator::{self, Kalman};
+use crate::geometry::Route;
+use crate::kinematics;
+use crate::mainctrl::{Agreement, Decision};
+use crate::params::{Params, ParamsError};
+use crate::sd::{self, Cond3Latch};
+use crate::sensor::SensorFrame;
+use core::fmt;
+use state::{State, Transition};
+use transmit::Linger;
+
+/// Why a controller could not be built.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum ControllerError {
+    /// A parameter is invalid.
+    Params(ParamsError),
+    /// `MAX_PEERS` must be in `1..=31`.
+    Capacity,
+}
+
+impl fmt::Display for ControllerError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ControllerError::Params(e) => write!(f, "{e}"),
+            ControllerError::Capacity => write!(f, "MAX_PEERS must be in 1..=31"),
+        }
+    }
+}
+
+impl core::error::Error for ControllerError {}
+
+impl From<ParamsError> for ControllerError {
+    fn from(e: ParamsError) -> Self {
+        ControllerError::Params(e)
+    }
+}
+
+/// What a controller reports about its past; never read by the protocol (and so not part of
+/// its [`Controller::write_digest`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+struct History {
+    rounds: u16,
+    last_t_en: Option<u32>,
+    last_round: Option<(Agreement, Decision)>,
+}
+
+/// The protocol state of one car, with room for `MAX_PEERS` competitors per round.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Controller<const MAX_PEERS: usize> {
+    uid: u32,
+    route: Route,
+    params: Params,
+    /// The standard-normal quantile of `ε` (eq. (2)), derived from `params` once.
+    z_eps: f32,
+    kf: Kalman,
+    last_slot: Option<u32>,
+    state: State<MAX_PEERS>,
+    cond3: Cond3Latch,
+    linger: Linger,
+    last_accel: f32,
+    history: History,
+}
+
+impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
+    /// A controller for the car `uid` on `route`; validates `params`.
+    pub fn new(uid: u32, route: Route, params: Params) -> Result<Self, ControllerError> {
+        if MAX_PEERS == 0 || MAX_PEERS > 31 {
+            return Err(ControllerError::Capacity);
+        }
+        params.validate()?;
+        Ok(Controller {
+            uid,
+            route,
+            params,
+            z_eps: estimator::tail_quantile(params.epsilon),
+            kf: Kalman::new(),
+            last_slot: None,
+            state: State::Approach,
+            cond3: Cond3Latch::default(),
+            linger: Linger::Idle,
+            last_accel: 0.0,
+            history: History::default(),
+        })
+    }
+
+    /// The car's UID.
+    pub fn uid(&self) -> u32 {
+        self.uid
+    }
+
+    /// The car's route.
+    pub fn route(&self) -> Route {
+        self.route
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The current phase.
+    pub fn phase(&self) -> Phase {
+        self.state.phase()
+    }
+
+    /// Who decides now.
+    pub fn mode(&self) -> Mode {
+        self.state.mode()
+    }
+
+    /// The running ENTER round, if any.
+    pub fn round(&self) -> Option<&EnterRound<MAX_PEERS>> {
+        match &self.state {
+            State::Negotiating(r) => Some(r),
+            _ => None,
+        }
+    }
+
+    /// The last MAINCTRL agreement (the agreed `MSGENTER` set in crossing order).
+    pub fn agreement(&self) -> Option<&Agreement> {
+        self.history.last_round.as_ref().map(|(a, _)| a)
+    }
+
+    /// This car's decision in the last agreement.
+    pub fn decision(&self) -> Option<&Decision> {
+        self.history.last_round.as_ref().map(|(_, d)| d)
+    }
+
+    /// `t_EN` of the last completed round.
+    pub fn last_t_en(&self) -> Option<u32> {
+        self.history.last_t_en
+    }
+
+    /// Rounds started so far.
+    pub fn rounds(&self) -> u16 {
+        self.history.rounds
+    }
+
+    /// The own-state estimator.
+    pub fn estimator(&self) -> &Kalman {
+        &self.kf
+    }
+
+    /// Feeds every piece of state that can influence the controller's future outputs into `h`
+    /// ([`crate::digest`]): identity and parameters, the estimator, the slot clock, the phase
+    /// with its data, the COND3 latch (in `Approach`, the only phase that reads it), the ACK
+    /// linger and the last command. Two controllers that
+    /// feed the same bytes return the same outputs for the same inputs from then on.
+    pub fn write_digest<H: core::hash::Hasher>(&self, h: &mut H) {
+        h.write_u32(self.uid);
+        h.write_u8(self.route.clane().index());
+        h.write_u8(self.route.nlane().index());
+        let mut buf = [0u8; 128];
+        h.write(postcard::to_slice(&self.params, &mut buf).map_or(&[][..], |b| &*b));
+        self.kf.write_digest(h);
+        crate::digest::write_opt_u32(h, self.last_slot);
+        self.write_state_digest(h);
+        // The COND3 latch is read only in `Approach`; the one way back into `Approach` is
+        // `Release`, which releases the latch for good (its output is `false` from then on). So
+        // outside `Approach` the latch cannot influence the future, and leaving it out there
+        // lets branches that differ only in last slot's lights merge.
+        if matches!(self.state, State::Approach) {
+            self.cond3.write_digest(h);
+        }
+        self.linger.write_digest(h);
+        crate::digest::write_f32(h, self.last_accel);
+    }
+
+    fn write_state_digest<H: core::hash::Hasher>(&self, h: &mut H) {
+        h.write_u8(self.phase() as u8);
+        match &self.state {
+            State::Approach | State::SdOnly => {}
+            State::Negotiating(r) => r.write_digest(h),
+            State::Proceed(pr) => {
+                pr.tracks.write_digest(h);
+                h.write_u8(pr.trusted.bits());
+                for r in &pr.ahead {
+                    h.write_u16(r.map_or(u16::MAX, |r| {
+                        u16::from(r.clane().index()) << 8 | u16::from(r.nlane().index())
+                    }));
+                }
+                h.write_u32(pr.deadline);
+            }
+            State::Yield(w) => {
+                w.wait.write_digest(h);
+                crate::digest::write_f32(h, w.a_nopr);
+            }
+            State::Crossing(m) | State::Done(m) => h.write_u8(*m as u8),
+        }
+    }
+
+    /// A 64-bit FNV-1a digest of [`Controller::write_digest`].
+    pub fn digest(&self) -> u64 {
+        use core::hash::Hasher;
+        let mut h = crate::digest::Fnv64::default();
+        self.write_digest(&mut h);
+        h.finish()
+    }
+
+    /// The one place the phase changes: applies `t` and records its event.
+    fn apply(&mut self, t: Transition<MAX_PEERS>, out: &mut output::SlotOutput) {
+        match t {
+            Transition::StartRound(r, peers) => {
+                self.state = State::Negotiating(r);
+                self.history.rounds = self.history.rounds.saturating_add(1);
+                out.push(Event::RoundStarted { peers });
+            }
+            Transition::Proceed(p) => self.state = State::Proceed(p),
+            Transition::Yield(w) => self.state = State::Yield(w),
+            Transition::FallBack(why) => {
+                self.state = State::SdOnly;
+                out.push(Event::Fallback(why));
+            }
+            Transition::Release => {
+                self.state = State::Approach;
+                self.cond3.release();
+                out.push(Event::Released);
+            }
+            Transition::Commit(mode) => {
+                self.state = State::Crossing(mode);
+                out.push(Event::Commit(mode));
+            }
+            Transition::Overshoot => {
+                out.push(Event::Overshoot);
+                self.state = State::Crossing(self.state.mode());
+            }
+            Transition::Exit => {
+                self.state = State::Done(self.state.mode());
+                out.push(Event::Exited);
+            }
+        }
+    }
+
+    fn apply_opt(&mut self, t: Option<Transition<MAX_PEERS>>, out: &mut SlotOutput) {
+        if let Some(t) = t {
+            self.apply(t, out);
+        }
+    }
+
+    /// Clamps the command, remembers it and completes the output with the phase after the step.
+    fn finish(&mut self, mut out: SlotOutput, accel: f32) -> SlotOutput {
+        let p = &self.params;
+        let a = kinematics::clamp(accel, -p.brake_max, p.accel_max);
+        self.last_accel = a;
+        out.accel = a;
+        out.mode = self.mode();
+        out.phase = self.phase();
+        out.light = out.phase.light();
+        out
+    }
+
+    /// Runs slot `slot`: `sense` is this slot's sensor frame, `rx` the frames the radio received
+    /// during the previous slot (postcard bytes, in any order, possibly malformed).
+    pub fn step(&mut self, slot: u32, sense: &SensorFrame<'_>, rx: &[&[u8]]) -> SlotOutput {
+        let mut out = SlotOutput::new(self.last_accel, self.mode(), self.phase());
+        let Some(tick) = self.clock(slot, &mut out) else {
+            return out;
+        };
+        self.estimate(&sense.own, tick.elapsed, &mut out);
+        if !self.kf.is_initialized() {
+            out.push(Event::NoEstimate);
+            let brake = -self.params.brake_max;
+            return self.finish(out, brake);
+        }
+        if sense.others.iter().any(|c| !c.is_finite()) {
+            out.push(Event::BadDetection);
+        }
+        let competitors = sd::competitors(self.route.clane(), sense.others, &self.params);
+        let t = self.receive(tick.gap, competitors, rx, &mut out);
+        self.apply_opt(t, &mut out);
+        let t = self.end_round_slot(slot, sense.others, &mut out);
+        self.apply_opt(t, &mut out);
+        let t = self.poll_wait(slot, sense.others);
+        self.apply_opt(t, &mut out);
+        let t = self.switch_to_v2v(slot, sense, competitors, &mut out);
+        self.apply_opt(t, &mut out);
+        let (accel, t) = self.drive(sense);
+        self.apply_opt(t, &mut out);
+        // an overshoot puts the car in `Crossing`, which may already be its exit
+        for _ in 0..2 {
+            let t = self.position_check();
+            self.apply_opt(t, &mut out);
+        }
+        self.transmit(slot, &mut out);
+        self.finish(out, accel)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Arm, Turn};
+    use crate::sensor::SensorFrame;
+
+    /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 352 + 16·N bytes on a 64-bit
+    /// host (340 + 16·N measured); a 1 KiB budget holds for N ≤ 42.
+    #[test]
+    fn size_of_controller_within_budget() {
+        fn budget(n: usize) -> usize {
+            352 + 16 * n
+        }
+        assert!(core::mem::size_of::<Controller<2>>() <= budget(2));
+        assert!(core::mem::size_of::<Controller<4>>() <= budget(4));
+        assert!(core::mem::size_of::<Controller<8>>() <= budget(8));
+        assert!(core::mem::size_of::<Controller<16>>() <= budget(16));
+        assert!(core::mem::size_of::<Controller<8>>() <= 1024);
+        // one more peer costs one Peer slot
+        let per_peer =
+            core::mem::size_of::<Controller<16>>() - core::mem::size_of::<Controller<8>>();
+        assert_eq!(per_peer, 8 * core::mem::size_of::<crate::enter::Peer>());
+        assert!(
+            core::mem::size_of::<SlotOutput>() <= 160,
+            "{}",
+            core::mem::size_of::<SlotOutput>()
+        );
+    }
+
+    /// The COND3 latch is part of the digest while it can still matter (in `Approach`): two
+    /// cars that saw different lights last slot do not merge.
+    #[test]
+    fn digest_covers_the_cond3_latch_in_approach() {
+        use crate::sensor::{DetectedCar, Light, OwnMeasurement, Zone};
+        let r = Route::with_turn(Arm::A1, Turn::Straight);
+        let own = OwnMeasurement {
+            position: -600.0,
+            velocity: Some(12.0),
+            acceleration: Some(0.0),
+        };
+        let car = |light| DetectedCar {
+            track: 1,
+            arm: Arm::A2,
+            distance_m: 500.0,
+            speed: 12.0,
+            zone: Zone::Approaching,
+            light,
+        };
+        let step = |light| {
+            let mut c = Controller::<4>::new(1, r, Params::default()).unwrap();
+            let others = [car(light)];
+            let f = SensorFrame {
+                own,
+                front: None,
+                others: &others,
+            };
+            c.step(1, &f, &[]);
+            c
+        };
+        let (a, b) = (step(Light::Off), step(Light::Decided));
+        assert_eq!(a.phase(), Phase::Approach);
+        assert_eq!(b.phase(), Phase::Approach);
+        assert_ne!(a.digest(), b.digest());
+        assert_eq!(a.digest(), step(Light::Off).digest());
+    }
+
+    #[test]
+    fn bad_params_and_capacity_are_rejected() {
+        let r = Route::with_turn(Arm::A1, Turn::Left);
+        let p = Params {
+            epsilon: f32::NAN,
+            ..Params::default()
+        };
+        assert_eq!(
+            Controller::<4>::new(1, r, p).err(),
+            Some(ControllerError::Params(ParamsError::NonFinite("epsilon")))
+        );
+        assert_eq!(
+            Controller::<0>::new(1, r, Params::default()).err(),
+            Some(ControllerError::Capacity)
+        );
+        assert_eq!(
+            Controller::<32>::new(1, r, Params::default()).err(),
+            Some(ControllerError::Capacity)
+        );
+    }
+}

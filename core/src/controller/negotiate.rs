@@ -1,0 +1,288 @@
+//! The V2V stages of a slot: receive (feed last slot's frames to the round), the end of the
+//! round's slot (Alg. 2a's transition, MAINCTRL of Sec. III-C), the EXIT wait (Alg. 2b) and the
+//! switch from SD to V2V (Alg. 1).
+
+use super::output::{Event, FallbackReason, SlotOutput};
+use super::state::{Priority, State, Transition, Waiting};
+use super::transmit::Linger;
+use super::Controller;
+use crate::enter::{EnterRound, Progress, RoundError, RxOutcome};
+use crate::estimator;
+use crate::exit::{ExitStatus, ExitWait};
+use crate::geometry::{ArmSet, SubsectionSet};
+use crate::kinematics;
+use crate::mainctrl::{Agreement, Decision};
+use crate::message::{Frame, MsgAck, MsgEnter};
+use crate::sensor::{DetectedCar, SensorFrame};
+use crate::tracks::TrackMap;
+
+impl<const N: usize> Controller<N> {
+    /// Receive: last slot's frames, decoded and fed to the running round (`gap` skipped slots
+    /// count as lost). An `MSGENTER` from the own lane means lanes no longer identify the
+    /// competitors, so agreement cannot be guaranteed: leave V2V (`docs/PROTOCOL.md`, "one car
+    /// per lane").
+    pub(super) fn receive(
+        &mut self,
+        gap: u32,
+        competitors: ArmSet,
+        rx: &[&[u8]],
+        out: &mut SlotOutput,
+    ) -> Option<Transition<N>> {
+        let uid = self.uid;
+        let mut round = match &mut self.state {
+            State::Negotiating(r) => {
+                r.begin_slot();
+                if gap > 0 {
+                    r.miss_slots(gap);
+                }
+                Some(r)
+            }
+            _ => None,
+        };
+        let mut same_lane = false;
+        for bytes in rx {
+            match Frame::decode(bytes) {
+                Err(e) => out.push(Event::Decode(e)),
+                Ok(f) if f.sender == uid => out.push(Event::OwnEcho),
+                Ok(f) => {
+                    if let Some(r) = round.as_deref_mut() {
+                        same_lane |= feed(r, &f, competitors, out);
+                    }
+                }
+            }
+        }
+        (same_lane && round.is_some()).then_some(Transition::FallBack(FallbackReason::SameLane))
+    }
+
+    /// The end of the round's slot: Alg. 2a's transition with what the slot delivered; on
+    /// completion, MAINCTRL.
+    pub(super) fn end_round_slot(
+        &mut self,
+        slot: u32,
+        others: &[DetectedCar],
+        out: &mut SlotOutput,
+    ) -> Option<Transition<N>> {
+        let max_failures = self.params.max_failures;
+        let State::Negotiating(r) = &mut self.state else {
+            return None;
+        };
+        if r.start_slot() == slot {
+            return None;
+        }
+        match r.end_slot(slot, max_failures) {
+            Progress::Pending { failure } => {
+                if failure {
+                    out.push(Event::Failure { f: r.failures() });
+                }
+                None
+            }
+            Progress::Complete { t_en } => {
+                let round = r.clone();
+                Some(self.main_ctrl(slot, t_en, &round, others, out))
+            }
+            Progress::Fallback => {
+                out.push(Event::Failure { f: r.failures() });
+                Some(Transition::FallBack(FallbackReason::Failures))
+            }
+        }
+    }
+
+    /// MAINCTRL (Sec. III-C) on the completed `round`: the agreed order, this car's decision,
+    /// and the phase it leads to.
+    fn main_ctrl(
+        &mut self,
+        slot: u32,
+        t_en: u32,
+        round: &EnterRound<N>,
+        others: &[DetectedCar],
+        out: &mut SlotOutput,
+    ) -> Transition<N> {
+        let p = self.params;
+        let agreement = Agreement::new(round.members(), p.tau_th_s);
+        // keep confirming the agreed set for F + 1 slots (docs/PROTOCOL.md, "ACK linger")
+        self.linger = if p.ack_linger {
+            Linger::Confirming {
+                ack: MsgAck::new(self.uid, round.held()),
+                until: slot.saturating_add(u32::from(p.max_failures) + 1),
+            }
+        } else {
+            Linger::Idle
+        };
+        let Some(d) = agreement.decision(self.uid) else {
+            return Transition::FallBack(FallbackReason::Failures);
+        };
+        self.history.last_t_en = Some(t_en);
+        out.push(Event::MainCtrl {
+            t_en,
+            rank: d.rank,
+            proceed: d.proceed,
+            members: d.members,
+        });
+        let tracks = TrackMap::from_sensors(d.members, others);
+        let clear = libm::sqrtf(2.0 * (3.0 * p.lane_width_m + p.car_length_m) / p.accel_max);
+        let next = if d.proceed {
+            let latest = agreement
+                .order
+                .iter()
+                .map(|m| m.tau_mti)
+                .fold(0.0f32, f32::max);
+            Transition::Proceed(Priority {
+                tracks,
+                trusted: self.trusted_lanes(&agreement, &d),
+                ahead: self.ahead(&agreement, &d),
+                deadline: ExitWait::deadline(
+                    slot,
+                    latest,
+                    2.0 * clear,
+                    p.slot_s,
+                    p.exit_margin_slots,
+                ),
+            })
+        } else {
+            let deadline = ExitWait::deadline(
+                slot,
+                d.max_proceeding_tau,
+                clear,
+                p.slot_s,
+                p.exit_margin_slots,
+            );
+            Transition::Yield(Waiting {
+                wait: ExitWait::new(d.proceeding, deadline, tracks),
+                a_nopr: self.a_nopr(&agreement),
+            })
+        };
+        self.history.last_round = Some((agreement, d));
+        next
+    }
+
+    /// eq. (5)/(6): the slow-down that gives up `D` before the collision area with the
+    /// proceeding cars of `agreement`.
+    fn a_nopr(&self, agreement: &Agreement) -> f32 {
+        let p = &self.params;
+        let mut col = SubsectionSet::EMPTY;
+        for (k, m) in agreement.order.iter().enumerate() {
+            if agreement.proceed & (1 << k) != 0 {
+                if let Ok(r) = m.route() {
+                    col = col.union(self.route.col(r));
+                }
+            }
+        }
+        let x_col = self.route.col_entry(col, p.lane_width_m).unwrap_or(0.0);
+        let v = self.kf.velocity().max(0.0);
+        let a_pr = self.a_pr(v);
+        let x_max = self.worst_position() + v * p.slot_s;
+        let tau_col = kinematics::tau_col(x_col, x_max, v, a_pr);
+        kinematics::a_nopr(a_pr, p.slow_down_m, tau_col, p.accel_max, p.brake_max)
+    }
+
+    /// Lanes the V2V guard trusts MAINCTRL for: proceeding members ahead of this car in the
+    /// order, and proceeding members whose routes do not conflict with this car's.
+    fn trusted_lanes(&self, a: &Agreement, d: &Decision) -> ArmSet {
+        let mut trusted = ArmSet::EMPTY;
+        for (k, m) in a.order.iter().enumerate() {
+            let conflicts = m.route().map_or(true, |r| self.route.conflicts(r));
+            if a.proceed & (1 << k) != 0
+                && m.uid != self.uid
+                && (k < usize::from(d.rank) || !conflicts)
+            {
+                trusted = trusted.with(m.clane);
+            }
+        }
+        trusted
+    }
+
+    /// The members ahead in the order that must clear before this car commits: conflicting
+    /// proceeding ones, and any whose route does not decode (`None`, never clear).
+    fn ahead(&self, a: &Agreement, d: &Decision) -> heapless::Vec<Option<crate::Route>, 4> {
+        let mut ahead = heapless::Vec::new();
+        for (k, m) in a.order.iter().enumerate().take(usize::from(d.rank)) {
+            let entry = match m.route() {
+                Err(_) => None,
+                Ok(r) if a.proceed & (1 << k) != 0 && !self.route.col(r).is_empty() => Some(r),
+                Ok(_) => continue,
+            };
+            // at most MAX_ROUND members, so this always fits
+            let _ = ahead.push(entry);
+        }
+        ahead
+    }
+
+    /// Alg. 2b: the wait of a car without priority, and the commit deadline of one with it.
+    pub(super) fn poll_wait(&self, slot: u32, others: &[DetectedCar]) -> Option<Transition<N>> {
+        match &self.state {
+            State::Yield(w) => match w.wait.poll(slot, others) {
+                ExitStatus::Waiting => None,
+                ExitStatus::Released => Some(Transition::Release),
+                ExitStatus::TimedOut => Some(Transition::FallBack(FallbackReason::ExitTimeout)),
+            },
+            State::Proceed(pr) if slot > pr.deadline => {
+                Some(Transition::FallBack(FallbackReason::ProceedTimeout))
+            }
+            _ => None,
+        }
+    }
+
+    /// Alg. 1: COND1–COND3 (updating the COND3 latch every slot) and, when none holds and the
+    /// send-ENTER condition eq. (2) does, the start of an ENTER round.
+    pub(super) fn switch_to_v2v(
+        &mut self,
+        slot: u32,
+        sense: &SensorFrame<'_>,
+        competitors: ArmSet,
+        out: &mut SlotOutput,
+    ) -> Option<Transition<N>> {
+        let p = &self.params;
+        let conds = crate::sd::conditions(self.route.clane(), sense, p, &mut self.cond3);
+        if !matches!(self.state, State::Approach) || !conds.switch_to_v2v() {
+            return None;
+        }
+        let send = estimator::send_enter_fast(
+            &self.kf,
+            p.range_m,
+            p.slot_s,
+            p.brake_max,
+            self.z_eps,
+            p.tj_max_slots,
+        );
+        if !send {
+            return None;
+        }
+        let own = match MsgEnter::new(self.uid, self.route, self.own_mti()) {
+            Ok(m) => m,
+            Err(e) => {
+                out.push(Event::Encode(e));
+                return None;
+            }
+        };
+        match EnterRound::new(own, competitors, slot) {
+            Ok(r) => Some(Transition::StartRound(r, competitors)),
+            Err(RoundError::TooManyPeers) => {
+                out.push(Event::TooManyPeers);
+                None
+            }
+        }
+    }
+}
+
+/// Feeds one decoded frame of a peer to the round; returns true if it came from the own lane.
+fn feed<const N: usize>(
+    r: &mut EnterRound<N>,
+    f: &Frame,
+    competitors: ArmSet,
+    out: &mut SlotOutput,
+) -> bool {
+    let may_extend = f.enter.is_some_and(|e| competitors.contains(e.clane));
+    let (e, a) = r.on_frame(f, may_extend);
+    let mut own_lane = false;
+    for o in [e, a].into_iter().flatten() {
+        match o {
+            RxOutcome::Stored | RxOutcome::Acked | RxOutcome::Duplicate => {}
+            RxOutcome::Extended => out.push(Event::RoundExtended { lanes: r.lanes() }),
+            other => {
+                own_lane |= other == RxOutcome::OwnLane;
+                out.push(Event::Ignored(other))
+            }
+        }
+    }
+    own_lane
+}

@@ -1,0 +1,149 @@
+//! What one slot of a [`super::Controller`] returns: the frame to broadcast, the acceleration
+//! command, who decides, the phase and light, and the events of the slot.
+
+use super::state::Phase;
+use crate::enter::RxOutcome;
+use crate::estimator::EstimatorError;
+use crate::geometry::ArmSet;
+use crate::message::{Frame, MessageError, MAX_FRAME};
+use crate::sensor::Light;
+use serde::{Deserialize, Serialize};
+
+/// Largest number of events one [`SlotOutput`] holds; more are counted in `events_dropped`.
+pub const MAX_EVENTS: usize = 8;
+
+/// Which system makes the crossing decision.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[serde(rename_all = "lowercase")]
+pub enum Mode {
+    /// The sensor detector (Alg. 1, SD crossing rule).
+    Sd,
+    /// V2V (Alg. 2a, MAINCTRL).
+    V2v,
+}
+
+/// Why a car fell back to SD.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum FallbackReason {
+    /// `f > F` in Alg. 2a.
+    Failures,
+    /// The EXIT wait passed its deadline (`docs/DESIGN.md` §3.4).
+    ExitTimeout,
+    /// A car with priority could not commit by its deadline (an earlier car never cleared).
+    ProceedTimeout,
+    /// Another car on the own lane sent an `MSGENTER`: competitors are no longer identified.
+    SameLane,
+}
+
+/// Something that happened in a slot, for traces, time diagrams and logs.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub enum Event {
+    /// A V2V round started with these competitor lanes.
+    RoundStarted {
+        /// Competitor lanes.
+        peers: ArmSet,
+    },
+    /// The round was extended by a lane whose `MSGENTER` arrived.
+    RoundExtended {
+        /// The round's lanes now.
+        lanes: ArmSet,
+    },
+    /// A failure was counted; `f` is the counter after it.
+    Failure {
+        /// The failure counter.
+        f: u16,
+    },
+    /// MAINCTRL was initiated.
+    MainCtrl {
+        /// `t_EN` in slots.
+        t_en: u32,
+        /// Position in the crossing order.
+        rank: u8,
+        /// Whether the car proceeds.
+        proceed: bool,
+        /// Lanes of the round.
+        members: ArmSet,
+    },
+    /// Fell back to SD.
+    Fallback(FallbackReason),
+    /// The EXIT wait ended: the proceeding cars are gone; the car re-competes.
+    Released,
+    /// Committed to entering the intersection, by this mode's decision.
+    Commit(Mode),
+    /// Left the intersection.
+    Exited,
+    /// The estimate shows the car past the stop line without a permission.
+    Overshoot,
+    /// A received frame was malformed.
+    Decode(MessageError),
+    /// The own frame could not be built or validated (it is not sent).
+    Encode(MessageError),
+    /// A received frame carried the car's own UID.
+    OwnEcho,
+    /// A received message was not used.
+    Ignored(RxOutcome),
+    /// An estimator input was rejected.
+    Estimator(EstimatorError),
+    /// A detected car had non-finite fields (treated as blocking).
+    BadDetection,
+    /// More competitors than the capacity: the car stays in SD (`docs/DESIGN.md` §3.2).
+    TooManyPeers,
+    /// Slots were skipped by the driver (counted as failures in a round).
+    SlotGap(u32),
+    /// The slot index did not increase: the step was ignored.
+    NonMonotonicSlot,
+    /// No position estimate yet: the car brakes.
+    NoEstimate,
+}
+
+/// What one [`super::Controller::step`] returns.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SlotOutput {
+    /// The frame to broadcast in this slot, if any; already validated, so
+    /// [`SlotOutput::tx_bytes`] (the radio's edge) always encodes it.
+    pub tx: Option<Frame>,
+    /// The acceleration command, m/s², within `[−brake_max, accel_max]`.
+    pub accel: f32,
+    /// Who decides.
+    pub mode: Mode,
+    /// The phase after this step.
+    pub phase: Phase,
+    /// The light to show.
+    pub light: Light,
+    /// Events of this step.
+    pub events: heapless::Vec<Event, MAX_EVENTS>,
+    /// Events that did not fit into `events`.
+    pub events_dropped: u16,
+}
+
+impl SlotOutput {
+    /// An output that repeats `accel` with nothing sent and no events.
+    pub(super) fn new(accel: f32, mode: Mode, phase: Phase) -> SlotOutput {
+        SlotOutput {
+            tx: None,
+            accel,
+            mode,
+            phase,
+            light: phase.light(),
+            events: heapless::Vec::new(),
+            events_dropped: 0,
+        }
+    }
+
+    /// Records `e`; counts it in `events_dropped` if the output is full.
+    pub(super) fn push(&mut self, e: Event) {
+        if self.events.push(e).is_err() {
+            self.events_dropped = self.events_dropped.saturating_add(1);
+        }
+    }
+
+    /// The postcard bytes of [`SlotOutput::tx`] for the radio. A frame in `tx` was validated by
+    /// the controller and fits [`MAX_FRAME`] (a compile-time bound), so this is `None` only when
+    /// nothing is sent.
+    pub fn tx_bytes(&self) -> Option<heapless::Vec<u8, MAX_FRAME>> {
+        self.tx.as_ref().and_then(|f| f.encode_vec().ok())
+    }
+}

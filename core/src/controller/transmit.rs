@@ -1,0 +1,64 @@
+//! The transmit stage of a slot: the round's `MSGENTER`/`MSGACK` (Alg. 2a), or, for `F + 1`
+//! slots after MAINCTRL, the ACK linger (ours, `docs/PROTOCOL.md` §2.2), which runs beside the
+//! phases as its own small machine.
+
+use super::output::{Event, SlotOutput};
+use super::state::State;
+use super::Controller;
+use crate::message::{Frame, MsgAck, MsgEnter};
+
+/// The ACK linger: after MAINCTRL a car keeps confirming the agreed set, so that a peer that
+/// lost the last `MSGACK` still completes the round instead of falling back.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Linger {
+    /// Nothing to confirm.
+    Idle,
+    /// Send `ack` in every slot up to and including `until` while proceeding, yielding or
+    /// crossing.
+    Confirming {
+        /// The `MSGACK` of the completed round.
+        ack: MsgAck,
+        /// Last slot to send it in.
+        until: u32,
+    },
+}
+
+impl Linger {
+    /// Feeds the linger into `h` ([`crate::digest`]).
+    pub fn write_digest<H: core::hash::Hasher>(&self, h: &mut H) {
+        match self {
+            Linger::Idle => h.write_u8(0),
+            Linger::Confirming { ack, until } => {
+                h.write_u8(1);
+                ack.write_digest(h);
+                h.write_u32(*until);
+            }
+        }
+    }
+}
+
+impl<const N: usize> Controller<N> {
+    /// Transmit: what this slot broadcasts, validated (an invalid frame is an `Encode` event
+    /// and is not sent).
+    pub(super) fn transmit(&mut self, slot: u32, out: &mut SlotOutput) {
+        let msgs: Option<(Option<MsgEnter>, Option<MsgAck>)> = match &mut self.state {
+            State::Negotiating(r) => Some(r.transmit()),
+            State::Proceed(_) | State::Yield(_) | State::Crossing(_) => match self.linger {
+                Linger::Confirming { ack, until } if slot <= until => Some((None, Some(ack))),
+                _ => None,
+            },
+            _ => None,
+        };
+        let Some((enter, ack)) = msgs else {
+            if !matches!(self.state, State::Negotiating(_)) {
+                self.linger = Linger::Idle;
+            }
+            return;
+        };
+        let frame = Frame::new(self.uid, enter, ack);
+        match frame.validate() {
+            Ok(()) => out.tx = Some(frame),
+            Err(e) => out.push(Event::Encode(e)),
+        }
+    }
+}

@@ -1,0 +1,143 @@
+//! The V2V guards: the checks a car with MAINCTRL priority makes at its decision point before
+//! it commits (our addition to Sec. III-C, `docs/PROTOCOL.md` §3): no unordered car is inside
+//! or committed, and every conflicting proceeding car ahead of it in the crossing order has
+//! cleared the collision area.
+
+use crate::geometry::{Arm, ArmSet, Route, SubsectionSet};
+use crate::params::Params;
+use crate::sd::blocks_as_committed;
+use crate::sensor::{DetectedCar, Light, Zone};
+use crate::tracks::TrackMap;
+
+/// The guard a V2V car with priority applies before committing: no car on another arm is
+/// inside or committed, except on the `trusted` lanes: round members whose crossing MAINCTRL
+/// already orders (earlier proceeding cars, checked by [`member_cleared`], and proceeding cars
+/// whose routes do not conflict). Every other member that is crossing has left the round
+/// (fallen back to SD) and is treated like any other car.
+pub fn v2v_clear(own: Arm, trusted: ArmSet, tracks: &TrackMap, others: &[DetectedCar]) -> bool {
+    others.iter().all(|c| {
+        c.arm == own || (trusted.contains(c.arm) && tracks.is_member(c)) || !blocks_as_committed(c)
+    })
+}
+
+/// The guard between two cars of one round that both proceed: a car may commit only once every
+/// conflicting car ahead of it in the crossing order has committed and its rear has left the
+/// collision area `col` (sensed as the member's track; an exited member is clear). This keeps
+/// MAINCTRL's order even when the earlier car was delayed (e.g. by its own guard).
+pub fn member_cleared(
+    member: Route,
+    col: SubsectionSet,
+    tracks: &TrackMap,
+    others: &[DetectedCar],
+    p: &Params,
+) -> bool {
+    let exit = member.col_exit(col, p.lane_width_m).unwrap_or(0.0);
+    others
+        .iter()
+        .filter(|c| {
+            c.arm == member.clane()
+                && tracks.may_be_member(c)
+                && c.zone != Zone::Exited
+                && c.light.is_on()
+        })
+        .all(|c| {
+            c.is_finite()
+                && c.light == Light::Crossing
+                && c.zone == Zone::Inside
+                && -c.distance_m - p.car_length_m >= exit + p.sense_margin_m
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Turn;
+
+    fn car(arm: Arm, d: f32, v: f32, zone: Zone, light: Light) -> DetectedCar {
+        DetectedCar {
+            track: arm.index() as u16,
+            arm,
+            distance_m: d,
+            speed: v,
+            zone,
+            light,
+        }
+    }
+
+    #[test]
+    fn v2v_guard_ignores_members() {
+        let inside = car(Arm::A3, -2.0, 5.0, Zone::Inside, Light::Crossing);
+        let tracks = TrackMap::from_sensors(ArmSet::single(Arm::A3), &[inside]);
+        assert!(v2v_clear(
+            Arm::A1,
+            ArmSet::single(Arm::A3),
+            &tracks,
+            &[inside]
+        ));
+        assert!(!v2v_clear(
+            Arm::A1,
+            ArmSet::single(Arm::A2),
+            &tracks,
+            &[inside]
+        ));
+        // a follower on the member's lane is not trusted
+        let follower = DetectedCar {
+            track: 99,
+            distance_m: 3.0,
+            zone: Zone::Approaching,
+            ..inside
+        };
+        assert!(!v2v_clear(
+            Arm::A1,
+            ArmSet::single(Arm::A3),
+            &tracks,
+            &[inside, follower]
+        ));
+    }
+
+    #[test]
+    fn member_cleared_waits_for_commit_and_for_the_rear_to_leave_col() {
+        let p = Params::default();
+        let m = Route::with_turn(Arm::A1, Turn::Straight);
+        let col = m.col(Route::with_turn(Arm::A2, Turn::Straight)); // S2: 3.5..7 m along m
+        let at = |d: f32, zone, light| [car(Arm::A1, d, 10.0, zone, light)];
+        let t = TrackMap::default();
+        assert!(!member_cleared(
+            m,
+            col,
+            &t,
+            &at(20.0, Zone::Approaching, Light::Decided),
+            &p
+        ));
+        assert!(!member_cleared(
+            m,
+            col,
+            &t,
+            &at(5.0, Zone::Approaching, Light::Crossing),
+            &p
+        ));
+        assert!(!member_cleared(
+            m,
+            col,
+            &t,
+            &at(-8.0, Zone::Inside, Light::Crossing),
+            &p
+        ));
+        // rear at 13.5 - 4.5 = 9 m >= 7 + 2 m margin
+        assert!(member_cleared(
+            m,
+            col,
+            &t,
+            &at(-13.5, Zone::Inside, Light::Crossing),
+            &p
+        ));
+        assert!(member_cleared(
+            m,
+            col,
+            &t,
+            &at(-20.0, Zone::Exited, Light::Off),
+            &p
+        ));
+        assert!(member_cleared(m, col, &t, &[], &p));
+    }
+}

@@ -1,0 +1,116 @@
+//! The simulator's errors: [`ScenarioError`] for a scenario that does not parse or validate
+//! (it names the field), and [`SimError`] for everything a library function of this crate can
+//! fail with. Configuration modules (`scenario`, `radio`, `sensors`) import from here, never from
+//! each other's errors.
+
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// A scenario that failed to parse or validate; names the field.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ScenarioError {
+    /// Dotted path of the field (`cars[1].speed`), or `toml` for syntax errors.
+    pub field: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for ScenarioError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "invalid scenario: field `{}`: {}",
+            self.field, self.message
+        )
+    }
+}
+
+impl std::error::Error for ScenarioError {}
+
+/// Everything a simulator operation can fail with.
+#[derive(Debug)]
+pub enum SimError {
+    /// The scenario is invalid.
+    Scenario(ScenarioError),
+    /// A file could not be read or written.
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What the OS said.
+        source: std::io::Error,
+    },
+    /// A CSV file could not be read or written.
+    Csv {
+        /// The file.
+        path: PathBuf,
+        /// What the CSV reader or writer said.
+        source: csv::Error,
+    },
+    /// JSON could not be written.
+    Json(serde_json::Error),
+    /// A figure could not be drawn.
+    Plot(String),
+    /// A conformance vector could not be recorded.
+    Vector(String),
+    /// The same seed is in more than one shard.
+    DuplicateSeed(u64),
+    /// The command line asked for something that does not exist or does not parse.
+    Usage(String),
+}
+
+impl SimError {
+    /// An I/O error on `path`.
+    pub fn io(path: &Path, source: std::io::Error) -> SimError {
+        SimError::Io {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+
+    /// A CSV error on `path`.
+    pub fn csv(path: &Path, source: csv::Error) -> SimError {
+        SimError::Csv {
+            path: path.to_path_buf(),
+            source,
+        }
+    }
+}
+
+impl fmt::Display for SimError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SimError::Scenario(e) => write!(f, "{e}"),
+            SimError::Io { path, source } => write!(f, "{}: {source}", path.display()),
+            SimError::Csv { path, source } => write!(f, "{}: {source}", path.display()),
+            SimError::Json(e) => write!(f, "json: {e}"),
+            SimError::Plot(e) => write!(f, "plot: {e}"),
+            SimError::Vector(e) => write!(f, "vector: {e}"),
+            SimError::DuplicateSeed(s) => write!(f, "seed {s} appears in more than one shard"),
+            SimError::Usage(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for SimError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        match self {
+            SimError::Scenario(e) => Some(e),
+            SimError::Io { source, .. } => Some(source),
+            SimError::Csv { source, .. } => Some(source),
+            SimError::Json(e) => Some(e),
+            _ => None,
+        }
+    }
+}
+
+impl From<ScenarioError> for SimError {
+    fn from(e: ScenarioError) -> Self {
+        SimError::Scenario(e)
+    }
+}
+
+impl From<serde_json::Error> for SimError {
+    fn from(e: serde_json::Error) -> Self {
+        SimError::Json(e)
+    }
+}

@@ -1,0 +1,59 @@
+//! Where a scenario comes from: a TOML file, a built-in scenario, a sweep's random round, or a
+//! Poisson-traffic run (the `ftic-sim` CLI's `FILE`, `--builtin`, `--random` and `--traffic`).
+
+use crate::error::SimError;
+use crate::scenario::Scenario;
+use crate::sweep::{self, Kind};
+use std::path::PathBuf;
+
+/// A scenario source.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Source {
+    /// A scenario file (TOML).
+    File(PathBuf),
+    /// A built-in scenario by name ([`Scenario::BUILTINS`]).
+    Builtin(String),
+    /// The sweep's random round of this seed.
+    Random(u64),
+    /// Poisson traffic at `rate` cars/s per lane, as `ftic-sim sweep --traffic` draws it.
+    Traffic {
+        /// Cars per second per lane.
+        rate: f64,
+        /// The seed.
+        seed: u64,
+    },
+}
+
+impl Source {
+    /// Parses `RATE:SEED` (`--traffic`).
+    pub fn traffic(spec: &str) -> Result<Source, SimError> {
+        let usage = |m: &str| SimError::Usage(format!("--traffic takes RATE:SEED ({m})"));
+        let (rate, seed) = spec.split_once(':').ok_or_else(|| usage("no `:`"))?;
+        Ok(Source::Traffic {
+            rate: rate.parse().map_err(|_| usage("bad RATE"))?,
+            seed: seed.parse().map_err(|_| usage("bad SEED"))?,
+        })
+    }
+
+    /// Loads the scenario; `seed` overrides its seed.
+    pub fn load(&self, seed: Option<u64>) -> Result<Scenario, SimError> {
+        let mut s = match self {
+            Source::Random(seed) => sweep::scenario(Kind::Rounds, *seed),
+            Source::Traffic { rate, seed } => sweep::scenario(Kind::Traffic(*rate), *seed),
+            Source::Builtin(name) => Scenario::builtin(name).ok_or_else(|| {
+                SimError::Usage(format!(
+                    "unknown built-in scenario `{name}` (try `ftic-sim list`)"
+                ))
+            })?,
+            Source::File(path) => {
+                let text = std::fs::read_to_string(path).map_err(|e| SimError::io(path, e))?;
+                Scenario::from_toml(&text)
+                    .map_err(|e| SimError::Usage(format!("{}: {e}", path.display())))?
+            }
+        };
+        if let Some(seed) = seed {
+            s.seed = seed;
+        }
+        Ok(s)
+    }
+}
