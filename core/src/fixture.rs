@@ -3,8 +3,8 @@
 //! cycle counts measure the very same step.
 //!
 //! The car is on `A1` going straight; up to three competitors on `A2..A4` (as many as the
-//! geometry allows), and, for a capacity above three, `MSGENTER`s of non-competing cars to fill
-//! the receive path up to the capacity.
+//! geometry allows), and, for a capacity above three, frames of non-members (ignored `MSGACK`s)
+//! to fill the receive path up to the capacity.
 
 use crate::geometry::{Arm, ArmSet, Route, Turn};
 use crate::message::{Frame, MsgAck, MsgEnter, MAX_FRAME};
@@ -92,11 +92,16 @@ pub fn ack_frame(k: usize, held: ArmSet) -> Bytes {
     encode(Frame::new(uid, None, Some(MsgAck::new(uid, held))))
 }
 
-/// A non-competing car's `MSGENTER` (own lane `A1`, turning right): stresses the receive path.
+/// A frame the round ignores (an `MSGACK` from a car that is not a member): stresses the
+/// receive path without changing the outcome. (An `MSGENTER` of a non-competing car would come
+/// from an arm that already has a competitor, or from the own lane, which ends V2V.)
 pub fn noise_frame(k: usize) -> Bytes {
     let uid = 100 + k as u32;
-    let route = Route::with_turn(Arm::A1, Turn::Right);
-    encode(Frame::new(uid, MsgEnter::new(uid, route, 1.0).ok(), None))
+    encode(Frame::new(
+        uid,
+        None,
+        Some(MsgAck::new(uid, ArmSet::single(Arm::A1))),
+    ))
 }
 
 /// A controller at a [`Stage`] and the inputs of its next step.
@@ -221,14 +226,20 @@ mod tests {
 
     #[test]
     fn stages_reach_their_phase() {
-        let p = prepare::<4>(Stage::Ack).unwrap();
-        let mut c = p.controller.clone();
-        assert_eq!(c.phase(), Phase::Ack);
-        assert!(p
-            .step(&mut c)
-            .events
-            .iter()
-            .any(|e| matches!(e, crate::Event::MainCtrl { .. })));
+        fn completes<const N: usize>() {
+            let p = prepare::<N>(Stage::Ack).unwrap();
+            let mut c = p.controller.clone();
+            assert_eq!(c.phase(), Phase::Ack);
+            let out = p.step(&mut c);
+            assert!(out
+                .events
+                .iter()
+                .any(|e| matches!(e, crate::Event::MainCtrl { .. })));
+            assert!(matches!(c.phase(), Phase::Proceed | Phase::Yield));
+        }
+        completes::<2>();
+        completes::<4>();
+        completes::<8>();
         assert_eq!(
             prepare::<4>(Stage::Exit).unwrap().controller.phase(),
             Phase::Yield
