@@ -77,7 +77,11 @@ impl<const N: usize> Controller<N> {
                 None
             }
             Progress::Complete { t_en } => {
-                let round = r.clone();
+                // the round ends here: take it out (the transition replaces the state)
+                let State::Negotiating(round) = core::mem::replace(&mut self.state, State::SdOnly)
+                else {
+                    return None;
+                };
                 Some(self.main_ctrl(slot, t_en, &round, others, out))
             }
             Progress::Fallback => {
