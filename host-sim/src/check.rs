@@ -19,7 +19,7 @@
 
 #![allow(clippy::needless_range_loop)] // parallel per-car arrays read clearer by index
 
-use crate::lockstep::{Lockstep, StateBytes};
+use crate::lockstep::{two_car_round, Lockstep, StateBytes};
 use ftic_core::controller::{Event, Phase};
 use ftic_core::mainctrl::Agreement;
 use ftic_core::{Params, Route, SlotOutput};
@@ -297,29 +297,10 @@ pub fn check(case: &CheckCase) -> CheckReport {
 /// The worst `t_EN` of a single burst of `len` lost slots at one car (the other loses nothing)
 /// starting in slot `start`, two cars on crossing routes; `None` if the cars fall back.
 pub fn single_burst_t_en(start: u32, len: u32, params: Params) -> Option<u32> {
-    let routes = [
-        Route::from_lane_numbers(1, 3).ok()?,
-        Route::from_lane_numbers(2, 4).ok()?,
-    ];
-    let mut cars: Lockstep<4> = Lockstep::new(&routes, params).ok()?;
-    let mut t_en = [None, None];
-    for slot in 1..=(start + len + 4 * u32::from(params.max_failures) + 10) {
-        let outs = cars.step(|_| Vec::new());
-        for (i, out) in outs.iter().enumerate() {
-            for e in &out.events {
-                match e {
-                    Event::MainCtrl { t_en: t, .. } => t_en[i] = Some(*t),
-                    Event::Fallback(_) => return None,
-                    _ => {}
-                }
-            }
-        }
-        if let [Some(a), Some(b)] = t_en {
-            return Some(a.max(b));
-        }
-        cars.deliver(&outs, |_, r| r == 1 && slot >= start && slot < start + len);
-    }
-    None
+    let limit = start + len + 4 * u32::from(params.max_failures) + 10;
+    two_car_round::<4>(params, limit, |slot, r| {
+        r == 1 && slot >= start && slot < start + len
+    })
 }
 
 /// The burst table of `ftic-sim check`: per burst length `0..=F+2`, the `t_EN` of a burst from

@@ -138,6 +138,39 @@ impl<const N: usize> Lockstep<N> {
     }
 }
 
+/// One ENTER round of two cars on crossing routes (`1→3`, `2→4`) on the ideal approach, for at
+/// most `limit` slots; receiver `r` loses everything in slot `t` if `lost(t, r)`. Returns the
+/// larger `t_EN` once both cars initiated MAINCTRL, `None` if a car falls back (or time runs out).
+pub fn two_car_round<const N: usize>(
+    params: Params,
+    limit: u32,
+    lost: impl Fn(u32, usize) -> bool,
+) -> Option<u32> {
+    let routes = [
+        Route::from_lane_numbers(1, 3).ok()?,
+        Route::from_lane_numbers(2, 4).ok()?,
+    ];
+    let mut cars: Lockstep<N> = Lockstep::new(&routes, params).ok()?;
+    let mut t_en = [None, None];
+    for slot in 1..=limit {
+        let outs = cars.step(|_| Vec::new());
+        for (i, out) in outs.iter().enumerate() {
+            for e in &out.events {
+                match e {
+                    ftic_core::Event::MainCtrl { t_en: t, .. } => t_en[i] = Some(*t),
+                    ftic_core::Event::Fallback(_) => return None,
+                    _ => {}
+                }
+            }
+        }
+        if let [Some(a), Some(b)] = t_en {
+            return Some(a.max(b));
+        }
+        cars.deliver(&outs, |_, r| lost(slot, r));
+    }
+    None
+}
+
 /// A [`std::hash::Hasher`] that keeps the bytes it is fed: an exact state key for
 /// deduplication (no hash collisions can merge two different states).
 #[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]

@@ -5,9 +5,8 @@
 //! result does not depend on the number of threads.
 
 use crate::analysis::Model;
-use crate::lockstep::Lockstep;
-use ftic_core::controller::Event;
-use ftic_core::{Params, Route};
+use crate::lockstep::two_car_round;
+use ftic_core::Params;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -67,31 +66,9 @@ pub fn draw_burst<R: Rng>(pdr: f64, model: Model, cap: u32, rng: &mut R) -> u32 
 /// loses slots `1..=f`. Returns `Some(t_EN)` if both cars initiate MAINCTRL, `None` if the round
 /// falls back to SD.
 pub fn round(f: u32, params: Params) -> Option<u32> {
-    let routes = [
-        Route::from_lane_numbers(1, 3).ok()?,
-        Route::from_lane_numbers(2, 4).ok()?,
-    ];
-    let mut cars: Lockstep<2> = Lockstep::new(&routes, params).ok()?;
-    let mut t_en = [None, None];
     let limit = f + 4 * u32::from(params.max_failures) + 12;
-    for slot in 1..=limit {
-        let outs = cars.step(|_| Vec::new());
-        for (i, out) in outs.iter().enumerate() {
-            for e in &out.events {
-                match e {
-                    Event::MainCtrl { t_en: t, .. } => t_en[i] = Some(*t),
-                    Event::Fallback(_) => return None,
-                    _ => {}
-                }
-            }
-        }
-        if let [Some(a), Some(b)] = t_en {
-            return Some(a.max(b));
-        }
-        // car 1 receives car 2's frame always; car 2 receives car 1's unless in its burst
-        cars.deliver(&outs, |_, r| r == 1 && slot <= f);
-    }
-    None
+    // car 1 receives car 2's frame always; car 2 receives car 1's unless in its burst
+    two_car_round::<2>(params, limit, |slot, r| r == 1 && slot <= f)
 }
 
 /// `runs` rounds at delivery ratio `pdr` under `model`, seeded by `seed`, over all cores.
