@@ -52,17 +52,7 @@ pub fn member_cleared(
 mod tests {
     use super::*;
     use crate::geometry::Turn;
-
-    fn car(arm: Arm, d: f32, v: f32, zone: Zone, light: Light) -> DetectedCar {
-        DetectedCar {
-            track: arm.index() as u16,
-            arm,
-            distance_m: d,
-            speed: v,
-            zone,
-            light,
-        }
-    }
+    use crate::sd::tests::car;
 
     #[test]
     fn v2v_guard_ignores_members() {

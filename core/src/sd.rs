@@ -114,10 +114,13 @@ impl Cond3Latch {
         self.latched
     }
 
-    /// Releases the latch for good (a car that already took part in a round re-competes).
-    pub fn release(&mut self) {
-        self.released = true;
-        self.latched = false;
+    /// A latch already released for good (a car that took part in a round and re-competes).
+    pub const fn released() -> Cond3Latch {
+        Cond3Latch {
+            prev_lit: ArmSet::EMPTY,
+            latched: false,
+            released: true,
+        }
     }
 
     /// True once released.
@@ -193,10 +196,11 @@ pub fn sd_clear(own: Arm, others: &[DetectedCar], p: &Params) -> bool {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn car(arm: Arm, d: f32, v: f32, zone: Zone, light: Light) -> DetectedCar {
+    /// A detected car on `arm` whose track is the arm's index (shared with the guard tests).
+    pub(crate) fn car(arm: Arm, d: f32, v: f32, zone: Zone, light: Light) -> DetectedCar {
         DetectedCar {
             track: arm.index() as u16,
             arm,

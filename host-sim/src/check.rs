@@ -371,12 +371,15 @@ pub fn standard_cases(params: Params, horizon2: u32, horizon3: u32) -> Vec<Check
 /// every per-receiver loss pattern of slots `1..=horizon` (`4^horizon` runs of the full
 /// simulator with noisy sensors), then a perfect channel. Every run must end with no two cars in
 /// one subsection and both cars across (liveness once the loss stops), whatever mix of V2V and
-/// SD decided. Returns (runs, collisions, liveness violations, runs that ended in V2V for both).
-pub fn physical(horizon: u32, params: Params) -> (u64, usize, usize, u64) {
+/// SD decided.
+pub fn physical(horizon: u32, params: Params) -> PhysicalReport {
     use crate::radio::Burst;
     use crate::scenario::Scenario;
     let bits = 2 * horizon;
-    let mut totals = (0u64, 0usize, 0usize, 0u64);
+    let mut totals = PhysicalReport {
+        horizon,
+        ..PhysicalReport::default()
+    };
     for pat in 0..(1u64 << bits) {
         let mut bursts = Vec::new();
         for slot in 0..horizon {
@@ -398,13 +401,13 @@ pub fn physical(horizon: u32, params: Params) -> (u64, usize, usize, u64) {
         };
         s.params.ack_linger = Some(params.ack_linger);
         let Ok((r, _)) = crate::world::run(&s, false) else {
-            totals.2 += 2;
+            totals.liveness_violations += 2;
             continue;
         };
-        totals.0 += 1;
-        totals.1 += r.collisions;
-        totals.2 += r.liveness_violations;
-        totals.3 += u64::from(r.cars.iter().all(|c| !c.t_en_all.is_empty()));
+        totals.runs += 1;
+        totals.collisions += r.collisions;
+        totals.liveness_violations += r.liveness_violations;
+        totals.both_v2v += u64::from(r.cars.iter().all(|c| !c.t_en_all.is_empty()));
     }
     totals
 }
@@ -493,18 +496,10 @@ pub fn run_all(cfg: &CheckConfig) -> CheckSummary {
         .iter()
         .map(check)
         .collect();
-    let (runs, collisions, liveness_violations, both_v2v) =
-        physical(cfg.horizon_physical, cfg.params);
     CheckSummary {
         max_failures: cfg.params.max_failures,
         cases,
         bursts: burst_table(cfg.params),
-        physical: PhysicalReport {
-            horizon: cfg.horizon_physical,
-            runs,
-            collisions,
-            liveness_violations,
-            both_v2v,
-        },
+        physical: physical(cfg.horizon_physical, cfg.params),
     }
 }

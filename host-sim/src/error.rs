@@ -32,6 +32,13 @@ impl std::error::Error for ScenarioError {}
 pub enum SimError {
     /// The scenario is invalid.
     Scenario(ScenarioError),
+    /// A scenario file does not parse or validate.
+    ScenarioFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, and where.
+        source: ScenarioError,
+    },
     /// A file could not be read or written.
     Io {
         /// The file.
@@ -80,6 +87,7 @@ impl fmt::Display for SimError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             SimError::Scenario(e) => write!(f, "{e}"),
+            SimError::ScenarioFile { path, source } => write!(f, "{}: {source}", path.display()),
             SimError::Io { path, source } => write!(f, "{}: {source}", path.display()),
             SimError::Csv { path, source } => write!(f, "{}: {source}", path.display()),
             SimError::Json(e) => write!(f, "json: {e}"),
@@ -95,6 +103,7 @@ impl std::error::Error for SimError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             SimError::Scenario(e) => Some(e),
+            SimError::ScenarioFile { source, .. } => Some(source),
             SimError::Io { source, .. } => Some(source),
             SimError::Csv { source, .. } => Some(source),
             SimError::Json(e) => Some(e),

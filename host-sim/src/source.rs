@@ -47,8 +47,10 @@ impl Source {
             })?,
             Source::File(path) => {
                 let text = std::fs::read_to_string(path).map_err(|e| SimError::io(path, e))?;
-                Scenario::from_toml(&text)
-                    .map_err(|e| SimError::Usage(format!("{}: {e}", path.display())))?
+                Scenario::from_toml(&text).map_err(|source| SimError::ScenarioFile {
+                    path: path.clone(),
+                    source,
+                })?
             }
         };
         if let Some(seed) = seed {

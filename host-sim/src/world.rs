@@ -375,7 +375,10 @@ impl VectorRecorder {
             front: rec.front,
             others,
             rx: rxv,
-            tx: rec.out.tx_bytes(),
+            tx: rec
+                .tx
+                .as_deref()
+                .and_then(|b| heapless::Vec::from_slice(b).ok()),
             accel_bits: rec.out.accel.to_bits(),
             mode: rec.out.mode,
             phase: rec.out.phase,

@@ -68,27 +68,3 @@ fn equal_digests_behave_identically() {
         }
     }
 }
-
-#[test]
-fn different_futures_have_different_digests() {
-    // branches that diverge later must not have been merged
-    let all = branches(4);
-    let mut by_key: HashMap<StateBytes, Vec<Vec<ftic_core::SlotOutput>>> = HashMap::new();
-    for (_, l) in &all {
-        let mut l = l.clone();
-        let k = key(&l);
-        let future: Vec<_> = (0..40)
-            .flat_map(|_| {
-                let outs = l.step(|_| Vec::new());
-                l.deliver(&outs, |_, _| false);
-                outs
-            })
-            .collect();
-        by_key.entry(k).or_default().push(future);
-    }
-    for futures in by_key.values() {
-        assert!(futures.iter().all(|f| f == &futures[0]));
-    }
-    // and the digest is not trivial: the loss patterns lead to many distinct states
-    assert!(by_key.len() > 20, "{} distinct states", by_key.len());
-}

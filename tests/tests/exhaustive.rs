@@ -43,9 +43,9 @@ fn single_bursts_from_the_first_slot_follow_the_paper_and_later_ones_are_no_wors
 #[test]
 fn every_loss_pattern_of_the_first_slots_crosses_safely_in_the_simulator() {
     // 4^4 = 256 full-simulator runs: every per-receiver loss pattern of slots 1..=4
-    let (runs, collisions, liveness, _) = check::physical(4, params(3, true));
-    assert_eq!(runs, 256);
-    assert_eq!((collisions, liveness), (0, 0));
+    let r = check::physical(4, params(3, true));
+    assert_eq!(r.runs, 256);
+    assert_eq!((r.collisions, r.liveness_violations), (0, 0));
 }
 
 /// Without the ACK linger (Alg. 2a as the paper writes it), one lost slot at the end of the

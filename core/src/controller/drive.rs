@@ -93,7 +93,7 @@ impl<const N: usize> Controller<N> {
     fn permission(&self, sense: &SensorFrame<'_>) -> Option<Mode> {
         let own = self.route.clane();
         match &self.state {
-            State::Approach | State::SdOnly => {
+            State::Approach(_) | State::SdOnly => {
                 sd::sd_clear(own, sense.others, &self.params).then_some(Mode::Sd)
             }
             State::Proceed(pr) => self.v2v_permitted(pr, sense).then_some(Mode::V2v),

@@ -72,13 +72,24 @@ impl From<ParamsError> for ControllerError {
     }
 }
 
+/// Bound on the postcard encoding of [`Params`]: 16 `f32` (4 B), two `u16` and one `u32` varint
+/// (≤ 3 and ≤ 5 B) and one `bool`; `params_fit_the_digest_buffer` checks it.
+const PARAMS_ENCODED_MAX: usize = 16 * 4 + 2 * 3 + 5 + 1;
+
 /// What a controller reports about its past; never read by the protocol (and so not part of
 /// its [`Controller::write_digest`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 struct History {
     rounds: u16,
-    last_t_en: Option<u32>,
-    last_round: Option<(Agreement, Decision)>,
+    last_round: Option<Concluded>,
+}
+
+/// The last round that reached MAINCTRL with this car as a member.
+#[derive(Clone, Debug, PartialEq)]
+struct Concluded {
+    t_en: u32,
+    agreement: Agreement,
+    decision: Decision,
 }
 
 /// The protocol state of one car, with room for `MAX_PEERS` competitors per round.
@@ -92,7 +103,6 @@ pub struct Controller<const MAX_PEERS: usize> {
     kf: Kalman,
     last_slot: Option<u32>,
     state: State<MAX_PEERS>,
-    cond3: Cond3Latch,
     linger: Linger,
     last_accel: f32,
     history: History,
@@ -112,8 +122,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             z_eps: estimator::tail_quantile(params.epsilon),
             kf: Kalman::new(),
             last_slot: None,
-            state: State::Approach,
-            cond3: Cond3Latch::default(),
+            state: State::Approach(Cond3Latch::default()),
             linger: Linger::Idle,
             last_accel: 0.0,
             history: History::default(),
@@ -155,17 +164,17 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
 
     /// The last MAINCTRL agreement (the agreed `MSGENTER` set in crossing order).
     pub fn agreement(&self) -> Option<&Agreement> {
-        self.history.last_round.as_ref().map(|(a, _)| a)
+        self.history.last_round.as_ref().map(|c| &c.agreement)
     }
 
     /// This car's decision in the last agreement.
     pub fn decision(&self) -> Option<&Decision> {
-        self.history.last_round.as_ref().map(|(_, d)| d)
+        self.history.last_round.as_ref().map(|c| &c.decision)
     }
 
     /// `t_EN` of the last completed round.
     pub fn last_t_en(&self) -> Option<u32> {
-        self.history.last_t_en
+        self.history.last_round.as_ref().map(|c| c.t_en)
     }
 
     /// Rounds started so far.
@@ -180,25 +189,18 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
 
     /// Feeds every piece of state that can influence the controller's future outputs into `h`
     /// ([`crate::digest`]): identity and parameters, the estimator, the slot clock, the phase
-    /// with its data, the COND3 latch (in `Approach`, the only phase that reads it), the ACK
-    /// linger and the last command. Two controllers that
-    /// feed the same bytes return the same outputs for the same inputs from then on.
+    /// with its data (the COND3 latch is `Approach`'s), the ACK linger and the last command. Two
+    /// controllers that feed the same bytes return the same outputs for the same inputs from
+    /// then on.
     pub fn write_digest<H: core::hash::Hasher>(&self, h: &mut H) {
         h.write_u32(self.uid);
         h.write_u8(self.route.clane().index());
         h.write_u8(self.route.nlane().index());
-        let mut buf = [0u8; 128];
+        let mut buf = [0u8; PARAMS_ENCODED_MAX];
         h.write(postcard::to_slice(&self.params, &mut buf).map_or(&[][..], |b| &*b));
         self.kf.write_digest(h);
         crate::digest::write_opt_u32(h, self.last_slot);
         self.write_state_digest(h);
-        // The COND3 latch is read only in `Approach`; the one way back into `Approach` is
-        // `Release`, which releases the latch for good (its output is `false` from then on). So
-        // outside `Approach` the latch cannot influence the future, and leaving it out there
-        // lets branches that differ only in last slot's lights merge.
-        if matches!(self.state, State::Approach) {
-            self.cond3.write_digest(h);
-        }
         self.linger.write_digest(h);
         crate::digest::write_f32(h, self.last_accel);
     }
@@ -206,7 +208,8 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
     fn write_state_digest<H: core::hash::Hasher>(&self, h: &mut H) {
         h.write_u8(self.phase() as u8);
         match &self.state {
-            State::Approach | State::SdOnly => {}
+            State::Approach(latch) => latch.write_digest(h),
+            State::SdOnly => {}
             State::Negotiating(r) => r.write_digest(h),
             State::Proceed(pr) => {
                 pr.tracks.write_digest(h);
@@ -235,12 +238,18 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
     }
 
     /// The one place the phase changes: applies `t` and records its event.
+    #[inline(always)]
     fn apply(&mut self, t: Transition<MAX_PEERS>, out: &mut output::SlotOutput) {
         match t {
-            Transition::StartRound(r, peers) => {
-                self.state = State::Negotiating(r);
-                self.history.rounds = self.history.rounds.saturating_add(1);
-                out.push(Event::RoundStarted { peers });
+            Transition::StartRound { own, peers, slot } => {
+                match EnterRound::new(own, peers, slot) {
+                    Ok(r) => {
+                        self.state = State::Negotiating(r);
+                        self.history.rounds = self.history.rounds.saturating_add(1);
+                        out.push(Event::RoundStarted { peers });
+                    }
+                    Err(crate::enter::RoundError::TooManyPeers) => out.push(Event::TooManyPeers),
+                }
             }
             Transition::Proceed(p) => self.state = State::Proceed(p),
             Transition::Yield(w) => self.state = State::Yield(w),
@@ -249,8 +258,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
                 out.push(Event::Fallback(why));
             }
             Transition::Release => {
-                self.state = State::Approach;
-                self.cond3.release();
+                self.state = State::Approach(Cond3Latch::released());
                 out.push(Event::Released);
             }
             Transition::Commit(mode) => {
@@ -268,6 +276,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         }
     }
 
+    #[inline(always)]
     fn apply_opt(&mut self, t: Option<Transition<MAX_PEERS>>, out: &mut SlotOutput) {
         if let Some(t) = t {
             self.apply(t, out);
@@ -387,6 +396,22 @@ mod tests {
         assert_eq!(b.phase(), Phase::Approach);
         assert_ne!(a.digest(), b.digest());
         assert_eq!(a.digest(), step(Light::Off).digest());
+    }
+
+    /// The digest's encoding buffer holds every `Params`, the widest varints included (a field
+    /// added to `Params` must raise [`PARAMS_ENCODED_MAX`]).
+    #[test]
+    fn params_fit_the_digest_buffer() {
+        let p = Params {
+            max_failures: u16::MAX,
+            exit_margin_slots: u16::MAX,
+            tj_max_slots: u32::MAX,
+            ..Params::default()
+        };
+        let mut buf = [0u8; PARAMS_ENCODED_MAX];
+        assert!(postcard::to_slice(&p, &mut buf).is_ok());
+        let mut one_less = [0u8; PARAMS_ENCODED_MAX - 1];
+        assert!(postcard::to_slice(&p, &mut one_less).is_err());
     }
 
     #[test]

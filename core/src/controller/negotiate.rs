@@ -6,12 +6,13 @@ use super::output::{Event, FallbackReason, SlotOutput};
 use super::state::{Priority, State, Transition, Waiting};
 use super::transmit::Linger;
 use super::Controller;
-use crate::enter::{EnterRound, Progress, RoundError, RxOutcome};
+use crate::enter::{EnterRound, Progress, RxOutcome};
 use crate::estimator;
 use crate::exit::{ExitStatus, ExitWait};
+use crate::geometry::Route;
 use crate::geometry::{ArmSet, SubsectionSet};
 use crate::kinematics;
-use crate::mainctrl::{Agreement, Decision};
+use crate::mainctrl::{Agreement, Decision, MAX_ROUND};
 use crate::message::{Frame, MsgAck, MsgEnter};
 use crate::sensor::{DetectedCar, SensorFrame};
 use crate::tracks::TrackMap;
@@ -115,7 +116,6 @@ impl<const N: usize> Controller<N> {
         let Some(d) = agreement.decision(self.uid) else {
             return Transition::FallBack(FallbackReason::Failures);
         };
-        self.history.last_t_en = Some(t_en);
         out.push(Event::MainCtrl {
             t_en,
             rank: d.rank,
@@ -155,7 +155,11 @@ impl<const N: usize> Controller<N> {
                 a_nopr: self.a_nopr(&agreement),
             })
         };
-        self.history.last_round = Some((agreement, d));
+        self.history.last_round = Some(super::Concluded {
+            t_en,
+            agreement,
+            decision: d,
+        });
         next
     }
 
@@ -197,7 +201,7 @@ impl<const N: usize> Controller<N> {
 
     /// The members ahead in the order that must clear before this car commits: conflicting
     /// proceeding ones, and any whose route does not decode (`None`, never clear).
-    fn ahead(&self, a: &Agreement, d: &Decision) -> heapless::Vec<Option<crate::Route>, 4> {
+    fn ahead(&self, a: &Agreement, d: &Decision) -> heapless::Vec<Option<Route>, MAX_ROUND> {
         let mut ahead = heapless::Vec::new();
         for (k, m) in a.order.iter().enumerate().take(usize::from(d.rank)) {
             let entry = match m.route() {
@@ -226,8 +230,8 @@ impl<const N: usize> Controller<N> {
         }
     }
 
-    /// Alg. 1: COND1–COND3 (updating the COND3 latch every slot) and, when none holds and the
-    /// send-ENTER condition eq. (2) does, the start of an ENTER round.
+    /// Alg. 1, in `Approach`: COND1–COND3 (updating the COND3 latch) and, when none holds and
+    /// the send-ENTER condition eq. (2) does, the start of an ENTER round.
     pub(super) fn switch_to_v2v(
         &mut self,
         slot: u32,
@@ -235,11 +239,14 @@ impl<const N: usize> Controller<N> {
         competitors: ArmSet,
         out: &mut SlotOutput,
     ) -> Option<Transition<N>> {
-        let p = &self.params;
-        let conds = crate::sd::conditions(self.route.clane(), sense, p, &mut self.cond3);
-        if !matches!(self.state, State::Approach) || !conds.switch_to_v2v() {
+        let State::Approach(latch) = &mut self.state else {
+            return None;
+        };
+        let conds = crate::sd::conditions(self.route.clane(), sense, &self.params, latch);
+        if !conds.switch_to_v2v() {
             return None;
         }
+        let p = &self.params;
         let send = estimator::send_enter_fast(
             &self.kf,
             p.range_m,
@@ -258,13 +265,11 @@ impl<const N: usize> Controller<N> {
                 return None;
             }
         };
-        match EnterRound::new(own, competitors, slot) {
-            Ok(r) => Some(Transition::StartRound(r, competitors)),
-            Err(RoundError::TooManyPeers) => {
-                out.push(Event::TooManyPeers);
-                None
-            }
-        }
+        Some(Transition::StartRound {
+            own,
+            peers: competitors,
+            slot,
+        })
     }
 }
 

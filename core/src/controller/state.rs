@@ -21,6 +21,7 @@ use crate::enter::{EnterRound, RoundState};
 use crate::exit::ExitWait;
 use crate::geometry::{ArmSet, Route};
 use crate::mainctrl::MAX_ROUND;
+use crate::sd::Cond3Latch;
 use crate::sensor::Light;
 use crate::tracks::TrackMap;
 use serde::{Deserialize, Serialize};
@@ -57,15 +58,6 @@ impl Phase {
             Phase::Crossing => Light::Crossing,
         }
     }
-
-    /// Who decides in this phase; `crossing` is the mode that committed (for `Crossing`/`Done`).
-    pub fn mode(self, crossing: Mode) -> Mode {
-        match self {
-            Phase::Enter | Phase::Ack | Phase::Proceed | Phase::Yield => Mode::V2v,
-            Phase::Crossing | Phase::Done => crossing,
-            Phase::Approach | Phase::SdOnly => Mode::Sd,
-        }
-    }
 }
 
 /// What a car with MAINCTRL priority needs until it commits (Sec. III-C and our guards,
@@ -96,8 +88,9 @@ pub struct Waiting {
 /// The controller's phase with its data.
 #[derive(Clone, Debug, PartialEq)]
 pub enum State<const N: usize> {
-    /// Alg. 1 under SD; may switch to V2V.
-    Approach,
+    /// Alg. 1 under SD; may switch to V2V. The COND3 latch is read only here: a car re-enters
+    /// `Approach` only through `Release`, with the latch released for good.
+    Approach(Cond3Latch),
     /// Alg. 2a: a running ENTER round (its own ENTER/ACK state inside).
     Negotiating(EnterRound<N>),
     /// MAINCTRL gave priority.
@@ -116,7 +109,7 @@ impl<const N: usize> State<N> {
     /// The data-free name.
     pub fn phase(&self) -> Phase {
         match self {
-            State::Approach => Phase::Approach,
+            State::Approach(_) => Phase::Approach,
             State::Negotiating(r) => match r.state() {
                 RoundState::Enter => Phase::Enter,
                 RoundState::Ack => Phase::Ack,
@@ -133,7 +126,8 @@ impl<const N: usize> State<N> {
     pub fn mode(&self) -> Mode {
         match self {
             State::Crossing(m) | State::Done(m) => *m,
-            s => s.phase().mode(Mode::Sd),
+            State::Negotiating(_) | State::Proceed(_) | State::Yield(_) => Mode::V2v,
+            State::Approach(_) | State::SdOnly => Mode::Sd,
         }
     }
 
@@ -147,8 +141,16 @@ impl<const N: usize> State<N> {
 /// `Controller::apply`.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Transition<const N: usize> {
-    /// Alg. 1 → Alg. 2a: a round starts.
-    StartRound(EnterRound<N>, ArmSet),
+    /// Alg. 1 → Alg. 2a: a round starts in `slot` with the own `MSGENTER` and the competitor
+    /// lanes (the round is built in place, in the state).
+    StartRound {
+        /// The own `MSGENTER`, fixed for the round.
+        own: crate::message::MsgEnter,
+        /// Competitor lanes.
+        peers: ArmSet,
+        /// The round's first slot.
+        slot: u32,
+    },
     /// MAINCTRL: priority.
     Proceed(Priority),
     /// MAINCTRL: no priority.

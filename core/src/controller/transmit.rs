@@ -50,9 +50,8 @@ impl<const N: usize> Controller<N> {
             _ => None,
         };
         let Some((enter, ack)) = msgs else {
-            if !matches!(self.state, State::Negotiating(_)) {
-                self.linger = Linger::Idle;
-            }
+            // not negotiating (a round always sends), and nothing left to confirm
+            self.linger = Linger::Idle;
             return;
         };
         let frame = Frame::new(self.uid, enter, ack);
