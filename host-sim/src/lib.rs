@@ -12,6 +12,7 @@ pub mod error;
 pub mod lockstep;
 pub mod monitor;
 pub mod montecarlo;
+pub mod motion;
 pub mod paper;
 pub mod progress;
 pub mod radio;

@@ -3,10 +3,11 @@
 //! intersection by the run's deadline), the longest V2V/SD mode inconsistency (paper Sec. IV-B:
 //! at most 2F+2 slots), and per car `t_EN`, crossing delay against free flow and the deciding mode.
 
+use crate::motion::{intervals_overlap, min_separation, SlotMotion};
 use crate::vehicle::Vehicle;
 use ftic_core::controller::{Event, Phase};
 use ftic_core::kinematics;
-use ftic_core::{Mode, Params, Zone};
+use ftic_core::{Arm, Mode, Params, Subsection, SubsectionSet, Zone};
 use serde::{Deserialize, Serialize};
 
 /// Two cars found in one subsection.
@@ -74,10 +75,10 @@ pub struct RunReport {
 }
 
 impl RunReport {
-    /// True if the run had no collision and no liveness violation (the exit rule of `run`,
-    /// `demo` and the sweeps).
+    /// True if the run had no collision, no rear-end contact and no liveness violation (the
+    /// exit rule of `run`, `demo` and the sweeps).
     pub fn is_safe(&self) -> bool {
-        self.collisions == 0 && self.liveness_violations == 0
+        self.collisions == 0 && self.rear_end == 0 && self.liveness_violations == 0
     }
 }
 
@@ -127,6 +128,97 @@ pub fn free_flow_slots(distance_m: f64, speed: f64, clear_m: f64, p: &Params) ->
         }
     }
     u32::MAX
+}
+
+/// What the monitor reads of one slot: per car, its state at the slot's end, how it moved during
+/// the slot, whether it is on the road and its controller's phase (all indexed alike).
+#[derive(Clone, Copy, Debug)]
+pub struct SlotView<'a> {
+    /// True state after the slot's motion.
+    pub cars: &'a [Vehicle],
+    /// The motion during the slot.
+    pub motion: &'a [SlotMotion],
+    /// On the road.
+    pub active: &'a [bool],
+    /// Controller phase (a car without V2V reports [`Phase::SdOnly`]).
+    pub phases: &'a [Phase],
+}
+
+/// Subsections (bit mask) that the two cars occupied at one same instant of the slot.
+fn shared_during(ci: &Vehicle, mi: &SlotMotion, cj: &Vehicle, mj: &SlotMotion, p: &Params) -> u8 {
+    let (w, l) = (f64::from(p.lane_width_m), f64::from(p.car_length_m));
+    let window = |v: &Vehicle, m: &SlotMotion, s: Subsection| {
+        let i = (0..v.route.subsection_count()).find(|&i| v.route.subsection(i) == Some(s))?;
+        let start = f64::from(v.route.subsection_entry(i, p.lane_width_m));
+        m.time_in(start, start + w + l)
+    };
+    let mut bits = 0;
+    for s in Arm::ALL.map(Subsection::entry_of) {
+        if let (Some(a), Some(b)) = (window(ci, mi, s), window(cj, mj, s)) {
+            if intervals_overlap(a, b) {
+                bits |= SubsectionSet::single(s).bits();
+            }
+        }
+    }
+    bits
+}
+
+/// The two cars' lane coordinates offset and the lanes they share: the same incoming lane (both
+/// fronts at or before the line) or the same outgoing lane (both fronts past their path).
+fn lane_contact_at_end(ci: &Vehicle, cj: &Vehicle, p: &Params) -> bool {
+    let l = f64::from(p.car_length_m);
+    let incoming = ci.route.clane() == cj.route.clane() && ci.x <= 0.0 && cj.x <= 0.0;
+    let (ui, uj) = (out_coordinate(ci, p), out_coordinate(cj, p));
+    let outgoing = ci.route.nlane() == cj.route.nlane() && ui > 0.0 && uj > 0.0;
+    (incoming && (ci.x - cj.x).abs() < l) || (outgoing && (ui - uj).abs() < l)
+}
+
+/// Metres of the front past the end of the car's path through `S`.
+fn out_coordinate(c: &Vehicle, p: &Params) -> f64 {
+    c.x - f64::from(c.route.path_length(p.lane_width_m))
+}
+
+/// A rear-end contact at any instant of the slot: on the incoming lane while both fronts are
+/// before the line (a prefix of the slot, the motion being monotone), on the outgoing lane while
+/// both are past their paths (a suffix).
+fn lane_contact_during(
+    ci: &Vehicle,
+    mi: &SlotMotion,
+    cj: &Vehicle,
+    mj: &SlotMotion,
+    p: &Params,
+) -> bool {
+    let l = f64::from(p.car_length_m);
+    let dt = mi.dt;
+    if ci.route.clane() == cj.route.clane() {
+        let until = [mi, mj]
+            .iter()
+            .map(|m| {
+                if m.x0 > 0.0 {
+                    -1.0
+                } else {
+                    m.time_to_reach(f64::MIN_POSITIVE).unwrap_or(dt)
+                }
+            })
+            .fold(dt, f64::min);
+        if until >= 0.0 && min_separation(mi, mj, 0.0, 0.0, until).0 < l {
+            return true;
+        }
+    }
+    if ci.route.nlane() == cj.route.nlane() {
+        let (pi, pj) = (
+            f64::from(ci.route.path_length(p.lane_width_m)),
+            f64::from(cj.route.path_length(p.lane_width_m)),
+        );
+        let from = [(mi, pi), (mj, pj)]
+            .iter()
+            .map(|(m, path)| m.time_to_reach(path + 1e-9).unwrap_or(f64::INFINITY))
+            .fold(0.0, f64::max);
+        if from <= dt && min_separation(mi, mj, pj - pi, from, dt).0 < l {
+            return true;
+        }
+    }
+    false
 }
 
 /// Accumulates a run's checks slot by slot.
@@ -193,77 +285,77 @@ impl Monitor {
         }
     }
 
-    /// Checks the physical state after the slot's motion. `active[i]` says whether car `i` is on
-    /// the road; `phases[i]` is its controller's phase.
-    pub fn on_slot(
-        &mut self,
-        slot: u32,
-        cars: &[Vehicle],
-        active: &[bool],
-        phases: &[Phase],
-        p: &Params,
-    ) {
+    /// Checks the slot's motion. `active[i]` says whether car `i` is on the road, `motion[i]` is
+    /// how it moved during the slot (ending where `cars[i]` is now) and `phases[i]` is its
+    /// controller's phase. Collisions and rear-end contacts are found over the continuous motion
+    /// ([`crate::motion`]), not only at slot ends, so no speed or slot length hides an overlap.
+    pub fn on_slot(&mut self, slot: u32, world: SlotView<'_>, p: &Params) {
         self.report.slots = slot;
+        let active = world.active;
         self.report.car_slots += active.iter().filter(|&&a| a).count() as u64;
-        let n = cars.len();
+        let n = world.cars.len();
         for i in 0..n {
-            let (Some(ci), Some(&ai)) = (cars.get(i), active.get(i)) else {
-                continue;
-            };
-            if !ai {
+            if !active.get(i).copied().unwrap_or(false) {
                 continue;
             }
-            if ci.zone(p) == Zone::Exited {
-                if let Some(r) = self.report.cars.get_mut(i) {
-                    if r.crossed_slot.is_none() {
-                        r.crossed_slot = Some(slot);
-                        let took =
-                            slot.saturating_sub(self.arrival.get(i).copied().unwrap_or(1)) + 1;
-                        let ff = self.free_flow.get(i).copied().unwrap_or(took);
-                        r.delay_s = Some(f64::from(took.saturating_sub(ff)) * f64::from(p.slot_s));
-                    }
-                }
-            }
+            self.record_crossing(i, slot, &world.cars[i], p);
             for j in (i + 1)..n {
-                let (Some(cj), Some(&aj)) = (cars.get(j), active.get(j)) else {
-                    continue;
-                };
-                if !aj {
-                    continue;
+                if active.get(j).copied().unwrap_or(false) {
+                    self.check_pair(slot, i, j, &world, p);
                 }
-                // collisions in S
-                let shared = ci.occupied(p).intersection(cj.occupied(p));
-                let k = i * n + j;
-                let was = self.open_overlaps[k];
-                if !shared.is_empty() && !was {
-                    self.report.collision_list.push(Collision {
-                        slot,
-                        uids: (ci.uid, cj.uid),
-                        subsections: shared.bits(),
-                    });
-                    self.report.collisions += 1;
-                }
-                self.open_overlaps[k] = !shared.is_empty();
-                // rear-end on the same incoming lane, before the intersection
-                let same_lane = ci.route.clane() == cj.route.clane() && ci.x <= 0.0 && cj.x <= 0.0;
-                let overlap = same_lane && (ci.x - cj.x).abs() < f64::from(p.car_length_m);
-                let was = self.open_rear[k];
-                if overlap && !was {
-                    self.report.rear_end += 1;
-                }
-                self.open_rear[k] = overlap;
-                // V2V/SD inconsistency between two cars of the same round
-                let (Some(&pi), Some(&pj)) = (phases.get(i), phases.get(j)) else {
-                    continue;
-                };
-                let negotiating = |ph: Phase| matches!(ph, Phase::Enter | Phase::Ack);
-                let incons = (pi == Phase::SdOnly && negotiating(pj))
-                    || (pj == Phase::SdOnly && negotiating(pi));
-                let run = &mut self.inconsistency[k];
-                *run = if incons { *run + 1 } else { 0 };
-                self.report.max_inconsistency_slots = self.report.max_inconsistency_slots.max(*run);
             }
         }
+    }
+
+    fn record_crossing(&mut self, i: usize, slot: u32, c: &Vehicle, p: &Params) {
+        if c.zone(p) != Zone::Exited {
+            return;
+        }
+        let Some(r) = self.report.cars.get_mut(i) else {
+            return;
+        };
+        if r.crossed_slot.is_none() {
+            r.crossed_slot = Some(slot);
+            let took = slot.saturating_sub(self.arrival.get(i).copied().unwrap_or(1)) + 1;
+            let ff = self.free_flow.get(i).copied().unwrap_or(took);
+            r.delay_s = Some(f64::from(took.saturating_sub(ff)) * f64::from(p.slot_s));
+        }
+    }
+
+    fn check_pair(&mut self, slot: u32, i: usize, j: usize, w: &SlotView<'_>, p: &Params) {
+        let n = w.cars.len();
+        let (ci, cj) = (&w.cars[i], &w.cars[j]);
+        let (mi, mj) = (&w.motion[i], &w.motion[j]);
+        let k = i * n + j;
+        // collisions in S: a shared subsection at the slot's end, or at any time during it
+        let at_end = ci.occupied(p).intersection(cj.occupied(p));
+        let during = shared_during(ci, mi, cj, mj, p);
+        let shared = at_end.bits() | during;
+        if shared != 0 && !self.open_overlaps[k] {
+            self.report.collision_list.push(Collision {
+                slot,
+                uids: (ci.uid, cj.uid),
+                subsections: shared,
+            });
+            self.report.collisions += 1;
+        }
+        self.open_overlaps[k] = !at_end.is_empty();
+        // rear-end contacts along a lane, before or after the intersection
+        let contact_end = lane_contact_at_end(ci, cj, p);
+        if (contact_end || lane_contact_during(ci, mi, cj, mj, p)) && !self.open_rear[k] {
+            self.report.rear_end += 1;
+        }
+        self.open_rear[k] = contact_end;
+        // V2V/SD inconsistency between two cars of the same round
+        let (Some(&pi), Some(&pj)) = (w.phases.get(i), w.phases.get(j)) else {
+            return;
+        };
+        let negotiating = |ph: Phase| matches!(ph, Phase::Enter | Phase::Ack);
+        let incons =
+            (pi == Phase::SdOnly && negotiating(pj)) || (pj == Phase::SdOnly && negotiating(pi));
+        let run = &mut self.inconsistency[k];
+        *run = if incons { *run + 1 } else { 0 };
+        self.report.max_inconsistency_slots = self.report.max_inconsistency_slots.max(*run);
     }
 
     /// Closes the run: cars that never left violate liveness.
@@ -275,5 +367,81 @@ impl Monitor {
             .filter(|c| c.crossed_slot.is_none())
             .count();
         self.report
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ftic_core::geometry::Turn;
+    use ftic_core::{Light, Route};
+
+    fn car(uid: u32, arm: Arm, turn: Turn, x0: f64, v0: f64) -> (Vehicle, SlotMotion) {
+        let m = SlotMotion {
+            x0,
+            v0,
+            a: 0.0,
+            dt: 0.1,
+        };
+        let v = Vehicle {
+            uid,
+            route: Route::with_turn(arm, turn),
+            x: m.end(),
+            v: v0,
+            a: 0.0,
+            light: Light::Off,
+        };
+        (v, m)
+    }
+
+    fn run_one(cars: &[(Vehicle, SlotMotion)]) -> RunReport {
+        let p = Params::default();
+        let n = cars.len();
+        let reports = (0..n).map(|_| CarReport::default()).collect();
+        let mut m = Monitor::new("t", 1, reports, vec![1; n], vec![1; n]);
+        let vehicles: Vec<Vehicle> = cars.iter().map(|c| c.0.clone()).collect();
+        let motion: Vec<SlotMotion> = cars.iter().map(|c| c.1).collect();
+        let view = SlotView {
+            cars: &vehicles,
+            motion: &motion,
+            active: &vec![true; n],
+            phases: &vec![Phase::SdOnly; n],
+        };
+        m.on_slot(1, view, &p);
+        m.finish()
+    }
+
+    /// Two cars at 300 m/s on crossing routes pass through their shared subsection within one
+    /// slot and are both out of the intersection at its end: a slot-end monitor sees nothing.
+    #[test]
+    fn a_collision_between_slot_ends_is_caught() {
+        let a = car(1, Arm::A1, Turn::Straight, -10.0, 300.0);
+        let b = car(2, Arm::A2, Turn::Straight, -10.0, 300.0);
+        let p = Params::default();
+        assert!(a.0.occupied(&p).intersection(b.0.occupied(&p)).is_empty());
+        let r = run_one(&[a.clone(), b]);
+        assert_eq!(r.collisions, 1, "{r:?}");
+        assert!(!r.is_safe());
+        // the same cars a tenth of a second apart do not meet
+        let b_late = car(2, Arm::A2, Turn::Straight, -40.0, 300.0);
+        assert_eq!(run_one(&[a, b_late]).collisions, 0);
+    }
+
+    /// A fast follower that drives through its leader within one slot (ending ahead of it) is a
+    /// rear-end contact, and so is a contact on the outgoing lane.
+    #[test]
+    fn rear_end_contacts_between_slot_ends_and_after_the_exit_are_caught() {
+        let lead = car(1, Arm::A1, Turn::Straight, -50.0, 0.0);
+        let fast = car(2, Arm::A1, Turn::Straight, -70.0, 300.0);
+        assert!(fast.0.x > lead.0.x + 4.5);
+        assert_eq!(run_one(&[lead.clone(), fast]).rear_end, 1);
+        let slow = car(2, Arm::A1, Turn::Straight, -70.0, 10.0);
+        assert_eq!(run_one(&[lead, slow]).rear_end, 0);
+        // two cars from different arms onto the same outgoing lane (A3), 2 m apart
+        let out1 = car(1, Arm::A1, Turn::Straight, 30.0, 10.0);
+        let out2 = car(2, Arm::A2, Turn::Right, 21.0 + 3.5, 10.0);
+        let r = run_one(&[out1, out2]);
+        assert_eq!(r.rear_end, 1, "{r:?}");
+        assert!(!r.is_safe());
     }
 }

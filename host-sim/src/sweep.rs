@@ -211,9 +211,10 @@ pub struct Summary {
 }
 
 impl Summary {
-    /// True if no run had a collision or a liveness violation (the sweep's exit rule).
+    /// True if no run had a collision, a rear-end contact or a liveness violation (the sweep's
+    /// exit rule).
     pub fn is_safe(&self) -> bool {
-        self.collisions == 0 && self.liveness_violations == 0
+        self.collisions == 0 && self.rear_end == 0 && self.liveness_violations == 0
     }
 }
 

@@ -6,6 +6,7 @@
 //! `x − L ≥ n·w`. In the plane the intersection is the square `[−w, w]²` centred at the origin;
 //! arm `k` lies at angle `−90° + 90°·(k−1)` (arm 1 south, counter-clockwise), right-hand traffic.
 
+use crate::motion::SlotMotion;
 use ftic_core::kinematics;
 use ftic_core::{Light, Params, Route, SubsectionSet, Zone};
 
@@ -46,19 +47,27 @@ impl Vehicle {
             .occupied(self.x as f32, p.car_length_m, p.lane_width_m)
     }
 
-    /// Applies acceleration `a` (clamped to the limits) for one slot `dt`.
-    pub fn advance(&mut self, a: f64, p: &Params, dt: f64) {
+    /// Applies acceleration `a` (clamped to the limits) for one slot `dt`; returns the motion
+    /// (the monitor checks it between the slot ends).
+    pub fn advance(&mut self, a: f64, p: &Params, dt: f64) -> SlotMotion {
         let a = a.clamp(-f64::from(p.brake_max), f64::from(p.accel_max));
         let a = if a.is_finite() {
             a
         } else {
             -f64::from(p.brake_max)
         };
+        let motion = SlotMotion {
+            x0: self.x,
+            v0: self.v,
+            a: f64::from(a as f32),
+            dt,
+        };
         let (x, v) = kinematics::advance(0.0, self.v as f32, a as f32, dt as f32);
         self.x += f64::from(x);
         // the acceleration the car really had (a car held by its brakes at rest has none)
         self.a = (f64::from(v) - self.v) / dt;
         self.v = f64::from(v);
+        motion
     }
 
     /// Position in the plane, metres.

@@ -9,7 +9,8 @@
 //! recorder read.
 
 use crate::error::{ScenarioError, SimError};
-use crate::monitor::{free_flow_slots, CarReport, Monitor, RunReport};
+use crate::monitor::{free_flow_slots, CarReport, Monitor, RunReport, SlotView};
+use crate::motion::SlotMotion;
 use crate::radio::Channel;
 use crate::scenario::Scenario;
 use crate::sensors;
@@ -24,6 +25,9 @@ use rand_chacha::ChaCha8Rng;
 
 /// Distance down the outgoing arm after which a finished car leaves the simulation, metres.
 pub const RETIRE_AFTER_M: f64 = 200.0;
+
+/// Gap a car appearing on a lane keeps to the cars there, on top of the stopping distance.
+pub const ENTRY_GAP_M: f64 = 2.0;
 
 /// Competitor capacity of the simulated controllers (3 other arms + headroom).
 pub const SIM_PEERS: usize = 4;
@@ -89,6 +93,7 @@ pub struct World {
     trace: Option<Vec<TraceRecord>>,
     vector: Option<VectorRecorder>,
     records: Vec<CarSlot>,
+    motions: Vec<SlotMotion>,
 }
 
 /// Records one car's conformance vector while the world runs.
@@ -148,6 +153,7 @@ impl World {
             trace: trace.then(Vec::new),
             vector: None,
             records: Vec::new(),
+            motions: Vec::new(),
             scenario: scenario.clone(),
             params,
             cars,
@@ -170,9 +176,10 @@ impl World {
     pub fn step(&mut self) -> &[CarSlot] {
         let t = self.slot + 1;
         self.slot = t;
-        for c in self.cars.iter_mut() {
-            if !c.active && !c.retired && c.arrival_slot <= t {
-                c.active = true;
+        for i in 0..self.cars.len() {
+            let c = &self.cars[i];
+            if !c.active && !c.retired && c.arrival_slot <= t && self.entry_free(i) {
+                self.cars[i].active = true;
             }
         }
         let mut records = self.sense_and_decide(t);
@@ -181,6 +188,34 @@ impl World {
         self.observe(t, &records);
         self.records = records;
         &self.records
+    }
+
+    /// True if car `i` can appear at its start point without overlapping or crowding a car on
+    /// its lane: every car ahead is at least the new car's stopping distance plus the follow gap
+    /// away, and the new car is that far ahead of every car behind. A car whose entry is not free
+    /// waits off the map (its delay counts from its scheduled arrival).
+    fn entry_free(&self, i: usize) -> bool {
+        let p = &self.params;
+        let me = &self.cars[i].vehicle;
+        let l = f64::from(p.car_length_m);
+        let need = |v: f64| {
+            f64::from(ftic_core::kinematics::stopping_distance(
+                v as f32,
+                p.brake_max,
+            )) + ENTRY_GAP_M
+                + v * f64::from(p.slot_s)
+        };
+        self.cars.iter().enumerate().all(|(j, o)| {
+            if j == i || !o.active || o.vehicle.route.clane() != me.route.clane() {
+                return true;
+            }
+            let (x, y) = (me.x, o.vehicle.x);
+            if y >= x {
+                y - l - x >= need(me.v)
+            } else {
+                x - l - y >= need(o.vehicle.v)
+            }
+        })
     }
 
     /// 1. Every car on the road senses the world as it was at the start of the slot (lights
@@ -261,9 +296,14 @@ impl World {
     fn motion(&mut self, records: &mut [CarSlot]) {
         let p = self.params;
         let dt = f64::from(p.slot_s);
+        self.motions = self
+            .cars
+            .iter()
+            .map(|c| SlotMotion::still(c.vehicle.x, dt))
+            .collect();
         for rec in records.iter_mut() {
             let c = &mut self.cars[rec.index];
-            c.vehicle.advance(f64::from(rec.out.accel), &p, dt);
+            self.motions[rec.index] = c.vehicle.advance(f64::from(rec.out.accel), &p, dt);
             let out = f64::from(c.vehicle.route.path_length(p.lane_width_m) + p.car_length_m)
                 + RETIRE_AFTER_M;
             if c.ctrl.phase() == Phase::Done && c.vehicle.x > out {
@@ -283,7 +323,13 @@ impl World {
         let vehicles: Vec<Vehicle> = self.cars.iter().map(|c| c.vehicle.clone()).collect();
         let active: Vec<bool> = self.cars.iter().map(|c| c.active).collect();
         let phases: Vec<Phase> = self.cars.iter().map(|c| c.ctrl.phase()).collect();
-        self.monitor.on_slot(t, &vehicles, &active, &phases, &p);
+        let view = SlotView {
+            cars: &vehicles,
+            motion: &self.motions,
+            active: &active,
+            phases: &phases,
+        };
+        self.monitor.on_slot(t, view, &p);
         if let Some(trace) = self.trace.as_mut() {
             let on_road = records.iter().filter(|r| self.cars[r.index].active);
             trace.extend(on_road.map(TraceRecord::from));
