@@ -158,7 +158,7 @@ pub fn prepare<const N: usize>(stage: Stage) -> Option<Prepared<N>> {
     let d = others(comp, Light::Negotiating);
     let (slot, others_now) = match stage {
         Stage::Sd => {
-            let mut far = others(N.max(1), Light::Off);
+            let mut far = others(N.max(1), Light::Sd);
             for c in far.iter_mut() {
                 c.distance_m = 400.0;
             }

@@ -14,9 +14,17 @@ use crate::tracks::TrackMap;
 /// already orders (earlier proceeding cars, checked by [`member_cleared`], and proceeding cars
 /// whose routes do not conflict). Every other member that is crossing has left the round
 /// (fallen back to SD) and is treated like any other car.
-pub fn v2v_clear(own: Arm, trusted: ArmSet, tracks: &TrackMap, others: &[DetectedCar]) -> bool {
+pub fn v2v_clear(
+    own: Arm,
+    trusted: ArmSet,
+    tracks: &TrackMap,
+    others: &[DetectedCar],
+    p: &Params,
+) -> bool {
     others.iter().all(|c| {
-        c.arm == own || (trusted.contains(c.arm) && tracks.is_member(c)) || !blocks_as_committed(c)
+        c.arm == own
+            || (trusted.contains(c.arm) && tracks.is_member(c))
+            || !blocks_as_committed(c, p)
     })
 }
 
@@ -62,13 +70,15 @@ mod tests {
             Arm::A1,
             ArmSet::single(Arm::A3),
             &tracks,
-            &[inside]
+            &[inside],
+            &Params::default()
         ));
         assert!(!v2v_clear(
             Arm::A1,
             ArmSet::single(Arm::A2),
             &tracks,
-            &[inside]
+            &[inside],
+            &Params::default()
         ));
         // a follower on the member's lane is not trusted
         let follower = DetectedCar {
@@ -81,7 +91,8 @@ mod tests {
             Arm::A1,
             ArmSet::single(Arm::A3),
             &tracks,
-            &[inside, follower]
+            &[inside, follower],
+            &Params::default()
         ));
     }
 

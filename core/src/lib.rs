@@ -19,6 +19,7 @@
 //! | [`mainctrl`] | Sec. III-C: `MAINCTRL`, FCFS by MTI with the UID tie-break |
 //! | [`exit`] | Alg. 2b: the (bounded) EXIT wait |
 //! | [`params`] | the protocol constants `T, F, ε, τ_TH, D, R` and the dynamics limits |
+//! | [`mixed`] | ours: cars without V2V next to connected ones (outside the paper's model) |
 //! | [`controller`] | one car: composes all of the above behind [`Controller::step`] |
 //! | [`link`] | COBS framing of frames for a serial radio modem |
 //! | [`conformance`] | golden vectors: replay a host run on another build (the firmware) |
@@ -64,6 +65,7 @@ pub mod kinematics;
 pub mod link;
 pub mod mainctrl;
 pub mod message;
+pub mod mixed;
 pub mod params;
 pub mod sd;
 pub mod sensor;

@@ -52,6 +52,11 @@ pub struct Params {
     /// Keep sending the `MSGACK` for `F + 1` slots after MAINCTRL (ours, docs/PROTOCOL.md §2.2);
     /// `false` is Alg. 2a exactly as the paper writes it.
     pub ack_linger: bool,
+    /// Mixed traffic (ours, `crate::mixed`): connected cars show [`crate::Light::Sd`] when not
+    /// competing, treat a car with its light off as one without V2V (no competitor; the
+    /// arrival-gap rule) and any car that cannot stop any more as committed. `false` is the
+    /// paper's model, in which every car is connected.
+    pub mixed_traffic: bool,
 }
 
 impl Default for Params {
@@ -77,7 +82,26 @@ impl Default for Params {
             stop_gap_m: 0.5,
             tj_max_slots: 3000,
             ack_linger: true,
+            mixed_traffic: true,
         }
+    }
+}
+
+impl Params {
+    /// The paper's model exactly: the defaults with every departure of ours switched off (the
+    /// ACK linger and mixed traffic). The worked cases of Fig. 6, the `t_EN` table and
+    /// `ftic-sim paper` are reproduced in this mode.
+    pub fn paper() -> Params {
+        Params {
+            ack_linger: false,
+            mixed_traffic: false,
+            ..Params::default()
+        }
+    }
+
+    /// True if every departure from the paper is switched off.
+    pub fn is_paper(&self) -> bool {
+        !self.ack_linger && !self.mixed_traffic
     }
 }
 

@@ -16,6 +16,7 @@
 use crate::geometry::Arm;
 use crate::kinematics::stopping_distance;
 use crate::message::ArmSet;
+use crate::mixed;
 use crate::params::Params;
 use crate::sensor::{DetectedCar, Light, SensorFrame, Zone};
 
@@ -59,6 +60,7 @@ pub fn competitors(own: Arm, others: &[DetectedCar], p: &Params) -> ArmSet {
                     && c.is_finite()
                     && c.zone == Zone::Approaching
                     && c.light != Light::Crossing
+                    && !mixed::is_unconnected(c, p)
             })
             .min_by(|a, b| a.distance_m.total_cmp(&b.distance_m));
         if let Some(c) = front {
@@ -162,12 +164,15 @@ pub fn claim_distance(speed: f32, p: &Params) -> f32 {
 }
 
 /// True if `c` must be treated as committed: inside, or lit `Crossing` while approaching, or
-/// with non-finite fields (unknown state: assume the worst).
-pub(crate) fn blocks_as_committed(c: &DetectedCar) -> bool {
+/// with non-finite fields (unknown state: assume the worst); with mixed traffic also any car
+/// that cannot stop before its line any more ([`mixed::cannot_stop`]).
+pub(crate) fn blocks_as_committed(c: &DetectedCar, p: &Params) -> bool {
     if !c.is_finite() {
         return true; // unknown state: assume the worst
     }
-    c.zone == Zone::Inside || (c.zone == Zone::Approaching && c.light == Light::Crossing)
+    c.zone == Zone::Inside
+        || (c.zone == Zone::Approaching && c.light == Light::Crossing)
+        || (p.mixed_traffic && mixed::cannot_stop(c, p))
 }
 
 /// The SD-mode crossing rule (`docs/DESIGN.md` §3.3): may a car on `own` commit to entering now?
@@ -181,7 +186,7 @@ pub fn sd_clear(own: Arm, others: &[DetectedCar], p: &Params) -> bool {
         if c.arm == own {
             continue;
         }
-        if blocks_as_committed(c) {
+        if blocks_as_committed(c, p) {
             return false;
         }
         if c.zone != Zone::Approaching {
@@ -214,15 +219,27 @@ pub(crate) mod tests {
     #[test]
     fn competitors_take_the_front_car_per_arm_within_the_radius() {
         let p = Params::default();
-        let others = [
-            car(Arm::A2, 100.0, 12.0, Zone::Approaching, Light::Off),
-            car(Arm::A2, 120.0, 12.0, Zone::Approaching, Light::Off),
-            car(Arm::A3, 500.0, 12.0, Zone::Approaching, Light::Off),
+        let mut others = [
+            car(Arm::A2, 100.0, 12.0, Zone::Approaching, Light::Sd),
+            car(Arm::A2, 120.0, 12.0, Zone::Approaching, Light::Sd),
+            car(Arm::A3, 500.0, 12.0, Zone::Approaching, Light::Sd),
             car(Arm::A4, 5.0, 3.0, Zone::Approaching, Light::Crossing),
-            car(Arm::A1, 10.0, 3.0, Zone::Approaching, Light::Off), // own arm
+            car(Arm::A1, 10.0, 3.0, Zone::Approaching, Light::Sd), // own arm
         ];
         let s = competitors(Arm::A1, &others, &p);
         assert_eq!(s, ArmSet::single(Arm::A2));
+        // a car with its light off has no V2V: no competitor, unless every car is connected
+        for c in &mut others {
+            if c.light == Light::Sd {
+                c.light = Light::Off;
+            }
+        }
+        assert!(competitors(Arm::A1, &others, &p).is_empty());
+        let paper = Params::paper();
+        assert_eq!(
+            competitors(Arm::A1, &others, &paper),
+            ArmSet::single(Arm::A2)
+        );
     }
 
     #[test]

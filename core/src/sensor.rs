@@ -44,12 +44,16 @@ pub enum Light {
     Decided,
     /// Has committed to entering the intersection (or is in it).
     Crossing,
+    /// A connected car that does not compete and decides by the SD rule (ours, for mixed
+    /// traffic: [`crate::mixed`]). Not a competing light; a car showing [`Light::Off`] is then
+    /// one without V2V.
+    Sd,
 }
 
 impl Light {
-    /// True for any state but [`Light::Off`]: the paper's "competing" light.
+    /// True for the paper's "competing" light: negotiating, decided or crossing.
     pub fn is_on(self) -> bool {
-        self != Light::Off
+        !matches!(self, Light::Off | Light::Sd)
     }
 }
 

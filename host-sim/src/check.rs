@@ -405,7 +405,7 @@ pub fn physical(horizon: u32, params: Params) -> PhysicalReport {
             continue;
         };
         totals.runs += 1;
-        totals.collisions += r.collisions;
+        totals.collisions += r.collisions + r.rear_end;
         totals.liveness_violations += r.liveness_violations;
         totals.both_v2v += u64::from(r.cars.iter().all(|c| !c.t_en_all.is_empty()));
     }
@@ -451,13 +451,17 @@ pub struct CheckSummary {
     pub bursts: Vec<(u32, Option<u32>, Option<u32>)>,
     /// The physical check.
     pub physical: PhysicalReport,
+    /// The mixed-traffic check ([`crate::mixed_check`]).
+    pub mixed: crate::mixed_check::MixedReport,
 }
 
 impl CheckSummary {
     /// Violations over the protocol cases and the physical check.
     pub fn violations(&self) -> u64 {
         let protocol: u64 = self.cases.iter().map(|c| c.violation_count).sum();
-        protocol + (self.physical.collisions + self.physical.liveness_violations) as u64
+        protocol
+            + (self.physical.collisions + self.physical.liveness_violations) as u64
+            + self.mixed.violations()
     }
 }
 
@@ -486,6 +490,7 @@ impl fmt::Display for CheckSummary {
             "physical: 2 cars, every per-receiver loss pattern of slots 1..={} through the simulator: {} runs, collisions {}, liveness violations {}, both cars through MAINCTRL in {}",
             p.horizon, p.runs, p.collisions, p.liveness_violations, p.both_v2v
         )?;
+        writeln!(f, "{}", self.mixed)?;
         write!(f, "violations {}", self.violations())
     }
 }
@@ -501,5 +506,6 @@ pub fn run_all(cfg: &CheckConfig) -> CheckSummary {
         cases,
         bursts: burst_table(cfg.params),
         physical: physical(cfg.horizon_physical, cfg.params),
+        mixed: crate::mixed_check::mixed(&cfg.params),
     }
 }

@@ -49,7 +49,7 @@ pub fn exact_sensors<const N: usize>(
             distance_m: -position(j, slot),
             speed: APPROACH_SPEED,
             zone: Zone::Approaching,
-            light: c.phase().light(),
+            light: c.phase().light_for(c.params()),
         })
         .collect();
     (own, others)

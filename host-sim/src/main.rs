@@ -36,6 +36,9 @@ struct SourceArgs {
     /// Override the scenario's seed.
     #[arg(long)]
     seed: Option<u64>,
+    /// With --random or --traffic: the share of cars without V2V, as `sweep --unconnected`.
+    #[arg(long, default_value_t = 0.0)]
+    unconnected: f64,
 }
 
 #[derive(Subcommand)]
@@ -75,6 +78,9 @@ enum Cmd {
         /// Generate Poisson traffic with this rate (cars/s per lane) instead of single rounds.
         #[arg(long)]
         traffic: Option<f64>,
+        /// Share of cars without V2V (human drivers), 0..=1; a round then has at least one.
+        #[arg(long, default_value_t = 0.0)]
+        unconnected: f64,
         /// Run only shard K of N (1-based), e.g. for a Slurm array job: --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT.
         #[arg(long)]
         shard: Option<ftic_host_sim::sweep::Shard>,
@@ -168,7 +174,7 @@ impl SourceArgs {
                 ))
             }
         };
-        src.load(self.seed)
+        src.load(self.seed, self.unconnected)
     }
 }
 
@@ -209,7 +215,7 @@ fn exit(safe: bool) -> ExitCode {
     }
 }
 
-/// Writes a sweep's CSV and prints its summary; exit 2 on any collision or liveness violation.
+/// Writes a sweep's CSV and prints its summary; exit 2 on any collision, rear-end contact or liveness violation.
 fn write_sweep(out: &Path, rows: &[sweep::Row]) -> Result<ExitCode, SimError> {
     sweep::write_csv(out, rows)?;
     let s = sweep::summarize(rows);
@@ -253,11 +259,20 @@ fn real_main() -> Result<ExitCode, SimError> {
             runs,
             first_seed,
             traffic,
+            unconnected,
             shard,
             out,
             quiet,
         } => {
-            let kind = traffic.map_or(sweep::Kind::Rounds, sweep::Kind::Traffic);
+            if !(0.0..=1.0).contains(&unconnected) {
+                return Err(SimError::Usage("--unconnected must be in 0..=1".into()));
+            }
+            let kind = match (traffic, unconnected > 0.0) {
+                (None, false) => sweep::Kind::Rounds,
+                (None, true) => sweep::Kind::MixedRounds(unconnected),
+                (Some(rate), false) => sweep::Kind::Traffic(rate),
+                (Some(rate), true) => sweep::Kind::MixedTraffic { rate, unconnected },
+            };
             let bar = Bar::new(quiet, "{bar:40} {pos}/{len} runs  {per_sec}  eta {eta}");
             let rows = sweep::sweep(kind, first_seed, runs, shard, &bar);
             write_sweep(&out, &rows)

@@ -2,6 +2,7 @@
 //! errors that name the offending field; and the built-in scenarios of the paper's Fig. 6.
 
 pub use crate::error::ScenarioError;
+use crate::human::Driver;
 use crate::radio::{Burst, ChannelConfig};
 use crate::sensors::SensorConfig;
 use ftic_core::{Params, Route};
@@ -24,6 +25,10 @@ pub struct CarConfig {
     /// Slot in which it appears (≥ 1).
     #[serde(default = "one")]
     pub arrival_slot: u32,
+    /// Who drives it: `"v2v"` (an `ftic-core` controller, the default) or a human model
+    /// without V2V, `"constant"`, `"stop-go"` or `"gap"` ([`crate::human`]).
+    #[serde(default, skip_serializing_if = "Driver::is_v2v")]
+    pub driver: Driver,
 }
 
 fn one() -> u32 {
@@ -70,12 +75,21 @@ pub struct ParamsOverride {
     pub exit_margin_slots: Option<u16>,
     /// The ACK linger after MAINCTRL (`false`: Alg. 2a as the paper writes it).
     pub ack_linger: Option<bool>,
+    /// Mixed-traffic rules (`false`: the paper's model, every car connected).
+    pub mixed_traffic: Option<bool>,
+    /// The paper's model exactly: every departure of ours off ([`Params::paper`]) before the
+    /// other overrides apply.
+    pub paper_mode: Option<bool>,
 }
 
 impl ParamsOverride {
     /// The core parameters with these overrides (sensor noise comes from `sensors`).
     pub fn apply(&self, sensors: &SensorConfig) -> Params {
-        let mut p = Params::default();
+        let mut p = if self.paper_mode == Some(true) {
+            Params::paper()
+        } else {
+            Params::default()
+        };
         macro_rules! set {
             ($($f:ident),*) => { $( if let Some(v) = self.$f { p.$f = v; } )* };
         }
@@ -93,7 +107,8 @@ impl ParamsOverride {
             car_length_m,
             sense_margin_m,
             exit_margin_slots,
-            ack_linger
+            ack_linger,
+            mixed_traffic
         );
         p.sigma_pos_m = sensors.sigma_pos_m.max(1e-3) as f32;
         p.sigma_vel = sensors.sigma_vel.max(1e-3) as f32;
@@ -236,6 +251,7 @@ impl Scenario {
             distance_m,
             speed: 12.0,
             arrival_slot: 1,
+            driver: Default::default(),
         };
         Scenario {
             name: name.into(),
@@ -271,6 +287,7 @@ impl Scenario {
             distance_m,
             speed: 12.0,
             arrival_slot,
+            driver: Default::default(),
         };
         let two = |name: &str, desc: &str, bursts: Vec<Burst>| Scenario {
             description: desc.into(),

@@ -122,8 +122,10 @@ pub fn detect<R: Rng>(
     }
 }
 
-/// The nearest obstacle ahead of `me` on its own incoming lane whose rear has not cleared the
-/// lane's first subsection, within `front_range_m`.
+/// The nearest obstacle ahead of `me` on its lane within `front_range_m`: before the line, on
+/// its own incoming lane (a car whose rear has not cleared the lane's first subsection); past
+/// the line, on its outgoing lane (a car whose front is out of the intersection, measured along
+/// the outgoing lane), so that a faster car follows a slower one after the exit too.
 pub fn front(
     me: usize,
     all: &[&Vehicle],
@@ -134,16 +136,22 @@ pub fn front(
     let c = all.get(me)?;
     let w = f64::from(p.lane_width_m);
     let l = f64::from(p.car_length_m);
+    let out = |v: &Vehicle| v.x - f64::from(v.route.path_length(p.lane_width_m));
+    let ahead = |j: usize, o: &Vehicle| -> Option<f64> {
+        if j == me || !active.get(j).copied().unwrap_or(false) {
+            return None;
+        }
+        if c.x <= 0.0 {
+            let on_lane = o.route.clane() == c.route.clane() && o.x > c.x && o.x - l < w;
+            on_lane.then_some(o.x - l - c.x)
+        } else {
+            let on_lane = o.route.nlane() == c.route.nlane() && out(o) > 0.0 && out(o) > out(c);
+            on_lane.then(|| out(o) - l - out(c))
+        }
+    };
     all.iter()
         .enumerate()
-        .filter(|(j, o)| {
-            *j != me
-                && active.get(*j).copied().unwrap_or(false)
-                && o.route.clane() == c.route.clane()
-                && o.x > c.x
-                && o.x - l < w
-        })
-        .map(|(_, o)| (o.x - l - c.x, o.v))
+        .filter_map(|(j, o)| ahead(j, o).map(|gap| (gap, o.v)))
         .filter(|(gap, _)| *gap <= cfg.front_range_m)
         .min_by(|a, b| a.0.total_cmp(&b.0))
         .map(|(gap, v)| FrontObstacle {

@@ -35,10 +35,21 @@ impl Source {
         })
     }
 
-    /// Loads the scenario; `seed` overrides its seed.
-    pub fn load(&self, seed: Option<u64>) -> Result<Scenario, SimError> {
+    /// Loads the scenario; `seed` overrides its seed. A random round or traffic run gets the
+    /// share `unconnected` of cars without V2V exactly as `ftic-sim sweep --unconnected` draws
+    /// it (files and built-ins say per car who drives it).
+    pub fn load(&self, seed: Option<u64>, unconnected: f64) -> Result<Scenario, SimError> {
+        let mixed = unconnected > 0.0;
         let mut s = match self {
+            Source::Random(seed) if mixed => sweep::scenario(Kind::MixedRounds(unconnected), *seed),
             Source::Random(seed) => sweep::scenario(Kind::Rounds, *seed),
+            Source::Traffic { rate, seed } if mixed => sweep::scenario(
+                Kind::MixedTraffic {
+                    rate: *rate,
+                    unconnected,
+                },
+                *seed,
+            ),
             Source::Traffic { rate, seed } => sweep::scenario(Kind::Traffic(*rate), *seed),
             Source::Builtin(name) => Scenario::builtin(name).ok_or_else(|| {
                 SimError::Usage(format!(

@@ -20,6 +20,17 @@ pub enum Kind {
     Rounds,
     /// [`traffic::poisson_traffic`] with this rate per lane (cars/s) over 60 s, `F = 10`.
     Traffic(f64),
+    /// [`traffic::random_round`] with this share of cars without V2V
+    /// ([`traffic::with_unconnected`]: at least one per round, any model).
+    MixedRounds(f64),
+    /// [`Kind::Traffic`] at `rate` with the share `unconnected` of cars without V2V
+    /// (stop-and-go and gap-accepting drivers).
+    MixedTraffic {
+        /// Cars/s per lane.
+        rate: f64,
+        /// Share without V2V.
+        unconnected: f64,
+    },
 }
 
 /// One run, one CSV row.
@@ -45,6 +56,8 @@ pub struct Row {
     pub v2v_cars: usize,
     /// Cars whose crossing SD decided.
     pub sd_cars: usize,
+    /// Cars without V2V (human drivers).
+    pub unconnected_cars: usize,
     /// Largest `t_EN`, slots (0 if none).
     pub max_t_en: u32,
     /// Mean crossing delay against free flow, seconds.
@@ -58,6 +71,15 @@ pub fn scenario(kind: Kind, seed: u64) -> Scenario {
     match kind {
         Kind::Rounds => traffic::random_round(seed),
         Kind::Traffic(rate) => traffic::poisson_traffic(seed, rate, 60.0, 10),
+        Kind::MixedRounds(share) => {
+            traffic::with_unconnected(traffic::random_round(seed), share, true, seed)
+        }
+        Kind::MixedTraffic { rate, unconnected } => traffic::with_unconnected(
+            traffic::poisson_traffic(seed, rate, 60.0, 10),
+            unconnected,
+            false,
+            seed,
+        ),
     }
 }
 
@@ -94,6 +116,7 @@ fn row(s: &Scenario, r: &RunReport) -> Row {
             .iter()
             .filter(|c| c.mode.as_deref() == Some("sd"))
             .count(),
+        unconnected_cars: s.cars.iter().filter(|c| !c.driver.is_connected()).count(),
         max_t_en: r
             .cars
             .iter()
@@ -204,6 +227,8 @@ pub struct Summary {
     pub v2v: usize,
     /// SD-decided crossings.
     pub sd: usize,
+    /// Cars without V2V.
+    pub unconnected: usize,
     /// Longest inconsistency over all runs.
     pub max_inconsistency_slots: u32,
     /// Largest t_EN over all runs.
@@ -228,6 +253,7 @@ pub fn summarize(rows: &[Row]) -> Summary {
         s.liveness_violations += r.liveness_violations;
         s.v2v += r.v2v_cars;
         s.sd += r.sd_cars;
+        s.unconnected += r.unconnected_cars;
         s.max_inconsistency_slots = s.max_inconsistency_slots.max(r.max_inconsistency_slots);
         s.max_t_en = s.max_t_en.max(r.max_t_en);
         s
@@ -236,11 +262,12 @@ pub fn summarize(rows: &[Row]) -> Summary {
 
 impl fmt::Display for Summary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let connected = self.cars - self.unconnected.min(self.cars);
         let share = |x: usize| {
-            if self.cars == 0 {
+            if connected == 0 {
                 0.0
             } else {
-                100.0 * x as f64 / self.cars as f64
+                100.0 * x as f64 / connected as f64
             }
         };
         write!(
@@ -255,6 +282,15 @@ impl fmt::Display for Summary {
             share(self.sd),
             self.max_inconsistency_slots,
             self.max_t_en
-        )
+        )?;
+        if self.unconnected > 0 {
+            write!(
+                f,
+                "\ncars without V2V {} ({:.1} %); mode shares are of the connected cars",
+                self.unconnected,
+                100.0 * self.unconnected as f64 / self.cars.max(1) as f64
+            )?;
+        }
+        Ok(())
     }
 }

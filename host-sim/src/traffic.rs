@@ -1,6 +1,7 @@
 //! Random scenarios: the sweep's round generator (2–4 cars, random routes, random loss) and a
 //! load generator with Poisson arrivals per lane. Both are pure functions of their seed.
 
+use crate::human::Driver;
 use crate::radio::{Burst, ChannelConfig, Env};
 use crate::scenario::{CarConfig, ParamsOverride, Scenario};
 use rand::seq::SliceRandom;
@@ -85,6 +86,7 @@ pub fn random_round(seed: u64) -> Scenario {
             } else {
                 rng.random_range(1..=40)
             },
+            driver: Default::default(),
         })
         .collect();
     let uids: Vec<u32> = cars.iter().map(|c| c.uid).collect();
@@ -102,6 +104,36 @@ pub fn random_round(seed: u64) -> Scenario {
         channel,
         cars,
     }
+}
+
+/// Makes a share of `s`'s cars human drivers without V2V ([`crate::human`]), drawn from
+/// `seed`: each car independently with probability `share`, and at least one when `share > 0`.
+/// Models are drawn uniformly from the three; at most one constant-speed driver per scenario
+/// (two of them on conflicting arms collide whatever the connected cars do), and none when
+/// `constant` is false.
+pub fn with_unconnected(mut s: Scenario, share: f64, constant: bool, seed: u64) -> Scenario {
+    if share <= 0.0 || s.cars.is_empty() {
+        return s;
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6d1e_d7a1);
+    let n = s.cars.len();
+    let forced = rng.random_range(0..n);
+    let mut constant_left = constant;
+    for (i, c) in s.cars.iter_mut().enumerate() {
+        if i != forced && !rng.random_bool(share.min(1.0)) {
+            continue;
+        }
+        let models: &[Driver] = if constant_left {
+            &Driver::HUMANS
+        } else {
+            &Driver::HUMANS[1..]
+        };
+        c.driver = models[rng.random_range(0..models.len())];
+        constant_left &= c.driver != Driver::Constant;
+    }
+    s.name = format!("{}-mixed", s.name);
+    s.description = format!("{}, {:.0} % without V2V", s.description, 100.0 * share);
+    s
 }
 
 /// Load: Poisson arrivals with `rate_per_lane` cars per second on each of the four lanes over
@@ -136,6 +168,7 @@ pub fn poisson_traffic(
                 distance_m: 200.0,
                 speed: rng.random_range(8.0..14.0),
                 arrival_slot: slot,
+                driver: Default::default(),
             });
             uid += 1;
         }
@@ -148,6 +181,7 @@ pub fn poisson_traffic(
             distance_m: 200.0,
             speed: 12.0,
             arrival_slot: 1,
+            driver: Default::default(),
         });
     }
     let uids: Vec<u32> = cars.iter().map(|c| c.uid).collect();

@@ -9,6 +9,7 @@
 //! recorder read.
 
 use crate::error::{ScenarioError, SimError};
+use crate::human::{Human, HumanState, HumanView};
 use crate::monitor::{free_flow_slots, CarReport, Monitor, RunReport, SlotView};
 use crate::motion::SlotMotion;
 use crate::radio::Channel;
@@ -18,7 +19,7 @@ use crate::trace::TraceRecord;
 use crate::vehicle::{self, Vehicle};
 use ftic_core::controller::{Phase, SlotOutput};
 use ftic_core::{
-    conformance, Controller, DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Route,
+    conformance, Controller, DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Route, Zone,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -37,8 +38,10 @@ pub const SIM_PEERS: usize = 4;
 pub struct SimCar {
     /// True state.
     pub vehicle: Vehicle,
-    /// Its protocol controller.
+    /// Its protocol controller (unused for a car without V2V).
     pub ctrl: Controller<SIM_PEERS>,
+    /// Its human driver, for a car without V2V ([`crate::human`]).
+    pub human: Option<Human>,
     /// Slot in which it appears.
     pub arrival_slot: u32,
     /// True while on the road.
@@ -47,6 +50,21 @@ pub struct SimCar {
     pub retired: bool,
     /// Frames delivered to it during the last slot.
     pub inbox: Vec<Vec<u8>>,
+}
+
+impl SimCar {
+    /// The controller's phase; for a human driver the phase its position implies (approach,
+    /// crossing once past the line, done once out).
+    pub fn phase(&self, p: &Params) -> Phase {
+        if self.human.is_none() {
+            return self.ctrl.phase();
+        }
+        match self.vehicle.zone(p) {
+            Zone::Approaching => Phase::Approach,
+            Zone::Inside => Phase::Crossing,
+            Zone::Exited => Phase::Done,
+        }
+    }
 }
 
 /// One car in one slot, as [`World::step`] ran it: what it sensed and received, what its
@@ -125,11 +143,18 @@ impl World {
             let clear = f64::from(route.path_length(params.lane_width_m) + params.car_length_m);
             free.push(free_flow_slots(c.distance_m, c.speed, clear, &params));
             arrival.push(c.arrival_slot);
+            let human = (!c.driver.is_connected()).then(|| Human::new(c.driver, c.speed));
             reports.push(CarReport {
                 uid: c.uid,
                 route: route.to_string(),
+                mode: human.as_ref().map(|_| c.driver.name().to_string()),
                 ..Default::default()
             });
+            let light = if human.is_some() {
+                Light::Off
+            } else {
+                Phase::Approach.light_for(&params)
+            };
             cars.push(SimCar {
                 vehicle: Vehicle {
                     uid: c.uid,
@@ -137,9 +162,10 @@ impl World {
                     x: -c.distance_m,
                     v: c.speed,
                     a: 0.0,
-                    light: Light::Off,
+                    light,
                 },
                 ctrl,
+                human,
                 arrival_slot: c.arrival_slot,
                 active: false,
                 retired: false,
@@ -166,7 +192,7 @@ impl World {
         self.cars.iter().all(|c| {
             c.retired
                 || (c.active
-                    && c.ctrl.phase() == Phase::Done
+                    && c.phase(&self.params) == Phase::Done
                     && c.vehicle.zone(&self.params) == ftic_core::Zone::Exited)
         })
     }
@@ -236,8 +262,13 @@ impl World {
             let front = sensors::front(i, &snapshot, &active, &p, cfg);
             sensed.push((i, own, front, others));
         }
+        let first = self.first_in_line();
         let mut records = Vec::with_capacity(sensed.len());
         for (i, own, front, others) in sensed {
+            if self.cars[i].human.is_some() {
+                records.push(self.human_slot(i, t, own, front, others, first[i]));
+                continue;
+            }
             let car = &mut self.cars[i];
             let rx = std::mem::take(&mut car.inbox);
             let frame = ftic_core::SensorFrame {
@@ -264,6 +295,84 @@ impl World {
             });
         }
         records
+    }
+
+    /// A human driver's slot: it reads the detections and drives; it sends nothing.
+    fn human_slot(
+        &mut self,
+        i: usize,
+        t: u32,
+        own: OwnMeasurement,
+        front: Option<FrontObstacle>,
+        others: Vec<DetectedCar>,
+        first_in_line: bool,
+    ) -> CarSlot {
+        let p = self.params;
+        let car = &mut self.cars[i];
+        let view = HumanView {
+            slot: t,
+            me: &car.vehicle,
+            front,
+            others: &others,
+            first_in_line,
+        };
+        let accel = car.human.as_mut().map_or(0.0, |h| h.accel(&view, &p));
+        let phase = car.phase(&p);
+        let out = SlotOutput {
+            tx: None,
+            accel: accel as f32,
+            mode: ftic_core::Mode::Sd,
+            phase,
+            light: Light::Off,
+            events: Default::default(),
+            events_dropped: 0,
+        };
+        car.inbox.clear();
+        CarSlot {
+            index: i,
+            slot: t,
+            own,
+            front,
+            others,
+            rx: Vec::new(),
+            out,
+            tx: None,
+            rx_from: Vec::new(),
+            lost_from: Vec::new(),
+            vehicle: car.vehicle.clone(),
+        }
+    }
+
+    /// Per car: true unless it is a human waiting at its line and another human on another arm
+    /// has waited longer (ties: the lower arm) or has left its wait and not yet the
+    /// intersection — the all-way-stop order human drivers keep among themselves by eye
+    /// contact; the connected cars never read it.
+    fn first_in_line(&self) -> Vec<bool> {
+        let p = &self.params;
+        // (waiting since, arm); a human on its way through has the smallest key
+        let keys: Vec<Option<(u32, u8)>> = self
+            .cars
+            .iter()
+            .map(|c| {
+                let arm = c.vehicle.route.clane().index();
+                match c.human.as_ref().map(|h| h.state) {
+                    _ if !c.active => None,
+                    Some(HumanState::Waiting { since }) => Some((since, arm)),
+                    Some(HumanState::Go) if c.vehicle.zone(p) != Zone::Exited => Some((0, arm)),
+                    _ => None,
+                }
+            })
+            .collect();
+        self.cars
+            .iter()
+            .zip(&keys)
+            .map(|(c, me)| match (c.human.as_ref().map(|h| h.state), me) {
+                (Some(HumanState::Waiting { .. }), Some(k)) => {
+                    keys.iter().flatten().all(|o| o.1 == k.1 || o >= k)
+                }
+                _ => true,
+            })
+            .collect()
     }
 
     /// 2. The air: the channel decides per receiver which slot-`t` frames arrive (read in
@@ -306,7 +415,7 @@ impl World {
             self.motions[rec.index] = c.vehicle.advance(f64::from(rec.out.accel), &p, dt);
             let out = f64::from(c.vehicle.route.path_length(p.lane_width_m) + p.car_length_m)
                 + RETIRE_AFTER_M;
-            if c.ctrl.phase() == Phase::Done && c.vehicle.x > out {
+            if c.phase(&p) == Phase::Done && c.vehicle.x > out {
                 c.active = false;
                 c.retired = true;
             }
@@ -322,7 +431,7 @@ impl World {
         }
         let vehicles: Vec<Vehicle> = self.cars.iter().map(|c| c.vehicle.clone()).collect();
         let active: Vec<bool> = self.cars.iter().map(|c| c.active).collect();
-        let phases: Vec<Phase> = self.cars.iter().map(|c| c.ctrl.phase()).collect();
+        let phases: Vec<Phase> = self.cars.iter().map(|c| c.phase(&p)).collect();
         let view = SlotView {
             cars: &vehicles,
             motion: &self.motions,

@@ -83,6 +83,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                         distance_m: d,
                         speed: v,
                         arrival_slot: arr,
+                        driver: Default::default(),
                     })
                     .collect(),
             }

@@ -231,7 +231,7 @@ fn more_cars_than_capacity_stay_in_sd() {
             distance_m: 150.0,
             speed: 12.0,
             zone: Zone::Approaching,
-            light: Light::Off,
+            light: Light::Sd,
         })
         .collect();
     let own = OwnMeasurement {

@@ -9,8 +9,9 @@ use super::tuning::{
     FOLLOW_TIME_GAP_S, MTI_HORIZON_FACTOR, POSITION_SIGMAS, TAU_CAP_S,
 };
 use super::Controller;
+use crate::geometry::ArmSet;
 use crate::sensor::SensorFrame;
-use crate::{guard, kinematics, sd};
+use crate::{guard, kinematics, mixed, sd};
 
 impl<const N: usize> Controller<N> {
     /// Desired acceleration `a_PR` (eq. (4)): steer towards the cruise speed.
@@ -79,7 +80,7 @@ impl<const N: usize> Controller<N> {
     /// [`guard::member_cleared`] for every conflicting proceeding car ahead in the order.
     fn v2v_permitted(&self, pr: &Priority, sense: &SensorFrame<'_>) -> bool {
         let own = self.route.clane();
-        guard::v2v_clear(own, pr.trusted, &pr.tracks, sense.others)
+        guard::v2v_clear(own, pr.trusted, &pr.tracks, sense.others, &self.params)
             && pr.ahead.iter().all(|m| match m {
                 None => false,
                 Some(r) => {
@@ -89,16 +90,30 @@ impl<const N: usize> Controller<N> {
             })
     }
 
-    /// The permission to commit now, by the current state's rule; `None` if it gives none.
+    /// The permission to commit now, by the current state's rule, and with mixed traffic the
+    /// arrival-gap rule for cars without V2V ([`mixed::unconnected_clear`]); `None` if it gives
+    /// none.
     fn permission(&self, sense: &SensorFrame<'_>) -> Option<Mode> {
         let own = self.route.clane();
-        match &self.state {
-            State::Approach(_) | State::SdOnly => {
-                sd::sd_clear(own, sense.others, &self.params).then_some(Mode::Sd)
-            }
-            State::Proceed(pr) => self.v2v_permitted(pr, sense).then_some(Mode::V2v),
-            _ => None,
+        let (mode, trusted) = match &self.state {
+            State::Approach(_) | State::SdOnly => (
+                sd::sd_clear(own, sense.others, &self.params).then_some(Mode::Sd),
+                ArmSet::EMPTY,
+            ),
+            State::Proceed(pr) => (
+                self.v2v_permitted(pr, sense).then_some(Mode::V2v),
+                pr.trusted,
+            ),
+            _ => (None, ArmSet::EMPTY),
+        };
+        let mode = mode?;
+        let p = &self.params;
+        if !mixed::any_unconnected(own, sense.others, p) {
+            return Some(mode);
         }
+        let rear_bound = self.kf.position() - POSITION_SIGMAS * self.kf.position_std();
+        let t_clear = mixed::clear_time(self.route, rear_bound, self.kf.velocity().max(0.0), p);
+        mixed::unconnected_clear(own, trusted, t_clear, sense.others, p).then_some(mode)
     }
 
     /// The acceleration command of this slot, and the commit if the car is at its decision

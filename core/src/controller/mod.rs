@@ -73,8 +73,8 @@ impl From<ParamsError> for ControllerError {
 }
 
 /// Bound on the postcard encoding of [`Params`]: 16 `f32` (4 B), two `u16` and one `u32` varint
-/// (≤ 3 and ≤ 5 B) and one `bool`; `params_fit_the_digest_buffer` checks it.
-const PARAMS_ENCODED_MAX: usize = 16 * 4 + 2 * 3 + 5 + 1;
+/// (≤ 3 and ≤ 5 B) and two `bool`s; `params_fit_the_digest_buffer` checks it.
+const PARAMS_ENCODED_MAX: usize = 16 * 4 + 2 * 3 + 5 + 2;
 
 /// What a controller reports about its past; never read by the protocol (and so not part of
 /// its [`Controller::write_digest`]).
@@ -291,7 +291,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         out.accel = a;
         out.mode = self.mode();
         out.phase = self.phase();
-        out.light = out.phase.light();
+        out.light = out.phase.light_for(p);
         out
     }
 
@@ -299,6 +299,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
     /// during the previous slot (postcard bytes, in any order, possibly malformed).
     pub fn step(&mut self, slot: u32, sense: &SensorFrame<'_>, rx: &[&[u8]]) -> SlotOutput {
         let mut out = SlotOutput::new(self.last_accel, self.mode(), self.phase());
+        out.light = out.phase.light_for(&self.params);
         let Some(tick) = self.clock(slot, &mut out) else {
             return out;
         };

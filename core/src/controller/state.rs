@@ -58,6 +58,15 @@ impl Phase {
             Phase::Crossing => Light::Crossing,
         }
     }
+
+    /// The light this phase shows under `p`: with mixed traffic a connected car that does not
+    /// compete shows [`Light::Sd`] instead of [`Light::Off`] ([`crate::mixed`]).
+    pub fn light_for(self, p: &crate::Params) -> Light {
+        match self.light() {
+            Light::Off if p.mixed_traffic => Light::Sd,
+            l => l,
+        }
+    }
 }
 
 /// What a car with MAINCTRL priority needs until it commits (Sec. III-C and our guards,

@@ -1,0 +1,229 @@
+//! Mixed traffic: cars without V2V (human drivers, older cars) next to connected ones. This is
+//! outside the paper's model (Sec. III-A assumes every car runs the protocol); the rules here
+//! are ours and are switched on by [`Params::mixed_traffic`] (`docs/PROTOCOL.md` §10).
+//!
+//! A connected car that does not compete shows [`Light::Sd`]: "I decide by the SD rule". A
+//! sensed car with its light [`Light::Off`] is therefore *unconnected*: it sends no `MSGENTER`
+//! (so it is no competitor and never a round member) and it follows no rule of ours (so it may
+//! drive into the intersection whenever it reaches it). The guards treat it as a moving
+//! obstacle whose arrival they must stay clear of:
+//!
+//! * **cannot stop** — any approaching car (connected or not) that could not stop before its
+//!   stop line any more, even braking at `brake_max`, counts as committed
+//!   ([`cannot_stop`]);
+//! * **arrival gap** — a car may commit only if every unconnected car approaching on another
+//!   arm reaches its stop line, at the earliest ([`earliest_arrival`]: accelerating at
+//!   [`UNCONNECTED_ACCEL_MAX`] up to the larger of its speed and [`UNCONNECTED_SPEED_FACTOR`] ×
+//!   the cruise speed), at least [`UNCONNECTED_GAP_S`] after the own car's rear has left the
+//!   whole intersection ([`clear_time`]: the cruise law from the worst-case own position).
+//!   SD does not know other cars' routes, so every other arm is assumed to conflict.
+//!
+//! The guarantee holds for any unconnected driver who keeps within those bounds and follows the
+//! car ahead on its own lane; it does not hold for one who accelerates harder or overtakes.
+
+use crate::geometry::{Arm, ArmSet, Route};
+use crate::kinematics::{self, stopping_distance};
+use crate::params::Params;
+use crate::sensor::{DetectedCar, Light, Zone};
+
+/// The largest acceleration assumed for an unconnected car, m/s² (a brisk human start).
+pub const UNCONNECTED_ACCEL_MAX: f32 = 3.0;
+/// An unconnected car is assumed to reach up to this multiple of the cruise speed.
+pub const UNCONNECTED_SPEED_FACTOR: f32 = 1.25;
+/// Time between the own car leaving the intersection and an unconnected car arriving at its
+/// stop line, at the least, seconds.
+pub const UNCONNECTED_GAP_S: f32 = 1.0;
+/// Slots of cruise-law integration for [`clear_time`] (a car that cannot clear within them
+/// does not commit next to an unconnected car).
+pub const CLEAR_HORIZON_SLOTS: u32 = 600;
+
+/// True if `c` is a car without V2V: mixed traffic is on and its light is off.
+pub fn is_unconnected(c: &DetectedCar, p: &Params) -> bool {
+    p.mixed_traffic && c.light == Light::Off
+}
+
+/// Below this sensed speed a car counts as standing (it can always stop), m/s; above the
+/// sensors' speed noise.
+pub const STANDING_SPEED: f32 = 0.5;
+
+/// True if `c` approaches, moves, and could not stop before its stop line any more (the sensed
+/// distance less the sensing margin is within its stopping distance at `brake_max`). A
+/// standing car can always stop.
+pub fn cannot_stop(c: &DetectedCar, p: &Params) -> bool {
+    c.zone == Zone::Approaching
+        && c.speed >= STANDING_SPEED
+        && c.distance_m - p.sense_margin_m < stopping_distance(c.speed, p.brake_max)
+}
+
+/// The earliest time at which `c`'s front can reach its stop line, seconds: from its sensed
+/// distance less the sensing margin, accelerating at [`UNCONNECTED_ACCEL_MAX`] up to the larger
+/// of its speed and [`UNCONNECTED_SPEED_FACTOR`] × `cruise_speed`, then at that speed.
+pub fn earliest_arrival(c: &DetectedCar, p: &Params) -> f32 {
+    let d = c.distance_m - p.sense_margin_m;
+    let v0 = c.speed.max(0.0);
+    if !(d.is_finite() && v0.is_finite()) || d <= 0.0 {
+        return 0.0;
+    }
+    let a = UNCONNECTED_ACCEL_MAX;
+    let vcap = v0.max(UNCONNECTED_SPEED_FACTOR * p.cruise_speed);
+    let t1 = (vcap - v0) / a;
+    let d1 = v0 * t1 + 0.5 * a * t1 * t1;
+    if d <= d1 {
+        (libm::sqrtf(v0 * v0 + 2.0 * a * d) - v0) / a
+    } else {
+        t1 + (d - d1) / vcap
+    }
+}
+
+/// The time the own car needs until its rear has left the whole intersection, seconds, under
+/// the cruise law from the worst-case (rearmost) position `x_rear_bound` and speed `v`;
+/// infinite if it does not within [`CLEAR_HORIZON_SLOTS`].
+pub fn clear_time(route: Route, x_rear_bound: f32, v: f32, p: &Params) -> f32 {
+    let d = route.path_length(p.lane_width_m) + p.car_length_m + p.sense_margin_m - x_rear_bound;
+    kinematics::time_to_cover_cruise(
+        d,
+        v,
+        p.cruise_speed,
+        p.accel_max,
+        p.slot_s,
+        CLEAR_HORIZON_SLOTS,
+    )
+    .time()
+    .unwrap_or(f32::INFINITY)
+}
+
+/// True if any unconnected car approaches on another arm than `own` (the arrival-gap rule has
+/// something to check).
+pub fn any_unconnected(own: Arm, others: &[DetectedCar], p: &Params) -> bool {
+    others
+        .iter()
+        .any(|c| c.arm != own && c.zone == Zone::Approaching && is_unconnected(c, p))
+}
+
+/// True if `h` holds the cars behind it on its lane until the own car has cleared: a connected
+/// car that approaches and has not committed, on a lane that is not `trusted`. Such a car does
+/// not enter while the own car is committed or inside (the SD rule and the V2V guards block on
+/// it), and the cars behind it cannot overtake it. A car on a `trusted` lane (a round member
+/// that MAINCTRL lets cross at the same time) may enter, so it holds nobody.
+pub fn holds(h: &DetectedCar, trusted: ArmSet, p: &Params) -> bool {
+    h.zone == Zone::Approaching
+        && h.is_finite()
+        && h.light != Light::Off
+        && h.light != Light::Crossing
+        && !cannot_stop(h, p)
+        && !trusted.contains(h.arm)
+}
+
+/// The arrival-gap rule: every unconnected car approaching on another arm than `own`, and not
+/// held by a connected car ahead of it on its lane ([`holds`]), arrives at least
+/// [`UNCONNECTED_GAP_S`] after `t_clear` (the own [`clear_time`]). Cars inside or unable to
+/// stop are the committed-car rule's ([`crate::sd::sd_clear`], [`crate::guard::v2v_clear`]).
+pub fn unconnected_clear(
+    own: Arm,
+    trusted: ArmSet,
+    t_clear: f32,
+    others: &[DetectedCar],
+    p: &Params,
+) -> bool {
+    others.iter().all(|c| {
+        let held = || {
+            others
+                .iter()
+                .any(|h| h.arm == c.arm && h.distance_m < c.distance_m && holds(h, trusted, p))
+        };
+        c.arm == own
+            || c.zone != Zone::Approaching
+            || !is_unconnected(c, p)
+            || earliest_arrival(c, p) >= t_clear + UNCONNECTED_GAP_S
+            || held()
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Turn;
+    use crate::sd::tests::car;
+
+    #[test]
+    fn earliest_arrival_accelerates_to_the_cap() {
+        let p = Params::default();
+        // at rest 2 m out (0 after the margin): at once
+        assert_eq!(
+            earliest_arrival(&car(Arm::A2, 2.0, 0.0, Zone::Approaching, Light::Off), &p),
+            0.0
+        );
+        // 15 m/s (the cap), 152 m out: 150 m at 15 m/s = 10 s
+        let c = car(Arm::A2, 152.0, 15.0, Zone::Approaching, Light::Off);
+        assert!((earliest_arrival(&c, &p) - 10.0).abs() < 1e-4);
+        // from rest, 8 m (6 after the margin) at 3 m/s²: 2 s
+        let c = car(Arm::A2, 8.0, 0.0, Zone::Approaching, Light::Off);
+        assert!((earliest_arrival(&c, &p) - 2.0).abs() < 1e-4);
+    }
+
+    #[test]
+    fn the_gap_rule_only_reads_unconnected_cars_on_other_arms() {
+        let p = Params::default();
+        let r = Route::with_turn(Arm::A1, Turn::Straight);
+        let t = clear_time(r, -1.0, 0.0, &p);
+        assert!(t > 3.0 && t < 5.0, "{t}");
+        let none = ArmSet::EMPTY;
+        let near = car(Arm::A2, 40.0, 12.0, Zone::Approaching, Light::Off);
+        assert!(!unconnected_clear(Arm::A1, none, t, &[near], &p));
+        let far = car(Arm::A2, 150.0, 12.0, Zone::Approaching, Light::Off);
+        assert!(unconnected_clear(Arm::A1, none, t, &[far], &p));
+        for light in [Light::Sd, Light::Negotiating] {
+            let c = car(Arm::A2, 40.0, 12.0, Zone::Approaching, light);
+            assert!(unconnected_clear(Arm::A1, none, t, &[c], &p));
+        }
+        let own = car(Arm::A1, 40.0, 12.0, Zone::Approaching, Light::Off);
+        assert!(unconnected_clear(Arm::A1, none, t, &[own], &p));
+        let paper = Params {
+            mixed_traffic: false,
+            ..p
+        };
+        assert!(unconnected_clear(Arm::A1, none, t, &[near], &paper));
+        // queued behind a standing connected car, a human cannot arrive first...
+        let queued = car(Arm::A2, 8.0, 0.0, Zone::Approaching, Light::Off);
+        let leader = car(Arm::A2, 1.0, 0.0, Zone::Approaching, Light::Sd);
+        assert!(!unconnected_clear(Arm::A1, none, t, &[queued], &p));
+        assert!(unconnected_clear(Arm::A1, none, t, &[leader, queued], &p));
+        // ...unless that car has committed, or may cross with us (a trusted round member)
+        let gone = DetectedCar {
+            light: Light::Crossing,
+            ..leader
+        };
+        assert!(!unconnected_clear(Arm::A1, none, t, &[gone, queued], &p));
+        let trusted = ArmSet::single(Arm::A2);
+        assert!(!unconnected_clear(
+            Arm::A1,
+            trusted,
+            t,
+            &[leader, queued],
+            &p
+        ));
+    }
+
+    #[test]
+    fn a_car_that_cannot_stop_is_recognised() {
+        let p = Params::default();
+        // 12 m/s needs 12 m at 6 m/s²
+        assert!(cannot_stop(
+            &car(Arm::A2, 13.0, 12.0, Zone::Approaching, Light::Off),
+            &p
+        ));
+        assert!(!cannot_stop(
+            &car(Arm::A2, 15.0, 12.0, Zone::Approaching, Light::Off),
+            &p
+        ));
+        assert!(!cannot_stop(
+            &car(Arm::A2, -1.0, 12.0, Zone::Inside, Light::Off),
+            &p
+        ));
+        // standing at the line (within the sensing margin): it can stop
+        assert!(!cannot_stop(
+            &car(Arm::A2, 0.8, 0.2, Zone::Approaching, Light::Sd),
+            &p
+        ));
+    }
+}
