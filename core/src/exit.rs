@@ -44,7 +44,9 @@ impl ExitWait {
     }
 
     /// The deadline for a wait that starts at `slot`: the latest proceeding car's `τ_MTI`, plus
-    /// its time to clear the intersection, plus the margin, in slots.
+    /// its time to clear the intersection, plus the margin, in slots. A received `τ_MTI` is
+    /// taken at most as [`crate::controller::TAU_CAP_S`] (the largest any car sends), so a huge
+    /// value (up to `f32::MAX`) waits as long as the cap says instead of overflowing to no wait.
     pub fn deadline(
         slot: u32,
         max_tau_s: f32,
@@ -52,7 +54,12 @@ impl ExitWait {
         slot_s: f32,
         margin_slots: u16,
     ) -> u32 {
-        let t = (max_tau_s + clear_time_s) / slot_s;
+        let tau = if max_tau_s > 0.0 {
+            max_tau_s.min(crate::controller::TAU_CAP_S)
+        } else {
+            0.0
+        };
+        let t = (tau + clear_time_s) / slot_s;
         let slots = if t.is_finite() && t > 0.0 {
             libm::ceilf(t).min(1.0e6) as u32
         } else {
@@ -144,5 +151,10 @@ mod tests {
             ExitWait::deadline(u32::MAX - 1, f32::NAN, 1.0, 0.1, 5),
             u32::MAX
         );
+        // τ_MTI = f32::MAX (a valid frame) waits for the cap, not for no time at all
+        let cap = crate::controller::TAU_CAP_S;
+        let huge = ExitWait::deadline(100, f32::MAX, 2.0, 0.1, 5);
+        assert_eq!(huge, ExitWait::deadline(100, cap, 2.0, 0.1, 5));
+        assert!(huge > 100 + 36_000);
     }
 }

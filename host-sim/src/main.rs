@@ -342,7 +342,7 @@ fn real_main() -> Result<ExitCode, SimError> {
             Ok(ExitCode::SUCCESS)
         }
         Cmd::Export { src } => {
-            print!("{}", src.load()?.to_toml());
+            print!("{}", src.load()?.to_toml()?);
             Ok(ExitCode::SUCCESS)
         }
         Cmd::List => {

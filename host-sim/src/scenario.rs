@@ -8,6 +8,12 @@ use crate::sensors::SensorConfig;
 use ftic_core::{Params, Route};
 use serde::{Deserialize, Serialize};
 
+/// Largest start distance of a car, metres: far beyond any sensing or radio range, and exact in
+/// the core's `f32` to well under a millimetre.
+pub const MAX_DISTANCE_M: f64 = 10_000.0;
+/// Largest start speed of a car, m/s (360 km/h; the core's cruise speed is at most 100 m/s).
+pub const MAX_SPEED: f64 = 100.0;
+
 /// One car of a scenario.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -179,9 +185,9 @@ impl Scenario {
         Ok(s)
     }
 
-    /// Serializes to TOML.
-    pub fn to_toml(&self) -> String {
-        toml::to_string(self).unwrap_or_default()
+    /// Serializes to TOML; fails for what TOML cannot hold (a seed above `i64::MAX`).
+    pub fn to_toml(&self) -> Result<String, ScenarioError> {
+        toml::to_string(self).map_err(|e| err("toml", e.to_string()))
     }
 
     /// Checks every field; the first problem is returned.
@@ -219,7 +225,16 @@ impl Scenario {
                     "must be positive (cars start before the stop line)",
                 ));
             }
+            if c.distance_m > MAX_DISTANCE_M {
+                return Err(err(
+                    f("distance_m"),
+                    format!("must be at most {MAX_DISTANCE_M} m (the core computes in f32)"),
+                ));
+            }
             finite_nonneg(f("speed"), c.speed)?;
+            if c.speed > MAX_SPEED {
+                return Err(err(f("speed"), format!("must be at most {MAX_SPEED} m/s")));
+            }
             if c.arrival_slot == 0 {
                 return Err(err(f("arrival_slot"), "slots start at 1"));
             }
@@ -360,7 +375,7 @@ speed = 12.0
         let s = Scenario::from_toml(GOOD).unwrap();
         assert_eq!(s.cars.len(), 2);
         assert_eq!(s.params().max_failures, 5);
-        let again = Scenario::from_toml(&s.to_toml()).unwrap();
+        let again = Scenario::from_toml(&s.to_toml().unwrap()).unwrap();
         assert_eq!(again, s);
         for b in Scenario::BUILTINS {
             Scenario::builtin(b).unwrap().validate().unwrap();
@@ -402,6 +417,19 @@ speed = 12.0
             "cars[0].distance_m"
         );
         assert_eq!(field_of(&GOOD.replace("uid = 2", "uid = 1")), "cars[1].uid");
+        // finite in f64 but not representable for the core, or absurd
+        assert_eq!(
+            field_of(&GOOD.replace("distance_m = 140.0", "distance_m = 1e39")),
+            "cars[0].distance_m"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("speed = 12.0\n[[cars]]", "speed = 1e39\n[[cars]]")),
+            "cars[0].speed"
+        );
+        // a seed TOML cannot hold is an error, not an empty export
+        let mut big = Scenario::from_toml(GOOD).unwrap();
+        big.seed = u64::MAX;
+        assert_eq!(big.to_toml().unwrap_err().field, "toml");
         assert_eq!(
             field_of(&GOOD.replace("max_failures = 5", "max_failures = 5\nepsilon = 0.0")),
             "params.epsilon"

@@ -190,3 +190,40 @@ fn diagram_prints_the_exchange_and_writes_svg() {
     assert_eq!(cells, ["Ex", "Ex", "Ex", "E", "E", "A", "Ma", "a"]);
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
 }
+
+/// A seed TOML cannot hold is an error with a message, not an empty export that exits 0.
+#[test]
+fn export_of_an_unrepresentable_seed_fails_clearly() {
+    let out = sim()
+        .args([
+            "export",
+            "--builtin",
+            "fig6b",
+            "--seed",
+            "18446744073709551615",
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(out.stdout.is_empty());
+    assert!(!out.stderr.is_empty());
+}
+
+/// A scenario with cars without V2V runs from a file; in the paper's mode the same file has the
+/// connected car commit in front of the human (exit 2), with the mixed-traffic rules it does not.
+#[test]
+fn a_mixed_scenario_file_runs_and_paper_mode_is_one_switch() {
+    let toml = "name = \"m\"\nseed = 3\n[[cars]]\nuid = 1\nclane = 1\nnlane = 3\ndistance_m = 140.0\nspeed = 12.0\n[[cars]]\nuid = 2\nclane = 2\nnlane = 4\ndistance_m = 145.0\nspeed = 12.0\ndriver = \"constant\"\n";
+    let safe = tmp("mixed.toml");
+    std::fs::write(&safe, toml).unwrap();
+    let paper = tmp("mixed-paper.toml");
+    std::fs::write(
+        &paper,
+        toml.replace("seed = 3\n", "seed = 3\n[params]\npaper_mode = true\n"),
+    )
+    .unwrap();
+    let st = sim().arg("run").arg(&safe).output().unwrap().status;
+    assert_eq!(st.code(), Some(0));
+    let st = sim().arg("run").arg(&paper).output().unwrap().status;
+    assert_eq!(st.code(), Some(2));
+}

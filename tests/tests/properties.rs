@@ -96,8 +96,8 @@ proptest! {
     #[test]
     fn no_collision_and_every_car_crosses(s in scenario()) {
         let (r, _) = run(&s, false).unwrap();
-        prop_assert_eq!(r.collisions, 0, "{:?}\n{}", r.collision_list, s.to_toml());
-        prop_assert_eq!(r.liveness_violations, 0, "{}", s.to_toml());
+        prop_assert_eq!(r.collisions, 0, "{:?}\n{}", r.collision_list, s.to_toml().unwrap_or_default());
+        prop_assert_eq!(r.liveness_violations, 0, "{}", s.to_toml().unwrap_or_default());
         prop_assert!(r.max_inconsistency_slots <= 2 * u32::from(s.params().max_failures) + 2);
     }
 
