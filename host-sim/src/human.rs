@@ -18,6 +18,7 @@
 
 use crate::vehicle::Vehicle;
 use ftic_core::kinematics;
+use ftic_core::mixed::STANDING_SPEED;
 use ftic_core::{DetectedCar, FrontObstacle, Light, Params, Zone};
 use serde::{Deserialize, Serialize};
 
@@ -67,8 +68,6 @@ pub const STOP_WAIT_S: f64 = 1.0;
 pub const HUMAN_GAP_S: f64 = 5.0;
 /// Comfortable deceleration of a human driver, m/s².
 pub const HUMAN_BRAKE: f64 = 3.0;
-/// Below this speed a sensed car counts as standing, m/s.
-pub const STANDING_SPEED: f64 = 0.5;
 
 /// Where a human driver is in its crossing.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -136,8 +135,8 @@ impl Human {
             if to_line <= decide_at {
                 let own = (-me.x
                     + f64::from(me.route.path_length(p.lane_width_m) + p.car_length_m))
-                    / me.v.max(STANDING_SPEED);
-                self.state = if intersection_free(view.others, own + HUMAN_GAP_S, p) {
+                    / me.v.max(f64::from(STANDING_SPEED));
+                self.state = if intersection_free(view.others, own + HUMAN_GAP_S) {
                     HumanState::Go
                 } else {
                     // from now on a stop-and-go driver
@@ -168,7 +167,7 @@ impl Human {
                 let waited = f64::from(view.slot.saturating_sub(since)) * f64::from(p.slot_s);
                 if waited >= STOP_WAIT_S
                     && view.first_in_line
-                    && intersection_free(view.others, HUMAN_GAP_S, p)
+                    && intersection_free(view.others, HUMAN_GAP_S)
                 {
                     self.state = HumanState::Go;
                 } else {
@@ -180,28 +179,30 @@ impl Human {
     }
 }
 
-/// A human's car following: the same gap law as a connected car's (2 m + 1 s).
+/// A human's car following: the same gap law and constants as a connected car's.
 fn follow(v: f64, front: Option<FrontObstacle>, p: &Params) -> Option<f32> {
+    use ftic_core::controller::tuning::*;
     let f = front?;
     let v = v as f32;
-    let a = if f.gap_m < 1.0 {
+    let a = if f.gap_m < FOLLOW_MIN_GAP_M {
         -p.brake_max
     } else {
-        0.25 * (f.gap_m - (2.0 + v)) + 0.6 * (f.speed - v)
+        FOLLOW_GAP_GAIN * (f.gap_m - (FOLLOW_GAP_M + FOLLOW_TIME_GAP_S * v))
+            + FOLLOW_SPEED_GAIN * (f.speed - v)
     };
     Some(kinematics::clamp(a, -p.brake_max, p.accel_max))
 }
 
 /// No car inside, none approaching that shows it has committed (light `Crossing`), and none
 /// approaching that moves and is due at its line within `window` seconds.
-fn intersection_free(others: &[DetectedCar], window: f64, _p: &Params) -> bool {
+fn intersection_free(others: &[DetectedCar], window: f64) -> bool {
     others.iter().all(|c| match c.zone {
         Zone::Inside => false,
         Zone::Exited => true,
         Zone::Approaching => {
             let v = f64::from(c.speed);
             c.light != Light::Crossing
-                && (v < STANDING_SPEED || f64::from(c.distance_m) / v > window)
+                && (v < f64::from(STANDING_SPEED) || f64::from(c.distance_m) / v > window)
         }
     })
 }

@@ -44,14 +44,6 @@ impl SlotMotion {
         self.x0 + self.v0 * t + 0.5 * self.a * t * t
     }
 
-    /// Speed at `t ∈ [0, dt]`.
-    pub fn speed_at(&self, t: f64) -> f64 {
-        if t >= self.stop_time() && self.stop_time() < self.dt {
-            return 0.0;
-        }
-        (self.v0 + self.a * t.clamp(0.0, self.dt)).max(0.0)
-    }
-
     /// Front position at the end of the slot.
     pub fn end(&self) -> f64 {
         self.position_at(self.dt)
@@ -98,11 +90,6 @@ impl SlotMotion {
         }
         let leave = self.time_to_reach(hi).unwrap_or(self.dt);
         (leave > enter || (leave == enter && self.end() < hi)).then_some((enter, leave))
-    }
-
-    /// The times at which the motion changes its law (the stop), within `[0, dt]`.
-    pub fn breakpoints(&self) -> [f64; 3] {
-        [0.0, self.stop_time(), self.dt]
     }
 }
 
@@ -176,7 +163,7 @@ mod tests {
         let b = m(0.0, 0.3, -6.0);
         assert!((b.stop_time() - 0.05).abs() < 1e-12);
         assert!((b.end() - 0.0075).abs() < 1e-12);
-        assert_eq!(b.speed_at(0.08), 0.0);
+        assert_eq!(b.position_at(0.08), b.end());
         assert_eq!(SlotMotion::still(3.0, 0.1).end(), 3.0);
     }
 

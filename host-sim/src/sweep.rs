@@ -229,6 +229,9 @@ pub struct Summary {
     pub sd: usize,
     /// Cars without V2V.
     pub unconnected: usize,
+    /// Sum over runs of the run's mean delay times its cars, seconds (the mean per car is this
+    /// over `cars`).
+    pub delay_car_s: f64,
     /// Longest inconsistency over all runs.
     pub max_inconsistency_slots: u32,
     /// Largest t_EN over all runs.
@@ -254,6 +257,7 @@ pub fn summarize(rows: &[Row]) -> Summary {
         s.v2v += r.v2v_cars;
         s.sd += r.sd_cars;
         s.unconnected += r.unconnected_cars;
+        s.delay_car_s += r.mean_delay_s * r.cars as f64;
         s.max_inconsistency_slots = s.max_inconsistency_slots.max(r.max_inconsistency_slots);
         s.max_t_en = s.max_t_en.max(r.max_t_en);
         s
@@ -282,6 +286,11 @@ impl fmt::Display for Summary {
             share(self.sd),
             self.max_inconsistency_slots,
             self.max_t_en
+        )?;
+        write!(
+            f,
+            "\nmean delay {:.2} s (run means weighted by cars)",
+            self.delay_car_s / self.cars.max(1) as f64
         )?;
         if self.unconnected > 0 {
             write!(

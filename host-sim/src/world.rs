@@ -348,6 +348,9 @@ impl World {
     /// intersection — the all-way-stop order human drivers keep among themselves by eye
     /// contact; the connected cars never read it.
     fn first_in_line(&self) -> Vec<bool> {
+        if self.cars.iter().all(|c| c.human.is_none()) {
+            return vec![true; self.cars.len()];
+        }
         let p = &self.params;
         // (waiting since, arm); a human on its way through has the smallest key
         let keys: Vec<Option<(u32, u8)>> = self
