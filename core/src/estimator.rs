@@ -172,6 +172,20 @@ impl Kalman {
         self.check()
     }
 
+    /// Widens the position and velocity variances by `sx²` and `sv²`: the time update was made
+    /// for an elapsed time that is only known to lie in a range (a slot gap that may be a late
+    /// tick or a jump of the clock), and `sx`, `sv` bound what the range can change.
+    pub fn widen(&mut self, sx: f32, sv: f32) -> Result<(), EstimatorError> {
+        if !(sx.is_finite() && sv.is_finite()) {
+            return Err(EstimatorError::NonFinite);
+        }
+        if !self.initialized {
+            return Ok(());
+        }
+        self.p += Matrix3::from_diagonal(&Vector3::new(sx * sx, sv * sv, 0.0));
+        self.check()
+    }
+
     fn scalar_update(&mut self, h: RowVector3<f32>, z: f32, r: f32) -> Result<(), EstimatorError> {
         if !(z.is_finite() && r.is_finite()) || r <= 0.0 {
             return Err(EstimatorError::NonFinite);
@@ -376,6 +390,23 @@ pub fn send_enter_fast(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_widened_estimate_follows_the_next_measurement() {
+        let mut k = Kalman::new();
+        k.init(-10.0, 5.0, 0.0, 0.1, 0.1, 0.1).unwrap();
+        k.predict(1.0, 0.1).unwrap();
+        let mut narrow = k;
+        k.widen(20.0, 6.0).unwrap();
+        assert!(k.position_std() > 19.0);
+        // the car really stood still: only a widened estimate believes the fix
+        narrow.update_position(-10.0, 0.5).unwrap();
+        k.update_position(-10.0, 0.5).unwrap();
+        assert!((k.position() + 10.0).abs() < 0.01, "{}", k.position());
+        assert!(narrow.position() > -6.0, "{}", narrow.position());
+        assert!(k.position_std() <= 0.5);
+        assert!(k.widen(f32::NAN, 0.0).is_err());
+    }
 
     #[test]
     fn gaussian_tail_is_accurate_in_the_far_tail() {

@@ -69,6 +69,7 @@ pub mod mixed;
 pub mod params;
 pub mod sd;
 pub mod sensor;
+pub mod slot_clock;
 pub mod tracks;
 
 pub use controller::{Controller, ControllerError, Event, Mode, Phase, SlotOutput};

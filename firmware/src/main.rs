@@ -1,5 +1,6 @@
 //! ftic on an ECU-class MCU: one embassy task runs the slot loop — `Ticker::every(T)` → read the
-//! sensors → `Controller::step` → hand the frame to the radio. Under QEMU the board is the
+//! sensors → `Controller::step` → hand the frame to the radio if the slot has not ended
+//! (`ftic_core::slot_clock`; a late step sends nothing and counts as a deadline miss). Under QEMU the board is the
 //! conformance replay: the sensors and radio are fed from golden vectors exported by the host
 //! simulator, every slot's outputs are compared bit for bit, and the exit code says whether all
 //! matched. defmt logs go out over semihosting.
@@ -20,21 +21,26 @@ use defmt_semihosting as _;
 use embassy_executor::Spawner;
 use embassy_time::{Duration, Instant, Ticker};
 use ftic_core::controller::SlotOutput;
+use ftic_core::slot_clock::SlotClock;
 use ftic_core::{Controller, Route, SensorFrame};
 use io::{Radio, Sensors};
 
 /// Competitor capacity of the controller on the ECU.
 const PEERS: usize = 4;
-/// The replay runs the slot ticker fast (2 ms) so that CI replays hundreds of slots in a second;
-/// on the road the ticker runs at the protocol's `T` (`Params::slot_s`, 100 ms).
-const REPLAY_SLOT: Duration = Duration::from_millis(2);
+/// The replay runs the slot ticker fast (10 ms) so that CI replays hundreds of slots in seconds;
+/// on the road the ticker runs at the protocol's `T` (`Params::slot_s`, 100 ms). A step that
+/// ends after its slot sends nothing and counts as a deadline miss, which fails the replay.
+const REPLAY_SLOT: Duration = Duration::from_millis(10);
 
-/// One slot of the application: the whole per-slot work of the ECU.
+/// One slot of the application: the whole per-slot work of the ECU. The frame goes out only if
+/// `in_time()` still holds when it is ready (a frame sent after its slot would be read as the
+/// next slot's; `ftic_core::slot_clock`); the second value is true on such a deadline miss.
 fn slot<B: Sensors + Radio>(
     ctrl: &mut Controller<PEERS>,
     slot: u32,
     board: &mut B,
-) -> Option<SlotOutput> {
+    in_time: impl FnOnce() -> bool,
+) -> Option<(SlotOutput, bool)> {
     let rx = board.received();
     let mut refs: heapless::Vec<&[u8], { ftic_core::conformance::MAX_RX }> = heapless::Vec::new();
     for b in rx.iter() {
@@ -49,10 +55,11 @@ fn slot<B: Sensors + Radio>(
         };
         ctrl.step(slot, &frame, &refs)
     };
-    if let Some(tx) = out.tx_bytes() {
+    let on_time = in_time();
+    if let Some(tx) = out.tx_bytes().filter(|_| on_time) {
         board.transmit(&tx);
     }
-    Some(out)
+    Some((out, !on_time))
 }
 
 #[embassy_executor::main]
@@ -72,6 +79,12 @@ async fn main(_spawner: Spawner) {
     let (mut slots, mut mismatches) = (0u32, 0u32);
     let (mut cost_sum, mut cost_max) = (0u64, 0u64);
     let mut ticker = Ticker::every(REPLAY_SLOT);
+    // slot k of the replay starts at the ticker's k-th tick
+    let epoch = (Instant::now() + REPLAY_SLOT).as_micros();
+    let Ok(clock) = SlotClock::new(epoch, REPLAY_SLOT.as_micros()) else {
+        semihosting::process::exit(3)
+    };
+    let (mut k, mut misses) = (0u32, 0u32);
     for (name, bytes) in replay::VECTORS {
         let Some((h, mut io)) = replay::VectorIo::open(bytes) else {
             defmt::error!("{}: bad vector header", name);
@@ -95,12 +108,16 @@ async fn main(_spawner: Spawner) {
         };
         while let Some(t) = io.advance() {
             ticker.next().await;
+            k = k.saturating_add(1);
             let c0 = time_driver::counts();
-            let out = slot(&mut ctrl, t, &mut io);
+            let out = slot(&mut ctrl, t, &mut io, || {
+                clock.in_time(k, Instant::now().as_micros())
+            });
             let cost = time_driver::counts() - c0;
             cost_sum += cost;
             cost_max = cost_max.max(cost);
-            if let Some(out) = out {
+            if let Some((out, missed)) = out {
+                misses += u32::from(missed);
                 io.verify(&out);
             }
         }
@@ -111,9 +128,10 @@ async fn main(_spawner: Spawner) {
     let elapsed = start.elapsed().as_millis();
     let (hw, size) = stack::high_water(board::RAM_START);
     defmt::info!(
-        "summary: slots replayed {}, mismatches {}, stack high-water {} of {} bytes, Controller<{}> {} bytes, {} ms",
+        "summary: slots replayed {}, mismatches {}, deadline misses {}, stack high-water {} of {} bytes, Controller<{}> {} bytes, {} ms",
         slots,
         mismatches,
+        misses,
         hw,
         size,
         PEERS,
@@ -141,7 +159,8 @@ async fn main(_spawner: Spawner) {
         ftic_core::MAX_FRAME,
         core::mem::size_of::<ftic_core::conformance::SlotRecord>()
     );
-    semihosting::process::exit(if mismatches == 0 && slots > 0 { 0 } else { 1 })
+    let ok = mismatches == 0 && misses == 0 && slots > 0;
+    semihosting::process::exit(if ok { 0 } else { 1 })
 }
 
 #[panic_handler]

@@ -83,8 +83,8 @@ fn simulator(c: &mut Criterion) {
     // 64 random rounds over all cores vs one
     let rounds: u64 = (1..=64)
         .map(|seed| {
-            sweep::run_one(sweep::Kind::Rounds, seed).slots as u64
-                * sweep::run_one(sweep::Kind::Rounds, seed).cars as u64
+            sweep::run_one(sweep::Kind::Rounds, sweep::Faults::NONE, seed).slots as u64
+                * sweep::run_one(sweep::Kind::Rounds, sweep::Faults::NONE, seed).cars as u64
         })
         .sum();
     g.throughput(Throughput::Elements(rounds));
@@ -93,14 +93,20 @@ fn simulator(c: &mut Criterion) {
         .build()
         .unwrap();
     g.sample_size(10);
+    let sweep64 = || {
+        sweep::sweep(
+            sweep::Kind::Rounds,
+            sweep::Faults::NONE,
+            1,
+            64,
+            None,
+            &Silent,
+        )
+    };
     g.bench_function("sweep 64/1 core", |b| {
-        b.iter(|| {
-            one.install(|| black_box(sweep::sweep(sweep::Kind::Rounds, 1, 64, None, &Silent)))
-        })
+        b.iter(|| one.install(|| black_box(sweep64())))
     });
-    g.bench_function("sweep 64/all cores", |b| {
-        b.iter(|| black_box(sweep::sweep(sweep::Kind::Rounds, 1, 64, None, &Silent)))
-    });
+    g.bench_function("sweep 64/all cores", |b| b.iter(|| black_box(sweep64())));
     g.finish();
 }
 

@@ -19,6 +19,7 @@
 
 #![allow(clippy::needless_range_loop)] // parallel per-car arrays read clearer by index
 
+use crate::grid::GridReport;
 use crate::lockstep::{two_car_round, Lockstep, StateBytes};
 use ftic_core::controller::{Event, Phase};
 use ftic_core::mainctrl::Agreement;
@@ -452,7 +453,9 @@ pub struct CheckSummary {
     /// The physical check.
     pub physical: PhysicalReport,
     /// The mixed-traffic check ([`crate::mixed_check`]).
-    pub mixed: crate::mixed_check::MixedReport,
+    pub mixed: GridReport,
+    /// The clock-fault check ([`crate::clock_check`]).
+    pub clock: GridReport,
 }
 
 impl CheckSummary {
@@ -462,6 +465,7 @@ impl CheckSummary {
         protocol
             + (self.physical.collisions + self.physical.liveness_violations) as u64
             + self.mixed.violations()
+            + self.clock.violations()
     }
 }
 
@@ -490,7 +494,8 @@ impl fmt::Display for CheckSummary {
             "physical: 2 cars, every per-receiver loss pattern of slots 1..={} through the simulator: {} runs, collisions {}, liveness violations {}, both cars through MAINCTRL in {}",
             p.horizon, p.runs, p.collisions, p.liveness_violations, p.both_v2v
         )?;
-        writeln!(f, "{}", self.mixed)?;
+        writeln!(f, "{}: {}", crate::mixed_check::DESCRIPTION, self.mixed)?;
+        writeln!(f, "{}: {}", crate::clock_check::DESCRIPTION, self.clock)?;
         write!(f, "violations {}", self.violations())
     }
 }
@@ -507,5 +512,6 @@ pub fn run_all(cfg: &CheckConfig) -> CheckSummary {
         bursts: burst_table(cfg.params),
         physical: physical(cfg.horizon_physical, cfg.params),
         mixed: crate::mixed_check::mixed(&cfg.params),
+        clock: crate::clock_check::clock(&cfg.params),
     }
 }

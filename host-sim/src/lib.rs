@@ -7,8 +7,11 @@
 
 pub mod analysis;
 pub mod check;
+pub mod clock;
+pub mod clock_check;
 pub mod diagram;
 pub mod error;
+pub mod grid;
 pub mod human;
 pub mod lockstep;
 pub mod mixed_check;

@@ -39,6 +39,10 @@ struct SourceArgs {
     /// With --random or --traffic: the share of cars without V2V, as `sweep --unconnected`.
     #[arg(long, default_value_t = 0.0)]
     unconnected: f64,
+    /// With --random or --traffic: the share of connected cars with a clock fault, as
+    /// `sweep --clock-faults`.
+    #[arg(long, default_value_t = 0.0)]
+    clock_faults: f64,
 }
 
 #[derive(Subcommand)]
@@ -81,6 +85,10 @@ enum Cmd {
         /// Share of cars without V2V (human drivers), 0..=1; a round then has at least one.
         #[arg(long, default_value_t = 0.0)]
         unconnected: f64,
+        /// Share of connected cars with a random clock fault (offset, step back, jump, spike,
+        /// late ticks), 0..=1; a run then has at least one.
+        #[arg(long, default_value_t = 0.0)]
+        clock_faults: f64,
         /// Run only shard K of N (1-based), e.g. for a Slurm array job: --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT.
         #[arg(long)]
         shard: Option<ftic_host_sim::sweep::Shard>,
@@ -174,7 +182,11 @@ impl SourceArgs {
                 ))
             }
         };
-        src.load(self.seed, self.unconnected)
+        let faults = sweep::Faults {
+            clock: self.clock_faults,
+        };
+        faults.validate()?;
+        src.load(self.seed, self.unconnected, faults)
     }
 }
 
@@ -260,10 +272,15 @@ fn real_main() -> Result<ExitCode, SimError> {
             first_seed,
             traffic,
             unconnected,
+            clock_faults,
             shard,
             out,
             quiet,
         } => {
+            let faults = sweep::Faults {
+                clock: clock_faults,
+            };
+            faults.validate()?;
             if !(0.0..=1.0).contains(&unconnected) {
                 return Err(SimError::Usage("--unconnected must be in 0..=1".into()));
             }
@@ -274,7 +291,7 @@ fn real_main() -> Result<ExitCode, SimError> {
                 (Some(rate), true) => sweep::Kind::MixedTraffic { rate, unconnected },
             };
             let bar = Bar::new(quiet, "{bar:40} {pos}/{len} runs  {per_sec}  eta {eta}");
-            let rows = sweep::sweep(kind, first_seed, runs, shard, &bar);
+            let rows = sweep::sweep(kind, faults, first_seed, runs, shard, &bar);
             write_sweep(&out, &rows)
         }
         Cmd::Merge { inputs, out } => {

@@ -5,43 +5,14 @@
 //! the full simulator (noisy sensors, perfect channel). Every run must end with no collision, no
 //! rear-end contact and both cars across.
 
+use crate::grid::GridReport;
 use crate::human::Driver;
-use crate::monitor::RunReport;
-use crate::scenario::{CarConfig, ParamsOverride, Scenario};
+use crate::scenario::{CarConfig, Scenario};
 use ftic_core::geometry::{Arm, Turn};
 use ftic_core::{Params, Route};
-use rayon::prelude::*;
-use std::fmt;
 
-/// Totals of the mixed check.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct MixedReport {
-    /// Runs.
-    pub runs: u64,
-    /// Collisions.
-    pub collisions: u64,
-    /// Rear-end contacts.
-    pub rear_end: u64,
-    /// Cars that did not get across.
-    pub liveness_violations: u64,
-}
-
-impl MixedReport {
-    /// Collisions, rear-end contacts and liveness violations.
-    pub fn violations(&self) -> u64 {
-        self.collisions + self.rear_end + self.liveness_violations
-    }
-}
-
-impl fmt::Display for MixedReport {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "mixed: 1 connected car and 1 without V2V (constant, stop-go, gap), every route pair, 2 speeds, offsets -40..=40 m: {} runs, collisions {}, rear-end {}, liveness violations {}",
-            self.runs, self.collisions, self.rear_end, self.liveness_violations
-        )
-    }
-}
+/// What the grid covers, as `ftic-sim check` prints it.
+pub const DESCRIPTION: &str = "mixed: 1 connected car and 1 without V2V (constant, stop-go, gap), every route pair, 2 speeds, offsets -40..=40 m";
 
 /// The scenarios of the grid, with `params` as overrides.
 pub fn grid(params: &Params) -> Vec<Scenario> {
@@ -89,13 +60,8 @@ fn scenario(
     let car = |uid, r: Route, distance_m, driver| {
         let (clane, nlane) = lanes(r);
         CarConfig {
-            uid,
-            clane,
-            nlane,
-            distance_m,
-            speed,
-            arrival_slot: 1,
             driver,
+            ..CarConfig::new(uid, clane, nlane, distance_m, speed)
         }
     };
     Scenario {
@@ -106,12 +72,7 @@ fn scenario(
         ),
         seed,
         max_slots: 1500,
-        params: ParamsOverride {
-            ack_linger: Some(params.ack_linger),
-            mixed_traffic: Some(params.mixed_traffic),
-            max_failures: Some(params.max_failures),
-            ..Default::default()
-        },
+        params: crate::grid::overrides(params),
         sensors: Default::default(),
         channel: Default::default(),
         cars: vec![
@@ -122,21 +83,6 @@ fn scenario(
 }
 
 /// Runs the grid (in parallel) and sums the reports.
-pub fn mixed(params: &Params) -> MixedReport {
-    let reports: Vec<Option<RunReport>> = grid(params)
-        .par_iter()
-        .map(|s| crate::world::run(s, false).ok().map(|(r, _)| r))
-        .collect();
-    reports.iter().fold(MixedReport::default(), |mut t, r| {
-        t.runs += 1;
-        match r {
-            Some(r) => {
-                t.collisions += r.collisions as u64;
-                t.rear_end += r.rear_end as u64;
-                t.liveness_violations += r.liveness_violations as u64;
-            }
-            None => t.liveness_violations += 2,
-        }
-        t
-    })
+pub fn mixed(params: &Params) -> GridReport {
+    GridReport::run(&grid(params))
 }

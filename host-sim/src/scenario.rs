@@ -1,6 +1,7 @@
 //! Scenario files (TOML): parameters, seed, channel model, sensors and cars, validated with
 //! errors that name the offending field; and the built-in scenarios of the paper's Fig. 6.
 
+use crate::clock::ClockFault;
 pub use crate::error::ScenarioError;
 use crate::human::Driver;
 use crate::radio::{Burst, ChannelConfig};
@@ -35,6 +36,26 @@ pub struct CarConfig {
     /// without V2V, `"constant"`, `"stop-go"` or `"gap"` ([`crate::human`]).
     #[serde(default, skip_serializing_if = "Driver::is_v2v")]
     pub driver: Driver,
+    /// A fault of its slot clock ([`crate::clock`]); none by default. A table such as
+    /// `clock = { kind = "step-back", at = 60, by = 10 }`.
+    #[serde(default, skip_serializing_if = "ClockFault::is_none")]
+    pub clock: ClockFault,
+}
+
+impl CarConfig {
+    /// A connected car with a perfect clock, appearing in slot 1.
+    pub fn new(uid: u32, clane: u8, nlane: u8, distance_m: f64, speed: f64) -> CarConfig {
+        CarConfig {
+            uid,
+            clane,
+            nlane,
+            distance_m,
+            speed,
+            arrival_slot: 1,
+            driver: Driver::V2v,
+            clock: ClockFault::None,
+        }
+    }
 }
 
 fn one() -> u32 {
@@ -238,6 +259,10 @@ impl Scenario {
             if c.arrival_slot == 0 {
                 return Err(err(f("arrival_slot"), "slots start at 1"));
             }
+            c.clock.validate().map_err(|m| err(f("clock"), m))?;
+            if !c.driver.is_connected() && c.clock != ClockFault::None {
+                return Err(err(f("clock"), "a car without V2V has no slot clock"));
+            }
         }
         self.sensors.validate()?;
         self.channel.validate(&uids)?;
@@ -259,15 +284,8 @@ impl Scenario {
     /// `H2R→H4L`), 140 m and 150 m out at 12 m/s, both switching to V2V in slot 1, the given
     /// receive-omission bursts, `F = max_failures`.
     pub fn two_cars(name: &str, bursts: Vec<Burst>, max_failures: u16) -> Scenario {
-        let car = |uid, clane, nlane, distance_m| CarConfig {
-            uid,
-            clane,
-            nlane,
-            distance_m,
-            speed: 12.0,
-            arrival_slot: 1,
-            driver: Default::default(),
-        };
+        let car =
+            |uid, clane, nlane, distance_m| CarConfig::new(uid, clane, nlane, distance_m, 12.0);
         Scenario {
             name: name.into(),
             description: String::new(),
@@ -296,13 +314,8 @@ impl Scenario {
     /// A built-in scenario by name.
     pub fn builtin(name: &str) -> Option<Scenario> {
         let car = |uid, clane, nlane, distance_m, arrival_slot| CarConfig {
-            uid,
-            clane,
-            nlane,
-            distance_m,
-            speed: 12.0,
             arrival_slot,
-            driver: Default::default(),
+            ..CarConfig::new(uid, clane, nlane, distance_m, 12.0)
         };
         let two = |name: &str, desc: &str, bursts: Vec<Burst>| Scenario {
             description: desc.into(),

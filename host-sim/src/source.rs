@@ -3,7 +3,7 @@
 
 use crate::error::SimError;
 use crate::scenario::Scenario;
-use crate::sweep::{self, Kind};
+use crate::sweep::{self, Faults, Kind};
 use std::path::PathBuf;
 
 /// A scenario source.
@@ -38,19 +38,30 @@ impl Source {
     /// Loads the scenario; `seed` overrides its seed. A random round or traffic run gets the
     /// share `unconnected` of cars without V2V exactly as `ftic-sim sweep --unconnected` draws
     /// it (files and built-ins say per car who drives it).
-    pub fn load(&self, seed: Option<u64>, unconnected: f64) -> Result<Scenario, SimError> {
+    /// `faults` are applied to random rounds and traffic as `sweep --clock-faults` does.
+    pub fn load(
+        &self,
+        seed: Option<u64>,
+        unconnected: f64,
+        faults: Faults,
+    ) -> Result<Scenario, SimError> {
         let mixed = unconnected > 0.0;
         let mut s = match self {
-            Source::Random(seed) if mixed => sweep::scenario(Kind::MixedRounds(unconnected), *seed),
-            Source::Random(seed) => sweep::scenario(Kind::Rounds, *seed),
-            Source::Traffic { rate, seed } if mixed => sweep::scenario(
+            Source::Random(seed) if mixed => {
+                sweep::scenario_with(Kind::MixedRounds(unconnected), faults, *seed)
+            }
+            Source::Random(seed) => sweep::scenario_with(Kind::Rounds, faults, *seed),
+            Source::Traffic { rate, seed } if mixed => sweep::scenario_with(
                 Kind::MixedTraffic {
                     rate: *rate,
                     unconnected,
                 },
+                faults,
                 *seed,
             ),
-            Source::Traffic { rate, seed } => sweep::scenario(Kind::Traffic(*rate), *seed),
+            Source::Traffic { rate, seed } => {
+                sweep::scenario_with(Kind::Traffic(*rate), faults, *seed)
+            }
             Source::Builtin(name) => Scenario::builtin(name).ok_or_else(|| {
                 SimError::Usage(format!(
                     "unknown built-in scenario `{name}` (try `ftic-sim list`)"

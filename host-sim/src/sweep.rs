@@ -2,6 +2,7 @@
 //! per run, a summary, deterministic sharding (`K/N`) for array jobs on a cluster, and merging
 //! shard files back into exactly the file a single run writes.
 
+use crate::clock::ClockFault;
 use crate::error::SimError;
 use crate::monitor::RunReport;
 use crate::progress::Progress;
@@ -33,6 +34,32 @@ pub enum Kind {
     },
 }
 
+/// Faults beyond the paper's model injected into every generated scenario.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Faults {
+    /// Share of connected cars with a random clock fault ([`crate::clock::inject`]; at least
+    /// one per run when positive).
+    pub clock: f64,
+}
+
+impl Faults {
+    /// No faults beyond the model.
+    pub const NONE: Faults = Faults { clock: 0.0 };
+
+    /// `s` with these faults, drawn from `seed`.
+    pub fn apply(&self, s: Scenario, seed: u64) -> Scenario {
+        crate::clock::inject(s, self.clock, seed)
+    }
+
+    /// `Err` if a share is outside `0..=1`.
+    pub fn validate(&self) -> Result<(), SimError> {
+        if !(0.0..=1.0).contains(&self.clock) {
+            return Err(SimError::Usage("--clock-faults must be in 0..=1".into()));
+        }
+        Ok(())
+    }
+}
+
 /// One run, one CSV row.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Row {
@@ -58,6 +85,9 @@ pub struct Row {
     pub sd_cars: usize,
     /// Cars without V2V (human drivers).
     pub unconnected_cars: usize,
+    /// Connected cars with a clock fault.
+    #[serde(default)]
+    pub clock_fault_cars: usize,
     /// Largest `t_EN`, slots (0 if none).
     pub max_t_en: u32,
     /// Mean crossing delay against free flow, seconds.
@@ -83,9 +113,14 @@ pub fn scenario(kind: Kind, seed: u64) -> Scenario {
     }
 }
 
+/// The scenario a sweep runs for `seed`, with `faults`.
+pub fn scenario_with(kind: Kind, faults: Faults, seed: u64) -> Scenario {
+    faults.apply(scenario(kind, seed), seed)
+}
+
 /// Runs one seed.
-pub fn run_one(kind: Kind, seed: u64) -> Row {
-    let s = scenario(kind, seed);
+pub fn run_one(kind: Kind, faults: Faults, seed: u64) -> Row {
+    let s = scenario_with(kind, faults, seed);
     let report = world::run(&s, false)
         .map(|(r, _)| r)
         .unwrap_or_else(|_| RunReport {
@@ -117,6 +152,11 @@ fn row(s: &Scenario, r: &RunReport) -> Row {
             .filter(|c| c.mode.as_deref() == Some("sd"))
             .count(),
         unconnected_cars: s.cars.iter().filter(|c| !c.driver.is_connected()).count(),
+        clock_fault_cars: s
+            .cars
+            .iter()
+            .filter(|c| !ClockFault::is_none(&c.clock))
+            .count(),
         max_t_en: r
             .cars
             .iter()
@@ -157,6 +197,7 @@ impl std::str::FromStr for Shard {
 /// Runs seeds `first .. first + count` (this shard's part), in parallel, sorted by seed.
 pub fn sweep(
     kind: Kind,
+    faults: Faults,
     first: u64,
     count: u64,
     shard: Option<Shard>,
@@ -170,7 +211,7 @@ pub fn sweep(
     let mut rows: Vec<Row> = seeds
         .par_iter()
         .map(|&seed| {
-            let r = run_one(kind, seed);
+            let r = run_one(kind, faults, seed);
             progress.advance(1);
             r
         })
@@ -229,6 +270,8 @@ pub struct Summary {
     pub sd: usize,
     /// Cars without V2V.
     pub unconnected: usize,
+    /// Connected cars with a clock fault.
+    pub clock_faults: usize,
     /// Sum over runs of the run's mean delay times its cars, seconds (the mean per car is this
     /// over `cars`).
     pub delay_car_s: f64,
@@ -257,6 +300,7 @@ pub fn summarize(rows: &[Row]) -> Summary {
         s.v2v += r.v2v_cars;
         s.sd += r.sd_cars;
         s.unconnected += r.unconnected_cars;
+        s.clock_faults += r.clock_fault_cars;
         s.delay_car_s += r.mean_delay_s * r.cars as f64;
         s.max_inconsistency_slots = s.max_inconsistency_slots.max(r.max_inconsistency_slots);
         s.max_t_en = s.max_t_en.max(r.max_t_en);
@@ -299,6 +343,9 @@ impl fmt::Display for Summary {
                 self.unconnected,
                 100.0 * self.unconnected as f64 / self.cars.max(1) as f64
             )?;
+        }
+        if self.clock_faults > 0 {
+            write!(f, "\ncars with a clock fault {}", self.clock_faults)?;
         }
         Ok(())
     }

@@ -87,6 +87,7 @@ pub fn random_round(seed: u64) -> Scenario {
                 rng.random_range(1..=40)
             },
             driver: Default::default(),
+            clock: Default::default(),
         })
         .collect();
     let uids: Vec<u32> = cars.iter().map(|c| c.uid).collect();
@@ -169,6 +170,7 @@ pub fn poisson_traffic(
                 speed: rng.random_range(8.0..14.0),
                 arrival_slot: slot,
                 driver: Default::default(),
+                clock: Default::default(),
             });
             uid += 1;
         }
@@ -182,6 +184,7 @@ pub fn poisson_traffic(
             speed: 12.0,
             arrival_slot: 1,
             driver: Default::default(),
+            clock: Default::default(),
         });
     }
     let uids: Vec<u32> = cars.iter().map(|c| c.uid).collect();

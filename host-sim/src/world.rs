@@ -8,6 +8,7 @@
 //! step yields one [`CarSlot`] per car on the road, which the monitor, the trace and the vector
 //! recorder read.
 
+use crate::clock::CarClock;
 use crate::error::{ScenarioError, SimError};
 use crate::human::{Human, HumanState, HumanView};
 use crate::monitor::{free_flow_slots, CarReport, Monitor, RunReport, SlotView};
@@ -50,6 +51,11 @@ pub struct SimCar {
     pub retired: bool,
     /// Frames delivered to it during the last slot.
     pub inbox: Vec<Vec<u8>>,
+    /// Its slot clock ([`crate::clock`]).
+    pub clock: CarClock,
+    /// The last step's hold command and phase, and the late slots since
+    /// ([`ftic_core::controller::clock::late_accel`]).
+    pub hold: (f32, Phase, u32),
 }
 
 impl SimCar {
@@ -93,6 +99,31 @@ pub struct CarSlot {
     pub lost_from: Vec<u32>,
     /// True state after the slot's motion.
     pub vehicle: Vehicle,
+}
+
+impl CarSlot {
+    /// The record of a car that sent and read nothing this slot (a human driver, a late tick).
+    fn silent(
+        index: usize,
+        slot: u32,
+        (own, front, others): (OwnMeasurement, Option<FrontObstacle>, Vec<DetectedCar>),
+        out: SlotOutput,
+        vehicle: Vehicle,
+    ) -> CarSlot {
+        CarSlot {
+            index,
+            slot,
+            own,
+            front,
+            others,
+            rx: Vec::new(),
+            out,
+            tx: None,
+            rx_from: Vec::new(),
+            lost_from: Vec::new(),
+            vehicle,
+        }
+    }
 }
 
 /// A running simulation.
@@ -170,6 +201,8 @@ impl World {
                 active: false,
                 retired: false,
                 inbox: Vec::new(),
+                clock: CarClock::new(c.clock, scenario.seed, c.uid),
+                hold: (0.0, Phase::Approach, 0),
             });
         }
         Ok(World {
@@ -271,14 +304,19 @@ impl World {
             }
             let car = &mut self.cars[i];
             let rx = std::mem::take(&mut car.inbox);
+            let Some(t_car) = car.clock.read(t) else {
+                records.push(Self::late_slot(car, i, t, own, front, others));
+                continue;
+            };
             let frame = ftic_core::SensorFrame {
                 own,
                 front,
                 others: &others,
             };
             let rx_refs: Vec<&[u8]> = rx.iter().map(|b| b.as_slice()).collect();
-            let out = car.ctrl.step(t, &frame, &rx_refs);
+            let out = car.ctrl.step(t_car, &frame, &rx_refs);
             car.vehicle.light = out.light;
+            car.hold = (out.hold_accel, out.phase, 0);
             let tx = out.tx_bytes().map(|b| b.to_vec());
             records.push(CarSlot {
                 index: i,
@@ -295,6 +333,26 @@ impl World {
             });
         }
         records
+    }
+
+    /// A slot whose tick came too late for car `i` ([`crate::clock::ClockFault::Late`]): its
+    /// controller is not stepped, it sends nothing, the frames of the last slot are lost and its
+    /// actuator applies the late command of the last step's output.
+    fn late_slot(
+        car: &mut SimCar,
+        i: usize,
+        t: u32,
+        own: OwnMeasurement,
+        front: Option<FrontObstacle>,
+        others: Vec<DetectedCar>,
+    ) -> CarSlot {
+        let (hold, phase, late) = car.hold;
+        car.hold.2 = late.saturating_add(1);
+        let p = car.ctrl.params();
+        let accel = ftic_core::controller::clock::late_accel(hold, phase, late + 1, p.brake_max);
+        let mut out = SlotOutput::held(accel, car.ctrl.mode(), phase);
+        out.light = car.vehicle.light;
+        CarSlot::silent(i, t, (own, front, others), out, car.vehicle.clone())
     }
 
     /// A human driver's slot: it reads the detections and drives; it sends nothing.
@@ -321,6 +379,7 @@ impl World {
         let out = SlotOutput {
             tx: None,
             accel: accel as f32,
+            hold_accel: accel as f32,
             mode: ftic_core::Mode::Sd,
             phase,
             light: Light::Off,
@@ -328,19 +387,7 @@ impl World {
             events_dropped: 0,
         };
         car.inbox.clear();
-        CarSlot {
-            index: i,
-            slot: t,
-            own,
-            front,
-            others,
-            rx: Vec::new(),
-            out,
-            tx: None,
-            rx_from: Vec::new(),
-            lost_from: Vec::new(),
-            vehicle: car.vehicle.clone(),
-        }
+        CarSlot::silent(i, t, (own, front, others), out, car.vehicle.clone())
     }
 
     /// Per car: true unless it is a human waiting at its line and another human on another arm

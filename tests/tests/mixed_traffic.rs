@@ -9,13 +9,8 @@ use ftic_host_sim::{run, Scenario};
 
 fn car(uid: u32, clane: u8, nlane: u8, distance_m: f64, driver: Driver) -> CarConfig {
     CarConfig {
-        uid,
-        clane,
-        nlane,
-        distance_m,
-        speed: 12.0,
-        arrival_slot: 1,
         driver,
+        ..CarConfig::new(uid, clane, nlane, distance_m, 12.0)
     }
 }
 

@@ -84,6 +84,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                         speed: v,
                         arrival_slot: arr,
                         driver: Default::default(),
+                        clock: Default::default(),
                     })
                     .collect(),
             }

@@ -344,34 +344,45 @@ fn nan_own_position_and_bad_detections() {
     assert!(has(&out, |e| *e == Event::BadDetection));
 }
 
+/// Steps car 0 of `h` with slot index `slot` and the sensors of world slot `world`.
+fn step_at(h: &mut Harness, slot: u32, world: u32) -> ftic_core::SlotOutput {
+    let (own, others) = h.sensors(0, world);
+    h.cars.cars[0].step(
+        slot,
+        &SensorFrame {
+            own,
+            front: None,
+            others: &others,
+        },
+        &[],
+    )
+}
+
 #[test]
-fn non_monotonic_slots_and_gaps() {
+fn slot_gaps_count_as_lost_slots_and_clock_faults_resynchronise_in_sd() {
+    use ftic_core::controller::clock::{ClockFault, LATE_HOLD_SLOTS, MAX_SLOT_GAP};
+    use ftic_core::controller::{FallbackReason, Phase};
     let mut h = Harness::new(&CROSSING, 10);
     h.step(none, |_| Vec::new());
-    let (own, others) = h.sensors(0, 1);
-    let out = h.cars.cars[0].step(
-        1,
-        &SensorFrame {
-            own,
-            front: None,
-            others: &others,
-        },
-        &[],
-    );
-    assert!(has(&out, |e| *e == Event::NonMonotonicSlot));
-    assert!(out.tx.is_none());
-    let (own, others) = h.sensors(0, 5);
-    let out = h.cars.cars[0].step(
-        5,
-        &SensorFrame {
-            own,
-            front: None,
-            others: &others,
-        },
-        &[],
-    );
+    let out = step_at(&mut h, 5, 5);
     assert!(has(&out, |e| *e == Event::SlotGap(3)));
     assert!(h.cars.cars[0].round().is_some_and(|r| r.failures() >= 3));
+    // the same index again: a clock fault; the round is left for SD
+    let out = step_at(&mut h, 5, 6);
+    assert!(has(&out, |e| *e == Event::Clock(ClockFault::Repeat)));
+    assert!(has(&out, |e| *e == Event::Fallback(FallbackReason::Clock)));
+    assert_eq!(out.phase, Phase::SdOnly);
+    // far from the line the actuator may hold the command through late ticks
+    assert_eq!(out.hold_accel, out.accel);
+    assert_eq!(out.late_accel(LATE_HOLD_SLOTS + 1, 6.0), -6.0);
+    let out = step_at(&mut h, 2, 7);
+    assert!(has(&out, |e| *e == Event::Clock(ClockFault::Back(3))));
+    assert!(!has(&out, |e| matches!(e, Event::Fallback(_))));
+    let out = step_at(&mut h, 3 + MAX_SLOT_GAP + 1, 8);
+    assert!(has(&out, |e| *e
+        == Event::Clock(ClockFault::Jump(MAX_SLOT_GAP + 1))));
+    let out = step_at(&mut h, 3 + MAX_SLOT_GAP + 2, 9);
+    assert!(out.events.is_empty(), "{:?}", out.events);
 }
 
 #[test]

@@ -47,11 +47,16 @@ impl<const N: usize> Controller<N> {
 
     /// True if, after one more slot at `a`, the car could no longer stop before the line.
     fn at_decision_point(&self, a: f32) -> bool {
+        !self.stops_after(a, 1)
+    }
+
+    /// True if, after `slots` slots at `a`, the car could still stop before the line.
+    pub(super) fn stops_after(&self, a: f32, slots: u32) -> bool {
         let p = &self.params;
         let v = self.kf.velocity().max(0.0);
         let d = self.distance_left();
-        let (dx, vn) = kinematics::advance(0.0, v, a, p.slot_s);
-        d - dx <= kinematics::stopping_distance(vn, p.brake_max) + DECISION_MARGIN_M
+        let (dx, vn) = kinematics::advance(0.0, v, a, p.slot_s * slots as f32);
+        d - dx > kinematics::stopping_distance(vn, p.brake_max) + DECISION_MARGIN_M
     }
 
     /// `τ_MTI` for the own `MSGENTER`: eq. (3) for the acceleration the car will really apply,
@@ -144,8 +149,12 @@ impl<const N: usize> Controller<N> {
         }
     }
 
-    /// Where the estimate puts the car: past the line without a permission (`Overshoot`), or
-    /// out of the intersection (`Exit`).
+    /// Where the estimate puts the car: surely past the line without a permission
+    /// (`Overshoot`: even its rear-most bound, [`POSITION_SIGMAS`] deviations back, is past it),
+    /// or out of the intersection (`Exit`). A car that is only perhaps past the line is not
+    /// let through: it keeps needing a permission and brakes without one (a stopped car
+    /// protruding into the intersection is seen as inside by everyone's sensors and waited for;
+    /// a car let through on a noisy estimate is a collision).
     pub(super) fn position_check(&self) -> Option<Transition<N>> {
         let p = &self.params;
         match self.state {
@@ -153,7 +162,8 @@ impl<const N: usize> Controller<N> {
             State::Crossing(_) => (self.kf.position() - p.car_length_m
                 >= self.route.path_length(p.lane_width_m))
             .then_some(Transition::Exit),
-            _ => (self.kf.position() > 0.0).then_some(Transition::Overshoot),
+            _ => (self.kf.position() - POSITION_SIGMAS * self.kf.position_std() > 0.0)
+                .then_some(Transition::Overshoot),
         }
     }
 }

@@ -1,47 +1,16 @@
-//! The clock and estimate stages of a slot: the slot index must increase (gaps count as lost
-//! slots), and the own-state Kalman filter (the predictive distribution of eq. (2)) takes its
-//! time and measurement updates.
+//! The estimate stage of a slot: the own-state Kalman filter (the predictive distribution of
+//! eq. (2)) takes its time and measurement updates.
 
+use super::clock::Tick;
 use super::output::{Event, SlotOutput};
 use super::tuning::{INIT_SIGMA_ACC, INIT_SIGMA_VEL};
 use super::Controller;
 use crate::sensor::OwnMeasurement;
 
-/// What the slot clock made of a new slot index.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) struct Tick {
-    /// Slots skipped since the last step.
-    pub gap: u32,
-    /// Slots elapsed since the last step (0 on the first).
-    pub elapsed: u32,
-}
-
 impl<const N: usize> Controller<N> {
-    /// Clock: the slot index must strictly increase; `None` ignores the step.
-    pub(super) fn clock(&mut self, slot: u32, out: &mut SlotOutput) -> Option<Tick> {
-        let gap = match self.last_slot {
-            Some(l) if slot <= l => {
-                out.push(Event::NonMonotonicSlot);
-                return None;
-            }
-            Some(l) => slot - l - 1,
-            None => 0,
-        };
-        if gap > 0 {
-            out.push(Event::SlotGap(gap));
-        }
-        let elapsed = if self.last_slot.is_some() {
-            gap.saturating_add(1)
-        } else {
-            0
-        };
-        self.last_slot = Some(slot);
-        Some(Tick { gap, elapsed })
-    }
-
-    /// Estimate: Kalman time and measurement updates for `elapsed` slots; the first fix
+    /// Estimate: Kalman time and measurement updates for the `tick`'s elapsed slots; the first fix
     /// initializes from every measurement the sensors give. Rejected inputs become events.
-    pub(super) fn estimate(&mut self, own: &OwnMeasurement, elapsed: u32, out: &mut SlotOutput) {
+    pub(super) fn estimate(&mut self, own: &OwnMeasurement, tick: Tick, out: &mut SlotOutput) {
         let p = self.params;
         if !self.kf.is_initialized() {
             let (v, sv) = match own.velocity {
@@ -58,7 +27,9 @@ impl<const N: usize> Controller<N> {
             return;
         }
         let results = [
-            self.kf.predict(p.slot_s * elapsed as f32, p.jerk_psd),
+            self.kf
+                .predict(p.slot_s * tick.elapsed() as f32, p.jerk_psd),
+            self.widen(tick.uncertain()),
             self.kf.update_position(own.position, p.sigma_pos_m),
             own.velocity
                 .map_or(Ok(()), |v| self.kf.update_velocity(v, p.sigma_vel)),
@@ -71,5 +42,20 @@ impl<const N: usize> Controller<N> {
             }
         }
         self.kf.constrain_forward();
+    }
+
+    /// After a gap or a jump the time since the last step is only known to lie in a range
+    /// `uncertain` slots wide (the ticks were late, or the clock jumped), and the car may have
+    /// applied any acceleration the actuator allows meanwhile: widen the estimate by what that
+    /// range can change, so this slot's measurements, not the guess, place the car.
+    fn widen(&mut self, uncertain: u32) -> Result<(), crate::estimator::EstimatorError> {
+        if uncertain == 0 {
+            return Ok(());
+        }
+        let p = &self.params;
+        let span = p.slot_s * uncertain as f32;
+        let a = p.accel_max.max(p.brake_max);
+        let v = self.kf.velocity().abs();
+        self.kf.widen(v * span + 0.5 * a * span * span, a * span)
     }
 }

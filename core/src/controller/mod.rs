@@ -8,8 +8,8 @@
 //! // out.tx: the frame to broadcast in slot t (out.tx_bytes() for the radio); out.accel: the command
 //! ```
 //!
-//! A slot runs as named stages, in this order ([`Controller::step`]): **clock** (the slot index
-//! must increase), **estimate** (Kalman, eq. (2)), **receive** (last slot's frames into the round),
+//! A slot runs as named stages, in this order ([`Controller::step`]): **clock** (a repeated,
+//! older or far-jumping index is a clock fault: re-synchronise, [`clock`]), **estimate** (Kalman, eq. (2)), **receive** (last slot's frames into the round),
 //! **round** (Alg. 2a's end-of-slot transition, MAINCTRL), **wait** (Alg. 2b, the commit
 //! deadline), **switch** (Alg. 1: COND1–COND3, eq. (2), a new round), **drive** (a_PR, a_NOPR,
 //! the decision point and the commit), **position** (overshoot, exit) and **transmit**. Stages
@@ -21,6 +21,7 @@
 //! Without one, it brakes at its decision point (the last slot in which it can still stop
 //! before the line).
 
+pub mod clock;
 mod drive;
 mod estimate;
 mod negotiate;
@@ -41,6 +42,7 @@ use crate::mainctrl::{Agreement, Decision};
 use crate::params::{Params, ParamsError};
 use crate::sd::{self, Cond3Latch};
 use crate::sensor::SensorFrame;
+use clock::LATE_HOLD_SLOTS;
 use core::fmt;
 use state::{State, Transition};
 use transmit::Linger;
@@ -289,6 +291,11 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         let a = kinematics::clamp(accel, -p.brake_max, p.accel_max);
         self.last_accel = a;
         out.accel = a;
+        out.hold_accel = if self.state.is_committed() || self.stops_after(a, 1 + LATE_HOLD_SLOTS) {
+            a
+        } else {
+            -p.brake_max
+        };
         out.mode = self.mode();
         out.phase = self.phase();
         out.light = out.phase.light_for(p);
@@ -300,10 +307,8 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
     pub fn step(&mut self, slot: u32, sense: &SensorFrame<'_>, rx: &[&[u8]]) -> SlotOutput {
         let mut out = SlotOutput::new(self.last_accel, self.mode(), self.phase());
         out.light = out.phase.light_for(&self.params);
-        let Some(tick) = self.clock(slot, &mut out) else {
-            return out;
-        };
-        self.estimate(&sense.own, tick.elapsed, &mut out);
+        let tick = self.clock(slot, &mut out);
+        self.estimate(&sense.own, tick, &mut out);
         if !self.kf.is_initialized() {
             out.push(Event::NoEstimate);
             let brake = -self.params.brake_max;
@@ -313,7 +318,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             out.push(Event::BadDetection);
         }
         let competitors = sd::competitors(self.route.clane(), sense.others, &self.params);
-        let t = self.receive(tick.gap, competitors, rx, &mut out);
+        let t = self.receive(tick.gap(), competitors, rx, &mut out);
         self.apply_opt(t, &mut out);
         let t = self.end_round_slot(slot, sense.others, &mut out);
         self.apply_opt(t, &mut out);

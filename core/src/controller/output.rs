@@ -1,6 +1,7 @@
 //! What one slot of a [`super::Controller`] returns: the frame to broadcast, the acceleration
 //! command, who decides, the phase and light, and the events of the slot.
 
+use super::clock::ClockFault;
 use super::state::Phase;
 use crate::enter::RxOutcome;
 use crate::estimator::EstimatorError;
@@ -35,6 +36,8 @@ pub enum FallbackReason {
     ProceedTimeout,
     /// Another car on the own lane sent an `MSGENTER`: competitors are no longer identified.
     SameLane,
+    /// The slot clock repeated, stepped back or jumped ([`super::clock`]).
+    Clock,
 }
 
 /// Something that happened in a slot, for traces, time diagrams and logs.
@@ -93,8 +96,9 @@ pub enum Event {
     TooManyPeers,
     /// Slots were skipped by the driver (counted as failures in a round).
     SlotGap(u32),
-    /// The slot index did not increase: the step was ignored.
-    NonMonotonicSlot,
+    /// The slot index repeated, stepped back or jumped: the car re-synchronised to it
+    /// ([`super::clock`]).
+    Clock(ClockFault),
     /// No position estimate yet: the car brakes.
     NoEstimate,
 }
@@ -107,6 +111,12 @@ pub struct SlotOutput {
     pub tx: Option<Frame>,
     /// The acceleration command, m/s², within `[−brake_max, accel_max]`.
     pub accel: f32,
+    /// The command the actuator holds if the next slot's command is late (the ECU's tick missed
+    /// its slot; [`SlotOutput::late_accel`]): `accel` if the car has committed (stopping inside
+    /// the intersection helps nobody) or can still stop before the line after
+    /// [`super::clock::LATE_HOLD_SLOTS`] more slots at `accel`; full braking otherwise, because
+    /// the decision point assumes the car can brake from the next slot.
+    pub hold_accel: f32,
     /// Who decides.
     pub mode: Mode,
     /// The phase after this step.
@@ -120,11 +130,25 @@ pub struct SlotOutput {
 }
 
 impl SlotOutput {
+    /// The output of a slot in which the controller did not run (its tick was late): the
+    /// actuator applies `hold` ([`SlotOutput::hold_accel`] of the last step), nothing is sent.
+    pub fn held(hold: f32, mode: Mode, phase: Phase) -> SlotOutput {
+        SlotOutput::new(hold, mode, phase)
+    }
+
+    /// The actuator's command in the `late`-th slot in a row (from 1) without a new step after
+    /// this output: [`SlotOutput::hold_accel`] for up to [`super::clock::LATE_HOLD_SLOTS`] slots
+    /// or once committed, then `-brake_max`.
+    pub fn late_accel(&self, late: u32, brake_max: f32) -> f32 {
+        super::clock::late_accel(self.hold_accel, self.phase, late, brake_max)
+    }
+
     /// An output that repeats `accel` with nothing sent and no events.
     pub(super) fn new(accel: f32, mode: Mode, phase: Phase) -> SlotOutput {
         SlotOutput {
             tx: None,
             accel,
+            hold_accel: accel,
             mode,
             phase,
             light: phase.light(),
