@@ -202,6 +202,10 @@ pub enum MessageError {
     Empty,
     /// The output buffer is too small to encode the frame.
     BufferTooSmall,
+    /// The bytes decode, but are not the frame's own encoding (an overlong varint such as
+    /// `0x85 0x00` for 5): a frame has exactly one valid byte string, so two receivers, a digest
+    /// or a signature can never see two spellings of one frame.
+    NonCanonical,
 }
 
 impl fmt::Display for MessageError {
@@ -225,6 +229,7 @@ impl fmt::Display for MessageError {
             MessageError::BadRoute(e) => write!(f, "bad route: {e}"),
             MessageError::Empty => write!(f, "frame carries no message"),
             MessageError::BufferTooSmall => write!(f, "output buffer too small"),
+            MessageError::NonCanonical => write!(f, "frame not in its canonical encoding"),
         }
     }
 }
@@ -297,7 +302,8 @@ impl Frame {
         heapless::Vec::from_slice(used).map_err(|_| MessageError::BufferTooSmall)
     }
 
-    /// Decodes one frame from exactly `bytes`, rejecting every malformed input with a typed error.
+    /// Decodes one frame from exactly `bytes`, rejecting every malformed input with a typed error;
+    /// only the canonical encoding (what [`Frame::encode`] writes) is accepted.
     pub fn decode(bytes: &[u8]) -> Result<Frame, MessageError> {
         if bytes.len() > MAX_FRAME {
             return Err(MessageError::Oversize);
@@ -313,7 +319,10 @@ impl Frame {
             return Err(MessageError::TrailingBytes);
         }
         frame.validate()?;
-        Ok(frame)
+        match frame.encode_vec() {
+            Ok(own) if own.as_slice() == bytes => Ok(frame),
+            _ => Err(MessageError::NonCanonical),
+        }
     }
 }
 
@@ -321,6 +330,20 @@ impl Frame {
 mod tests {
     use super::*;
     use crate::geometry::Turn;
+
+    #[test]
+    fn overlong_varints_are_rejected() {
+        let f = Frame::new(5, None, Some(MsgAck::new(5, ArmSet::EMPTY)));
+        let good = f.encode_vec().unwrap();
+        assert_eq!(Frame::decode(&good), Ok(f));
+        // the sender, 5, spelled as a two-byte varint
+        assert_eq!(good[1], 5);
+        let mut long: heapless::Vec<u8, MAX_FRAME> = heapless::Vec::new();
+        long.extend_from_slice(&good[..1]).unwrap();
+        long.extend_from_slice(&[0x85, 0x00]).unwrap();
+        long.extend_from_slice(&good[2..]).unwrap();
+        assert_eq!(Frame::decode(&long), Err(MessageError::NonCanonical));
+    }
 
     fn route() -> Route {
         Route::with_turn(Arm::A2, Turn::Left)
