@@ -437,6 +437,11 @@ impl ArmSet {
         ArmSet(self.0 | (1 << arm.index()))
     }
 
+    /// This set without `arm`.
+    pub const fn without(self, arm: Arm) -> ArmSet {
+        ArmSet(self.0 & !(1 << arm.index()))
+    }
+
     /// True if `arm` is in the set.
     pub const fn contains(self, arm: Arm) -> bool {
         self.0 & (1 << arm.index()) != 0

@@ -53,6 +53,7 @@
 
 pub mod conformance;
 pub mod controller;
+pub mod crosscheck;
 pub mod digest;
 pub mod enter;
 pub mod estimator;
@@ -70,6 +71,7 @@ pub mod params;
 pub mod sd;
 pub mod sensor;
 pub mod slot_clock;
+pub mod track_memory;
 pub mod tracks;
 
 pub use controller::{Controller, ControllerError, Event, Mode, Phase, SlotOutput};

@@ -319,8 +319,10 @@ impl Frame {
             return Err(MessageError::TrailingBytes);
         }
         frame.validate()?;
-        match frame.encode_vec() {
-            Ok(own) if own.as_slice() == bytes => Ok(frame),
+        // validated above: the plain serializer gives the canonical bytes
+        let mut own = [0u8; MAX_FRAME];
+        match postcard::to_slice(&frame, &mut own) {
+            Ok(own) if *own == *bytes => Ok(frame),
             _ => Err(MessageError::NonCanonical),
         }
     }

@@ -57,6 +57,11 @@ pub struct Params {
     /// arrival-gap rule) and any car that cannot stop any more as committed. `false` is the
     /// paper's model, in which every car is connected.
     pub mixed_traffic: bool,
+    /// Sensor cross-checks (ours, [`crate::track_memory`], [`crate::crosscheck`]): a track
+    /// missed for up to 5 slots is filled in by a conservative ghost; a lane that V2V says holds
+    /// a car the sensors do not show blocks commits; a frozen view blocks commits. `false` is
+    /// the paper's model, in which the sensors see every car.
+    pub sensor_checks: bool,
 }
 
 impl Default for Params {
@@ -83,25 +88,27 @@ impl Default for Params {
             tj_max_slots: 3000,
             ack_linger: true,
             mixed_traffic: true,
+            sensor_checks: true,
         }
     }
 }
 
 impl Params {
     /// The paper's model exactly: the defaults with every departure of ours switched off (the
-    /// ACK linger and mixed traffic). The worked cases of Fig. 6, the `t_EN` table and
+    /// ACK linger, mixed traffic and the sensor cross-checks). The worked cases of Fig. 6, the `t_EN` table and
     /// `ftic-sim paper` are reproduced in this mode.
     pub fn paper() -> Params {
         Params {
             ack_linger: false,
             mixed_traffic: false,
+            sensor_checks: false,
             ..Params::default()
         }
     }
 
     /// True if every departure from the paper is switched off.
     pub fn is_paper(&self) -> bool {
-        !self.ack_linger && !self.mixed_traffic
+        !self.ack_linger && !self.mixed_traffic && !self.sensor_checks
     }
 }
 

@@ -27,10 +27,11 @@ use io::{Radio, Sensors};
 
 /// Competitor capacity of the controller on the ECU.
 const PEERS: usize = 4;
-/// The replay runs the slot ticker fast (10 ms) so that CI replays hundreds of slots in seconds;
+/// The replay runs the slot ticker fast (20 ms, about seven times the worst step seen under QEMU) so that
+/// CI replays hundreds of slots in seconds;
 /// on the road the ticker runs at the protocol's `T` (`Params::slot_s`, 100 ms). A step that
 /// ends after its slot sends nothing and counts as a deadline miss, which fails the replay.
-const REPLAY_SLOT: Duration = Duration::from_millis(10);
+const REPLAY_SLOT: Duration = Duration::from_millis(20);
 
 /// One slot of the application: the whole per-slot work of the ECU. The frame goes out only if
 /// `in_time()` still holds when it is ready (a frame sent after its slot would be read as the

@@ -456,6 +456,8 @@ pub struct CheckSummary {
     pub mixed: GridReport,
     /// The clock-fault check ([`crate::clock_check`]).
     pub clock: GridReport,
+    /// The sensor-fault check ([`crate::sensor_check`]).
+    pub sensors: GridReport,
 }
 
 impl CheckSummary {
@@ -466,6 +468,7 @@ impl CheckSummary {
             + (self.physical.collisions + self.physical.liveness_violations) as u64
             + self.mixed.violations()
             + self.clock.violations()
+            + self.sensors.violations()
     }
 }
 
@@ -496,6 +499,7 @@ impl fmt::Display for CheckSummary {
         )?;
         writeln!(f, "{}: {}", crate::mixed_check::DESCRIPTION, self.mixed)?;
         writeln!(f, "{}: {}", crate::clock_check::DESCRIPTION, self.clock)?;
+        writeln!(f, "{}: {}", crate::sensor_check::DESCRIPTION, self.sensors)?;
         write!(f, "violations {}", self.violations())
     }
 }
@@ -513,5 +517,6 @@ pub fn run_all(cfg: &CheckConfig) -> CheckSummary {
         physical: physical(cfg.horizon_physical, cfg.params),
         mixed: crate::mixed_check::mixed(&cfg.params),
         clock: crate::clock_check::clock(&cfg.params),
+        sensors: crate::sensor_check::sensors(&cfg.params),
     }
 }

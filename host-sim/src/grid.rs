@@ -2,9 +2,13 @@
 //! with no collision, no rear-end contact and every car across. The mixed-traffic and the clock
 //! parts of `ftic-sim check` are grids ([`crate::mixed_check`], [`crate::clock_check`]).
 
+use crate::clock::ClockFault;
 use crate::monitor::RunReport;
-use crate::scenario::{ParamsOverride, Scenario};
-use ftic_core::Params;
+use crate::radio::{Burst, ChannelConfig};
+use crate::scenario::{CarConfig, ParamsOverride, Scenario};
+use crate::sensor_faults::SensorFault;
+use ftic_core::geometry::{Arm, Turn};
+use ftic_core::{Params, Route};
 use rayon::prelude::*;
 use std::fmt;
 
@@ -13,9 +17,131 @@ pub fn overrides(params: &Params) -> ParamsOverride {
     ParamsOverride {
         ack_linger: Some(params.ack_linger),
         mixed_traffic: Some(params.mixed_traffic),
+        sensor_checks: Some(params.sensor_checks),
         max_failures: Some(params.max_failures),
         ..Default::default()
     }
+}
+
+/// Every ordered pair of routes from two different arms (108).
+pub fn route_pairs() -> Vec<[Route; 2]> {
+    let turns = [Turn::Right, Turn::Straight, Turn::Left];
+    let mut pairs = Vec::new();
+    for a in Arm::ALL {
+        for ta in turns {
+            for b in Arm::ALL.into_iter().filter(|b| *b != a) {
+                for tb in turns {
+                    pairs.push([Route::with_turn(a, ta), Route::with_turn(b, tb)]);
+                }
+            }
+        }
+    }
+    pairs
+}
+
+/// The fault of the one faulted car of a [`TwoCars`] run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Fault {
+    /// A clock fault.
+    Clock(ClockFault),
+    /// A sensor fault.
+    Sensor(SensorFault),
+}
+
+/// One run of a two-car grid: two connected cars 100 m out at 10 m/s (the second `offset` m
+/// farther), car `faulted` (0 or 1) with `fault`, a perfect channel or every frame lost.
+#[derive(Clone, Copy, Debug)]
+pub struct TwoCars {
+    /// The cars' routes.
+    pub routes: [Route; 2],
+    /// The fault.
+    pub fault: Fault,
+    /// Which car has it.
+    pub faulted: usize,
+    /// Extra distance of the second car, metres.
+    pub offset: f64,
+    /// Every frame lost (both cars decide by SD).
+    pub lost: bool,
+    /// The run's seed.
+    pub seed: u64,
+}
+
+impl TwoCars {
+    /// The scenario, named `{prefix}-{n}`, with `params` as overrides.
+    pub fn scenario(&self, prefix: &str, n: usize, params: &Params) -> Scenario {
+        let cars: Vec<CarConfig> = self
+            .routes
+            .iter()
+            .enumerate()
+            .map(|(i, r)| {
+                let (clane, nlane) = (r.clane().index() + 1, r.nlane().index() + 1);
+                let d = 100.0 + if i == 1 { self.offset } else { 0.0 };
+                let mut c = CarConfig::new(i as u32 + 1, clane, nlane, d, 10.0);
+                match self.fault {
+                    _ if i != self.faulted => {}
+                    Fault::Clock(f) => c.clock = f,
+                    Fault::Sensor(f) => c.sensor_fault = f,
+                }
+                c
+            })
+            .collect();
+        let channel = if self.lost {
+            let burst = |car| Burst {
+                car,
+                first_slot: 1,
+                len: 10_000,
+                from: None,
+            };
+            ChannelConfig::Bursts {
+                bursts: vec![burst(1), burst(2)],
+            }
+        } else {
+            ChannelConfig::Perfect
+        };
+        Scenario {
+            name: format!("{prefix}-{n}"),
+            description: format!(
+                "{} and {}, car {} with {:?}, offset {} m",
+                self.routes[0],
+                self.routes[1],
+                self.faulted + 1,
+                self.fault,
+                self.offset
+            ),
+            seed: self.seed,
+            max_slots: 1500,
+            params: overrides(params),
+            sensors: Default::default(),
+            channel,
+            cars,
+        }
+    }
+}
+
+/// Every [`TwoCars`] run over `pairs` × `faults` (each with its seed) × which car × offsets
+/// 0 and 6 m × both channels.
+pub fn two_car_grid(prefix: &str, faults: &[(Fault, u64)], params: &Params) -> Vec<Scenario> {
+    let mut out = Vec::new();
+    for routes in route_pairs() {
+        for &(fault, seed) in faults {
+            for faulted in [0, 1] {
+                for offset in [0.0, 6.0] {
+                    for lost in [false, true] {
+                        let case = TwoCars {
+                            routes,
+                            fault,
+                            faulted,
+                            offset,
+                            lost,
+                            seed,
+                        };
+                        out.push(case.scenario(prefix, out.len(), params));
+                    }
+                }
+            }
+        }
+    }
+    out
 }
 
 /// Totals of a grid.

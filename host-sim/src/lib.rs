@@ -22,6 +22,8 @@ pub mod paper;
 pub mod progress;
 pub mod radio;
 pub mod scenario;
+pub mod sensor_check;
+pub mod sensor_faults;
 pub mod sensors;
 pub mod source;
 pub mod sweep;

@@ -3,6 +3,7 @@
 use clap::{Args, Parser, Subcommand};
 use ftic_core::Params;
 use ftic_host_sim::progress::Progress;
+use ftic_host_sim::sensor_faults::SensorFaultKind;
 use ftic_host_sim::source::Source;
 use ftic_host_sim::{check, diagram, paper, run, sweep, Scenario, SimError};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -43,6 +44,13 @@ struct SourceArgs {
     /// `sweep --clock-faults`.
     #[arg(long, default_value_t = 0.0)]
     clock_faults: f64,
+    /// With --random or --traffic: the share of connected cars with a sensor fault, as
+    /// `sweep --sensor-faults`.
+    #[arg(long, default_value_t = 0.0)]
+    sensor_faults: f64,
+    /// With --sensor-faults: only this kind.
+    #[arg(long, value_enum)]
+    sensor_fault_kind: Option<SensorFaultKind>,
 }
 
 #[derive(Subcommand)]
@@ -89,6 +97,13 @@ enum Cmd {
         /// late ticks), 0..=1; a run then has at least one.
         #[arg(long, default_value_t = 0.0)]
         clock_faults: f64,
+        /// Share of connected cars with a random sensor fault (missed or phantom detections, a
+        /// stuck sensor, blind to one arm), 0..=1; a run then has at least one.
+        #[arg(long, default_value_t = 0.0)]
+        sensor_faults: f64,
+        /// With --sensor-faults: only this kind.
+        #[arg(long, value_enum)]
+        sensor_fault_kind: Option<SensorFaultKind>,
         /// Run only shard K of N (1-based), e.g. for a Slurm array job: --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT.
         #[arg(long)]
         shard: Option<ftic_host_sim::sweep::Shard>,
@@ -184,6 +199,8 @@ impl SourceArgs {
         };
         let faults = sweep::Faults {
             clock: self.clock_faults,
+            sensors: self.sensor_faults,
+            sensor_kind: self.sensor_fault_kind,
         };
         faults.validate()?;
         src.load(self.seed, self.unconnected, faults)
@@ -273,12 +290,16 @@ fn real_main() -> Result<ExitCode, SimError> {
             traffic,
             unconnected,
             clock_faults,
+            sensor_faults,
+            sensor_fault_kind,
             shard,
             out,
             quiet,
         } => {
             let faults = sweep::Faults {
                 clock: clock_faults,
+                sensors: sensor_faults,
+                sensor_kind: sensor_fault_kind,
             };
             faults.validate()?;
             if !(0.0..=1.0).contains(&unconnected) {

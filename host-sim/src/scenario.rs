@@ -5,6 +5,7 @@ use crate::clock::ClockFault;
 pub use crate::error::ScenarioError;
 use crate::human::Driver;
 use crate::radio::{Burst, ChannelConfig};
+use crate::sensor_faults::SensorFault;
 use crate::sensors::SensorConfig;
 use ftic_core::{Params, Route};
 use serde::{Deserialize, Serialize};
@@ -40,6 +41,10 @@ pub struct CarConfig {
     /// `clock = { kind = "step-back", at = 60, by = 10 }`.
     #[serde(default, skip_serializing_if = "ClockFault::is_none")]
     pub clock: ClockFault,
+    /// A fault of its sensors for other cars ([`crate::sensor_faults`]); none by default. A
+    /// table such as `sensor_fault = { kind = "miss", p = 0.2 }`.
+    #[serde(default, skip_serializing_if = "SensorFault::is_none")]
+    pub sensor_fault: SensorFault,
 }
 
 impl CarConfig {
@@ -54,6 +59,7 @@ impl CarConfig {
             arrival_slot: 1,
             driver: Driver::V2v,
             clock: ClockFault::None,
+            sensor_fault: SensorFault::None,
         }
     }
 }
@@ -104,6 +110,8 @@ pub struct ParamsOverride {
     pub ack_linger: Option<bool>,
     /// Mixed-traffic rules (`false`: the paper's model, every car connected).
     pub mixed_traffic: Option<bool>,
+    /// Sensor cross-checks (`false`: the paper's model, sensors that see every car).
+    pub sensor_checks: Option<bool>,
     /// The paper's model exactly: every departure of ours off ([`Params::paper`]) before the
     /// other overrides apply.
     pub paper_mode: Option<bool>,
@@ -135,7 +143,8 @@ impl ParamsOverride {
             sense_margin_m,
             exit_margin_slots,
             ack_linger,
-            mixed_traffic
+            mixed_traffic,
+            sensor_checks
         );
         p.sigma_pos_m = sensors.sigma_pos_m.max(1e-3) as f32;
         p.sigma_vel = sensors.sigma_vel.max(1e-3) as f32;
@@ -260,6 +269,9 @@ impl Scenario {
                 return Err(err(f("arrival_slot"), "slots start at 1"));
             }
             c.clock.validate().map_err(|m| err(f("clock"), m))?;
+            c.sensor_fault
+                .validate()
+                .map_err(|m| err(f("sensor_fault"), m))?;
             if !c.driver.is_connected() && c.clock != ClockFault::None {
                 return Err(err(f("clock"), "a car without V2V has no slot clock"));
             }

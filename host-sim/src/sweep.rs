@@ -7,6 +7,7 @@ use crate::error::SimError;
 use crate::monitor::RunReport;
 use crate::progress::Progress;
 use crate::scenario::Scenario;
+use crate::sensor_faults::{SensorFault, SensorFaultKind};
 use crate::traffic;
 use crate::world;
 use rayon::prelude::*;
@@ -40,21 +41,33 @@ pub struct Faults {
     /// Share of connected cars with a random clock fault ([`crate::clock::inject`]; at least
     /// one per run when positive).
     pub clock: f64,
+    /// Share of connected cars with a random sensor fault ([`crate::sensor_faults::inject`]).
+    pub sensors: f64,
+    /// Only sensor faults of this kind.
+    pub sensor_kind: Option<SensorFaultKind>,
 }
 
 impl Faults {
     /// No faults beyond the model.
-    pub const NONE: Faults = Faults { clock: 0.0 };
+    pub const NONE: Faults = Faults {
+        clock: 0.0,
+        sensors: 0.0,
+        sensor_kind: None,
+    };
 
     /// `s` with these faults, drawn from `seed`.
     pub fn apply(&self, s: Scenario, seed: u64) -> Scenario {
-        crate::clock::inject(s, self.clock, seed)
+        let s = crate::clock::inject(s, self.clock, seed);
+        crate::sensor_faults::inject(s, self.sensors, self.sensor_kind, seed)
     }
 
     /// `Err` if a share is outside `0..=1`.
     pub fn validate(&self) -> Result<(), SimError> {
         if !(0.0..=1.0).contains(&self.clock) {
             return Err(SimError::Usage("--clock-faults must be in 0..=1".into()));
+        }
+        if !(0.0..=1.0).contains(&self.sensors) {
+            return Err(SimError::Usage("--sensor-faults must be in 0..=1".into()));
         }
         Ok(())
     }
@@ -88,6 +101,9 @@ pub struct Row {
     /// Connected cars with a clock fault.
     #[serde(default)]
     pub clock_fault_cars: usize,
+    /// Connected cars with a sensor fault.
+    #[serde(default)]
+    pub sensor_fault_cars: usize,
     /// Largest `t_EN`, slots (0 if none).
     pub max_t_en: u32,
     /// Mean crossing delay against free flow, seconds.
@@ -156,6 +172,11 @@ fn row(s: &Scenario, r: &RunReport) -> Row {
             .cars
             .iter()
             .filter(|c| !ClockFault::is_none(&c.clock))
+            .count(),
+        sensor_fault_cars: s
+            .cars
+            .iter()
+            .filter(|c| !SensorFault::is_none(&c.sensor_fault))
             .count(),
         max_t_en: r
             .cars
@@ -272,6 +293,8 @@ pub struct Summary {
     pub unconnected: usize,
     /// Connected cars with a clock fault.
     pub clock_faults: usize,
+    /// Connected cars with a sensor fault.
+    pub sensor_faults: usize,
     /// Sum over runs of the run's mean delay times its cars, seconds (the mean per car is this
     /// over `cars`).
     pub delay_car_s: f64,
@@ -301,6 +324,7 @@ pub fn summarize(rows: &[Row]) -> Summary {
         s.sd += r.sd_cars;
         s.unconnected += r.unconnected_cars;
         s.clock_faults += r.clock_fault_cars;
+        s.sensor_faults += r.sensor_fault_cars;
         s.delay_car_s += r.mean_delay_s * r.cars as f64;
         s.max_inconsistency_slots = s.max_inconsistency_slots.max(r.max_inconsistency_slots);
         s.max_t_en = s.max_t_en.max(r.max_t_en);
@@ -346,6 +370,9 @@ impl fmt::Display for Summary {
         }
         if self.clock_faults > 0 {
             write!(f, "\ncars with a clock fault {}", self.clock_faults)?;
+        }
+        if self.sensor_faults > 0 {
+            write!(f, "\ncars with a sensor fault {}", self.sensor_faults)?;
         }
         Ok(())
     }

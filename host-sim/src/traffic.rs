@@ -88,6 +88,7 @@ pub fn random_round(seed: u64) -> Scenario {
             },
             driver: Default::default(),
             clock: Default::default(),
+            sensor_fault: Default::default(),
         })
         .collect();
     let uids: Vec<u32> = cars.iter().map(|c| c.uid).collect();
@@ -171,6 +172,7 @@ pub fn poisson_traffic(
                 arrival_slot: slot,
                 driver: Default::default(),
                 clock: Default::default(),
+                sensor_fault: Default::default(),
             });
             uid += 1;
         }
@@ -185,6 +187,7 @@ pub fn poisson_traffic(
             arrival_slot: 1,
             driver: Default::default(),
             clock: Default::default(),
+            sensor_fault: Default::default(),
         });
     }
     let uids: Vec<u32> = cars.iter().map(|c| c.uid).collect();

@@ -15,6 +15,7 @@ use crate::monitor::{free_flow_slots, CarReport, Monitor, RunReport, SlotView};
 use crate::motion::SlotMotion;
 use crate::radio::Channel;
 use crate::scenario::Scenario;
+use crate::sensor_faults::CarSensors;
 use crate::sensors;
 use crate::trace::TraceRecord;
 use crate::vehicle::{self, Vehicle};
@@ -53,6 +54,8 @@ pub struct SimCar {
     pub inbox: Vec<Vec<u8>>,
     /// Its slot clock ([`crate::clock`]).
     pub clock: CarClock,
+    /// Its sensors' fault for other cars ([`crate::sensor_faults`]).
+    pub sensors: CarSensors,
     /// The last step's hold command and phase, and the late slots since
     /// ([`ftic_core::controller::clock::late_accel`]).
     pub hold: (f32, Phase, u32),
@@ -202,6 +205,7 @@ impl World {
                 retired: false,
                 inbox: Vec::new(),
                 clock: CarClock::new(c.clock, scenario.seed, c.uid),
+                sensors: CarSensors::new(c.sensor_fault, scenario.seed, c.uid),
                 hold: (0.0, Phase::Approach, 0),
             });
         }
@@ -294,6 +298,10 @@ impl World {
             sensors::detect(i, &snapshot, &active, &p, cfg, &mut self.rng, &mut others);
             let front = sensors::front(i, &snapshot, &active, &p, cfg);
             sensed.push((i, own, front, others));
+        }
+        for (i, _, _, others) in sensed.iter_mut() {
+            let c = &mut self.cars[*i];
+            c.sensors.apply(t, c.vehicle.route.clane(), others);
         }
         let first = self.first_in_line();
         let mut records = Vec::with_capacity(sensed.len());

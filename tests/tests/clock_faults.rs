@@ -95,7 +95,10 @@ fn a_clock_jump_at_the_line_is_no_overshoot() {
 /// within the gap bound taken as 1 s of driving) and the overshoot rule (56758, 71924).
 #[test]
 fn sweep_regressions_with_clock_faults() {
-    let faults = Faults { clock: 0.5 };
+    let faults = Faults {
+        clock: 0.5,
+        ..Faults::NONE
+    };
     for seed in [18595, 56758, 71924] {
         assert_safe(&sweep::scenario_with(Kind::Rounds, faults, seed));
     }
@@ -103,7 +106,17 @@ fn sweep_regressions_with_clock_faults() {
 
 #[test]
 fn a_sweep_with_clock_faults_is_safe_and_faults_were_injected() {
-    let rows = sweep::sweep(Kind::Rounds, Faults { clock: 0.5 }, 1, 300, None, &Silent);
+    let rows = sweep::sweep(
+        Kind::Rounds,
+        Faults {
+            clock: 0.5,
+            ..Faults::NONE
+        },
+        1,
+        300,
+        None,
+        &Silent,
+    );
     let s = sweep::summarize(&rows);
     assert!(s.is_safe(), "{s}");
     assert!(s.clock_faults >= 300, "{s}");

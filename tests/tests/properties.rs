@@ -85,6 +85,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                         arrival_slot: arr,
                         driver: Default::default(),
                         clock: Default::default(),
+                        sensor_fault: Default::default(),
                     })
                     .collect(),
             }

@@ -95,6 +95,15 @@ impl Tick {
         }
     }
 
+    /// Slots elapsed since the last step for sure (0 on the first): by the API's contract one
+    /// slot per step, whatever the index says; at most [`Tick::uncertain`] more.
+    pub fn least_elapsed(self) -> u32 {
+        match self {
+            Tick::Start => 0,
+            Tick::Next { .. } | Tick::Fault { .. } => 1,
+        }
+    }
+
     /// Slots the elapsed time may be off by: a gap may be late ticks or a jump of the clock
     /// ([`Controller::estimate`] widens the estimate by what they can change).
     pub fn uncertain(self) -> u32 {

@@ -122,7 +122,8 @@ impl<const N: usize> Controller<N> {
     }
 
     /// The acceleration command of this slot, and the commit if the car is at its decision
-    /// point with a permission. Without one it brakes to stop before the line.
+    /// point with a permission. Without one — or while the sensor cross-checks block commits
+    /// ([`crate::crosscheck`]) — it brakes to stop before the line.
     pub(super) fn drive(&self, sense: &SensorFrame<'_>) -> (f32, Option<Transition<N>>) {
         let p = &self.params;
         let v = self.kf.velocity().max(0.0);
@@ -140,7 +141,8 @@ impl<const N: usize> Controller<N> {
         if !self.at_decision_point(accel) {
             return (accel, None);
         }
-        match self.permission(sense) {
+        let blocked = self.params.sensor_checks && self.cross.blocks();
+        match self.permission(sense).filter(|_| !blocked) {
             Some(mode) => (base, Some(Transition::Commit(mode))),
             None => {
                 let stop = kinematics::stop_within(self.distance_left(), v, p.brake_max);

@@ -9,7 +9,8 @@
 //! ```
 //!
 //! A slot runs as named stages, in this order ([`Controller::step`]): **clock** (a repeated,
-//! older or far-jumping index is a clock fault: re-synchronise, [`clock`]), **estimate** (Kalman, eq. (2)), **receive** (last slot's frames into the round),
+//! older or far-jumping index is a clock fault: re-synchronise, [`clock`]), **estimate**,
+//! **sense** (ghosts of missed tracks, the frozen-view check, [`crate::track_memory`]), (Kalman, eq. (2)), **receive** (last slot's frames into the round),
 //! **round** (Alg. 2a's end-of-slot transition, MAINCTRL), **wait** (Alg. 2b, the commit
 //! deadline), **switch** (Alg. 1: COND1–COND3, eq. (2), a new round), **drive** (a_PR, a_NOPR,
 //! the decision point and the commit), **position** (overshoot, exit) and **transmit**. Stages
@@ -26,6 +27,7 @@ mod drive;
 mod estimate;
 mod negotiate;
 pub mod output;
+mod sense;
 pub mod state;
 pub mod transmit;
 pub mod tuning;
@@ -34,6 +36,7 @@ pub use output::{Event, FallbackReason, Mode, SlotOutput, MAX_EVENTS};
 pub use state::Phase;
 pub use tuning::TAU_CAP_S;
 
+use crate::crosscheck::CrossCheck;
 use crate::enter::EnterRound;
 use crate::estimator::{self, Kalman};
 use crate::geometry::Route;
@@ -42,6 +45,7 @@ use crate::mainctrl::{Agreement, Decision};
 use crate::params::{Params, ParamsError};
 use crate::sd::{self, Cond3Latch};
 use crate::sensor::SensorFrame;
+use crate::track_memory::TrackMemory;
 use clock::LATE_HOLD_SLOTS;
 use core::fmt;
 use state::{State, Transition};
@@ -75,8 +79,8 @@ impl From<ParamsError> for ControllerError {
 }
 
 /// Bound on the postcard encoding of [`Params`]: 16 `f32` (4 B), two `u16` and one `u32` varint
-/// (≤ 3 and ≤ 5 B) and two `bool`s; `params_fit_the_digest_buffer` checks it.
-const PARAMS_ENCODED_MAX: usize = 16 * 4 + 2 * 3 + 5 + 2;
+/// (≤ 3 and ≤ 5 B) and three `bool`s; `params_fit_the_digest_buffer` checks it.
+const PARAMS_ENCODED_MAX: usize = 16 * 4 + 2 * 3 + 5 + 3;
 
 /// What a controller reports about its past; never read by the protocol (and so not part of
 /// its [`Controller::write_digest`]).
@@ -107,6 +111,8 @@ pub struct Controller<const MAX_PEERS: usize> {
     state: State<MAX_PEERS>,
     linger: Linger,
     last_accel: f32,
+    memory: TrackMemory,
+    cross: CrossCheck,
     history: History,
 }
 
@@ -127,6 +133,8 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             state: State::Approach(Cond3Latch::default()),
             linger: Linger::Idle,
             last_accel: 0.0,
+            memory: TrackMemory::new(),
+            cross: CrossCheck::new(),
             history: History::default(),
         })
     }
@@ -205,6 +213,8 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         self.write_state_digest(h);
         self.linger.write_digest(h);
         crate::digest::write_f32(h, self.last_accel);
+        self.memory.write_digest(h);
+        self.cross.write_digest(h);
     }
 
     fn write_state_digest<H: core::hash::Hasher>(&self, h: &mut H) {
@@ -309,6 +319,14 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         out.light = out.phase.light_for(&self.params);
         let tick = self.clock(slot, &mut out);
         self.estimate(&sense.own, tick, &mut out);
+        let merged = self.sense(sense.others, tick, &mut out);
+        let sense = &match merged.as_ref() {
+            Some(m) => SensorFrame {
+                others: m,
+                ..*sense
+            },
+            None => *sense,
+        };
         if !self.kf.is_initialized() {
             out.push(Event::NoEstimate);
             let brake = -self.params.brake_max;
@@ -318,7 +336,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             out.push(Event::BadDetection);
         }
         let competitors = sd::competitors(self.route.clane(), sense.others, &self.params);
-        let t = self.receive(tick.gap(), competitors, rx, &mut out);
+        let t = self.receive(tick.gap(), competitors, rx, sense.others, &mut out);
         self.apply_opt(t, &mut out);
         let t = self.end_round_slot(slot, sense.others, &mut out);
         self.apply_opt(t, &mut out);
@@ -344,12 +362,13 @@ mod tests {
     use crate::geometry::{Arm, Turn};
     use crate::sensor::SensorFrame;
 
-    /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 352 + 16·N bytes on a 64-bit
-    /// host (340 + 16·N measured); a 1 KiB budget holds for N ≤ 42.
+    /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 496 + 16·N bytes on a 64-bit
+    /// host (480 + 16·N measured, of which 168 B are the track memory and 24 B the sensor
+    /// cross-checks); a 1 KiB budget holds for N ≤ 34.
     #[test]
     fn size_of_controller_within_budget() {
         fn budget(n: usize) -> usize {
-            352 + 16 * n
+            496 + 16 * n
         }
         assert!(core::mem::size_of::<Controller<2>>() <= budget(2));
         assert!(core::mem::size_of::<Controller<4>>() <= budget(4));

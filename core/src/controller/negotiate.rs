@@ -27,6 +27,7 @@ impl<const N: usize> Controller<N> {
         gap: u32,
         competitors: ArmSet,
         rx: &[&[u8]],
+        seen: &[DetectedCar],
         out: &mut SlotOutput,
     ) -> Option<Transition<N>> {
         let uid = self.uid;
@@ -46,6 +47,16 @@ impl<const N: usize> Controller<N> {
                 Err(e) => out.push(Event::Decode(e)),
                 Ok(f) if f.sender == uid => out.push(Event::OwnEcho),
                 Ok(f) => {
+                    let own = self.route.clane();
+                    let p = &self.params;
+                    let unseen = f
+                        .enter
+                        .as_ref()
+                        .filter(|_| p.sensor_checks)
+                        .filter(|e| self.cross.heard(e, own, seen));
+                    if let Some(e) = unseen {
+                        out.push(Event::Unseen(e.clane));
+                    }
                     if let Some(r) = round.as_deref_mut() {
                         same_lane |= feed(r, &f, competitors, out);
                     }

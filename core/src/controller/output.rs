@@ -5,7 +5,7 @@ use super::clock::ClockFault;
 use super::state::Phase;
 use crate::enter::RxOutcome;
 use crate::estimator::EstimatorError;
-use crate::geometry::ArmSet;
+use crate::geometry::{Arm, ArmSet};
 use crate::message::{Frame, MessageError, MAX_FRAME};
 use crate::sensor::Light;
 use serde::{Deserialize, Serialize};
@@ -101,6 +101,12 @@ pub enum Event {
     Clock(ClockFault),
     /// No position estimate yet: the car brakes.
     NoEstimate,
+    /// A V2V frame came from a lane on which the sensors show no car: the lane blocks commits
+    /// for a while ([`crate::crosscheck`]).
+    Unseen(Arm),
+    /// The sensors repeated a view of moving cars bit for bit: a commit is blocked
+    /// ([`crate::crosscheck`]).
+    SensorStuck,
 }
 
 /// What one [`super::Controller::step`] returns.

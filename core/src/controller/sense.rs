@@ -1,0 +1,28 @@
+//! The sense stage of a slot (ours, `Params::sensor_checks`; `docs/PROTOCOL.md` §12): the
+//! frozen-view check on the raw detections, and the detections with ghosts of the tracks the
+//! sensors missed ([`crate::track_memory`]), which every later stage reads instead.
+
+use super::clock::Tick;
+use super::output::{Event, SlotOutput};
+use super::Controller;
+use crate::sensor::DetectedCar;
+use crate::track_memory::Merged;
+
+impl<const N: usize> Controller<N> {
+    /// Sense: `None` keeps the raw detections (checks off, or too many to merge).
+    pub(super) fn sense(
+        &mut self,
+        raw: &[DetectedCar],
+        tick: Tick,
+        out: &mut SlotOutput,
+    ) -> Option<Merged> {
+        if !self.params.sensor_checks {
+            return None;
+        }
+        if self.cross.view(raw) {
+            out.push(Event::SensorStuck);
+        }
+        self.memory
+            .merge(raw, tick.least_elapsed(), tick.uncertain(), &self.params)
+    }
+}

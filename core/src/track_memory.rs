@@ -1,0 +1,225 @@
+//! Sensor tracks remembered across slots (ours, outside the paper's model, which assumes the
+//! sensors see every car in range every slot; `docs/PROTOCOL.md` §12). A detection that drops
+//! out for up to [`MEMORY_SLOTS`] slots is filled in by a *ghost*: an approaching car's last
+//! detection moved forward as if it had accelerated at `accel_max` since, and held at its line,
+//! inside, once it could have reached it; a car inside kept where it was last seen (see
+//! the reasons at `ghost`). Every rule that blocks on a detected car (the SD rule, the V2V guards,
+//! the mixed-traffic rules) blocks on the ghost at least as much as on the real car.
+//! Cars that have left the intersection are not remembered. In the paper's model no track
+//! drops out before it has left, so nothing changes there.
+
+use crate::params::Params;
+use crate::sensor::{DetectedCar, Zone};
+
+/// Tracks remembered at most (the nearest win).
+pub const TRACK_MEMORY: usize = 8;
+/// Slots a track is filled in after it was last seen (1 s at `T` = 100 ms).
+pub const MEMORY_SLOTS: u32 = 10;
+/// Capacity of a merged detection list: the sensor frame's detections plus ghosts.
+pub const MERGED_MAX: usize = 16;
+
+/// A detection list with ghosts filled in.
+pub type Merged = heapless::Vec<DetectedCar, MERGED_MAX>;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Remembered {
+    det: DetectedCar,
+    /// Slots since it was seen, at least (it is forgotten after [`MEMORY_SLOTS`]).
+    age: u32,
+    /// Slots since it was seen, at most (its ghost is moved this far).
+    reach: u32,
+}
+
+/// The remembered tracks of one car.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TrackMemory {
+    entries: heapless::Vec<Remembered, TRACK_MEMORY>,
+}
+
+impl TrackMemory {
+    /// No track remembered.
+    pub const fn new() -> TrackMemory {
+        TrackMemory {
+            entries: heapless::Vec::new(),
+        }
+    }
+
+    /// This slot's detections `now` with ghosts of the tracks missing from them, at least
+    /// `elapsed` and at most `elapsed + uncertain` slots after the last call (a slot gap or a
+    /// clock fault leaves the time open, `controller::clock`): a track is forgotten by the least
+    /// time, its ghost moved by the most. Remembers `now`. `None` if `now` alone does not fit
+    /// [`MERGED_MAX`] (then use `now` as it is; nothing is filled in). Ghosts that do not fit
+    /// are left out.
+    pub fn merge(
+        &mut self,
+        now: &[DetectedCar],
+        elapsed: u32,
+        uncertain: u32,
+        p: &Params,
+    ) -> Option<Merged> {
+        for e in self.entries.iter_mut() {
+            e.age = e.age.saturating_add(elapsed);
+            e.reach = e.reach.saturating_add(elapsed).saturating_add(uncertain);
+        }
+        self.entries
+            .retain(|e| e.age <= MEMORY_SLOTS && !now.iter().any(|d| d.track == e.det.track));
+        let mut out = Merged::from_slice(now).ok();
+        if let Some(out) = out.as_mut() {
+            for e in &self.entries {
+                if out.push(ghost(&e.det, e.reach, p)).is_err() {
+                    break;
+                }
+            }
+        }
+        for d in now {
+            self.remember(*d);
+        }
+        out
+    }
+
+    /// Feeds the remembered tracks into `h` ([`crate::digest`]).
+    pub fn write_digest<H: core::hash::Hasher>(&self, h: &mut H) {
+        h.write_u8(self.entries.len() as u8);
+        for e in &self.entries {
+            h.write_u16(e.det.track);
+            h.write_u8(e.det.arm.index());
+            crate::digest::write_f32(h, e.det.distance_m);
+            crate::digest::write_f32(h, e.det.speed);
+            h.write_u8(e.det.zone as u8);
+            h.write_u8(e.det.light as u8);
+            h.write_u32(e.age);
+            h.write_u32(e.reach);
+        }
+    }
+
+    fn remember(&mut self, d: DetectedCar) {
+        if d.zone == Zone::Exited || !d.is_finite() {
+            return;
+        }
+        let new = Remembered {
+            det: d,
+            age: 0,
+            reach: 0,
+        };
+        if self.entries.push(new).is_ok() {
+            return;
+        }
+        // full: the farthest remembered track makes room for a nearer one
+        let far = self
+            .entries
+            .iter_mut()
+            .max_by(|a, b| a.det.distance_m.total_cmp(&b.det.distance_m));
+        if let Some(far) = far.filter(|f| f.det.distance_m > d.distance_m) {
+            *far = new;
+        }
+    }
+}
+
+/// `d` after `age` slots: an approaching car moved forward at its speed, accelerating at
+/// `accel_max`, and held at its line, inside, once it could have reached it; a car inside kept
+/// where it was seen. Nearer, faster or inside blocks more under every approach rule; not
+/// moving a car that is inside keeps the V2V guard that waits for a member to clear its
+/// collision area ([`crate::guard::member_cleared`]) from taking a guess for "cleared".
+fn ghost(d: &DetectedCar, age: u32, p: &Params) -> DetectedCar {
+    let t = p.slot_s * age as f32;
+    let ahead = d.distance_m - (d.speed * t + 0.5 * p.accel_max * t * t);
+    let (distance_m, zone) = match d.zone {
+        Zone::Approaching if ahead > 0.0 => (ahead, Zone::Approaching),
+        Zone::Approaching => (0.0, Zone::Inside),
+        _ => (d.distance_m, Zone::Inside),
+    };
+    DetectedCar {
+        distance_m,
+        speed: d.speed + p.accel_max * t,
+        zone,
+        ..*d
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Arm;
+    use crate::sensor::Light;
+
+    fn det(track: u16, distance_m: f32) -> DetectedCar {
+        DetectedCar {
+            track,
+            arm: Arm::A2,
+            distance_m,
+            speed: 10.0,
+            zone: Zone::Approaching,
+            light: Light::Sd,
+        }
+    }
+
+    #[test]
+    fn a_missed_track_is_filled_in_closer_and_faster_then_forgotten() {
+        let p = Params::default();
+        let mut m = TrackMemory::new();
+        assert_eq!(m.merge(&[det(1, 3.0)], 1, 0, &p).unwrap().len(), 1);
+        let g = m.merge(&[], 1, 0, &p).unwrap();
+        assert_eq!(g.len(), 1);
+        // 10 m/s for a slot and more: at least 1 m nearer, faster
+        assert!(g[0].distance_m < 2.0 && g[0].speed > 10.0);
+        assert_eq!(g[0].zone, Zone::Approaching);
+        // three more missed slots: it could have reached its line, so inside, at the line
+        let g = m.merge(&[], 3, 0, &p).unwrap();
+        assert_eq!((g[0].zone, g[0].distance_m), (Zone::Inside, 0.0));
+        assert_eq!(m.merge(&[], MEMORY_SLOTS - 4, 0, &p).unwrap().len(), 1);
+        assert!(
+            m.merge(&[], 1, 0, &p).unwrap().is_empty(),
+            "forgotten after MEMORY_SLOTS"
+        );
+    }
+
+    #[test]
+    fn an_uncertain_time_moves_a_ghost_by_the_most_and_forgets_by_the_least() {
+        let p = Params::default();
+        let mut m = TrackMemory::new();
+        m.merge(&[det(1, 50.0)], 1, 0, &p);
+        // a clock jump: one slot passed for sure, up to 21
+        let g = m.merge(&[], 1, 20, &p).unwrap();
+        assert_eq!(g.len(), 1, "not forgotten: only one slot passed for sure");
+        assert!(g[0].distance_m < 50.0 - 21.0, "{}", g[0].distance_m);
+    }
+
+    #[test]
+    fn a_car_inside_is_kept_where_it_was_seen() {
+        let p = Params::default();
+        let mut m = TrackMemory::new();
+        let mut inside = det(1, -3.0);
+        inside.zone = Zone::Inside;
+        m.merge(&[inside], 1, 0, &p);
+        let g = m.merge(&[], 4, 0, &p).unwrap();
+        assert_eq!((g[0].zone, g[0].distance_m), (Zone::Inside, -3.0));
+    }
+
+    #[test]
+    fn seen_tracks_are_not_doubled_and_exited_cars_not_remembered() {
+        let p = Params::default();
+        let mut m = TrackMemory::new();
+        let mut out = det(2, -30.0);
+        out.zone = Zone::Exited;
+        m.merge(&[det(1, 20.0), out], 1, 0, &p);
+        assert_eq!(
+            m.merge(&[det(1, 19.0)], 1, 0, &p).unwrap().as_slice(),
+            &[det(1, 19.0)]
+        );
+        assert!(m.merge(&[], 1, 0, &p).unwrap().iter().all(|d| d.track == 1));
+    }
+
+    #[test]
+    fn the_nearest_tracks_are_kept_and_too_many_detections_pass_unmerged() {
+        let p = Params::default();
+        let mut m = TrackMemory::new();
+        let many: heapless::Vec<DetectedCar, 12> =
+            (0..12).map(|i| det(i, 10.0 + f32::from(i))).collect();
+        m.merge(&many, 1, 0, &p);
+        let g = m.merge(&[], 1, 0, &p).unwrap();
+        assert_eq!(g.len(), TRACK_MEMORY);
+        assert!(g.iter().all(|d| d.track < TRACK_MEMORY as u16));
+        let flood: heapless::Vec<DetectedCar, 20> = (0..20).map(|i| det(i, 50.0)).collect();
+        assert!(m.merge(&flood, 1, 0, &p).is_none());
+    }
+}

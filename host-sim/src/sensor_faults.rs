@@ -1,0 +1,261 @@
+//! Faults of a car's sensors for the other cars (outside the paper's model, which assumes the
+//! sensors see every car within the horizon): channel-like models applied to the detections
+//! after the noise. Own-state sensors and the obstacle-ahead sensor are not affected. The
+//! core's side is `ftic_core::crosscheck` (`docs/PROTOCOL.md` §12).
+//!
+//! * [`SensorFault::Miss`] — each detection is lost with probability `p` per slot.
+//! * [`SensorFault::False`] — with probability `p` per slot a phantom car appears on a random
+//!   other arm, approaching, unlit.
+//! * [`SensorFault::Stuck`] — from world slot `at` on, the sensor repeats the detections of the
+//!   slot before.
+//! * [`SensorFault::Blind`] — cars on arm `arm` (lane number 1..=4) are never seen.
+//!
+//! The draws come from the car's own seeded stream, so faults do not shift the world's.
+
+use crate::scenario::Scenario;
+use ftic_core::{Arm, DetectedCar, Light, Zone};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+/// Track ids of phantom detections start here (real tracks are car indices).
+pub const PHANTOM_TRACK: u16 = 60_000;
+
+/// The sensor fault of one car.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", tag = "kind", deny_unknown_fields)]
+pub enum SensorFault {
+    /// Sees every car within the horizon (the paper's model).
+    #[default]
+    None,
+    /// Each detection lost with probability `p` per slot.
+    Miss {
+        /// Probability per detection and slot, in `[0, 1]`.
+        p: f64,
+    },
+    /// A phantom car with probability `p` per slot.
+    False {
+        /// Probability per slot, in `[0, 1]`.
+        p: f64,
+    },
+    /// Frozen from world slot `at` on.
+    Stuck {
+        /// First frozen slot.
+        at: u32,
+    },
+    /// Never sees cars on this arm.
+    Blind {
+        /// Lane number of the arm, 1..=4.
+        arm: u8,
+    },
+}
+
+impl SensorFault {
+    /// True for perfect sensors (serde's `skip_serializing_if` form).
+    pub fn is_none(f: &SensorFault) -> bool {
+        *f == SensorFault::None
+    }
+
+    /// `Err` with the reason if a field is out of range.
+    pub fn validate(&self) -> Result<(), String> {
+        match *self {
+            SensorFault::Miss { p } | SensorFault::False { p } if !(0.0..=1.0).contains(&p) => {
+                Err(format!("probability {p} is not in [0, 1]"))
+            }
+            SensorFault::Blind { arm } if !(1..=4).contains(&arm) => {
+                Err(format!("unknown arm {arm} (lanes are 1..=4)"))
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
+/// A car's sensor fault with its seeded stream and, once stuck, the frozen detections.
+#[derive(Clone, Debug)]
+pub struct CarSensors {
+    fault: SensorFault,
+    rng: ChaCha8Rng,
+    last: Vec<DetectedCar>,
+}
+
+impl CarSensors {
+    /// The sensors of car `uid` in a scenario seeded with `seed`.
+    pub fn new(fault: SensorFault, seed: u64, uid: u32) -> CarSensors {
+        let stream = seed ^ (u64::from(uid) << 32) ^ 0x5E45_0F17;
+        CarSensors {
+            fault,
+            rng: ChaCha8Rng::seed_from_u64(stream),
+            last: Vec::new(),
+        }
+    }
+
+    /// Applies the fault to world slot `t`'s detections of a car on arm `own`.
+    pub fn apply(&mut self, t: u32, own: Arm, dets: &mut Vec<DetectedCar>) {
+        match self.fault {
+            SensorFault::None => {}
+            SensorFault::Miss { p } => dets.retain(|_| !self.rng.random_bool(p.clamp(0.0, 1.0))),
+            SensorFault::False { p } => {
+                if self.rng.random_bool(p.clamp(0.0, 1.0)) {
+                    dets.push(self.phantom(own));
+                }
+            }
+            SensorFault::Stuck { at } => {
+                if t >= at {
+                    dets.clone_from(&self.last);
+                    return;
+                }
+            }
+            SensorFault::Blind { arm } => dets.retain(|d| d.arm.index() + 1 != arm),
+        }
+        self.last.clone_from(dets);
+    }
+
+    fn phantom(&mut self, own: Arm) -> DetectedCar {
+        let others: Vec<Arm> = Arm::ALL.into_iter().filter(|a| *a != own).collect();
+        let arm = others[self.rng.random_range(0..others.len())];
+        DetectedCar {
+            track: PHANTOM_TRACK + self.rng.random_range(0..1000),
+            arm,
+            distance_m: self.rng.random_range(5.0..150.0),
+            speed: self.rng.random_range(5.0..14.0),
+            zone: Zone::Approaching,
+            light: Light::Off,
+        }
+    }
+}
+
+/// The kinds of sensor fault, for drawing only one of them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum SensorFaultKind {
+    /// [`SensorFault::Miss`].
+    Miss,
+    /// [`SensorFault::False`].
+    False,
+    /// [`SensorFault::Stuck`].
+    Stuck,
+    /// [`SensorFault::Blind`].
+    Blind,
+}
+
+/// A random sensor fault, as the sweeps draw one: missed detections (p 0.05–0.5), phantoms
+/// (p 0.05–0.3), stuck from a slot in `1..=200`, or blind to a random other arm; of `kind` only
+/// if given.
+pub fn random_fault(
+    rng: &mut impl Rng,
+    own_lane: u8,
+    kind: Option<SensorFaultKind>,
+) -> SensorFault {
+    let k = rng.random_range(0..4);
+    let k = match kind {
+        None => k,
+        Some(SensorFaultKind::Miss) => 0,
+        Some(SensorFaultKind::False) => 1,
+        Some(SensorFaultKind::Stuck) => 2,
+        Some(SensorFaultKind::Blind) => 3,
+    };
+    match k {
+        0 => SensorFault::Miss {
+            p: rng.random_range(0.05..=0.5),
+        },
+        1 => SensorFault::False {
+            p: rng.random_range(0.05..=0.3),
+        },
+        2 => SensorFault::Stuck {
+            at: rng.random_range(1..=200),
+        },
+        _ => {
+            let arm = (own_lane + rng.random_range(1..=3) - 1) % 4 + 1;
+            SensorFault::Blind { arm }
+        }
+    }
+}
+
+/// `s` with a random sensor fault ([`random_fault`], of `kind` only if given) on each connected
+/// car with probability `share`, drawn from `seed`; at least one car has one if `share > 0`.
+pub fn inject(mut s: Scenario, share: f64, kind: Option<SensorFaultKind>, seed: u64) -> Scenario {
+    let connected: Vec<usize> = (0..s.cars.len())
+        .filter(|&i| s.cars[i].driver.is_connected())
+        .collect();
+    if share <= 0.0 || connected.is_empty() {
+        return s;
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5E45_FA17);
+    let forced = connected[rng.random_range(0..connected.len())];
+    for &i in &connected {
+        if i == forced || rng.random_bool(share.min(1.0)) {
+            s.cars[i].sensor_fault = random_fault(&mut rng, s.cars[i].clane, kind);
+        }
+    }
+    s.name = format!("{}-sensors", s.name);
+    s.description = format!(
+        "{}, {:.0} % of connected cars with a sensor fault",
+        s.description,
+        100.0 * share
+    );
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn det(track: u16, arm: Arm) -> DetectedCar {
+        DetectedCar {
+            track,
+            arm,
+            distance_m: 50.0,
+            speed: 10.0,
+            zone: Zone::Approaching,
+            light: Light::Sd,
+        }
+    }
+
+    #[test]
+    fn each_fault_changes_the_detections_as_described() {
+        let all = vec![det(1, Arm::A2), det(2, Arm::A3)];
+        let run = |f: SensorFault, slots: u32| {
+            let mut s = CarSensors::new(f, 1, 1);
+            (1..=slots)
+                .map(|t| {
+                    let mut d = all.clone();
+                    if t >= 3 {
+                        d[0].distance_m -= t as f32;
+                    }
+                    s.apply(t, Arm::A1, &mut d);
+                    d
+                })
+                .collect::<Vec<_>>()
+        };
+        assert!(run(SensorFault::None, 4).iter().all(|d| d.len() == 2));
+        assert!(run(SensorFault::Miss { p: 1.0 }, 4)
+            .iter()
+            .all(|d| d.is_empty()));
+        let phantoms = run(SensorFault::False { p: 1.0 }, 4);
+        assert!(phantoms
+            .iter()
+            .all(|d| d.len() == 3 && d[2].track >= PHANTOM_TRACK));
+        assert!(phantoms.iter().all(|d| d[2].arm != Arm::A1));
+        let stuck = run(SensorFault::Stuck { at: 3 }, 5);
+        assert_eq!(stuck[2], stuck[1]);
+        assert_eq!(stuck[4], stuck[1]);
+        let blind = run(SensorFault::Blind { arm: 2 }, 2);
+        assert!(blind.iter().all(|d| d.len() == 1 && d[0].arm == Arm::A3));
+    }
+
+    #[test]
+    fn out_of_range_faults_are_rejected() {
+        assert!(SensorFault::Miss { p: -0.1 }.validate().is_err());
+        assert!(SensorFault::Blind { arm: 5 }.validate().is_err());
+        assert!(SensorFault::Stuck { at: 9 }.validate().is_ok());
+    }
+
+    #[test]
+    fn random_blind_arms_are_other_arms() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        for _ in 0..200 {
+            if let SensorFault::Blind { arm } = random_fault(&mut rng, 2, None) {
+                assert!(arm != 2 && (1..=4).contains(&arm));
+            }
+        }
+    }
+}

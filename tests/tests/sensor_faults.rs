@@ -1,0 +1,102 @@
+//! Sensor faults (issue 12, part 3; `docs/PROTOCOL.md` §12): missed, phantom, stuck and blind
+//! detections of other cars, through the full simulator, with and without the sensor checks.
+
+use ftic_host_sim::progress::Silent;
+use ftic_host_sim::radio::ChannelConfig;
+use ftic_host_sim::sensor_faults::{SensorFault, SensorFaultKind};
+use ftic_host_sim::sweep::{self, Faults, Kind};
+use ftic_host_sim::{run, RunReport, Scenario};
+
+/// The Fig. 6 crossing (car 1 on arm 1 at 140 m, car 2 on arm 2 at 145 m, perfect channel);
+/// car 2 has `fault`.
+fn crossing(fault: SensorFault, checks: bool, seed: u64) -> Scenario {
+    let mut s = Scenario::two_cars("sensors", Vec::new(), 10);
+    s.channel = ChannelConfig::Perfect;
+    s.cars[1].distance_m = 145.0;
+    s.cars[1].sensor_fault = fault;
+    s.params.sensor_checks = Some(checks);
+    s.seed = seed;
+    s
+}
+
+fn report(s: &Scenario) -> RunReport {
+    run(s, false).expect("valid scenario").0
+}
+
+/// Collisions and liveness violations over seeds 1..=20.
+fn totals(fault: SensorFault, checks: bool) -> (usize, usize) {
+    (1..=20).fold((0, 0), |(c, l), seed| {
+        let r = report(&crossing(fault, checks, seed));
+        (c + r.collisions, l + r.liveness_violations)
+    })
+}
+
+/// The issue's case: a car that does not see the car on the arm before it. Without the checks
+/// it collides; with them the V2V frame of the hidden car gives it away and the blind car stops
+/// before its line and stays there (a safe stop: no collision, but no progress).
+#[test]
+fn a_blind_sensor_heard_by_v2v_ends_in_a_safe_stop() {
+    let blind = SensorFault::Blind { arm: 1 };
+    let (collisions, _) = totals(blind, false);
+    assert!(collisions >= 10, "{collisions} of 20 without the checks");
+    let (collisions, stopped) = totals(blind, true);
+    assert_eq!(collisions, 0);
+    assert_eq!(stopped, 20, "the blind car waits at its line");
+    let s = crossing(blind, true, 1);
+    let (_, trace) = run(&s, true).unwrap();
+    assert!(trace
+        .iter()
+        .any(|r| r.uid == 2 && format!("{:?}", r.events).contains("Unseen")));
+}
+
+/// Half the detections lost: without the track memory the SD rule commits into a car it
+/// missed in that slot (20 of 20 seeds collide); with it, none.
+#[test]
+fn missed_detections_are_filled_in() {
+    let miss = SensorFault::Miss { p: 0.5 };
+    let (without, _) = totals(miss, false);
+    assert!(without >= 10, "{without} of 20 collide without the checks");
+    let (collisions, liveness) = totals(miss, true);
+    assert_eq!((collisions, liveness), (0, 0));
+    let faults = Faults {
+        sensors: 0.5,
+        sensor_kind: Some(SensorFaultKind::Miss),
+        ..Faults::NONE
+    };
+    let rows = sweep::sweep(Kind::Rounds, faults, 1, 300, None, &Silent);
+    let s = sweep::summarize(&rows);
+    assert!(s.is_safe(), "{s}");
+    assert!(s.sensor_faults >= 300);
+}
+
+#[test]
+fn phantom_detections_only_delay() {
+    let (collisions, liveness) = totals(SensorFault::False { p: 0.3 }, true);
+    assert_eq!((collisions, liveness), (0, 0));
+}
+
+/// A sensor frozen while the other car moves: the frozen view is caught in the next slot and
+/// blocks every commit; the car stops before its line.
+#[test]
+fn a_stuck_sensor_of_moving_cars_blocks_commits() {
+    for at in [40, 80, 110] {
+        let s = crossing(SensorFault::Stuck { at }, true, 1);
+        let (r, trace) = run(&s, true).unwrap();
+        assert_eq!(r.collisions, 0, "stuck at {at}");
+        let stuck = trace
+            .iter()
+            .filter(|t| t.uid == 2 && format!("{:?}", t.events).contains("SensorStuck"));
+        assert!(stuck.count() > 0, "stuck at {at}");
+    }
+}
+
+#[test]
+fn sensor_faults_are_scenario_fields() {
+    let s = crossing(SensorFault::Miss { p: 0.2 }, false, 1);
+    let text = s.to_toml().unwrap();
+    assert!(text.contains("kind = \"miss\"") && text.contains("sensor_checks = false"));
+    assert_eq!(Scenario::from_toml(&text).unwrap(), s);
+    let mut bad = s.clone();
+    bad.cars[1].sensor_fault = SensorFault::Blind { arm: 7 };
+    assert!(bad.validate().is_err());
+}
