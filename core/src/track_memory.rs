@@ -2,19 +2,19 @@
 //! sensors see every car in range every slot; `docs/PROTOCOL.md` §12). A detection that drops
 //! out for up to [`MEMORY_SLOTS`] slots is filled in by a *ghost*: an approaching car's last
 //! detection moved forward as if it had accelerated at `accel_max` since, and held at its line,
-//! inside, once it could have reached it; a car inside kept where it was last seen (see
-//! the reasons at `ghost`). Every rule that blocks on a detected car (the SD rule, the V2V guards,
+//! inside, once it could have reached it; a car inside kept where it was last seen; a car last
+//! seen deciding by SD shows the `Crossing` light (see the reasons at `ghost`). Every rule that blocks on a detected car (the SD rule, the V2V guards,
 //! the mixed-traffic rules) blocks on the ghost at least as much as on the real car.
 //! Cars that have left the intersection are not remembered. In the paper's model no track
 //! drops out before it has left, so nothing changes there.
 
 use crate::params::Params;
-use crate::sensor::{DetectedCar, Zone};
+use crate::sensor::{DetectedCar, Light, Zone};
 
 /// Tracks remembered at most (the nearest win).
 pub const TRACK_MEMORY: usize = 8;
-/// Slots a track is filled in after it was last seen (1 s at `T` = 100 ms).
-pub const MEMORY_SLOTS: u32 = 10;
+/// Slots a track is filled in after it was last seen (2 s at `T` = 100 ms).
+pub const MEMORY_SLOTS: u32 = 20;
 /// Capacity of a merged detection list: the sensor frame's detections plus ghosts.
 pub const MERGED_MAX: usize = 16;
 
@@ -117,9 +117,15 @@ impl TrackMemory {
 
 /// `d` after `age` slots: an approaching car moved forward at its speed, accelerating at
 /// `accel_max`, and held at its line, inside, once it could have reached it; a car inside kept
-/// where it was seen. Nearer, faster or inside blocks more under every approach rule; not
-/// moving a car that is inside keeps the V2V guard that waits for a member to clear its
-/// collision area ([`crate::guard::member_cleared`]) from taking a guess for "cleared".
+/// where it was seen. A car last seen deciding by SD ([`Light::Sd`]) is taken as committed
+/// ([`Light::Crossing`]): it may have committed since, and the V2V guard that waits for a
+/// member ahead to clear its collision area ([`crate::guard::member_cleared`]) ignores a
+/// member showing `Sd` (it fell back) but not one showing `Crossing`. Every other light is kept:
+/// an unlit car stays unconnected (the arrival-gap rule applies to it; a committed light would
+/// hide the real competitor behind it from [`crate::sd::competitors`]), a lit V2V car is waited
+/// for by `member_cleared` whatever it did. Nearer, faster, inside or committed blocks more
+/// under every approach rule; not moving a car that is inside keeps `member_cleared` from
+/// taking a guess for "cleared".
 fn ghost(d: &DetectedCar, age: u32, p: &Params) -> DetectedCar {
     let t = p.slot_s * age as f32;
     let ahead = d.distance_m - (d.speed * t + 0.5 * p.accel_max * t * t);
@@ -132,6 +138,10 @@ fn ghost(d: &DetectedCar, age: u32, p: &Params) -> DetectedCar {
         distance_m,
         speed: d.speed + p.accel_max * t,
         zone,
+        light: match d.light {
+            Light::Sd => Light::Crossing,
+            l => l,
+        },
         ..*d
     }
 }
@@ -140,7 +150,6 @@ fn ghost(d: &DetectedCar, age: u32, p: &Params) -> DetectedCar {
 mod tests {
     use super::*;
     use crate::geometry::Arm;
-    use crate::sensor::Light;
 
     fn det(track: u16, distance_m: f32) -> DetectedCar {
         DetectedCar {
@@ -162,7 +171,15 @@ mod tests {
         assert_eq!(g.len(), 1);
         // 10 m/s for a slot and more: at least 1 m nearer, faster
         assert!(g[0].distance_m < 2.0 && g[0].speed > 10.0);
-        assert_eq!(g[0].zone, Zone::Approaching);
+        assert_eq!(
+            (g[0].zone, g[0].light),
+            (Zone::Approaching, Light::Crossing)
+        );
+        let mut humans = TrackMemory::new();
+        let mut human = det(2, 30.0);
+        human.light = Light::Off;
+        humans.merge(&[human], 1, 0, &p);
+        assert_eq!(humans.merge(&[], 1, 0, &p).unwrap()[0].light, Light::Off);
         // three more missed slots: it could have reached its line, so inside, at the line
         let g = m.merge(&[], 3, 0, &p).unwrap();
         assert_eq!((g[0].zone, g[0].distance_m), (Zone::Inside, 0.0));

@@ -69,9 +69,14 @@ fn missed_detections_are_filled_in() {
     assert!(s.sensor_faults >= 300);
 }
 
+/// Phantoms never cause a collision; with the track memory a phantom seen once is waited for
+/// up to 2 s, so a sensor that sees one in every third slot stops traffic for a long time (4 of
+/// the 40 cars were not across within the Fig. 6 scenario's 60 s), one in every tenth does not.
 #[test]
 fn phantom_detections_only_delay() {
-    let (collisions, liveness) = totals(SensorFault::False { p: 0.3 }, true);
+    let (collisions, _) = totals(SensorFault::False { p: 0.3 }, true);
+    assert_eq!(collisions, 0);
+    let (collisions, liveness) = totals(SensorFault::False { p: 0.1 }, true);
     assert_eq!((collisions, liveness), (0, 0));
 }
 
@@ -99,4 +104,35 @@ fn sensor_faults_are_scenario_fields() {
     let mut bad = s.clone();
     bad.cars[1].sensor_fault = SensorFault::Blind { arm: 7 };
     assert!(bad.validate().is_err());
+}
+
+/// Seeds of `sweep --unconnected 0.25 --clock-faults 0.25 --sensor-faults 0.25` that collided
+/// while the rules were being written: 1133 (a human at its line missed for 11 slots, when the
+/// memory held 10), 35611 (a member that fell back to SD on a clock fault and committed while
+/// missed; its ghost showed the stale `Sd` light), 17599 (phantom ghosts lit `Crossing` hid a
+/// real competitor).
+#[test]
+fn sweep_regressions_with_every_fault_class() {
+    let faults = |kind| Faults {
+        clock: 0.25,
+        sensors: 0.25,
+        sensor_kind: Some(kind),
+    };
+    let mixed = Kind::MixedRounds(0.25);
+    let miss_only = Faults {
+        clock: 0.0,
+        ..faults(SensorFaultKind::Miss)
+    };
+    for (faults, seed) in [
+        (miss_only, 1133),
+        (faults(SensorFaultKind::Miss), 35611),
+        (faults(SensorFaultKind::False), 17599),
+    ] {
+        let s = sweep::scenario_with(mixed, faults, seed);
+        let r = report(&s);
+        assert!(
+            r.is_safe() && r.liveness_violations == 0,
+            "seed {seed}: {r}"
+        );
+    }
 }
