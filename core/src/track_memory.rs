@@ -12,11 +12,11 @@ use crate::params::Params;
 use crate::sensor::{DetectedCar, Light, Zone};
 
 /// Tracks remembered at most (the nearest win).
-pub const TRACK_MEMORY: usize = 8;
+pub const TRACK_MEMORY: usize = 16;
 /// Slots a track is filled in after it was last seen (2 s at `T` = 100 ms).
 pub const MEMORY_SLOTS: u32 = 20;
 /// Capacity of a merged detection list: the sensor frame's detections plus ghosts.
-pub const MERGED_MAX: usize = 16;
+pub const MERGED_MAX: usize = 48;
 
 /// A detection list with ghosts filled in.
 pub type Merged = heapless::Vec<DetectedCar, MERGED_MAX>;
@@ -47,34 +47,36 @@ impl TrackMemory {
     /// This slot's detections `now` with ghosts of the tracks missing from them, at least
     /// `elapsed` and at most `elapsed + uncertain` slots after the last call (a slot gap or a
     /// clock fault leaves the time open, `controller::clock`): a track is forgotten by the least
-    /// time, its ghost moved by the most. Remembers `now`. `None` if `now` alone does not fit
-    /// [`MERGED_MAX`] (then use `now` as it is; nothing is filled in). Ghosts that do not fit
-    /// are left out.
+    /// time, its ghost moved by the most. Remembers `now`. If `now` and the ghosts do not fit
+    /// [`MERGED_MAX`], the ghosts are kept and `now` is taken nearest first on every arm
+    /// (`fill_by_arm`); the second value is the number of detections left out.
     pub fn merge(
         &mut self,
         now: &[DetectedCar],
         elapsed: u32,
         uncertain: u32,
         p: &Params,
-    ) -> Option<Merged> {
+    ) -> (Merged, usize) {
         for e in self.entries.iter_mut() {
             e.age = e.age.saturating_add(elapsed);
             e.reach = e.reach.saturating_add(elapsed).saturating_add(uncertain);
         }
         self.entries
             .retain(|e| e.age <= MEMORY_SLOTS && !now.iter().any(|d| d.track == e.det.track));
-        let mut out = Merged::from_slice(now).ok();
-        if let Some(out) = out.as_mut() {
-            for e in &self.entries {
-                if out.push(ghost(&e.det, e.reach, p)).is_err() {
-                    break;
-                }
-            }
-        }
+        let ghosts = self.entries.iter().map(|e| ghost(&e.det, e.reach, p));
+        let mut out = Merged::new();
+        let left_out = if now.len() + self.entries.len() <= MERGED_MAX {
+            // the usual case, in the order the sensors gave
+            out.extend(now.iter().copied().chain(ghosts));
+            0
+        } else {
+            out.extend(ghosts);
+            fill_by_arm(now, &mut out)
+        };
         for d in now {
             self.remember(*d);
         }
-        out
+        (out, left_out)
     }
 
     /// Feeds the remembered tracks into `h` ([`crate::digest`]).
@@ -113,6 +115,31 @@ impl TrackMemory {
             *far = new;
         }
     }
+}
+
+/// Adds `now` to `out` while it has room: first every arm's nearest detection, then every
+/// arm's second nearest, and so on, so that the cars that reach the intersection first on each
+/// arm are never the ones left out (a car farther back on its lane cannot pass the ones ahead).
+/// Returns the number left out.
+fn fill_by_arm(now: &[DetectedCar], out: &mut Merged) -> usize {
+    let rank = |d: &DetectedCar| {
+        now.iter()
+            .filter(|o| o.arm == d.arm && o.distance_m < d.distance_m)
+            .count()
+    };
+    let mut left = now.len();
+    for r in 0..now.len() {
+        for d in now.iter().filter(|d| rank(d) == r) {
+            if out.push(*d).is_err() {
+                return left;
+            }
+            left -= 1;
+        }
+        if left == 0 {
+            break;
+        }
+    }
+    left
 }
 
 /// `d` after `age` slots: an approaching car moved forward at its speed, accelerating at
@@ -166,8 +193,8 @@ mod tests {
     fn a_missed_track_is_filled_in_closer_and_faster_then_forgotten() {
         let p = Params::default();
         let mut m = TrackMemory::new();
-        assert_eq!(m.merge(&[det(1, 3.0)], 1, 0, &p).unwrap().len(), 1);
-        let g = m.merge(&[], 1, 0, &p).unwrap();
+        assert_eq!(m.merge(&[det(1, 3.0)], 1, 0, &p).0.len(), 1);
+        let g = m.merge(&[], 1, 0, &p).0;
         assert_eq!(g.len(), 1);
         // 10 m/s for a slot and more: at least 1 m nearer, faster
         assert!(g[0].distance_m < 2.0 && g[0].speed > 10.0);
@@ -179,13 +206,13 @@ mod tests {
         let mut human = det(2, 30.0);
         human.light = Light::Off;
         humans.merge(&[human], 1, 0, &p);
-        assert_eq!(humans.merge(&[], 1, 0, &p).unwrap()[0].light, Light::Off);
+        assert_eq!(humans.merge(&[], 1, 0, &p).0[0].light, Light::Off);
         // three more missed slots: it could have reached its line, so inside, at the line
-        let g = m.merge(&[], 3, 0, &p).unwrap();
+        let g = m.merge(&[], 3, 0, &p).0;
         assert_eq!((g[0].zone, g[0].distance_m), (Zone::Inside, 0.0));
-        assert_eq!(m.merge(&[], MEMORY_SLOTS - 4, 0, &p).unwrap().len(), 1);
+        assert_eq!(m.merge(&[], MEMORY_SLOTS - 4, 0, &p).0.len(), 1);
         assert!(
-            m.merge(&[], 1, 0, &p).unwrap().is_empty(),
+            m.merge(&[], 1, 0, &p).0.is_empty(),
             "forgotten after MEMORY_SLOTS"
         );
     }
@@ -196,7 +223,7 @@ mod tests {
         let mut m = TrackMemory::new();
         m.merge(&[det(1, 50.0)], 1, 0, &p);
         // a clock jump: one slot passed for sure, up to 21
-        let g = m.merge(&[], 1, 20, &p).unwrap();
+        let g = m.merge(&[], 1, 20, &p).0;
         assert_eq!(g.len(), 1, "not forgotten: only one slot passed for sure");
         assert!(g[0].distance_m < 50.0 - 21.0, "{}", g[0].distance_m);
     }
@@ -208,7 +235,7 @@ mod tests {
         let mut inside = det(1, -3.0);
         inside.zone = Zone::Inside;
         m.merge(&[inside], 1, 0, &p);
-        let g = m.merge(&[], 4, 0, &p).unwrap();
+        let g = m.merge(&[], 4, 0, &p).0;
         assert_eq!((g[0].zone, g[0].distance_m), (Zone::Inside, -3.0));
     }
 
@@ -220,23 +247,42 @@ mod tests {
         out.zone = Zone::Exited;
         m.merge(&[det(1, 20.0), out], 1, 0, &p);
         assert_eq!(
-            m.merge(&[det(1, 19.0)], 1, 0, &p).unwrap().as_slice(),
+            m.merge(&[det(1, 19.0)], 1, 0, &p).0.as_slice(),
             &[det(1, 19.0)]
         );
-        assert!(m.merge(&[], 1, 0, &p).unwrap().iter().all(|d| d.track == 1));
+        assert!(m.merge(&[], 1, 0, &p).0.iter().all(|d| d.track == 1));
     }
 
     #[test]
-    fn the_nearest_tracks_are_kept_and_too_many_detections_pass_unmerged() {
+    fn the_nearest_tracks_are_kept_and_a_flood_keeps_every_arms_nearest_cars() {
         let p = Params::default();
         let mut m = TrackMemory::new();
-        let many: heapless::Vec<DetectedCar, 12> =
-            (0..12).map(|i| det(i, 10.0 + f32::from(i))).collect();
+        let many: heapless::Vec<DetectedCar, 20> =
+            (0..20).map(|i| det(i, 10.0 + f32::from(i))).collect();
         m.merge(&many, 1, 0, &p);
-        let g = m.merge(&[], 1, 0, &p).unwrap();
+        let g = m.merge(&[], 1, 0, &p).0;
         assert_eq!(g.len(), TRACK_MEMORY);
         assert!(g.iter().all(|d| d.track < TRACK_MEMORY as u16));
-        let flood: heapless::Vec<DetectedCar, 20> = (0..20).map(|i| det(i, 50.0)).collect();
-        assert!(m.merge(&flood, 1, 0, &p).is_none());
+        // more detections than fit: every arm's nearest ones stay, ghosts stay
+        let mut flood: heapless::Vec<DetectedCar, 60> =
+            (0..58).map(|i| det(100 + i, 50.0 + f32::from(i))).collect();
+        let mut lone = det(300, 120.0);
+        lone.arm = Arm::A3;
+        flood.push(lone).unwrap();
+        let (merged, left) = m.merge(&flood, 1, 0, &p);
+        assert_eq!(merged.len(), MERGED_MAX);
+        assert_eq!(left, flood.len() + TRACK_MEMORY - MERGED_MAX);
+        assert!(
+            merged.iter().any(|d| d.track == 300),
+            "the only car on A3 is kept"
+        );
+        assert!(
+            merged.iter().any(|d| d.track == 100),
+            "the nearest on A2 is kept"
+        );
+        assert!(
+            merged.iter().filter(|d| d.track < 100).count() == TRACK_MEMORY,
+            "ghosts kept"
+        );
     }
 }

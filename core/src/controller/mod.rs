@@ -362,13 +362,13 @@ mod tests {
     use crate::geometry::{Arm, Turn};
     use crate::sensor::SensorFrame;
 
-    /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 528 + 16·N bytes on a 64-bit
-    /// host (512 + 16·N measured, of which 200 B are the track memory and 24 B the sensor
-    /// cross-checks); a 1 KiB budget holds for N ≤ 32.
+    /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 720 + 16·N bytes on a 64-bit
+    /// host (704 + 16·N measured, of which 392 B are the track memory and 24 B the sensor
+    /// cross-checks); a 1 KiB budget holds for N ≤ 20.
     #[test]
     fn size_of_controller_within_budget() {
         fn budget(n: usize) -> usize {
-            528 + 16 * n
+            720 + 16 * n
         }
         assert!(core::mem::size_of::<Controller<2>>() <= budget(2));
         assert!(core::mem::size_of::<Controller<4>>() <= budget(4));

@@ -107,6 +107,9 @@ pub enum Event {
     /// The sensors repeated a view of moving cars bit for bit: a commit is blocked
     /// ([`crate::crosscheck`]).
     SensorStuck,
+    /// More detections than the merged list holds ([`crate::track_memory::MERGED_MAX`]): this
+    /// many of the farthest on their arms were left out.
+    DetectionsLeftOut(u16),
 }
 
 /// What one [`super::Controller::step`] returns.

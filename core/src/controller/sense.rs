@@ -9,7 +9,7 @@ use crate::sensor::DetectedCar;
 use crate::track_memory::Merged;
 
 impl<const N: usize> Controller<N> {
-    /// Sense: `None` keeps the raw detections (checks off, or too many to merge).
+    /// Sense: `None` keeps the raw detections (checks off).
     pub(super) fn sense(
         &mut self,
         raw: &[DetectedCar],
@@ -22,7 +22,14 @@ impl<const N: usize> Controller<N> {
         if self.cross.view(raw) {
             out.push(Event::SensorStuck);
         }
-        self.memory
-            .merge(raw, tick.least_elapsed(), tick.uncertain(), &self.params)
+        let (merged, left_out) =
+            self.memory
+                .merge(raw, tick.least_elapsed(), tick.uncertain(), &self.params);
+        if left_out > 0 {
+            out.push(Event::DetectionsLeftOut(
+                u16::try_from(left_out).unwrap_or(u16::MAX),
+            ));
+        }
+        Some(merged)
     }
 }
