@@ -15,6 +15,7 @@
 //!   do not shift the world's random stream.
 
 use crate::scenario::Scenario;
+use crate::traffic::draw_for_connected;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -65,18 +66,6 @@ impl ClockFault {
         *f == ClockFault::None
     }
 
-    /// A short name for reports.
-    pub fn name(&self) -> &'static str {
-        match self {
-            ClockFault::None => "none",
-            ClockFault::Offset { .. } => "offset",
-            ClockFault::StepBack { .. } => "step-back",
-            ClockFault::Jump { .. } => "jump",
-            ClockFault::Spike { .. } => "spike",
-            ClockFault::Late { .. } => "late",
-        }
-    }
-
     /// `Err` with the reason if a field is out of range.
     pub fn validate(&self) -> Result<(), String> {
         match *self {
@@ -115,11 +104,6 @@ impl CarClock {
             fault,
             rng: ChaCha8Rng::seed_from_u64(stream),
         }
-    }
-
-    /// The fault.
-    pub fn fault(&self) -> ClockFault {
-        self.fault
     }
 
     /// The slot index the car's controller is stepped with in world slot `t`, or `None` if its
@@ -176,25 +160,11 @@ pub fn random_fault(rng: &mut impl Rng) -> ClockFault {
 /// `s` with a random clock fault ([`random_fault`]) on each connected car with probability
 /// `share`, drawn from `seed`; at least one car has one if `share > 0`.
 pub fn inject(mut s: Scenario, share: f64, seed: u64) -> Scenario {
-    let connected: Vec<usize> = (0..s.cars.len())
-        .filter(|&i| s.cars[i].driver.is_connected())
-        .collect();
-    if share <= 0.0 || connected.is_empty() {
-        return s;
-    }
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xC10C_FA17);
-    let forced = connected[rng.random_range(0..connected.len())];
-    for &i in &connected {
-        if i == forced || rng.random_bool(share.min(1.0)) {
-            s.cars[i].clock = random_fault(&mut rng);
-        }
-    }
-    s.name = format!("{}-clock", s.name);
-    s.description = format!(
-        "{}, {:.0} % of connected cars with a clock fault",
-        s.description,
-        100.0 * share
-    );
+    let mark = ("clock", "a clock fault");
+    draw_for_connected(&mut s, share, &mut rng, mark, |c, rng| {
+        c.clock = random_fault(rng)
+    });
     s
 }
 

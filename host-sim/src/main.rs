@@ -37,20 +37,49 @@ struct SourceArgs {
     /// Override the scenario's seed.
     #[arg(long)]
     seed: Option<u64>,
-    /// With --random or --traffic: the share of cars without V2V, as `sweep --unconnected`.
+    /// With --random or --traffic: the mix of `ftic-sim sweep`.
+    #[command(flatten)]
+    mix: MixArgs,
+}
+
+/// What `sweep` draws beyond the paper's model (and `run`/`export` with --random or --traffic).
+#[derive(Args)]
+struct MixArgs {
+    /// Share of cars without V2V (human drivers), 0..=1; a round then has at least one.
     #[arg(long, default_value_t = 0.0)]
     unconnected: f64,
-    /// With --random or --traffic: the share of connected cars with a clock fault, as
-    /// `sweep --clock-faults`.
+    /// Share of connected cars with a random clock fault (offset, step back, jump, spike,
+    /// late ticks), 0..=1; a run then has at least one.
     #[arg(long, default_value_t = 0.0)]
     clock_faults: f64,
-    /// With --random or --traffic: the share of connected cars with a sensor fault, as
-    /// `sweep --sensor-faults`.
+    /// Share of connected cars with a random sensor fault (missed or phantom detections, a
+    /// stuck sensor, blind to one arm), 0..=1; a run then has at least one.
     #[arg(long, default_value_t = 0.0)]
     sensor_faults: f64,
     /// With --sensor-faults: only this kind.
     #[arg(long, value_enum)]
     sensor_fault_kind: Option<SensorFaultKind>,
+    /// Switch the sensor checks off (`[params] sensor_checks = false`) in every scenario, to
+    /// measure what they buy.
+    #[arg(long)]
+    no_sensor_checks: bool,
+}
+
+impl MixArgs {
+    /// The share without V2V and the faults, validated.
+    fn parse(&self) -> Result<(f64, sweep::Faults), SimError> {
+        if !(0.0..=1.0).contains(&self.unconnected) {
+            return Err(SimError::Usage("--unconnected must be in 0..=1".into()));
+        }
+        let faults = sweep::Faults {
+            clock: self.clock_faults,
+            sensors: self.sensor_faults,
+            sensor_kind: self.sensor_fault_kind,
+            no_sensor_checks: self.no_sensor_checks,
+        };
+        faults.validate()?;
+        Ok((self.unconnected, faults))
+    }
 }
 
 #[derive(Subcommand)]
@@ -90,20 +119,8 @@ enum Cmd {
         /// Generate Poisson traffic with this rate (cars/s per lane) instead of single rounds.
         #[arg(long)]
         traffic: Option<f64>,
-        /// Share of cars without V2V (human drivers), 0..=1; a round then has at least one.
-        #[arg(long, default_value_t = 0.0)]
-        unconnected: f64,
-        /// Share of connected cars with a random clock fault (offset, step back, jump, spike,
-        /// late ticks), 0..=1; a run then has at least one.
-        #[arg(long, default_value_t = 0.0)]
-        clock_faults: f64,
-        /// Share of connected cars with a random sensor fault (missed or phantom detections, a
-        /// stuck sensor, blind to one arm), 0..=1; a run then has at least one.
-        #[arg(long, default_value_t = 0.0)]
-        sensor_faults: f64,
-        /// With --sensor-faults: only this kind.
-        #[arg(long, value_enum)]
-        sensor_fault_kind: Option<SensorFaultKind>,
+        #[command(flatten)]
+        mix: MixArgs,
         /// Run only shard K of N (1-based), e.g. for a Slurm array job: --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT.
         #[arg(long)]
         shard: Option<ftic_host_sim::sweep::Shard>,
@@ -197,13 +214,8 @@ impl SourceArgs {
                 ))
             }
         };
-        let faults = sweep::Faults {
-            clock: self.clock_faults,
-            sensors: self.sensor_faults,
-            sensor_kind: self.sensor_fault_kind,
-        };
-        faults.validate()?;
-        src.load(self.seed, self.unconnected, faults)
+        let (unconnected, faults) = self.mix.parse()?;
+        src.load(self.seed, unconnected, faults)
     }
 }
 
@@ -288,23 +300,12 @@ fn real_main() -> Result<ExitCode, SimError> {
             runs,
             first_seed,
             traffic,
-            unconnected,
-            clock_faults,
-            sensor_faults,
-            sensor_fault_kind,
+            mix,
             shard,
             out,
             quiet,
         } => {
-            let faults = sweep::Faults {
-                clock: clock_faults,
-                sensors: sensor_faults,
-                sensor_kind: sensor_fault_kind,
-            };
-            faults.validate()?;
-            if !(0.0..=1.0).contains(&unconnected) {
-                return Err(SimError::Usage("--unconnected must be in 0..=1".into()));
-            }
+            let (unconnected, faults) = mix.parse()?;
             let kind = match (traffic, unconnected > 0.0) {
                 (None, false) => sweep::Kind::Rounds,
                 (None, true) => sweep::Kind::MixedRounds(unconnected),

@@ -13,6 +13,7 @@
 //! The draws come from the car's own seeded stream, so faults do not shift the world's.
 
 use crate::scenario::Scenario;
+use crate::traffic::draw_for_connected;
 use ftic_core::{Arm, DetectedCar, Light, Zone};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -173,25 +174,11 @@ pub fn random_fault(
 /// `s` with a random sensor fault ([`random_fault`], of `kind` only if given) on each connected
 /// car with probability `share`, drawn from `seed`; at least one car has one if `share > 0`.
 pub fn inject(mut s: Scenario, share: f64, kind: Option<SensorFaultKind>, seed: u64) -> Scenario {
-    let connected: Vec<usize> = (0..s.cars.len())
-        .filter(|&i| s.cars[i].driver.is_connected())
-        .collect();
-    if share <= 0.0 || connected.is_empty() {
-        return s;
-    }
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5E45_FA17);
-    let forced = connected[rng.random_range(0..connected.len())];
-    for &i in &connected {
-        if i == forced || rng.random_bool(share.min(1.0)) {
-            s.cars[i].sensor_fault = random_fault(&mut rng, s.cars[i].clane, kind);
-        }
-    }
-    s.name = format!("{}-sensors", s.name);
-    s.description = format!(
-        "{}, {:.0} % of connected cars with a sensor fault",
-        s.description,
-        100.0 * share
-    );
+    let mark = ("sensors", "a sensor fault");
+    draw_for_connected(&mut s, share, &mut rng, mark, |c, rng| {
+        c.sensor_fault = random_fault(rng, c.clane, kind)
+    });
     s
 }
 

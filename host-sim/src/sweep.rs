@@ -45,6 +45,8 @@ pub struct Faults {
     pub sensors: f64,
     /// Only sensor faults of this kind.
     pub sensor_kind: Option<SensorFaultKind>,
+    /// Switch the sensor checks off (`Params::sensor_checks`) to measure what they buy.
+    pub no_sensor_checks: bool,
 }
 
 impl Faults {
@@ -53,12 +55,17 @@ impl Faults {
         clock: 0.0,
         sensors: 0.0,
         sensor_kind: None,
+        no_sensor_checks: false,
     };
 
     /// `s` with these faults, drawn from `seed`.
     pub fn apply(&self, s: Scenario, seed: u64) -> Scenario {
         let s = crate::clock::inject(s, self.clock, seed);
-        crate::sensor_faults::inject(s, self.sensors, self.sensor_kind, seed)
+        let mut s = crate::sensor_faults::inject(s, self.sensors, self.sensor_kind, seed);
+        if self.no_sensor_checks {
+            s.params.sensor_checks = Some(false);
+        }
+        s
     }
 
     /// `Err` if a share is outside `0..=1`.

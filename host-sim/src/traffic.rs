@@ -138,6 +138,38 @@ pub fn with_unconnected(mut s: Scenario, share: f64, constant: bool, seed: u64) 
     s
 }
 
+/// Calls `draw` on every connected car of `s` with probability `share`, and on one of them
+/// chosen at random in any case, drawing from `rng` car by car; then marks the scenario's name
+/// (`-{tag}`) and description (`{share} % of connected cars with {what}`). Does nothing if
+/// `share <= 0` or no car is connected. The fault injectors of the sweeps use it
+/// ([`crate::clock::inject`], [`crate::sensor_faults::inject`]).
+pub fn draw_for_connected(
+    s: &mut Scenario,
+    share: f64,
+    rng: &mut ChaCha8Rng,
+    (tag, what): (&str, &str),
+    mut draw: impl FnMut(&mut CarConfig, &mut ChaCha8Rng),
+) {
+    let connected: Vec<usize> = (0..s.cars.len())
+        .filter(|&i| s.cars[i].driver.is_connected())
+        .collect();
+    if share <= 0.0 || connected.is_empty() {
+        return;
+    }
+    let forced = connected[rng.random_range(0..connected.len())];
+    for &i in &connected {
+        if i == forced || rng.random_bool(share.min(1.0)) {
+            draw(&mut s.cars[i], rng);
+        }
+    }
+    s.name = format!("{}-{tag}", s.name);
+    s.description = format!(
+        "{}, {:.0} % of connected cars with {what}",
+        s.description,
+        100.0 * share
+    );
+}
+
 /// Load: Poisson arrivals with `rate_per_lane` cars per second on each of the four lanes over
 /// `duration_s`, random routes, 200 m out at 8–14 m/s (a new car waits until its lane's entry is
 /// free), and a [`random_channel`].

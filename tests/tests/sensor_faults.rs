@@ -117,6 +117,7 @@ fn sweep_regressions_with_every_fault_class() {
         clock: 0.25,
         sensors: 0.25,
         sensor_kind: Some(kind),
+        ..Faults::NONE
     };
     let mixed = Kind::MixedRounds(0.25);
     let miss_only = Faults {
