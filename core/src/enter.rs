@@ -5,8 +5,8 @@
 //! * **ENTER state** — send `MSGENTER`, plus `MSGACK` once all competitors' `MSGENTER`s are held.
 //! * **ACK state** — send `MSGACK` only.
 //! * At the end of each slot (with what that slot delivered):
-//!   1. if the car's frame carried `MSGACK` and an `MSGACK` with the same held set came from
-//!      every competitor, the round completes: MAINCTRL starts in the next slot;
+//!   1. if the car's frame carried `MSGACK` and an `MSGACK` certifying the same held set came
+//!      from every competitor, the round completes: MAINCTRL starts in the next slot;
 //!   2. else in ACK state: a failure (`f += 1`), back to ENTER state (its next frame carries
 //!      `MSGENTER` and `MSGACK`);
 //!   3. else in ENTER state: if all `MSGENTER`s are held, move to ACK state; otherwise a failure;
@@ -16,10 +16,12 @@
 //! `t_EN` counts slots from that first slot to the slot MAINCTRL is initiated, both included.
 //!
 //! Competitors are identified by lane (one competing car per arm, `docs/DESIGN.md` §3.2). A round may
-//! grow: an `MSGENTER` from a lane the sensors show a competitor on is added. The held set is
-//! carried in `MSGACK`, so cars that complete always hold the same set (`docs/PROTOCOL.md`).
+//! grow: an `MSGENTER` from a lane the sensors show a competitor on is added. The held set (its
+//! lanes and the [`HeldDigest`] of its contents) is carried in `MSGACK`, so cars that complete
+//! always hold the same set, byte for byte (`docs/PROTOCOL.md` §2.1, §13).
 
 use crate::geometry::Arm;
+use crate::held_digest::HeldDigest;
 use crate::message::{ArmSet, Frame, MsgAck, MsgEnter};
 use core::fmt;
 
@@ -41,8 +43,9 @@ pub struct Peer {
     pub arm: Arm,
     /// Its `MSGENTER`, once received.
     pub enter: Option<MsgEnter>,
-    /// The held set of the `MSGACK` it sent in the current slot, if one arrived.
-    pub ack: Option<ArmSet>,
+    /// Its `MSGACK` of the slot being read certified exactly what this car's own `MSGACK` of
+    /// that slot certified.
+    pub acked: bool,
 }
 
 /// What became of one received message.
@@ -55,7 +58,9 @@ pub enum RxOutcome {
     Extended,
     /// The same `MSGENTER` again (replay or duplicate): nothing changes.
     Duplicate,
-    /// An `MSGENTER` that contradicts the one held for that lane (other UID or content): ignored.
+    /// An `MSGENTER` that contradicts the one held for that lane (other UID or content): with
+    /// [`crate::Params::content_acks`] evidence of a fault (the car falls back to SD), otherwise
+    /// ignored.
     Conflicting,
     /// From a lane that is not competing in this round: ignored.
     NotCompeting,
@@ -63,8 +68,10 @@ pub enum RxOutcome {
     OwnLane,
     /// The round is at capacity; the lane could not be added.
     Full,
-    /// An `MSGACK` was recorded for this slot.
+    /// An `MSGACK` certifying this car's own held set was recorded for this slot.
     Acked,
+    /// An `MSGACK` certifying another set (other lanes or other contents): it does not count.
+    OtherSet,
     /// An `MSGACK` from a UID whose `MSGENTER` is not held: ignored.
     UnknownAck,
 }
@@ -114,8 +121,9 @@ pub struct EnterRound<const N: usize> {
     peers: heapless::Vec<Peer, N>,
     state: RoundState,
     failures: u16,
-    sent_ack: Option<ArmSet>,
+    sent_ack: Option<MsgAck>,
     start_slot: u32,
+    digest: HeldDigest,
 }
 
 impl<const N: usize> EnterRound<N> {
@@ -128,6 +136,7 @@ impl<const N: usize> EnterRound<N> {
             failures: 0,
             sent_ack: None,
             start_slot: slot,
+            digest: HeldDigest::of(core::iter::once(&own)),
         };
         for arm in Arm::ALL {
             if arm != own.clane && competitors.contains(arm) {
@@ -135,7 +144,7 @@ impl<const N: usize> EnterRound<N> {
                     .push(Peer {
                         arm,
                         enter: None,
-                        ack: None,
+                        acked: false,
                     })
                     .map_err(|_| RoundError::TooManyPeers)?;
             }
@@ -163,9 +172,19 @@ impl<const N: usize> EnterRound<N> {
         self.failures
     }
 
-    /// The held set carried by the `MSGACK` of the last frame sent, if it carried one.
-    pub fn sent_ack(&self) -> Option<ArmSet> {
-        self.sent_ack
+    /// The `MSGACK` of the last frame sent, if it carried one.
+    pub fn sent_ack(&self) -> Option<&MsgAck> {
+        self.sent_ack.as_ref()
+    }
+
+    /// The digest of the held `MSGENTER`s ([`HeldDigest`]), kept up to date as they arrive.
+    pub fn held_digest(&self) -> HeldDigest {
+        self.digest
+    }
+
+    /// The `MSGACK` certifying what this car holds now.
+    pub fn own_ack(&self) -> MsgAck {
+        MsgAck::new(self.own.uid, self.held(), self.digest)
     }
 
     /// The slot of the round's first `MSGENTER`.
@@ -220,14 +239,20 @@ impl<const N: usize> EnterRound<N> {
             RoundState::Ack => 1,
         });
         h.write_u16(self.failures);
-        h.write_u8(self.sent_ack.map_or(0x80, |s| s.bits()));
+        match &self.sent_ack {
+            None => h.write_u8(0x80),
+            Some(a) => {
+                h.write_u8(a.held.bits());
+                h.write(&a.digest.0);
+            }
+        }
         h.write_u32(self.start_slot);
     }
 
     /// Clears last slot's `MSGACK`s; call before feeding a slot's frames.
     pub fn begin_slot(&mut self) {
         for p in self.peers.iter_mut() {
-            p.ack = None;
+            p.acked = false;
         }
     }
 
@@ -238,7 +263,7 @@ impl<const N: usize> EnterRound<N> {
             return RxOutcome::OwnLane;
         }
         if let Some(p) = self.peers.iter_mut().find(|p| p.arm == e.clane) {
-            return match &p.enter {
+            let outcome = match &p.enter {
                 None => {
                     p.enter = Some(*e);
                     RxOutcome::Stored
@@ -246,6 +271,10 @@ impl<const N: usize> EnterRound<N> {
                 Some(held) if held == e => RxOutcome::Duplicate,
                 Some(_) => RxOutcome::Conflicting,
             };
+            if outcome == RxOutcome::Stored {
+                self.refresh_digest();
+            }
+            return outcome;
         }
         if !may_extend {
             return RxOutcome::NotCompeting;
@@ -253,24 +282,39 @@ impl<const N: usize> EnterRound<N> {
         match self.peers.push(Peer {
             arm: e.clane,
             enter: Some(*e),
-            ack: None,
+            acked: false,
         }) {
-            Ok(()) => RxOutcome::Extended,
+            Ok(()) => {
+                self.refresh_digest();
+                RxOutcome::Extended
+            }
             Err(_) => RxOutcome::Full,
         }
     }
 
-    /// Feeds one received `MSGACK`.
-    pub fn on_ack(&mut self, a: &MsgAck) -> RxOutcome {
+    fn refresh_digest(&mut self) {
+        let own = core::iter::once(&self.own);
+        self.digest = HeldDigest::of(own.chain(self.peers.iter().filter_map(|p| p.enter.as_ref())));
+    }
+
+    /// Feeds one received `MSGACK`: it counts for this slot if it certifies what this car's own
+    /// last `MSGACK` certified ([`MsgAck::certifies_same`]; `contents` is
+    /// [`crate::Params::content_acks`]).
+    pub fn on_ack(&mut self, a: &MsgAck, contents: bool) -> RxOutcome {
+        let same = self
+            .sent_ack
+            .as_ref()
+            .is_some_and(|s| s.certifies_same(a, contents));
         match self
             .peers
             .iter_mut()
             .find(|p| p.enter.map(|e| e.uid) == Some(a.uid))
         {
-            Some(p) => {
-                p.ack = Some(a.held);
+            Some(p) if same => {
+                p.acked = true;
                 RxOutcome::Acked
             }
+            Some(_) => RxOutcome::OtherSet,
             None => RxOutcome::UnknownAck,
         }
     }
@@ -280,9 +324,10 @@ impl<const N: usize> EnterRound<N> {
         &mut self,
         f: &Frame,
         may_extend: bool,
+        contents: bool,
     ) -> (Option<RxOutcome>, Option<RxOutcome>) {
         let e = f.enter.as_ref().map(|e| self.on_enter(e, may_extend));
-        let a = f.ack.as_ref().map(|a| self.on_ack(a));
+        let a = f.ack.as_ref().map(|a| self.on_ack(a, contents));
         (e, a)
     }
 
@@ -298,10 +343,7 @@ impl<const N: usize> EnterRound<N> {
 
     /// Ends slot `slot` (whose frames were fed) and applies Alg. 2a's transition, with `F = max_failures`.
     pub fn end_slot(&mut self, slot: u32, max_failures: u16) -> Progress {
-        let complete = match self.sent_ack {
-            Some(m) => self.peers.iter().all(|p| p.ack == Some(m)),
-            None => false,
-        };
+        let complete = self.sent_ack.is_some() && self.peers.iter().all(|p| p.acked);
         if complete {
             return Progress::Complete {
                 t_en: slot.saturating_sub(self.start_slot).saturating_add(1),
@@ -334,11 +376,11 @@ impl<const N: usize> EnterRound<N> {
     /// The messages to send this slot; records whether the frame carries an `MSGACK`.
     pub fn transmit(&mut self) -> (Option<MsgEnter>, Option<MsgAck>) {
         let ack = if self.state == RoundState::Ack || self.holds_all() {
-            Some(MsgAck::new(self.own.uid, self.held()))
+            Some(self.own_ack())
         } else {
             None
         };
-        self.sent_ack = ack.map(|a| a.held);
+        self.sent_ack = ack;
         let enter = if self.state == RoundState::Enter {
             Some(self.own)
         } else {
@@ -372,10 +414,14 @@ mod tests {
         assert!(e.is_none());
         assert_eq!(a.unwrap().held, ArmSet::single(Arm::A1).with(Arm::A2));
         r1.begin_slot();
-        assert_eq!(
-            r1.on_ack(&MsgAck::new(2, ArmSet::single(Arm::A1).with(Arm::A2))),
-            RxOutcome::Acked
-        );
+        let lanes = ArmSet::single(Arm::A1).with(Arm::A2);
+        // the same lanes with other contents do not count when contents are certified
+        let other = MsgAck::new(2, lanes, HeldDigest([1; 16]));
+        assert_eq!(r1.on_ack(&other, true), RxOutcome::OtherSet);
+        assert_eq!(r1.on_ack(&other, false), RxOutcome::Acked);
+        r1.begin_slot();
+        let same = MsgAck::new(2, lanes, HeldDigest::of([e1, e2].iter()));
+        assert_eq!(r1.on_ack(&same, true), RxOutcome::Acked);
         assert_eq!(r1.end_slot(3, 10), Progress::Complete { t_en: 3 });
     }
 
@@ -390,10 +436,12 @@ mod tests {
         r.transmit();
         r.begin_slot();
         // peer 2 claims to hold lanes 1,2,3
-        r.on_ack(&MsgAck::new(
-            2,
-            ArmSet::single(Arm::A1).with(Arm::A2).with(Arm::A3),
-        ));
+        let lanes = ArmSet::single(Arm::A1).with(Arm::A2).with(Arm::A3);
+        let digest = r.held_digest();
+        assert_eq!(
+            r.on_ack(&MsgAck::new(2, lanes, digest), false),
+            RxOutcome::OtherSet
+        );
         assert_eq!(r.end_slot(3, 10), Progress::Pending { failure: true });
         assert_eq!(r.state(), RoundState::Enter);
     }
@@ -403,19 +451,24 @@ mod tests {
         let mut r: EnterRound<1> =
             EnterRound::new(enter(1, Arm::A1), ArmSet::single(Arm::A2), 1).unwrap();
         assert_eq!(r.on_enter(&enter(9, Arm::A1), true), RxOutcome::OwnLane);
+        let before = r.held_digest();
         assert_eq!(r.on_enter(&enter(2, Arm::A2), false), RxOutcome::Stored);
+        let stored = r.held_digest();
+        assert_ne!(before, stored);
         assert_eq!(r.on_enter(&enter(2, Arm::A2), false), RxOutcome::Duplicate);
         assert_eq!(
             r.on_enter(&enter(3, Arm::A2), false),
             RxOutcome::Conflicting
         );
+        // the first MSGENTER stays: the digest does not follow the conflicting one
+        assert_eq!(r.held_digest(), stored);
         assert_eq!(
             r.on_enter(&enter(4, Arm::A3), false),
             RxOutcome::NotCompeting
         );
         assert_eq!(r.on_enter(&enter(4, Arm::A3), true), RxOutcome::Full);
         assert_eq!(
-            r.on_ack(&MsgAck::new(77, ArmSet::EMPTY)),
+            r.on_ack(&MsgAck::new(77, ArmSet::EMPTY, HeldDigest::default()), true),
             RxOutcome::UnknownAck
         );
         let too_many = ArmSet::single(Arm::A2).with(Arm::A3);

@@ -7,7 +7,7 @@
 //! to fill the receive path up to the capacity.
 
 use crate::geometry::{Arm, ArmSet, Route, Turn};
-use crate::message::{Frame, MsgAck, MsgEnter, MAX_FRAME};
+use crate::message::{Frame, HeldDigest, MsgAck, MsgEnter, MAX_FRAME};
 use crate::sensor::{DetectedCar, Light, OwnMeasurement, SensorFrame, Zone};
 use crate::{Controller, Params, SlotOutput};
 
@@ -79,29 +79,31 @@ fn encode(f: Frame) -> Bytes {
     f.encode_vec().unwrap_or_default()
 }
 
-/// Competitor `k`'s `MSGENTER` with `τ_MTI = tau`.
-pub fn enter_frame(k: usize, tau: f32) -> Bytes {
+/// Competitor `k`'s `MSGENTER` with `τ_MTI = tau`, sent in `slot`.
+pub fn enter_frame(k: usize, tau: f32, slot: u32) -> Bytes {
     let uid = 10 + k as u32;
     let route = Route::with_turn(arm(k), Turn::Straight);
-    encode(Frame::new(uid, MsgEnter::new(uid, route, tau).ok(), None))
+    encode(Frame::new(uid, slot, MsgEnter::new(uid, route, tau).ok(), None))
 }
 
-/// Competitor `k`'s `MSGACK` holding `held`.
-pub fn ack_frame(k: usize, held: ArmSet) -> Bytes {
+/// Competitor `k`'s `MSGACK` certifying the lanes `held` with contents `digest`, sent in `slot`.
+pub fn ack_frame(k: usize, held: ArmSet, digest: HeldDigest, slot: u32) -> Bytes {
     let uid = 10 + k as u32;
-    encode(Frame::new(uid, None, Some(MsgAck::new(uid, held))))
+    encode(Frame::new(
+        uid,
+        slot,
+        None,
+        Some(MsgAck::new(uid, held, digest)),
+    ))
 }
 
 /// A frame the round ignores (an `MSGACK` from a car that is not a member): stresses the
 /// receive path without changing the outcome. (An `MSGENTER` of a non-competing car would come
 /// from an arm that already has a competitor, or from the own lane, which ends V2V.)
-pub fn noise_frame(k: usize) -> Bytes {
+pub fn noise_frame(k: usize, slot: u32) -> Bytes {
     let uid = 100 + k as u32;
-    encode(Frame::new(
-        uid,
-        None,
-        Some(MsgAck::new(uid, ArmSet::single(Arm::A1))),
-    ))
+    let ack = MsgAck::new(uid, ArmSet::single(Arm::A1), HeldDigest::default());
+    encode(Frame::new(uid, slot, None, Some(ack)))
 }
 
 /// A controller at a [`Stage`] and the inputs of its next step.
@@ -150,11 +152,13 @@ pub fn prepare<const N: usize>(stage: Stage) -> Option<Prepared<N>> {
     let comp = N.min(3);
     let held = (0..comp).fold(ArmSet::single(Arm::A1), |s, k| s.with(arm(k)));
     let mut rx: heapless::Vec<Bytes, MAX_INPUTS> = heapless::Vec::new();
-    let noise = |rx: &mut heapless::Vec<Bytes, MAX_INPUTS>| {
+    let noise = |rx: &mut heapless::Vec<Bytes, MAX_INPUTS>, slot: u32| {
         for k in 0..N.saturating_sub(3) {
-            let _ = rx.push(noise_frame(k));
+            let _ = rx.push(noise_frame(k, slot));
         }
     };
+    // the digest this car certifies once it holds every competitor's MSGENTER
+    let digest = |c: &Controller<N>| c.round().map(|r| r.held_digest()).unwrap_or_default();
     let d = others(comp, Light::Negotiating);
     let (slot, others_now) = match stage {
         Stage::Sd => {
@@ -175,7 +179,7 @@ pub fn prepare<const N: usize>(stage: Stage) -> Option<Prepared<N>> {
                 },
                 &[],
             );
-            noise(&mut rx);
+            noise(&mut rx, 1);
             return Some(Prepared {
                 controller: c,
                 slot: 2,
@@ -186,30 +190,34 @@ pub fn prepare<const N: usize>(stage: Stage) -> Option<Prepared<N>> {
         }
         Stage::Enter => {
             run(&mut c, 1, &d, &[]);
-            rx.extend((0..comp).map(|k| enter_frame(k, 20.0 + k as f32)));
+            rx.extend((0..comp).map(|k| enter_frame(k, 20.0 + k as f32, 1)));
             (2, d)
         }
         Stage::Ack => {
             run(&mut c, 1, &d, &[]);
-            let enters: heapless::Vec<Bytes, 3> =
-                (0..comp).map(|k| enter_frame(k, 20.0 + k as f32)).collect();
+            let enters: heapless::Vec<Bytes, 3> = (0..comp)
+                .map(|k| enter_frame(k, 20.0 + k as f32, 1))
+                .collect();
             run(&mut c, 2, &d, &enters);
-            rx.extend((0..comp).map(|k| ack_frame(k, held)));
+            let h = digest(&c);
+            rx.extend((0..comp).map(|k| ack_frame(k, held, h, 2)));
             (3, d)
         }
         Stage::Exit => {
             // this car yields (the others have smaller MTIs) and waits for them
             run(&mut c, 1, &d, &[]);
             let enters: heapless::Vec<Bytes, 3> = (0..comp)
-                .map(|k| enter_frame(k, 11.0 + 0.1 * k as f32))
+                .map(|k| enter_frame(k, 11.0 + 0.1 * k as f32, 1))
                 .collect();
             run(&mut c, 2, &d, &enters);
-            let acks: heapless::Vec<Bytes, 3> = (0..comp).map(|k| ack_frame(k, held)).collect();
+            let h = digest(&c);
+            let acks: heapless::Vec<Bytes, 3> =
+                (0..comp).map(|k| ack_frame(k, held, h, 2)).collect();
             run(&mut c, 3, &d, &acks);
             (4, others(comp, Light::Decided))
         }
     };
-    noise(&mut rx);
+    noise(&mut rx, slot - 1);
     Some(Prepared {
         controller: c,
         slot,

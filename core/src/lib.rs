@@ -11,6 +11,7 @@
 //! | --- | --- |
 //! | [`geometry`] | Sec. III-A: arms, lanes `H_kR`/`H_kL`, subsections `S1..S4`, routes, `COL` |
 //! | [`message`] | Sec. III-B: `MSGENTER`, `MSGACK`, the frame on the wire |
+//! | [`held_digest`] | ours: the digest of the held `MSGENTER`s an `MSGACK` certifies |
 //! | [`kinematics`] | eq. (3) MTI, eq. (5) `a_NOPR`, eq. (6) `τ_COL`, the capture area |
 //! | [`estimator`] | eq. (2): Kalman predictive distribution and the send-ENTER condition |
 //! | [`sensor`] | the sensor-detector (SD) inputs of Alg. 1 |
@@ -62,6 +63,7 @@ pub mod exit;
 pub mod fixture;
 pub mod geometry;
 pub mod guard;
+pub mod held_digest;
 pub mod kinematics;
 pub mod link;
 pub mod mainctrl;

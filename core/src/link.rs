@@ -103,13 +103,14 @@ impl LinkRx {
 mod tests {
     use super::*;
     use crate::geometry::{Arm, Route, Turn};
-    use crate::message::{ArmSet, MsgAck, MsgEnter};
+    use crate::message::{ArmSet, HeldDigest, MsgAck, MsgEnter};
 
     fn frame(uid: u32) -> Frame {
         Frame::new(
             uid,
+            u32::MAX,
             Some(MsgEnter::new(uid, Route::with_turn(Arm::A1, Turn::Left), 4.5).unwrap()),
-            Some(MsgAck::new(uid, ArmSet::single(Arm::A1))),
+            Some(MsgAck::new(uid, ArmSet::single(Arm::A1), HeldDigest([9; 16]))),
         )
     }
 
@@ -152,9 +153,9 @@ mod tests {
         let mut buf = [0u8; MAX_WIRE];
         let n = encode(&frame(7), &mut buf).unwrap();
         let good = &buf[..n];
-        // a corrupted byte inside a frame
+        // a corrupted byte inside a frame (its version)
         let mut bad = good.to_vec();
-        bad[3] ^= 0x40;
+        bad[1] ^= 0x40;
         // a run of garbage longer than any frame, then a terminator
         let mut wire = bad.clone();
         wire.extend(std::iter::repeat_n(0x55u8, 100));

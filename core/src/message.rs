@@ -8,39 +8,48 @@
 //! | --- | --- | --- |
 //! | `version` | `u8` | 1 |
 //! | `sender` (UID) | varint `u32` | 1–5 |
+//! | `slot` (the slot it was sent in) | varint `u32` | 1–5 |
 //! | `enter` tag | `0` none / `1` some | 1 |
 //! | `enter` = [`MsgEnter`] | `uid` varint, `msg_type` varint, `clane` varint, `nlane` varint, `tau_mti` `f32` LE | 8–12 |
 //! | `ack` tag | `0` / `1` | 1 |
-//! | `ack` = [`MsgAck`] | `uid` varint, `msg_type` varint, `held` `u8` | 3–7 |
+//! | `ack` = [`MsgAck`] | `uid` varint, `msg_type` varint, `held` `u8`, `digest` 16 bytes | 19–23 |
 //!
 //! So `MSGENTER` is 8 bytes for a UID below 128 and at most 12 bytes for any UID; `MSGACK` is
-//! 3 bytes for a UID below 128, at most 6 bytes for a UID below 2^28 and 7 for any `u32`.
-//! A whole frame is at most 27 bytes ([`MAX_FRAME`] = 32 leaves headroom).
+//! 19 bytes for a UID below 128, at most 22 bytes for a UID below 2^28 and 23 for any `u32`.
+//! A whole frame is at most 48 bytes ([`MAX_FRAME`]).
 //!
-//! `MSGACK` carries one field the paper does not have: `held`, the set of lanes whose
-//! `MSGENTER`s the sender holds. A receiver counts an `MSGACK` only if `held` equals its own set,
-//! which makes the agreement property hold even when cars' competitor sets differ
-//! (`docs/PROTOCOL.md`, "ACK carries the held set").
+//! Three fields are not in the paper:
+//! * `slot`: the slot the frame was sent in. The paper's model delivers a frame in its own slot
+//!   or not at all; a receiver now checks it and drops a frame of another slot (a delayed, stale
+//!   or replayed one) as [`crate::Event::Stale`] (`docs/PROTOCOL.md` §13).
+//! * `MSGACK.held`: the set of lanes whose `MSGENTER`s the sender holds. A receiver counts an
+//!   `MSGACK` only if `held` equals its own set, which makes the agreement property hold even
+//!   when cars' competitor sets differ (`docs/PROTOCOL.md`, "ACK carries the held set").
+//! * `MSGACK.digest`: the [`HeldDigest`] of the held `MSGENTER`s' contents, so that two cars
+//!   complete a round only on byte-identical `MSGENTER` sets ([`crate::held_digest`]).
 //!
 //! Decoding never panics: every malformed input maps to a [`MessageError`].
 
 pub use crate::geometry::ArmSet;
 use crate::geometry::{Arm, Route, RouteError};
+pub use crate::held_digest::HeldDigest;
+use crate::held_digest::HELD_DIGEST_LEN;
 use core::fmt;
 use serde::{Deserialize, Serialize};
 
 /// Protocol version carried in the first byte of every frame.
-pub const PROTOCOL_VERSION: u8 = 1;
+pub const PROTOCOL_VERSION: u8 = 2;
 
 /// Largest encoded frame in bytes; decoding rejects longer input as [`MessageError::Oversize`].
-pub const MAX_FRAME: usize = 32;
+pub const MAX_FRAME: usize = 48;
 
 /// Largest possible postcard encoding of a [`Frame`] (computed from the layout above).
-pub const FRAME_MAX_ENCODED: usize = 1 + 5 + 1 + MSG_ENTER_MAX_ENCODED + 1 + MSG_ACK_MAX_ENCODED;
+pub const FRAME_MAX_ENCODED: usize =
+    1 + 5 + 5 + 1 + MSG_ENTER_MAX_ENCODED + 1 + MSG_ACK_MAX_ENCODED;
 /// Largest possible encoding of a [`MsgEnter`]: varint UID (5) + 3 one-byte enums + `f32`.
 pub const MSG_ENTER_MAX_ENCODED: usize = 5 + 1 + 1 + 1 + 4;
-/// Largest possible encoding of a [`MsgAck`]: varint UID (5) + enum + mask.
-pub const MSG_ACK_MAX_ENCODED: usize = 5 + 1 + 1;
+/// Largest possible encoding of a [`MsgAck`]: varint UID (5) + enum + mask + digest.
+pub const MSG_ACK_MAX_ENCODED: usize = 5 + 1 + 1 + HELD_DIGEST_LEN;
 
 const _: () = assert!(
     FRAME_MAX_ENCODED <= MAX_FRAME,
@@ -121,7 +130,7 @@ impl MsgEnter {
 }
 
 /// `MSGACK_j = {UID_j, MSGTYPE_j}` (paper Sec. III-B) plus `held`, the lanes whose `MSGENTER`s
-/// the sender holds (our addition; see the module docs).
+/// the sender holds, and `digest`, what they contain (our additions; see the module docs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct MsgAck {
@@ -131,15 +140,18 @@ pub struct MsgAck {
     pub msg_type: MsgType,
     /// Lanes (including the sender's own) whose `MSGENTER`s the sender holds.
     pub held: ArmSet,
+    /// The digest of the `MSGENTER`s the sender holds, its own included.
+    pub digest: HeldDigest,
 }
 
 impl MsgAck {
-    /// A well-formed `MSGACK`.
-    pub fn new(uid: u32, held: ArmSet) -> MsgAck {
+    /// A well-formed `MSGACK` certifying the lanes `held` with contents `digest`.
+    pub fn new(uid: u32, held: ArmSet, digest: HeldDigest) -> MsgAck {
         MsgAck {
             uid,
             msg_type: MsgType::Ack,
             held,
+            digest,
         }
     }
 
@@ -148,6 +160,13 @@ impl MsgAck {
         h.write_u32(self.uid);
         h.write_u8(self.msg_type as u8);
         h.write_u8(self.held.bits());
+        h.write(&self.digest.0);
+    }
+
+    /// True if this `MSGACK` certifies what `other` certifies: the same held lanes and, with
+    /// `contents` ([`crate::Params::content_acks`]), the same `MSGENTER` contents.
+    pub fn certifies_same(&self, other: &MsgAck, contents: bool) -> bool {
+        self.held == other.held && (!contents || self.digest == other.digest)
     }
 }
 
@@ -160,6 +179,8 @@ pub struct Frame {
     pub version: u8,
     /// UID of the sending car; must equal the UID inside each message.
     pub sender: u32,
+    /// The slot the frame is sent in (its receivers read it in the next slot).
+    pub slot: u32,
     /// The sender's `MSGENTER`, if it sends one this slot.
     pub enter: Option<MsgEnter>,
     /// The sender's `MSGACK`, if it sends one this slot.
@@ -250,11 +271,12 @@ fn map_postcard(e: postcard::Error) -> MessageError {
 }
 
 impl Frame {
-    /// A frame from `sender` carrying the given messages.
-    pub fn new(sender: u32, enter: Option<MsgEnter>, ack: Option<MsgAck>) -> Frame {
+    /// A frame from `sender`, sent in `slot`, carrying the given messages.
+    pub fn new(sender: u32, slot: u32, enter: Option<MsgEnter>, ack: Option<MsgAck>) -> Frame {
         Frame {
             version: PROTOCOL_VERSION,
             sender,
+            slot,
             enter,
             ack,
         }
@@ -335,11 +357,12 @@ mod tests {
 
     #[test]
     fn overlong_varints_are_rejected() {
-        let f = Frame::new(5, None, Some(MsgAck::new(5, ArmSet::EMPTY)));
+        let f = Frame::new(5, 9, None, Some(MsgAck::new(5, ArmSet::EMPTY, HeldDigest::default())));
         let good = f.encode_vec().unwrap();
         assert_eq!(Frame::decode(&good), Ok(f));
         // the sender, 5, spelled as a two-byte varint
         assert_eq!(good[1], 5);
+        assert_eq!(good[2], 9);
         let mut long: heapless::Vec<u8, MAX_FRAME> = heapless::Vec::new();
         long.extend_from_slice(&good[..1]).unwrap();
         long.extend_from_slice(&[0x85, 0x00]).unwrap();
@@ -354,8 +377,13 @@ mod tests {
     fn full(uid: u32) -> Frame {
         Frame::new(
             uid,
+            77,
             Some(MsgEnter::new(uid, route(), 3.25).unwrap()),
-            Some(MsgAck::new(uid, ArmSet::single(Arm::A2).with(Arm::A1))),
+            Some(MsgAck::new(
+                uid,
+                ArmSet::single(Arm::A2).with(Arm::A1),
+                HeldDigest([0xa5; 16]),
+            )),
         )
     }
 
@@ -367,11 +395,11 @@ mod tests {
     fn round_trips_every_shape() {
         for uid in [0, 1, 127, 128, 300_000, u32::MAX] {
             let e = MsgEnter::new(uid, route(), 12.5).unwrap();
-            let a = MsgAck::new(uid, ArmSet::single(Arm::A4));
+            let a = MsgAck::new(uid, ArmSet::single(Arm::A4), HeldDigest([7; 16]));
             for f in [
-                Frame::new(uid, Some(e), None),
-                Frame::new(uid, None, Some(a)),
-                Frame::new(uid, Some(e), Some(a)),
+                Frame::new(uid, u32::MAX, Some(e), None),
+                Frame::new(uid, 0, None, Some(a)),
+                Frame::new(uid, 300, Some(e), Some(a)),
             ] {
                 let bytes = enc(&f);
                 assert_eq!(Frame::decode(&bytes).unwrap(), f);
@@ -387,25 +415,30 @@ mod tests {
         let big = MsgEnter::new(u32::MAX, route(), 1.0).unwrap();
         assert_eq!(postcard::to_slice(&big, &mut buf).unwrap().len(), 12);
         assert_eq!(
-            postcard::to_slice(&MsgAck::new(7, ArmSet::EMPTY), &mut buf)
+            postcard::to_slice(&MsgAck::new(7, ArmSet::EMPTY, HeldDigest::default()), &mut buf)
                 .unwrap()
                 .len(),
-            3
+            19
         );
         assert_eq!(
-            postcard::to_slice(&MsgAck::new((1 << 28) - 1, ArmSet::EMPTY), &mut buf)
+            postcard::to_slice(&MsgAck::new((1 << 28) - 1, ArmSet::EMPTY, HeldDigest::default()), &mut buf)
                 .unwrap()
                 .len(),
-            6
+            22
         );
         assert_eq!(
-            postcard::to_slice(&MsgAck::new(u32::MAX, ArmSet::EMPTY), &mut buf)
+            postcard::to_slice(&MsgAck::new(u32::MAX, ArmSet::EMPTY, HeldDigest::default()), &mut buf)
                 .unwrap()
                 .len(),
-            7
+            23
         );
-        assert_eq!(enc(&full(7)).len(), 1 + 1 + 1 + 8 + 1 + 3);
-        assert_eq!(enc(&full(u32::MAX)).len(), FRAME_MAX_ENCODED);
+        // version, sender, slot 77, tag, MSGENTER, tag, MSGACK
+        assert_eq!(enc(&full(7)).len(), 1 + 1 + 1 + 1 + 8 + 1 + 19);
+        let widest = Frame {
+            slot: u32::MAX,
+            ..full(u32::MAX)
+        };
+        assert_eq!(enc(&widest).len(), FRAME_MAX_ENCODED);
     }
 
     #[test]
@@ -434,16 +467,16 @@ mod tests {
         let mut bytes = enc(&full(5));
         bytes[0] = 9;
         assert_eq!(Frame::decode(&bytes), Err(MessageError::BadVersion(9)));
-        // [ver, sender, tag, uid, msg_type, clane, nlane, tau x4, tag, uid, msg_type, held]
+        // [ver, sender, slot, tag, uid, msg_type, clane, nlane, tau x4, tag, uid, msg_type, held, digest x16]
         let good = enc(&full(5));
         let mut b = good.clone();
-        b[4] = 7; // msg_type discriminant
+        b[5] = 7; // msg_type discriminant
         assert_eq!(Frame::decode(&b), Err(MessageError::BadEnum));
         let mut b = good.clone();
-        b[5] = 4; // clane out of range
+        b[6] = 4; // clane out of range
         assert_eq!(Frame::decode(&b), Err(MessageError::BadEnum));
         let mut b = good.clone();
-        b[2] = 2; // option tag
+        b[3] = 2; // option tag
         assert_eq!(Frame::decode(&b), Err(MessageError::BadOption));
         let b = [PROTOCOL_VERSION, 0xff, 0xff, 0xff, 0xff, 0xff, 0xff, 0];
         assert_eq!(Frame::decode(&b), Err(MessageError::BadVarint));
@@ -488,7 +521,7 @@ mod tests {
             Frame::decode(&raw(&f)),
             Err(MessageError::BadRoute(RouteError::UTurn))
         );
-        let f = Frame::new(5, None, None);
+        let f = Frame::new(5, 1, None, None);
         assert_eq!(Frame::decode(&raw(&f)), Err(MessageError::Empty));
         let mut small = [0u8; 4];
         assert_eq!(

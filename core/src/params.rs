@@ -62,6 +62,11 @@ pub struct Params {
     /// a car the sensors do not show blocks commits; a frozen view blocks commits. `false` is
     /// the paper's model, in which the sensors see every car.
     pub sensor_checks: bool,
+    /// Agreement on contents (ours, [`crate::held_digest`], `docs/PROTOCOL.md` §13): an
+    /// `MSGACK` counts only if it certifies the same `MSGENTER` contents as the receiver's own
+    /// (not only the same lanes), and a second, different `MSGENTER` for a lane of the round
+    /// falls back to SD. `false` is the paper's model, in which every frame is genuine.
+    pub content_acks: bool,
 }
 
 impl Default for Params {
@@ -89,26 +94,28 @@ impl Default for Params {
             ack_linger: true,
             mixed_traffic: true,
             sensor_checks: true,
+            content_acks: true,
         }
     }
 }
 
 impl Params {
     /// The paper's model exactly: the defaults with every departure of ours switched off (the
-    /// ACK linger, mixed traffic and the sensor cross-checks). The worked cases of Fig. 6, the `t_EN` table and
+    /// ACK linger, mixed traffic, the sensor cross-checks and content-bound ACKs). The worked cases of Fig. 6, the `t_EN` table and
     /// `ftic-sim paper` are reproduced in this mode.
     pub fn paper() -> Params {
         Params {
             ack_linger: false,
             mixed_traffic: false,
             sensor_checks: false,
+            content_acks: false,
             ..Params::default()
         }
     }
 
     /// True if every departure from the paper is switched off.
     pub fn is_paper(&self) -> bool {
-        !self.ack_linger && !self.mixed_traffic && !self.sensor_checks
+        !self.ack_linger && !self.mixed_traffic && !self.sensor_checks && !self.content_acks
     }
 }
 

@@ -79,8 +79,8 @@ impl From<ParamsError> for ControllerError {
 }
 
 /// Bound on the postcard encoding of [`Params`]: 16 `f32` (4 B), two `u16` and one `u32` varint
-/// (≤ 3 and ≤ 5 B) and three `bool`s; `params_fit_the_digest_buffer` checks it.
-const PARAMS_ENCODED_MAX: usize = 16 * 4 + 2 * 3 + 5 + 3;
+/// (≤ 3 and ≤ 5 B) and four `bool`s; `params_fit_the_digest_buffer` checks it.
+const PARAMS_ENCODED_MAX: usize = 16 * 4 + 2 * 3 + 5 + 4;
 
 /// What a controller reports about its past; never read by the protocol (and so not part of
 /// its [`Controller::write_digest`]).
@@ -336,7 +336,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             out.push(Event::BadDetection);
         }
         let competitors = sd::competitors(self.route.clane(), sense.others, &self.params);
-        let t = self.receive(tick.gap(), competitors, rx, sense.others, &mut out);
+        let t = self.receive(slot, tick.gap(), competitors, rx, sense.others, &mut out);
         self.apply_opt(t, &mut out);
         let t = self.end_round_slot(slot, sense.others, &mut out);
         self.apply_opt(t, &mut out);
@@ -362,13 +362,14 @@ mod tests {
     use crate::geometry::{Arm, Turn};
     use crate::sensor::SensorFrame;
 
-    /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 720 + 16·N bytes on a 64-bit
-    /// host (704 + 16·N measured, of which 392 B are the track memory and 24 B the sensor
-    /// cross-checks); a 1 KiB budget holds for N ≤ 20.
+    /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 800 + 16·N bytes on a 64-bit
+    /// host (760 + 16·N measured, of which 392 B are the track memory, 24 B the sensor
+    /// cross-checks and 56 B the held-set digests of the round and the ACK linger); a 1 KiB
+    /// budget holds for N ≤ 14.
     #[test]
     fn size_of_controller_within_budget() {
         fn budget(n: usize) -> usize {
-            720 + 16 * n
+            800 + 16 * n
         }
         assert!(core::mem::size_of::<Controller<2>>() <= budget(2));
         assert!(core::mem::size_of::<Controller<4>>() <= budget(4));
@@ -380,7 +381,7 @@ mod tests {
             core::mem::size_of::<Controller<16>>() - core::mem::size_of::<Controller<8>>();
         assert_eq!(per_peer, 8 * core::mem::size_of::<crate::enter::Peer>());
         assert!(
-            core::mem::size_of::<SlotOutput>() <= 160,
+            core::mem::size_of::<SlotOutput>() <= 176,
             "{}",
             core::mem::size_of::<SlotOutput>()
         );

@@ -13,17 +13,20 @@ use crate::geometry::Route;
 use crate::geometry::{ArmSet, SubsectionSet};
 use crate::kinematics;
 use crate::mainctrl::{Agreement, Decision, MAX_ROUND};
-use crate::message::{Frame, MsgAck, MsgEnter};
+use crate::message::{Frame, MsgEnter};
 use crate::sensor::{DetectedCar, SensorFrame};
 use crate::tracks::TrackMap;
 
 impl<const N: usize> Controller<N> {
     /// Receive: last slot's frames, decoded and fed to the running round (`gap` skipped slots
-    /// count as lost). An `MSGENTER` from the own lane means lanes no longer identify the
-    /// competitors, so agreement cannot be guaranteed: leave V2V (`docs/PROTOCOL.md`, "one car
-    /// per lane").
+    /// count as lost). A frame not sent in slot `slot − 1` is stale and dropped unread. An
+    /// `MSGENTER` from the own lane means lanes no longer identify the competitors, and two
+    /// different `MSGENTER`s for one lane mean one of them is not genuine: in both cases
+    /// agreement cannot be guaranteed, so leave V2V (`docs/PROTOCOL.md`, "one car per lane",
+    /// §13).
     pub(super) fn receive(
         &mut self,
+        slot: u32,
         gap: u32,
         competitors: ArmSet,
         rx: &[&[u8]],
@@ -41,10 +44,12 @@ impl<const N: usize> Controller<N> {
             }
             _ => None,
         };
-        let mut same_lane = false;
+        let contents = self.params.content_acks;
+        let mut fault = None;
         for bytes in rx {
             match Frame::decode(bytes) {
                 Err(e) => out.push(Event::Decode(e)),
+                Ok(f) if f.slot != slot.wrapping_sub(1) => out.push(Event::Stale { sent: f.slot }),
                 Ok(f) if f.sender == uid => out.push(Event::OwnEcho),
                 Ok(f) => {
                     let own = self.route.clane();
@@ -58,12 +63,14 @@ impl<const N: usize> Controller<N> {
                         out.push(Event::Unseen(e.clane));
                     }
                     if let Some(r) = round.as_deref_mut() {
-                        same_lane |= feed(r, &f, competitors, out);
+                        fault = fault.or(feed(r, &f, competitors, contents, out));
                     }
                 }
             }
         }
-        (same_lane && round.is_some()).then_some(Transition::FallBack(FallbackReason::SameLane))
+        fault
+            .filter(|_| round.is_some())
+            .map(Transition::FallBack)
     }
 
     /// The end of the round's slot: Alg. 2a's transition with what the slot delivered; on
@@ -118,7 +125,7 @@ impl<const N: usize> Controller<N> {
         // keep confirming the agreed set for F + 1 slots (docs/PROTOCOL.md, "ACK linger")
         self.linger = if p.ack_linger {
             Linger::Confirming {
-                ack: MsgAck::new(self.uid, round.held()),
+                ack: round.own_ack(),
                 until: slot.saturating_add(u32::from(p.max_failures) + 1),
             }
         } else {
@@ -284,25 +291,32 @@ impl<const N: usize> Controller<N> {
     }
 }
 
-/// Feeds one decoded frame of a peer to the round; returns true if it came from the own lane.
+/// Feeds one decoded frame of a peer to the round; returns why the round must be left, if the
+/// frame shows that it cannot agree: an `MSGENTER` from the own lane, or (with `contents`) one
+/// that conflicts with the `MSGENTER` held for its lane.
 fn feed<const N: usize>(
     r: &mut EnterRound<N>,
     f: &Frame,
     competitors: ArmSet,
+    contents: bool,
     out: &mut SlotOutput,
-) -> bool {
+) -> Option<FallbackReason> {
     let may_extend = f.enter.is_some_and(|e| competitors.contains(e.clane));
-    let (e, a) = r.on_frame(f, may_extend);
-    let mut own_lane = false;
+    let (e, a) = r.on_frame(f, may_extend, contents);
+    let mut fault = None;
     for o in [e, a].into_iter().flatten() {
         match o {
-            RxOutcome::Stored | RxOutcome::Acked | RxOutcome::Duplicate => {}
+            RxOutcome::Stored | RxOutcome::Acked | RxOutcome::Duplicate | RxOutcome::OtherSet => {}
             RxOutcome::Extended => out.push(Event::RoundExtended { lanes: r.lanes() }),
             other => {
-                own_lane |= other == RxOutcome::OwnLane;
+                fault = fault.or(match other {
+                    RxOutcome::OwnLane => Some(FallbackReason::SameLane),
+                    RxOutcome::Conflicting if contents => Some(FallbackReason::Conflict),
+                    _ => None,
+                });
                 out.push(Event::Ignored(other))
             }
         }
     }
-    own_lane
+    fault
 }

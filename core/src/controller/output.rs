@@ -38,6 +38,10 @@ pub enum FallbackReason {
     SameLane,
     /// The slot clock repeated, stepped back or jumped ([`super::clock`]).
     Clock,
+    /// Two different `MSGENTER`s arrived for one lane of the round: one of them is forged,
+    /// stale or from a faulty car, and the round cannot be trusted to agree
+    /// (`docs/PROTOCOL.md` §13; with [`crate::Params::content_acks`]).
+    Conflict,
 }
 
 /// Something that happened in a slot, for traces, time diagrams and logs.
@@ -86,6 +90,12 @@ pub enum Event {
     Encode(MessageError),
     /// A received frame carried the car's own UID.
     OwnEcho,
+    /// A received frame was sent in another slot than the last one (delayed, stale or
+    /// replayed): dropped unread (`docs/PROTOCOL.md` §13).
+    Stale {
+        /// The slot the frame says it was sent in.
+        sent: u32,
+    },
     /// A received message was not used.
     Ignored(RxOutcome),
     /// An estimator input was rejected.

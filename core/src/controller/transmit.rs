@@ -54,7 +54,7 @@ impl<const N: usize> Controller<N> {
             self.linger = Linger::Idle;
             return;
         };
-        let frame = Frame::new(self.uid, enter, ack);
+        let frame = Frame::new(self.uid, slot, enter, ack);
         match frame.validate() {
             Ok(()) => out.tx = Some(frame),
             Err(e) => out.push(Event::Encode(e)),
