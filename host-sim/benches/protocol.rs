@@ -7,6 +7,7 @@
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, Throughput};
 use ftic_core::estimator::Kalman;
 use ftic_core::fixture::{self, Stage};
+use ftic_core::message::HeldDigest;
 use ftic_core::{Arm, ArmSet, Frame, MsgAck, Params};
 use ftic_host_sim::analysis::Model;
 use ftic_host_sim::progress::Silent;
@@ -38,11 +39,14 @@ fn step(c: &mut Criterion) {
 }
 
 fn frames(c: &mut Criterion) {
-    let f = Frame::decode(&fixture::enter_frame(0, 3.0)).unwrap();
+    let f = Frame::decode(&fixture::enter_frame(0, 3.0, 1)).unwrap();
+    let held = f.enter.iter().copied().collect::<Vec<_>>();
+    let digest = HeldDigest::of(held.iter());
     let both = Frame::new(
         f.sender,
+        1,
         f.enter,
-        Some(MsgAck::new(f.sender, ArmSet::single(Arm::A2))),
+        Some(MsgAck::new(f.sender, ArmSet::single(Arm::A2), digest)),
     );
     let bytes = both.encode_vec().unwrap();
     c.bench_function("frame/encode", |b| {
@@ -50,6 +54,13 @@ fn frames(c: &mut Criterion) {
     });
     c.bench_function("frame/decode", |b| {
         b.iter(|| black_box(Frame::decode(black_box(&bytes))))
+    });
+    c.bench_function("held_digest/4", |b| {
+        let four: Vec<_> = (1..3)
+            .filter_map(|k| Frame::decode(&fixture::enter_frame(k, 3.0, 1)).ok()?.enter)
+            .chain(f.enter)
+            .collect();
+        b.iter(|| black_box(HeldDigest::of(black_box(&four).iter())))
     });
 }
 

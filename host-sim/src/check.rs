@@ -11,6 +11,10 @@
 //! linger, COND3 latch and EXIT wait included), the frames in flight, and the checker's own
 //! outcome and inconsistency counters; so merging is sound whatever slot a car starts in.
 //!
+//! With an adversary ([`CheckCase::adversary`], [`crate::adversary`]), every slot up to the
+//! horizon also explores, on top of every loss pattern, no injection or one forged frame of each
+//! class put ahead of one receiver's genuine frames, up to a budget of frames per path.
+//!
 //! Checked on every path:
 //! * agreement: every car that initiates MAINCTRL holds the same set in the same order;
 //! * no two conflicting cars both proceed within `τ_TH` of each other;
@@ -19,6 +23,7 @@
 
 #![allow(clippy::needless_range_loop)] // parallel per-car arrays read clearer by index
 
+use crate::adversary::{forgeries, AttackClass, Heard};
 use crate::grid::GridReport;
 use crate::lockstep::{two_car_round, Lockstep, StateBytes};
 use ftic_core::controller::{Event, Phase};
@@ -49,6 +54,17 @@ pub struct CheckCase {
     pub horizon: u32,
     /// Loss enumeration.
     pub loss: LossModel,
+    /// An adversary injecting frames on top of the losses, if any.
+    pub adversary: Option<AdversarySpec>,
+}
+
+/// The adversary of a [`CheckCase`]: which classes it may inject and how many frames per path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AdversarySpec {
+    /// The classes explored.
+    pub classes: Vec<AttackClass>,
+    /// Most frames injected on one path.
+    pub budget: u8,
 }
 
 /// What one case gave.
@@ -92,6 +108,12 @@ struct Node {
     outcome: Vec<Option<u32>>, // Some(t_en) or Some(0) for fallback
     start: Vec<u32>,
     incons: Vec<u32>,
+    /// Frames the adversary may still inject on this path.
+    budget: u8,
+    /// Per car, the frame it sent in the last slot and its first `MSGENTER` frame (what the
+    /// adversary can replay).
+    before: Vec<Option<Vec<u8>>>,
+    first: Vec<Option<Vec<u8>>>,
 }
 
 /// The deduplication key: every car's protocol digest and inbox ([`Lockstep::write_digest`]),
@@ -106,7 +128,62 @@ fn key(n: &Node) -> StateBytes {
     for i in &n.incons {
         k.write_u32(*i);
     }
+    k.write_u8(n.budget);
+    for b in n.before.iter().chain(&n.first) {
+        let b = b.as_deref().unwrap_or(&[]);
+        k.write_usize(b.len());
+        k.write(b);
+    }
     k
+}
+
+/// The children of `node` after its step: every loss pattern, and on top of each (with budget
+/// left) every single forged frame the adversary can put ahead of one receiver's inbox.
+fn children(case: &CheckCase, node: &Node, outs: &[SlotOutput], slot: u32) -> Vec<Node> {
+    let n = case.routes.len();
+    let bits = match case.loss {
+        LossModel::PerReceiver => n,
+        LossModel::PerLink => n * (n - 1),
+    };
+    let lossy = slot <= case.horizon;
+    let patterns: u64 = if lossy { 1 << bits } else { 1 };
+    let now: Vec<Option<Vec<u8>>> = outs.iter().map(|o| o.tx_bytes().map(|b| b.to_vec())).collect();
+    let heard = Heard {
+        slot,
+        now: &now,
+        before: &node.before,
+        first: &node.first,
+    };
+    let mut menu: Vec<(usize, Vec<u8>)> = Vec::new();
+    if let Some(adv) = case.adversary.as_ref().filter(|_| lossy && node.budget > 0) {
+        for r in 0..n {
+            for class in &adv.classes {
+                menu.extend(forgeries(&heard, r, *class).into_iter().map(|b| (r, b)));
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for pat in 0..patterns {
+        let mut child = node.clone();
+        child
+            .cars
+            .deliver(outs, |s, r| lossy && lost(case.loss, pat, n, s, r));
+        for (f, b) in child.first.iter_mut().zip(&now) {
+            let has_enter = b.as_deref().and_then(|b| ftic_core::Frame::decode(b).ok()?.enter);
+            if f.is_none() && has_enter.is_some() {
+                f.clone_from(b);
+            }
+        }
+        child.before.clone_from(&now);
+        for (r, bytes) in &menu {
+            let mut forged = child.clone();
+            forged.cars.inbox[*r].insert(0, bytes.clone());
+            forged.budget -= 1;
+            out.push(forged);
+        }
+        out.push(child);
+    }
+    out
 }
 
 /// Receiver `r` loses sender `s`'s frame under loss pattern `pat` of `loss` with `n` cars.
@@ -250,6 +327,9 @@ pub fn check(case: &CheckCase) -> CheckReport {
         outcome: vec![None; n],
         start: vec![0; n],
         incons: vec![0; n * n],
+        budget: case.adversary.as_ref().map_or(0, |a| a.budget),
+        before: vec![None; n],
+        first: vec![None; n],
     };
     frontier.insert(key(&root), root);
     let end = case.horizon + 2 * f + 8;
@@ -266,14 +346,8 @@ pub fn check(case: &CheckCase) -> CheckReport {
             let agreed = checks.agreement(slot, &node).cloned();
             checks.pairs(slot, &mut node, agreed.as_ref());
             checks.liveness(slot, &node);
-            // the air: every loss pattern up to the horizon, none after
-            let patterns: u64 = if slot <= case.horizon { 1 << bits } else { 1 };
-            for pat in 0..patterns {
-                let mut child = node.clone();
-                let lossy = slot <= case.horizon;
-                child
-                    .cars
-                    .deliver(&outs, |s, r| lossy && lost(case.loss, pat, n, s, r));
+            // the air: every loss pattern (and forgery) up to the horizon, none after
+            for child in children(case, &node, &outs, slot) {
                 report.transitions += 1;
                 next.entry(key(&child)).or_insert(child);
             }
@@ -333,6 +407,7 @@ pub fn standard_cases(params: Params, horizon2: u32, horizon3: u32) -> Vec<Check
         params,
         horizon,
         loss,
+        adversary: None,
     };
     vec![
         case(
@@ -364,6 +439,43 @@ pub fn standard_cases(params: Params, horizon2: u32, horizon3: u32) -> Vec<Check
             vec![r(1, 3), r(2, 3), r(4, 1)],
             horizon3,
             LossModel::PerLink,
+        ),
+    ]
+}
+
+/// The adversary cases: two cars on crossing routes with every per-receiver loss pattern of
+/// slots `1..=horizon` and up to two forged frames of every class on every path, and three
+/// cars with up to one.
+pub fn adversary_cases(params: Params, horizon: u32) -> Vec<CheckCase> {
+    let r = |c, n| {
+        Route::from_lane_numbers(c, n).unwrap_or(Route::with_turn(
+            ftic_core::Arm::A1,
+            ftic_core::geometry::Turn::Right,
+        ))
+    };
+    let case = |name: &str, routes: Vec<Route>, horizon, budget| CheckCase {
+        name: name.into(),
+        routes,
+        params,
+        horizon,
+        loss: LossModel::PerReceiver,
+        adversary: Some(AdversarySpec {
+            classes: AttackClass::ALL.to_vec(),
+            budget,
+        }),
+    };
+    vec![
+        case(
+            "2 cars, adversary (2 frames)",
+            vec![r(1, 3), r(2, 4)],
+            horizon,
+            2,
+        ),
+        case(
+            "3 cars, adversary (1 frame)",
+            vec![r(1, 3), r(2, 4), r(3, 1)],
+            horizon.saturating_sub(2).max(1),
+            1,
         ),
     ]
 }
@@ -424,6 +536,8 @@ pub struct CheckConfig {
     pub horizon3: u32,
     /// Lossy slots of the physical check (`4^h` simulator runs).
     pub horizon_physical: u32,
+    /// Lossy and attacked slots of the adversary cases (2 cars; 3 cars get two fewer).
+    pub horizon_adversary: u32,
 }
 
 /// The physical check's totals ([`physical`]).
@@ -448,6 +562,8 @@ pub struct CheckSummary {
     pub max_failures: u16,
     /// One report per standard case.
     pub cases: Vec<CheckReport>,
+    /// One report per adversary case ([`adversary_cases`]).
+    pub adversary: Vec<CheckReport>,
     /// [`burst_table`].
     pub bursts: Vec<(u32, Option<u32>, Option<u32>)>,
     /// The physical check.
@@ -463,7 +579,12 @@ pub struct CheckSummary {
 impl CheckSummary {
     /// Violations over the protocol cases and the physical check.
     pub fn violations(&self) -> u64 {
-        let protocol: u64 = self.cases.iter().map(|c| c.violation_count).sum();
+        let protocol: u64 = self
+            .cases
+            .iter()
+            .chain(&self.adversary)
+            .map(|c| c.violation_count)
+            .sum();
         protocol
             + (self.physical.collisions + self.physical.liveness_violations) as u64
             + self.mixed.violations()
@@ -475,6 +596,9 @@ impl CheckSummary {
 impl fmt::Display for CheckSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         for r in &self.cases {
+            writeln!(f, "{r}")?;
+        }
+        for r in &self.adversary {
             writeln!(f, "{r}")?;
         }
         writeln!(
@@ -510,9 +634,14 @@ pub fn run_all(cfg: &CheckConfig) -> CheckSummary {
         .iter()
         .map(check)
         .collect();
+    let adversary = adversary_cases(cfg.params, cfg.horizon_adversary)
+        .iter()
+        .map(check)
+        .collect();
     CheckSummary {
         max_failures: cfg.params.max_failures,
         cases,
+        adversary,
         bursts: burst_table(cfg.params),
         physical: physical(cfg.horizon_physical, cfg.params),
         mixed: crate::mixed_check::mixed(&cfg.params),

@@ -5,6 +5,7 @@
 //! and the `ftic-sim` CLI. Every random draw comes from the scenario's seed, so the same seed
 //! gives the same trace, byte for byte.
 
+pub mod adversary;
 pub mod analysis;
 pub mod check;
 pub mod clock;

@@ -155,6 +155,9 @@ enum Cmd {
         /// Lossy slots of the physical check (4^h simulator runs).
         #[arg(long, default_value_t = 7)]
         horizon_physical: u32,
+        /// Lossy and attacked slots of the adversary cases with 2 cars (3 cars: two fewer).
+        #[arg(long, default_value_t = 8)]
+        horizon_adversary: u32,
         /// Alg. 2a exactly as the paper writes it: no ACK linger after MAINCTRL.
         #[arg(long)]
         no_linger: bool,
@@ -325,6 +328,7 @@ fn real_main() -> Result<ExitCode, SimError> {
             horizon2,
             horizon3,
             horizon_physical,
+            horizon_adversary,
             no_linger,
         } => {
             let params = Params {
@@ -337,6 +341,7 @@ fn real_main() -> Result<ExitCode, SimError> {
                 horizon2,
                 horizon3,
                 horizon_physical,
+                horizon_adversary,
             });
             println!("{summary}");
             Ok(exit(summary.violations() == 0))

@@ -93,6 +93,7 @@ pub fn agreed(r: &RoundResult) -> bool {
 /// A direct harness over real controllers, with no simulator in between: the ideal approach of
 /// [`ftic_host_sim::lockstep`] (12 m/s from 140 m + 10 m·i, exact sensors), and the test decides
 /// every slot what each car receives (so it can inject any bytes).
+#[derive(Clone)]
 pub struct Harness {
     /// The cars in lockstep; car `i` has UID `i + 1`.
     pub cars: Lockstep<4>,
@@ -108,6 +109,11 @@ impl Harness {
             max_failures,
             ..Default::default()
         };
+        Harness::with_params(routes, p)
+    }
+
+    /// Cars on the given routes (lane numbers) with parameters `p`.
+    pub fn with_params(routes: &[(u8, u8)], p: ftic_core::Params) -> Harness {
         let routes: Vec<ftic_core::Route> = routes
             .iter()
             .map(|&(c, n)| ftic_core::Route::from_lane_numbers(c, n).expect("route"))

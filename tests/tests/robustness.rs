@@ -3,7 +3,7 @@
 
 use ftic_core::controller::{Event, FallbackReason, Phase};
 use ftic_core::enter::RxOutcome;
-use ftic_core::message::{ArmSet, MessageError, PROTOCOL_VERSION};
+use ftic_core::message::{ArmSet, HeldDigest, MessageError, PROTOCOL_VERSION};
 use ftic_core::{
     Controller, DetectedCar, Frame, Light, MsgAck, MsgEnter, OwnMeasurement, Params, Route,
     SensorFrame, Zone,
@@ -36,9 +36,15 @@ fn inject(bytes: Vec<u8>) -> ftic_core::SlotOutput {
     outs[0].clone()
 }
 
+/// A valid `MSGENTER` frame of `uid` on lane 2 sent in slot 1 (read in slot 2, where [`inject`]
+/// feeds it).
 fn valid_frame(uid: u32) -> Vec<u8> {
+    valid_frame_at(uid, 1)
+}
+
+fn valid_frame_at(uid: u32, slot: u32) -> Vec<u8> {
     let e = MsgEnter::new(uid, Route::from_lane_numbers(2, 4).unwrap(), 12.0).unwrap();
-    Frame::new(uid, Some(e), None)
+    Frame::new(uid, slot, Some(e), None)
         .encode_vec()
         .unwrap()
         .to_vec()
@@ -96,18 +102,19 @@ fn nan_inf_negative_tau() {
         let mut e = MsgEnter::new(2, Route::from_lane_numbers(2, 4).unwrap(), 1.0).unwrap();
         e.tau_mti = tau;
         let raw: heapless::Vec<u8, 64> =
-            postcard::heapless_v0_9::to_vec(&Frame::new(2, Some(e), None)).unwrap();
+            postcard::heapless_v0_9::to_vec(&Frame::new(2, 1, Some(e), None)).unwrap();
         assert!(has(&inject(raw.to_vec()), |ev| *ev == Event::Decode(err)));
     }
 }
 
 #[test]
 fn unknown_lane_and_u_turn() {
+    // [version, sender, slot, tag, uid, msg_type, clane, nlane, tau x4]
     let mut b = valid_frame(2);
-    b[5] = 9; // CLANE discriminant out of range
+    b[6] = 9; // CLANE discriminant out of range
     assert!(has(&inject(b), |e| *e == Event::Decode(MessageError::BadEnum)));
     let mut b = valid_frame(2);
-    b[6] = b[5]; // NLANE = CLANE
+    b[7] = b[6]; // NLANE = CLANE
     assert!(has(&inject(b), |e| matches!(
         e,
         Event::Decode(MessageError::BadRoute(_))
@@ -118,7 +125,7 @@ fn unknown_lane_and_u_turn() {
 #[test]
 fn empty_frame() {
     let raw: heapless::Vec<u8, 64> =
-        postcard::heapless_v0_9::to_vec(&Frame::new(2, None, None)).unwrap();
+        postcard::heapless_v0_9::to_vec(&Frame::new(2, 1, None, None)).unwrap();
     assert!(has(&inject(raw.to_vec()), |e| *e
         == Event::Decode(MessageError::Empty)));
 }
@@ -147,18 +154,47 @@ fn duplicated_and_replayed_frames() {
         e,
         Event::MainCtrl { t_en: 3, .. }
     )));
-    // a replayed MSGENTER of the same UID with other content is refused, the first one kept
+    // car 2's frame of slot 1 again in slot 3: stale, dropped unread, the round goes on
     let mut h = Harness::new(&CROSSING, 10);
     h.step(none, |_| Vec::new());
+    let old = h.sent[1].clone().unwrap();
     h.step(none, |_| Vec::new());
-    let outs = h.step(none, |i| {
-        if i == 0 {
-            vec![valid_frame(2)]
-        } else {
-            Vec::new()
-        }
+    let outs = h.step(none, |i| if i == 0 { vec![old.clone()] } else { Vec::new() });
+    assert!(has(&outs[0], |e| *e == Event::Stale { sent: 1 }));
+    assert!(has(&outs[0], |e| matches!(e, Event::MainCtrl { t_en: 3, .. })));
+    assert_eq!(h.cars.cars[0].agreement(), h.cars.cars[1].agreement());
+}
+
+#[test]
+fn conflicting_msgenter_falls_back_and_the_paper_mode_keeps_the_first() {
+    // an MSGENTER of car 2 with other content than the one car 1 holds, in the right slot
+    let run = |p: Params| {
+        let mut h = Harness::with_params(&CROSSING, p);
+        h.step(none, |_| Vec::new());
+        h.step(none, |_| Vec::new());
+        let outs = h.step(none, |i| {
+            if i == 0 {
+                vec![valid_frame_at(2, 2)]
+            } else {
+                Vec::new()
+            }
+        });
+        assert!(has(&outs[0], |e| *e == Event::Ignored(RxOutcome::Conflicting)));
+        (h, outs)
+    };
+    let (_, outs) = run(Params {
+        max_failures: 10,
+        ..Params::default()
     });
-    assert!(has(&outs[0], |e| *e == Event::Ignored(RxOutcome::Conflicting)));
+    assert!(has(&outs[0], |e| *e
+        == Event::Fallback(FallbackReason::Conflict)));
+    assert_eq!(outs[0].phase, Phase::SdOnly);
+    // the paper's model trusts every frame: the first MSGENTER is kept and the round completes
+    let (mut h, outs) = run(Params {
+        max_failures: 10,
+        ..Params::paper()
+    });
+    assert!(!has(&outs[0], |e| matches!(e, Event::Fallback(_))));
     let agreed = h.step(none, |_| Vec::new());
     assert!(agreed.iter().all(|o| o.phase != Phase::SdOnly));
     assert_eq!(h.cars.cars[0].agreement(), h.cars.cars[1].agreement());
@@ -167,7 +203,10 @@ fn duplicated_and_replayed_frames() {
 #[test]
 fn frame_from_a_non_competing_car() {
     let e = MsgEnter::new(9, Route::from_lane_numbers(3, 1).unwrap(), 2.0).unwrap();
-    let b = Frame::new(9, Some(e), None).encode_vec().unwrap().to_vec();
+    let b = Frame::new(9, 1, Some(e), None)
+        .encode_vec()
+        .unwrap()
+        .to_vec();
     assert!(has(&inject(b), |e| *e
         == Event::Ignored(RxOutcome::NotCompeting)));
 }
@@ -177,38 +216,42 @@ fn ack_for_another_set_does_not_count() {
     let mut h = Harness::new(&CROSSING, 10);
     h.step(none, |_| Vec::new());
     h.step(none, |_| Vec::new());
-    // car 2's genuine ACK is lost; a forged ACK from car 2 claiming lanes {1, 2, 3} arrives instead
-    let forged = Frame::new(
-        2,
-        None,
-        Some(MsgAck::new(
-            2,
-            ArmSet::single(ftic_core::Arm::A1)
-                .with(ftic_core::Arm::A2)
-                .with(ftic_core::Arm::A3),
-        )),
-    )
-    .encode_vec()
-    .unwrap()
-    .to_vec();
-    let outs = h.step(
-        |i| i == 0,
-        |i| {
-            if i == 0 {
-                vec![forged.clone()]
-            } else {
-                Vec::new()
-            }
-        },
-    );
-    assert!(!has(&outs[0], |e| matches!(e, Event::MainCtrl { .. })));
-    assert!(has(&outs[0], |e| matches!(e, Event::Failure { .. })));
+    // car 2's genuine ACK is lost; a forged ACK from car 2 arrives instead, claiming lanes
+    // {1, 2, 3}, or the right lanes {1, 2} with other contents
+    let genuine = h.cars.cars[0].round().unwrap().own_ack();
+    let lanes = ArmSet::single(ftic_core::Arm::A1).with(ftic_core::Arm::A2);
+    assert_eq!(genuine.held, lanes);
+    for (held, digest) in [
+        (lanes.with(ftic_core::Arm::A3), genuine.digest),
+        (lanes, HeldDigest([0x5a; 16])),
+    ] {
+        let mut h = h.clone();
+        let forged = Frame::new(2, 2, None, Some(MsgAck::new(2, held, digest)))
+            .encode_vec()
+            .unwrap()
+            .to_vec();
+        let outs = h.step(
+            |i| i == 0,
+            |i| {
+                if i == 0 {
+                    vec![forged.clone()]
+                } else {
+                    Vec::new()
+                }
+            },
+        );
+        assert!(!has(&outs[0], |e| matches!(e, Event::MainCtrl { .. })));
+        assert!(has(&outs[0], |e| matches!(e, Event::Failure { .. })));
+    }
 }
 
 #[test]
 fn msgenter_from_the_own_lane_leaves_v2v() {
     let e = MsgEnter::new(9, Route::from_lane_numbers(1, 2).unwrap(), 2.0).unwrap();
-    let b = Frame::new(9, Some(e), None).encode_vec().unwrap().to_vec();
+    let b = Frame::new(9, 1, Some(e), None)
+        .encode_vec()
+        .unwrap()
+        .to_vec();
     let mut h = Harness::new(&CROSSING, 10);
     h.step(none, |_| Vec::new());
     let outs = h.step(none, |i| if i == 0 { vec![b.clone()] } else { Vec::new() });

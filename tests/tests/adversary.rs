@@ -1,0 +1,190 @@
+//! Forged, replayed, stale and conflicting frames (`docs/SECURITY.md`): the exhaustive checker
+//! with an adversary on top of every loss pattern, and the attacks of issue 11 one by one.
+
+use ftic_core::controller::{Event, FallbackReason, Phase};
+use ftic_core::{Frame, MsgEnter, Params, Route};
+use ftic_host_sim::adversary::{forgeries, AttackClass, Heard};
+use ftic_host_sim::check::{self, AdversarySpec, CheckCase, LossModel};
+use ftic_tests::Harness;
+
+const CROSSING: [(u8, u8); 2] = [(1, 3), (2, 4)];
+
+fn none(_: usize) -> bool {
+    false
+}
+
+fn params(content_acks: bool) -> Params {
+    Params {
+        max_failures: 3,
+        content_acks,
+        ..Params::default()
+    }
+}
+
+#[test]
+fn the_checker_finds_no_violation_with_an_adversary() {
+    for case in check::adversary_cases(params(true), 6) {
+        let r = check::check(&case);
+        println!("{r}");
+        assert_eq!(r.violation_count, 0, "{r}");
+        assert!(r.transitions > 1000, "{r}");
+    }
+}
+
+/// The checker's adversary is strong enough to break the paper's model: with ACKs that certify
+/// only lanes, one conflicting MSGENTER makes two cars complete on different contents.
+#[test]
+fn without_content_acks_the_checker_finds_broken_agreement() {
+    let case = CheckCase {
+        name: "2 cars, conflicting only, lanes-only ACKs".into(),
+        routes: vec![
+            Route::from_lane_numbers(1, 3).unwrap(),
+            Route::from_lane_numbers(2, 4).unwrap(),
+        ],
+        params: params(false),
+        horizon: 3,
+        loss: LossModel::PerReceiver,
+        adversary: Some(AdversarySpec {
+            classes: vec![AttackClass::Conflicting],
+            budget: 1,
+        }),
+    };
+    let r = check::check(&case);
+    assert!(r.violation_count > 0, "{r}");
+    assert!(
+        r.violations.iter().any(|v| v.contains("agreement broken")),
+        "{r}"
+    );
+    let r = check::check(&CheckCase {
+        params: params(true),
+        ..case
+    });
+    assert_eq!(r.violation_count, 0, "{r}");
+}
+
+/// What the adversary of the checker would forge in slot `slot` of `h` against car `r`.
+fn forged(h: &Harness, first: &[Option<Vec<u8>>], r: usize, class: AttackClass) -> Vec<Vec<u8>> {
+    let heard = Heard {
+        slot: h.slot(),
+        now: &h.sent,
+        before: &[None, None],
+        first,
+    };
+    forgeries(&heard, r, class)
+}
+
+/// Issue 11's first attack: a forged MSGENTER of car 2 (real UID and lane, another τ_MTI)
+/// reaches car 1 before the genuine one. Car 1 holds the forgery; the ACKs certify different
+/// contents, so nobody completes on it; the genuine one then conflicts and car 1 leaves V2V.
+#[test]
+fn forged_first_msgenter_never_completes_a_round() {
+    let mut h = Harness::with_params(&CROSSING, params(true));
+    h.step(none, |_| Vec::new());
+    let first = h.sent.clone();
+    for f in forged(&h, &first, 0, AttackClass::Conflicting) {
+        let mut h = h.clone();
+        let mut outs = h.step(none, |i| if i == 0 { vec![f.clone()] } else { Vec::new() });
+        let mut events = Vec::new();
+        for _ in 0..12 {
+            events.extend(outs.iter().map(|o| o.events.clone()));
+            outs = h.step(none, |_| Vec::new());
+        }
+        let all: Vec<Event> = events.iter().flatten().copied().collect();
+        // the genuine MSGENTER arrived in the same slot, after the forged one
+        assert!(all.contains(&Event::Fallback(FallbackReason::Conflict)), "{all:?}");
+        let c1 = h.car(0);
+        assert_eq!(c1.phase(), Phase::SdOnly);
+        // car 2 completes only with what car 1 certified, which it never did: no MAINCTRL at all
+        assert!(h.car(1).agreement().is_none() || h.car(1).agreement() == c1.agreement());
+        assert!(c1.agreement().is_none());
+    }
+}
+
+/// A forged MSGENTER that arrives *instead of* the genuine one (the genuine is lost): car 1
+/// certifies the forgery, car 2 its own; the ACKs never match and both fall back in bounded time.
+#[test]
+fn forged_msgenter_instead_of_the_genuine_one_falls_back() {
+    let mut h = Harness::with_params(&CROSSING, params(true));
+    h.step(none, |_| Vec::new());
+    let first = h.sent.clone();
+    let forgery = forged(&h, &first, 0, AttackClass::Conflicting)[0].clone();
+    h.step(|i| i == 0, |i| if i == 0 { vec![forgery.clone()] } else { Vec::new() });
+    for _ in 0..20 {
+        h.step(none, |_| Vec::new());
+    }
+    assert!(h.car(0).agreement().is_none() && h.car(1).agreement().is_none());
+    assert_eq!(h.car(0).phase(), Phase::SdOnly);
+    assert_eq!(h.car(1).phase(), Phase::SdOnly);
+}
+
+/// Issue 11's second attack: car 2's genuine frame of an earlier slot, replayed. It is stale and
+/// dropped unread; the round completes on the genuine contents as if nothing had happened.
+#[test]
+fn stale_replay_is_dropped_and_the_round_completes() {
+    let mut clean = Harness::with_params(&CROSSING, params(true));
+    let mut h = clean.clone();
+    h.step(none, |_| Vec::new());
+    clean.step(none, |_| Vec::new());
+    let first = h.sent.clone();
+    for _ in 0..2 {
+        let old = forged(&h, &first, 0, AttackClass::Replay);
+        let outs = h.step(none, |i| if i == 0 { old.clone() } else { Vec::new() });
+        clean.step(none, |_| Vec::new());
+        assert!(old.is_empty() || outs[0].events.iter().any(|e| matches!(e, Event::Stale { .. })));
+    }
+    for _ in 0..3 {
+        h.step(none, |_| Vec::new());
+        clean.step(none, |_| Vec::new());
+    }
+    assert!(h.car(0).agreement().is_some());
+    assert_eq!(h.car(0).agreement(), h.car(1).agreement());
+    assert_eq!(h.car(0).agreement(), clean.car(0).agreement());
+}
+
+/// A Sybil identity: an MSGENTER of a UID that does not exist, on car 2's lane (a second
+/// MSGENTER for a held lane: the round falls back) or on an empty lane (no competitor there on
+/// the sensors: ignored, and the lane blocks commits).
+#[test]
+fn sybil_identities_cannot_join_or_split_a_round() {
+    let mut h = Harness::with_params(&CROSSING, params(true));
+    h.step(none, |_| Vec::new());
+    let first = h.sent.clone();
+    h.step(none, |_| Vec::new());
+    let sybils = forged(&h, &first, 0, AttackClass::Sybil);
+    assert_eq!(sybils.len(), 2);
+    let on_lane_2 = |b: &Vec<u8>| {
+        Frame::decode(b).unwrap().enter.map(|e| e.clane) == Some(ftic_core::Arm::A2)
+    };
+    for s in &sybils {
+        let mut h = h.clone();
+        let outs = h.step(none, |i| if i == 0 { vec![s.clone()] } else { Vec::new() });
+        let ev = &outs[0].events;
+        if on_lane_2(s) {
+            assert!(ev.contains(&Event::Fallback(FallbackReason::Conflict)), "{ev:?}");
+        } else {
+            assert!(ev.iter().any(|e| matches!(e, Event::Unseen(_))), "{ev:?}");
+            for _ in 0..3 {
+                h.step(none, |_| Vec::new());
+            }
+            // the genuine round still completes, on the two real cars only
+            let a = h.car(0).agreement().expect("completes");
+            assert_eq!(a.order.len(), 2);
+            assert_eq!(h.car(0).agreement(), h.car(1).agreement());
+        }
+    }
+}
+
+/// Two conflicting MSGENTERs for one lane in one slot (an equivocating car): the receiver falls
+/// back, whatever the order.
+#[test]
+fn conflicting_msgenters_in_one_slot_fall_back() {
+    let mut h = Harness::with_params(&CROSSING, params(true));
+    h.step(none, |_| Vec::new());
+    let e = |tau| {
+        let m = MsgEnter::new(2, Route::from_lane_numbers(2, 4).unwrap(), tau).unwrap();
+        Frame::new(2, 1, Some(m), None).encode_vec().unwrap().to_vec()
+    };
+    let outs = h.step(|i| i == 0, |i| if i == 0 { vec![e(3.0), e(9.0)] } else { Vec::new() });
+    assert!(outs[0].events.contains(&Event::Fallback(FallbackReason::Conflict)));
+    assert_eq!(outs[0].phase, Phase::SdOnly);
+}
