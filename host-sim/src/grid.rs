@@ -18,6 +18,7 @@ pub fn overrides(params: &Params) -> ParamsOverride {
         ack_linger: Some(params.ack_linger),
         mixed_traffic: Some(params.mixed_traffic),
         sensor_checks: Some(params.sensor_checks),
+        content_acks: Some(params.content_acks),
         max_failures: Some(params.max_failures),
         ..Default::default()
     }
@@ -113,6 +114,7 @@ impl TwoCars {
             params: overrides(params),
             sensors: Default::default(),
             channel,
+            adversary: None,
             cars,
         }
     }

@@ -6,6 +6,7 @@
 //! gives the same trace, byte for byte.
 
 pub mod adversary;
+pub mod agreement_monitor;
 pub mod analysis;
 pub mod check;
 pub mod clock;

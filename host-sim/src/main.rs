@@ -2,6 +2,7 @@
 
 use clap::{Args, Parser, Subcommand};
 use ftic_core::Params;
+use ftic_host_sim::adversary::AttackClass;
 use ftic_host_sim::progress::Progress;
 use ftic_host_sim::sensor_faults::SensorFaultKind;
 use ftic_host_sim::source::Source;
@@ -63,6 +64,17 @@ struct MixArgs {
     /// measure what they buy.
     #[arg(long)]
     no_sensor_checks: bool,
+    /// A radio adversary: probability per receiver and slot of a forged frame (replayed,
+    /// conflicting or Sybil), 0..=1, at most 20 per run.
+    #[arg(long, default_value_t = 0.0)]
+    attacks: f64,
+    /// With --attacks: only this class.
+    #[arg(long, value_enum)]
+    attack_class: Option<AttackClass>,
+    /// Switch content-bound ACKs off (`[params] content_acks = false`), to measure what they
+    /// buy.
+    #[arg(long)]
+    no_content_acks: bool,
 }
 
 impl MixArgs {
@@ -76,6 +88,9 @@ impl MixArgs {
             sensors: self.sensor_faults,
             sensor_kind: self.sensor_fault_kind,
             no_sensor_checks: self.no_sensor_checks,
+            attacks: self.attacks,
+            attack_class: self.attack_class,
+            no_content_acks: self.no_content_acks,
         };
         faults.validate()?;
         Ok((self.unconnected, faults))

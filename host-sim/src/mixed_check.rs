@@ -75,6 +75,7 @@ fn scenario(
         params: crate::grid::overrides(params),
         sensors: Default::default(),
         channel: Default::default(),
+        adversary: None,
         cars: vec![
             car(1, own, 140.0, Driver::V2v),
             car(2, other, 140.0 + offset, driver),

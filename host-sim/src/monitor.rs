@@ -3,6 +3,8 @@
 //! intersection by the run's deadline), the longest V2V/SD mode inconsistency (paper Sec. IV-B:
 //! at most 2F+2 slots), and per car `t_EN`, crossing delay against free flow and the deciding mode.
 
+use crate::agreement_monitor::AgreementMonitor;
+use ftic_core::mainctrl::Agreement;
 use crate::motion::{intervals_overlap, min_separation, SlotMotion};
 use crate::vehicle::Vehicle;
 use ftic_core::controller::{Event, Phase};
@@ -67,6 +69,10 @@ pub struct RunReport {
     pub rear_end: usize,
     /// Cars that had not left the intersection at the end of the run.
     pub liveness_violations: usize,
+    /// Pairs of cars that concluded one round on different agreements
+    /// ([`crate::agreement_monitor`]).
+    #[serde(default)]
+    pub disagreements: usize,
     /// Longest run of slots in which one car had fallen back to SD while another in its round
     /// still ran the ENTER algorithm.
     pub max_inconsistency_slots: u32,
@@ -75,10 +81,13 @@ pub struct RunReport {
 }
 
 impl RunReport {
-    /// True if the run had no collision, no rear-end contact and no liveness violation (the
-    /// exit rule of `run`, `demo` and the sweeps).
+    /// True if the run had no collision, no rear-end contact, no liveness violation and no
+    /// disagreement (the exit rule of `run`, `demo` and the sweeps).
     pub fn is_safe(&self) -> bool {
-        self.collisions == 0 && self.rear_end == 0 && self.liveness_violations == 0
+        self.collisions == 0
+            && self.rear_end == 0
+            && self.liveness_violations == 0
+            && self.disagreements == 0
     }
 }
 
@@ -87,8 +96,8 @@ impl std::fmt::Display for RunReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         writeln!(
             f,
-            "scenario {}  seed {}  slots {}\ncollisions {}  rear-end {}  liveness violations {}  longest V2V/SD inconsistency {} slots",
-            self.scenario, self.seed, self.slots, self.collisions, self.rear_end, self.liveness_violations, self.max_inconsistency_slots
+            "scenario {}  seed {}  slots {}\ncollisions {}  rear-end {}  liveness violations {}  disagreements {}  longest V2V/SD inconsistency {} slots",
+            self.scenario, self.seed, self.slots, self.collisions, self.rear_end, self.liveness_violations, self.disagreements, self.max_inconsistency_slots
         )?;
         writeln!(
             f,
@@ -232,6 +241,7 @@ pub struct Monitor {
     inconsistency: Vec<u32>,
     free_flow: Vec<u32>,
     arrival: Vec<u32>,
+    agreements: AgreementMonitor,
 }
 
 impl Monitor {
@@ -253,6 +263,7 @@ impl Monitor {
             },
             free_flow,
             arrival,
+            agreements: AgreementMonitor::new(n),
             open_overlaps: vec![false; n * n],
             open_rear: vec![false; n * n],
             inconsistency: vec![0; n * n],
@@ -283,6 +294,12 @@ impl Monitor {
                 _ => {}
             }
         }
+    }
+
+    /// Car `i` (UID `uid`) concluded a round with agreement `a` ([`AgreementMonitor`]).
+    pub fn on_agreement(&mut self, i: usize, uid: u32, a: &Agreement) {
+        self.agreements.on_agreement(i, uid, a);
+        self.report.disagreements = self.agreements.disagreements;
     }
 
     /// Checks the slot's motion. `active[i]` says whether car `i` is on the road, `motion[i]` is

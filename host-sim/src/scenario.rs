@@ -112,6 +112,8 @@ pub struct ParamsOverride {
     pub mixed_traffic: Option<bool>,
     /// Sensor cross-checks (`false`: the paper's model, sensors that see every car).
     pub sensor_checks: Option<bool>,
+    /// Content-bound ACKs (`false`: the paper's model, every frame genuine).
+    pub content_acks: Option<bool>,
     /// The paper's model exactly: every departure of ours off ([`Params::paper`]) before the
     /// other overrides apply.
     pub paper_mode: Option<bool>,
@@ -144,7 +146,8 @@ impl ParamsOverride {
             exit_margin_slots,
             ack_linger,
             mixed_traffic,
-            sensor_checks
+            sensor_checks,
+            content_acks
         );
         p.sigma_pos_m = sensors.sigma_pos_m.max(1e-3) as f32;
         p.sigma_vel = sensors.sigma_vel.max(1e-3) as f32;
@@ -179,6 +182,9 @@ pub struct Scenario {
     pub channel: ChannelConfig,
     /// The cars.
     pub cars: Vec<CarConfig>,
+    /// A radio adversary injecting forged frames ([`crate::adversary`]), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adversary: Option<crate::adversary::AdversaryConfig>,
 }
 
 fn err(field: impl Into<String>, message: impl Into<String>) -> ScenarioError {
@@ -309,6 +315,7 @@ impl Scenario {
             },
             sensors: SensorConfig::default(),
             channel: ChannelConfig::Bursts { bursts },
+            adversary: None,
             cars: vec![car(1, 1, 3, 140.0), car(2, 2, 4, 150.0)],
         }
     }
@@ -348,6 +355,7 @@ impl Scenario {
                 params: ParamsOverride { max_failures: Some(10), ..Default::default() },
                 sensors: SensorConfig::default(),
                 channel: ChannelConfig::Perfect,
+                adversary: None,
                 cars: vec![car(1, 1, 3, 140.0, 1), car(2, 2, 4, 150.0, 1), car(3, 3, 1, 150.0, 10)],
             },
             "fig6b" => two("fig6b", "Paper Fig. 6b: 2 cars, (f1, f2) = (0, 1)", vec![burst(2, 1, 1)]),
@@ -362,6 +370,7 @@ impl Scenario {
                 params: ParamsOverride::default(),
                 sensors: SensorConfig::default(),
                 channel: ChannelConfig::Perfect,
+                adversary: None,
                 cars: vec![car(1, 1, 4, 140.0, 1), car(2, 2, 4, 150.0, 1), car(3, 3, 4, 145.0, 1), car(4, 4, 2, 155.0, 1)],
             },
             _ => return None,

@@ -2,6 +2,7 @@
 //! per run, a summary, deterministic sharding (`K/N`) for array jobs on a cluster, and merging
 //! shard files back into exactly the file a single run writes.
 
+use crate::adversary::{AdversaryConfig, AttackClass};
 use crate::clock::ClockFault;
 use crate::error::SimError;
 use crate::monitor::RunReport;
@@ -47,7 +48,17 @@ pub struct Faults {
     pub sensor_kind: Option<SensorFaultKind>,
     /// Switch the sensor checks off (`Params::sensor_checks`) to measure what they buy.
     pub no_sensor_checks: bool,
+    /// Probability per receiver and slot that a radio adversary injects a forged frame
+    /// ([`crate::adversary`]; at most [`ATTACK_BUDGET`] per run).
+    pub attacks: f64,
+    /// Only forgeries of this class.
+    pub attack_class: Option<AttackClass>,
+    /// Switch content-bound ACKs off (`Params::content_acks`) to measure what they buy.
+    pub no_content_acks: bool,
 }
+
+/// Most forged frames the adversary of a sweep run injects.
+pub const ATTACK_BUDGET: u32 = 20;
 
 impl Faults {
     /// No faults beyond the model.
@@ -56,6 +67,9 @@ impl Faults {
         sensors: 0.0,
         sensor_kind: None,
         no_sensor_checks: false,
+        attacks: 0.0,
+        attack_class: None,
+        no_content_acks: false,
     };
 
     /// `s` with these faults, drawn from `seed`.
@@ -64,6 +78,18 @@ impl Faults {
         let mut s = crate::sensor_faults::inject(s, self.sensors, self.sensor_kind, seed);
         if self.no_sensor_checks {
             s.params.sensor_checks = Some(false);
+        }
+        if self.no_content_acks {
+            s.params.content_acks = Some(false);
+        }
+        if self.attacks > 0.0 {
+            s.adversary = Some(AdversaryConfig {
+                classes: self
+                    .attack_class
+                    .map_or(AttackClass::ALL.to_vec(), |c| vec![c]),
+                rate: self.attacks,
+                budget: ATTACK_BUDGET,
+            });
         }
         s
     }
@@ -75,6 +101,9 @@ impl Faults {
         }
         if !(0.0..=1.0).contains(&self.sensors) {
             return Err(SimError::Usage("--sensor-faults must be in 0..=1".into()));
+        }
+        if !(0.0..=1.0).contains(&self.attacks) {
+            return Err(SimError::Usage("--attacks must be in 0..=1".into()));
         }
         Ok(())
     }
@@ -97,6 +126,9 @@ pub struct Row {
     pub rear_end: usize,
     /// Liveness violations.
     pub liveness_violations: usize,
+    /// Pairs of cars that concluded one round on different agreements.
+    #[serde(default)]
+    pub disagreements: usize,
     /// Longest V2V/SD inconsistency, slots.
     pub max_inconsistency_slots: u32,
     /// Cars whose crossing V2V decided.
@@ -163,6 +195,7 @@ fn row(s: &Scenario, r: &RunReport) -> Row {
         collisions: r.collisions,
         rear_end: r.rear_end,
         liveness_violations: r.liveness_violations,
+        disagreements: r.disagreements,
         max_inconsistency_slots: r.max_inconsistency_slots,
         v2v_cars: r
             .cars
@@ -292,6 +325,8 @@ pub struct Summary {
     pub rear_end: usize,
     /// Liveness violations.
     pub liveness_violations: usize,
+    /// Disagreements.
+    pub disagreements: usize,
     /// V2V-decided crossings.
     pub v2v: usize,
     /// SD-decided crossings.
@@ -312,10 +347,13 @@ pub struct Summary {
 }
 
 impl Summary {
-    /// True if no run had a collision, a rear-end contact or a liveness violation (the sweep's
-    /// exit rule).
+    /// True if no run had a collision, a rear-end contact, a liveness violation or a
+    /// disagreement (the sweep's exit rule).
     pub fn is_safe(&self) -> bool {
-        self.collisions == 0 && self.rear_end == 0 && self.liveness_violations == 0
+        self.collisions == 0
+            && self.rear_end == 0
+            && self.liveness_violations == 0
+            && self.disagreements == 0
     }
 }
 
@@ -327,6 +365,7 @@ pub fn summarize(rows: &[Row]) -> Summary {
         s.collisions += r.collisions;
         s.rear_end += r.rear_end;
         s.liveness_violations += r.liveness_violations;
+        s.disagreements += r.disagreements;
         s.v2v += r.v2v_cars;
         s.sd += r.sd_cars;
         s.unconnected += r.unconnected_cars;
@@ -351,12 +390,13 @@ impl fmt::Display for Summary {
         };
         write!(
             f,
-            "runs {}  cars {}\ncollisions {}  rear-end {}  liveness violations {}\nmode share: V2V {:.1} %  SD {:.1} %\nlongest V2V/SD inconsistency {} slots  largest t_EN {} slots",
+            "runs {}  cars {}\ncollisions {}  rear-end {}  liveness violations {}  disagreements {}\nmode share: V2V {:.1} %  SD {:.1} %\nlongest V2V/SD inconsistency {} slots  largest t_EN {} slots",
             self.runs,
             self.cars,
             self.collisions,
             self.rear_end,
             self.liveness_violations,
+            self.disagreements,
             share(self.v2v),
             share(self.sd),
             self.max_inconsistency_slots,

@@ -104,6 +104,7 @@ pub fn random_round(seed: u64) -> Scenario {
         },
         sensors: Default::default(),
         channel,
+        adversary: None,
         cars,
     }
 }
@@ -238,6 +239,7 @@ pub fn poisson_traffic(
         },
         sensors: Default::default(),
         channel,
+        adversary: None,
         cars,
     }
 }

@@ -8,6 +8,7 @@
 //! step yields one [`CarSlot`] per car on the road, which the monitor, the trace and the vector
 //! recorder read.
 
+use crate::adversary::Adversary;
 use crate::clock::CarClock;
 use crate::error::{ScenarioError, SimError};
 use crate::human::{Human, HumanState, HumanView};
@@ -19,12 +20,16 @@ use crate::sensor_faults::CarSensors;
 use crate::sensors;
 use crate::trace::TraceRecord;
 use crate::vehicle::{self, Vehicle};
-use ftic_core::controller::{Phase, SlotOutput};
+use ftic_core::controller::{Event, Phase, SlotOutput};
 use ftic_core::{
     conformance, Controller, DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Route, Zone,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+
+/// Mixed into the scenario seed for the adversary's own random stream, so that adding an
+/// adversary leaves every other draw of the run as it was.
+const ADVERSARY_SEED: u64 = 0xad5e_55a1_7ac4_0b0b;
 
 /// Distance down the outgoing arm after which a finished car leaves the simulation, metres.
 pub const RETIRE_AFTER_M: f64 = 200.0;
@@ -146,6 +151,7 @@ pub struct World {
     vector: Option<VectorRecorder>,
     records: Vec<CarSlot>,
     motions: Vec<SlotMotion>,
+    adversary: Option<(Adversary, ChaCha8Rng)>,
 }
 
 /// Records one car's conformance vector while the world runs.
@@ -217,6 +223,10 @@ impl World {
             vector: None,
             records: Vec::new(),
             motions: Vec::new(),
+            adversary: scenario.adversary.clone().map(|a| {
+                let rng = ChaCha8Rng::seed_from_u64(scenario.seed ^ ADVERSARY_SEED);
+                (Adversary::new(a, scenario.cars.len()), rng)
+            }),
             scenario: scenario.clone(),
             params,
             cars,
@@ -456,6 +466,27 @@ impl World {
             }
             self.cars[ri].inbox = inbox;
         }
+        self.attack(t, records);
+    }
+
+    /// The adversary, if any, hears slot `t`'s frames and puts its forgeries ahead of the
+    /// genuine frames of the cars on the road.
+    fn attack(&mut self, t: u32, records: &mut [CarSlot]) {
+        let Some((adv, rng)) = self.adversary.as_mut() else {
+            return;
+        };
+        let mut now = vec![None; self.cars.len()];
+        for r in records.iter() {
+            now[r.index].clone_from(&r.tx);
+        }
+        let forged = adv.act(t, &now, rng);
+        for (i, frames) in forged.into_iter().enumerate() {
+            if !self.cars[i].active || frames.is_empty() {
+                continue;
+            }
+            let inbox = &mut self.cars[i].inbox;
+            inbox.splice(0..0, frames);
+        }
     }
 
     /// 3. Every car moves for `T` under its command; cars done and 200 m down their outgoing
@@ -486,6 +517,11 @@ impl World {
         let p = self.params;
         for rec in records {
             self.monitor.on_events(rec.index, &rec.out.events);
+            let concluded = rec.out.events.iter().any(|e| matches!(e, Event::MainCtrl { .. }));
+            let car = &self.cars[rec.index];
+            if let Some(a) = car.ctrl.agreement().filter(|_| concluded) {
+                self.monitor.on_agreement(rec.index, car.vehicle.uid, a);
+            }
         }
         let vehicles: Vec<Vehicle> = self.cars.iter().map(|c| c.vehicle.clone()).collect();
         let active: Vec<bool> = self.cars.iter().map(|c| c.active).collect();

@@ -31,6 +31,7 @@ fn human_on_the_higher_arm(mixed_traffic: bool) -> (usize, usize, usize) {
                 },
                 sensors: Default::default(),
                 channel: Default::default(),
+                adversary: None,
                 cars: vec![
                     car(1, 1, 3, 140.0, Driver::V2v),
                     car(2, 2, 4, 140.0 + offset, Driver::Constant),

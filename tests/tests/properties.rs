@@ -72,6 +72,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                     ..Default::default()
                 },
                 channel,
+                adversary: None,
                 cars: cars
                     .iter()
                     .zip(arms.iter())
