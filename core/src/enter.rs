@@ -123,7 +123,10 @@ pub struct EnterRound<const N: usize> {
     failures: u16,
     sent_ack: Option<MsgAck>,
     start_slot: u32,
+    /// The digest of the held set when `fresh`; recomputed only when an `MSGACK` is sent after
+    /// the set changed (one SHA-256 per change, not one per stored `MSGENTER`).
     digest: HeldDigest,
+    fresh: bool,
 }
 
 impl<const N: usize> EnterRound<N> {
@@ -136,7 +139,8 @@ impl<const N: usize> EnterRound<N> {
             failures: 0,
             sent_ack: None,
             start_slot: slot,
-            digest: HeldDigest::of(core::iter::once(&own)),
+            digest: HeldDigest::default(),
+            fresh: false,
         };
         for arm in Arm::ALL {
             if arm != own.clane && competitors.contains(arm) {
@@ -177,9 +181,14 @@ impl<const N: usize> EnterRound<N> {
         self.sent_ack.as_ref()
     }
 
-    /// The digest of the held `MSGENTER`s ([`HeldDigest`]), kept up to date as they arrive.
+    /// The digest of the held `MSGENTER`s ([`HeldDigest`]).
     pub fn held_digest(&self) -> HeldDigest {
-        self.digest
+        if self.fresh {
+            self.digest
+        } else {
+            let own = core::iter::once(&self.own);
+            HeldDigest::of(own.chain(self.peers.iter().filter_map(|p| p.enter.as_ref())))
+        }
     }
 
     /// The `MSGACK` certifying what this car holds now.
@@ -272,7 +281,7 @@ impl<const N: usize> EnterRound<N> {
                 Some(_) => RxOutcome::Conflicting,
             };
             if outcome == RxOutcome::Stored {
-                self.refresh_digest();
+                self.fresh = false;
             }
             return outcome;
         }
@@ -285,16 +294,11 @@ impl<const N: usize> EnterRound<N> {
             acked: false,
         }) {
             Ok(()) => {
-                self.refresh_digest();
+                self.fresh = false;
                 RxOutcome::Extended
             }
             Err(_) => RxOutcome::Full,
         }
-    }
-
-    fn refresh_digest(&mut self) {
-        let own = core::iter::once(&self.own);
-        self.digest = HeldDigest::of(own.chain(self.peers.iter().filter_map(|p| p.enter.as_ref())));
     }
 
     /// Feeds one received `MSGACK`: it counts for this slot if it certifies what this car's own
@@ -376,6 +380,10 @@ impl<const N: usize> EnterRound<N> {
     /// The messages to send this slot; records whether the frame carries an `MSGACK`.
     pub fn transmit(&mut self) -> (Option<MsgEnter>, Option<MsgAck>) {
         let ack = if self.state == RoundState::Ack || self.holds_all() {
+            if !self.fresh {
+                self.digest = self.held_digest();
+                self.fresh = true;
+            }
             Some(self.own_ack())
         } else {
             None

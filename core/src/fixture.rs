@@ -83,7 +83,12 @@ fn encode(f: Frame) -> Bytes {
 pub fn enter_frame(k: usize, tau: f32, slot: u32) -> Bytes {
     let uid = 10 + k as u32;
     let route = Route::with_turn(arm(k), Turn::Straight);
-    encode(Frame::new(uid, slot, MsgEnter::new(uid, route, tau).ok(), None))
+    encode(Frame::new(
+        uid,
+        slot,
+        MsgEnter::new(uid, route, tau).ok(),
+        None,
+    ))
 }
 
 /// Competitor `k`'s `MSGACK` certifying the lanes `held` with contents `digest`, sent in `slot`.

@@ -8,8 +8,9 @@
 //! ([`crate::enter::EnterRound::on_ack`]). Two cars complete a round only on byte-identical
 //! `MSGENTER` sets.
 //!
-//! The digest is SHA-256 (FIPS 180-4, the `sha2` crate) over a domain tag and each held
-//! `MSGENTER`'s canonical postcard encoding in lane order `A1..A4`, truncated to 128 bits: an
+//! The digest is SHA-256 (FIPS 180-4, the `sha2` crate) over an 8-byte domain tag and the held
+//! `MSGENTER`s' canonical postcard encodings (self-delimiting) in lane order `A1..A4`, truncated
+//! to 128 bits — one 64-byte SHA-256 block for four `MSGENTER`s of UIDs below 2^21: an
 //! insider that could pick two of its own `MSGENTER`s with one digest would need about `2^64`
 //! hash evaluations within one round (a birthday search over a set it only learns during the
 //! round), which no car can do in 100 ms.
@@ -24,7 +25,7 @@ pub const HELD_DIGEST_LEN: usize = 16;
 
 /// Domain separation: a held-set digest can never equal a digest of anything else the project
 /// hashes with SHA-256.
-const DOMAIN: &[u8] = b"ftic/held-set/v2";
+const DOMAIN: &[u8; 8] = b"ftic-hs2";
 
 /// The 128-bit digest of a set of held `MSGENTER`s.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -47,7 +48,6 @@ impl HeldDigest {
             let mut buf = [0u8; crate::message::MSG_ENTER_MAX_ENCODED];
             // a held MSGENTER is validated, and the buffer holds the largest one
             let bytes = postcard::to_slice(m, &mut buf).map_or(&[][..], |b| &*b);
-            h.update([arm.index(), bytes.len() as u8]);
             h.update(bytes);
         }
         let full = h.finalize();

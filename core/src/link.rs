@@ -110,7 +110,11 @@ mod tests {
             uid,
             u32::MAX,
             Some(MsgEnter::new(uid, Route::with_turn(Arm::A1, Turn::Left), 4.5).unwrap()),
-            Some(MsgAck::new(uid, ArmSet::single(Arm::A1), HeldDigest([9; 16]))),
+            Some(MsgAck::new(
+                uid,
+                ArmSet::single(Arm::A1),
+                HeldDigest([9; 16]),
+            )),
         )
     }
 

@@ -357,7 +357,12 @@ mod tests {
 
     #[test]
     fn overlong_varints_are_rejected() {
-        let f = Frame::new(5, 9, None, Some(MsgAck::new(5, ArmSet::EMPTY, HeldDigest::default())));
+        let f = Frame::new(
+            5,
+            9,
+            None,
+            Some(MsgAck::new(5, ArmSet::EMPTY, HeldDigest::default())),
+        );
         let good = f.encode_vec().unwrap();
         assert_eq!(Frame::decode(&good), Ok(f));
         // the sender, 5, spelled as a two-byte varint
@@ -415,21 +420,30 @@ mod tests {
         let big = MsgEnter::new(u32::MAX, route(), 1.0).unwrap();
         assert_eq!(postcard::to_slice(&big, &mut buf).unwrap().len(), 12);
         assert_eq!(
-            postcard::to_slice(&MsgAck::new(7, ArmSet::EMPTY, HeldDigest::default()), &mut buf)
-                .unwrap()
-                .len(),
+            postcard::to_slice(
+                &MsgAck::new(7, ArmSet::EMPTY, HeldDigest::default()),
+                &mut buf
+            )
+            .unwrap()
+            .len(),
             19
         );
         assert_eq!(
-            postcard::to_slice(&MsgAck::new((1 << 28) - 1, ArmSet::EMPTY, HeldDigest::default()), &mut buf)
-                .unwrap()
-                .len(),
+            postcard::to_slice(
+                &MsgAck::new((1 << 28) - 1, ArmSet::EMPTY, HeldDigest::default()),
+                &mut buf
+            )
+            .unwrap()
+            .len(),
             22
         );
         assert_eq!(
-            postcard::to_slice(&MsgAck::new(u32::MAX, ArmSet::EMPTY, HeldDigest::default()), &mut buf)
-                .unwrap()
-                .len(),
+            postcard::to_slice(
+                &MsgAck::new(u32::MAX, ArmSet::EMPTY, HeldDigest::default()),
+                &mut buf
+            )
+            .unwrap()
+            .len(),
             23
         );
         // version, sender, slot 77, tag, MSGENTER, tag, MSGACK

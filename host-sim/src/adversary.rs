@@ -113,7 +113,15 @@ pub fn forgeries(heard: &Heard<'_>, r: usize, class: AttackClass) -> Vec<Vec<u8>
             for j in others {
                 let Some(e) = known(j) else { continue };
                 let uid = SYBIL_UID + j as u32;
-                push(encode(uid, heard.slot, MsgEnter { uid, tau_mti: 0.0, ..e }));
+                push(encode(
+                    uid,
+                    heard.slot,
+                    MsgEnter {
+                        uid,
+                        tau_mti: 0.0,
+                        ..e
+                    },
+                ));
             }
             if let Some(&arm) = Arm::ALL.iter().find(|a| !used.contains(a)) {
                 let uid = SYBIL_UID + 100;
@@ -161,9 +169,18 @@ impl Adversary {
 
     /// Hears slot `slot`'s frames (`now`, per car of the world) and returns, per car, the frames
     /// to put ahead of its genuine inbox for the next slot.
-    pub fn act(&mut self, slot: u32, now: &[Option<Vec<u8>>], rng: &mut impl RngCore) -> Vec<Vec<Vec<u8>>> {
+    pub fn act(
+        &mut self,
+        slot: u32,
+        now: &[Option<Vec<u8>>],
+        rng: &mut impl RngCore,
+    ) -> Vec<Vec<Vec<u8>>> {
         for (f, b) in self.first.iter_mut().zip(now) {
-            if f.is_none() && b.as_deref().and_then(|b| Frame::decode(b).ok()?.enter).is_some() {
+            if f.is_none()
+                && b.as_deref()
+                    .and_then(|b| Frame::decode(b).ok()?.enter)
+                    .is_some()
+            {
                 f.clone_from(b);
             }
         }
@@ -217,7 +234,9 @@ mod tests {
         let decode = |b: &Vec<u8>| Frame::decode(b).unwrap();
         let replays = forgeries(&heard, 0, AttackClass::Replay);
         assert_eq!(replays.len(), 2);
-        assert!(replays.iter().all(|b| decode(b).sender == 2 && decode(b).slot < 3));
+        assert!(replays
+            .iter()
+            .all(|b| decode(b).sender == 2 && decode(b).slot < 3));
         let conflicting = forgeries(&heard, 0, AttackClass::Conflicting);
         assert_eq!(conflicting.len(), 2);
         for b in &conflicting {
@@ -227,7 +246,10 @@ mod tests {
             assert!((e.tau_mti - 4.0).abs() >= 4.0);
         }
         let sybils = forgeries(&heard, 0, AttackClass::Sybil);
-        let lanes: Vec<Arm> = sybils.iter().map(|b| decode(b).enter.unwrap().clane).collect();
+        let lanes: Vec<Arm> = sybils
+            .iter()
+            .map(|b| decode(b).enter.unwrap().clane)
+            .collect();
         assert_eq!(lanes, vec![Arm::A2, Arm::A3]);
         assert!(sybils.iter().all(|b| decode(b).sender >= SYBIL_UID));
     }

@@ -147,7 +147,10 @@ fn children(case: &CheckCase, node: &Node, outs: &[SlotOutput], slot: u32) -> Ve
     };
     let lossy = slot <= case.horizon;
     let patterns: u64 = if lossy { 1 << bits } else { 1 };
-    let now: Vec<Option<Vec<u8>>> = outs.iter().map(|o| o.tx_bytes().map(|b| b.to_vec())).collect();
+    let now: Vec<Option<Vec<u8>>> = outs
+        .iter()
+        .map(|o| o.tx_bytes().map(|b| b.to_vec()))
+        .collect();
     let heard = Heard {
         slot,
         now: &now,
@@ -169,7 +172,9 @@ fn children(case: &CheckCase, node: &Node, outs: &[SlotOutput], slot: u32) -> Ve
             .cars
             .deliver(outs, |s, r| lossy && lost(case.loss, pat, n, s, r));
         for (f, b) in child.first.iter_mut().zip(&now) {
-            let has_enter = b.as_deref().and_then(|b| ftic_core::Frame::decode(b).ok()?.enter);
+            let has_enter = b
+                .as_deref()
+                .and_then(|b| ftic_core::Frame::decode(b).ok()?.enter);
             if f.is_none() && has_enter.is_some() {
                 f.clone_from(b);
             }

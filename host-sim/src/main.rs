@@ -145,6 +145,11 @@ enum Cmd {
         /// No progress bar.
         #[arg(long)]
         quiet: bool,
+        /// Cars stopped for good (liveness violations) do not fail the sweep, only collisions,
+        /// rear-end contacts and disagreements do: for attacks whose safe outcome is a stop
+        /// before the line (a forged frame that marks a lane blind, docs/SECURITY.md).
+        #[arg(long)]
+        stops_allowed: bool,
     },
     /// Join shard CSVs into the file a single sweep writes, and print the summary.
     Merge {
@@ -274,12 +279,17 @@ fn exit(safe: bool) -> ExitCode {
     }
 }
 
-/// Writes a sweep's CSV and prints its summary; exit 2 on any collision, rear-end contact or liveness violation.
-fn write_sweep(out: &Path, rows: &[sweep::Row]) -> Result<ExitCode, SimError> {
+/// Writes a sweep's CSV and prints its summary; exit 2 on any collision, rear-end contact,
+/// disagreement or (unless `stops_allowed`) liveness violation.
+fn write_sweep(out: &Path, rows: &[sweep::Row], stops_allowed: bool) -> Result<ExitCode, SimError> {
     sweep::write_csv(out, rows)?;
     let s = sweep::summarize(rows);
     println!("{s}\nwrote {}", out.display());
-    Ok(exit(s.is_safe()))
+    Ok(exit(if stops_allowed {
+        s.is_collision_free()
+    } else {
+        s.is_safe()
+    }))
 }
 
 fn real_main() -> Result<ExitCode, SimError> {
@@ -322,6 +332,7 @@ fn real_main() -> Result<ExitCode, SimError> {
             shard,
             out,
             quiet,
+            stops_allowed,
         } => {
             let (unconnected, faults) = mix.parse()?;
             let kind = match (traffic, unconnected > 0.0) {
@@ -332,11 +343,11 @@ fn real_main() -> Result<ExitCode, SimError> {
             };
             let bar = Bar::new(quiet, "{bar:40} {pos}/{len} runs  {per_sec}  eta {eta}");
             let rows = sweep::sweep(kind, faults, first_seed, runs, shard, &bar);
-            write_sweep(&out, &rows)
+            write_sweep(&out, &rows, stops_allowed)
         }
         Cmd::Merge { inputs, out } => {
             let paths: Vec<&Path> = inputs.iter().map(|p| p.as_path()).collect();
-            write_sweep(&out, &sweep::merge(&paths)?)
+            write_sweep(&out, &sweep::merge(&paths)?, false)
         }
         Cmd::Check {
             max_failures,

@@ -4,11 +4,11 @@
 //! at most 2F+2 slots), and per car `t_EN`, crossing delay against free flow and the deciding mode.
 
 use crate::agreement_monitor::AgreementMonitor;
-use ftic_core::mainctrl::Agreement;
 use crate::motion::{intervals_overlap, min_separation, SlotMotion};
 use crate::vehicle::Vehicle;
 use ftic_core::controller::{Event, Phase};
 use ftic_core::kinematics;
+use ftic_core::mainctrl::Agreement;
 use ftic_core::{Arm, Mode, Params, Subsection, SubsectionSet, Zone};
 use serde::{Deserialize, Serialize};
 

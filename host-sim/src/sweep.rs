@@ -355,6 +355,12 @@ impl Summary {
             && self.liveness_violations == 0
             && self.disagreements == 0
     }
+
+    /// True if no run had a collision, a rear-end contact or a disagreement (cars stopped for
+    /// good are allowed: `sweep --stops-allowed`).
+    pub fn is_collision_free(&self) -> bool {
+        self.collisions == 0 && self.rear_end == 0 && self.disagreements == 0
+    }
 }
 
 /// Sums rows.

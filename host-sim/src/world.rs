@@ -517,7 +517,11 @@ impl World {
         let p = self.params;
         for rec in records {
             self.monitor.on_events(rec.index, &rec.out.events);
-            let concluded = rec.out.events.iter().any(|e| matches!(e, Event::MainCtrl { .. }));
+            let concluded = rec
+                .out
+                .events
+                .iter()
+                .any(|e| matches!(e, Event::MainCtrl { .. }));
             let car = &self.cars[rec.index];
             if let Some(a) = car.ctrl.agreement().filter(|_| concluded) {
                 self.monitor.on_agreement(rec.index, car.vehicle.uid, a);

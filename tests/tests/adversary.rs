@@ -91,7 +91,10 @@ fn forged_first_msgenter_never_completes_a_round() {
         }
         let all: Vec<Event> = events.iter().flatten().copied().collect();
         // the genuine MSGENTER arrived in the same slot, after the forged one
-        assert!(all.contains(&Event::Fallback(FallbackReason::Conflict)), "{all:?}");
+        assert!(
+            all.contains(&Event::Fallback(FallbackReason::Conflict)),
+            "{all:?}"
+        );
         let c1 = h.car(0);
         assert_eq!(c1.phase(), Phase::SdOnly);
         // car 2 completes only with what car 1 certified, which it never did: no MAINCTRL at all
@@ -108,7 +111,16 @@ fn forged_msgenter_instead_of_the_genuine_one_falls_back() {
     h.step(none, |_| Vec::new());
     let first = h.sent.clone();
     let forgery = forged(&h, &first, 0, AttackClass::Conflicting)[0].clone();
-    h.step(|i| i == 0, |i| if i == 0 { vec![forgery.clone()] } else { Vec::new() });
+    h.step(
+        |i| i == 0,
+        |i| {
+            if i == 0 {
+                vec![forgery.clone()]
+            } else {
+                Vec::new()
+            }
+        },
+    );
     for _ in 0..20 {
         h.step(none, |_| Vec::new());
     }
@@ -130,7 +142,13 @@ fn stale_replay_is_dropped_and_the_round_completes() {
         let old = forged(&h, &first, 0, AttackClass::Replay);
         let outs = h.step(none, |i| if i == 0 { old.clone() } else { Vec::new() });
         clean.step(none, |_| Vec::new());
-        assert!(old.is_empty() || outs[0].events.iter().any(|e| matches!(e, Event::Stale { .. })));
+        assert!(
+            old.is_empty()
+                || outs[0]
+                    .events
+                    .iter()
+                    .any(|e| matches!(e, Event::Stale { .. }))
+        );
     }
     for _ in 0..3 {
         h.step(none, |_| Vec::new());
@@ -152,15 +170,17 @@ fn sybil_identities_cannot_join_or_split_a_round() {
     h.step(none, |_| Vec::new());
     let sybils = forged(&h, &first, 0, AttackClass::Sybil);
     assert_eq!(sybils.len(), 2);
-    let on_lane_2 = |b: &Vec<u8>| {
-        Frame::decode(b).unwrap().enter.map(|e| e.clane) == Some(ftic_core::Arm::A2)
-    };
+    let on_lane_2 =
+        |b: &Vec<u8>| Frame::decode(b).unwrap().enter.map(|e| e.clane) == Some(ftic_core::Arm::A2);
     for s in &sybils {
         let mut h = h.clone();
         let outs = h.step(none, |i| if i == 0 { vec![s.clone()] } else { Vec::new() });
         let ev = &outs[0].events;
         if on_lane_2(s) {
-            assert!(ev.contains(&Event::Fallback(FallbackReason::Conflict)), "{ev:?}");
+            assert!(
+                ev.contains(&Event::Fallback(FallbackReason::Conflict)),
+                "{ev:?}"
+            );
         } else {
             assert!(ev.iter().any(|e| matches!(e, Event::Unseen(_))), "{ev:?}");
             for _ in 0..3 {
@@ -182,9 +202,69 @@ fn conflicting_msgenters_in_one_slot_fall_back() {
     h.step(none, |_| Vec::new());
     let e = |tau| {
         let m = MsgEnter::new(2, Route::from_lane_numbers(2, 4).unwrap(), tau).unwrap();
-        Frame::new(2, 1, Some(m), None).encode_vec().unwrap().to_vec()
+        Frame::new(2, 1, Some(m), None)
+            .encode_vec()
+            .unwrap()
+            .to_vec()
     };
-    let outs = h.step(|i| i == 0, |i| if i == 0 { vec![e(3.0), e(9.0)] } else { Vec::new() });
-    assert!(outs[0].events.contains(&Event::Fallback(FallbackReason::Conflict)));
+    let outs = h.step(
+        |i| i == 0,
+        |i| {
+            if i == 0 {
+                vec![e(3.0), e(9.0)]
+            } else {
+                Vec::new()
+            }
+        },
+    );
+    assert!(outs[0]
+        .events
+        .contains(&Event::Fallback(FallbackReason::Conflict)));
     assert_eq!(outs[0].phase, Phase::SdOnly);
+}
+
+/// The attacks in the full simulator (kinematics, noisy sensors): two cars on crossing routes
+/// arriving within 1 m of each other (the Fig. 6 geometry), a random adversary of one class on a
+/// perfect channel, 100 seeds. With content-bound ACKs: no collision and no disagreement; with
+/// lanes-only ACKs (the paper's model) the conflicting frames break agreement.
+#[test]
+fn attacks_in_the_simulator_never_collide_or_disagree() {
+    use ftic_host_sim::adversary::AdversaryConfig;
+    use ftic_host_sim::Scenario;
+    let run = |class: AttackClass, seed: u64, content_acks: bool| {
+        let mut s = Scenario::two_cars("attack", Vec::new(), 30);
+        s.seed = seed;
+        s.max_slots = 1500;
+        s.cars[1].distance_m = 140.0 + (seed % 21) as f64 / 10.0 - 1.0;
+        s.params.content_acks = Some(content_acks);
+        s.adversary = Some(AdversaryConfig {
+            classes: vec![class],
+            rate: 0.3,
+            budget: 4,
+        });
+        ftic_host_sim::run(&s, false).unwrap().0
+    };
+    for class in AttackClass::ALL {
+        let (mut collisions, mut disagreements, mut stops) = (0, 0, 0);
+        for seed in 0..100 {
+            let r = run(class, seed, true);
+            collisions += r.collisions + r.rear_end;
+            disagreements += r.disagreements;
+            stops += r.liveness_violations;
+        }
+        println!(
+            "{}: collisions {collisions} disagreements {disagreements} stopped {stops}",
+            class.name()
+        );
+        assert_eq!((collisions, disagreements), (0, 0), "{class:?}");
+    }
+    let lanes_only: Vec<_> = (0..100)
+        .map(|seed| run(AttackClass::Conflicting, seed, false))
+        .collect();
+    let broken: usize = lanes_only.iter().map(|r| r.disagreements).sum();
+    let crashed: usize = lanes_only.iter().filter(|r| r.collisions > 0).count();
+    println!(
+        "lanes-only ACKs, conflicting: disagreements {broken}, runs with a collision {crashed}"
+    );
+    assert!(broken > 0);
 }

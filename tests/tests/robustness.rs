@@ -159,9 +159,18 @@ fn duplicated_and_replayed_frames() {
     h.step(none, |_| Vec::new());
     let old = h.sent[1].clone().unwrap();
     h.step(none, |_| Vec::new());
-    let outs = h.step(none, |i| if i == 0 { vec![old.clone()] } else { Vec::new() });
+    let outs = h.step(none, |i| {
+        if i == 0 {
+            vec![old.clone()]
+        } else {
+            Vec::new()
+        }
+    });
     assert!(has(&outs[0], |e| *e == Event::Stale { sent: 1 }));
-    assert!(has(&outs[0], |e| matches!(e, Event::MainCtrl { t_en: 3, .. })));
+    assert!(has(&outs[0], |e| matches!(
+        e,
+        Event::MainCtrl { t_en: 3, .. }
+    )));
     assert_eq!(h.cars.cars[0].agreement(), h.cars.cars[1].agreement());
 }
 

@@ -68,9 +68,7 @@ impl<const N: usize> Controller<N> {
                 }
             }
         }
-        fault
-            .filter(|_| round.is_some())
-            .map(Transition::FallBack)
+        fault.filter(|_| round.is_some()).map(Transition::FallBack)
     }
 
     /// The end of the round's slot: Alg. 2a's transition with what the slot delivered; on
