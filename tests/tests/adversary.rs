@@ -268,3 +268,57 @@ fn attacks_in_the_simulator_never_collide_or_disagree() {
     );
     assert!(broken > 0);
 }
+
+/// Issue 11's stale replay: a genuine `MSGENTER` of car 2 from an earlier round (another
+/// `τ_MTI`, sent long ago). Without the slot stamp it would conflict with the one car 1 holds and
+/// cost the round; it is stale, so it is dropped and the round completes.
+#[test]
+fn a_stale_msgenter_of_an_earlier_round_is_dropped_not_a_conflict() {
+    let mut h = Harness::with_params(&CROSSING, params(true));
+    h.step(none, |_| Vec::new());
+    let old_round = {
+        let m = MsgEnter::new(2, Route::from_lane_numbers(2, 4).unwrap(), 30.0).unwrap();
+        Frame::new(2, 0, Some(m), None)
+            .encode_vec()
+            .unwrap()
+            .to_vec()
+    };
+    let outs = h.step(none, |i| {
+        if i == 0 {
+            vec![old_round.clone()]
+        } else {
+            Vec::new()
+        }
+    });
+    assert!(outs[0].events.contains(&Event::Stale { sent: 0 }));
+    assert!(!outs[0]
+        .events
+        .iter()
+        .any(|e| matches!(e, Event::Fallback(_))));
+    for _ in 0..2 {
+        h.step(none, |_| Vec::new());
+    }
+    assert!(h.car(0).agreement().is_some());
+    assert_eq!(h.car(0).agreement(), h.car(1).agreement());
+    // the same bytes stamped with the right slot are a conflict
+    let mut h = Harness::with_params(&CROSSING, params(true));
+    h.step(none, |_| Vec::new());
+    let fresh = {
+        let m = MsgEnter::new(2, Route::from_lane_numbers(2, 4).unwrap(), 30.0).unwrap();
+        Frame::new(2, 2, Some(m), None)
+            .encode_vec()
+            .unwrap()
+            .to_vec()
+    };
+    h.step(none, |_| Vec::new());
+    let outs = h.step(none, |i| {
+        if i == 0 {
+            vec![fresh.clone()]
+        } else {
+            Vec::new()
+        }
+    });
+    assert!(outs[0]
+        .events
+        .contains(&Event::Fallback(FallbackReason::Conflict)));
+}
