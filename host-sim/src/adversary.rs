@@ -8,13 +8,17 @@
 //! * **Sybil** — a fresh `MSGENTER` of an identity that does not exist, on a real car's lane or
 //!   on an empty lane.
 //!
+//! * **forged `MSGACK`** — a fresh `MSGACK` with a real car's UID certifying exactly what the
+//!   receiver certified in its own last frame (which the adversary heard).
+//!
 //! The exhaustive checker ([`crate::check`]) explores every choice of this menu on top of every
-//! loss pattern; the simulator ([`crate::world`]) draws from it at random (`--attacks`).
-//! Forged `MSGACK`s are left out: without authenticated frames nothing distinguishes them from
-//! genuine ones, which is what signed frames are for.
+//! loss pattern; the simulator ([`crate::world`]) draws from it at random (`--attacks`). Without
+//! authenticated frames nothing distinguishes a forged `MSGACK` from a genuine one, so that class
+//! is not in [`AttackClass::ALL`] (the classes the unsigned protocol withstands): it is what
+//! signed frames are for (`docs/SECURITY.md`).
 
 use ftic_core::geometry::Turn;
-use ftic_core::{Arm, Frame, MsgEnter, Route};
+use ftic_core::{Arm, Frame, MsgAck, MsgEnter, Route};
 use rand::{Rng, RngCore};
 use serde::{Deserialize, Serialize};
 
@@ -36,10 +40,12 @@ pub enum AttackClass {
     Conflicting,
     /// A fresh `MSGENTER` of an identity that does not exist.
     Sybil,
+    /// A fresh `MSGACK` of a real car certifying what the receiver certified.
+    ForgedAck,
 }
 
 impl AttackClass {
-    /// Every class.
+    /// The classes unsigned frames withstand (all but [`AttackClass::ForgedAck`]).
     pub const ALL: [AttackClass; 3] = [
         AttackClass::Replay,
         AttackClass::Conflicting,
@@ -52,6 +58,7 @@ impl AttackClass {
             AttackClass::Replay => "replay",
             AttackClass::Conflicting => "conflicting",
             AttackClass::Sybil => "sybil",
+            AttackClass::ForgedAck => "forged-ack",
         }
     }
 }
@@ -71,6 +78,10 @@ pub struct Heard<'a> {
 
 fn enter_of(bytes: &Option<Vec<u8>>) -> Option<MsgEnter> {
     Frame::decode(bytes.as_deref()?).ok()?.enter
+}
+
+fn ack_of(bytes: &Option<Vec<u8>>) -> Option<MsgAck> {
+    Frame::decode(bytes.as_deref()?).ok()?.ack
 }
 
 fn encode(uid: u32, slot: u32, e: MsgEnter) -> Option<Vec<u8>> {
@@ -127,6 +138,17 @@ pub fn forgeries(heard: &Heard<'_>, r: usize, class: AttackClass) -> Vec<Vec<u8>
                 let uid = SYBIL_UID + 100;
                 let e = MsgEnter::new(uid, Route::with_turn(arm, Turn::Straight), 0.0).ok();
                 push(e.and_then(|e| encode(uid, heard.slot, e)));
+            }
+        }
+        AttackClass::ForgedAck => {
+            let Some(mine) = ack_of(&heard.now[r]) else {
+                return out;
+            };
+            for j in others {
+                let Some(e) = known(j) else { continue };
+                let ack = MsgAck::new(e.uid, mine.held, mine.digest);
+                let f = Frame::new(e.uid, heard.slot, None, Some(ack));
+                push(f.encode_vec().ok().map(|b| b.to_vec()));
             }
         }
     }

@@ -525,6 +525,7 @@ pub fn physical(horizon: u32, params: Params) -> PhysicalReport {
         totals.runs += 1;
         totals.collisions += r.collisions + r.rear_end;
         totals.liveness_violations += r.liveness_violations;
+        totals.disagreements += r.disagreements;
         totals.both_v2v += u64::from(r.cars.iter().all(|c| !c.t_en_all.is_empty()));
     }
     totals
@@ -556,6 +557,8 @@ pub struct PhysicalReport {
     pub collisions: usize,
     /// Liveness violations over all runs.
     pub liveness_violations: usize,
+    /// Disagreements over all runs.
+    pub disagreements: usize,
     /// Runs in which both cars went through MAINCTRL.
     pub both_v2v: u64,
 }
@@ -591,7 +594,9 @@ impl CheckSummary {
             .map(|c| c.violation_count)
             .sum();
         protocol
-            + (self.physical.collisions + self.physical.liveness_violations) as u64
+            + (self.physical.collisions
+                + self.physical.liveness_violations
+                + self.physical.disagreements) as u64
             + self.mixed.violations()
             + self.clock.violations()
             + self.sensors.violations()
@@ -623,8 +628,8 @@ impl fmt::Display for CheckSummary {
         let p = &self.physical;
         writeln!(
             f,
-            "physical: 2 cars, every per-receiver loss pattern of slots 1..={} through the simulator: {} runs, collisions {}, liveness violations {}, both cars through MAINCTRL in {}",
-            p.horizon, p.runs, p.collisions, p.liveness_violations, p.both_v2v
+            "physical: 2 cars, every per-receiver loss pattern of slots 1..={} through the simulator: {} runs, collisions {}, liveness violations {}, disagreements {}, both cars through MAINCTRL in {}",
+            p.horizon, p.runs, p.collisions, p.liveness_violations, p.disagreements, p.both_v2v
         )?;
         writeln!(f, "{}: {}", crate::mixed_check::DESCRIPTION, self.mixed)?;
         writeln!(f, "{}: {}", crate::clock_check::DESCRIPTION, self.clock)?;

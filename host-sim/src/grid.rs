@@ -157,12 +157,14 @@ pub struct GridReport {
     pub rear_end: u64,
     /// Cars that did not get across (every car of a run that could not start).
     pub liveness_violations: u64,
+    /// Pairs of cars that concluded one round on different agreements.
+    pub disagreements: u64,
 }
 
 impl GridReport {
-    /// Collisions, rear-end contacts and liveness violations.
+    /// Collisions, rear-end contacts, liveness violations and disagreements.
     pub fn violations(&self) -> u64 {
-        self.collisions + self.rear_end + self.liveness_violations
+        self.collisions + self.rear_end + self.liveness_violations + self.disagreements
     }
 
     /// Runs every scenario of `grid`.
@@ -182,6 +184,7 @@ impl GridReport {
                     t.collisions += r.collisions as u64;
                     t.rear_end += r.rear_end as u64;
                     t.liveness_violations += r.liveness_violations as u64;
+                    t.disagreements += r.disagreements as u64;
                 }
                 Err(cars) => t.liveness_violations += *cars as u64,
             }
@@ -194,8 +197,8 @@ impl fmt::Display for GridReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "{} runs, collisions {}, rear-end {}, liveness violations {}",
-            self.runs, self.collisions, self.rear_end, self.liveness_violations
+            "{} runs, collisions {}, rear-end {}, liveness violations {}, disagreements {}",
+            self.runs, self.collisions, self.rear_end, self.liveness_violations, self.disagreements
         )
     }
 }

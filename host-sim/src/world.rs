@@ -61,9 +61,31 @@ pub struct SimCar {
     pub clock: CarClock,
     /// Its sensors' fault for other cars ([`crate::sensor_faults`]).
     pub sensors: CarSensors,
-    /// The last step's hold command and phase, and the late slots since
-    /// ([`ftic_core::controller::clock::late_accel`]).
-    pub hold: (f32, Phase, u32),
+    /// What the actuator holds when a tick comes late.
+    pub hold: Hold,
+}
+
+/// The actuator's side of a late tick ([`ftic_core::controller::clock::late_accel`]): the last
+/// step's hold command and phase, and the late slots since.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hold {
+    /// `SlotOutput::hold_accel` of the last step.
+    pub accel: f32,
+    /// The phase after the last step.
+    pub phase: Phase,
+    /// Late slots since the last step.
+    pub late: u32,
+}
+
+impl Hold {
+    /// After a step that returned `out`.
+    pub fn after(out: &SlotOutput) -> Hold {
+        Hold {
+            accel: out.hold_accel,
+            phase: out.phase,
+            late: 0,
+        }
+    }
 }
 
 impl SimCar {
@@ -212,7 +234,11 @@ impl World {
                 inbox: Vec::new(),
                 clock: CarClock::new(c.clock, scenario.seed, c.uid),
                 sensors: CarSensors::new(c.sensor_fault, scenario.seed, c.uid),
-                hold: (0.0, Phase::Approach, 0),
+                hold: Hold {
+                    accel: 0.0,
+                    phase: Phase::Approach,
+                    late: 0,
+                },
             });
         }
         Ok(World {
@@ -334,7 +360,7 @@ impl World {
             let rx_refs: Vec<&[u8]> = rx.iter().map(|b| b.as_slice()).collect();
             let out = car.ctrl.step(t_car, &frame, &rx_refs);
             car.vehicle.light = out.light;
-            car.hold = (out.hold_accel, out.phase, 0);
+            car.hold = Hold::after(&out);
             let tx = out.tx_bytes().map(|b| b.to_vec());
             records.push(CarSlot {
                 index: i,
@@ -364,10 +390,10 @@ impl World {
         front: Option<FrontObstacle>,
         others: Vec<DetectedCar>,
     ) -> CarSlot {
-        let (hold, phase, late) = car.hold;
-        car.hold.2 = late.saturating_add(1);
+        let Hold { accel, phase, late } = car.hold;
+        car.hold.late = late.saturating_add(1);
         let p = car.ctrl.params();
-        let accel = ftic_core::controller::clock::late_accel(hold, phase, late + 1, p.brake_max);
+        let accel = ftic_core::controller::clock::late_accel(accel, phase, late + 1, p.brake_max);
         let mut out = SlotOutput::held(accel, car.ctrl.mode(), phase);
         out.light = car.vehicle.light;
         CarSlot::silent(i, t, (own, front, others), out, car.vehicle.clone())

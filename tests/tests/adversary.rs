@@ -322,3 +322,30 @@ fn a_stale_msgenter_of_an_earlier_round_is_dropped_not_a_conflict() {
         .events
         .contains(&Event::Fallback(FallbackReason::Conflict)));
 }
+
+/// Forged `MSGACK`s are what unsigned frames cannot withstand (`docs/SECURITY.md`): with a
+/// conflicting `MSGENTER` and forged `MSGACK`s on top, the checker finds two cars concluding one
+/// round on different sets. Signed frames must bring this case to 0.
+#[test]
+fn forged_acks_break_unsigned_agreement_in_the_checker() {
+    let case = CheckCase {
+        name: "2 cars, conflicting and forged ACKs".into(),
+        routes: vec![
+            Route::from_lane_numbers(1, 3).unwrap(),
+            Route::from_lane_numbers(2, 4).unwrap(),
+        ],
+        params: params(true),
+        horizon: 4,
+        loss: LossModel::PerReceiver,
+        adversary: Some(AdversarySpec {
+            classes: vec![AttackClass::Conflicting, AttackClass::ForgedAck],
+            budget: 3,
+        }),
+    };
+    let r = check::check(&case);
+    println!("{r}");
+    assert!(
+        r.violations.iter().any(|v| v.contains("agreement broken")),
+        "{r}"
+    );
+}

@@ -45,7 +45,10 @@ fn every_loss_pattern_of_the_first_slots_crosses_safely_in_the_simulator() {
     // 4^4 = 256 full-simulator runs: every per-receiver loss pattern of slots 1..=4
     let r = check::physical(4, params(3, true));
     assert_eq!(r.runs, 256);
-    assert_eq!((r.collisions, r.liveness_violations), (0, 0));
+    assert_eq!(
+        (r.collisions, r.liveness_violations, r.disagreements),
+        (0, 0, 0)
+    );
 }
 
 /// Without the ACK linger (Alg. 2a as the paper writes it), one lost slot at the end of the
