@@ -11,6 +11,28 @@ use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+/// Writes to stdout like `print!`, but a closed pipe (`ftic-sim … | head`) is not an error: the
+/// rest of the output is dropped quietly instead of panicking. Other write errors are reported on
+/// stderr.
+fn emit(args: std::fmt::Arguments<'_>) {
+    use std::io::Write;
+    if let Err(e) = std::io::stdout().lock().write_fmt(args) {
+        if e.kind() != std::io::ErrorKind::BrokenPipe {
+            eprintln!("ftic-sim: stdout: {e}");
+        }
+    }
+}
+
+/// `println!` through [`emit`].
+macro_rules! say {
+    ($($t:tt)*) => { emit(format_args!("{}\n", format_args!($($t)*))) };
+}
+
+/// `print!` through [`emit`].
+macro_rules! say_raw {
+    ($($t:tt)*) => { emit(format_args!($($t)*)) };
+}
+
 #[derive(Parser)]
 #[command(
     name = "ftic-sim",
@@ -284,7 +306,7 @@ fn exit(safe: bool) -> ExitCode {
 fn write_sweep(out: &Path, rows: &[sweep::Row], stops_allowed: bool) -> Result<ExitCode, SimError> {
     sweep::write_csv(out, rows)?;
     let s = sweep::summarize(rows);
-    println!("{s}\nwrote {}", out.display());
+    say!("{s}\nwrote {}", out.display());
     Ok(exit(if stops_allowed {
         s.is_collision_free()
     } else {
@@ -300,9 +322,9 @@ fn real_main() -> Result<ExitCode, SimError> {
                 ftic_host_sim::trace::write_jsonl(&path, &records)?;
             }
             if json {
-                println!("{}", serde_json::to_string(&report)?);
+                say!("{}", serde_json::to_string(&report)?);
             } else {
-                print!("{report}");
+                say_raw!("{report}");
             }
             Ok(exit(report.is_safe()))
         }
@@ -310,7 +332,7 @@ fn real_main() -> Result<ExitCode, SimError> {
             let s = src.load()?;
             let (_, records) = run(&s, true)?;
             let d = diagram::Diagram::from_trace(&s, &records, slots);
-            print!("{}", d.to_text());
+            say_raw!("{}", d.to_text());
             if let Some(path) = svg {
                 std::fs::write(&path, d.to_svg()).map_err(|e| SimError::io(&path, e))?;
             }
@@ -319,8 +341,8 @@ fn real_main() -> Result<ExitCode, SimError> {
         Cmd::Demo => {
             let runs = diagram::demo()?;
             for (d, report) in &runs {
-                println!("{}", d.to_text());
-                println!("{report}");
+                say!("{}", d.to_text());
+                say!("{report}");
             }
             Ok(exit(runs.iter().all(|(_, r)| r.is_safe())))
         }
@@ -369,7 +391,7 @@ fn real_main() -> Result<ExitCode, SimError> {
                 horizon_physical,
                 horizon_adversary,
             });
-            println!("{summary}");
+            say!("{summary}");
             Ok(exit(summary.violations() == 0))
         }
         Cmd::Paper {
@@ -386,7 +408,7 @@ fn real_main() -> Result<ExitCode, SimError> {
             };
             let bar = Bar::new(quiet, "{bar:40} {pos}/{len} Monte Carlo points  eta {eta}");
             let (d, p) = paper::write_all(&out, b, &bar)?;
-            println!(
+            say!(
                 "wrote {} delay points and {} V2V-probability points, with figures, to {}",
                 d.len(),
                 p.len(),
@@ -408,17 +430,17 @@ fn real_main() -> Result<ExitCode, SimError> {
                 .ok_or(SimError::Usage(format!("no car with uid {uid}")))?;
             let bytes = ftic_host_sim::world::vector(&s, index, max_slots)?;
             std::fs::write(&out, &bytes).map_err(|e| SimError::io(&out, e))?;
-            println!("wrote {} bytes to {}", bytes.len(), out.display());
+            say!("wrote {} bytes to {}", bytes.len(), out.display());
             Ok(ExitCode::SUCCESS)
         }
         Cmd::Export { src } => {
-            print!("{}", src.load()?.to_toml()?);
+            say_raw!("{}", src.load()?.to_toml()?);
             Ok(ExitCode::SUCCESS)
         }
         Cmd::List => {
             for name in Scenario::BUILTINS {
                 if let Some(s) = Scenario::builtin(name) {
-                    println!("{name:<14} {}", s.description);
+                    say!("{name:<14} {}", s.description);
                 }
             }
             Ok(ExitCode::SUCCESS)
