@@ -21,8 +21,7 @@
 //! always hold the same set, byte for byte (`docs/PROTOCOL.md` §2.1, §13).
 
 use crate::geometry::Arm;
-use crate::held_digest::HeldDigest;
-use crate::message::{ArmSet, Frame, MsgAck, MsgEnter};
+use crate::message::{ArmSet, Frame, HeldDigest, MsgAck, MsgEnter};
 use core::fmt;
 
 /// The two states of Alg. 2a.

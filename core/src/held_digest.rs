@@ -17,20 +17,12 @@
 
 use crate::geometry::Arm;
 use crate::message::MsgEnter;
-use serde::{Deserialize, Serialize};
+pub use crate::message::{HeldDigest, HELD_DIGEST_LEN};
 use sha2::{Digest, Sha256};
-
-/// Bytes of a [`HeldDigest`] on the wire.
-pub const HELD_DIGEST_LEN: usize = 16;
 
 /// Domain separation: a held-set digest can never equal a digest of anything else the project
 /// hashes with SHA-256.
 const DOMAIN: &[u8; 8] = b"ftic-hs2";
-
-/// The 128-bit digest of a set of held `MSGENTER`s.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub struct HeldDigest(pub [u8; HELD_DIGEST_LEN]);
 
 impl HeldDigest {
     /// The digest of `members`, in any order; at most one per lane counts (the first found),

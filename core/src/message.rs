@@ -32,8 +32,6 @@
 
 pub use crate::geometry::ArmSet;
 use crate::geometry::{Arm, Route, RouteError};
-pub use crate::held_digest::HeldDigest;
-use crate::held_digest::HELD_DIGEST_LEN;
 use core::fmt;
 use serde::{Deserialize, Serialize};
 
@@ -59,6 +57,15 @@ const _: () = assert!(
     MSG_ENTER_MAX_ENCODED <= 12,
     "MSGENTER must stay within 12 bytes"
 );
+
+/// Bytes of a [`HeldDigest`] on the wire.
+pub const HELD_DIGEST_LEN: usize = 16;
+
+/// The 128-bit digest of a set of held `MSGENTER`s that an `MSGACK` certifies; computed by
+/// [`HeldDigest::of`] ([`crate::held_digest`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct HeldDigest(pub [u8; HELD_DIGEST_LEN]);
 
 /// `MSGTYPE ∈ {'ENTER', 'ACK'}` (paper Sec. III-B).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
