@@ -192,7 +192,7 @@ impl<const N: usize> EnterRound<N> {
 
     /// The `MSGACK` certifying what this car holds now.
     pub fn own_ack(&self) -> MsgAck {
-        MsgAck::new(self.own.uid, self.held(), self.digest)
+        MsgAck::new(self.own.uid, self.held(), self.held_digest())
     }
 
     /// The slot of the round's first `MSGENTER`.
@@ -483,6 +483,27 @@ mod tests {
             EnterRound::<1>::new(enter(1, Arm::A1), too_many, 1),
             Err(RoundError::TooManyPeers)
         );
+    }
+
+    /// The cached digest is never certified stale: an `MSGENTER` stored after the last
+    /// `MSGACK` was sent changes what the next `MSGACK` (and `own_ack`) certifies.
+    #[test]
+    fn own_ack_follows_the_held_set_between_transmits() {
+        let e1 = enter(1, Arm::A1);
+        let lanes = ArmSet::single(Arm::A2).with(Arm::A3);
+        let mut r: EnterRound<3> = EnterRound::new(e1, lanes, 1).unwrap();
+        r.on_enter(&enter(2, Arm::A2), false);
+        let (_, sent) = r.transmit();
+        assert_eq!(sent, None, "not all MSGENTERs held yet");
+        r.on_enter(&enter(3, Arm::A3), false);
+        let (_, sent) = r.transmit();
+        let sent = sent.unwrap();
+        r.on_enter(&enter(4, Arm::A4), true);
+        let now = r.own_ack();
+        assert_ne!(now.digest, sent.digest);
+        let all = [e1, enter(2, Arm::A2), enter(3, Arm::A3), enter(4, Arm::A4)];
+        assert_eq!(now.digest, HeldDigest::of(all.iter()));
+        assert_eq!(now.held, r.held());
     }
 
     #[test]

@@ -17,7 +17,7 @@
 
 use crate::geometry::Arm;
 use crate::message::MsgEnter;
-pub use crate::message::{HeldDigest, HELD_DIGEST_LEN};
+use crate::message::{HeldDigest, HELD_DIGEST_LEN};
 use sha2::{Digest, Sha256};
 
 /// Domain separation: a held-set digest can never equal a digest of anything else the project

@@ -58,7 +58,8 @@ pub struct Params {
     /// paper's model, in which every car is connected.
     pub mixed_traffic: bool,
     /// Sensor cross-checks (ours, [`crate::track_memory`], [`crate::crosscheck`]): a track
-    /// missed for up to 5 slots is filled in by a conservative ghost; a lane that V2V says holds
+    /// missed for up to [`crate::track_memory::MEMORY_SLOTS`] slots (2 s) is filled in by a
+    /// conservative ghost; a lane that V2V says holds
     /// a car the sensors do not show blocks commits; a frozen view blocks commits. `false` is
     /// the paper's model, in which the sensors see every car.
     pub sensor_checks: bool,

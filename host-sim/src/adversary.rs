@@ -76,6 +76,53 @@ pub struct Heard<'a> {
     pub first: &'a [Option<Vec<u8>>],
 }
 
+/// What an adversary remembers from earlier slots: per car, the frame it sent in the last slot
+/// and the first frame with an `MSGENTER` it ever sent (what it can replay).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Overheard {
+    before: Vec<Option<Vec<u8>>>,
+    first: Vec<Option<Vec<u8>>>,
+}
+
+impl Overheard {
+    /// Nothing heard yet from `cars` cars.
+    pub fn new(cars: usize) -> Overheard {
+        Overheard {
+            before: vec![None; cars],
+            first: vec![None; cars],
+        }
+    }
+
+    /// What the adversary knows when it forges for slot `slot`, having heard `now` in it.
+    pub fn heard<'a>(&'a self, slot: u32, now: &'a [Option<Vec<u8>>]) -> Heard<'a> {
+        Heard {
+            slot,
+            now,
+            before: &self.before,
+            first: &self.first,
+        }
+    }
+
+    /// Remembers slot's frames `now` (call after forging for that slot).
+    pub fn remember(&mut self, now: &[Option<Vec<u8>>]) {
+        for (f, b) in self.first.iter_mut().zip(now) {
+            if f.is_none() && enter_of(b).is_some() {
+                f.clone_from(b);
+            }
+        }
+        self.before = now.to_vec();
+    }
+
+    /// Feeds what is remembered into `h` (the checker's state key).
+    pub fn write_digest<H: std::hash::Hasher>(&self, h: &mut H) {
+        for b in self.before.iter().chain(&self.first) {
+            let b = b.as_deref().unwrap_or(&[]);
+            h.write_usize(b.len());
+            h.write(b);
+        }
+    }
+}
+
 fn enter_of(bytes: &Option<Vec<u8>>) -> Option<MsgEnter> {
     Frame::decode(bytes.as_deref()?).ok()?.enter
 }
@@ -172,8 +219,7 @@ pub struct AdversaryConfig {
 #[derive(Clone, Debug)]
 pub struct Adversary {
     config: AdversaryConfig,
-    before: Vec<Option<Vec<u8>>>,
-    first: Vec<Option<Vec<u8>>>,
+    overheard: Overheard,
     /// Frames injected so far.
     pub injected: u32,
 }
@@ -183,8 +229,7 @@ impl Adversary {
     pub fn new(config: AdversaryConfig, cars: usize) -> Adversary {
         Adversary {
             config,
-            before: vec![None; cars],
-            first: vec![None; cars],
+            overheard: Overheard::new(cars),
             injected: 0,
         }
     }
@@ -197,21 +242,7 @@ impl Adversary {
         now: &[Option<Vec<u8>>],
         rng: &mut impl RngCore,
     ) -> Vec<Vec<Vec<u8>>> {
-        for (f, b) in self.first.iter_mut().zip(now) {
-            if f.is_none()
-                && b.as_deref()
-                    .and_then(|b| Frame::decode(b).ok()?.enter)
-                    .is_some()
-            {
-                f.clone_from(b);
-            }
-        }
-        let heard = Heard {
-            slot,
-            now,
-            before: &self.before,
-            first: &self.first,
-        };
+        let heard = self.overheard.heard(slot, now);
         let mut inject = vec![Vec::new(); now.len()];
         for (r, inbox) in inject.iter_mut().enumerate() {
             if self.config.classes.is_empty() || self.injected >= self.config.budget {
@@ -228,7 +259,7 @@ impl Adversary {
             inbox.push(menu[rng.random_range(0..menu.len())].clone());
             self.injected += 1;
         }
-        self.before = now.to_vec();
+        self.overheard.remember(now);
         inject
     }
 }

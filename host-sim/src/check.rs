@@ -23,7 +23,7 @@
 
 #![allow(clippy::needless_range_loop)] // parallel per-car arrays read clearer by index
 
-use crate::adversary::{forgeries, AttackClass, Heard};
+use crate::adversary::{forgeries, AttackClass, Overheard};
 use crate::grid::GridReport;
 use crate::lockstep::{two_car_round, Lockstep, StateBytes};
 use ftic_core::controller::{Event, Phase};
@@ -110,10 +110,8 @@ struct Node {
     incons: Vec<u32>,
     /// Frames the adversary may still inject on this path.
     budget: u8,
-    /// Per car, the frame it sent in the last slot and its first `MSGENTER` frame (what the
-    /// adversary can replay).
-    before: Vec<Option<Vec<u8>>>,
-    first: Vec<Option<Vec<u8>>>,
+    /// What the adversary can replay.
+    overheard: Overheard,
 }
 
 /// The deduplication key: every car's protocol digest and inbox ([`Lockstep::write_digest`]),
@@ -129,11 +127,7 @@ fn key(n: &Node) -> StateBytes {
         k.write_u32(*i);
     }
     k.write_u8(n.budget);
-    for b in n.before.iter().chain(&n.first) {
-        let b = b.as_deref().unwrap_or(&[]);
-        k.write_usize(b.len());
-        k.write(b);
-    }
+    n.overheard.write_digest(&mut k);
     k
 }
 
@@ -151,12 +145,7 @@ fn children(case: &CheckCase, node: &Node, outs: &[SlotOutput], slot: u32) -> Ve
         .iter()
         .map(|o| o.tx_bytes().map(|b| b.to_vec()))
         .collect();
-    let heard = Heard {
-        slot,
-        now: &now,
-        before: &node.before,
-        first: &node.first,
-    };
+    let heard = node.overheard.heard(slot, &now);
     let mut menu: Vec<(usize, Vec<u8>)> = Vec::new();
     if let Some(adv) = case.adversary.as_ref().filter(|_| lossy && node.budget > 0) {
         for r in 0..n {
@@ -171,15 +160,7 @@ fn children(case: &CheckCase, node: &Node, outs: &[SlotOutput], slot: u32) -> Ve
         child
             .cars
             .deliver(outs, |s, r| lossy && lost(case.loss, pat, n, s, r));
-        for (f, b) in child.first.iter_mut().zip(&now) {
-            let has_enter = b
-                .as_deref()
-                .and_then(|b| ftic_core::Frame::decode(b).ok()?.enter);
-            if f.is_none() && has_enter.is_some() {
-                f.clone_from(b);
-            }
-        }
-        child.before.clone_from(&now);
+        child.overheard.remember(&now);
         for (r, bytes) in &menu {
             let mut forged = child.clone();
             forged.cars.inbox[*r].insert(0, bytes.clone());
@@ -333,8 +314,7 @@ pub fn check(case: &CheckCase) -> CheckReport {
         start: vec![0; n],
         incons: vec![0; n * n],
         budget: case.adversary.as_ref().map_or(0, |a| a.budget),
-        before: vec![None; n],
-        first: vec![None; n],
+        overheard: Overheard::new(n),
     };
     frontier.insert(key(&root), root);
     let end = case.horizon + 2 * f + 8;
@@ -398,14 +378,18 @@ pub fn burst_table(params: Params) -> Vec<(u32, Option<u32>, Option<u32>)> {
         .collect()
 }
 
+/// The route from lane `c` to lane `n` of the cases below (all valid; a typo would give
+/// `A1` right rather than a panic).
+fn lanes(c: u8, n: u8) -> Route {
+    Route::from_lane_numbers(c, n).unwrap_or(Route::with_turn(
+        ftic_core::Arm::A1,
+        ftic_core::geometry::Turn::Right,
+    ))
+}
+
 /// The standard set of cases: 2 and 3 cars, conflicting and not, per receiver and per link.
 pub fn standard_cases(params: Params, horizon2: u32, horizon3: u32) -> Vec<CheckCase> {
-    let r = |c, n| {
-        Route::from_lane_numbers(c, n).unwrap_or(Route::with_turn(
-            ftic_core::Arm::A1,
-            ftic_core::geometry::Turn::Right,
-        ))
-    };
+    let r = lanes;
     let case = |name: &str, routes: Vec<Route>, horizon, loss| CheckCase {
         name: name.into(),
         routes,
@@ -452,12 +436,7 @@ pub fn standard_cases(params: Params, horizon2: u32, horizon3: u32) -> Vec<Check
 /// slots `1..=horizon` and up to two forged frames of every class on every path, and three
 /// cars with up to one.
 pub fn adversary_cases(params: Params, horizon: u32) -> Vec<CheckCase> {
-    let r = |c, n| {
-        Route::from_lane_numbers(c, n).unwrap_or(Route::with_turn(
-            ftic_core::Arm::A1,
-            ftic_core::geometry::Turn::Right,
-        ))
-    };
+    let r = lanes;
     let case = |name: &str, routes: Vec<Route>, horizon, budget| CheckCase {
         name: name.into(),
         routes,

@@ -3,7 +3,7 @@
 
 use ftic_core::controller::{Event, FallbackReason, Phase};
 use ftic_core::{Frame, MsgEnter, Params, Route};
-use ftic_host_sim::adversary::{forgeries, AttackClass, Heard};
+use ftic_host_sim::adversary::{forgeries, AttackClass, Heard, Overheard};
 use ftic_host_sim::check::{self, AdversarySpec, CheckCase, LossModel};
 use ftic_tests::Harness;
 
@@ -21,6 +21,22 @@ fn params(content_acks: bool) -> Params {
     }
 }
 
+/// Two cars on crossing routes (`1→3`, `2→4`), every per-receiver loss pattern up to `horizon`
+/// and up to `budget` forged frames of `classes` on every path.
+fn crossing_case(p: Params, horizon: u32, classes: Vec<AttackClass>, budget: u8) -> CheckCase {
+    CheckCase {
+        name: format!("2 crossing cars, {classes:?} x {budget}"),
+        routes: CROSSING
+            .iter()
+            .map(|&(c, n)| Route::from_lane_numbers(c, n).unwrap())
+            .collect(),
+        params: p,
+        horizon,
+        loss: LossModel::PerReceiver,
+        adversary: Some(AdversarySpec { classes, budget }),
+    }
+}
+
 #[test]
 fn the_checker_finds_no_violation_with_an_adversary() {
     for case in check::adversary_cases(params(true), 6) {
@@ -35,20 +51,7 @@ fn the_checker_finds_no_violation_with_an_adversary() {
 /// only lanes, one conflicting MSGENTER makes two cars complete on different contents.
 #[test]
 fn without_content_acks_the_checker_finds_broken_agreement() {
-    let case = CheckCase {
-        name: "2 cars, conflicting only, lanes-only ACKs".into(),
-        routes: vec![
-            Route::from_lane_numbers(1, 3).unwrap(),
-            Route::from_lane_numbers(2, 4).unwrap(),
-        ],
-        params: params(false),
-        horizon: 3,
-        loss: LossModel::PerReceiver,
-        adversary: Some(AdversarySpec {
-            classes: vec![AttackClass::Conflicting],
-            budget: 1,
-        }),
-    };
+    let case = crossing_case(params(false), 3, vec![AttackClass::Conflicting], 1);
     let r = check::check(&case);
     assert!(r.violation_count > 0, "{r}");
     assert!(
@@ -98,8 +101,8 @@ fn forged_first_msgenter_never_completes_a_round() {
         let c1 = h.car(0);
         assert_eq!(c1.phase(), Phase::SdOnly);
         // car 2 completes only with what car 1 certified, which it never did: no MAINCTRL at all
-        assert!(h.car(1).agreement().is_none() || h.car(1).agreement() == c1.agreement());
         assert!(c1.agreement().is_none());
+        assert!(h.car(1).agreement().is_none());
     }
 }
 
@@ -135,25 +138,25 @@ fn forged_msgenter_instead_of_the_genuine_one_falls_back() {
 fn stale_replay_is_dropped_and_the_round_completes() {
     let mut clean = Harness::with_params(&CROSSING, params(true));
     let mut h = clean.clone();
-    h.step(none, |_| Vec::new());
-    clean.step(none, |_| Vec::new());
-    let first = h.sent.clone();
-    for _ in 0..2 {
-        let old = forged(&h, &first, 0, AttackClass::Replay);
-        let outs = h.step(none, |i| if i == 0 { old.clone() } else { Vec::new() });
+    let mut ear = Overheard::new(2);
+    let mut injected = 0;
+    let mut stale = 0;
+    let mut replays: Vec<Vec<u8>> = Vec::new();
+    for _ in 0..5 {
+        let outs = h.step(none, |i| if i == 0 { replays.clone() } else { Vec::new() });
         clean.step(none, |_| Vec::new());
-        assert!(
-            old.is_empty()
-                || outs[0]
-                    .events
-                    .iter()
-                    .any(|e| matches!(e, Event::Stale { .. }))
-        );
+        injected += replays.len();
+        stale += outs[0]
+            .events
+            .iter()
+            .filter(|e| matches!(e, Event::Stale { .. }))
+            .count();
+        // car 2's frames of earlier slots, for car 1 to read in the next slot
+        replays = forgeries(&ear.heard(h.slot(), &h.sent), 0, AttackClass::Replay);
+        ear.remember(&h.sent);
     }
-    for _ in 0..3 {
-        h.step(none, |_| Vec::new());
-        clean.step(none, |_| Vec::new());
-    }
+    assert!(injected >= 3, "{injected}");
+    assert_eq!(stale, injected);
     assert!(h.car(0).agreement().is_some());
     assert_eq!(h.car(0).agreement(), h.car(1).agreement());
     assert_eq!(h.car(0).agreement(), clean.car(0).agreement());
@@ -328,20 +331,8 @@ fn a_stale_msgenter_of_an_earlier_round_is_dropped_not_a_conflict() {
 /// round on different sets. Signed frames must bring this case to 0.
 #[test]
 fn forged_acks_break_unsigned_agreement_in_the_checker() {
-    let case = CheckCase {
-        name: "2 cars, conflicting and forged ACKs".into(),
-        routes: vec![
-            Route::from_lane_numbers(1, 3).unwrap(),
-            Route::from_lane_numbers(2, 4).unwrap(),
-        ],
-        params: params(true),
-        horizon: 4,
-        loss: LossModel::PerReceiver,
-        adversary: Some(AdversarySpec {
-            classes: vec![AttackClass::Conflicting, AttackClass::ForgedAck],
-            budget: 3,
-        }),
-    };
+    let classes = vec![AttackClass::Conflicting, AttackClass::ForgedAck];
+    let case = crossing_case(params(true), 4, classes, 3);
     let r = check::check(&case);
     println!("{r}");
     assert!(
