@@ -58,12 +58,18 @@ impl CrossCheck {
 
     /// An `MSGENTER` heard; true if its lane shows no car in `seen` (the arm is then blind).
     pub fn heard(&mut self, e: &MsgEnter, own: Arm, seen: &[DetectedCar]) -> bool {
-        let lane = e.clane;
-        if lane == own || seen.iter().any(|d| d.arm == lane && d.zone != Zone::Exited) {
+        if !CrossCheck::would_mark(e, own, seen) {
             return false;
         }
-        self.blind = self.blind.with(lane);
+        self.blind = self.blind.with(e.clane);
         true
+    }
+
+    /// True if hearing `e` would mark its lane blind: not the own lane, and no car in `seen`
+    /// on it.
+    pub fn would_mark(e: &MsgEnter, own: Arm, seen: &[DetectedCar]) -> bool {
+        let lane = e.clane;
+        lane != own && !seen.iter().any(|d| d.arm == lane && d.zone != Zone::Exited)
     }
 
     /// True if a commit is blocked: a blind arm, or a frozen view.

@@ -322,6 +322,27 @@ impl<const N: usize> EnterRound<N> {
         }
     }
 
+    /// True if `e` is exactly the `MSGENTER` held for its lane: feeding it again changes
+    /// nothing ([`RxOutcome::Duplicate`]), so it needs no signature check ([`crate::auth`]).
+    pub fn holds(&self, e: &MsgEnter) -> bool {
+        self.peers
+            .iter()
+            .any(|p| p.arm == e.clane && p.enter.as_ref() == Some(e))
+    }
+
+    /// True if `a` would count for this slot ([`RxOutcome::Acked`] by a peer not yet counted):
+    /// the only `MSGACK`s whose signature matters ([`crate::auth`]).
+    pub fn ack_matters(&self, a: &MsgAck, contents: bool) -> bool {
+        let same = self
+            .sent_ack
+            .as_ref()
+            .is_some_and(|s| s.certifies_same(a, contents));
+        same && self
+            .peers
+            .iter()
+            .any(|p| !p.acked && p.enter.map(|e| e.uid) == Some(a.uid))
+    }
+
     /// Feeds a whole frame (`MSGENTER` first, so an `MSGACK` in the same frame can count).
     pub fn on_frame(
         &mut self,

@@ -12,6 +12,7 @@
 //! | [`geometry`] | Sec. III-A: arms, lanes `H_kR`/`H_kL`, subsections `S1..S4`, routes, `COL` |
 //! | [`message`] | Sec. III-B: `MSGENTER`, `MSGACK`, the frame on the wire |
 //! | [`held_digest`] | ours: the digest of the held `MSGENTER`s an `MSGACK` certifies |
+//! | [`auth`] | ours: signed frames, and the capability that signs and verifies them |
 //! | [`kinematics`] | eq. (3) MTI, eq. (5) `a_NOPR`, eq. (6) `τ_COL`, the capture area |
 //! | [`estimator`] | eq. (2): Kalman predictive distribution and the send-ENTER condition |
 //! | [`sensor`] | the sensor-detector (SD) inputs of Alg. 1 |
@@ -52,6 +53,7 @@
     )
 )]
 
+pub mod auth;
 pub mod conformance;
 pub mod controller;
 pub mod crosscheck;

@@ -162,7 +162,7 @@ mod tests {
         bad[1] ^= 0x40;
         // a run of garbage longer than any frame, then a terminator
         let mut wire = bad.clone();
-        wire.extend(std::iter::repeat_n(0x55u8, 100));
+        wire.extend(std::iter::repeat_n(0x55u8, MAX_FRAME + 8));
         wire.push(0);
         wire.extend_from_slice(good);
         let mut rx = LinkRx::new();

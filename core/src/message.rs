@@ -13,12 +13,14 @@
 //! | `enter` = [`MsgEnter`] | `uid` varint, `msg_type` varint, `clane` varint, `nlane` varint, `tau_mti` `f32` LE | 8–12 |
 //! | `ack` tag | `0` / `1` | 1 |
 //! | `ack` = [`MsgAck`] | `uid` varint, `msg_type` varint, `held` `u8`, `digest` 16 bytes | 19–23 |
+//! | `seal` tag | `0` unsigned / `1` signed | 1 |
+//! | `seal` = [`Signature`] | ECDSA P-256 `r ‖ s` over everything before it | 64 |
 //!
 //! So `MSGENTER` is 8 bytes for a UID below 128 and at most 12 bytes for any UID; `MSGACK` is
 //! 19 bytes for a UID below 128, at most 22 bytes for a UID below 2^28 and 23 for any `u32`.
-//! A whole frame is at most 48 bytes ([`MAX_FRAME`]).
+//! An unsigned frame is at most 49 bytes, a signed one at most 113 ([`MAX_FRAME`]).
 //!
-//! Three fields are not in the paper:
+//! Four fields are not in the paper:
 //! * `slot`: the slot the frame was sent in. The paper's model delivers a frame in its own slot
 //!   or not at all; a receiver now checks it and drops a frame of another slot (a delayed, stale
 //!   or replayed one) as [`crate::Event::Stale`] (`docs/PROTOCOL.md` §13).
@@ -27,6 +29,8 @@
 //!   when cars' competitor sets differ (`docs/PROTOCOL.md`, "ACK carries the held set").
 //! * `MSGACK.digest`: the [`HeldDigest`] of the held `MSGENTER`s' contents, so that two cars
 //!   complete a round only on byte-identical `MSGENTER` sets ([`crate::held_digest`]).
+//! * `seal`: with [`crate::Params::signed_frames`], the sender's ECDSA P-256 signature over the
+//!   frame (its slot and both messages), [`crate::auth`].
 //!
 //! Decoding never panics: every malformed input maps to a [`MessageError`].
 
@@ -36,14 +40,16 @@ use core::fmt;
 use serde::{Deserialize, Serialize};
 
 /// Protocol version carried in the first byte of every frame.
-pub const PROTOCOL_VERSION: u8 = 2;
+pub const PROTOCOL_VERSION: u8 = 3;
 
 /// Largest encoded frame in bytes; decoding rejects longer input as [`MessageError::Oversize`].
-pub const MAX_FRAME: usize = 48;
+pub const MAX_FRAME: usize = 128;
 
 /// Largest possible postcard encoding of a [`Frame`] (computed from the layout above).
 pub const FRAME_MAX_ENCODED: usize =
-    1 + 5 + 5 + 1 + MSG_ENTER_MAX_ENCODED + 1 + MSG_ACK_MAX_ENCODED;
+    1 + 5 + 5 + 1 + MSG_ENTER_MAX_ENCODED + 1 + MSG_ACK_MAX_ENCODED + 1 + SIGNATURE_LEN;
+/// Largest unsigned frame (no seal): what the paper's protocol puts on the air.
+pub const UNSIGNED_FRAME_MAX_ENCODED: usize = FRAME_MAX_ENCODED - SIGNATURE_LEN;
 /// Largest possible encoding of a [`MsgEnter`]: varint UID (5) + 3 one-byte enums + `f32`.
 pub const MSG_ENTER_MAX_ENCODED: usize = 5 + 1 + 1 + 1 + 4;
 /// Largest possible encoding of a [`MsgAck`]: varint UID (5) + enum + mask + digest.
@@ -66,6 +72,43 @@ pub const HELD_DIGEST_LEN: usize = 16;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct HeldDigest(pub [u8; HELD_DIGEST_LEN]);
+
+/// Bytes of a [`Signature`] on the wire.
+pub const SIGNATURE_LEN: usize = 64;
+
+/// An ECDSA P-256 signature `(r, s)`, big-endian (the fixed-size form of SEC 1 / IEEE 1609.2);
+/// made and checked by a [`crate::auth::Authenticator`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Signature {
+    /// `r`.
+    pub r: [u8; 32],
+    /// `s`.
+    pub s: [u8; 32],
+}
+
+impl Signature {
+    /// The 64 bytes `r ‖ s`.
+    pub fn to_bytes(&self) -> [u8; SIGNATURE_LEN] {
+        let mut out = [0u8; SIGNATURE_LEN];
+        for (o, b) in out.iter_mut().zip(self.r.iter().chain(self.s.iter())) {
+            *o = *b;
+        }
+        out
+    }
+
+    /// From the 64 bytes `r ‖ s`.
+    pub fn from_bytes(bytes: &[u8; SIGNATURE_LEN]) -> Signature {
+        let mut sig = Signature {
+            r: [0; 32],
+            s: [0; 32],
+        };
+        for (o, b) in sig.r.iter_mut().chain(sig.s.iter_mut()).zip(bytes.iter()) {
+            *o = *b;
+        }
+        sig
+    }
+}
 
 /// `MSGTYPE ∈ {'ENTER', 'ACK'}` (paper Sec. III-B).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -192,6 +235,9 @@ pub struct Frame {
     pub enter: Option<MsgEnter>,
     /// The sender's `MSGACK`, if it sends one this slot.
     pub ack: Option<MsgAck>,
+    /// The sender's signature over the rest of the frame, if frames are signed
+    /// ([`crate::Params::signed_frames`], [`crate::auth::frame_tbs`]).
+    pub seal: Option<Signature>,
 }
 
 /// Everything that can be wrong with a frame, on encode or decode.
@@ -228,6 +274,7 @@ pub enum MessageError {
     BadRoute(RouteError),
     /// A frame with neither message.
     Empty,
+
     /// The output buffer is too small to encode the frame.
     BufferTooSmall,
     /// The bytes decode, but are not the frame's own encoding (an overlong varint such as
@@ -286,7 +333,13 @@ impl Frame {
             slot,
             enter,
             ack,
+            seal: None,
         }
+    }
+
+    /// The same frame with `seal`.
+    pub fn with_seal(self, seal: Option<Signature>) -> Frame {
+        Frame { seal, ..self }
     }
 
     /// Checks every invariant of a frame (also applied to decoded frames).
@@ -453,13 +506,22 @@ mod tests {
             .len(),
             23
         );
-        // version, sender, slot 77, tag, MSGENTER, tag, MSGACK
-        assert_eq!(enc(&full(7)).len(), 1 + 1 + 1 + 1 + 8 + 1 + 19);
+        // version, sender, slot 77, tag, MSGENTER, tag, MSGACK, seal tag
+        assert_eq!(enc(&full(7)).len(), 1 + 1 + 1 + 1 + 8 + 1 + 19 + 1);
         let widest = Frame {
             slot: u32::MAX,
             ..full(u32::MAX)
         };
-        assert_eq!(enc(&widest).len(), FRAME_MAX_ENCODED);
+        assert_eq!(enc(&widest).len(), UNSIGNED_FRAME_MAX_ENCODED);
+        let sig = Signature {
+            r: [1; 32],
+            s: [2; 32],
+        };
+        assert_eq!(enc(&widest.with_seal(Some(sig))).len(), FRAME_MAX_ENCODED);
+        // a signed two-car frame: 33 bytes of messages and 64 of signature
+        assert_eq!(enc(&full(7).with_seal(Some(sig))).len(), 33 + 64);
+        let bytes = Signature::from_bytes(&[3; SIGNATURE_LEN]).to_bytes();
+        assert_eq!(bytes, [3; SIGNATURE_LEN]);
     }
 
     #[test]

@@ -68,6 +68,13 @@ pub struct Params {
     /// (not only the same lanes), and a second, different `MSGENTER` for a lane of the round
     /// falls back to SD. `false` is the paper's model, in which every frame is genuine.
     pub content_acks: bool,
+    /// Signed frames (ours, [`crate::auth`], `docs/PROTOCOL.md` §14): the round announcement
+    /// and every `MSGACK` are signed (ECDSA P-256) and a message is acted on only if its
+    /// sender's signature verifies. Needs an [`crate::auth::Authenticator`] with this car's key
+    /// ([`crate::Controller::step_with`]); without one the car stays in SD. Off by default until
+    /// the firmware carries a verifier (`docs/SECURITY.md`); `false` is the paper's model, in
+    /// which every frame is genuine.
+    pub signed_frames: bool,
 }
 
 impl Default for Params {
@@ -96,13 +103,14 @@ impl Default for Params {
             mixed_traffic: true,
             sensor_checks: true,
             content_acks: true,
+            signed_frames: false,
         }
     }
 }
 
 impl Params {
     /// The paper's model exactly: the defaults with every departure of ours switched off (the
-    /// ACK linger, mixed traffic, the sensor cross-checks and content-bound ACKs). The worked cases of Fig. 6, the `t_EN` table and
+    /// ACK linger, mixed traffic, the sensor cross-checks, content-bound ACKs and signed frames). The worked cases of Fig. 6, the `t_EN` table and
     /// `ftic-sim paper` are reproduced in this mode.
     pub fn paper() -> Params {
         Params {
@@ -110,13 +118,18 @@ impl Params {
             mixed_traffic: false,
             sensor_checks: false,
             content_acks: false,
+            signed_frames: false,
             ..Params::default()
         }
     }
 
     /// True if every departure from the paper is switched off.
     pub fn is_paper(&self) -> bool {
-        !self.ack_linger && !self.mixed_traffic && !self.sensor_checks && !self.content_acks
+        !self.ack_linger
+            && !self.mixed_traffic
+            && !self.sensor_checks
+            && !self.content_acks
+            && !self.signed_frames
     }
 }
 

@@ -1,6 +1,6 @@
 //! criterion benchmarks: `Controller::step` per stage and capacity (the fixtures of
-//! `ftic_core::fixture`, which the firmware measures too), frame encode/decode, one
-//! estimator update, simulator throughput (car-slots per second) on one core and all cores,
+//! `ftic_core::fixture`, which the firmware measures too), frame encode/decode, P-256 sign and
+//! verify of a frame, one estimator update, simulator throughput (car-slots per second) on one core and all cores,
 //! and Monte Carlo ENTER rounds per second. Figures and method: docs/PERFORMANCE.md.
 #![allow(missing_docs)] // criterion_group! generates an undocumented function
 
@@ -61,6 +61,31 @@ fn frames(c: &mut Criterion) {
             .chain(f.enter)
             .collect();
         b.iter(|| black_box(HeldDigest::of(black_box(&four).iter())))
+    });
+}
+
+/// Signed frames: one ECDSA P-256 signature and one verification over a two-message frame
+/// (RustCrypto `p256`, RFC 6979), the costs a signed slot adds to `step` (docs/PERFORMANCE.md).
+fn crypto(c: &mut Criterion) {
+    use ftic_core::auth::{frame_tbs, Authenticator};
+    let f = Frame::decode(&fixture::enter_frame(0, 3.0, 1)).unwrap();
+    let digest = HeldDigest::of(f.enter.iter());
+    let both = Frame::new(
+        f.sender,
+        1,
+        f.enter,
+        Some(MsgAck::new(f.sender, ArmSet::single(Arm::A2), digest)),
+    );
+    let pki = ftic_host_sim::pki::Pki::new(1, [f.sender, 99]).unwrap();
+    let tbs = frame_tbs(&both);
+    let sig = pki.auth(f.sender).unwrap().sign(tbs.as_bytes()).unwrap();
+    c.bench_function("p256/sign", |b| {
+        let mut a = pki.auth(f.sender).unwrap();
+        b.iter(|| black_box(a.sign(black_box(tbs.as_bytes()))))
+    });
+    c.bench_function("p256/verify", |b| {
+        let mut a = pki.auth(99).unwrap();
+        b.iter(|| black_box(a.verify(f.sender, black_box(tbs.as_bytes()), &sig)))
     });
 }
 
@@ -140,5 +165,5 @@ fn monte_carlo(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, step, frames, estimator, simulator, monte_carlo);
+criterion_group!(benches, step, frames, crypto, estimator, simulator, monte_carlo);
 criterion_main!(benches);

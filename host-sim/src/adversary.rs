@@ -9,7 +9,12 @@
 //!   on an empty lane.
 //!
 //! * **forged `MSGACK`** — a fresh `MSGACK` with a real car's UID certifying exactly what the
-//!   receiver certified in its own last frame (which the adversary heard).
+//!   receiver certified in its own last frame (which the adversary heard);
+//! * **restamped** — a genuine frame sent earlier with the current slot written over its own,
+//!   signatures and all: fresh-looking, so only a signature over the slot can tell.
+//!
+//! With signed frames every forgery carries the best seal the adversary has: the genuine
+//! signature of the frame it altered (valid for the original bytes only). It has no key.
 //!
 //! The exhaustive checker ([`crate::check`]) explores every choice of this menu on top of every
 //! loss pattern; the simulator ([`crate::world`]) draws from it at random (`--attacks`). Without
@@ -18,6 +23,7 @@
 //! signed frames are for (`docs/SECURITY.md`).
 
 use ftic_core::geometry::Turn;
+use ftic_core::message::Signature;
 use ftic_core::{Arm, Frame, MsgAck, MsgEnter, Route};
 use rand::{Rng, RngCore};
 use serde::{Deserialize, Serialize};
@@ -42,15 +48,36 @@ pub enum AttackClass {
     Sybil,
     /// A fresh `MSGACK` of a real car certifying what the receiver certified.
     ForgedAck,
+    /// A genuine earlier frame with the current slot written over its own.
+    Restamp,
 }
 
 impl AttackClass {
-    /// The classes unsigned frames withstand (all but [`AttackClass::ForgedAck`]).
+    /// The classes unsigned frames withstand (all but [`AttackClass::ForgedAck`] and
+    /// [`AttackClass::Restamp`], which only signatures can stop).
     pub const ALL: [AttackClass; 3] = [
         AttackClass::Replay,
         AttackClass::Conflicting,
         AttackClass::Sybil,
     ];
+
+    /// Every class: what signed frames withstand.
+    pub const SIGNED: [AttackClass; 5] = [
+        AttackClass::Replay,
+        AttackClass::Conflicting,
+        AttackClass::Sybil,
+        AttackClass::ForgedAck,
+        AttackClass::Restamp,
+    ];
+
+    /// The classes a protocol with (`signed`) or without signatures must withstand.
+    pub fn withstood(signed: bool) -> &'static [AttackClass] {
+        if signed {
+            &AttackClass::SIGNED
+        } else {
+            &AttackClass::ALL
+        }
+    }
 
     /// Its name in reports.
     pub fn name(self) -> &'static str {
@@ -59,6 +86,7 @@ impl AttackClass {
             AttackClass::Conflicting => "conflicting",
             AttackClass::Sybil => "sybil",
             AttackClass::ForgedAck => "forged-ack",
+            AttackClass::Restamp => "restamp",
         }
     }
 }
@@ -123,17 +151,21 @@ impl Overheard {
     }
 }
 
+fn frame_of(bytes: &Option<Vec<u8>>) -> Option<Frame> {
+    Frame::decode(bytes.as_deref()?).ok()
+}
+
 fn enter_of(bytes: &Option<Vec<u8>>) -> Option<MsgEnter> {
-    Frame::decode(bytes.as_deref()?).ok()?.enter
+    frame_of(bytes)?.enter
 }
 
-fn ack_of(bytes: &Option<Vec<u8>>) -> Option<MsgAck> {
-    Frame::decode(bytes.as_deref()?).ok()?.ack
-}
-
-fn encode(uid: u32, slot: u32, e: MsgEnter) -> Option<Vec<u8>> {
-    let f = Frame::new(uid, slot, Some(e), None);
+fn encode_frame(f: Frame) -> Option<Vec<u8>> {
     f.encode_vec().ok().map(|b| b.to_vec())
+}
+
+/// An `MSGENTER` frame of `uid`, with `seal` (copied from a genuine frame).
+fn encode(uid: u32, slot: u32, e: MsgEnter, seal: Option<Signature>) -> Option<Vec<u8>> {
+    encode_frame(Frame::new(uid, slot, Some(e), None).with_seal(seal))
 }
 
 /// Every frame of `class` the adversary can inject into receiver `r`'s inbox, distinct.
@@ -146,11 +178,14 @@ pub fn forgeries(heard: &Heard<'_>, r: usize, class: AttackClass) -> Vec<Vec<u8>
             out.push(b);
         }
     };
-    let known = |j: usize| {
-        enter_of(&heard.now[j])
-            .or_else(|| enter_of(&heard.first[j]))
-            .or_else(|| enter_of(&heard.before[j]))
+    // car j's MSGENTER and the frame it came in (whose seal the adversary can copy)
+    let known_frame = |j: usize| {
+        [&heard.now[j], &heard.first[j], &heard.before[j]]
+            .into_iter()
+            .filter_map(frame_of)
+            .find(|f| f.enter.is_some())
     };
+    let known = |j: usize| known_frame(j).and_then(|f| f.enter);
     match class {
         AttackClass::Replay => {
             for j in others {
@@ -160,42 +195,59 @@ pub fn forgeries(heard: &Heard<'_>, r: usize, class: AttackClass) -> Vec<Vec<u8>
         }
         AttackClass::Conflicting => {
             for j in others {
-                let Some(e) = known(j) else { continue };
+                let Some(f) = known_frame(j) else { continue };
+                let Some(e) = f.enter else { continue };
                 for tau in [e.tau_mti + TAU_SHIFT_S, (e.tau_mti - TAU_SHIFT_S).max(0.0)] {
-                    push(encode(e.uid, heard.slot, MsgEnter { tau_mti: tau, ..e }));
+                    let forged = MsgEnter { tau_mti: tau, ..e };
+                    push(encode(e.uid, heard.slot, forged, f.seal));
                 }
             }
         }
         AttackClass::Sybil => {
             let used: Vec<Arm> = (0..n).filter_map(|j| known(j).map(|e| e.clane)).collect();
             for j in others {
-                let Some(e) = known(j) else { continue };
+                let Some(f) = known_frame(j) else { continue };
+                let Some(e) = f.enter else { continue };
                 let uid = SYBIL_UID + j as u32;
-                push(encode(
+                let sybil = MsgEnter {
                     uid,
-                    heard.slot,
-                    MsgEnter {
-                        uid,
-                        tau_mti: 0.0,
-                        ..e
-                    },
-                ));
+                    tau_mti: 0.0,
+                    ..e
+                };
+                push(encode(uid, heard.slot, sybil, f.seal));
             }
             if let Some(&arm) = Arm::ALL.iter().find(|a| !used.contains(a)) {
                 let uid = SYBIL_UID + 100;
                 let e = MsgEnter::new(uid, Route::with_turn(arm, Turn::Straight), 0.0).ok();
-                push(e.and_then(|e| encode(uid, heard.slot, e)));
+                push(e.and_then(|e| encode(uid, heard.slot, e, None)));
             }
         }
         AttackClass::ForgedAck => {
-            let Some(mine) = ack_of(&heard.now[r]) else {
+            let Some(own) = frame_of(&heard.now[r]) else {
                 return out;
             };
+            let Some(mine) = own.ack else { return out };
+            // the receiver's own signature: the only one over this set and slot
+            let seal = own.seal;
             for j in others {
                 let Some(e) = known(j) else { continue };
                 let ack = MsgAck::new(e.uid, mine.held, mine.digest);
-                let f = Frame::new(e.uid, heard.slot, None, Some(ack));
-                push(f.encode_vec().ok().map(|b| b.to_vec()));
+                push(encode_frame(
+                    Frame::new(e.uid, heard.slot, None, Some(ack)).with_seal(seal),
+                ));
+            }
+        }
+        AttackClass::Restamp => {
+            for j in others {
+                for old in [&heard.before[j], &heard.first[j]] {
+                    let Some(f) = frame_of(old).filter(|f| f.slot != heard.slot) else {
+                        continue;
+                    };
+                    push(encode_frame(Frame {
+                        slot: heard.slot,
+                        ..f
+                    }));
+                }
             }
         }
     }
@@ -270,7 +322,7 @@ mod tests {
 
     fn frame(uid: u32, arm: Arm, slot: u32) -> Option<Vec<u8>> {
         let e = MsgEnter::new(uid, Route::with_turn(arm, Turn::Left), 4.0).unwrap();
-        encode(uid, slot, e)
+        encode(uid, slot, e, None)
     }
 
     #[test]

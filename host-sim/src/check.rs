@@ -433,35 +433,48 @@ pub fn standard_cases(params: Params, horizon2: u32, horizon3: u32) -> Vec<Check
 }
 
 /// The adversary cases: two cars on crossing routes with every per-receiver loss pattern of
-/// slots `1..=horizon` and up to two forged frames of every class on every path, and three
-/// cars with up to one.
+/// slots `1..=horizon` and up to two forged frames on every path, and three cars with up to
+/// one; first with unsigned frames against the classes they withstand, then with signed frames
+/// ([`Params::signed_frames`], symbolic signatures) against every class.
 pub fn adversary_cases(params: Params, horizon: u32) -> Vec<CheckCase> {
     let r = lanes;
-    let case = |name: &str, routes: Vec<Route>, horizon, budget| CheckCase {
-        name: name.into(),
-        routes,
-        params,
-        horizon,
-        loss: LossModel::PerReceiver,
-        adversary: Some(AdversarySpec {
-            classes: AttackClass::ALL.to_vec(),
-            budget,
-        }),
-    };
-    vec![
-        case(
-            "2 cars, adversary (2 frames)",
+    let mut cases = Vec::new();
+    for signed in [false, true] {
+        let params = Params {
+            signed_frames: signed,
+            ..params
+        };
+        let case = |name: [&str; 2], routes: Vec<Route>, horizon, budget| CheckCase {
+            name: name[usize::from(signed)].into(),
+            routes,
+            params,
+            horizon,
+            loss: LossModel::PerReceiver,
+            adversary: Some(AdversarySpec {
+                classes: AttackClass::withstood(signed).to_vec(),
+                budget,
+            }),
+        };
+        cases.push(case(
+            [
+                "2 cars, adversary (2 frames)",
+                "2 cars, signed, 2 forged frames",
+            ],
             vec![r(1, 3), r(2, 4)],
             horizon,
             2,
-        ),
-        case(
-            "3 cars, adversary (1 frame)",
+        ));
+        cases.push(case(
+            [
+                "3 cars, adversary (1 frame)",
+                "3 cars, signed, 1 forged frame",
+            ],
             vec![r(1, 3), r(2, 4), r(3, 1)],
             horizon.saturating_sub(2).max(1),
             1,
-        ),
-    ]
+        ));
+    }
+    cases
 }
 
 /// The physical side of the exhaustive check: two cars on crossing routes, 140 m and 150 m out,

@@ -19,6 +19,7 @@ pub fn overrides(params: &Params) -> ParamsOverride {
         mixed_traffic: Some(params.mixed_traffic),
         sensor_checks: Some(params.sensor_checks),
         content_acks: Some(params.content_acks),
+        signed_frames: Some(params.signed_frames),
         max_failures: Some(params.max_failures),
         ..Default::default()
     }

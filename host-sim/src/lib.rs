@@ -21,6 +21,7 @@ pub mod monitor;
 pub mod montecarlo;
 pub mod motion;
 pub mod paper;
+pub mod pki;
 pub mod progress;
 pub mod radio;
 pub mod scenario;

@@ -7,8 +7,10 @@
 //!
 //! The ideal approach: car `i` (UID `i + 1`) is `140 + 10 i` m from its stop line in slot 0 and
 //! drives 12 m/s whatever it commands, so the protocol runs undisturbed by the physics; every
-//! car senses every other car exactly, with the light it showed at the start of the slot.
+//! car senses every other car exactly, with the light it showed at the start of the slot. With
+//! signed frames ([`Params::signed_frames`]) the cars sign symbolically ([`SymbolicAuth`]).
 
+use crate::pki::SymbolicAuth;
 use ftic_core::{
     Controller, ControllerError, DetectedCar, OwnMeasurement, Params, Route, SensorFrame,
     SlotOutput, Zone,
@@ -99,7 +101,12 @@ impl<const N: usize> Lockstep<N> {
                 front: None,
                 others: &others,
             };
-            outs.push(self.cars[i].step(slot, &frame, &rx));
+            // signed frames: symbolic signatures, which the checker's adversary cannot make
+            let mut auth = SymbolicAuth {
+                signer: self.cars[i].uid(),
+                cars: self.cars.len() as u32,
+            };
+            outs.push(self.cars[i].step_with(slot, &frame, &rx, &mut auth));
         }
         outs
     }

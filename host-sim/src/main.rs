@@ -87,7 +87,8 @@ struct MixArgs {
     #[arg(long)]
     no_sensor_checks: bool,
     /// A radio adversary: probability per receiver and slot of a forged frame (replayed,
-    /// conflicting or Sybil), 0..=1, at most 20 per run.
+    /// conflicting or Sybil; with --signed also forged MSGACKs and restamped frames), 0..=1, at
+    /// most 20 per run.
     #[arg(long, default_value_t = 0.0)]
     attacks: f64,
     /// With --attacks: only this class.
@@ -97,6 +98,10 @@ struct MixArgs {
     /// buy.
     #[arg(long)]
     no_content_acks: bool,
+    /// Signed frames (`[params] signed_frames = true`): every connected car signs with its own
+    /// P-256 key; with --attacks the adversary then also forges MSGACKs and restamps frames.
+    #[arg(long)]
+    signed: bool,
 }
 
 impl MixArgs {
@@ -113,6 +118,7 @@ impl MixArgs {
             attacks: self.attacks,
             attack_class: self.attack_class,
             no_content_acks: self.no_content_acks,
+            signed: self.signed,
         };
         faults.validate()?;
         Ok((self.unconnected, faults))

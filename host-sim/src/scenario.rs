@@ -114,6 +114,8 @@ pub struct ParamsOverride {
     pub sensor_checks: Option<bool>,
     /// Content-bound ACKs (`false`: the paper's model, every frame genuine).
     pub content_acks: Option<bool>,
+    /// Signed frames (`true`: every connected car gets P-256 keys, [`crate::pki`]).
+    pub signed_frames: Option<bool>,
     /// The paper's model exactly: every departure of ours off ([`Params::paper`]) before the
     /// other overrides apply.
     pub paper_mode: Option<bool>,
@@ -147,7 +149,8 @@ impl ParamsOverride {
             ack_linger,
             mixed_traffic,
             sensor_checks,
-            content_acks
+            content_acks,
+            signed_frames
         );
         p.sigma_pos_m = sensors.sigma_pos_m.max(1e-3) as f32;
         p.sigma_vel = sensors.sigma_vel.max(1e-3) as f32;

@@ -55,6 +55,9 @@ pub struct Faults {
     pub attack_class: Option<AttackClass>,
     /// Switch content-bound ACKs off (`Params::content_acks`) to measure what they buy.
     pub no_content_acks: bool,
+    /// Signed frames (`Params::signed_frames`, every car with P-256 keys); the adversary then
+    /// draws from every class ([`AttackClass::SIGNED`]).
+    pub signed: bool,
 }
 
 /// Most forged frames the adversary of a sweep run injects.
@@ -70,6 +73,7 @@ impl Faults {
         attacks: 0.0,
         attack_class: None,
         no_content_acks: false,
+        signed: false,
     };
 
     /// `s` with these faults, drawn from `seed`.
@@ -82,11 +86,13 @@ impl Faults {
         if self.no_content_acks {
             s.params.content_acks = Some(false);
         }
+        if self.signed {
+            s.params.signed_frames = Some(true);
+        }
         if self.attacks > 0.0 {
+            let all = AttackClass::withstood(self.signed).to_vec();
             s.adversary = Some(AdversaryConfig {
-                classes: self
-                    .attack_class
-                    .map_or(AttackClass::ALL.to_vec(), |c| vec![c]),
+                classes: self.attack_class.map_or(all, |c| vec![c]),
                 rate: self.attacks,
                 budget: ATTACK_BUDGET,
             });

@@ -14,6 +14,7 @@ use crate::error::{ScenarioError, SimError};
 use crate::human::{Human, HumanState, HumanView};
 use crate::monitor::{free_flow_slots, CarReport, Monitor, RunReport, SlotView};
 use crate::motion::SlotMotion;
+use crate::pki::Pki;
 use crate::radio::Channel;
 use crate::scenario::Scenario;
 use crate::sensor_faults::CarSensors;
@@ -174,6 +175,8 @@ pub struct World {
     records: Vec<CarSlot>,
     motions: Vec<SlotMotion>,
     adversary: Option<(Adversary, ChaCha8Rng)>,
+    /// Every connected car's keys, with signed frames ([`Params::signed_frames`]).
+    pki: Option<Pki>,
 }
 
 /// Records one car's conformance vector while the world runs.
@@ -241,7 +244,20 @@ impl World {
                 },
             });
         }
+        let pki = if params.signed_frames {
+            let uids = cars
+                .iter()
+                .filter(|c| c.human.is_none())
+                .map(|c| c.vehicle.uid);
+            Some(Pki::new(scenario.seed, uids).map_err(|e| ScenarioError {
+                field: "params.signed_frames".into(),
+                message: e.to_string(),
+            })?)
+        } else {
+            None
+        };
         Ok(World {
+            pki,
             channel: Channel::new(&scenario.channel)?,
             rng: ChaCha8Rng::seed_from_u64(scenario.seed),
             monitor: Monitor::new(&scenario.name, scenario.seed, reports, free, arrival),
@@ -358,7 +374,10 @@ impl World {
                 others: &others,
             };
             let rx_refs: Vec<&[u8]> = rx.iter().map(|b| b.as_slice()).collect();
-            let out = car.ctrl.step(t_car, &frame, &rx_refs);
+            let out = match self.pki.as_ref().and_then(|k| k.auth(car.vehicle.uid)) {
+                Some(mut auth) => car.ctrl.step_with(t_car, &frame, &rx_refs, &mut auth),
+                None => car.ctrl.step(t_car, &frame, &rx_refs),
+            };
             car.vehicle.light = out.light;
             car.hold = Hold::after(&out);
             let tx = out.tx_bytes().map(|b| b.to_vec());

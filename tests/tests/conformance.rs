@@ -47,3 +47,18 @@ fn a_corrupted_vector_is_caught() {
         "a truncated vector is an error"
     );
 }
+
+/// The decoder's fuzz seeds (`fuzz/corpus/decode_frame`) are valid frames of this wire
+/// version, so fuzzing starts from every shape of frame, signed included.
+#[test]
+fn the_fuzz_seeds_are_valid_frames() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../fuzz/corpus/decode_frame");
+    let mut signed = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let bytes = std::fs::read(&path).unwrap();
+        let f = ftic_core::Frame::decode(&bytes).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+        signed += usize::from(f.seal.is_some());
+    }
+    assert!(signed > 0);
+}

@@ -22,6 +22,7 @@
 //! Without one, it brakes at its decision point (the last slot in which it can still stop
 //! before the line).
 
+mod authenticate;
 pub mod clock;
 mod drive;
 mod estimate;
@@ -36,6 +37,7 @@ pub use output::{Event, FallbackReason, Mode, SlotOutput, MAX_EVENTS};
 pub use state::Phase;
 pub use tuning::TAU_CAP_S;
 
+use crate::auth::{Authenticator, Unsigned};
 use crate::crosscheck::CrossCheck;
 use crate::enter::EnterRound;
 use crate::estimator::{self, Kalman};
@@ -79,8 +81,8 @@ impl From<ParamsError> for ControllerError {
 }
 
 /// Bound on the postcard encoding of [`Params`]: 16 `f32` (4 B), two `u16` and one `u32` varint
-/// (≤ 3 and ≤ 5 B) and four `bool`s; `params_fit_the_digest_buffer` checks it.
-const PARAMS_ENCODED_MAX: usize = 16 * 4 + 2 * 3 + 5 + 4;
+/// (≤ 3 and ≤ 5 B) and five `bool`s; `params_fit_the_digest_buffer` checks it.
+const PARAMS_ENCODED_MAX: usize = 16 * 4 + 2 * 3 + 5 + 5;
 
 /// What a controller reports about its past; never read by the protocol (and so not part of
 /// its [`Controller::write_digest`]).
@@ -315,6 +317,19 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
     /// Runs slot `slot`: `sense` is this slot's sensor frame, `rx` the frames the radio received
     /// during the previous slot (postcard bytes, in any order, possibly malformed).
     pub fn step(&mut self, slot: u32, sense: &SensorFrame<'_>, rx: &[&[u8]]) -> SlotOutput {
+        self.step_with(slot, sense, rx, &mut Unsigned)
+    }
+
+    /// [`Controller::step`] with `auth`, the capability that signs this car's frames and
+    /// verifies others' ([`crate::Params::signed_frames`], [`crate::auth`]); with unsigned
+    /// frames it is never called.
+    pub fn step_with<A: Authenticator + ?Sized>(
+        &mut self,
+        slot: u32,
+        sense: &SensorFrame<'_>,
+        rx: &[&[u8]],
+        auth: &mut A,
+    ) -> SlotOutput {
         let mut out = SlotOutput::new(self.last_accel, self.mode(), self.phase());
         out.light = out.phase.light_for(&self.params);
         let tick = self.clock(slot, &mut out);
@@ -336,7 +351,11 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             out.push(Event::BadDetection);
         }
         let competitors = sd::competitors(self.route.clane(), sense.others, &self.params);
-        let t = self.receive(slot, tick.gap(), competitors, rx, sense.others, &mut out);
+        let inbox = negotiate::Inbox {
+            frames: rx,
+            auth: &mut *auth,
+        };
+        let t = self.receive(slot, tick.gap(), competitors, inbox, sense.others, &mut out);
         self.apply_opt(t, &mut out);
         let t = self.end_round_slot(slot, sense.others, &mut out);
         self.apply_opt(t, &mut out);
@@ -351,7 +370,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             let t = self.position_check();
             self.apply_opt(t, &mut out);
         }
-        self.transmit(slot, &mut out);
+        self.transmit(slot, auth, &mut out);
         self.finish(out, accel)
     }
 }
@@ -381,7 +400,7 @@ mod tests {
             core::mem::size_of::<Controller<16>>() - core::mem::size_of::<Controller<8>>();
         assert_eq!(per_peer, 8 * core::mem::size_of::<crate::enter::Peer>());
         assert!(
-            core::mem::size_of::<SlotOutput>() <= 176,
+            core::mem::size_of::<SlotOutput>() <= 320,
             "{}",
             core::mem::size_of::<SlotOutput>()
         );

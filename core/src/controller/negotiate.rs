@@ -2,10 +2,13 @@
 //! round's slot (Alg. 2a's transition, MAINCTRL of Sec. III-C), the EXIT wait (Alg. 2b) and the
 //! switch from SD to V2V (Alg. 1).
 
+use super::authenticate::{self, matters};
 use super::output::{Event, FallbackReason, SlotOutput};
 use super::state::{Priority, State, Transition, Waiting};
 use super::transmit::Linger;
 use super::Controller;
+use crate::auth::Authenticator;
+use crate::crosscheck::CrossCheck;
 use crate::enter::{EnterRound, Progress, RxOutcome};
 use crate::estimator;
 use crate::exit::{ExitStatus, ExitWait};
@@ -17,22 +20,32 @@ use crate::message::{Frame, MsgEnter};
 use crate::sensor::{DetectedCar, SensorFrame};
 use crate::tracks::TrackMap;
 
+/// What the radio delivered last slot, and the capability that checks who sent it.
+pub(super) struct Inbox<'a, 'b, A: ?Sized> {
+    /// The received frames' bytes.
+    pub frames: &'a [&'b [u8]],
+    /// Verifies signatures ([`crate::auth`]).
+    pub auth: &'a mut A,
+}
+
 impl<const N: usize> Controller<N> {
     /// Receive: last slot's frames, decoded and fed to the running round (`gap` skipped slots
-    /// count as lost). A frame not sent in slot `slot − 1` is stale and dropped unread. An
+    /// count as lost). A frame not sent in slot `slot − 1` is stale and dropped unread; with
+    /// signed frames, so is one whose signature fails ([`super::authenticate`]). An
     /// `MSGENTER` from the own lane means lanes no longer identify the competitors, and two
     /// different `MSGENTER`s for one lane mean one of them is not genuine: in both cases
     /// agreement cannot be guaranteed, so leave V2V (`docs/PROTOCOL.md`, "one car per lane",
     /// §13).
-    pub(super) fn receive(
+    pub(super) fn receive<A: Authenticator + ?Sized>(
         &mut self,
         slot: u32,
         gap: u32,
         competitors: ArmSet,
-        rx: &[&[u8]],
+        inbox: Inbox<'_, '_, A>,
         seen: &[DetectedCar],
         out: &mut SlotOutput,
     ) -> Option<Transition<N>> {
+        let Inbox { frames: rx, auth } = inbox;
         let uid = self.uid;
         let mut round = match &mut self.state {
             State::Negotiating(r) => {
@@ -54,6 +67,14 @@ impl<const N: usize> Controller<N> {
                 Ok(f) => {
                     let own = self.route.clane();
                     let p = &self.params;
+                    if p.signed_frames {
+                        let blinds = f.enter.as_ref().filter(|_| p.sensor_checks);
+                        let unseen = blinds.is_some_and(|e| CrossCheck::would_mark(e, own, seen));
+                        let check = matters(&f, round.as_deref(), unseen, contents);
+                        if check && authenticate::verify(&f, auth, out).is_err() {
+                            continue;
+                        }
+                    }
                     let unseen = f
                         .enter
                         .as_ref()

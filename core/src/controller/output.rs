@@ -3,6 +3,7 @@
 
 use super::clock::ClockFault;
 use super::state::Phase;
+use crate::auth::AuthError;
 use crate::enter::RxOutcome;
 use crate::estimator::EstimatorError;
 use crate::geometry::{Arm, ArmSet};
@@ -98,6 +99,16 @@ pub enum Event {
     },
     /// A received message was not used.
     Ignored(RxOutcome),
+    /// A received message that would have changed this car's state failed authentication
+    /// ([`crate::Params::signed_frames`], [`crate::auth`]): dropped unread.
+    Unauthentic {
+        /// The UID the frame claims.
+        sender: u32,
+        /// Why.
+        error: AuthError,
+    },
+    /// This car's own message could not be signed: the frame is not sent.
+    SignFailed(AuthError),
     /// An estimator input was rejected.
     Estimator(EstimatorError),
     /// A detected car had non-finite fields (treated as blocking).

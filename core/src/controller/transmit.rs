@@ -1,10 +1,12 @@
 //! The transmit stage of a slot: the round's `MSGENTER`/`MSGACK` (Alg. 2a), or, for `F + 1`
 //! slots after MAINCTRL, the ACK linger (ours, `docs/PROTOCOL.md` §2.2), which runs beside the
-//! phases as its own small machine.
+//! phases as its own small machine; sealed with the car's signatures when frames are signed
+//! (`authenticate.rs`).
 
 use super::output::{Event, SlotOutput};
 use super::state::State;
 use super::Controller;
+use crate::auth::Authenticator;
 use crate::message::{Frame, MsgAck, MsgEnter};
 
 /// The ACK linger: after MAINCTRL a car keeps confirming the agreed set, so that a peer that
@@ -40,7 +42,12 @@ impl Linger {
 impl<const N: usize> Controller<N> {
     /// Transmit: what this slot broadcasts, validated (an invalid frame is an `Encode` event
     /// and is not sent).
-    pub(super) fn transmit(&mut self, slot: u32, out: &mut SlotOutput) {
+    pub(super) fn transmit<A: Authenticator + ?Sized>(
+        &mut self,
+        slot: u32,
+        auth: &mut A,
+        out: &mut SlotOutput,
+    ) {
         let msgs: Option<(Option<MsgEnter>, Option<MsgAck>)> = match &mut self.state {
             State::Negotiating(r) => Some(r.transmit()),
             State::Proceed(_) | State::Yield(_) | State::Crossing(_) => match self.linger {
@@ -55,9 +62,17 @@ impl<const N: usize> Controller<N> {
             return;
         };
         let frame = Frame::new(self.uid, slot, enter, ack);
-        match frame.validate() {
-            Ok(()) => out.tx = Some(frame),
-            Err(e) => out.push(Event::Encode(e)),
+        if let Err(e) = frame.validate() {
+            out.push(Event::Encode(e));
+            return;
+        }
+        if !self.params.signed_frames {
+            out.tx = Some(frame);
+            return;
+        }
+        match super::authenticate::seal(frame, auth) {
+            Ok(sealed) => out.tx = Some(sealed),
+            Err(e) => out.push(Event::SignFailed(e)),
         }
     }
 }

@@ -1,0 +1,57 @@
+//! The authenticate step of receive and the seal of transmit, with
+//! [`crate::Params::signed_frames`] (`docs/PROTOCOL.md` §14, [`crate::auth`]).
+//!
+//! A received frame is verified only if acting on it could change this car's state: its
+//! `MSGENTER` is not the one the round holds byte for byte (or, outside a round, would mark its
+//! lane blind), or its `MSGACK` would count. Anything else in it is inert whoever sent it, so a
+//! car verifies a peer's frame once for its `MSGENTER` and once per slot in which its `MSGACK`
+//! counts.
+
+use super::output::{Event, SlotOutput};
+use crate::auth::{frame_tbs, AuthError, Authenticator};
+use crate::enter::EnterRound;
+use crate::message::Frame;
+
+/// True if acting on `f` could change this car's state: for `round` (if negotiating), or for
+/// the blind-lane check (`unseen`: its `MSGENTER` would mark its lane).
+pub(super) fn matters<const N: usize>(
+    f: &Frame,
+    round: Option<&EnterRound<N>>,
+    unseen: bool,
+    contents: bool,
+) -> bool {
+    let Some(r) = round else {
+        return unseen;
+    };
+    let enter = f.enter.as_ref().is_some_and(|e| unseen || !r.holds(e));
+    let ack = f.ack.as_ref().is_some_and(|a| r.ack_matters(a, contents));
+    enter || ack
+}
+
+/// Checks `f`'s seal: `Ok` if its sender signed it, else why not (reported in `out`).
+pub(super) fn verify<A: Authenticator + ?Sized>(
+    f: &Frame,
+    auth: &mut A,
+    out: &mut SlotOutput,
+) -> Result<(), AuthError> {
+    let r = match &f.seal {
+        None => Err(AuthError::Unsigned),
+        Some(sig) => auth.verify(f.sender, frame_tbs(f).as_bytes(), sig),
+    };
+    if let Err(error) = r {
+        out.push(Event::Unauthentic {
+            sender: f.sender,
+            error,
+        });
+    }
+    r
+}
+
+/// `frame` with this car's signature.
+pub(super) fn seal<A: Authenticator + ?Sized>(
+    frame: Frame,
+    auth: &mut A,
+) -> Result<Frame, AuthError> {
+    let sig = auth.sign(frame_tbs(&frame).as_bytes())?;
+    Ok(frame.with_seal(Some(sig)))
+}

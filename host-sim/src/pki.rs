@@ -1,0 +1,300 @@
+//! Keys and certificates for signed frames (`docs/SECURITY.md`): a trust anchor, one certificate
+//! per car, a keyring of verified certificates, and the two [`Authenticator`]s the host drives the
+//! core with — ECDSA P-256 (RustCrypto `p256`, RFC 6979 deterministic nonces) for the simulator,
+//! and a symbolic one for the model checker.
+//!
+//! A certificate binds a UID to a P-256 public key and is signed by the anchor, like an
+//! IEEE 1609.2 pseudonym certificate (without validity periods and permissions, which the
+//! simulator has no use for). A car admits a certificate into its keyring once, after checking
+//! the anchor's signature; from then on a frame claiming that UID is checked against that key
+//! ([`P256Auth`]). Every key is derived from the run's seed, so runs reproduce.
+
+use ftic_core::auth::{AuthError, Authenticator};
+use ftic_core::message::Signature;
+use p256::ecdsa::signature::{Signer, Verifier};
+use p256::ecdsa::{SigningKey, VerifyingKey};
+use sha2::{Digest, Sha256};
+use std::collections::HashMap;
+
+/// Domain tag of a certificate's to-be-signed bytes.
+const CERT_DOMAIN: &[u8; 8] = b"ftic-ce3";
+/// Domain tag of a symbolic signature.
+const SYMBOLIC_DOMAIN: &[u8; 8] = b"ftic-sy3";
+
+/// A P-256 key derived from `label`, the seed and `n` (retrying the rare digest that is not a
+/// valid scalar).
+fn derive_key(label: &[u8], seed: u64, n: u32) -> SigningKey {
+    (0u32..)
+        .find_map(|ctr| {
+            let d = Sha256::new()
+                .chain_update(label)
+                .chain_update(seed.to_le_bytes())
+                .chain_update(n.to_le_bytes())
+                .chain_update(ctr.to_le_bytes())
+                .finalize();
+            SigningKey::from_slice(&d).ok()
+        })
+        .unwrap_or_else(|| unreachable!("a SHA-256 digest is a valid P-256 scalar almost always"))
+}
+
+fn to_core(sig: &p256::ecdsa::Signature) -> Signature {
+    let bytes = sig.to_bytes();
+    let mut raw = [0u8; 64];
+    raw.copy_from_slice(&bytes);
+    Signature::from_bytes(&raw)
+}
+
+fn from_core(sig: &Signature) -> Result<p256::ecdsa::Signature, AuthError> {
+    p256::ecdsa::Signature::from_slice(&sig.to_bytes()).map_err(|_| AuthError::BadSignature)
+}
+
+/// A car's certificate: its UID and public key (SEC 1 compressed), signed by the anchor.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Certificate {
+    /// The UID it certifies.
+    pub uid: u32,
+    /// The car's public key, SEC 1 compressed (33 bytes).
+    pub key: Vec<u8>,
+    /// The anchor's signature over [`Certificate::tbs`].
+    pub sig: Signature,
+}
+
+impl Certificate {
+    /// What the anchor signs: a domain tag, the UID (LE) and the key.
+    pub fn tbs(uid: u32, key: &[u8]) -> Vec<u8> {
+        [&CERT_DOMAIN[..], &uid.to_le_bytes(), key].concat()
+    }
+
+    /// Its `HashedId8` (IEEE 1609.2): the low 8 bytes of its SHA-256, how frames would name it.
+    pub fn hashed_id8(&self) -> [u8; 8] {
+        let d = Sha256::new()
+            .chain_update(Certificate::tbs(self.uid, &self.key))
+            .chain_update(self.sig.to_bytes())
+            .finalize();
+        let mut id = [0u8; 8];
+        id.copy_from_slice(&d[24..]);
+        id
+    }
+}
+
+/// The trust anchor (a certificate authority's root key).
+#[derive(Clone, Debug)]
+pub struct TrustAnchor {
+    key: SigningKey,
+}
+
+impl TrustAnchor {
+    /// The anchor of the run with `seed`.
+    pub fn from_seed(seed: u64) -> TrustAnchor {
+        TrustAnchor {
+            key: derive_key(b"ftic-anchor", seed, 0),
+        }
+    }
+
+    /// Its public key, as a car's image holds it.
+    pub fn public(&self) -> VerifyingKey {
+        *self.key.verifying_key()
+    }
+
+    /// Issues the certificate of `uid` for `key`.
+    pub fn issue(&self, uid: u32, key: &VerifyingKey) -> Certificate {
+        let key = key.to_sec1_point(true).as_bytes().to_vec();
+        let sig: p256::ecdsa::Signature = self.key.sign(&Certificate::tbs(uid, &key));
+        Certificate {
+            uid,
+            key,
+            sig: to_core(&sig),
+        }
+    }
+}
+
+/// The certificates a car has verified, by UID.
+#[derive(Clone, Debug)]
+pub struct Keyring {
+    anchor: VerifyingKey,
+    keys: HashMap<u32, VerifyingKey>,
+}
+
+impl Keyring {
+    /// An empty keyring trusting `anchor`.
+    pub fn new(anchor: VerifyingKey) -> Keyring {
+        Keyring {
+            anchor,
+            keys: HashMap::new(),
+        }
+    }
+
+    /// Verifies `cert` against the anchor and, if it holds, admits its key for its UID.
+    pub fn admit(&mut self, cert: &Certificate) -> Result<(), AuthError> {
+        let sig = from_core(&cert.sig)?;
+        self.anchor
+            .verify(&Certificate::tbs(cert.uid, &cert.key), &sig)
+            .map_err(|_| AuthError::BadSignature)?;
+        let key = VerifyingKey::from_sec1_bytes(&cert.key).map_err(|_| AuthError::BadSignature)?;
+        self.keys.insert(cert.uid, key);
+        Ok(())
+    }
+
+    /// The verified key of `uid`.
+    pub fn key(&self, uid: u32) -> Option<&VerifyingKey> {
+        self.keys.get(&uid)
+    }
+}
+
+/// One car's signing key and certificate.
+#[derive(Clone, Debug)]
+pub struct CarKeys {
+    signing: SigningKey,
+    /// Its certificate.
+    pub cert: Certificate,
+}
+
+impl CarKeys {
+    /// The keys of `uid` in the run with `seed`, certified by `anchor`.
+    pub fn derive(seed: u64, uid: u32, anchor: &TrustAnchor) -> CarKeys {
+        let signing = derive_key(b"ftic-car", seed, uid);
+        let cert = anchor.issue(uid, signing.verifying_key());
+        CarKeys { signing, cert }
+    }
+}
+
+/// Signs with a car's key and verifies against a keyring: what a car's driver passes to
+/// [`ftic_core::Controller::step_with`].
+#[derive(Clone, Copy, Debug)]
+pub struct P256Auth<'a> {
+    /// The car's own keys.
+    pub car: &'a CarKeys,
+    /// The certificates it has verified.
+    pub ring: &'a Keyring,
+}
+
+impl Authenticator for P256Auth<'_> {
+    fn sign(&mut self, tbs: &[u8]) -> Result<Signature, AuthError> {
+        let sig: p256::ecdsa::Signature = self.car.signing.sign(tbs);
+        Ok(to_core(&sig))
+    }
+
+    fn verify(&mut self, signer: u32, tbs: &[u8], sig: &Signature) -> Result<(), AuthError> {
+        let key = self.ring.key(signer).ok_or(AuthError::UnknownSigner)?;
+        key.verify(tbs, &from_core(sig)?)
+            .map_err(|_| AuthError::BadSignature)
+    }
+}
+
+/// The keys of a whole run: the anchor, every connected car's keys and one keyring in which
+/// every car's certificate was verified (in a real deployment each car builds its own from the
+/// certificates it hears; here they would all be equal).
+#[derive(Clone, Debug)]
+pub struct Pki {
+    cars: HashMap<u32, CarKeys>,
+    ring: Keyring,
+}
+
+impl Pki {
+    /// Keys for the cars `uids` in the run with `seed`.
+    pub fn new(seed: u64, uids: impl IntoIterator<Item = u32>) -> Result<Pki, AuthError> {
+        let anchor = TrustAnchor::from_seed(seed);
+        let mut ring = Keyring::new(anchor.public());
+        let mut cars = HashMap::new();
+        for uid in uids {
+            let keys = CarKeys::derive(seed, uid, &anchor);
+            ring.admit(&keys.cert)?;
+            cars.insert(uid, keys);
+        }
+        Ok(Pki { cars, ring })
+    }
+
+    /// The authenticator of car `uid`, if it has keys.
+    pub fn auth(&self, uid: u32) -> Option<P256Auth<'_>> {
+        Some(P256Auth {
+            car: self.cars.get(&uid)?,
+            ring: &self.ring,
+        })
+    }
+}
+
+/// Symbolic signatures for the model checker (the Dolev–Yao abstraction): a signature is a
+/// digest of the signer and the signed bytes, which only [`Authenticator::sign`] produces. The
+/// checker's adversary never calls it, so it can copy genuine signatures but not make new
+/// ones — exactly what EUF-CMA security of ECDSA grants, at the cost of one SHA-256 instead of
+/// a curve operation. Not a real signature: anyone could compute it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SymbolicAuth {
+    /// The car it signs for.
+    pub signer: u32,
+    /// UIDs with a certificate: `1..=cars`.
+    pub cars: u32,
+}
+
+impl SymbolicAuth {
+    fn tag(signer: u32, tbs: &[u8]) -> Signature {
+        let d = Sha256::new()
+            .chain_update(SYMBOLIC_DOMAIN)
+            .chain_update(signer.to_le_bytes())
+            .chain_update(tbs)
+            .finalize();
+        let mut r = [0u8; 32];
+        r.copy_from_slice(&d);
+        Signature { r, s: [0; 32] }
+    }
+}
+
+impl Authenticator for SymbolicAuth {
+    fn sign(&mut self, tbs: &[u8]) -> Result<Signature, AuthError> {
+        Ok(SymbolicAuth::tag(self.signer, tbs))
+    }
+
+    fn verify(&mut self, signer: u32, tbs: &[u8], sig: &Signature) -> Result<(), AuthError> {
+        if signer == 0 || signer > self.cars {
+            return Err(AuthError::UnknownSigner);
+        }
+        if *sig == SymbolicAuth::tag(signer, tbs) {
+            Ok(())
+        } else {
+            Err(AuthError::BadSignature)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn p256_signatures_verify_only_for_their_signer_and_bytes() {
+        let pki = Pki::new(7, [1, 2]).unwrap();
+        let mut a = pki.auth(1).unwrap();
+        let sig = a.sign(b"hello").unwrap();
+        // deterministic (RFC 6979)
+        assert_eq!(sig, a.sign(b"hello").unwrap());
+        let mut b = pki.auth(2).unwrap();
+        assert_eq!(b.verify(1, b"hello", &sig), Ok(()));
+        assert_eq!(b.verify(1, b"hellp", &sig), Err(AuthError::BadSignature));
+        assert_eq!(b.verify(2, b"hello", &sig), Err(AuthError::BadSignature));
+        assert_eq!(b.verify(3, b"hello", &sig), Err(AuthError::UnknownSigner));
+        let mut bad = sig;
+        bad.s[31] ^= 1;
+        assert_eq!(b.verify(1, b"hello", &bad), Err(AuthError::BadSignature));
+    }
+
+    #[test]
+    fn a_certificate_from_another_anchor_is_refused() {
+        let mut ring = Keyring::new(TrustAnchor::from_seed(1).public());
+        let rogue = TrustAnchor::from_seed(2);
+        let keys = CarKeys::derive(2, 5, &rogue);
+        assert_eq!(ring.admit(&keys.cert), Err(AuthError::BadSignature));
+        let good = CarKeys::derive(1, 5, &TrustAnchor::from_seed(1));
+        assert_eq!(ring.admit(&good.cert), Ok(()));
+        assert_ne!(good.cert.hashed_id8(), keys.cert.hashed_id8());
+    }
+
+    #[test]
+    fn symbolic_signatures_are_bound_like_real_ones() {
+        let mut a = SymbolicAuth { signer: 1, cars: 2 };
+        let sig = a.sign(b"x").unwrap();
+        assert_eq!(a.verify(1, b"x", &sig), Ok(()));
+        assert_eq!(a.verify(2, b"x", &sig), Err(AuthError::BadSignature));
+        assert_eq!(a.verify(1, b"y", &sig), Err(AuthError::BadSignature));
+        assert_eq!(a.verify(3, b"x", &sig), Err(AuthError::UnknownSigner));
+    }
+}

@@ -1,0 +1,221 @@
+//! Signed frames (`Params::signed_frames`, `docs/PROTOCOL.md` §14, `docs/SECURITY.md`): every
+//! attack class of the checker and the simulator, including the forged `MSGACK`s that unsigned
+//! frames cannot withstand, becomes a receive omission.
+
+use ftic_core::auth::AuthError;
+use ftic_core::controller::{Event, Phase};
+use ftic_core::{Frame, MsgEnter, Params, Route};
+use ftic_host_sim::adversary::{forgeries, AdversaryConfig, AttackClass, Overheard};
+use ftic_host_sim::check::{self, AdversarySpec, CheckCase, LossModel};
+use ftic_host_sim::Scenario;
+use ftic_tests::Harness;
+
+const CROSSING: [(u8, u8); 2] = [(1, 3), (2, 4)];
+
+fn none(_: usize) -> bool {
+    false
+}
+
+fn params(signed_frames: bool) -> Params {
+    Params {
+        max_failures: 3,
+        signed_frames,
+        ..Params::default()
+    }
+}
+
+/// The case in which unsigned frames break agreement
+/// (`forged_acks_break_unsigned_agreement_in_the_checker` in `adversary.rs`): a conflicting
+/// `MSGENTER` and forged `MSGACK`s on every path, up to 3 frames. With signed frames the checker
+/// finds no violation, and no more V2V/SD inconsistency than without an adversary.
+#[test]
+fn forged_acks_cannot_break_signed_agreement_in_the_checker() {
+    let case = |signed| CheckCase {
+        name: "2 crossing cars, conflicting and forged ACKs".into(),
+        routes: CROSSING
+            .iter()
+            .map(|&(c, n)| Route::from_lane_numbers(c, n).unwrap())
+            .collect(),
+        params: params(signed),
+        horizon: 4,
+        loss: LossModel::PerReceiver,
+        adversary: Some(AdversarySpec {
+            classes: vec![AttackClass::Conflicting, AttackClass::ForgedAck],
+            budget: 3,
+        }),
+    };
+    let unsigned = check::check(&case(false));
+    assert!(unsigned.violation_count > 0, "{unsigned}");
+    let signed = check::check(&case(true));
+    println!("{signed}");
+    assert_eq!(signed.violation_count, 0, "{signed}");
+    assert!(signed.transitions > 1000, "{signed}");
+    let quiet = check::check(&CheckCase {
+        adversary: None,
+        ..case(true)
+    });
+    assert_eq!(signed.max_inconsistency, quiet.max_inconsistency);
+}
+
+/// Every forgery the checker's adversary can make against car 1 in slot 2 of a round (every
+/// class, signatures copied from genuine frames): each is dropped as unauthentic or stale, or
+/// is inert (a forged `MSGACK` read after the genuine one counted needs no check and changes
+/// nothing); no car leaves V2V, and the round ends exactly as the round without it.
+#[test]
+fn every_forgery_is_dropped_and_the_round_is_unchanged() {
+    let mut clean = Harness::with_params(&CROSSING, params(true));
+    let mut ear = Overheard::new(2);
+    clean.step(none, |_| Vec::new());
+    ear.remember(&clean.sent);
+    clean.step(none, |_| Vec::new());
+    let heard = ear.heard(clean.slot(), &clean.sent);
+    for class in AttackClass::SIGNED {
+        let menu = forgeries(&heard, 0, class);
+        assert!(!menu.is_empty(), "{class:?}");
+        for f in menu {
+            let mut h = clean.clone();
+            let outs = h.step(none, |i| if i == 0 { vec![f.clone()] } else { Vec::new() });
+            let mut reference = clean.clone();
+            let expected = reference.step(none, |_| Vec::new());
+            let ev = &outs[0].events;
+            let dropped = ev
+                .iter()
+                .any(|e| matches!(e, Event::Unauthentic { .. } | Event::Stale { .. }));
+            assert!(dropped || outs == expected, "{class:?}: {ev:?}");
+            assert!(
+                !ev.iter().any(|e| matches!(e, Event::Fallback(_))),
+                "{ev:?}"
+            );
+            for _ in 0..3 {
+                h.step(none, |_| Vec::new());
+                reference.step(none, |_| Vec::new());
+            }
+            assert!(h.car(0).agreement().is_some(), "{class:?}");
+            assert_eq!(h.car(0).agreement(), reference.car(0).agreement());
+            assert_eq!(h.car(1).agreement(), reference.car(1).agreement());
+        }
+    }
+}
+
+/// With signed frames an unsigned frame changes nothing, even one that would be genuine.
+#[test]
+fn an_unsigned_frame_is_refused() {
+    let mut h = Harness::with_params(&CROSSING, params(true));
+    h.step(none, |_| Vec::new());
+    let m = MsgEnter::new(2, Route::from_lane_numbers(2, 4).unwrap(), 30.0).unwrap();
+    let bare = Frame::new(2, 1, Some(m), None)
+        .encode_vec()
+        .unwrap()
+        .to_vec();
+    let outs = h.step(
+        |i| i == 0,
+        |i| {
+            if i == 0 {
+                vec![bare.clone()]
+            } else {
+                Vec::new()
+            }
+        },
+    );
+    assert!(outs[0].events.contains(&Event::Unauthentic {
+        sender: 2,
+        error: AuthError::Unsigned
+    }));
+    // the genuine one then arrives and the round completes
+    for _ in 0..3 {
+        h.step(none, |_| Vec::new());
+    }
+    assert!(h.car(0).agreement().is_some());
+    assert_eq!(h.car(0).agreement(), h.car(1).agreement());
+}
+
+/// A car whose driver passes no keys (`Controller::step`) cannot sign: it sends nothing and its
+/// peer cannot complete with it, so both end in SD.
+#[test]
+fn a_car_without_keys_sends_nothing_and_its_round_falls_back() {
+    use ftic_core::controller::Controller;
+    use ftic_core::SensorFrame;
+    let routes: Vec<Route> = CROSSING
+        .iter()
+        .map(|&(c, n)| Route::from_lane_numbers(c, n).unwrap())
+        .collect();
+    let mut car = Controller::<4>::new(1, routes[0], params(true)).unwrap();
+    let peers = [Controller::<4>::new(2, routes[1], params(true)).unwrap()];
+    let mut signfails = 0;
+    for slot in 1..=12 {
+        let (own, mut others) =
+            ftic_host_sim::lockstep::exact_sensors(0, slot, &[car.clone(), peers[0].clone()]);
+        others.truncate(1);
+        let f = SensorFrame {
+            own,
+            front: None,
+            others: &others,
+        };
+        let out = car.step(slot, &f, &[]);
+        assert!(out.tx.is_none());
+        signfails += out
+            .events
+            .iter()
+            .filter(|e| **e == Event::SignFailed(AuthError::NoKey))
+            .count();
+    }
+    assert!(signfails > 0);
+    assert_eq!(car.phase(), Phase::SdOnly);
+}
+
+/// The attacks in the full simulator with real ECDSA P-256 keys: two cars on crossing routes
+/// arriving within 1 m of each other (the Fig. 6 geometry), a random adversary of each class at
+/// rate 0.3, 20 seeds. Every run is the run without the adversary, car for car: the forgeries
+/// are dropped, nothing else changes (no collision, no disagreement, no car stopped).
+#[test]
+fn attacks_in_the_simulator_with_p256_change_nothing() {
+    let scenario = |seed: u64, class: Option<AttackClass>| {
+        let mut s = Scenario::two_cars("signed attack", Vec::new(), 30);
+        s.seed = seed;
+        s.max_slots = 1500;
+        s.cars[1].distance_m = 140.0 + (seed % 21) as f64 / 10.0 - 1.0;
+        s.params.signed_frames = Some(true);
+        s.adversary = class.map(|c| AdversaryConfig {
+            classes: vec![c],
+            rate: 0.3,
+            budget: 4,
+        });
+        s
+    };
+    // the adversary does strike: unsigned, its conflicting frames change some runs
+    let unsigned = |seed, class| {
+        let mut s = scenario(seed, class);
+        s.params.signed_frames = Some(false);
+        ftic_host_sim::run(&s, false).unwrap().0
+    };
+    let struck = (0..20)
+        .filter(|&seed| {
+            unsigned(seed, Some(AttackClass::Conflicting)).cars != unsigned(seed, None).cars
+        })
+        .count();
+    assert!(struck > 0);
+    for seed in 0..20 {
+        let (clean, _) = ftic_host_sim::run(&scenario(seed, None), false).unwrap();
+        assert!(clean.is_safe(), "{clean}");
+        for class in AttackClass::SIGNED {
+            let (r, _) = ftic_host_sim::run(&scenario(seed, Some(class)), false).unwrap();
+            assert!(r.is_safe(), "{class:?} seed {seed}: {r}");
+            assert_eq!(r.cars, clean.cars, "{class:?} seed {seed}");
+        }
+    }
+}
+
+/// Without an adversary, signing changes no decision: the built-in scenarios give the same
+/// per-car results signed and unsigned.
+#[test]
+fn signing_changes_no_decision() {
+    for name in Scenario::BUILTINS {
+        let s = Scenario::builtin(name).unwrap();
+        let mut signed = s.clone();
+        signed.params.signed_frames = Some(true);
+        let (a, _) = ftic_host_sim::run(&s, false).unwrap();
+        let (b, _) = ftic_host_sim::run(&signed, false).unwrap();
+        assert_eq!(a.cars, b.cars, "{name}");
+        assert_eq!(a.collisions, b.collisions, "{name}");
+    }
+}
