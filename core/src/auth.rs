@@ -105,17 +105,16 @@ impl<const L: usize> Tbs<L> {
     }
 }
 
-/// What the sender of `f` signs: [`FRAME_DOMAIN`] and the canonical encoding of `f` without its
-/// seal (which ends in the seal's `None` tag).
+/// What the sender of `f` signs: [`FRAME_DOMAIN`] and the canonical encoding of `f` (the seal
+/// follows it on the air, [`crate::message::Sealed`]).
 pub fn frame_tbs(f: &Frame) -> Tbs<FRAME_TBS_MAX> {
     let mut buf = [0u8; FRAME_TBS_MAX];
     for (o, b) in buf.iter_mut().zip(FRAME_DOMAIN.iter()) {
         *o = *b;
     }
-    let bare = Frame { seal: None, ..*f };
     // every unsigned frame fits (a compile-time layout, `message.rs`); on failure the string is
     // the tag alone, which no genuine signature covers
-    let len = match buf.get_mut(8..).map(|rest| postcard::to_slice(&bare, rest)) {
+    let len = match buf.get_mut(8..).map(|rest| postcard::to_slice(f, rest)) {
         Some(Ok(used)) => 8 + used.len(),
         _ => 8,
     };
@@ -141,9 +140,6 @@ mod tests {
             t.as_bytes(),
             frame_tbs(&Frame { ack: None, ..f }).as_bytes()
         );
-        // the seal itself is not signed
-        let sig = Signature::from_bytes(&[1; 64]);
-        assert_eq!(t.as_bytes(), frame_tbs(&f.with_seal(Some(sig))).as_bytes());
         let widest = Frame::new(
             u32::MAX,
             u32::MAX,

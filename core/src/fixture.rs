@@ -16,7 +16,7 @@ pub const MAX_INPUTS: usize = 16;
 /// One encoded frame.
 pub type Bytes = heapless::Vec<u8, MAX_FRAME>;
 /// The arm of competitor `k` (`A2`, `A3`, `A4`, cycling).
-fn arm(k: usize) -> Arm {
+pub fn arm(k: usize) -> Arm {
     match k % 3 {
         0 => Arm::A2,
         1 => Arm::A3,

@@ -13,12 +13,11 @@
 //! | `enter` = [`MsgEnter`] | `uid` varint, `msg_type` varint, `clane` varint, `nlane` varint, `tau_mti` `f32` LE | 8–12 |
 //! | `ack` tag | `0` / `1` | 1 |
 //! | `ack` = [`MsgAck`] | `uid` varint, `msg_type` varint, `held` `u8`, `digest` 16 bytes | 19–23 |
-//! | `seal` tag | `0` unsigned / `1` signed | 1 |
-//! | `seal` = [`Signature`] | ECDSA P-256 `r ‖ s` over everything before it | 64 |
+//! | seal, signed frames only ([`Sealed`]) | ECDSA P-256 `r ‖ s` over everything before it | 0 or 64 |
 //!
 //! So `MSGENTER` is 8 bytes for a UID below 128 and at most 12 bytes for any UID; `MSGACK` is
 //! 19 bytes for a UID below 128, at most 22 bytes for a UID below 2^28 and 23 for any `u32`.
-//! An unsigned frame is at most 49 bytes, a signed one at most 113 ([`MAX_FRAME`]).
+//! An unsigned frame is at most 48 bytes, a signed one at most 112 ([`MAX_FRAME`]).
 //!
 //! Four fields are not in the paper:
 //! * `slot`: the slot the frame was sent in. The paper's model delivers a frame in its own slot
@@ -29,8 +28,8 @@
 //!   when cars' competitor sets differ (`docs/PROTOCOL.md`, "ACK carries the held set").
 //! * `MSGACK.digest`: the [`HeldDigest`] of the held `MSGENTER`s' contents, so that two cars
 //!   complete a round only on byte-identical `MSGENTER` sets ([`crate::held_digest`]).
-//! * `seal`: with [`crate::Params::signed_frames`], the sender's ECDSA P-256 signature over the
-//!   frame (its slot and both messages), [`crate::auth`].
+//! * the seal: with [`crate::Params::signed_frames`], the sender's ECDSA P-256 signature over the
+//!   frame (its slot and both messages) follows it on the air ([`Sealed`], [`crate::auth`]).
 //!
 //! Decoding never panics: every malformed input maps to a [`MessageError`].
 
@@ -43,13 +42,13 @@ use serde::{Deserialize, Serialize};
 pub const PROTOCOL_VERSION: u8 = 3;
 
 /// Largest encoded frame in bytes; decoding rejects longer input as [`MessageError::Oversize`].
-pub const MAX_FRAME: usize = 128;
+pub const MAX_FRAME: usize = 112;
 
 /// Largest possible postcard encoding of a [`Frame`] (computed from the layout above).
-pub const FRAME_MAX_ENCODED: usize =
-    1 + 5 + 5 + 1 + MSG_ENTER_MAX_ENCODED + 1 + MSG_ACK_MAX_ENCODED + 1 + SIGNATURE_LEN;
+pub const FRAME_MAX_ENCODED: usize = UNSIGNED_FRAME_MAX_ENCODED + SIGNATURE_LEN;
 /// Largest unsigned frame (no seal): what the paper's protocol puts on the air.
-pub const UNSIGNED_FRAME_MAX_ENCODED: usize = FRAME_MAX_ENCODED - SIGNATURE_LEN;
+pub const UNSIGNED_FRAME_MAX_ENCODED: usize =
+    1 + 5 + 5 + 1 + MSG_ENTER_MAX_ENCODED + 1 + MSG_ACK_MAX_ENCODED;
 /// Largest possible encoding of a [`MsgEnter`]: varint UID (5) + 3 one-byte enums + `f32`.
 pub const MSG_ENTER_MAX_ENCODED: usize = 5 + 1 + 1 + 1 + 4;
 /// Largest possible encoding of a [`MsgAck`]: varint UID (5) + enum + mask + digest.
@@ -235,8 +234,17 @@ pub struct Frame {
     pub enter: Option<MsgEnter>,
     /// The sender's `MSGACK`, if it sends one this slot.
     pub ack: Option<MsgAck>,
-    /// The sender's signature over the rest of the frame, if frames are signed
-    /// ([`crate::Params::signed_frames`], [`crate::auth::frame_tbs`]).
+}
+
+/// A frame as it goes on the air: the [`Frame`]'s encoding, followed, with signed frames, by its
+/// sender's 64-byte signature over it ([`crate::Params::signed_frames`],
+/// [`crate::auth::frame_tbs`]). The seal is outside the signed bytes and outside the `Frame`, so
+/// an unsigned frame is byte for byte what it was before signing existed (but for the version).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sealed {
+    /// The frame.
+    pub frame: Frame,
+    /// Its sender's signature, if frames are signed.
     pub seal: Option<Signature>,
 }
 
@@ -333,13 +341,12 @@ impl Frame {
             slot,
             enter,
             ack,
-            seal: None,
         }
     }
 
-    /// The same frame with `seal`.
-    pub fn with_seal(self, seal: Option<Signature>) -> Frame {
-        Frame { seal, ..self }
+    /// This frame with `seal` after it.
+    pub fn with_seal(self, seal: Option<Signature>) -> Sealed {
+        Sealed { frame: self, seal }
     }
 
     /// Checks every invariant of a frame (also applied to decoded frames).
@@ -384,9 +391,39 @@ impl Frame {
         heapless::Vec::from_slice(used).map_err(|_| MessageError::BufferTooSmall)
     }
 
-    /// Decodes one frame from exactly `bytes`, rejecting every malformed input with a typed error;
-    /// only the canonical encoding (what [`Frame::encode`] writes) is accepted.
+    /// Decodes one frame from exactly `bytes` (a seal after it is allowed and dropped unchecked:
+    /// a receiver that acts on frames decodes [`Sealed`] and verifies the seal), rejecting every
+    /// malformed input with a typed error; only the canonical encoding (what [`Frame::encode`]
+    /// writes) is accepted.
     pub fn decode(bytes: &[u8]) -> Result<Frame, MessageError> {
+        Sealed::decode(bytes).map(|s| s.frame)
+    }
+}
+
+impl Sealed {
+    /// Encodes into `buf` (the frame, then the seal), returning the used prefix; validates first.
+    pub fn encode<'b>(&self, buf: &'b mut [u8]) -> Result<&'b mut [u8], MessageError> {
+        let n = self.frame.encode(buf)?.len();
+        let Some(sig) = &self.seal else {
+            return buf.get_mut(..n).ok_or(MessageError::BufferTooSmall);
+        };
+        let end = n + SIGNATURE_LEN;
+        let tail = buf.get_mut(n..end).ok_or(MessageError::BufferTooSmall)?;
+        tail.copy_from_slice(&sig.to_bytes());
+        buf.get_mut(..end).ok_or(MessageError::BufferTooSmall)
+    }
+
+    /// Encodes into a fixed-capacity vector of [`MAX_FRAME`] bytes.
+    pub fn encode_vec(&self) -> Result<heapless::Vec<u8, MAX_FRAME>, MessageError> {
+        let mut buf = [0u8; MAX_FRAME];
+        let used = self.encode(&mut buf)?;
+        heapless::Vec::from_slice(used).map_err(|_| MessageError::BufferTooSmall)
+    }
+
+    /// Decodes a frame and its seal, if any, from exactly `bytes`: after the frame come either no
+    /// bytes or exactly [`SIGNATURE_LEN`] (anything else is [`MessageError::TrailingBytes`]). The
+    /// seal is not checked here ([`crate::auth`]).
+    pub fn decode(bytes: &[u8]) -> Result<Sealed, MessageError> {
         if bytes.len() > MAX_FRAME {
             return Err(MessageError::Oversize);
         }
@@ -397,14 +434,17 @@ impl Frame {
         }
         let (frame, rest): (Frame, &[u8]) =
             postcard::take_from_bytes(bytes).map_err(map_postcard)?;
-        if !rest.is_empty() {
-            return Err(MessageError::TrailingBytes);
-        }
+        let seal = match <&[u8; SIGNATURE_LEN]>::try_from(rest) {
+            Ok(sig) => Some(Signature::from_bytes(sig)),
+            Err(_) if rest.is_empty() => None,
+            Err(_) => return Err(MessageError::TrailingBytes),
+        };
         frame.validate()?;
         // validated above: the plain serializer gives the canonical bytes
-        let mut own = [0u8; MAX_FRAME];
+        let body = bytes.len() - rest.len();
+        let mut own = [0u8; UNSIGNED_FRAME_MAX_ENCODED];
         match postcard::to_slice(&frame, &mut own) {
-            Ok(own) if *own == *bytes => Ok(frame),
+            Ok(own) if Some(&*own) == bytes.get(..body) => Ok(Sealed { frame, seal }),
             _ => Err(MessageError::NonCanonical),
         }
     }
@@ -506,8 +546,8 @@ mod tests {
             .len(),
             23
         );
-        // version, sender, slot 77, tag, MSGENTER, tag, MSGACK, seal tag
-        assert_eq!(enc(&full(7)).len(), 1 + 1 + 1 + 1 + 8 + 1 + 19 + 1);
+        // version, sender, slot 77, tag, MSGENTER, tag, MSGACK
+        assert_eq!(enc(&full(7)).len(), 1 + 1 + 1 + 1 + 8 + 1 + 19);
         let widest = Frame {
             slot: u32::MAX,
             ..full(u32::MAX)
@@ -517,9 +557,19 @@ mod tests {
             r: [1; 32],
             s: [2; 32],
         };
-        assert_eq!(enc(&widest.with_seal(Some(sig))).len(), FRAME_MAX_ENCODED);
-        // a signed two-car frame: 33 bytes of messages and 64 of signature
-        assert_eq!(enc(&full(7).with_seal(Some(sig))).len(), 33 + 64);
+        let sealed = |f: Frame| f.with_seal(Some(sig)).encode_vec().unwrap();
+        assert_eq!(sealed(widest).len(), FRAME_MAX_ENCODED);
+        // a signed two-car frame: 32 bytes of messages and 64 of signature
+        assert_eq!(sealed(full(7)).len(), 32 + 64);
+        let back = Sealed::decode(&sealed(full(7))).unwrap();
+        assert_eq!(back, full(7).with_seal(Some(sig)));
+        // the seal is not part of the frame; 1..63 or 65 bytes after it are not a seal
+        assert_eq!(Frame::decode(&sealed(full(7))), Ok(full(7)));
+        let mut long = std::vec::Vec::from(sealed(full(7)).as_slice());
+        long.push(0);
+        assert_eq!(Sealed::decode(&long), Err(MessageError::TrailingBytes));
+        long.truncate(long.len() - 2);
+        assert_eq!(Sealed::decode(&long), Err(MessageError::TrailingBytes));
         let bytes = Signature::from_bytes(&[3; SIGNATURE_LEN]).to_bytes();
         assert_eq!(bytes, [3; SIGNATURE_LEN]);
     }

@@ -13,6 +13,10 @@ mod board;
 mod io;
 mod replay;
 mod stack;
+#[cfg(feature = "signed")]
+mod crypto;
+#[cfg(feature = "signed")]
+mod crypto_vector;
 #[cfg(feature = "cost")]
 mod synthetic;
 mod time_driver;
@@ -160,7 +164,21 @@ async fn main(_spawner: Spawner) {
         ftic_core::MAX_FRAME,
         core::mem::size_of::<ftic_core::conformance::SlotRecord>()
     );
-    let ok = mismatches == 0 && misses == 0 && slots > 0;
+    #[cfg(feature = "signed")]
+    let crypto_ok = {
+        let t0 = time_driver::counts();
+        let ok = crypto::self_test();
+        defmt::info!(
+            "p256-cm4 self-test (keygen, decompress, 2 verifies, 1 sign): {} instructions at -icount shift=0",
+            (time_driver::counts() - t0) * ns_per_count
+        );
+        #[cfg(feature = "cost")]
+        synthetic::report_signed(ns_per_count);
+        ok
+    };
+    #[cfg(not(feature = "signed"))]
+    let crypto_ok = true;
+    let ok = mismatches == 0 && misses == 0 && slots > 0 && crypto_ok;
     semihosting::process::exit(if ok { 0 } else { 1 })
 }
 

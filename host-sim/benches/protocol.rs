@@ -165,5 +165,13 @@ fn monte_carlo(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, step, frames, crypto, estimator, simulator, monte_carlo);
+criterion_group!(
+    benches,
+    step,
+    frames,
+    crypto,
+    estimator,
+    simulator,
+    monte_carlo
+);
 criterion_main!(benches);

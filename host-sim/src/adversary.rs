@@ -23,7 +23,7 @@
 //! signed frames are for (`docs/SECURITY.md`).
 
 use ftic_core::geometry::Turn;
-use ftic_core::message::Signature;
+use ftic_core::message::{Sealed, Signature};
 use ftic_core::{Arm, Frame, MsgAck, MsgEnter, Route};
 use rand::{Rng, RngCore};
 use serde::{Deserialize, Serialize};
@@ -151,15 +151,19 @@ impl Overheard {
     }
 }
 
+fn sealed_of(bytes: &Option<Vec<u8>>) -> Option<Sealed> {
+    Sealed::decode(bytes.as_deref()?).ok()
+}
+
 fn frame_of(bytes: &Option<Vec<u8>>) -> Option<Frame> {
-    Frame::decode(bytes.as_deref()?).ok()
+    sealed_of(bytes).map(|s| s.frame)
 }
 
 fn enter_of(bytes: &Option<Vec<u8>>) -> Option<MsgEnter> {
     frame_of(bytes)?.enter
 }
 
-fn encode_frame(f: Frame) -> Option<Vec<u8>> {
+fn encode_frame(f: Sealed) -> Option<Vec<u8>> {
     f.encode_vec().ok().map(|b| b.to_vec())
 }
 
@@ -182,10 +186,10 @@ pub fn forgeries(heard: &Heard<'_>, r: usize, class: AttackClass) -> Vec<Vec<u8>
     let known_frame = |j: usize| {
         [&heard.now[j], &heard.first[j], &heard.before[j]]
             .into_iter()
-            .filter_map(frame_of)
-            .find(|f| f.enter.is_some())
+            .filter_map(sealed_of)
+            .find(|f| f.frame.enter.is_some())
     };
-    let known = |j: usize| known_frame(j).and_then(|f| f.enter);
+    let known = |j: usize| known_frame(j).and_then(|f| f.frame.enter);
     match class {
         AttackClass::Replay => {
             for j in others {
@@ -196,7 +200,7 @@ pub fn forgeries(heard: &Heard<'_>, r: usize, class: AttackClass) -> Vec<Vec<u8>
         AttackClass::Conflicting => {
             for j in others {
                 let Some(f) = known_frame(j) else { continue };
-                let Some(e) = f.enter else { continue };
+                let Some(e) = f.frame.enter else { continue };
                 for tau in [e.tau_mti + TAU_SHIFT_S, (e.tau_mti - TAU_SHIFT_S).max(0.0)] {
                     let forged = MsgEnter { tau_mti: tau, ..e };
                     push(encode(e.uid, heard.slot, forged, f.seal));
@@ -207,7 +211,7 @@ pub fn forgeries(heard: &Heard<'_>, r: usize, class: AttackClass) -> Vec<Vec<u8>
             let used: Vec<Arm> = (0..n).filter_map(|j| known(j).map(|e| e.clane)).collect();
             for j in others {
                 let Some(f) = known_frame(j) else { continue };
-                let Some(e) = f.enter else { continue };
+                let Some(e) = f.frame.enter else { continue };
                 let uid = SYBIL_UID + j as u32;
                 let sybil = MsgEnter {
                     uid,
@@ -223,10 +227,12 @@ pub fn forgeries(heard: &Heard<'_>, r: usize, class: AttackClass) -> Vec<Vec<u8>
             }
         }
         AttackClass::ForgedAck => {
-            let Some(own) = frame_of(&heard.now[r]) else {
+            let Some(own) = sealed_of(&heard.now[r]) else {
                 return out;
             };
-            let Some(mine) = own.ack else { return out };
+            let Some(mine) = own.frame.ack else {
+                return out;
+            };
             // the receiver's own signature: the only one over this set and slot
             let seal = own.seal;
             for j in others {
@@ -240,13 +246,14 @@ pub fn forgeries(heard: &Heard<'_>, r: usize, class: AttackClass) -> Vec<Vec<u8>
         AttackClass::Restamp => {
             for j in others {
                 for old in [&heard.before[j], &heard.first[j]] {
-                    let Some(f) = frame_of(old).filter(|f| f.slot != heard.slot) else {
+                    let Some(f) = sealed_of(old).filter(|f| f.frame.slot != heard.slot) else {
                         continue;
                     };
-                    push(encode_frame(Frame {
+                    let restamped = Frame {
                         slot: heard.slot,
-                        ..f
-                    }));
+                        ..f.frame
+                    };
+                    push(encode_frame(restamped.with_seal(f.seal)));
                 }
             }
         }

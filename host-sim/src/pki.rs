@@ -156,6 +156,14 @@ impl CarKeys {
         let cert = anchor.issue(uid, signing.verifying_key());
         CarKeys { signing, cert }
     }
+
+    /// The private scalar, big-endian: for the test vectors that check another implementation
+    /// (the firmware's) against this one. Never leaves a real car.
+    pub fn secret_bytes(&self) -> [u8; 32] {
+        let mut out = [0u8; 32];
+        out.copy_from_slice(&self.signing.to_bytes());
+        out
+    }
 }
 
 /// Signs with a car's key and verifies against a keyring: what a car's driver passes to

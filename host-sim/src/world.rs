@@ -441,6 +441,7 @@ impl World {
         let phase = car.phase(&p);
         let out = SlotOutput {
             tx: None,
+            seal: None,
             accel: accel as f32,
             hold_accel: accel as f32,
             mode: ftic_core::Mode::Sd,

@@ -57,7 +57,8 @@ fn the_fuzz_seeds_are_valid_frames() {
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
         let bytes = std::fs::read(&path).unwrap();
-        let f = ftic_core::Frame::decode(&bytes).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+        let f =
+            ftic_core::message::Sealed::decode(&bytes).unwrap_or_else(|e| panic!("{path:?}: {e}"));
         signed += usize::from(f.seal.is_some());
     }
     assert!(signed > 0);

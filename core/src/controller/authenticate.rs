@@ -10,7 +10,7 @@
 use super::output::{Event, SlotOutput};
 use crate::auth::{frame_tbs, AuthError, Authenticator};
 use crate::enter::EnterRound;
-use crate::message::Frame;
+use crate::message::{Frame, Signature};
 
 /// True if acting on `f` could change this car's state: for `round` (if negotiating), or for
 /// the blind-lane check (`unseen`: its `MSGENTER` would mark its lane).
@@ -28,13 +28,14 @@ pub(super) fn matters<const N: usize>(
     enter || ack
 }
 
-/// Checks `f`'s seal: `Ok` if its sender signed it, else why not (reported in `out`).
+/// Checks `seal` over `f`: `Ok` if its sender signed it, else why not (reported in `out`).
 pub(super) fn verify<A: Authenticator + ?Sized>(
     f: &Frame,
+    seal: Option<&Signature>,
     auth: &mut A,
     out: &mut SlotOutput,
 ) -> Result<(), AuthError> {
-    let r = match &f.seal {
+    let r = match seal {
         None => Err(AuthError::Unsigned),
         Some(sig) => auth.verify(f.sender, frame_tbs(f).as_bytes(), sig),
     };
@@ -47,11 +48,10 @@ pub(super) fn verify<A: Authenticator + ?Sized>(
     r
 }
 
-/// `frame` with this car's signature.
+/// This car's signature over `frame`.
 pub(super) fn seal<A: Authenticator + ?Sized>(
-    frame: Frame,
+    frame: &Frame,
     auth: &mut A,
-) -> Result<Frame, AuthError> {
-    let sig = auth.sign(frame_tbs(&frame).as_bytes())?;
-    Ok(frame.with_seal(Some(sig)))
+) -> Result<Signature, AuthError> {
+    auth.sign(frame_tbs(frame).as_bytes())
 }

@@ -16,7 +16,7 @@ use crate::geometry::Route;
 use crate::geometry::{ArmSet, SubsectionSet};
 use crate::kinematics;
 use crate::mainctrl::{Agreement, Decision, MAX_ROUND};
-use crate::message::{Frame, MsgEnter};
+use crate::message::{Frame, MsgEnter, Sealed};
 use crate::sensor::{DetectedCar, SensorFrame};
 use crate::tracks::TrackMap;
 
@@ -60,18 +60,20 @@ impl<const N: usize> Controller<N> {
         let contents = self.params.content_acks;
         let mut fault = None;
         for bytes in rx {
-            match Frame::decode(bytes) {
+            match Sealed::decode(bytes).map(|s| (s.frame, s.seal)) {
                 Err(e) => out.push(Event::Decode(e)),
-                Ok(f) if f.slot != slot.wrapping_sub(1) => out.push(Event::Stale { sent: f.slot }),
-                Ok(f) if f.sender == uid => out.push(Event::OwnEcho),
-                Ok(f) => {
+                Ok((f, _)) if f.slot != slot.wrapping_sub(1) => {
+                    out.push(Event::Stale { sent: f.slot })
+                }
+                Ok((f, _)) if f.sender == uid => out.push(Event::OwnEcho),
+                Ok((f, seal)) => {
                     let own = self.route.clane();
                     let p = &self.params;
                     if p.signed_frames {
                         let blinds = f.enter.as_ref().filter(|_| p.sensor_checks);
                         let unseen = blinds.is_some_and(|e| CrossCheck::would_mark(e, own, seen));
                         let check = matters(&f, round.as_deref(), unseen, contents);
-                        if check && authenticate::verify(&f, auth, out).is_err() {
+                        if check && authenticate::verify(&f, seal.as_ref(), auth, out).is_err() {
                             continue;
                         }
                     }

@@ -7,7 +7,7 @@ use crate::auth::AuthError;
 use crate::enter::RxOutcome;
 use crate::estimator::EstimatorError;
 use crate::geometry::{Arm, ArmSet};
-use crate::message::{Frame, MessageError, MAX_FRAME};
+use crate::message::{Frame, MessageError, Signature, MAX_FRAME};
 use crate::sensor::Light;
 use serde::{Deserialize, Serialize};
 
@@ -139,6 +139,8 @@ pub struct SlotOutput {
     /// The frame to broadcast in this slot, if any; already validated, so
     /// [`SlotOutput::tx_bytes`] (the radio's edge) always encodes it.
     pub tx: Option<Frame>,
+    /// Its signature, with signed frames ([`crate::Params::signed_frames`]): sent after it.
+    pub seal: Option<Signature>,
     /// The acceleration command, m/s², within `[−brake_max, accel_max]`.
     pub accel: f32,
     /// The command the actuator holds if the next slot's command is late (the ECU's tick missed
@@ -177,6 +179,7 @@ impl SlotOutput {
     pub(super) fn new(accel: f32, mode: Mode, phase: Phase) -> SlotOutput {
         SlotOutput {
             tx: None,
+            seal: None,
             accel,
             hold_accel: accel,
             mode,
@@ -194,10 +197,11 @@ impl SlotOutput {
         }
     }
 
-    /// The postcard bytes of [`SlotOutput::tx`] for the radio. A frame in `tx` was validated by
-    /// the controller and fits [`MAX_FRAME`] (a compile-time bound), so this is `None` only when
-    /// nothing is sent.
+    /// The bytes of [`SlotOutput::tx`] and its [`SlotOutput::seal`] for the radio. A frame in
+    /// `tx` was validated by the controller and fits [`MAX_FRAME`] (a compile-time bound), so
+    /// this is `None` only when nothing is sent.
     pub fn tx_bytes(&self) -> Option<heapless::Vec<u8, MAX_FRAME>> {
-        self.tx.as_ref().and_then(|f| f.encode_vec().ok())
+        let frame = self.tx?;
+        frame.with_seal(self.seal).encode_vec().ok()
     }
 }

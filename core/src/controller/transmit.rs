@@ -70,8 +70,11 @@ impl<const N: usize> Controller<N> {
             out.tx = Some(frame);
             return;
         }
-        match super::authenticate::seal(frame, auth) {
-            Ok(sealed) => out.tx = Some(sealed),
+        match super::authenticate::seal(&frame, auth) {
+            Ok(sig) => {
+                out.tx = Some(frame);
+                out.seal = Some(sig);
+            }
             Err(e) => out.push(Event::SignFailed(e)),
         }
     }
