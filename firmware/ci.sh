@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Firmware CI: installs QEMU, binutils, flip-link and defmt-print if missing; checks the golden
-# vectors are what the simulator exports; replays them in QEMU on both boards; checks that a
-# corrupted vector fails; and runs the fixed-memory audit.
+# vectors (and the P-256 test vector) are what the simulator exports; replays them in QEMU on both
+# boards; checks that a corrupted vector fails; runs the fixed-memory audit; and runs the replay
+# with the `signed` feature, whose P-256 self-test against the host's signature must pass.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SUDO=""
@@ -24,6 +25,11 @@ done
 $sim vector --random 15831 --uid 32 --out target/vectors/random15831_car32.bin >/dev/null
 cmp target/vectors/random15831_car32.bin firmware/vectors/random15831_car32.bin
 
+echo "--- the P-256 test vector equals a fresh export from the host"
+cargo run --release -q -p ftic-host-sim --example p256_vector > target/vectors/crypto_vector.rs
+rustfmt --edition 2021 target/vectors/crypto_vector.rs
+cmp target/vectors/crypto_vector.rs firmware/src/crypto_vector.rs
+
 cd firmware
 echo "--- replay on mps2-an386 (Cortex-M4F)"
 FTIC_QEMU_TIMEOUT=120 cargo run --release
@@ -41,4 +47,7 @@ if FTIC_QEMU_TIMEOUT=120 cargo run --release --features corrupt-vector; then
   echo "the corrupted vector was accepted" >&2
   exit 1
 fi
+
+echo "--- signed frames: the MCU's P-256 verifies the host's signature and signs bit for bit like it"
+FTIC_QEMU_TIMEOUT=300 cargo run --release --features signed
 

@@ -396,7 +396,39 @@ impl Frame {
     /// malformed input with a typed error; only the canonical encoding (what [`Frame::encode`]
     /// writes) is accepted.
     pub fn decode(bytes: &[u8]) -> Result<Frame, MessageError> {
-        Sealed::decode(bytes).map(|s| s.frame)
+        Frame::decode_with_seal(bytes).map(|(f, _)| f)
+    }
+
+    /// Decodes a frame and borrows its seal, if any, from exactly `bytes`: after the frame come
+    /// either no bytes or exactly [`SIGNATURE_LEN`] (anything else is
+    /// [`MessageError::TrailingBytes`]). The seal is not checked here ([`crate::auth`]); it stays
+    /// in `bytes`, so the receive path copies no signature it does not verify.
+    pub fn decode_with_seal(
+        bytes: &[u8],
+    ) -> Result<(Frame, Option<&[u8; SIGNATURE_LEN]>), MessageError> {
+        if bytes.len() > MAX_FRAME {
+            return Err(MessageError::Oversize);
+        }
+        match bytes.first() {
+            None => return Err(MessageError::Truncated),
+            Some(&v) if v != PROTOCOL_VERSION => return Err(MessageError::BadVersion(v)),
+            Some(_) => {}
+        }
+        let (frame, rest): (Frame, &[u8]) =
+            postcard::take_from_bytes(bytes).map_err(map_postcard)?;
+        let seal = match <&[u8; SIGNATURE_LEN]>::try_from(rest) {
+            Ok(sig) => Some(sig),
+            Err(_) if rest.is_empty() => None,
+            Err(_) => return Err(MessageError::TrailingBytes),
+        };
+        frame.validate()?;
+        // validated above: the plain serializer gives the canonical bytes
+        let body = bytes.len() - rest.len();
+        let mut own = [0u8; UNSIGNED_FRAME_MAX_ENCODED];
+        match postcard::to_slice(&frame, &mut own) {
+            Ok(own) if Some(&*own) == bytes.get(..body) => Ok((frame, seal)),
+            _ => Err(MessageError::NonCanonical),
+        }
     }
 }
 
@@ -420,33 +452,13 @@ impl Sealed {
         heapless::Vec::from_slice(used).map_err(|_| MessageError::BufferTooSmall)
     }
 
-    /// Decodes a frame and its seal, if any, from exactly `bytes`: after the frame come either no
-    /// bytes or exactly [`SIGNATURE_LEN`] (anything else is [`MessageError::TrailingBytes`]). The
-    /// seal is not checked here ([`crate::auth`]).
+    /// Decodes a frame and its seal, if any, from exactly `bytes` ([`Frame::decode_with_seal`]).
     pub fn decode(bytes: &[u8]) -> Result<Sealed, MessageError> {
-        if bytes.len() > MAX_FRAME {
-            return Err(MessageError::Oversize);
-        }
-        match bytes.first() {
-            None => return Err(MessageError::Truncated),
-            Some(&v) if v != PROTOCOL_VERSION => return Err(MessageError::BadVersion(v)),
-            Some(_) => {}
-        }
-        let (frame, rest): (Frame, &[u8]) =
-            postcard::take_from_bytes(bytes).map_err(map_postcard)?;
-        let seal = match <&[u8; SIGNATURE_LEN]>::try_from(rest) {
-            Ok(sig) => Some(Signature::from_bytes(sig)),
-            Err(_) if rest.is_empty() => None,
-            Err(_) => return Err(MessageError::TrailingBytes),
-        };
-        frame.validate()?;
-        // validated above: the plain serializer gives the canonical bytes
-        let body = bytes.len() - rest.len();
-        let mut own = [0u8; UNSIGNED_FRAME_MAX_ENCODED];
-        match postcard::to_slice(&frame, &mut own) {
-            Ok(own) if Some(&*own) == bytes.get(..body) => Ok(Sealed { frame, seal }),
-            _ => Err(MessageError::NonCanonical),
-        }
+        let (frame, seal) = Frame::decode_with_seal(bytes)?;
+        Ok(Sealed {
+            frame,
+            seal: seal.map(Signature::from_bytes),
+        })
     }
 }
 

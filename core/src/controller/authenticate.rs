@@ -10,7 +10,7 @@
 use super::output::{Event, SlotOutput};
 use crate::auth::{frame_tbs, AuthError, Authenticator};
 use crate::enter::EnterRound;
-use crate::message::{Frame, Signature};
+use crate::message::{Frame, Signature, SIGNATURE_LEN};
 
 /// True if acting on `f` could change this car's state: for `round` (if negotiating), or for
 /// the blind-lane check (`unseen`: its `MSGENTER` would mark its lane).
@@ -31,13 +31,16 @@ pub(super) fn matters<const N: usize>(
 /// Checks `seal` over `f`: `Ok` if its sender signed it, else why not (reported in `out`).
 pub(super) fn verify<A: Authenticator + ?Sized>(
     f: &Frame,
-    seal: Option<&Signature>,
+    seal: Option<&[u8; SIGNATURE_LEN]>,
     auth: &mut A,
     out: &mut SlotOutput,
 ) -> Result<(), AuthError> {
     let r = match seal {
         None => Err(AuthError::Unsigned),
-        Some(sig) => auth.verify(f.sender, frame_tbs(f).as_bytes(), sig),
+        Some(sig) => {
+            let sig = Signature::from_bytes(sig);
+            auth.verify(f.sender, frame_tbs(f).as_bytes(), &sig)
+        }
     };
     if let Err(error) = r {
         out.push(Event::Unauthentic {

@@ -16,7 +16,7 @@ use crate::geometry::Route;
 use crate::geometry::{ArmSet, SubsectionSet};
 use crate::kinematics;
 use crate::mainctrl::{Agreement, Decision, MAX_ROUND};
-use crate::message::{Frame, MsgEnter, Sealed};
+use crate::message::{Frame, MsgEnter};
 use crate::sensor::{DetectedCar, SensorFrame};
 use crate::tracks::TrackMap;
 
@@ -60,7 +60,7 @@ impl<const N: usize> Controller<N> {
         let contents = self.params.content_acks;
         let mut fault = None;
         for bytes in rx {
-            match Sealed::decode(bytes).map(|s| (s.frame, s.seal)) {
+            match Frame::decode_with_seal(bytes) {
                 Err(e) => out.push(Event::Decode(e)),
                 Ok((f, _)) if f.slot != slot.wrapping_sub(1) => {
                     out.push(Event::Stale { sent: f.slot })
@@ -73,7 +73,7 @@ impl<const N: usize> Controller<N> {
                         let blinds = f.enter.as_ref().filter(|_| p.sensor_checks);
                         let unseen = blinds.is_some_and(|e| CrossCheck::would_mark(e, own, seen));
                         let check = matters(&f, round.as_deref(), unseen, contents);
-                        if check && authenticate::verify(&f, seal.as_ref(), auth, out).is_err() {
+                        if check && authenticate::verify(&f, seal, auth, out).is_err() {
                             continue;
                         }
                     }
