@@ -169,7 +169,7 @@ async fn main(_spawner: Spawner) {
         let t0 = time_driver::counts();
         let ok = crypto::self_test();
         defmt::info!(
-            "p256-cm4 self-test (keygen, decompress, 2 verifies, 1 sign): {} instructions at -icount shift=0",
+            "P-256 self-test (key from bytes, 2 verifies, 1 sign): {} instructions at -icount shift=0",
             (time_driver::counts() - t0) * ns_per_count
         );
         #[cfg(feature = "cost")]
