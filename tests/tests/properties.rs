@@ -112,3 +112,60 @@ proptest! {
         prop_assert_eq!(t1, t2);
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+
+    /// Without an adversary, signing changes no decision, whatever the channel, bursts, sensor
+    /// noise and arrivals (real P-256 keys).
+    #[test]
+    fn signed_runs_decide_as_unsigned_ones(s in scenario()) {
+        let mut signed = s.clone();
+        signed.params.signed_frames = Some(true);
+        let (a, _) = run(&s, false).unwrap();
+        let (b, _) = run(&signed, false).unwrap();
+        prop_assert_eq!(a.cars, b.cars, "{}", s.to_toml().unwrap_or_default());
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+
+    /// A signed controller fed arbitrary bytes (and arbitrary bytes after valid frames, where a
+    /// seal goes) never panics, never acts on an unverified frame and sends only sealed frames.
+    #[test]
+    fn a_signed_controller_survives_any_bytes(
+        rx in proptest::collection::vec(proptest::collection::vec(any::<u8>(), 0..140), 0..6),
+        seals in proptest::collection::vec(proptest::collection::vec(any::<u8>(), 64), 0..4),
+    ) {
+        use ftic_core::{Controller, Params, Route, SensorFrame};
+        use ftic_host_sim::pki::SymbolicAuth;
+        let p = Params { signed_frames: true, ..Params::default() };
+        let mut car = Controller::<4>::new(1, Route::from_lane_numbers(1, 3).unwrap(), p).unwrap();
+        let mut auth = SymbolicAuth { signer: 1, cars: 2 };
+        let peer = Controller::<4>::new(2, Route::from_lane_numbers(2, 4).unwrap(), p).unwrap();
+        // genuine-looking frames of car 2 with arbitrary 64-byte seals
+        let e = ftic_core::MsgEnter::new(2, Route::from_lane_numbers(2, 4).unwrap(), 9.0).unwrap();
+        let forged: Vec<Vec<u8>> = seals
+            .iter()
+            .map(|s| {
+                let mut b = ftic_core::Frame::new(2, 1, Some(e), None).encode_vec().unwrap().to_vec();
+                b.extend_from_slice(s);
+                b
+            })
+            .collect();
+        for slot in 1..=4u32 {
+            let (own, others) =
+                ftic_host_sim::lockstep::exact_sensors(0, slot, &[car.clone(), peer.clone()]);
+            let f = SensorFrame { own, front: None, others: &others };
+            let refs: Vec<&[u8]> = rx.iter().chain(&forged).map(|b| b.as_slice()).collect();
+            let out = car.step_with(slot, &f, &refs, &mut auth);
+            prop_assert!(out.tx.is_none() || out.seal.is_some());
+            prop_assert!(!out.events.iter().any(|e| matches!(
+                e,
+                ftic_core::Event::RoundExtended { .. } | ftic_core::Event::Fallback(_)
+            )), "{:?}", out.events);
+        }
+        prop_assert!(car.round().is_none_or(|r| r.peers().iter().all(|p| p.enter.is_none())));
+    }
+}
