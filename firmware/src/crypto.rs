@@ -1,55 +1,112 @@
 //! ECDSA P-256 on the Cortex-M4 (feature `signed`, `docs/SECURITY.md`): the firmware's
-//! [`Authenticator`] for signed frames, on RustCrypto's `p256` (the host's implementation, built
-//! for the M4: RFC 6979 nonces, so a frame signed here is bit for bit the frame the host signs).
+//! [`Authenticator`] for signed frames, on `p256-cm4` (a Rust port of Emil Lenngren's
+//! P256-Cortex-M4 assembly; vendored with one fix, `vendor/p256-cm4/VENDORED.md`) with RFC 6979
+//! nonces from the `rfc6979` crate, the one RustCrypto's `p256` uses on the host — so a frame
+//! signed here is bit for bit the frame the host signs ([`self_test`]).
 //!
-//! `p256-cm4` (a Rust port of the P256-Cortex-M4 assembly, ~10× faster by its authors'
-//! figures) was evaluated first and is not used: under QEMU's mps2-an386 its point
-//! decompression returned a point off the curve and `verify`/`sign` hard-faulted
-//! (`docs/SECURITY.md`).
+//! `p256-cm4` holds 256-bit integers as eight little-endian words; keys and signatures on the
+//! wire are big-endian bytes. Public keys are taken uncompressed: the crate's point
+//! decompression gives a wrong `y` under QEMU (`VENDORED.md`).
 
+use crypto_bigint::U256;
 use ftic_core::auth::{AuthError, Authenticator};
 use ftic_core::message::Signature;
-use p256::ecdsa::signature::{Signer, Verifier};
-use p256::ecdsa::{SigningKey, VerifyingKey};
+use sha2::{Digest, Sha256};
 
-fn to_core(sig: &p256::ecdsa::Signature) -> Signature {
-    let bytes = sig.to_bytes();
-    let mut raw = [0u8; 64];
-    raw.copy_from_slice(&bytes);
-    Signature::from_bytes(&raw)
+/// The order `n` of the P-256 group.
+const ORDER: U256 =
+    U256::from_be_hex("FFFFFFFF00000000FFFFFFFFFFFFFFFFBCE6FAADA7179E84F3B9CAC2FC632551");
+
+/// Eight little-endian words from 32 big-endian bytes.
+fn words(be: &[u8; 32]) -> [u32; 8] {
+    let mut w = [0u32; 8];
+    for (i, chunk) in be.rchunks_exact(4).enumerate() {
+        w[i] = u32::from_be_bytes([chunk[0], chunk[1], chunk[2], chunk[3]]);
+    }
+    w
 }
 
-/// One car's key and the keys of the cars it has certificates for (at most `K`).
+/// 32 big-endian bytes from eight little-endian words.
+fn bytes(w: &[u32; 8]) -> [u8; 32] {
+    let mut be = [0u8; 32];
+    for (i, chunk) in be.rchunks_exact_mut(4).enumerate() {
+        chunk.copy_from_slice(&w[i].to_be_bytes());
+    }
+    be
+}
+
+/// A public key as an affine point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PublicKey {
+    x: [u32; 8],
+    y: [u32; 8],
+}
+
+impl PublicKey {
+    /// From its uncompressed SEC 1 encoding (`04 ‖ x ‖ y`); `None` if it is not a curve point.
+    pub fn from_uncompressed(sec1: &[u8; 65]) -> Option<PublicKey> {
+        let (mut x, mut y) = ([0u32; 8], [0u32; 8]);
+        p256_cm4::octet_string_to_point(&mut x, &mut y, sec1).then_some(PublicKey { x, y })
+    }
+
+    /// The SEC 1 compressed encoding (what a certificate carries).
+    pub fn to_compressed(self) -> [u8; 33] {
+        let mut out = [0u8; 33];
+        p256_cm4::point_to_octet_string_compressed(&mut out, &self.x, &self.y);
+        out
+    }
+}
+
+/// One car's key and the keys of up to `K` cars it has certificates for.
 #[derive(Clone, Debug)]
 pub struct McuAuth<const K: usize> {
-    key: SigningKey,
-    ring: heapless::Vec<(u32, VerifyingKey), K>,
+    secret: [u8; 32],
+    d: [u32; 8],
+    public: PublicKey,
+    ring: heapless::Vec<(u32, PublicKey), K>,
 }
 
 impl<const K: usize> McuAuth<K> {
     /// The car with private scalar `secret` (big-endian); `None` if it is not in `1..n`.
     pub fn new(secret: [u8; 32]) -> Option<McuAuth<K>> {
-        Some(McuAuth {
-            key: SigningKey::from_slice(&secret).ok()?,
+        let d = words(&secret);
+        let (mut x, mut y) = ([0u32; 8], [0u32; 8]);
+        p256_cm4::keygen(&mut x, &mut y, &d).then_some(McuAuth {
+            secret,
+            d,
+            public: PublicKey { x, y },
             ring: heapless::Vec::new(),
         })
     }
 
     /// Its own public key.
-    pub fn public(&self) -> VerifyingKey {
-        *self.key.verifying_key()
+    pub fn public(&self) -> PublicKey {
+        self.public
     }
 
     /// Trusts `key` for `uid` (after its certificate was checked); false if the ring is full.
-    pub fn admit(&mut self, uid: u32, key: VerifyingKey) -> bool {
+    pub fn admit(&mut self, uid: u32, key: PublicKey) -> bool {
         self.ring.push((uid, key)).is_ok()
     }
 }
 
 impl<const K: usize> Authenticator for McuAuth<K> {
     fn sign(&mut self, tbs: &[u8]) -> Result<Signature, AuthError> {
-        let sig: p256::ecdsa::Signature = self.key.sign(tbs);
-        Ok(to_core(&sig))
+        let z: [u8; 32] = Sha256::digest(tbs).into();
+        let mut kgen = rfc6979::KGenerator::<Sha256, U256>::new(&self.secret, &z, &[], &ORDER);
+        let (mut r, mut s) = ([0u32; 8], [0u32; 8]);
+        // a nonce fails with probability ~2^-32 (r or s zero): RFC 6979 then draws the next
+        for _ in 0..8 {
+            let mut k = [0u8; 32];
+            kgen.fill_next_k(&mut k);
+            if p256_cm4::sign(&mut r, &mut s, &z, &self.d, &words(&k)) {
+                return Ok(Signature {
+                    r: bytes(&r),
+                    s: bytes(&s),
+                });
+            }
+        }
+        Err(AuthError::NoKey)
     }
 
     fn verify(&mut self, signer: u32, tbs: &[u8], sig: &Signature) -> Result<(), AuthError> {
@@ -58,22 +115,27 @@ impl<const K: usize> Authenticator for McuAuth<K> {
             .iter()
             .find(|(uid, _)| *uid == signer)
             .ok_or(AuthError::UnknownSigner)?;
-        let sig = p256::ecdsa::Signature::from_slice(&sig.to_bytes())
-            .map_err(|_| AuthError::BadSignature)?;
-        key.verify(tbs, &sig).map_err(|_| AuthError::BadSignature)
+        let z: [u8; 32] = Sha256::digest(tbs).into();
+        if p256_cm4::verify(&key.x, &key.y, &z, &words(&sig.r), &words(&sig.s)) {
+            Ok(())
+        } else {
+            Err(AuthError::BadSignature)
+        }
     }
 }
 
-/// Checks this build against the host's (`crypto_vector.rs`): the host's public key decodes to
-/// this key pair's, the host's signature verifies, a changed byte does not, and the signature
-/// made here over the same bytes is the host's, bit for bit. `true` if all hold.
+/// Checks this implementation against the host's (`crypto_vector.rs`): the key pair derived
+/// here from the host's secret is the host's public key (compressed and uncompressed), the
+/// host's signature verifies, a changed byte does not, and the signature made here over the same
+/// bytes is the host's, bit for bit. `true` if all hold.
 pub fn self_test() -> bool {
     use crate::crypto_vector as v;
     let Some(mut me) = McuAuth::<1>::new(v::SECRET) else {
         return false;
     };
-    let same_key = VerifyingKey::from_sec1_bytes(&v::PUBLIC).ok() == Some(me.public());
-    let admitted = me.admit(v::UID, me.public());
+    let decoded = PublicKey::from_uncompressed(&v::PUBLIC_UNCOMPRESSED);
+    let same_key = decoded == Some(me.public()) && me.public().to_compressed() == v::PUBLIC;
+    let admitted = decoded.is_some_and(|k| me.admit(v::UID, k));
     let host_sig = Signature::from_bytes(&v::SIG);
     let verifies = me.verify(v::UID, &v::TBS, &host_sig).is_ok();
     let mut bad = v::TBS;

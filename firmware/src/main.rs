@@ -8,15 +8,15 @@
 #![no_main]
 
 mod board;
+#[cfg(feature = "signed")]
+mod crypto;
+#[cfg(feature = "signed")]
+mod crypto_vector;
 #[allow(dead_code)]
 // ModemRadio is for boards with a UART modem; the QEMU replay board does not use it
 mod io;
 mod replay;
 mod stack;
-#[cfg(feature = "signed")]
-mod crypto;
-#[cfg(feature = "signed")]
-mod crypto_vector;
 #[cfg(feature = "cost")]
 mod synthetic;
 mod time_driver;

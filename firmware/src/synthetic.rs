@@ -47,13 +47,13 @@ pub fn report_signed(ns_per_count: u64) {
         s[31] = n;
         McuAuth::<PEERS>::new(s)
     };
-    let (Some(mut me), Some(mut peers)) = (key(1), (0..PEERS as u8).try_fold(
-        heapless::Vec::<McuAuth<PEERS>, PEERS>::new(),
-        |mut v, k| {
+    let (Some(mut me), Some(mut peers)) = (
+        key(1),
+        (0..PEERS as u8).try_fold(heapless::Vec::<McuAuth<PEERS>, PEERS>::new(), |mut v, k| {
             v.push(key(2 + k)?).ok()?;
             Some(v)
-        },
-    )) else {
+        }),
+    ) else {
         defmt::error!("signed cost: key setup failed");
         return;
     };

@@ -41,8 +41,13 @@ fn main() {
         "pub const SECRET: [u8; 32] = [{}];",
         hex(&keys.secret_bytes())
     );
-    println!("/// Its public key, SEC 1 compressed.");
+    println!("/// Its public key, SEC 1 compressed (as in its certificate).");
     println!("pub const PUBLIC: [u8; 33] = [{}];", hex(&keys.cert.key));
+    println!("/// The same key, SEC 1 uncompressed.");
+    println!(
+        "pub const PUBLIC_UNCOMPRESSED: [u8; 65] = [{}];",
+        hex(&keys.public_uncompressed())
+    );
     println!("/// The signed bytes (`ftic_core::auth::frame_tbs`).");
     println!(
         "pub const TBS: [u8; {}] = [{}];",

@@ -157,6 +157,16 @@ impl CarKeys {
         CarKeys { signing, cert }
     }
 
+    /// The public key, SEC 1 uncompressed (65 bytes): what a verifier that cannot decompress
+    /// points is given (the firmware's, `docs/SECURITY.md`).
+    pub fn public_uncompressed(&self) -> Vec<u8> {
+        self.signing
+            .verifying_key()
+            .to_sec1_point(false)
+            .as_bytes()
+            .to_vec()
+    }
+
     /// The private scalar, big-endian: for the test vectors that check another implementation
     /// (the firmware's) against this one. Never leaves a real car.
     pub fn secret_bytes(&self) -> [u8; 32] {
