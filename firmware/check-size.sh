@@ -2,11 +2,12 @@
 # Fixed-memory audit of the release image: compares text/data/bss with the checked-in
 # ftic-firmware.size (fails on growth past MARGIN percent) and checks the budgets:
 # application flash (text minus the golden vectors) <= 64 KiB, static RAM (data + bss) <= 16 KiB.
-# Usage: firmware/check-size.sh [--update]
+# Usage: firmware/check-size.sh [--update | --budget-only]   (ELF=path overrides the image; with
+# --budget-only only the budgets are checked, not the growth against ftic-firmware.size)
 set -euo pipefail
 cd "$(dirname "$0")"
 MARGIN="${MARGIN:-5}"
-elf=target/thumbv7em-none-eabihf/release/ftic-firmware
+elf=${ELF:-target/thumbv7em-none-eabihf/release/ftic-firmware}
 size_tool=$(command -v arm-none-eabi-size || command -v llvm-size)
 read -r text data bss _ < <("$size_tool" "$elf" | awk 'NR==2 {print $1, $2, $3, $4}')
 vectors=$(cat vectors/*.bin | wc -c)
@@ -19,8 +20,13 @@ if [ "${1:-}" = "--update" ]; then
   echo "updated ftic-firmware.size"
   exit 0
 fi
-read -r otext odata obss _ < <(awk 'NR==2 {print $1, $2, $3, $4}' ftic-firmware.size)
 fail=0
+if [ "${1:-}" = "--budget-only" ]; then
+  [ "$app_flash" -le 65536 ] || { echo "application flash $app_flash > 64 KiB" >&2; fail=1; }
+  [ "$ram" -le 16384 ] || { echo "static RAM $ram > 16 KiB" >&2; fail=1; }
+  exit "$fail"
+fi
+read -r otext odata obss _ < <(awk 'NR==2 {print $1, $2, $3, $4}' ftic-firmware.size)
 for pair in "text $text $otext" "data $data $odata" "bss $bss $obss"; do
   set -- $pair
   limit=$(( $3 + $3 * MARGIN / 100 + 64 ))

@@ -48,6 +48,9 @@ if FTIC_QEMU_TIMEOUT=120 cargo run --release --features corrupt-vector; then
   exit 1
 fi
 
-echo "--- signed frames: the MCU's P-256 verifies the host's signature and signs bit for bit like it"
-FTIC_QEMU_TIMEOUT=300 cargo run --release --features signed
+echo "--- signed frames: the MCU's P-256 verifies the host's signature and signs bit for bit like it;"
+echo "    the size-optimized signed image fits the flash budget"
+FTIC_QEMU_TIMEOUT=300 cargo run --profile release-signed --features signed
+cargo build --profile release-signed --features signed
+ELF=target/thumbv7em-none-eabihf/release-signed/ftic-firmware ./check-size.sh --budget-only
 
