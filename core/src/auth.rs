@@ -22,7 +22,7 @@
 //! Signatures must be deterministic (RFC 6979), so that a run stays a pure function of its
 //! inputs and golden vectors reproduce.
 
-use crate::message::{Frame, Signature, UNSIGNED_FRAME_MAX_ENCODED};
+use crate::message::{Frame, Signature, SIGNATURE_LEN, UNSIGNED_FRAME_MAX_ENCODED};
 use core::fmt;
 
 /// Domain tag of a signed frame.
@@ -81,24 +81,14 @@ impl Authenticator for Unsigned {
     }
 }
 
-impl<A: Authenticator + ?Sized> Authenticator for &mut A {
-    fn sign(&mut self, tbs: &[u8]) -> Result<Signature, AuthError> {
-        (**self).sign(tbs)
-    }
-
-    fn verify(&mut self, signer: u32, tbs: &[u8], sig: &Signature) -> Result<(), AuthError> {
-        (**self).verify(signer, tbs, sig)
-    }
-}
-
-/// A to-be-signed string, built in place.
+/// A frame's to-be-signed string ([`frame_tbs`]), built in place.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Tbs<const L: usize> {
-    buf: [u8; L],
+pub struct Tbs {
+    buf: [u8; FRAME_TBS_MAX],
     len: usize,
 }
 
-impl<const L: usize> Tbs<L> {
+impl Tbs {
     /// Its bytes.
     pub fn as_bytes(&self) -> &[u8] {
         self.buf.get(..self.len).unwrap_or(&[])
@@ -107,7 +97,7 @@ impl<const L: usize> Tbs<L> {
 
 /// What the sender of `f` signs: [`FRAME_DOMAIN`] and the canonical encoding of `f` (the seal
 /// follows it on the air, [`crate::message::Sealed`]).
-pub fn frame_tbs(f: &Frame) -> Tbs<FRAME_TBS_MAX> {
+pub fn frame_tbs(f: &Frame) -> Tbs {
     let mut buf = [0u8; FRAME_TBS_MAX];
     for (o, b) in buf.iter_mut().zip(FRAME_DOMAIN.iter()) {
         *o = *b;
@@ -119,6 +109,25 @@ pub fn frame_tbs(f: &Frame) -> Tbs<FRAME_TBS_MAX> {
         _ => 8,
     };
     Tbs { buf, len }
+}
+
+/// The signature of `auth`'s car over `f` (what follows `f` on the air).
+pub fn sign_frame<A: Authenticator + ?Sized>(
+    f: &Frame,
+    auth: &mut A,
+) -> Result<Signature, AuthError> {
+    auth.sign(frame_tbs(f).as_bytes())
+}
+
+/// Checks that `seal` (the 64 bytes after `f` on the air, if any) is `f`'s sender's signature
+/// over `f`.
+pub fn verify_frame<A: Authenticator + ?Sized>(
+    f: &Frame,
+    seal: Option<&[u8; SIGNATURE_LEN]>,
+    auth: &mut A,
+) -> Result<(), AuthError> {
+    let sig = Signature::from_bytes(seal.ok_or(AuthError::Unsigned)?);
+    auth.verify(f.sender, frame_tbs(f).as_bytes(), &sig)
 }
 
 #[cfg(test)]

@@ -58,11 +58,16 @@ impl CrossCheck {
 
     /// An `MSGENTER` heard; true if its lane shows no car in `seen` (the arm is then blind).
     pub fn heard(&mut self, e: &MsgEnter, own: Arm, seen: &[DetectedCar]) -> bool {
-        if !CrossCheck::would_mark(e, own, seen) {
-            return false;
+        let unseen = CrossCheck::would_mark(e, own, seen);
+        if unseen {
+            self.mark(e.clane);
         }
-        self.blind = self.blind.with(e.clane);
-        true
+        unseen
+    }
+
+    /// Marks `lane` blind (an `MSGENTER` from it was heard, [`CrossCheck::would_mark`]).
+    pub fn mark(&mut self, lane: Arm) {
+        self.blind = self.blind.with(lane);
     }
 
     /// True if hearing `e` would mark its lane blind: not the own lane, and no car in `seen`

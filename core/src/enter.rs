@@ -304,10 +304,7 @@ impl<const N: usize> EnterRound<N> {
     /// last `MSGACK` certified ([`MsgAck::certifies_same`]; `contents` is
     /// [`crate::Params::content_acks`]).
     pub fn on_ack(&mut self, a: &MsgAck, contents: bool) -> RxOutcome {
-        let same = self
-            .sent_ack
-            .as_ref()
-            .is_some_and(|s| s.certifies_same(a, contents));
+        let same = self.certifies_own(a, contents);
         match self
             .peers
             .iter_mut()
@@ -333,14 +330,19 @@ impl<const N: usize> EnterRound<N> {
     /// True if `a` would count for this slot ([`RxOutcome::Acked`] by a peer not yet counted):
     /// the only `MSGACK`s whose signature matters ([`crate::auth`]).
     pub fn ack_matters(&self, a: &MsgAck, contents: bool) -> bool {
-        let same = self
-            .sent_ack
+        self.certifies_own(a, contents)
+            && self
+                .peers
+                .iter()
+                .any(|p| !p.acked && p.enter.map(|e| e.uid) == Some(a.uid))
+    }
+
+    /// True if `a` certifies what this car's own last `MSGACK` certified
+    /// ([`MsgAck::certifies_same`]).
+    fn certifies_own(&self, a: &MsgAck, contents: bool) -> bool {
+        self.sent_ack
             .as_ref()
-            .is_some_and(|s| s.certifies_same(a, contents));
-        same && self
-            .peers
-            .iter()
-            .any(|p| !p.acked && p.enter.map(|e| e.uid) == Some(a.uid))
+            .is_some_and(|s| s.certifies_same(a, contents))
     }
 
     /// Feeds a whole frame (`MSGENTER` first, so an `MSGACK` in the same frame can count).

@@ -30,53 +30,65 @@ pub fn report(ns_per_count: u64) {
     }
 }
 
-/// Signed steps with 3 peers on `Controller<4>` (features `cost` + `signed`): the step in which
-/// the 3 peers' signed `MSGENTER`s arrive (3 verifies, 1 sign) and the step in which their
-/// signed `MSGACK`s arrive and MAINCTRL runs (3 verifies, 1 sign), and one sign and one verify
-/// alone. The peers' frames are signed beforehand with their own keys (not measured).
+/// The signed-cost fixtures: this car's keys (trusting the peers') and the three peers' keys.
 #[cfg(feature = "signed")]
-pub fn report_signed(ns_per_count: u64) {
-    use crate::crypto::McuAuth;
-    use ftic_core::auth::{frame_tbs, Authenticator};
+type SignedKeys = (
+    crate::crypto::McuAuth<3>,
+    heapless::Vec<crate::crypto::McuAuth<3>, 3>,
+);
+
+/// A fixed test key `n` (not secret: a measurement fixture).
+#[cfg(feature = "signed")]
+fn test_key(n: u8) -> Option<crate::crypto::McuAuth<3>> {
+    let mut s = [0x11u8; 32];
+    s[31] = n;
+    crate::crypto::McuAuth::new(s)
+}
+
+/// Car 1's keys, trusting the fixture peers `10..13`, and the peers' keys.
+#[cfg(feature = "signed")]
+fn signed_keys() -> Option<SignedKeys> {
+    let mut me = test_key(1)?;
+    let mut peers = heapless::Vec::new();
+    for k in 0..3u8 {
+        let p = test_key(2 + k)?;
+        me.admit(10 + u32::from(k), p.public());
+        peers.push(p).ok()?;
+    }
+    Some((me, peers))
+}
+
+/// `bytes` (an unsigned fixture frame) sealed by `auth` ([`ftic_core::auth::sign_frame`]).
+#[cfg(feature = "signed")]
+fn sealed(
+    bytes: ftic_core::fixture::Bytes,
+    auth: &mut crate::crypto::McuAuth<3>,
+) -> ftic_core::fixture::Bytes {
+    let Ok(f) = ftic_core::Frame::decode(&bytes) else {
+        return bytes;
+    };
+    let Ok(sig) = ftic_core::auth::sign_frame(&f, auth) else {
+        return bytes;
+    };
+    f.with_seal(Some(sig)).encode_vec().unwrap_or(bytes)
+}
+
+/// Time counts of the signed ENTER step (3 peers' `MSGENTER`s arrive: 3 verifies, 1 sign) and
+/// of the signed ACK step (their `MSGACK`s arrive, MAINCTRL: 3 verifies, 1 sign) of
+/// `Controller<4>`, and whether MAINCTRL ran.
+#[cfg(feature = "signed")]
+fn signed_steps(keys: &mut SignedKeys) -> Option<(u64, u64, bool)> {
     use ftic_core::fixture::{ack_frame, arm, enter_frame, others, own, Bytes};
     use ftic_core::geometry::Turn;
-    use ftic_core::{Arm, ArmSet, Controller, Frame, Light, Params, Route, SensorFrame};
-    const PEERS: usize = 3;
-    let key = |n: u8| {
-        let mut s = [0x11u8; 32];
-        s[31] = n;
-        McuAuth::<PEERS>::new(s)
-    };
-    let (Some(mut me), Some(mut peers)) = (
-        key(1),
-        (0..PEERS as u8).try_fold(heapless::Vec::<McuAuth<PEERS>, PEERS>::new(), |mut v, k| {
-            v.push(key(2 + k)?).ok()?;
-            Some(v)
-        }),
-    ) else {
-        defmt::error!("signed cost: key setup failed");
-        return;
-    };
-    for (k, p) in peers.iter().enumerate() {
-        me.admit(10 + k as u32, p.public());
-    }
-    let seal = |b: Bytes, a: &mut McuAuth<PEERS>| -> Bytes {
-        let Ok(f) = Frame::decode(&b) else { return b };
-        let Ok(sig) = a.sign(frame_tbs(&f).as_bytes()) else {
-            return b;
-        };
-        f.with_seal(Some(sig)).encode_vec().unwrap_or(b)
-    };
+    use ftic_core::{Arm, ArmSet, Controller, Light, Params, Route, SensorFrame};
+    let (me, peers) = keys;
     let params = Params {
         signed_frames: true,
         ..Params::default()
     };
-    let Ok(mut c) = Controller::<4>::new(1, Route::with_turn(Arm::A1, Turn::Straight), params)
-    else {
-        return;
-    };
-    let d = others(PEERS, Light::Negotiating);
-    let step = |c: &mut Controller<4>, slot: u32, rx: &[Bytes], me: &mut McuAuth<PEERS>| {
+    let mut c = Controller::<4>::new(1, Route::with_turn(Arm::A1, Turn::Straight), params).ok()?;
+    let d = others(3, Light::Negotiating);
+    let mut step = |c: &mut Controller<4>, slot: u32, rx: &[Bytes]| {
         let refs: heapless::Vec<&[u8], 8> = rx.iter().map(|b| b.as_slice()).collect();
         let frame = SensorFrame {
             own: own(slot),
@@ -84,29 +96,51 @@ pub fn report_signed(ns_per_count: u64) {
             others: &d,
         };
         let t0 = time_driver::counts();
-        let out = c.step_with(slot, &frame, &refs, me);
+        let out = c.step_with(slot, &frame, &refs, &mut *me);
         (time_driver::counts() - t0, out)
     };
-    step(&mut c, 1, &[], &mut me);
-    let enters: heapless::Vec<Bytes, PEERS> = (0..PEERS)
-        .map(|k| seal(enter_frame(k, 20.0 + k as f32, 1), &mut peers[k]))
+    step(&mut c, 1, &[]);
+    let enters: heapless::Vec<Bytes, 3> = peers
+        .iter_mut()
+        .enumerate()
+        .map(|(k, p)| sealed(enter_frame(k, 20.0 + k as f32, 1), p))
         .collect();
-    let (enter_cost, _) = step(&mut c, 2, &enters, &mut me);
-    let held = (0..PEERS).fold(ArmSet::single(Arm::A1), |s, k| s.with(arm(k)));
+    let (enter_cost, _) = step(&mut c, 2, &enters);
+    let held = (0..3).fold(ArmSet::single(Arm::A1), |s, k| s.with(arm(k)));
     let digest = c.round().map(|r| r.held_digest()).unwrap_or_default();
-    let acks: heapless::Vec<Bytes, PEERS> = (0..PEERS)
-        .map(|k| seal(ack_frame(k, held, digest, 2), &mut peers[k]))
+    let acks: heapless::Vec<Bytes, 3> = peers
+        .iter_mut()
+        .enumerate()
+        .map(|(k, p)| sealed(ack_frame(k, held, digest, 2), p))
         .collect();
-    let (ack_cost, out) = step(&mut c, 3, &acks, &mut me);
+    let (ack_cost, out) = step(&mut c, 3, &acks);
     let completed = out
         .events
         .iter()
         .any(|e| matches!(e, ftic_core::Event::MainCtrl { .. }));
+    Some((enter_cost, ack_cost, completed))
+}
+
+/// Signed steps with 3 peers (features `cost` + `signed`, [`signed_steps`]) and one signature
+/// and one verification alone. The peers' frames are signed beforehand (not measured).
+#[cfg(feature = "signed")]
+pub fn report_signed(ns_per_count: u64) {
+    use ftic_core::auth::Authenticator;
+    let Some(mut keys) = signed_keys() else {
+        defmt::error!("signed cost: key setup failed");
+        return;
+    };
+    let Some((enter_cost, ack_cost, completed)) = signed_steps(&mut keys) else {
+        return;
+    };
+    let (me, peers) = &mut keys;
     let t0 = time_driver::counts();
     let sig = me.sign(b"one frame");
     let sign_cost = time_driver::counts() - t0;
     // a verifier that knows this car's key
-    let Some(mut other) = key(9) else { return };
+    let Some(other) = peers.first_mut() else {
+        return;
+    };
     other.admit(1, me.public());
     let t0 = time_driver::counts();
     let ok = sig.map(|s| other.verify(1, b"one frame", &s).is_ok()) == Ok(true);

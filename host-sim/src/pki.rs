@@ -64,17 +64,6 @@ impl Certificate {
     pub fn tbs(uid: u32, key: &[u8]) -> Vec<u8> {
         [&CERT_DOMAIN[..], &uid.to_le_bytes(), key].concat()
     }
-
-    /// Its `HashedId8` (IEEE 1609.2): the low 8 bytes of its SHA-256, how frames would name it.
-    pub fn hashed_id8(&self) -> [u8; 8] {
-        let d = Sha256::new()
-            .chain_update(Certificate::tbs(self.uid, &self.key))
-            .chain_update(self.sig.to_bytes())
-            .finalize();
-        let mut id = [0u8; 8];
-        id.copy_from_slice(&d[24..]);
-        id
-    }
 }
 
 /// The trust anchor (a certificate authority's root key).
@@ -303,7 +292,10 @@ mod tests {
         assert_eq!(ring.admit(&keys.cert), Err(AuthError::BadSignature));
         let good = CarKeys::derive(1, 5, &TrustAnchor::from_seed(1));
         assert_eq!(ring.admit(&good.cert), Ok(()));
-        assert_ne!(good.cert.hashed_id8(), keys.cert.hashed_id8());
+        // a certificate altered after issue is refused too
+        let mut forged = good.cert.clone();
+        forged.uid = 6;
+        assert_eq!(ring.admit(&forged), Err(AuthError::BadSignature));
     }
 
     #[test]

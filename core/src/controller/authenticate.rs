@@ -1,5 +1,5 @@
-//! The authenticate step of receive and the seal of transmit, with
-//! [`crate::Params::signed_frames`] (`docs/PROTOCOL.md` §14, [`crate::auth`]).
+//! The authenticate step of receive, with [`crate::Params::signed_frames`] (`docs/PROTOCOL.md`
+//! §14, [`crate::auth`]).
 //!
 //! A received frame is verified only if acting on it could change this car's state: its
 //! `MSGENTER` is not the one the round holds byte for byte (or, outside a round, would mark its
@@ -8,9 +8,9 @@
 //! counts.
 
 use super::output::{Event, SlotOutput};
-use crate::auth::{frame_tbs, AuthError, Authenticator};
+use crate::auth::{verify_frame, AuthError, Authenticator};
 use crate::enter::EnterRound;
-use crate::message::{Frame, Signature, SIGNATURE_LEN};
+use crate::message::{Frame, SIGNATURE_LEN};
 
 /// True if acting on `f` could change this car's state: for `round` (if negotiating), or for
 /// the blind-lane check (`unseen`: its `MSGENTER` would mark its lane).
@@ -28,20 +28,14 @@ pub(super) fn matters<const N: usize>(
     enter || ack
 }
 
-/// Checks `seal` over `f`: `Ok` if its sender signed it, else why not (reported in `out`).
+/// Checks `seal` over `f` ([`verify_frame`]), reporting a failure in `out`.
 pub(super) fn verify<A: Authenticator + ?Sized>(
     f: &Frame,
     seal: Option<&[u8; SIGNATURE_LEN]>,
     auth: &mut A,
     out: &mut SlotOutput,
 ) -> Result<(), AuthError> {
-    let r = match seal {
-        None => Err(AuthError::Unsigned),
-        Some(sig) => {
-            let sig = Signature::from_bytes(sig);
-            auth.verify(f.sender, frame_tbs(f).as_bytes(), &sig)
-        }
-    };
+    let r = verify_frame(f, seal, auth);
     if let Err(error) = r {
         out.push(Event::Unauthentic {
             sender: f.sender,
@@ -49,12 +43,4 @@ pub(super) fn verify<A: Authenticator + ?Sized>(
         });
     }
     r
-}
-
-/// This car's signature over `frame`.
-pub(super) fn seal<A: Authenticator + ?Sized>(
-    frame: &Frame,
-    auth: &mut A,
-) -> Result<Signature, AuthError> {
-    auth.sign(frame_tbs(frame).as_bytes())
 }

@@ -400,7 +400,7 @@ mod tests {
             core::mem::size_of::<Controller<16>>() - core::mem::size_of::<Controller<8>>();
         assert_eq!(per_peer, 8 * core::mem::size_of::<crate::enter::Peer>());
         assert!(
-            core::mem::size_of::<SlotOutput>() <= 320,
+            core::mem::size_of::<SlotOutput>() <= 240,
             "{}",
             core::mem::size_of::<SlotOutput>()
         );

@@ -69,20 +69,18 @@ impl<const N: usize> Controller<N> {
                 Ok((f, seal)) => {
                     let own = self.route.clane();
                     let p = &self.params;
-                    if p.signed_frames {
-                        let blinds = f.enter.as_ref().filter(|_| p.sensor_checks);
-                        let unseen = blinds.is_some_and(|e| CrossCheck::would_mark(e, own, seen));
-                        let check = matters(&f, round.as_deref(), unseen, contents);
-                        if check && authenticate::verify(&f, seal, auth, out).is_err() {
-                            continue;
-                        }
-                    }
                     let unseen = f
                         .enter
-                        .as_ref()
                         .filter(|_| p.sensor_checks)
-                        .filter(|e| self.cross.heard(e, own, seen));
+                        .filter(|e| CrossCheck::would_mark(e, own, seen));
+                    if p.signed_frames
+                        && matters(&f, round.as_deref(), unseen.is_some(), contents)
+                        && authenticate::verify(&f, seal, auth, out).is_err()
+                    {
+                        continue;
+                    }
                     if let Some(e) = unseen {
+                        self.cross.mark(e.clane);
                         out.push(Event::Unseen(e.clane));
                     }
                     if let Some(r) = round.as_deref_mut() {

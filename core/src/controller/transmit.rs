@@ -1,12 +1,12 @@
 //! The transmit stage of a slot: the round's `MSGENTER`/`MSGACK` (Alg. 2a), or, for `F + 1`
 //! slots after MAINCTRL, the ACK linger (ours, `docs/PROTOCOL.md` §2.2), which runs beside the
-//! phases as its own small machine; sealed with the car's signatures when frames are signed
-//! (`authenticate.rs`).
+//! phases as its own small machine; sealed with the car's signature when frames are signed
+//! ([`crate::auth::sign_frame`]).
 
 use super::output::{Event, SlotOutput};
 use super::state::State;
 use super::Controller;
-use crate::auth::Authenticator;
+use crate::auth::{sign_frame, Authenticator};
 use crate::message::{Frame, MsgAck, MsgEnter};
 
 /// The ACK linger: after MAINCTRL a car keeps confirming the agreed set, so that a peer that
@@ -70,7 +70,7 @@ impl<const N: usize> Controller<N> {
             out.tx = Some(frame);
             return;
         }
-        match super::authenticate::seal(&frame, auth) {
+        match sign_frame(&frame, auth) {
             Ok(sig) => {
                 out.tx = Some(frame);
                 out.seal = Some(sig);
