@@ -63,6 +63,8 @@ pub enum SimError {
     DuplicateSeed(u64),
     /// The command line asked for something that does not exist or does not parse.
     Usage(String),
+    /// SUMO is missing or failed ([`crate::sumo`]).
+    Sumo(crate::sumo::SumoError),
 }
 
 impl SimError {
@@ -95,6 +97,7 @@ impl fmt::Display for SimError {
             SimError::Vector(e) => write!(f, "vector: {e}"),
             SimError::DuplicateSeed(s) => write!(f, "seed {s} appears in more than one shard"),
             SimError::Usage(e) => write!(f, "{e}"),
+            SimError::Sumo(e) => write!(f, "sumo: {e}"),
         }
     }
 }
@@ -107,6 +110,7 @@ impl std::error::Error for SimError {
             SimError::Io { source, .. } => Some(source),
             SimError::Csv { source, .. } => Some(source),
             SimError::Json(e) => Some(e),
+            SimError::Sumo(e) => Some(e),
             _ => None,
         }
     }
@@ -115,6 +119,12 @@ impl std::error::Error for SimError {
 impl From<ScenarioError> for SimError {
     fn from(e: ScenarioError) -> Self {
         SimError::Scenario(e)
+    }
+}
+
+impl From<crate::sumo::SumoError> for SimError {
+    fn from(e: crate::sumo::SumoError) -> Self {
+        SimError::Sumo(e)
     }
 }
 

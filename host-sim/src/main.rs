@@ -6,7 +6,7 @@ use ftic_host_sim::adversary::AttackClass;
 use ftic_host_sim::progress::Progress;
 use ftic_host_sim::sensor_faults::SensorFaultKind;
 use ftic_host_sim::source::Source;
-use ftic_host_sim::{check, diagram, paper, run, sweep, Scenario, SimError};
+use ftic_host_sim::{check, diagram, efficiency, paper, run, sweep, Scenario, SimError};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -243,6 +243,29 @@ enum Cmd {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Efficiency side by side with SUMO's junction controls on the same Poisson demand: time
+    /// loss per car, throughput (docs/EFFICIENCY.md). Needs SUMO (bench/efficiency/run.sh
+    /// installs it); exits 2 if an ftic car collided.
+    Efficiency {
+        /// Demands, cars per second per lane, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "0.02,0.05,0.1,0.15,0.2")]
+        rates: Vec<f64>,
+        /// Seeds per rate.
+        #[arg(long, default_value_t = 3)]
+        seeds: u64,
+        /// Seconds of demand.
+        #[arg(long, default_value_t = 300.0)]
+        duration: f64,
+        /// ftic in the paper's model (every departure of ours off).
+        #[arg(long)]
+        paper_rules: bool,
+        /// Output folder (efficiency.csv, efficiency.svg).
+        #[arg(long, default_value = "docs/efficiency")]
+        out: PathBuf,
+        /// Keep SUMO's network, route, tripinfo and statistics files under OUT/sumo.
+        #[arg(long)]
+        keep_sumo: bool,
+    },
     /// Print a scenario as TOML (e.g. a sweep's random round, to edit and rerun).
     Export {
         #[command(flatten)]
@@ -438,6 +461,38 @@ fn real_main() -> Result<ExitCode, SimError> {
             std::fs::write(&out, &bytes).map_err(|e| SimError::io(&out, e))?;
             say!("wrote {} bytes to {}", bytes.len(), out.display());
             Ok(ExitCode::SUCCESS)
+        }
+        Cmd::Efficiency {
+            rates,
+            seeds,
+            duration,
+            paper_rules,
+            out,
+            keep_sumo,
+        } => {
+            if rates.iter().any(|r| !(r.is_finite() && *r > 0.0))
+                || seeds == 0
+                || !duration.is_finite()
+                || duration <= 0.0
+            {
+                return Err(SimError::Usage(
+                    "--rates must be positive, --seeds and --duration above 0".into(),
+                ));
+            }
+            let plan = efficiency::Plan {
+                rates,
+                seeds,
+                duration_s: duration,
+                paper: paper_rules,
+            };
+            let sumo = ftic_host_sim::sumo::Sumo::find()?;
+            let cells = efficiency::write_all(&plan, &sumo, &out, keep_sumo)?;
+            say_raw!("{}", efficiency::report(&plan, &sumo, &cells));
+            say!(
+                "wrote efficiency.csv and efficiency.svg to {}",
+                out.display()
+            );
+            Ok(exit(efficiency::ftic_is_safe(&cells)))
         }
         Cmd::Export { src } => {
             say_raw!("{}", src.load()?.to_toml()?);

@@ -40,6 +40,10 @@ pub struct CarReport {
     pub crossed_slot: Option<u32>,
     /// Crossing delay against free flow, seconds.
     pub delay_s: Option<f64>,
+    /// Slot in which the car left the simulated area, 200 m down its outgoing arm
+    /// ([`crate::world::RETIRE_AFTER_M`], where SUMO's routes end too).
+    #[serde(default)]
+    pub retired_slot: Option<u32>,
     /// ENTER rounds started.
     pub rounds: u16,
     /// Falls back to SD.
@@ -293,6 +297,13 @@ impl Monitor {
                 Event::Overshoot => c.overshoots += 1,
                 _ => {}
             }
+        }
+    }
+
+    /// Car `i` left the simulated area in `slot` (the first call counts).
+    pub fn on_retired(&mut self, i: usize, slot: u32) {
+        if let Some(c) = self.report.cars.get_mut(i) {
+            c.retired_slot.get_or_insert(slot);
         }
     }
 

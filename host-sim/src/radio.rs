@@ -70,6 +70,8 @@ pub enum ChannelConfig {
     /// Every frame is delivered.
     #[default]
     Perfect,
+    /// No radio at all: every frame is lost (every connected car decides in SD).
+    Silent,
     /// Scripted bursts.
     Bursts {
         /// The bursts.
@@ -142,6 +144,7 @@ impl ChannelConfig {
     pub fn model_name(&self) -> &'static str {
         match self {
             ChannelConfig::Perfect => "perfect",
+            ChannelConfig::Silent => "silent",
             ChannelConfig::Bursts { .. } => "bursts",
             ChannelConfig::Independent { .. } => "independent",
             ChannelConfig::Correlated { .. } => "correlated",
@@ -187,7 +190,7 @@ impl ChannelConfig {
             }
         };
         match self {
-            ChannelConfig::Perfect => Ok(()),
+            ChannelConfig::Perfect | ChannelConfig::Silent => Ok(()),
             ChannelConfig::Bursts { bursts } => check_bursts(bursts),
             ChannelConfig::Independent { lambda, bursts, .. } => {
                 check_lambda(*lambda)?;
@@ -322,6 +325,7 @@ impl Channel {
         let link = (sender, receiver);
         match &self.config {
             ChannelConfig::Perfect => true,
+            ChannelConfig::Silent => false,
             ChannelConfig::Bursts { bursts } => {
                 !bursts.iter().any(|b| b.drops(slot, sender, receiver))
             }

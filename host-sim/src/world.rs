@@ -563,6 +563,9 @@ impl World {
         let p = self.params;
         for rec in records {
             self.monitor.on_events(rec.index, &rec.out.events);
+            if self.cars[rec.index].retired {
+                self.monitor.on_retired(rec.index, t);
+            }
             let concluded = rec
                 .out
                 .events
@@ -638,10 +641,21 @@ impl World {
     }
 
     /// Runs until every car is done or `max_slots`, then returns the report.
-    pub fn run(mut self) -> (RunReport, Vec<TraceRecord>) {
+    pub fn run(self) -> (RunReport, Vec<TraceRecord>) {
+        self.run_while(|w| !w.all_done())
+    }
+
+    /// Runs until every car has left the simulated area 200 m down its outgoing arm (or the
+    /// scenario's `max_slots`), so that every finished car has its `retired_slot`: what the
+    /// efficiency benchmark measures ([`crate::efficiency`]).
+    pub fn run_to_retirement(self) -> RunReport {
+        self.run_while(|w| !w.cars.iter().all(|c| c.retired)).0
+    }
+
+    fn run_while(mut self, more: impl Fn(&World) -> bool) -> (RunReport, Vec<TraceRecord>) {
         while self.slot < self.scenario.max_slots {
             self.step();
-            if self.all_done() {
+            if !more(&self) {
                 break;
             }
         }

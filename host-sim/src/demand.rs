@@ -1,0 +1,202 @@
+//! Traffic demand for the efficiency benchmark ([`crate::efficiency`]): Poisson arrivals per
+//! lane, random routes, one desired speed, as one list of trips that becomes both an ftic
+//! [`Scenario`] and a SUMO route file, so that both simulators drive **the same arrivals,
+//! routes and speeds**. A pure function of its seed.
+
+use crate::radio::ChannelConfig;
+use crate::scenario::{CarConfig, ParamsOverride, Scenario};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::fmt::Write as _;
+
+/// Slot length of both simulators, seconds (`T` of the paper, SUMO's `--step-length`).
+pub const STEP_S: f64 = 0.1;
+
+/// Smallest gap between two arrivals on one lane, seconds: a later Poisson arrival is pushed
+/// back to keep it (the stopping distance at 12 m/s plus a gap is about 2 s of driving).
+pub const MIN_HEADWAY_S: f64 = 3.0;
+
+/// Distance of the entry point from the stop line, metres (both simulators' arms are 200 m).
+pub const ARM_M: f64 = 200.0;
+
+/// Every car's desired speed and entry speed, m/s (the default `cruise_speed`).
+pub const DESIRED_SPEED: f64 = 12.0;
+
+/// One car: when it is due at its entry point, and where it goes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trip {
+    /// Its UID in ftic and its id (`v{id}`) in SUMO.
+    pub id: u32,
+    /// Slot in which it appears (slot 1 starts at time 0).
+    pub slot: u32,
+    /// Incoming arm, 1..=4 counter-clockwise from the south.
+    pub clane: u8,
+    /// Outgoing arm, 1..=4, not `clane`.
+    pub nlane: u8,
+}
+
+impl Trip {
+    /// The time it is due at its entry point, seconds.
+    pub fn depart_s(&self) -> f64 {
+        f64::from(self.slot - 1) * STEP_S
+    }
+}
+
+/// A demand: the trips of all four lanes, sorted by departure.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Demand {
+    /// Cars per second per lane asked for.
+    pub rate_per_lane: f64,
+    /// Seconds over which cars arrive.
+    pub duration_s: f64,
+    /// The seed it was drawn from.
+    pub seed: u64,
+    /// The trips.
+    pub trips: Vec<Trip>,
+}
+
+impl Demand {
+    /// Poisson arrivals with `rate_per_lane` cars per second on each of the four lanes over
+    /// `duration_s`, at least [`MIN_HEADWAY_S`] apart per lane, uniformly random turns.
+    pub fn poisson(rate_per_lane: f64, duration_s: f64, seed: u64) -> Demand {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xd3ad_0f10_75a1_0000);
+        let headway = (MIN_HEADWAY_S / STEP_S).round() as u32;
+        let mut trips = Vec::new();
+        for clane in 1..=4u8 {
+            let (mut t, mut last) = (0.0f64, None::<u32>);
+            loop {
+                let u: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
+                t += -u.ln() / rate_per_lane.max(1e-9);
+                if t > duration_s {
+                    break;
+                }
+                let mut slot = (t / STEP_S) as u32 + 1;
+                if let Some(l) = last {
+                    slot = slot.max(l + headway);
+                }
+                last = Some(slot);
+                let turn = rng.random_range(1..=3u8);
+                trips.push(Trip {
+                    id: 0,
+                    slot,
+                    clane,
+                    nlane: (clane - 1 + turn) % 4 + 1,
+                });
+            }
+        }
+        trips.sort_by_key(|t| (t.slot, t.clane));
+        for (i, t) in trips.iter_mut().enumerate() {
+            t.id = i as u32 + 1;
+        }
+        Demand {
+            rate_per_lane,
+            duration_s,
+            seed,
+            trips,
+        }
+    }
+
+    /// The ftic scenario of this demand over `channel`, with `params` (every car 200 m out at
+    /// [`DESIRED_SPEED`]); it runs until every car has left, or an hour after the last arrival.
+    pub fn scenario(&self, channel: ChannelConfig, params: ParamsOverride) -> Scenario {
+        let cars = self
+            .trips
+            .iter()
+            .map(|t| CarConfig {
+                uid: t.id,
+                clane: t.clane,
+                nlane: t.nlane,
+                distance_m: ARM_M,
+                speed: DESIRED_SPEED,
+                arrival_slot: t.slot,
+                driver: Default::default(),
+                clock: Default::default(),
+                sensor_fault: Default::default(),
+            })
+            .collect();
+        let last = self.trips.iter().map(|t| t.slot).max().unwrap_or(1);
+        Scenario {
+            name: format!("demand-{}-{}", self.rate_per_lane, self.seed),
+            description: format!(
+                "Poisson demand, {} cars/s per lane for {} s",
+                self.rate_per_lane, self.duration_s
+            ),
+            seed: self.seed,
+            max_slots: last + (3600.0 / STEP_S) as u32,
+            params,
+            sensors: Default::default(),
+            channel,
+            adversary: None,
+            cars,
+        }
+    }
+
+    /// SUMO's route file for this demand: one vehicle type with ftic's car (length, limits,
+    /// desired speed, a 1 s headway and 2 m gap as ftic's follow law, no driver imperfection),
+    /// one vehicle per trip on `in{clane} out{nlane}`, entering at full speed.
+    pub fn sumo_routes(&self) -> String {
+        let mut s = String::from("<routes>\n");
+        let _ = writeln!(
+            s,
+            r#"  <vType id="car" length="4.5" minGap="2.0" accel="2.0" decel="6.0" emergencyDecel="9.0" maxSpeed="{DESIRED_SPEED}" speedFactor="1" speedDev="0" sigma="0" tau="1.0"/>"#
+        );
+        for t in &self.trips {
+            let _ = writeln!(
+                s,
+                r#"  <vehicle id="v{}" type="car" depart="{:.1}" departSpeed="max" departLane="first"><route edges="in{} out{}"/></vehicle>"#,
+                t.id,
+                t.depart_s(),
+                t.clane,
+                t.nlane
+            );
+        }
+        s.push_str("</routes>\n");
+        s
+    }
+
+    /// Cars that arrive, per hour, over the whole intersection.
+    pub fn cars_per_hour(&self) -> f64 {
+        self.trips.len() as f64 * 3600.0 / self.duration_s.max(1e-9)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn demand_is_deterministic_and_keeps_the_headway() {
+        let d = Demand::poisson(0.15, 300.0, 7);
+        assert_eq!(d, Demand::poisson(0.15, 300.0, 7));
+        assert_ne!(d, Demand::poisson(0.15, 300.0, 8));
+        // about 0.15 × 300 × 4 = 180 cars
+        assert!((120..=240).contains(&d.trips.len()), "{}", d.trips.len());
+        for lane in 1..=4u8 {
+            let slots: Vec<u32> = d
+                .trips
+                .iter()
+                .filter(|t| t.clane == lane)
+                .map(|t| t.slot)
+                .collect();
+            assert!(slots.windows(2).all(|w| w[1] >= w[0] + 30), "lane {lane}");
+        }
+        assert!(d.trips.iter().all(|t| t.clane != t.nlane));
+        let s = d.scenario(ChannelConfig::Perfect, Default::default());
+        s.validate().unwrap();
+        assert_eq!(s.cars.len(), d.trips.len());
+    }
+
+    #[test]
+    fn sumo_routes_carry_every_trip_at_its_time() {
+        let d = Demand::poisson(0.05, 60.0, 1);
+        let xml = d.sumo_routes();
+        assert_eq!(xml.matches("<vehicle ").count(), d.trips.len());
+        let t = d.trips[0];
+        assert!(xml.contains(&format!(
+            r#"id="v{}" type="car" depart="{:.1}""#,
+            t.id,
+            t.depart_s()
+        )));
+        assert!(xml.contains(&format!(r#"edges="in{} out{}""#, t.clane, t.nlane)));
+    }
+}
