@@ -26,6 +26,9 @@ use rayon::prelude::*;
 use serde::Serialize;
 use std::path::Path;
 
+/// Seconds of demand of the benchmark's default plan (`ftic-sim efficiency --duration`).
+pub const DURATION_S: f64 = 300.0;
+
 /// The radio ftic runs over.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Radio {
@@ -38,7 +41,8 @@ pub enum Radio {
 }
 
 impl Radio {
-    fn channel(self) -> ChannelConfig {
+    /// Its channel model.
+    pub fn channel(self) -> ChannelConfig {
         match self {
             Radio::Perfect => ChannelConfig::Perfect,
             Radio::Harsh => ChannelConfig::Correlated {

@@ -57,6 +57,10 @@ struct SourceArgs {
     /// Poisson traffic `RATE:SEED` as in `ftic-sim sweep --traffic RATE`.
     #[arg(long, conflicts_with_all = ["file", "builtin", "random"])]
     traffic: Option<String>,
+    /// The efficiency benchmark's demand `RATE:SEED[:perfect|harsh|silent]` (300 s), as
+    /// `ftic-sim efficiency` runs it.
+    #[arg(long, conflicts_with_all = ["file", "builtin", "random", "traffic"])]
+    demand: Option<String>,
     /// Override the scenario's seed.
     #[arg(long)]
     seed: Option<u64>,
@@ -254,7 +258,7 @@ enum Cmd {
         #[arg(long, default_value_t = 3)]
         seeds: u64,
         /// Seconds of demand.
-        #[arg(long, default_value_t = 300.0)]
+        #[arg(long, default_value_t = efficiency::DURATION_S)]
         duration: f64,
         /// ftic in the paper's model (every departure of ours off).
         #[arg(long)]
@@ -277,6 +281,10 @@ enum Cmd {
 
 impl SourceArgs {
     fn load(&self) -> Result<Scenario, SimError> {
+        if let Some(spec) = &self.demand {
+            let (unconnected, faults) = self.mix.parse()?;
+            return Source::demand(spec)?.load(self.seed, unconnected, faults);
+        }
         let src = match (&self.file, &self.builtin, self.random, &self.traffic) {
             (_, _, Some(seed), _) => Source::Random(seed),
             (_, _, None, Some(spec)) => Source::traffic(spec)?,

@@ -1,6 +1,8 @@
 //! Where a scenario comes from: a TOML file, a built-in scenario, a sweep's random round, or a
 //! Poisson-traffic run (the `ftic-sim` CLI's `FILE`, `--builtin`, `--random` and `--traffic`).
 
+use crate::demand::Demand;
+use crate::efficiency::{self, Radio};
 use crate::error::SimError;
 use crate::scenario::Scenario;
 use crate::sweep::{self, Faults, Kind};
@@ -22,6 +24,17 @@ pub enum Source {
         /// The seed.
         seed: u64,
     },
+    /// The efficiency benchmark's demand ([`crate::demand::Demand::poisson`] over
+    /// [`efficiency::DURATION_S`]) at `rate` cars/s per lane over `radio`, as
+    /// `ftic-sim efficiency` runs it.
+    Demand {
+        /// Cars per second per lane.
+        rate: f64,
+        /// The seed.
+        seed: u64,
+        /// The radio.
+        radio: Radio,
+    },
 }
 
 impl Source {
@@ -33,6 +46,35 @@ impl Source {
             rate: rate.parse().map_err(|_| usage("bad RATE"))?,
             seed: seed.parse().map_err(|_| usage("bad SEED"))?,
         })
+    }
+
+    /// Parses `RATE:SEED[:perfect|harsh|silent]` (`--demand`; perfect by default).
+    pub fn demand(spec: &str) -> Result<Source, SimError> {
+        let usage = |m: &str| {
+            SimError::Usage(format!(
+                "--demand takes RATE:SEED[:perfect|harsh|silent] ({m})"
+            ))
+        };
+        let mut parts = spec.split(':');
+        let rate: f64 = parts
+            .next()
+            .and_then(|r| r.parse().ok())
+            .filter(|r: &f64| r.is_finite() && *r > 0.0)
+            .ok_or_else(|| usage("bad RATE"))?;
+        let seed = parts
+            .next()
+            .and_then(|s| s.parse().ok())
+            .ok_or_else(|| usage("bad SEED"))?;
+        let radio = match parts.next() {
+            None | Some("perfect") => Radio::Perfect,
+            Some("harsh") => Radio::Harsh,
+            Some("silent") => Radio::Silent,
+            Some(_) => return Err(usage("bad RADIO")),
+        };
+        if parts.next().is_some() {
+            return Err(usage("too many fields"));
+        }
+        Ok(Source::Demand { rate, seed, radio })
     }
 
     /// Loads the scenario; `seed` overrides its seed. A random round or traffic run gets the
@@ -61,6 +103,10 @@ impl Source {
             ),
             Source::Traffic { rate, seed } => {
                 sweep::scenario_with(Kind::Traffic(*rate), faults, *seed)
+            }
+            Source::Demand { rate, seed, radio } => {
+                Demand::poisson(*rate, efficiency::DURATION_S, *seed)
+                    .scenario(radio.channel(), Default::default())
             }
             Source::Builtin(name) => Scenario::builtin(name).ok_or_else(|| {
                 SimError::Usage(format!(
