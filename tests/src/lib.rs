@@ -8,6 +8,30 @@ use ftic_host_sim::radio::Burst;
 use ftic_host_sim::scenario::Scenario;
 use ftic_host_sim::World;
 
+/// Two cars on crossing straight routes, lanes `1→3` and `2→4` (lane numbers).
+pub const CROSSING: [(u8, u8); 2] = [(1, 3), (2, 4)];
+
+/// Two crossing cars ([`CROSSING`]), every per-receiver loss pattern up to `horizon` and up to
+/// `budget` forged frames of `classes` on every path, with parameters `p`.
+pub fn crossing_case(
+    p: ftic_core::Params,
+    horizon: u32,
+    classes: Vec<ftic_host_sim::adversary::AttackClass>,
+    budget: u8,
+) -> ftic_host_sim::check::CheckCase {
+    ftic_host_sim::check::CheckCase {
+        name: format!("2 crossing cars, {classes:?} x {budget}"),
+        routes: CROSSING
+            .iter()
+            .map(|&(c, n)| ftic_core::Route::from_lane_numbers(c, n).expect("route"))
+            .collect(),
+        params: p,
+        horizon,
+        loss: ftic_host_sim::check::LossModel::PerReceiver,
+        adversary: Some(ftic_host_sim::check::AdversarySpec { classes, budget }),
+    }
+}
+
 /// How one car's first ENTER round ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Outcome {
@@ -160,5 +184,38 @@ impl Harness {
             .collect();
         self.last = outs.clone();
         outs
+    }
+
+    /// Steps every car once over a perfect channel.
+    pub fn step_clean(&mut self) -> Vec<ftic_core::SlotOutput> {
+        self.step(|_| false, |_| Vec::new())
+    }
+
+    /// Steps every car once; car `car` receives what the others sent plus `frames`.
+    pub fn step_adding(&mut self, car: usize, frames: &[Vec<u8>]) -> Vec<ftic_core::SlotOutput> {
+        self.step(
+            |_| false,
+            |i| {
+                if i == car {
+                    frames.to_vec()
+                } else {
+                    Vec::new()
+                }
+            },
+        )
+    }
+
+    /// Steps every car once; car `car` receives `frames` instead of what the others sent.
+    pub fn step_replacing(&mut self, car: usize, frames: &[Vec<u8>]) -> Vec<ftic_core::SlotOutput> {
+        self.step(
+            |i| i == car,
+            |i| {
+                if i == car {
+                    frames.to_vec()
+                } else {
+                    Vec::new()
+                }
+            },
+        )
     }
 }

@@ -4,36 +4,14 @@
 use ftic_core::controller::{Event, FallbackReason, Phase};
 use ftic_core::{Frame, MsgEnter, Params, Route};
 use ftic_host_sim::adversary::{forgeries, AttackClass, Heard, Overheard};
-use ftic_host_sim::check::{self, AdversarySpec, CheckCase, LossModel};
-use ftic_tests::Harness;
-
-const CROSSING: [(u8, u8); 2] = [(1, 3), (2, 4)];
-
-fn none(_: usize) -> bool {
-    false
-}
+use ftic_host_sim::check::{self, CheckCase};
+use ftic_tests::{crossing_case, Harness, CROSSING};
 
 fn params(content_acks: bool) -> Params {
     Params {
         max_failures: 3,
         content_acks,
         ..Params::default()
-    }
-}
-
-/// Two cars on crossing routes (`1→3`, `2→4`), every per-receiver loss pattern up to `horizon`
-/// and up to `budget` forged frames of `classes` on every path.
-fn crossing_case(p: Params, horizon: u32, classes: Vec<AttackClass>, budget: u8) -> CheckCase {
-    CheckCase {
-        name: format!("2 crossing cars, {classes:?} x {budget}"),
-        routes: CROSSING
-            .iter()
-            .map(|&(c, n)| Route::from_lane_numbers(c, n).unwrap())
-            .collect(),
-        params: p,
-        horizon,
-        loss: LossModel::PerReceiver,
-        adversary: Some(AdversarySpec { classes, budget }),
     }
 }
 
@@ -82,15 +60,15 @@ fn forged(h: &Harness, first: &[Option<Vec<u8>>], r: usize, class: AttackClass) 
 #[test]
 fn forged_first_msgenter_never_completes_a_round() {
     let mut h = Harness::with_params(&CROSSING, params(true));
-    h.step(none, |_| Vec::new());
+    h.step_clean();
     let first = h.sent.clone();
     for f in forged(&h, &first, 0, AttackClass::Conflicting) {
         let mut h = h.clone();
-        let mut outs = h.step(none, |i| if i == 0 { vec![f.clone()] } else { Vec::new() });
+        let mut outs = h.step_adding(0, std::slice::from_ref(&f));
         let mut events = Vec::new();
         for _ in 0..12 {
             events.extend(outs.iter().map(|o| o.events.clone()));
-            outs = h.step(none, |_| Vec::new());
+            outs = h.step_clean();
         }
         let all: Vec<Event> = events.iter().flatten().copied().collect();
         // the genuine MSGENTER arrived in the same slot, after the forged one
@@ -111,21 +89,12 @@ fn forged_first_msgenter_never_completes_a_round() {
 #[test]
 fn forged_msgenter_instead_of_the_genuine_one_falls_back() {
     let mut h = Harness::with_params(&CROSSING, params(true));
-    h.step(none, |_| Vec::new());
+    h.step_clean();
     let first = h.sent.clone();
     let forgery = forged(&h, &first, 0, AttackClass::Conflicting)[0].clone();
-    h.step(
-        |i| i == 0,
-        |i| {
-            if i == 0 {
-                vec![forgery.clone()]
-            } else {
-                Vec::new()
-            }
-        },
-    );
+    h.step_replacing(0, std::slice::from_ref(&forgery));
     for _ in 0..20 {
-        h.step(none, |_| Vec::new());
+        h.step_clean();
     }
     assert!(h.car(0).agreement().is_none() && h.car(1).agreement().is_none());
     assert_eq!(h.car(0).phase(), Phase::SdOnly);
@@ -143,8 +112,8 @@ fn stale_replay_is_dropped_and_the_round_completes() {
     let mut stale = 0;
     let mut replays: Vec<Vec<u8>> = Vec::new();
     for _ in 0..5 {
-        let outs = h.step(none, |i| if i == 0 { replays.clone() } else { Vec::new() });
-        clean.step(none, |_| Vec::new());
+        let outs = h.step_adding(0, &replays);
+        clean.step_clean();
         injected += replays.len();
         stale += outs[0]
             .events
@@ -168,16 +137,16 @@ fn stale_replay_is_dropped_and_the_round_completes() {
 #[test]
 fn sybil_identities_cannot_join_or_split_a_round() {
     let mut h = Harness::with_params(&CROSSING, params(true));
-    h.step(none, |_| Vec::new());
+    h.step_clean();
     let first = h.sent.clone();
-    h.step(none, |_| Vec::new());
+    h.step_clean();
     let sybils = forged(&h, &first, 0, AttackClass::Sybil);
     assert_eq!(sybils.len(), 2);
     let on_lane_2 =
         |b: &Vec<u8>| Frame::decode(b).unwrap().enter.map(|e| e.clane) == Some(ftic_core::Arm::A2);
     for s in &sybils {
         let mut h = h.clone();
-        let outs = h.step(none, |i| if i == 0 { vec![s.clone()] } else { Vec::new() });
+        let outs = h.step_adding(0, std::slice::from_ref(s));
         let ev = &outs[0].events;
         if on_lane_2(s) {
             assert!(
@@ -187,7 +156,7 @@ fn sybil_identities_cannot_join_or_split_a_round() {
         } else {
             assert!(ev.iter().any(|e| matches!(e, Event::Unseen(_))), "{ev:?}");
             for _ in 0..3 {
-                h.step(none, |_| Vec::new());
+                h.step_clean();
             }
             // the genuine round still completes, on the two real cars only
             let a = h.car(0).agreement().expect("completes");
@@ -202,7 +171,7 @@ fn sybil_identities_cannot_join_or_split_a_round() {
 #[test]
 fn conflicting_msgenters_in_one_slot_fall_back() {
     let mut h = Harness::with_params(&CROSSING, params(true));
-    h.step(none, |_| Vec::new());
+    h.step_clean();
     let e = |tau| {
         let m = MsgEnter::new(2, Route::from_lane_numbers(2, 4).unwrap(), tau).unwrap();
         Frame::new(2, 1, Some(m), None)
@@ -210,16 +179,7 @@ fn conflicting_msgenters_in_one_slot_fall_back() {
             .unwrap()
             .to_vec()
     };
-    let outs = h.step(
-        |i| i == 0,
-        |i| {
-            if i == 0 {
-                vec![e(3.0), e(9.0)]
-            } else {
-                Vec::new()
-            }
-        },
-    );
+    let outs = h.step_replacing(0, &[e(3.0), e(9.0)]);
     assert!(outs[0]
         .events
         .contains(&Event::Fallback(FallbackReason::Conflict)));
@@ -278,7 +238,7 @@ fn attacks_in_the_simulator_never_collide_or_disagree() {
 #[test]
 fn a_stale_msgenter_of_an_earlier_round_is_dropped_not_a_conflict() {
     let mut h = Harness::with_params(&CROSSING, params(true));
-    h.step(none, |_| Vec::new());
+    h.step_clean();
     let old_round = {
         let m = MsgEnter::new(2, Route::from_lane_numbers(2, 4).unwrap(), 30.0).unwrap();
         Frame::new(2, 0, Some(m), None)
@@ -286,26 +246,20 @@ fn a_stale_msgenter_of_an_earlier_round_is_dropped_not_a_conflict() {
             .unwrap()
             .to_vec()
     };
-    let outs = h.step(none, |i| {
-        if i == 0 {
-            vec![old_round.clone()]
-        } else {
-            Vec::new()
-        }
-    });
+    let outs = h.step_adding(0, std::slice::from_ref(&old_round));
     assert!(outs[0].events.contains(&Event::Stale { sent: 0 }));
     assert!(!outs[0]
         .events
         .iter()
         .any(|e| matches!(e, Event::Fallback(_))));
     for _ in 0..2 {
-        h.step(none, |_| Vec::new());
+        h.step_clean();
     }
     assert!(h.car(0).agreement().is_some());
     assert_eq!(h.car(0).agreement(), h.car(1).agreement());
     // the same bytes stamped with the right slot are a conflict
     let mut h = Harness::with_params(&CROSSING, params(true));
-    h.step(none, |_| Vec::new());
+    h.step_clean();
     let fresh = {
         let m = MsgEnter::new(2, Route::from_lane_numbers(2, 4).unwrap(), 30.0).unwrap();
         Frame::new(2, 2, Some(m), None)
@@ -313,14 +267,8 @@ fn a_stale_msgenter_of_an_earlier_round_is_dropped_not_a_conflict() {
             .unwrap()
             .to_vec()
     };
-    h.step(none, |_| Vec::new());
-    let outs = h.step(none, |i| {
-        if i == 0 {
-            vec![fresh.clone()]
-        } else {
-            Vec::new()
-        }
-    });
+    h.step_clean();
+    let outs = h.step_adding(0, std::slice::from_ref(&fresh));
     assert!(outs[0]
         .events
         .contains(&Event::Fallback(FallbackReason::Conflict)));

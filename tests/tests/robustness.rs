@@ -8,13 +8,7 @@ use ftic_core::{
     Controller, DetectedCar, Frame, Light, MsgAck, MsgEnter, OwnMeasurement, Params, Route,
     SensorFrame, Zone,
 };
-use ftic_tests::Harness;
-
-const CROSSING: [(u8, u8); 2] = [(1, 3), (2, 4)];
-
-fn none(_: usize) -> bool {
-    false
-}
+use ftic_tests::{Harness, CROSSING};
 
 fn has(out: &ftic_core::SlotOutput, pred: impl Fn(&Event) -> bool) -> bool {
     out.events.iter().any(pred)
@@ -23,14 +17,8 @@ fn has(out: &ftic_core::SlotOutput, pred: impl Fn(&Event) -> bool) -> bool {
 /// Feeds `bytes` to car 1 in slot 2 of a normal round and returns its output.
 fn inject(bytes: Vec<u8>) -> ftic_core::SlotOutput {
     let mut h = Harness::new(&CROSSING, 10);
-    h.step(none, |_| Vec::new());
-    let outs = h.step(none, |i| {
-        if i == 0 {
-            vec![bytes.clone()]
-        } else {
-            Vec::new()
-        }
-    });
+    h.step_clean();
+    let outs = h.step_adding(0, std::slice::from_ref(&bytes));
     // the genuine exchange is unaffected: car 1 still moved to ACK state with car 2's MSGENTER
     assert_eq!(outs[0].phase, Phase::Ack);
     outs[0].clone()
@@ -139,33 +127,21 @@ fn own_uid_echoed() {
 fn duplicated_and_replayed_frames() {
     // car 2's real frame delivered three times in the same slot: counted once
     let mut h = Harness::new(&CROSSING, 10);
-    h.step(none, |_| Vec::new());
+    h.step_clean();
     let dup = h.sent[1].clone().unwrap();
-    let outs = h.step(none, |i| {
-        if i == 0 {
-            vec![dup.clone(), dup.clone()]
-        } else {
-            Vec::new()
-        }
-    });
+    let outs = h.step_adding(0, &[dup.clone(), dup.clone()]);
     assert_eq!(outs[0].phase, Phase::Ack);
-    let outs = h.step(none, |_| Vec::new());
+    let outs = h.step_clean();
     assert!(has(&outs[0], |e| matches!(
         e,
         Event::MainCtrl { t_en: 3, .. }
     )));
     // car 2's frame of slot 1 again in slot 3: stale, dropped unread, the round goes on
     let mut h = Harness::new(&CROSSING, 10);
-    h.step(none, |_| Vec::new());
+    h.step_clean();
     let old = h.sent[1].clone().unwrap();
-    h.step(none, |_| Vec::new());
-    let outs = h.step(none, |i| {
-        if i == 0 {
-            vec![old.clone()]
-        } else {
-            Vec::new()
-        }
-    });
+    h.step_clean();
+    let outs = h.step_adding(0, std::slice::from_ref(&old));
     assert!(has(&outs[0], |e| *e == Event::Stale { sent: 1 }));
     assert!(has(&outs[0], |e| matches!(
         e,
@@ -179,15 +155,9 @@ fn conflicting_msgenter_falls_back_and_the_paper_mode_keeps_the_first() {
     // an MSGENTER of car 2 with other content than the one car 1 holds, in the right slot
     let run = |p: Params| {
         let mut h = Harness::with_params(&CROSSING, p);
-        h.step(none, |_| Vec::new());
-        h.step(none, |_| Vec::new());
-        let outs = h.step(none, |i| {
-            if i == 0 {
-                vec![valid_frame_at(2, 2)]
-            } else {
-                Vec::new()
-            }
-        });
+        h.step_clean();
+        h.step_clean();
+        let outs = h.step_adding(0, &[valid_frame_at(2, 2)]);
         assert!(has(&outs[0], |e| *e == Event::Ignored(RxOutcome::Conflicting)));
         (h, outs)
     };
@@ -204,7 +174,7 @@ fn conflicting_msgenter_falls_back_and_the_paper_mode_keeps_the_first() {
         ..Params::paper()
     });
     assert!(!has(&outs[0], |e| matches!(e, Event::Fallback(_))));
-    let agreed = h.step(none, |_| Vec::new());
+    let agreed = h.step_clean();
     assert!(agreed.iter().all(|o| o.phase != Phase::SdOnly));
     assert_eq!(h.cars.cars[0].agreement(), h.cars.cars[1].agreement());
 }
@@ -223,8 +193,8 @@ fn frame_from_a_non_competing_car() {
 #[test]
 fn ack_for_another_set_does_not_count() {
     let mut h = Harness::new(&CROSSING, 10);
-    h.step(none, |_| Vec::new());
-    h.step(none, |_| Vec::new());
+    h.step_clean();
+    h.step_clean();
     // car 2's genuine ACK is lost; a forged ACK from car 2 arrives instead, claiming lanes
     // {1, 2, 3}, or the right lanes {1, 2} with other contents
     let genuine = h.cars.cars[0].round().unwrap().own_ack();
@@ -239,16 +209,7 @@ fn ack_for_another_set_does_not_count() {
             .encode_vec()
             .unwrap()
             .to_vec();
-        let outs = h.step(
-            |i| i == 0,
-            |i| {
-                if i == 0 {
-                    vec![forged.clone()]
-                } else {
-                    Vec::new()
-                }
-            },
-        );
+        let outs = h.step_replacing(0, std::slice::from_ref(&forged));
         assert!(!has(&outs[0], |e| matches!(e, Event::MainCtrl { .. })));
         assert!(has(&outs[0], |e| matches!(e, Event::Failure { .. })));
     }
@@ -262,8 +223,8 @@ fn msgenter_from_the_own_lane_leaves_v2v() {
         .unwrap()
         .to_vec();
     let mut h = Harness::new(&CROSSING, 10);
-    h.step(none, |_| Vec::new());
-    let outs = h.step(none, |i| if i == 0 { vec![b.clone()] } else { Vec::new() });
+    h.step_clean();
+    let outs = h.step_adding(0, std::slice::from_ref(&b));
     assert!(has(&outs[0], |e| *e
         == Event::Fallback(FallbackReason::SameLane)));
     assert_eq!(outs[0].phase, Phase::SdOnly);
@@ -309,7 +270,7 @@ fn more_cars_than_capacity_stay_in_sd() {
 fn a_car_that_falls_silent_mid_round() {
     let big_f = 4;
     let mut h = Harness::new(&CROSSING, big_f);
-    h.step(none, |_| Vec::new());
+    h.step_clean();
     // from slot 2 on, car 2's frames never reach car 1
     let mut fell_back_at = None;
     for _ in 0..20 {
@@ -415,7 +376,7 @@ fn slot_gaps_count_as_lost_slots_and_clock_faults_resynchronise_in_sd() {
     use ftic_core::controller::clock::{ClockFault, LATE_HOLD_SLOTS, MAX_SLOT_GAP};
     use ftic_core::controller::{FallbackReason, Phase};
     let mut h = Harness::new(&CROSSING, 10);
-    h.step(none, |_| Vec::new());
+    h.step_clean();
     let out = step_at(&mut h, 5, 5);
     assert!(has(&out, |e| *e == Event::SlotGap(3)));
     assert!(h.cars.cars[0].round().is_some_and(|r| r.failures() >= 3));
@@ -465,14 +426,8 @@ fn invalid_parameters() {
 #[test]
 fn event_overflow_is_counted_not_lost_silently() {
     let mut h = Harness::new(&CROSSING, 10);
-    h.step(none, |_| Vec::new());
-    let outs = h.step(none, |i| {
-        if i == 0 {
-            vec![vec![0xEE; 3]; 20]
-        } else {
-            Vec::new()
-        }
-    });
+    h.step_clean();
+    let outs = h.step_adding(0, &vec![vec![0xEE; 3]; 20]);
     assert_eq!(outs[0].events.len(), ftic_core::controller::MAX_EVENTS);
     assert!(outs[0].events_dropped >= 12, "{}", outs[0].events_dropped);
     assert_eq!(outs[0].phase, Phase::Ack, "the genuine frame still counted");

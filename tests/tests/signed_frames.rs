@@ -6,15 +6,9 @@ use ftic_core::auth::AuthError;
 use ftic_core::controller::{Event, Phase};
 use ftic_core::{Frame, MsgEnter, Params, Route};
 use ftic_host_sim::adversary::{forgeries, AdversaryConfig, AttackClass, Overheard};
-use ftic_host_sim::check::{self, AdversarySpec, CheckCase, LossModel};
+use ftic_host_sim::check::{self, CheckCase};
 use ftic_host_sim::Scenario;
-use ftic_tests::Harness;
-
-const CROSSING: [(u8, u8); 2] = [(1, 3), (2, 4)];
-
-fn none(_: usize) -> bool {
-    false
-}
+use ftic_tests::{crossing_case, Harness, CROSSING};
 
 fn params(signed_frames: bool) -> Params {
     Params {
@@ -30,19 +24,13 @@ fn params(signed_frames: bool) -> Params {
 /// finds no violation, and no more V2V/SD inconsistency than without an adversary.
 #[test]
 fn forged_acks_cannot_break_signed_agreement_in_the_checker() {
-    let case = |signed| CheckCase {
-        name: "2 crossing cars, conflicting and forged ACKs".into(),
-        routes: CROSSING
-            .iter()
-            .map(|&(c, n)| Route::from_lane_numbers(c, n).unwrap())
-            .collect(),
-        params: params(signed),
-        horizon: 4,
-        loss: LossModel::PerReceiver,
-        adversary: Some(AdversarySpec {
-            classes: vec![AttackClass::Conflicting, AttackClass::ForgedAck],
-            budget: 3,
-        }),
+    let case = |signed| {
+        crossing_case(
+            params(signed),
+            4,
+            vec![AttackClass::Conflicting, AttackClass::ForgedAck],
+            3,
+        )
     };
     let unsigned = check::check(&case(false));
     assert!(unsigned.violation_count > 0, "{unsigned}");
@@ -65,18 +53,18 @@ fn forged_acks_cannot_break_signed_agreement_in_the_checker() {
 fn every_forgery_is_dropped_and_the_round_is_unchanged() {
     let mut clean = Harness::with_params(&CROSSING, params(true));
     let mut ear = Overheard::new(2);
-    clean.step(none, |_| Vec::new());
+    clean.step_clean();
     ear.remember(&clean.sent);
-    clean.step(none, |_| Vec::new());
+    clean.step_clean();
     let heard = ear.heard(clean.slot(), &clean.sent);
     for class in AttackClass::SIGNED {
         let menu = forgeries(&heard, 0, class);
         assert!(!menu.is_empty(), "{class:?}");
         for f in menu {
             let mut h = clean.clone();
-            let outs = h.step(none, |i| if i == 0 { vec![f.clone()] } else { Vec::new() });
+            let outs = h.step_adding(0, std::slice::from_ref(&f));
             let mut reference = clean.clone();
-            let expected = reference.step(none, |_| Vec::new());
+            let expected = reference.step_clean();
             let ev = &outs[0].events;
             let dropped = ev
                 .iter()
@@ -87,8 +75,8 @@ fn every_forgery_is_dropped_and_the_round_is_unchanged() {
                 "{ev:?}"
             );
             for _ in 0..3 {
-                h.step(none, |_| Vec::new());
-                reference.step(none, |_| Vec::new());
+                h.step_clean();
+                reference.step_clean();
             }
             assert!(h.car(0).agreement().is_some(), "{class:?}");
             assert_eq!(h.car(0).agreement(), reference.car(0).agreement());
@@ -101,29 +89,20 @@ fn every_forgery_is_dropped_and_the_round_is_unchanged() {
 #[test]
 fn an_unsigned_frame_is_refused() {
     let mut h = Harness::with_params(&CROSSING, params(true));
-    h.step(none, |_| Vec::new());
+    h.step_clean();
     let m = MsgEnter::new(2, Route::from_lane_numbers(2, 4).unwrap(), 30.0).unwrap();
     let bare = Frame::new(2, 1, Some(m), None)
         .encode_vec()
         .unwrap()
         .to_vec();
-    let outs = h.step(
-        |i| i == 0,
-        |i| {
-            if i == 0 {
-                vec![bare.clone()]
-            } else {
-                Vec::new()
-            }
-        },
-    );
+    let outs = h.step_replacing(0, std::slice::from_ref(&bare));
     assert!(outs[0].events.contains(&Event::Unauthentic {
         sender: 2,
         error: AuthError::Unsigned
     }));
     // the genuine one then arrives and the round completes
     for _ in 0..3 {
-        h.step(none, |_| Vec::new());
+        h.step_clean();
     }
     assert!(h.car(0).agreement().is_some());
     assert_eq!(h.car(0).agreement(), h.car(1).agreement());
