@@ -5,6 +5,7 @@
 
 use crate::radio::ChannelConfig;
 use crate::scenario::{CarConfig, ParamsOverride, Scenario};
+use ftic_core::Params;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::fmt::Write as _;
@@ -19,8 +20,46 @@ pub const MIN_HEADWAY_S: f64 = 3.0;
 /// Distance of the entry point from the stop line, metres (both simulators' arms are 200 m).
 pub const ARM_M: f64 = 200.0;
 
-/// Every car's desired speed and entry speed, m/s (the default `cruise_speed`).
+/// Every car's entry speed, m/s: its desired speed, the default `cruise_speed` (a test holds
+/// them equal).
 pub const DESIRED_SPEED: f64 = 12.0;
+
+/// Poisson arrivals on one lane, slot by slot: exponential gaps at `rate` cars per second until
+/// `duration_s`, each arrival at least [`MIN_HEADWAY_S`] after the previous one and not before
+/// `first_slot` (a later one is pushed back). Draws from the caller's generator, so the caller
+/// may draw a car's other properties between two arrivals (the sweep's load generator,
+/// [`crate::traffic::poisson_traffic`], and [`Demand::poisson`] both do).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LaneArrivals {
+    rate: f64,
+    duration_s: f64,
+    t: f64,
+    earliest: u32,
+}
+
+impl LaneArrivals {
+    /// A lane with no arrival yet.
+    pub fn new(rate: f64, duration_s: f64, first_slot: u32) -> LaneArrivals {
+        LaneArrivals {
+            rate: rate.max(1e-9),
+            duration_s,
+            t: 0.0,
+            earliest: first_slot,
+        }
+    }
+
+    /// The slot of the next arrival, or `None` once past the duration.
+    pub fn next_slot<R: Rng>(&mut self, rng: &mut R) -> Option<u32> {
+        let u: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
+        self.t += -u.ln() / self.rate;
+        if self.t > self.duration_s {
+            return None;
+        }
+        let slot = ((self.t / STEP_S) as u32 + 1).max(self.earliest);
+        self.earliest = slot + (MIN_HEADWAY_S / STEP_S).round() as u32;
+        Some(slot)
+    }
+}
 
 /// One car: when it is due at its entry point, and where it goes.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -60,21 +99,10 @@ impl Demand {
     /// `duration_s`, at least [`MIN_HEADWAY_S`] apart per lane, uniformly random turns.
     pub fn poisson(rate_per_lane: f64, duration_s: f64, seed: u64) -> Demand {
         let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xd3ad_0f10_75a1_0000);
-        let headway = (MIN_HEADWAY_S / STEP_S).round() as u32;
         let mut trips = Vec::new();
         for clane in 1..=4u8 {
-            let (mut t, mut last) = (0.0f64, None::<u32>);
-            loop {
-                let u: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
-                t += -u.ln() / rate_per_lane.max(1e-9);
-                if t > duration_s {
-                    break;
-                }
-                let mut slot = (t / STEP_S) as u32 + 1;
-                if let Some(l) = last {
-                    slot = slot.max(l + headway);
-                }
-                last = Some(slot);
+            let mut lane = LaneArrivals::new(rate_per_lane, duration_s, 1);
+            while let Some(slot) = lane.next_slot(&mut rng) {
                 let turn = rng.random_range(1..=3u8);
                 trips.push(Trip {
                     id: 0,
@@ -131,14 +159,17 @@ impl Demand {
         }
     }
 
-    /// SUMO's route file for this demand: one vehicle type with ftic's car (length, limits,
-    /// desired speed, a 1 s headway and 2 m gap as ftic's follow law, no driver imperfection),
+    /// SUMO's route file for this demand: one vehicle type with ftic's car (length, limits and
+    /// desired speed of [`Params::default`], a 1 s headway and 2 m gap as ftic's follow law, no
+    /// driver imperfection),
     /// one vehicle per trip on `in{clane} out{nlane}`, entering at full speed.
     pub fn sumo_routes(&self) -> String {
+        let p = Params::default();
         let mut s = String::from("<routes>\n");
         let _ = writeln!(
             s,
-            r#"  <vType id="car" length="4.5" minGap="2.0" accel="2.0" decel="6.0" emergencyDecel="9.0" maxSpeed="{DESIRED_SPEED}" speedFactor="1" speedDev="0" sigma="0" tau="1.0"/>"#
+            r#"  <vType id="car" length="{}" minGap="2.0" accel="{}" decel="{}" emergencyDecel="9.0" maxSpeed="{}" speedFactor="1" speedDev="0" sigma="0" tau="1.0"/>"#,
+            p.car_length_m, p.accel_max, p.brake_max, p.cruise_speed
         );
         for t in &self.trips {
             let _ = writeln!(
@@ -184,6 +215,16 @@ mod tests {
         let s = d.scenario(ChannelConfig::Perfect, Default::default());
         s.validate().unwrap();
         assert_eq!(s.cars.len(), d.trips.len());
+    }
+
+    #[test]
+    fn the_constants_are_the_simulators_own() {
+        let p = Params::default();
+        assert_eq!(DESIRED_SPEED, f64::from(p.cruise_speed));
+        assert_eq!(STEP_S as f32, p.slot_s);
+        assert!(Demand::poisson(0.1, 60.0, 1)
+            .sumo_routes()
+            .contains(r#"length="4.5" minGap="2.0" accel="2" decel="6""#));
     }
 
     #[test]

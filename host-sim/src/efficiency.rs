@@ -95,8 +95,6 @@ pub struct CarTrip {
     pub due_s: f64,
     /// Time loss against free flow, seconds.
     pub loss_s: f64,
-    /// Free-flow time of its path, seconds.
-    pub free_flow_s: f64,
 }
 
 /// One run of one demand under one control.
@@ -130,10 +128,10 @@ impl Outcome {
 }
 
 /// ftic's free-flow time from the entry point to where a car retires, seconds: 200 m, its
-/// path through the intersection, its length and 200 m out, at the desired speed.
+/// path through the intersection, its length and 200 m out, at its desired (cruise) speed.
 fn ftic_free_flow_s(route: Route, p: &Params) -> f64 {
     let path = f64::from(route.path_length(p.lane_width_m) + p.car_length_m);
-    (ARM_M + path + RETIRE_AFTER_M) / DESIRED_SPEED
+    (ARM_M + path + RETIRE_AFTER_M) / f64::from(p.cruise_speed)
 }
 
 /// The ftic outcome of a run's report (its cars in demand order).
@@ -148,7 +146,6 @@ pub fn ftic_outcome(demand: &Demand, report: &RunReport, p: &Params) -> Outcome 
         trips.push(CarTrip {
             due_s: t.depart_s(),
             loss_s: took - ff,
-            free_flow_s: ff,
         });
     }
     Outcome {
@@ -193,7 +190,6 @@ pub fn sumo_outcome(demand: &Demand, run: &SumoRun) -> Outcome {
             CarTrip {
                 due_s: t.due_s,
                 loss_s: t.arrival_s - t.due_s - ff,
-                free_flow_s: ff,
             }
         })
         .collect();
@@ -238,13 +234,30 @@ pub struct Plan {
     pub paper: bool,
 }
 
+impl Plan {
+    /// Rejects a plan with a rate that is not positive and finite, no seeds, or no demand.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let rate_ok = |r: &f64| r.is_finite() && *r > 0.0;
+        if self.rates.is_empty() || !self.rates.iter().all(rate_ok) {
+            return Err(SimError::Usage("--rates must be positive".into()));
+        }
+        if self.seeds == 0 || !self.duration_s.is_finite() || self.duration_s <= 0.0 {
+            return Err(SimError::Usage(
+                "--seeds and --duration must be above 0".into(),
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// One control at one rate, over every seed (cars pooled).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Cell {
     /// Cars per second per lane.
     pub rate: f64,
-    /// [`Control::name`].
-    pub control: &'static str,
+    /// Who ran it (written as [`Control::name`]).
+    #[serde(serialize_with = "control_name")]
+    pub control: Control,
     /// Seeds run.
     pub seeds: u64,
     /// Cars in the demands.
@@ -304,7 +317,7 @@ pub fn cell(rate: f64, control: Control, demands: &[Demand], outcomes: &[Outcome
         .map(|v| round3(100.0 * v as f64 / cars.max(1) as f64));
     Cell {
         rate,
-        control: control.name(),
+        control,
         seeds: outcomes.len() as u64,
         cars,
         demand_per_h: round3(demands.iter().map(Demand::cars_per_hour).sum::<f64>() / n),
@@ -360,9 +373,7 @@ pub fn write_csv(path: &Path, cells: &[Cell]) -> Result<(), SimError> {
 }
 
 fn find(cells: &[Cell], rate: f64, c: Control) -> Option<&Cell> {
-    cells
-        .iter()
-        .find(|x| x.rate == rate && x.control == c.name())
+    cells.iter().find(|x| x.rate == rate && x.control == c)
 }
 
 /// The table of mean time loss per car (rows: rates; columns: controls), as Markdown.
@@ -397,7 +408,7 @@ pub fn detail_table(cells: &[Cell]) -> String {
         s.push_str(&format!(
             "| {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.0} | {} | {} | {} | {} |\n",
             c.rate,
-            c.control,
+            c.control.name(),
             c.cars,
             c.mean_loss_s,
             c.p95_loss_s,
@@ -490,11 +501,7 @@ pub fn verdicts(cells: &[Cell]) -> Vec<Verdict> {
             ),
         });
     }
-    let unsafe_cells: Vec<String> = cells
-        .iter()
-        .filter(|c| c.control.starts_with("ftic") && (c.collisions > 0 || c.rear_end > 0))
-        .map(|c| format!("{} at {}", c.control, c.rate))
-        .collect();
+    let unsafe_cells = unsafe_ftic_cells(cells);
     v.push(Verdict {
         target: "ftic: 0 collisions, 0 rear-end contacts".into(),
         level: "floor",
@@ -557,12 +564,22 @@ pub fn write_all(
     Ok(cells)
 }
 
-/// True if no ftic cell had a collision or a rear-end contact.
-pub fn ftic_is_safe(cells: &[Cell]) -> bool {
+/// The ftic cells with a collision or a rear-end contact, as `control at rate`.
+fn unsafe_ftic_cells(cells: &[Cell]) -> Vec<String> {
     cells
         .iter()
-        .filter(|c| c.control.starts_with("ftic"))
-        .all(|c| c.collisions == 0 && c.rear_end == 0)
+        .filter(|c| matches!(c.control, Control::Ftic(_)) && (c.collisions > 0 || c.rear_end > 0))
+        .map(|c| format!("{} at {}", c.control.name(), c.rate))
+        .collect()
+}
+
+/// True if no ftic cell had a collision or a rear-end contact.
+pub fn ftic_is_safe(cells: &[Cell]) -> bool {
+    unsafe_ftic_cells(cells).is_empty()
+}
+
+fn control_name<S: serde::Serializer>(c: &Control, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(c.name())
 }
 
 fn color(c: Control) -> RGBColor {
@@ -675,11 +692,7 @@ mod tests {
     #[test]
     fn cells_pool_cars_and_judge_targets() {
         let d = Demand::poisson(0.05, 60.0, 1);
-        let trip = |loss_s| CarTrip {
-            due_s: 0.0,
-            loss_s,
-            free_flow_s: 30.0,
-        };
+        let trip = |loss_s| CarTrip { due_s: 0.0, loss_s };
         let o = |losses: &[f64]| Outcome {
             cars: losses.len(),
             trips: losses.iter().map(|&l| trip(l)).collect(),

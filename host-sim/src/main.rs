@@ -478,21 +478,13 @@ fn real_main() -> Result<ExitCode, SimError> {
             out,
             keep_sumo,
         } => {
-            if rates.iter().any(|r| !(r.is_finite() && *r > 0.0))
-                || seeds == 0
-                || !duration.is_finite()
-                || duration <= 0.0
-            {
-                return Err(SimError::Usage(
-                    "--rates must be positive, --seeds and --duration above 0".into(),
-                ));
-            }
             let plan = efficiency::Plan {
                 rates,
                 seeds,
                 duration_s: duration,
                 paper: paper_rules,
             };
+            plan.validate()?;
             let sumo = ftic_host_sim::sumo::Sumo::find()?;
             let cells = efficiency::write_all(&plan, &sumo, &out, keep_sumo)?;
             say_raw!("{}", efficiency::report(&plan, &sumo, &cells));

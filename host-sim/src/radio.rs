@@ -406,6 +406,15 @@ mod tests {
     }
 
     #[test]
+    fn a_silent_channel_delivers_nothing() {
+        let cfg: ChannelConfig = toml::from_str("model = \"silent\"").unwrap();
+        assert_eq!(cfg, ChannelConfig::Silent);
+        let mut ch = Channel::new(&cfg).unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        assert!((1..200).all(|s| !ch.delivered(s, 1, 2, 1.0, &mut rng)));
+    }
+
+    #[test]
     fn independent_loss_rate_matches_pdr() {
         let mut ch = Channel::new(&ChannelConfig::Independent {
             env: Some(Env::Harsh),

@@ -102,30 +102,27 @@ pub struct SumoRun {
     pub teleports: u32,
 }
 
-/// The SUMO programs on this machine.
+/// The SUMO programs on this machine's `PATH`.
 #[derive(Clone, Debug)]
 pub struct Sumo {
-    sumo: PathBuf,
-    netconvert: PathBuf,
     /// `sumo --version`'s first line.
     pub version: String,
 }
 
-fn which(tool: &'static str) -> Result<PathBuf, SumoError> {
-    let path = std::env::var_os("PATH").unwrap_or_default();
-    std::env::split_paths(&path)
-        .map(|d| d.join(tool))
-        .find(|p| p.is_file())
-        .ok_or(SumoError::NotInstalled { tool })
-}
-
-fn run_tool(tool: &'static str, cmd: &mut Command) -> Result<String, SumoError> {
-    let out = cmd.output().map_err(|e| SumoError::Failed {
-        tool,
-        message: e.to_string(),
+/// Runs `tool` (found on the `PATH`) with `cmd`'s arguments; a missing program is
+/// [`SumoError::NotInstalled`], a failing one [`SumoError::Failed`] with its last stderr lines.
+fn run_tool(tool: &'static str, args: impl FnOnce(&mut Command)) -> Result<String, SumoError> {
+    let mut cmd = Command::new(tool);
+    args(&mut cmd);
+    let out = cmd.output().map_err(|e| match e.kind() {
+        std::io::ErrorKind::NotFound => SumoError::NotInstalled { tool },
+        _ => SumoError::Failed {
+            tool,
+            message: e.to_string(),
+        },
     })?;
-    let stderr = String::from_utf8_lossy(&out.stderr);
     if !out.status.success() {
+        let stderr = String::from_utf8_lossy(&out.stderr);
         let tail: Vec<&str> = stderr.lines().rev().take(5).collect();
         return Err(SumoError::Failed {
             tool,
@@ -152,15 +149,14 @@ fn write(path: &Path, text: &str) -> Result<(), SumoError> {
 impl Sumo {
     /// Finds `sumo` and `netconvert` on the `PATH`.
     pub fn find() -> Result<Sumo, SumoError> {
-        let sumo = which("sumo")?;
-        let netconvert = which("netconvert")?;
-        let v = run_tool("sumo", Command::new(&sumo).arg("--version"))?;
+        run_tool("netconvert", |c| {
+            c.arg("--version");
+        })?;
+        let v = run_tool("sumo", |c| {
+            c.arg("--version");
+        })?;
         let version = v.lines().next().unwrap_or("").trim().to_string();
-        Ok(Sumo {
-            sumo,
-            netconvert,
-            version,
-        })
+        Ok(Sumo { version })
     }
 
     /// Builds the intersection under `control` in `dir` and returns the network file. Arm `k`
@@ -191,10 +187,8 @@ impl Sumo {
         e.push_str("</edges>\n");
         write(&nodes, &n)?;
         write(&edges, &e)?;
-        run_tool(
-            "netconvert",
-            Command::new(&self.netconvert)
-                .arg("--node-files")
+        run_tool("netconvert", |c| {
+            c.arg("--node-files")
                 .arg(&nodes)
                 .arg("--edge-files")
                 .arg(&edges)
@@ -209,9 +203,8 @@ impl Sumo {
                     "true",
                     "-o",
                 ])
-                .arg(&net)
-                .env("SUMO_HOME", "/usr/share/sumo"),
-        )?;
+                .arg(&net);
+        })?;
         Ok(net)
     }
 
@@ -223,10 +216,8 @@ impl Sumo {
         let stats = dir.join("stats.xml");
         write(&routes, &demand.sumo_routes())?;
         let end = demand.duration_s + 3600.0;
-        run_tool(
-            "sumo",
-            Command::new(&self.sumo)
-                .arg("-n")
+        run_tool("sumo", |c| {
+            c.arg("-n")
                 .arg(net)
                 .arg("-r")
                 .arg(&routes)
@@ -249,9 +240,8 @@ impl Sumo {
                     "true",
                     "--seed",
                     "1",
-                ])
-                .env("SUMO_HOME", "/usr/share/sumo"),
-        )?;
+                ]);
+        })?;
         let trips = parse_tripinfo(&read(&tripinfo)?).map_err(|message| SumoError::Output {
             path: tripinfo.clone(),
             message,

@@ -1,6 +1,7 @@
 //! Random scenarios: the sweep's round generator (2–4 cars, random routes, random loss) and a
 //! load generator with Poisson arrivals per lane. Both are pure functions of their seed.
 
+use crate::demand::LaneArrivals;
 use crate::human::Driver;
 use crate::radio::{Burst, ChannelConfig, Env};
 use crate::scenario::{CarConfig, ParamsOverride, Scenario};
@@ -181,21 +182,12 @@ pub fn poisson_traffic(
     max_failures: u16,
 ) -> Scenario {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x7aff_1c00);
-    let slot_s = 0.1;
     let mut cars = Vec::new();
     let mut uid = 1u32;
     for clane in 1..=4u8 {
-        let mut t = 0.0;
-        let mut last_slot = 0u32;
-        loop {
-            let u: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
-            t += -u.ln() / rate_per_lane.max(1e-9);
-            if t > duration_s {
-                break;
-            }
-            // keep a 3 s headway at the entry point
-            let slot = ((t / slot_s) as u32 + 1).max(last_slot + 30);
-            last_slot = slot;
+        // the first car of a lane no earlier than slot 30, as the generator always drew it
+        let mut lane = LaneArrivals::new(rate_per_lane, duration_s, 30);
+        while let Some(slot) = lane.next_slot(&mut rng) {
             cars.push(CarConfig {
                 uid,
                 clane,
