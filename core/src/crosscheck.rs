@@ -120,6 +120,7 @@ mod tests {
             speed,
             zone: Zone::Approaching,
             light: Light::Sd,
+            indicator: None,
         }
     }
 

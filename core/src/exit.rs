@@ -121,6 +121,7 @@ mod tests {
             speed: 8.0,
             zone: Zone::Approaching,
             light: Light::Decided,
+            indicator: None,
         };
         assert_eq!(w.poll(11, &[c]), ExitStatus::Waiting);
         // last slot's light may still read Negotiating

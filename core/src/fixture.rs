@@ -71,6 +71,7 @@ pub fn others(n: usize, light: Light) -> heapless::Vec<DetectedCar, MAX_INPUTS> 
             speed: 12.0,
             zone: Zone::Approaching,
             light,
+            indicator: None,
         })
         .collect()
 }

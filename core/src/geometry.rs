@@ -141,7 +141,7 @@ impl SubsectionSet {
 }
 
 /// The turn a route makes, derived from `(CLANE, NLANE)`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub enum Turn {
     /// To the next arm counter-clockwise; one subsection.

@@ -66,6 +66,7 @@ pub mod fixture;
 pub mod geometry;
 pub mod guard;
 pub mod held_digest;
+pub mod indicator;
 pub mod kinematics;
 pub mod link;
 pub mod mainctrl;

@@ -75,6 +75,17 @@ pub struct Params {
     /// the firmware carries a verifier (`docs/SECURITY.md`); `false` is the paper's model, in
     /// which every frame is genuine.
     pub signed_frames: bool,
+    /// Route-aware SD (ours, `docs/PROTOCOL.md` §15): a connected car's indicator shows its
+    /// turn ([`crate::DetectedCar::indicator`]); the SD rule ignores a car whose signalled route
+    /// does not conflict with the own route, and lets a car past one inside once its rear has
+    /// left their collision area. `false` is the paper's model, in which SD treats the whole
+    /// intersection as one critical section.
+    pub route_aware_sd: bool,
+    /// A light for "out of V2V for good" (ours, `docs/PROTOCOL.md` §15; needs `mixed_traffic`):
+    /// a car that fell back to SD shows [`crate::Light::SdOnly`] and is no competitor, so a round
+    /// of the others does not wait `F + 1` slots for an `MSGENTER` it will never send. `false`
+    /// is the paper's model.
+    pub sd_only_light: bool,
 }
 
 impl Default for Params {
@@ -104,13 +115,15 @@ impl Default for Params {
             sensor_checks: true,
             content_acks: true,
             signed_frames: false,
+            route_aware_sd: true,
+            sd_only_light: true,
         }
     }
 }
 
 impl Params {
     /// The paper's model exactly: the defaults with every departure of ours switched off (the
-    /// ACK linger, mixed traffic, the sensor cross-checks, content-bound ACKs and signed frames). The worked cases of Fig. 6, the `t_EN` table and
+    /// ACK linger, mixed traffic, the sensor cross-checks, content-bound ACKs, signed frames, route-aware SD and the SD-only light). The worked cases of Fig. 6, the `t_EN` table and
     /// `ftic-sim paper` are reproduced in this mode.
     pub fn paper() -> Params {
         Params {
@@ -119,6 +132,8 @@ impl Params {
             sensor_checks: false,
             content_acks: false,
             signed_frames: false,
+            route_aware_sd: false,
+            sd_only_light: false,
             ..Params::default()
         }
     }
@@ -130,6 +145,8 @@ impl Params {
             && !self.sensor_checks
             && !self.content_acks
             && !self.signed_frames
+            && !self.route_aware_sd
+            && !self.sd_only_light
     }
 }
 

@@ -13,7 +13,8 @@
 //! [`Light::Crossing`]), and no car on another arm that has precedence is close enough to claim
 //! the intersection. Precedence: lit cars (V2V) first, then lower arm index.
 
-use crate::geometry::Arm;
+use crate::geometry::{Arm, Route};
+use crate::indicator;
 use crate::kinematics::stopping_distance;
 use crate::message::ArmSet;
 use crate::mixed;
@@ -46,7 +47,8 @@ pub fn competitor_radius(speed: f32, p: &Params) -> f32 {
 }
 
 /// The competitors of a car on `own`: per other arm, the front-most approaching car that is not
-/// committed and is within [`competitor_radius`] (`docs/DESIGN.md` §3.2). Returned as a lane set.
+/// committed, not out of V2V for good ([`Light::SdOnly`]) and is within [`competitor_radius`]
+/// (`docs/DESIGN.md` §3.2). Returned as a lane set.
 pub fn competitors(own: Arm, others: &[DetectedCar], p: &Params) -> ArmSet {
     let mut set = ArmSet::EMPTY;
     for arm in Arm::ALL {
@@ -60,6 +62,7 @@ pub fn competitors(own: Arm, others: &[DetectedCar], p: &Params) -> ArmSet {
                     && c.is_finite()
                     && c.zone == Zone::Approaching
                     && c.light != Light::Crossing
+                    && c.light != Light::SdOnly
                     && !mixed::is_unconnected(c, p)
             })
             .min_by(|a, b| a.distance_m.total_cmp(&b.distance_m));
@@ -175,15 +178,17 @@ pub(crate) fn blocks_as_committed(c: &DetectedCar, p: &Params) -> bool {
         || (p.mixed_traffic && mixed::cannot_stop(c, p))
 }
 
-/// The SD-mode crossing rule (`docs/DESIGN.md` §3.3): may a car on `own` commit to entering now?
+/// The SD-mode crossing rule (`docs/DESIGN.md` §3.3): may a car on route `own` commit to
+/// entering now?
 ///
 /// Blocked by any car on another arm that is inside or committed, by any lit (V2V) car on
 /// another arm within its claim distance, and by any car on a lower-index arm within its claim
 /// distance. Safe with no radio at all; deadlock-free because the precedence is a total order and
-/// committed cars never wait.
-pub fn sd_clear(own: Arm, others: &[DetectedCar], p: &Params) -> bool {
+/// committed cars never wait. With route-aware SD ([`crate::indicator`], `docs/PROTOCOL.md`
+/// §15) a car that signals a route that cannot conflict with `own` any more blocks nothing.
+pub fn sd_clear(own: Route, others: &[DetectedCar], p: &Params) -> bool {
     for c in others {
-        if c.arm == own {
+        if c.arm == own.clane() || indicator::cannot_conflict(own, c, p) {
             continue;
         }
         if blocks_as_committed(c, p) {
@@ -193,7 +198,7 @@ pub fn sd_clear(own: Arm, others: &[DetectedCar], p: &Params) -> bool {
             continue;
         }
         let near = c.distance_m <= claim_distance(c.speed, p);
-        if near && (c.light.is_on() || c.arm.index() < own.index()) {
+        if near && (c.light.is_on() || c.arm.index() < own.clane().index()) {
             return false;
         }
     }
@@ -203,6 +208,7 @@ pub fn sd_clear(own: Arm, others: &[DetectedCar], p: &Params) -> bool {
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+    use crate::geometry::Turn;
 
     /// A detected car on `arm` whose track is the arm's index (shared with the guard tests).
     pub(crate) fn car(arm: Arm, d: f32, v: f32, zone: Zone, light: Light) -> DetectedCar {
@@ -213,6 +219,7 @@ pub(crate) mod tests {
             speed: v,
             zone,
             light,
+            indicator: None,
         }
     }
 
@@ -246,22 +253,54 @@ pub(crate) mod tests {
     fn sd_rule_yields_to_committed_lit_and_lower_arms() {
         let p = Params::default();
         let far = car(Arm::A1, 80.0, 12.0, Zone::Approaching, Light::Off);
-        assert!(sd_clear(Arm::A2, &[far], &p));
+        assert!(sd_clear(
+            Route::with_turn(Arm::A2, Turn::Straight),
+            &[far],
+            &p
+        ));
         let near_low = car(Arm::A1, 2.0, 0.0, Zone::Approaching, Light::Off);
-        assert!(!sd_clear(Arm::A2, &[near_low], &p));
+        assert!(!sd_clear(
+            Route::with_turn(Arm::A2, Turn::Straight),
+            &[near_low],
+            &p
+        ));
         // the lower arm does not yield to the higher one
         let near_high = car(Arm::A2, 2.0, 0.0, Zone::Approaching, Light::Off);
-        assert!(sd_clear(Arm::A1, &[near_high], &p));
+        assert!(sd_clear(
+            Route::with_turn(Arm::A1, Turn::Straight),
+            &[near_high],
+            &p
+        ));
         let lit = car(Arm::A3, 2.0, 0.0, Zone::Approaching, Light::Decided);
-        assert!(!sd_clear(Arm::A1, &[lit], &p));
+        assert!(!sd_clear(
+            Route::with_turn(Arm::A1, Turn::Straight),
+            &[lit],
+            &p
+        ));
         let inside = car(Arm::A4, -2.0, 5.0, Zone::Inside, Light::Off);
-        assert!(!sd_clear(Arm::A1, &[inside], &p));
+        assert!(!sd_clear(
+            Route::with_turn(Arm::A1, Turn::Straight),
+            &[inside],
+            &p
+        ));
         let committed = car(Arm::A4, 30.0, 12.0, Zone::Approaching, Light::Crossing);
-        assert!(!sd_clear(Arm::A1, &[committed], &p));
+        assert!(!sd_clear(
+            Route::with_turn(Arm::A1, Turn::Straight),
+            &[committed],
+            &p
+        ));
         let nan = car(Arm::A4, f32::NAN, 12.0, Zone::Approaching, Light::Off);
-        assert!(!sd_clear(Arm::A1, &[nan], &p));
+        assert!(!sd_clear(
+            Route::with_turn(Arm::A1, Turn::Straight),
+            &[nan],
+            &p
+        ));
         let exited = car(Arm::A4, -20.0, 12.0, Zone::Exited, Light::Off);
-        assert!(sd_clear(Arm::A1, &[exited], &p));
+        assert!(sd_clear(
+            Route::with_turn(Arm::A1, Turn::Straight),
+            &[exited],
+            &p
+        ));
     }
 
     #[test]

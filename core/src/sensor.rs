@@ -3,7 +3,7 @@
 //! The core does not model sensors; the driver (simulator or ECU) fills a [`SensorFrame`] every
 //! slot. The detected cars are a borrowed slice, so the frame costs no fixed capacity.
 
-use crate::geometry::Arm;
+use crate::geometry::{Arm, Turn};
 use serde::{Deserialize, Serialize};
 
 /// Noisy measurements of the car's own state. Position is metres along its route with the stop
@@ -48,12 +48,16 @@ pub enum Light {
     /// traffic: [`crate::mixed`]). Not a competing light; a car showing [`Light::Off`] is then
     /// one without V2V.
     Sd,
+    /// A connected car that has left V2V for this crossing (it fell back to SD) and will send no
+    /// `MSGENTER` any more (ours, [`crate::Params::sd_only_light`], `docs/PROTOCOL.md` §15): it
+    /// decides by the SD rule like [`Light::Sd`], and no round waits for it as a competitor.
+    SdOnly,
 }
 
 impl Light {
     /// True for the paper's "competing" light: negotiating, decided or crossing.
     pub fn is_on(self) -> bool {
-        !matches!(self, Light::Off | Light::Sd)
+        !matches!(self, Light::Off | Light::Sd | Light::SdOnly)
     }
 }
 
@@ -73,6 +77,13 @@ pub struct DetectedCar {
     pub zone: Zone,
     /// Its light.
     pub light: Light,
+    /// The turn its indicator shows, if the sensors see one. A connected car signals its
+    /// route's turn (with [`Params::route_aware_sd`], `docs/PROTOCOL.md` §15, the SD rule and
+    /// the guards trust it); a car without V2V is never trusted, whatever it shows. `None`:
+    /// not seen, or no indicator.
+    ///
+    /// [`Params::route_aware_sd`]: crate::Params::route_aware_sd
+    pub indicator: Option<Turn>,
 }
 
 impl DetectedCar {

@@ -144,7 +144,7 @@ fn fill_by_arm(now: &[DetectedCar], out: &mut Merged) -> usize {
 
 /// `d` after `age` slots: an approaching car moved forward at its speed, accelerating at
 /// `accel_max`, and held at its line, inside, once it could have reached it; a car inside kept
-/// where it was seen. A car last seen deciding by SD ([`Light::Sd`]) is taken as committed
+/// where it was seen. A car last seen deciding by SD ([`Light::Sd`], [`Light::SdOnly`]) is taken as committed
 /// ([`Light::Crossing`]): it may have committed since, and the V2V guard that waits for a
 /// member ahead to clear its collision area ([`crate::guard::member_cleared`]) ignores a
 /// member showing `Sd` (it fell back) but not one showing `Crossing`. Every other light is kept:
@@ -166,7 +166,7 @@ fn ghost(d: &DetectedCar, age: u32, p: &Params) -> DetectedCar {
         speed: d.speed + p.accel_max * t,
         zone,
         light: match d.light {
-            Light::Sd => Light::Crossing,
+            Light::Sd | Light::SdOnly => Light::Crossing,
             l => l,
         },
         ..*d
@@ -186,6 +186,7 @@ mod tests {
             speed: 10.0,
             zone: Zone::Approaching,
             light: Light::Sd,
+            indicator: None,
         }
     }
 

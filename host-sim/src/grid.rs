@@ -20,6 +20,8 @@ pub fn overrides(params: &Params) -> ParamsOverride {
         sensor_checks: Some(params.sensor_checks),
         content_acks: Some(params.content_acks),
         signed_frames: Some(params.signed_frames),
+        route_aware_sd: Some(params.route_aware_sd),
+        sd_only_light: Some(params.sd_only_light),
         max_failures: Some(params.max_failures),
         ..Default::default()
     }

@@ -260,6 +260,7 @@ mod tests {
             speed: 5.0,
             zone: Zone::Inside,
             light: Light::Crossing,
+            indicator: None,
         };
         assert!(h.accel(&view(13, &at, &[inside], true), &p) < 0.0);
         assert!(h.accel(&view(13, &at, &[], true), &p) > 0.0);

@@ -52,6 +52,7 @@ pub fn exact_sensors<const N: usize>(
             speed: APPROACH_SPEED,
             zone: Zone::Approaching,
             light: c.phase().light_for(c.params()),
+            indicator: Some(c.route().turn()),
         })
         .collect();
     (own, others)

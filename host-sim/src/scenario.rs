@@ -116,6 +116,11 @@ pub struct ParamsOverride {
     pub content_acks: Option<bool>,
     /// Signed frames (`true`: every connected car gets P-256 keys, [`crate::pki`]).
     pub signed_frames: Option<bool>,
+    /// Route-aware SD (`false`: the paper's model, SD treats the intersection as one critical
+    /// section).
+    pub route_aware_sd: Option<bool>,
+    /// The SD-only light (`false`: the paper's model).
+    pub sd_only_light: Option<bool>,
     /// The paper's model exactly: every departure of ours off ([`Params::paper`]) before the
     /// other overrides apply.
     pub paper_mode: Option<bool>,
@@ -150,7 +155,9 @@ impl ParamsOverride {
             mixed_traffic,
             sensor_checks,
             content_acks,
-            signed_frames
+            signed_frames,
+            route_aware_sd,
+            sd_only_light
         );
         p.sigma_pos_m = sensors.sigma_pos_m.max(1e-3) as f32;
         p.sigma_vel = sensors.sigma_vel.max(1e-3) as f32;

@@ -121,6 +121,7 @@ impl CarSensors {
             speed: self.rng.random_range(5.0..14.0),
             zone: Zone::Approaching,
             light: Light::Off,
+            indicator: None,
         }
     }
 }
@@ -194,6 +195,7 @@ mod tests {
             speed: 10.0,
             zone: Zone::Approaching,
             light: Light::Sd,
+            indicator: None,
         }
     }
 

@@ -118,6 +118,8 @@ pub fn detect<R: Rng>(
             speed: noisy(c.v, cfg.sigma_other_speed, rng).max(0.0) as f32,
             zone,
             light: c.light,
+            // every car shows its turn; the core trusts only a connected car's
+            indicator: Some(c.route.turn()),
         });
     }
 }

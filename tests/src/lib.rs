@@ -88,7 +88,9 @@ pub fn first_round(s: &Scenario) -> RoundResult {
                         r.outcomes[i] = Some(Outcome::TEn(*t_en));
                         r.agreements[i] = w.cars[i].ctrl.agreement().cloned();
                     }
-                    Event::Fallback(FallbackReason::Failures) => {
+                    // past F the other car may leave first and show it (PeerLeft,
+                    // docs/PROTOCOL.md §15): the round ended in a fallback either way
+                    Event::Fallback(FallbackReason::Failures | FallbackReason::PeerLeft) => {
                         r.outcomes[i] = Some(Outcome::Fallback)
                     }
                     _ => {}

@@ -245,6 +245,7 @@ fn more_cars_than_capacity_stay_in_sd() {
             speed: 12.0,
             zone: Zone::Approaching,
             light: Light::Sd,
+            indicator: None,
         })
         .collect();
     let own = OwnMeasurement {
@@ -343,8 +344,13 @@ fn nan_own_position_and_bad_detections() {
         speed: 1.0,
         zone: Zone::Approaching,
         light: Light::Off,
+        indicator: None,
     };
-    assert!(!ftic_core::sd::sd_clear(ftic_core::Arm::A1, &[nan], &p));
+    assert!(!ftic_core::sd::sd_clear(
+        ftic_core::Route::with_turn(ftic_core::Arm::A1, ftic_core::geometry::Turn::Straight),
+        &[nan],
+        &p
+    ));
     let out = c.step(
         4,
         &SensorFrame {

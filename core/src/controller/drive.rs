@@ -102,7 +102,7 @@ impl<const N: usize> Controller<N> {
         let own = self.route.clane();
         let (mode, trusted) = match &self.state {
             State::Approach(_) | State::SdOnly => (
-                sd::sd_clear(own, sense.others, &self.params).then_some(Mode::Sd),
+                sd::sd_clear(self.route, sense.others, &self.params).then_some(Mode::Sd),
                 ArmSet::EMPTY,
             ),
             State::Proceed(pr) => (

@@ -17,7 +17,7 @@ use crate::geometry::{ArmSet, SubsectionSet};
 use crate::kinematics;
 use crate::mainctrl::{Agreement, Decision, MAX_ROUND};
 use crate::message::{Frame, MsgEnter};
-use crate::sensor::{DetectedCar, SensorFrame};
+use crate::sensor::{DetectedCar, Light, SensorFrame, Zone};
 use crate::tracks::TrackMap;
 
 /// What the radio delivered last slot, and the capability that checks who sent it.
@@ -26,6 +26,22 @@ pub(super) struct Inbox<'a, 'b, A: ?Sized> {
     pub frames: &'a [&'b [u8]],
     /// Verifies signatures ([`crate::auth`]).
     pub auth: &'a mut A,
+}
+
+/// True if the front-most approaching car of one of `lanes` shows [`Light::SdOnly`]: that
+/// lane's competitor left V2V for good and will send no `MSGENTER` (or ACK) any more, so the
+/// round cannot complete ([`crate::Params::sd_only_light`], `docs/PROTOCOL.md` §15).
+fn left_for_good(lanes: ArmSet, others: &[DetectedCar]) -> bool {
+    crate::geometry::Arm::ALL
+        .into_iter()
+        .filter(|a| lanes.contains(*a))
+        .any(|arm| {
+            others
+                .iter()
+                .filter(|c| c.arm == arm && c.zone == Zone::Approaching && c.is_finite())
+                .min_by(|a, b| a.distance_m.total_cmp(&b.distance_m))
+                .is_some_and(|c| c.light == Light::SdOnly)
+        })
 }
 
 impl<const N: usize> Controller<N> {
@@ -106,6 +122,10 @@ impl<const N: usize> Controller<N> {
         };
         if r.start_slot() == slot {
             return None;
+        }
+        let peers = r.lanes().without(self.route.clane());
+        if self.params.sd_only_light && left_for_good(peers, others) {
+            return Some(Transition::FallBack(FallbackReason::PeerLeft));
         }
         match r.end_slot(slot, max_failures) {
             Progress::Pending { failure } => {

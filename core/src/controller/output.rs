@@ -43,6 +43,10 @@ pub enum FallbackReason {
     /// stale or from a faulty car, and the round cannot be trusted to agree
     /// (`docs/PROTOCOL.md` §13; with [`crate::Params::content_acks`]).
     Conflict,
+    /// A competitor of the round shows that it left V2V for good ([`crate::Light::SdOnly`]):
+    /// the round can never complete, so leave now rather than after `F + 1` failures
+    /// (`docs/PROTOCOL.md` §15; with [`crate::Params::sd_only_light`]).
+    PeerLeft,
 }
 
 /// Something that happened in a slot, for traces, time diagrams and logs.

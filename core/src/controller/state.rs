@@ -60,9 +60,13 @@ impl Phase {
     }
 
     /// The light this phase shows under `p`: with mixed traffic a connected car that does not
-    /// compete shows [`Light::Sd`] instead of [`Light::Off`] ([`crate::mixed`]).
+    /// compete shows [`Light::Sd`] instead of [`Light::Off`] ([`crate::mixed`]), and with
+    /// [`crate::Params::sd_only_light`] one that fell back shows [`Light::SdOnly`].
     pub fn light_for(self, p: &crate::Params) -> Light {
         match self.light() {
+            Light::Off if self == Phase::SdOnly && p.mixed_traffic && p.sd_only_light => {
+                Light::SdOnly
+            }
             Light::Off if p.mixed_traffic => Light::Sd,
             l => l,
         }
