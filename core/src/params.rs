@@ -82,9 +82,9 @@ pub struct Params {
     /// intersection as one critical section.
     pub route_aware_sd: bool,
     /// A light for "out of V2V for good" (ours, `docs/PROTOCOL.md` §15; needs `mixed_traffic`):
-    /// a car that fell back to SD shows [`crate::Light::SdOnly`] and is no competitor, so a round
-    /// of the others does not wait `F + 1` slots for an `MSGENTER` it will never send. `false`
-    /// is the paper's model.
+    /// a car that fell back to SD shows [`crate::Light::SdOnly`], and a round that counts it as a
+    /// competitor falls back at once instead of waiting `F + 1` slots for an `MSGENTER` it will
+    /// never send. `false` is the paper's model.
     pub sd_only_light: bool,
 }
 

@@ -47,8 +47,10 @@ pub fn competitor_radius(speed: f32, p: &Params) -> f32 {
 }
 
 /// The competitors of a car on `own`: per other arm, the front-most approaching car that is not
-/// committed, not out of V2V for good ([`Light::SdOnly`]) and is within [`competitor_radius`]
-/// (`docs/DESIGN.md` §3.2). Returned as a lane set.
+/// committed and is within [`competitor_radius`] (`docs/DESIGN.md` §3.2). Returned as a lane set.
+/// A car that shows [`Light::SdOnly`] stays a competitor: leaving it out of some rounds but not
+/// others broke agreement in the checker (`docs/PROTOCOL.md` §15); a round that has it ends at
+/// once instead (`FallbackReason::PeerLeft`).
 pub fn competitors(own: Arm, others: &[DetectedCar], p: &Params) -> ArmSet {
     let mut set = ArmSet::EMPTY;
     for arm in Arm::ALL {
@@ -62,7 +64,6 @@ pub fn competitors(own: Arm, others: &[DetectedCar], p: &Params) -> ArmSet {
                     && c.is_finite()
                     && c.zone == Zone::Approaching
                     && c.light != Light::Crossing
-                    && c.light != Light::SdOnly
                     && !mixed::is_unconnected(c, p)
             })
             .min_by(|a, b| a.distance_m.total_cmp(&b.distance_m));

@@ -50,7 +50,8 @@ pub enum Light {
     Sd,
     /// A connected car that has left V2V for this crossing (it fell back to SD) and will send no
     /// `MSGENTER` any more (ours, [`crate::Params::sd_only_light`], `docs/PROTOCOL.md` §15): it
-    /// decides by the SD rule like [`Light::Sd`], and no round waits for it as a competitor.
+    /// decides by the SD rule like [`Light::Sd`], and a round that counts it as a competitor
+    /// ends at once instead of waiting `F + 1` slots for it.
     SdOnly,
 }
 

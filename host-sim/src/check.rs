@@ -574,6 +574,8 @@ pub struct CheckSummary {
     pub clock: GridReport,
     /// The sensor-fault check ([`crate::sensor_check`]).
     pub sensors: GridReport,
+    /// The efficiency rules' check ([`crate::route_check`]).
+    pub routes: GridReport,
 }
 
 impl CheckSummary {
@@ -592,6 +594,7 @@ impl CheckSummary {
             + self.mixed.violations()
             + self.clock.violations()
             + self.sensors.violations()
+            + self.routes.violations()
     }
 }
 
@@ -626,6 +629,7 @@ impl fmt::Display for CheckSummary {
         writeln!(f, "{}: {}", crate::mixed_check::DESCRIPTION, self.mixed)?;
         writeln!(f, "{}: {}", crate::clock_check::DESCRIPTION, self.clock)?;
         writeln!(f, "{}: {}", crate::sensor_check::DESCRIPTION, self.sensors)?;
+        writeln!(f, "{}: {}", crate::route_check::DESCRIPTION, self.routes)?;
         write!(f, "violations {}", self.violations())
     }
 }
@@ -649,5 +653,6 @@ pub fn run_all(cfg: &CheckConfig) -> CheckSummary {
         mixed: crate::mixed_check::mixed(&cfg.params),
         clock: crate::clock_check::clock(&cfg.params),
         sensors: crate::sensor_check::sensors(&cfg.params),
+        routes: crate::route_check::routes(&cfg.params),
     }
 }

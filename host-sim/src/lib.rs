@@ -26,6 +26,7 @@ pub mod paper;
 pub mod pki;
 pub mod progress;
 pub mod radio;
+pub mod route_check;
 pub mod scenario;
 pub mod sensor_check;
 pub mod sensor_faults;

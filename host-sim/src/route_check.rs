@@ -1,0 +1,77 @@
+//! The efficiency rules' part of `ftic-sim check` (route-aware SD and the SD-only light,
+//! `docs/PROTOCOL.md` §15): connected cars on every pair of routes at every relative timing,
+//! with no radio (every car decides by the route-aware SD rule) and with a perfect channel
+//! (V2V rounds next to cars that fell back), and a follower queued behind the first car — the car
+//! that joins while others cross. For every ordered pair of routes from two arms, every turn of
+//! the follower, both channels, two speeds and arrival offsets from −30 m to +30 m in 3 m steps,
+//! one run of the full simulator (noisy sensors, continuous-motion monitor). Every run must end
+//! with no collision, no rear-end contact and every car across.
+
+use crate::grid::{route_pairs, GridReport};
+use crate::radio::ChannelConfig;
+use crate::scenario::{CarConfig, Scenario};
+use ftic_core::geometry::Turn;
+use ftic_core::{Params, Route};
+
+/// What the grid covers, as `ftic-sim check` prints it.
+pub const DESCRIPTION: &str = "routes: 2 connected cars on every route pair + a follower of each turn behind the first, no radio and perfect, 2 speeds, offsets -30..=30 m";
+
+fn lanes(r: Route) -> (u8, u8) {
+    (r.clane().index() + 1, r.nlane().index() + 1)
+}
+
+/// The scenarios of the grid, with `params` as overrides.
+pub fn grid(params: &Params) -> Vec<Scenario> {
+    let mut out = Vec::new();
+    for [a, b] in route_pairs() {
+        for follower in [
+            None,
+            Some(Turn::Right),
+            Some(Turn::Straight),
+            Some(Turn::Left),
+        ] {
+            for silent in [true, false] {
+                for speed in [12.0, 8.0] {
+                    for k in 0..=20 {
+                        let offset = -30.0 + 3.0 * f64::from(k);
+                        let n = out.len();
+                        let mut cars =
+                            vec![car(1, a, 100.0, speed), car(2, b, 100.0 + offset, speed)];
+                        if let Some(t) = follower {
+                            cars.push(car(3, Route::with_turn(a.clane(), t), 112.0, speed));
+                        }
+                        out.push(Scenario {
+                            name: format!("routes-{n}"),
+                            description: format!(
+                                "{a} and {b} (offset {offset} m), follower {follower:?}, {speed} m/s, {}",
+                                if silent { "no radio" } else { "perfect channel" }
+                            ),
+                            seed: n as u64,
+                            max_slots: 2000,
+                            params: crate::grid::overrides(params),
+                            sensors: Default::default(),
+                            channel: if silent {
+                                ChannelConfig::Silent
+                            } else {
+                                ChannelConfig::Perfect
+                            },
+                            adversary: None,
+                            cars,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+fn car(uid: u32, r: Route, distance_m: f64, speed: f64) -> CarConfig {
+    let (clane, nlane) = lanes(r);
+    CarConfig::new(uid, clane, nlane, distance_m, speed)
+}
+
+/// Runs the grid (in parallel) and sums the reports.
+pub fn routes(params: &Params) -> GridReport {
+    GridReport::run(&grid(params))
+}
