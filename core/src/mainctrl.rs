@@ -65,13 +65,21 @@ impl Agreement {
     /// Orders the members and decides who proceeds with threshold `τ_TH = tau_th`. At most
     /// [`MAX_ROUND`] members are used (one per lane); extra ones are ignored.
     pub fn new(members: impl Iterator<Item = MsgEnter>, tau_th: f32) -> Agreement {
+        // Sorted insertion: at most MAX_ROUND members, and no sort routine in the image (the
+        // generic `sort_unstable_by` costs ~1 KiB of MCU flash). One member per lane makes
+        // `precedes` a total order, so the result is the order `sort` would give.
         let mut order: heapless::Vec<MsgEnter, MAX_ROUND> = heapless::Vec::new();
         for m in members {
-            if order.push(m).is_err() {
+            if order.is_full() {
                 break;
             }
+            let at = order
+                .iter()
+                .position(|o| precedes(&m, o) == Ordering::Less)
+                .unwrap_or(order.len());
+            // Cannot fail: the vector is not full.
+            let _ = order.insert(at, m);
         }
-        order.sort_unstable_by(precedes);
         let mut proceed = 0u8;
         for (j, cj) in order.iter().enumerate() {
             let ok = order.iter().take(j).enumerate().all(|(i, ci)| {
@@ -122,6 +130,46 @@ mod tests {
 
     fn e(uid: u32, arm: Arm, turn: Turn, tau: f32) -> MsgEnter {
         MsgEnter::new(uid, Route::with_turn(arm, turn), tau).unwrap()
+    }
+
+    #[test]
+    fn order_is_independent_of_arrival_order() {
+        // Ties on τ_MTI (1 and 2, 3 and 4) exercise the UID tie-break.
+        let m = [
+            e(1, Arm::A1, Turn::Straight, 5.0),
+            e(2, Arm::A2, Turn::Left, 5.0),
+            e(3, Arm::A3, Turn::Right, 2.0),
+            e(4, Arm::A4, Turn::Straight, 2.0),
+        ];
+        let reference = [4u32, 3, 2, 1];
+        let mut idx = [0usize, 1, 2, 3];
+        // All 24 permutations (Heap's algorithm, iterative).
+        let mut c = [0usize; 4];
+        let mut i = 0;
+        let check = |idx: &[usize; 4]| {
+            let a = Agreement::new(idx.iter().map(|&k| m[k]), 2.0);
+            let uids: heapless::Vec<u32, 4> = a.order.iter().map(|o| o.uid).collect();
+            assert_eq!(uids.as_slice(), &reference, "arrival order {idx:?}");
+        };
+        check(&idx);
+        let mut seen = 1;
+        while i < 4 {
+            if c[i] < i {
+                if i % 2 == 0 {
+                    idx.swap(0, i);
+                } else {
+                    idx.swap(c[i], i);
+                }
+                check(&idx);
+                seen += 1;
+                c[i] += 1;
+                i = 0;
+            } else {
+                c[i] = 0;
+                i += 1;
+            }
+        }
+        assert_eq!(seen, 24);
     }
 
     #[test]
