@@ -184,6 +184,27 @@ pub fn time_to_cover_cruise(
     Arrival::Never
 }
 
+/// The least time in which a car at speed `v` can cover `distance` if it accelerates at `a_max`
+/// up to `v_cap` and then holds it (a lower bound on [`time_to_cover_cruise`] for any
+/// `cruise_speed ≤ v_cap` and `v ≤ v_cap`). 0 for a point already reached; non-finite input or
+/// `v_cap ≤ 0` gives 0 (no bound).
+pub fn fastest_time(distance: f32, v: f32, v_cap: f32, a_max: f32) -> f32 {
+    if !(distance.is_finite() && v.is_finite() && v_cap.is_finite() && a_max.is_finite())
+        || distance <= 0.0
+        || v_cap <= 0.0
+        || a_max <= 0.0
+    {
+        return 0.0;
+    }
+    let v = clamp(v, 0.0, v_cap);
+    let t_acc = (v_cap - v) / a_max;
+    let d_acc = v * t_acc + 0.5 * a_max * t_acc * t_acc;
+    if distance <= d_acc {
+        return time_to_cover(distance, v, a_max).time().unwrap_or(0.0);
+    }
+    t_acc + (distance - d_acc) / v_cap
+}
+
 /// `min(max(x, lo), hi)`, returning `lo` for NaN.
 pub fn clamp(x: f32, lo: f32, hi: f32) -> f32 {
     if x.is_nan() {

@@ -73,6 +73,7 @@ pub mod mainctrl;
 pub mod message;
 pub mod mixed;
 pub mod params;
+pub mod plausibility;
 pub mod sd;
 pub mod sensor;
 pub mod slot_clock;

@@ -86,6 +86,11 @@ pub struct Params {
     /// competitor falls back at once instead of waiting `F + 1` slots for an `MSGENTER` it will
     /// never send. `false` is the paper's model.
     pub sd_only_light: bool,
+    /// The plausibility check of a peer's `τ_MTI` (ours, `docs/PROTOCOL.md` §16,
+    /// [`crate::plausibility`]): an `MSGENTER` whose `τ_MTI` the car the sensors see on its lane
+    /// cannot achieve makes the car leave the round (`FallbackReason::Implausible`). `false` is
+    /// the paper's model, in which every car is honest.
+    pub plausible_mti: bool,
 }
 
 impl Default for Params {
@@ -117,13 +122,14 @@ impl Default for Params {
             signed_frames: false,
             route_aware_sd: true,
             sd_only_light: true,
+            plausible_mti: true,
         }
     }
 }
 
 impl Params {
     /// The paper's model exactly: the defaults with every departure of ours switched off (the
-    /// ACK linger, mixed traffic, the sensor cross-checks, content-bound ACKs, signed frames, route-aware SD and the SD-only light). The worked cases of Fig. 6, the `t_EN` table and
+    /// ACK linger, mixed traffic, the sensor cross-checks, content-bound ACKs, signed frames, route-aware SD, the SD-only light and the `τ_MTI` plausibility check). The worked cases of Fig. 6, the `t_EN` table and
     /// `ftic-sim paper` are reproduced in this mode.
     pub fn paper() -> Params {
         Params {
@@ -134,6 +140,7 @@ impl Params {
             signed_frames: false,
             route_aware_sd: false,
             sd_only_light: false,
+            plausible_mti: false,
             ..Params::default()
         }
     }
@@ -147,6 +154,7 @@ impl Params {
             && !self.signed_frames
             && !self.route_aware_sd
             && !self.sd_only_light
+            && !self.plausible_mti
     }
 }
 

@@ -55,6 +55,19 @@ impl Radio {
     }
 }
 
+impl std::str::FromStr for Radio {
+    type Err = String;
+    /// `perfect`, `harsh` or `silent`.
+    fn from_str(s: &str) -> Result<Radio, String> {
+        match s {
+            "perfect" => Ok(Radio::Perfect),
+            "harsh" => Ok(Radio::Harsh),
+            "silent" => Ok(Radio::Silent),
+            _ => Err(format!("unknown radio `{s}` (perfect, harsh or silent)")),
+        }
+    }
+}
+
 /// Who runs the intersection.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Control {

@@ -22,6 +22,7 @@ pub fn overrides(params: &Params) -> ParamsOverride {
         signed_frames: Some(params.signed_frames),
         route_aware_sd: Some(params.route_aware_sd),
         sd_only_light: Some(params.sd_only_light),
+        plausible_mti: Some(params.plausible_mti),
         max_failures: Some(params.max_failures),
         ..Default::default()
     }

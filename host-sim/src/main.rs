@@ -164,8 +164,16 @@ enum Cmd {
         #[arg(long, default_value_t = 1)]
         first_seed: u64,
         /// Generate Poisson traffic with this rate (cars/s per lane) instead of single rounds.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "demand")]
         traffic: Option<f64>,
+        /// The efficiency benchmark's demand (300 s of Poisson arrivals) with this rate (cars/s
+        /// per lane) instead of single rounds, over `--radio`.
+        #[arg(long)]
+        demand: Option<f64>,
+        /// With --demand: the channel (perfect, harsh: the paper's correlated xi = 0.9, silent: no
+        /// radio).
+        #[arg(long, default_value = "perfect", requires = "demand")]
+        radio: ftic_host_sim::efficiency::Radio,
         #[command(flatten)]
         mix: MixArgs,
         /// Run only shard K of N (1-based), e.g. for a Slurm array job: --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT.
@@ -387,6 +395,8 @@ fn real_main() -> Result<ExitCode, SimError> {
             runs,
             first_seed,
             traffic,
+            demand,
+            radio,
             mix,
             shard,
             out,
@@ -394,11 +404,20 @@ fn real_main() -> Result<ExitCode, SimError> {
             stops_allowed,
         } => {
             let (unconnected, faults) = mix.parse()?;
-            let kind = match (traffic, unconnected > 0.0) {
-                (None, false) => sweep::Kind::Rounds,
-                (None, true) => sweep::Kind::MixedRounds(unconnected),
-                (Some(rate), false) => sweep::Kind::Traffic(rate),
-                (Some(rate), true) => sweep::Kind::MixedTraffic { rate, unconnected },
+            let kind = match (demand, traffic, unconnected > 0.0) {
+                (Some(_), _, true) => {
+                    return Err(SimError::Usage(
+                        "--demand runs connected cars only (no --unconnected)".into(),
+                    ))
+                }
+                (Some(rate), _, false) if !(rate.is_finite() && rate > 0.0) => {
+                    return Err(SimError::Usage("--demand must be a positive rate".into()))
+                }
+                (Some(rate), _, false) => sweep::Kind::Demand { rate, radio },
+                (None, None, false) => sweep::Kind::Rounds,
+                (None, None, true) => sweep::Kind::MixedRounds(unconnected),
+                (None, Some(rate), false) => sweep::Kind::Traffic(rate),
+                (None, Some(rate), true) => sweep::Kind::MixedTraffic { rate, unconnected },
             };
             let bar = Bar::new(quiet, "{bar:40} {pos}/{len} runs  {per_sec}  eta {eta}");
             let rows = sweep::sweep(kind, faults, first_seed, runs, shard, &bar);

@@ -121,6 +121,8 @@ pub struct ParamsOverride {
     pub route_aware_sd: Option<bool>,
     /// The SD-only light (`false`: the paper's model).
     pub sd_only_light: Option<bool>,
+    /// The `τ_MTI` plausibility check (`false`: the paper's model, every car honest).
+    pub plausible_mti: Option<bool>,
     /// The paper's model exactly: every departure of ours off ([`Params::paper`]) before the
     /// other overrides apply.
     pub paper_mode: Option<bool>,
@@ -157,7 +159,8 @@ impl ParamsOverride {
             content_acks,
             signed_frames,
             route_aware_sd,
-            sd_only_light
+            sd_only_light,
+            plausible_mti
         );
         p.sigma_pos_m = sensors.sigma_pos_m.max(1e-3) as f32;
         p.sigma_vel = sensors.sigma_vel.max(1e-3) as f32;

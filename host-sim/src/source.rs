@@ -66,10 +66,8 @@ impl Source {
             .and_then(|s| s.parse().ok())
             .ok_or_else(|| usage("bad SEED"))?;
         let radio = match parts.next() {
-            None | Some("perfect") => Radio::Perfect,
-            Some("harsh") => Radio::Harsh,
-            Some("silent") => Radio::Silent,
-            Some(_) => return Err(usage("bad RADIO")),
+            None => Radio::Perfect,
+            Some(r) => r.parse().map_err(|_| usage("bad RADIO"))?,
         };
         if parts.next().is_some() {
             return Err(usage("too many fields"));

@@ -34,6 +34,14 @@ pub enum Kind {
         /// Share without V2V.
         unconnected: f64,
     },
+    /// The efficiency benchmark's demand ([`crate::demand::Demand::poisson`], 300 s) at `rate`
+    /// over `radio`, as `ftic-sim efficiency` runs it for ftic.
+    Demand {
+        /// Cars/s per lane.
+        rate: f64,
+        /// The channel.
+        radio: crate::efficiency::Radio,
+    },
 }
 
 /// Faults beyond the paper's model injected into every generated scenario.
@@ -153,6 +161,9 @@ pub struct Row {
     pub max_t_en: u32,
     /// Mean crossing delay against free flow, seconds.
     pub mean_delay_s: f64,
+    /// Longest crossing delay of a car against free flow, seconds (the longest wait).
+    #[serde(default)]
+    pub max_delay_s: f64,
     /// Slots simulated.
     pub slots: u32,
 }
@@ -171,6 +182,10 @@ pub fn scenario(kind: Kind, seed: u64) -> Scenario {
             false,
             seed,
         ),
+        Kind::Demand { rate, radio } => {
+            crate::demand::Demand::poisson(rate, crate::efficiency::DURATION_S, seed)
+                .scenario(radio.channel(), Default::default())
+        }
     }
 }
 
@@ -235,6 +250,7 @@ fn row(s: &Scenario, r: &RunReport) -> Row {
         } else {
             (delays.iter().sum::<f64>() / delays.len() as f64 * 1000.0).round() / 1000.0
         },
+        max_delay_s: (delays.iter().copied().fold(0.0, f64::max) * 1000.0).round() / 1000.0,
         slots: r.slots,
     }
 }
@@ -346,6 +362,8 @@ pub struct Summary {
     /// Sum over runs of the run's mean delay times its cars, seconds (the mean per car is this
     /// over `cars`).
     pub delay_car_s: f64,
+    /// Longest delay of a car over all runs, seconds.
+    pub max_delay_s: f64,
     /// Longest inconsistency over all runs.
     pub max_inconsistency_slots: u32,
     /// Largest t_EN over all runs.
@@ -384,6 +402,7 @@ pub fn summarize(rows: &[Row]) -> Summary {
         s.clock_faults += r.clock_fault_cars;
         s.sensor_faults += r.sensor_fault_cars;
         s.delay_car_s += r.mean_delay_s * r.cars as f64;
+        s.max_delay_s = s.max_delay_s.max(r.max_delay_s);
         s.max_inconsistency_slots = s.max_inconsistency_slots.max(r.max_inconsistency_slots);
         s.max_t_en = s.max_t_en.max(r.max_t_en);
         s
@@ -416,8 +435,9 @@ impl fmt::Display for Summary {
         )?;
         write!(
             f,
-            "\nmean delay {:.2} s (run means weighted by cars)",
-            self.delay_car_s / self.cars.max(1) as f64
+            "\nmean delay {:.2} s (run means weighted by cars)  longest {:.1} s",
+            self.delay_car_s / self.cars.max(1) as f64,
+            self.max_delay_s
         )?;
         if self.unconnected > 0 {
             write!(

@@ -177,3 +177,28 @@ fn in_queues_the_rules_cut_the_time_loss() {
         mean(&off)
     );
 }
+
+/// `sweep --demand RATE --radio R` runs exactly the benchmark's ftic cell (the same scenario as
+/// `run --demand RATE:SEED:R`), and reports the longest wait next to the mean.
+#[test]
+fn the_demand_sweep_runs_the_benchmark_demand_and_reports_the_longest_wait() {
+    use ftic_host_sim::sweep::{self, Faults, Kind};
+    for radio in [Radio::Perfect, Radio::Harsh, Radio::Silent] {
+        let kind = Kind::Demand { rate: 0.05, radio };
+        let s = sweep::scenario(kind, 4);
+        let expected = Demand::poisson(0.05, efficiency::DURATION_S, 4)
+            .scenario(radio.channel(), Default::default());
+        assert_eq!(s, expected);
+        let row = sweep::run_one(kind, Faults::NONE, 4);
+        assert_eq!(
+            (row.collisions, row.rear_end, row.liveness_violations),
+            (0, 0, 0)
+        );
+        assert!(row.cars > 10, "{row:?}");
+        assert!(row.max_delay_s >= row.mean_delay_s, "{row:?}");
+        let summary = sweep::summarize(&[row.clone()]);
+        assert_eq!(summary.max_delay_s, row.max_delay_s);
+    }
+    assert!("radio".parse::<Radio>().is_err());
+    assert_eq!("harsh".parse::<Radio>(), Ok(Radio::Harsh));
+}

@@ -17,6 +17,7 @@ use crate::geometry::{ArmSet, SubsectionSet};
 use crate::kinematics;
 use crate::mainctrl::{Agreement, Decision, MAX_ROUND};
 use crate::message::{Frame, MsgEnter};
+use crate::plausibility;
 use crate::sensor::{DetectedCar, Light, SensorFrame, Zone};
 use crate::tracks::TrackMap;
 
@@ -100,7 +101,14 @@ impl<const N: usize> Controller<N> {
                         out.push(Event::Unseen(e.clane));
                     }
                     if let Some(r) = round.as_deref_mut() {
-                        fault = fault.or(feed(r, &f, competitors, contents, out));
+                        let implausible = f
+                            .enter
+                            .is_some_and(|e| plausibility::is_implausible(&e, seen, p));
+                        let checks = Checks {
+                            contents,
+                            implausible,
+                        };
+                        fault = fault.or(feed(r, &f, competitors, checks, out));
                     }
                 }
             }
@@ -330,20 +338,35 @@ impl<const N: usize> Controller<N> {
     }
 }
 
+/// What [`feed`] holds a frame's `MSGENTER` to.
+#[derive(Clone, Copy)]
+struct Checks {
+    /// Content-bound ACKs ([`crate::Params::content_acks`]).
+    contents: bool,
+    /// Its `τ_MTI` is implausible ([`plausibility::is_implausible`]).
+    implausible: bool,
+}
+
 /// Feeds one decoded frame of a peer to the round; returns why the round must be left, if the
-/// frame shows that it cannot agree: an `MSGENTER` from the own lane, or (with `contents`) one
-/// that conflicts with the `MSGENTER` held for its lane.
+/// frame shows that it cannot agree: an `MSGENTER` from the own lane, (with content-bound ACKs)
+/// one that conflicts with the `MSGENTER` held for its lane, or one newly held whose `τ_MTI` is
+/// implausible. Only a newly held `MSGENTER` is judged: with signed frames it is one that was
+/// verified ([`super::authenticate`]), so an unverified frame stays inert.
 fn feed<const N: usize>(
     r: &mut EnterRound<N>,
     f: &Frame,
     competitors: ArmSet,
-    contents: bool,
+    checks: Checks,
     out: &mut SlotOutput,
 ) -> Option<FallbackReason> {
+    let contents = checks.contents;
     let may_extend = f.enter.is_some_and(|e| competitors.contains(e.clane));
     let (e, a) = r.on_frame(f, may_extend, contents);
     let mut fault = None;
     for o in [e, a].into_iter().flatten() {
+        if checks.implausible && matches!(o, RxOutcome::Stored | RxOutcome::Extended) {
+            fault = fault.or(Some(FallbackReason::Implausible));
+        }
         match o {
             RxOutcome::Stored | RxOutcome::Acked | RxOutcome::Duplicate | RxOutcome::OtherSet => {}
             RxOutcome::Extended => out.push(Event::RoundExtended { lanes: r.lanes() }),

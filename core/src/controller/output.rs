@@ -47,6 +47,10 @@ pub enum FallbackReason {
     /// the round can never complete, so leave now rather than after `F + 1` failures
     /// (`docs/PROTOCOL.md` §15; with [`crate::Params::sd_only_light`]).
     PeerLeft,
+    /// A peer's `MSGENTER` claims a `τ_MTI` that the car the sensors see on its lane cannot
+    /// achieve: an insider's lie or a sensor fault; the round cannot be trusted
+    /// (`docs/PROTOCOL.md` §16; with [`crate::Params::plausible_mti`]).
+    Implausible,
 }
 
 /// Something that happened in a slot, for traces, time diagrams and logs.
