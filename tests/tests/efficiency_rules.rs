@@ -196,7 +196,7 @@ fn the_demand_sweep_runs_the_benchmark_demand_and_reports_the_longest_wait() {
         );
         assert!(row.cars > 10, "{row:?}");
         assert!(row.max_delay_s >= row.mean_delay_s, "{row:?}");
-        let summary = sweep::summarize(&[row.clone()]);
+        let summary = sweep::summarize(std::slice::from_ref(&row));
         assert_eq!(summary.max_delay_s, row.max_delay_s);
     }
     assert!("radio".parse::<Radio>().is_err());
