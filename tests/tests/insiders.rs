@@ -5,7 +5,7 @@
 //! the claim against what the own sensors see, does.
 
 use ftic_core::controller::{Event, FallbackReason, Phase};
-use ftic_core::sensor::{DetectedCar, Light, OwnMeasurement, SensorFrame, Zone};
+use ftic_core::sensor::{DetectedCar, OwnMeasurement, SensorFrame, Zone};
 use ftic_core::{Controller, Params, Route};
 
 const V: f32 = 12.0;
