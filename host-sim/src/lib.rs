@@ -34,6 +34,7 @@ pub mod sensors;
 pub mod source;
 pub mod sumo;
 pub mod sweep;
+pub mod time_space;
 pub mod trace;
 pub mod traffic;
 pub mod vehicle;

@@ -138,6 +138,12 @@ enum Cmd {
         /// Write the per-slot trace as JSON lines.
         #[arg(long)]
         trace: Option<PathBuf>,
+        /// Write the time–space diagram (position along the route against time, per arm) as SVG.
+        #[arg(long)]
+        time_space: Option<PathBuf>,
+        /// Write the per-car table (route, mode, t_EN, rounds, fallbacks, crossing, delay) as CSV.
+        #[arg(long)]
+        cars_csv: Option<PathBuf>,
         /// Print one JSON object instead of the summary.
         #[arg(long)]
         json: bool,
@@ -361,10 +367,23 @@ fn write_sweep(out: &Path, rows: &[sweep::Row], stops_allowed: bool) -> Result<E
 
 fn real_main() -> Result<ExitCode, SimError> {
     match Cli::parse().cmd {
-        Cmd::Run { src, trace, json } => {
-            let (report, records) = run(&src.load()?, trace.is_some())?;
+        Cmd::Run {
+            src,
+            trace,
+            time_space,
+            cars_csv,
+            json,
+        } => {
+            let s = src.load()?;
+            let (report, records) = run(&s, trace.is_some() || time_space.is_some())?;
             if let Some(path) = trace {
                 ftic_host_sim::trace::write_jsonl(&path, &records)?;
+            }
+            if let Some(path) = time_space {
+                ftic_host_sim::time_space::write_svg(&path, &s, &records)?;
+            }
+            if let Some(path) = cars_csv {
+                ftic_host_sim::time_space::write_cars_csv(&path, &report)?;
             }
             if json {
                 say!("{}", serde_json::to_string(&report)?);
