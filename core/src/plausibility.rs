@@ -9,11 +9,10 @@
 //! sensing and estimation errors this module allows for. A claim below that is evidence of a
 //! lie (or of a sensor fault); the round cannot be trusted, and the car leaves V2V.
 
-use crate::geometry::Arm;
 use crate::kinematics;
 use crate::message::MsgEnter;
 use crate::params::Params;
-use crate::sensor::{DetectedCar, Zone};
+use crate::sensor::{self, DetectedCar};
 
 /// Distance by which the check lets the peer be nearer than sensed, on top of
 /// [`Params::sense_margin_m`]: the peer's own estimation error (metres).
@@ -23,13 +22,6 @@ pub const SPEED_MARGIN: f32 = 1.0;
 /// Time by which a claim may undercut the bound (the slot integration of the cruise law and
 /// rounding), seconds.
 pub const TIME_TOLERANCE_S: f32 = 0.5;
-
-/// The front-most approaching car the sensors see on `arm`, if any (finite detections only).
-fn front_on(arm: Arm, seen: &[DetectedCar]) -> Option<&DetectedCar> {
-    seen.iter()
-        .filter(|c| c.arm == arm && c.zone == Zone::Approaching && c.is_finite())
-        .min_by(|a, b| a.distance_m.total_cmp(&b.distance_m))
-}
 
 /// The least `τ_MTI` an honest car sensed as `c` can claim: the fastest time to `x_S` (one
 /// lane width past its line) from the sensed distance less the margins, at the sensed speed
@@ -55,15 +47,16 @@ pub fn is_implausible(e: &MsgEnter, seen: &[DetectedCar], p: &Params) -> bool {
     if !e.tau_mti.is_finite() {
         return true;
     }
-    front_on(e.clane, seen).is_some_and(|c| e.tau_mti + TIME_TOLERANCE_S < earliest_mti(c, p))
+    sensor::front_approaching(e.clane, seen)
+        .is_some_and(|c| e.tau_mti + TIME_TOLERANCE_S < earliest_mti(c, p))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{Route, Turn};
+    use crate::geometry::{Arm, Route, Turn};
     use crate::sd::tests::car;
-    use crate::sensor::Light;
+    use crate::sensor::{Light, Zone};
 
     fn claim(arm: Arm, tau: f32) -> MsgEnter {
         MsgEnter::new(7, Route::with_turn(arm, Turn::Straight), tau).unwrap()

@@ -94,6 +94,14 @@ impl DetectedCar {
     }
 }
 
+/// The front-most approaching car among `seen` on `arm` (finite detections only): the car whose
+/// `MSGENTER` a round expects from that lane.
+pub fn front_approaching(arm: Arm, seen: &[DetectedCar]) -> Option<&DetectedCar> {
+    seen.iter()
+        .filter(|c| c.arm == arm && c.zone == Zone::Approaching && c.is_finite())
+        .min_by(|a, b| a.distance_m.total_cmp(&b.distance_m))
+}
+
 /// An obstacle (usually a car) ahead on the car's own lane: COND2 of Alg. 1.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]

@@ -18,7 +18,7 @@ use crate::kinematics;
 use crate::mainctrl::{Agreement, Decision, MAX_ROUND};
 use crate::message::{Frame, MsgEnter};
 use crate::plausibility;
-use crate::sensor::{DetectedCar, Light, SensorFrame, Zone};
+use crate::sensor::{DetectedCar, Light, SensorFrame};
 use crate::tracks::TrackMap;
 
 /// What the radio delivered last slot, and the capability that checks who sent it.
@@ -37,11 +37,7 @@ fn left_for_good(lanes: ArmSet, others: &[DetectedCar]) -> bool {
         .into_iter()
         .filter(|a| lanes.contains(*a))
         .any(|arm| {
-            others
-                .iter()
-                .filter(|c| c.arm == arm && c.zone == Zone::Approaching && c.is_finite())
-                .min_by(|a, b| a.distance_m.total_cmp(&b.distance_m))
-                .is_some_and(|c| c.light == Light::SdOnly)
+            crate::sensor::front_approaching(arm, others).is_some_and(|c| c.light == Light::SdOnly)
         })
 }
 
