@@ -179,7 +179,9 @@ fn conflicting_msgenters_in_one_slot_fall_back() {
             .unwrap()
             .to_vec()
     };
-    let outs = h.step_replacing(0, &[e(3.0), e(9.0)]);
+    // both plausible for a car 150 m out at 12 m/s (PROTOCOL §16), so what the receiver catches
+    // is the equivocation itself
+    let outs = h.step_replacing(0, &[e(14.0), e(20.0)]);
     assert!(outs[0]
         .events
         .contains(&Event::Fallback(FallbackReason::Conflict)));
