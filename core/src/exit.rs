@@ -45,7 +45,7 @@ impl ExitWait {
 
     /// The deadline for a wait that starts at `slot`: the latest proceeding car's `τ_MTI`, plus
     /// its time to clear the intersection, plus the margin, in slots. A received `τ_MTI` is
-    /// taken at most as [`crate::controller::TAU_CAP_S`] (the largest any car sends), so a huge
+    /// taken at most as [`crate::controller::tuning::TAU_CAP_S`] (the largest any car sends), so a huge
     /// value (up to `f32::MAX`) waits as long as the cap says instead of overflowing to no wait.
     pub fn deadline(
         slot: u32,
@@ -55,7 +55,7 @@ impl ExitWait {
         margin_slots: u16,
     ) -> u32 {
         let tau = if max_tau_s > 0.0 {
-            max_tau_s.min(crate::controller::TAU_CAP_S)
+            max_tau_s.min(crate::controller::tuning::TAU_CAP_S)
         } else {
             0.0
         };
@@ -153,7 +153,7 @@ mod tests {
             u32::MAX
         );
         // τ_MTI = f32::MAX (a valid frame) waits for the cap, not for no time at all
-        let cap = crate::controller::TAU_CAP_S;
+        let cap = crate::controller::tuning::TAU_CAP_S;
         let huge = ExitWait::deadline(100, f32::MAX, 2.0, 0.1, 5);
         assert_eq!(huge, ExitWait::deadline(100, cap, 2.0, 0.1, 5));
         assert!(huge > 100 + 36_000);

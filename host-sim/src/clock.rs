@@ -14,8 +14,6 @@
 //!   (`SlotOutput::hold_accel`). The draws come from the car's own seeded stream, so faults
 //!   do not shift the world's random stream.
 
-use crate::scenario::Scenario;
-use crate::traffic::draw_for_connected;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -155,17 +153,6 @@ pub fn random_fault(rng: &mut impl Rng) -> ClockFault {
             p: rng.random_range(0.02..=0.2),
         },
     }
-}
-
-/// `s` with a random clock fault ([`random_fault`]) on each connected car with probability
-/// `share`, drawn from `seed`; at least one car has one if `share > 0`.
-pub fn inject(mut s: Scenario, share: f64, seed: u64) -> Scenario {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xC10C_FA17);
-    let mark = ("clock", "a clock fault");
-    draw_for_connected(&mut s, share, &mut rng, mark, |c, rng| {
-        c.clock = random_fault(rng)
-    });
-    s
 }
 
 #[cfg(test)]

@@ -64,7 +64,7 @@ pub enum SimError {
     /// The command line asked for something that does not exist or does not parse.
     Usage(String),
     /// SUMO is missing or failed ([`crate::sumo`]).
-    Sumo(crate::sumo::SumoError),
+    Sumo(SumoError),
 }
 
 impl SimError {
@@ -122,8 +122,8 @@ impl From<ScenarioError> for SimError {
     }
 }
 
-impl From<crate::sumo::SumoError> for SimError {
-    fn from(e: crate::sumo::SumoError) -> Self {
+impl From<SumoError> for SimError {
+    fn from(e: SumoError) -> Self {
         SimError::Sumo(e)
     }
 }
@@ -133,3 +133,42 @@ impl From<serde_json::Error> for SimError {
         SimError::Json(e)
     }
 }
+
+/// Why SUMO could not be used.
+#[derive(Debug)]
+pub enum SumoError {
+    /// A SUMO program is not on the `PATH`.
+    NotInstalled {
+        /// `sumo` or `netconvert`.
+        tool: &'static str,
+    },
+    /// A SUMO program could not be started or exited with an error.
+    Failed {
+        /// The program.
+        tool: &'static str,
+        /// What it printed on stderr (its last lines), or why it did not start.
+        message: String,
+    },
+    /// A SUMO output file is missing or does not parse.
+    Output {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+impl fmt::Display for SumoError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SumoError::NotInstalled { tool } => write!(
+                f,
+                "`{tool}` not found: install SUMO (bench/efficiency/run.sh does, or `apt-get install sumo`)"
+            ),
+            SumoError::Failed { tool, message } => write!(f, "{tool} failed: {message}"),
+            SumoError::Output { path, message } => write!(f, "{}: {message}", path.display()),
+        }
+    }
+}
+
+impl std::error::Error for SumoError {}

@@ -15,6 +15,7 @@ pub mod demand;
 pub mod diagram;
 pub mod efficiency;
 pub mod error;
+pub mod fault_injection;
 pub mod grid;
 pub mod human;
 pub mod lockstep;

@@ -12,8 +12,6 @@
 //!
 //! The draws come from the car's own seeded stream, so faults do not shift the world's.
 
-use crate::scenario::Scenario;
-use crate::traffic::draw_for_connected;
 use ftic_core::{Arm, DetectedCar, Light, Zone};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -170,17 +168,6 @@ pub fn random_fault(
             SensorFault::Blind { arm }
         }
     }
-}
-
-/// `s` with a random sensor fault ([`random_fault`], of `kind` only if given) on each connected
-/// car with probability `share`, drawn from `seed`; at least one car has one if `share > 0`.
-pub fn inject(mut s: Scenario, share: f64, kind: Option<SensorFaultKind>, seed: u64) -> Scenario {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5E45_FA17);
-    let mark = ("sensors", "a sensor fault");
-    draw_for_connected(&mut s, share, &mut rng, mark, |c, rng| {
-        c.sensor_fault = random_fault(rng, c.clane, kind)
-    });
-    s
 }
 
 #[cfg(test)]

@@ -6,7 +6,6 @@
 //! [`SumoError::NotInstalled`], never silently.
 
 use crate::demand::{Demand, ARM_M, STEP_S};
-use std::fmt;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -39,44 +38,7 @@ impl JunctionControl {
     }
 }
 
-/// Why SUMO could not be used.
-#[derive(Debug)]
-pub enum SumoError {
-    /// A SUMO program is not on the `PATH`.
-    NotInstalled {
-        /// `sumo` or `netconvert`.
-        tool: &'static str,
-    },
-    /// A SUMO program could not be started or exited with an error.
-    Failed {
-        /// The program.
-        tool: &'static str,
-        /// What it printed on stderr (its last lines), or why it did not start.
-        message: String,
-    },
-    /// A SUMO output file is missing or does not parse.
-    Output {
-        /// The file.
-        path: PathBuf,
-        /// What is wrong.
-        message: String,
-    },
-}
-
-impl fmt::Display for SumoError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            SumoError::NotInstalled { tool } => write!(
-                f,
-                "`{tool}` not found: install SUMO (bench/efficiency/run.sh does, or `apt-get install sumo`)"
-            ),
-            SumoError::Failed { tool, message } => write!(f, "{tool} failed: {message}"),
-            SumoError::Output { path, message } => write!(f, "{}: {message}", path.display()),
-        }
-    }
-}
-
-impl std::error::Error for SumoError {}
+pub use crate::error::SumoError;
 
 /// One vehicle's trip record (SUMO's `tripinfo`).
 #[derive(Clone, Copy, Debug, PartialEq)]

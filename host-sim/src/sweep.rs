@@ -47,10 +47,10 @@ pub enum Kind {
 /// Faults beyond the paper's model injected into every generated scenario.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Faults {
-    /// Share of connected cars with a random clock fault ([`crate::clock::inject`]; at least
+    /// Share of connected cars with a random clock fault ([`crate::fault_injection::clock_faults`]; at least
     /// one per run when positive).
     pub clock: f64,
-    /// Share of connected cars with a random sensor fault ([`crate::sensor_faults::inject`]).
+    /// Share of connected cars with a random sensor fault ([`crate::fault_injection::sensor_faults`]).
     pub sensors: f64,
     /// Only sensor faults of this kind.
     pub sensor_kind: Option<SensorFaultKind>,
@@ -86,8 +86,8 @@ impl Faults {
 
     /// `s` with these faults, drawn from `seed`.
     pub fn apply(&self, s: Scenario, seed: u64) -> Scenario {
-        let s = crate::clock::inject(s, self.clock, seed);
-        let mut s = crate::sensor_faults::inject(s, self.sensors, self.sensor_kind, seed);
+        let s = crate::fault_injection::clock_faults(s, self.clock, seed);
+        let mut s = crate::fault_injection::sensor_faults(s, self.sensors, self.sensor_kind, seed);
         if self.no_sensor_checks {
             s.params.sensor_checks = Some(false);
         }

@@ -1,6 +1,5 @@
 //! Per-slot trace records (JSON lines): what every car sensed, sent, received and decided.
 
-use crate::world::CarSlot;
 use ftic_core::controller::{Event, Mode, Phase};
 use ftic_core::Light;
 use serde::{Deserialize, Serialize};
@@ -36,28 +35,6 @@ pub struct TraceRecord {
     pub lost_from: Vec<u32>,
     /// Controller events of the step.
     pub events: Vec<Event>,
-}
-
-impl From<&CarSlot> for TraceRecord {
-    fn from(r: &CarSlot) -> TraceRecord {
-        let frame = r.out.tx.as_ref();
-        TraceRecord {
-            slot: r.slot,
-            uid: r.vehicle.uid,
-            x: (r.vehicle.x * 1000.0).round() / 1000.0,
-            v: (r.vehicle.v * 1000.0).round() / 1000.0,
-            accel: r.out.accel,
-            phase: r.out.phase,
-            mode: r.out.mode,
-            light: r.out.light,
-            sent_enter: frame.is_some_and(|f| f.enter.is_some()),
-            sent_ack: frame.is_some_and(|f| f.ack.is_some()),
-            tx_bytes: r.tx.as_ref().map_or(0, |b| b.len()),
-            rx_from: r.rx_from.clone(),
-            lost_from: r.lost_from.clone(),
-            events: r.out.events.to_vec(),
-        }
-    }
 }
 
 /// Writes `records` as JSON lines to `path`.

@@ -144,7 +144,7 @@ pub fn with_unconnected(mut s: Scenario, share: f64, constant: bool, seed: u64) 
 /// chosen at random in any case, drawing from `rng` car by car; then marks the scenario's name
 /// (`-{tag}`) and description (`{share} % of connected cars with {what}`). Does nothing if
 /// `share <= 0` or no car is connected. The fault injectors of the sweeps use it
-/// ([`crate::clock::inject`], [`crate::sensor_faults::inject`]).
+/// ([`crate::fault_injection`]).
 pub fn draw_for_connected(
     s: &mut Scenario,
     share: f64,

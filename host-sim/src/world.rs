@@ -727,3 +727,26 @@ pub fn run(
 ) -> Result<(RunReport, Vec<TraceRecord>), ScenarioError> {
     Ok(World::new(scenario, trace)?.run())
 }
+
+/// A car's slot as a trace record ([`crate::trace`]).
+impl From<&CarSlot> for TraceRecord {
+    fn from(r: &CarSlot) -> TraceRecord {
+        let frame = r.out.tx.as_ref();
+        TraceRecord {
+            slot: r.slot,
+            uid: r.vehicle.uid,
+            x: (r.vehicle.x * 1000.0).round() / 1000.0,
+            v: (r.vehicle.v * 1000.0).round() / 1000.0,
+            accel: r.out.accel,
+            phase: r.out.phase,
+            mode: r.out.mode,
+            light: r.out.light,
+            sent_enter: frame.is_some_and(|f| f.enter.is_some()),
+            sent_ack: frame.is_some_and(|f| f.ack.is_some()),
+            tx_bytes: r.tx.as_ref().map_or(0, |b| b.len()),
+            rx_from: r.rx_from.clone(),
+            lost_from: r.lost_from.clone(),
+            events: r.out.events.to_vec(),
+        }
+    }
+}
