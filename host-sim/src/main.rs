@@ -102,6 +102,10 @@ struct MixArgs {
     /// buy.
     #[arg(long)]
     no_content_acks: bool,
+    /// Switch the `τ_MTI` plausibility check off (`[params] plausible_mti = false`), to see what
+    /// it changes (PROTOCOL §16).
+    #[arg(long)]
+    no_plausibility: bool,
     /// Signed frames (`[params] signed_frames = true`): every connected car signs with its own
     /// P-256 key; with --attacks the adversary then also forges MSGACKs and restamps frames.
     #[arg(long)]
@@ -122,6 +126,7 @@ impl MixArgs {
             attacks: self.attacks,
             attack_class: self.attack_class,
             no_content_acks: self.no_content_acks,
+            no_plausibility: self.no_plausibility,
             signed: self.signed,
         };
         faults.validate()?;

@@ -63,6 +63,8 @@ pub struct Faults {
     pub attack_class: Option<AttackClass>,
     /// Switch content-bound ACKs off (`Params::content_acks`) to measure what they buy.
     pub no_content_acks: bool,
+    /// Switch the `τ_MTI` plausibility check off (`Params::plausible_mti`).
+    pub no_plausibility: bool,
     /// Signed frames (`Params::signed_frames`, every car with P-256 keys); the adversary then
     /// draws from every class ([`AttackClass::SIGNED`]).
     pub signed: bool,
@@ -81,6 +83,7 @@ impl Faults {
         attacks: 0.0,
         attack_class: None,
         no_content_acks: false,
+        no_plausibility: false,
         signed: false,
     };
 
@@ -93,6 +96,9 @@ impl Faults {
         }
         if self.no_content_acks {
             s.params.content_acks = Some(false);
+        }
+        if self.no_plausibility {
+            s.params.plausible_mti = Some(false);
         }
         if self.signed {
             s.params.signed_frames = Some(true);

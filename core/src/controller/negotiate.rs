@@ -97,14 +97,8 @@ impl<const N: usize> Controller<N> {
                         out.push(Event::Unseen(e.clane));
                     }
                     if let Some(r) = round.as_deref_mut() {
-                        let implausible = f
-                            .enter
-                            .is_some_and(|e| plausibility::is_implausible(&e, seen, p));
-                        let checks = Checks {
-                            contents,
-                            implausible,
-                        };
-                        fault = fault.or(feed(r, &f, competitors, checks, out));
+                        let implausible = |e: &MsgEnter| plausibility::is_implausible(e, seen, p);
+                        fault = fault.or(feed(r, &f, competitors, contents, implausible, out));
                     }
                 }
             }
@@ -334,33 +328,26 @@ impl<const N: usize> Controller<N> {
     }
 }
 
-/// What [`feed`] holds a frame's `MSGENTER` to.
-#[derive(Clone, Copy)]
-struct Checks {
-    /// Content-bound ACKs ([`crate::Params::content_acks`]).
-    contents: bool,
-    /// Its `τ_MTI` is implausible ([`plausibility::is_implausible`]).
-    implausible: bool,
-}
-
 /// Feeds one decoded frame of a peer to the round; returns why the round must be left, if the
 /// frame shows that it cannot agree: an `MSGENTER` from the own lane, (with content-bound ACKs)
-/// one that conflicts with the `MSGENTER` held for its lane, or one newly held whose `τ_MTI` is
-/// implausible. Only a newly held `MSGENTER` is judged: with signed frames it is one that was
-/// verified ([`super::authenticate`]), so an unverified frame stays inert.
+/// one that conflicts with the `MSGENTER` held for its lane, or one newly held that
+/// `implausible` judges so ([`plausibility::is_implausible`]). Only a newly held `MSGENTER` is
+/// judged — once per peer and round, not on every repeat — and with signed frames it is one that
+/// was verified ([`super::authenticate`]), so an unverified frame stays inert.
 fn feed<const N: usize>(
     r: &mut EnterRound<N>,
     f: &Frame,
     competitors: ArmSet,
-    checks: Checks,
+    contents: bool,
+    implausible: impl Fn(&MsgEnter) -> bool,
     out: &mut SlotOutput,
 ) -> Option<FallbackReason> {
-    let contents = checks.contents;
     let may_extend = f.enter.is_some_and(|e| competitors.contains(e.clane));
     let (e, a) = r.on_frame(f, may_extend, contents);
     let mut fault = None;
     for o in [e, a].into_iter().flatten() {
-        if checks.implausible && matches!(o, RxOutcome::Stored | RxOutcome::Extended) {
+        let newly_held = matches!(o, RxOutcome::Stored | RxOutcome::Extended);
+        if newly_held && f.enter.as_ref().is_some_and(&implausible) {
             fault = fault.or(Some(FallbackReason::Implausible));
         }
         match o {
