@@ -25,6 +25,8 @@
 //! | [`controller`] | one car: composes all of the above behind [`Controller::step`] |
 //! | [`link`] | COBS framing of frames for a serial radio modem |
 //! | [`conformance`] | golden vectors: replay a host run on another build (the firmware) |
+//! | [`ecu_link`] | ours: the per-slot messages between the vehicle side and the ECU |
+//! | [`ecu`] | ours: the ECU application behind that link (one car's controller) |
 //!
 //! The core never reads a clock, never allocates and owns no I/O: the slot index, the sensor
 //! frame and the bytes received by the radio are passed into [`Controller::step`], which returns
@@ -58,6 +60,8 @@ pub mod conformance;
 pub mod controller;
 pub mod crosscheck;
 pub mod digest;
+pub mod ecu;
+pub mod ecu_link;
 pub mod enter;
 pub mod estimator;
 pub mod exit;

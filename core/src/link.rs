@@ -43,10 +43,71 @@ pub fn encode_bytes(bytes: &[u8], buf: &mut [u8]) -> Result<usize, MessageError>
     Ok(n + 1)
 }
 
-/// The receiving half: feed it bytes as they arrive.
-pub struct LinkRx {
-    buf: heapless::Vec<u8, MAX_WIRE>,
+/// What a [`CobsRx`] made of one byte.
+#[derive(Debug, PartialEq)]
+pub enum Chunk<'a> {
+    /// A terminated chunk, COBS-decoded: its bytes (valid until the next push).
+    Data(&'a [u8]),
+    /// A chunk longer than the buffer was skipped up to its terminator.
+    Oversize,
+    /// A terminated chunk that is not valid COBS.
+    Corrupt,
+}
+
+/// The byte-level receiver of a COBS-framed stream with room for `CAP` encoded bytes per chunk:
+/// push bytes one at a time, from any number of partial reads; every `0x00` ends a chunk, which
+/// is decoded in place. Shared by the modem link ([`LinkRx`]) and the ECU link
+/// ([`crate::ecu_link`]). Never panics; after an oversize or corrupt chunk the stream
+/// resynchronizes at the next `0x00`.
+pub struct CobsRx<const CAP: usize> {
+    buf: heapless::Vec<u8, CAP>,
     overflow: bool,
+    done: bool,
+}
+
+impl<const CAP: usize> Default for CobsRx<CAP> {
+    fn default() -> Self {
+        CobsRx::new()
+    }
+}
+
+impl<const CAP: usize> CobsRx<CAP> {
+    /// An empty receiver.
+    pub const fn new() -> Self {
+        CobsRx {
+            buf: heapless::Vec::new(),
+            overflow: false,
+            done: false,
+        }
+    }
+
+    /// Pushes one byte; at a terminator, returns the chunk it ends.
+    pub fn push(&mut self, b: u8) -> Option<Chunk<'_>> {
+        if self.done {
+            self.buf.clear();
+            self.overflow = false;
+            self.done = false;
+        }
+        if b != 0 {
+            if self.buf.push(b).is_err() {
+                self.overflow = true;
+            }
+            return None;
+        }
+        self.done = true;
+        if self.overflow {
+            return Some(Chunk::Oversize);
+        }
+        match cobs::decode_in_place(&mut self.buf) {
+            Ok(n) => Some(Chunk::Data(self.buf.get(..n).unwrap_or(&[]))),
+            Err(_) => Some(Chunk::Corrupt),
+        }
+    }
+}
+
+/// The receiving half of the modem link: feed it bytes as they arrive.
+pub struct LinkRx {
+    cobs: CobsRx<MAX_WIRE>,
 }
 
 impl Default for LinkRx {
@@ -59,43 +120,31 @@ impl LinkRx {
     /// An empty receiver.
     pub const fn new() -> LinkRx {
         LinkRx {
-            buf: heapless::Vec::new(),
-            overflow: false,
+            cobs: CobsRx::new(),
         }
     }
 
     /// Feeds `bytes`; calls `on` for every frame or error found. Never panics.
     pub fn feed(&mut self, bytes: &[u8], mut on: impl FnMut(LinkEvent)) {
         for &b in bytes {
-            if b != 0 {
-                if self.buf.push(b).is_err() {
-                    self.overflow = true;
-                }
-                continue;
+            match self.cobs.push(b) {
+                None => {}
+                Some(Chunk::Oversize) => on(LinkEvent::Oversize),
+                Some(Chunk::Corrupt) => on(LinkEvent::Corrupt(MessageError::Malformed)),
+                Some(Chunk::Data(bytes)) => on(frame_event(bytes)),
             }
-            if self.overflow {
-                on(LinkEvent::Oversize);
-            } else {
-                on(self.chunk());
-            }
-            self.buf.clear();
-            self.overflow = false;
         }
     }
+}
 
-    /// The terminated chunk in the buffer, COBS-decoded in place and validated.
-    fn chunk(&mut self) -> LinkEvent {
-        let Ok(n) = cobs::decode_in_place(&mut self.buf) else {
-            return LinkEvent::Corrupt(MessageError::Malformed);
-        };
-        let bytes = self.buf.get(..n).unwrap_or(&[]);
-        match Frame::decode(bytes) {
-            Ok(_) => match heapless::Vec::from_slice(bytes) {
-                Ok(v) => LinkEvent::Frame(v),
-                Err(_) => LinkEvent::Oversize,
-            },
-            Err(e) => LinkEvent::Corrupt(e),
-        }
+/// A decoded chunk of the modem link, validated as a frame.
+fn frame_event(bytes: &[u8]) -> LinkEvent {
+    match Frame::decode(bytes) {
+        Ok(_) => match heapless::Vec::from_slice(bytes) {
+            Ok(v) => LinkEvent::Frame(v),
+            Err(_) => LinkEvent::Oversize,
+        },
+        Err(e) => LinkEvent::Corrupt(e),
     }
 }
 

@@ -20,7 +20,7 @@ use core::cmp::Ordering;
 pub const MAX_ROUND: usize = 4;
 
 /// The agreed outcome of one MAINCTRL, identical at every car that initiates it.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Agreement {
     /// The `MSGENTER`s in crossing order.

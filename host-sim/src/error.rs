@@ -65,6 +65,8 @@ pub enum SimError {
     Usage(String),
     /// SUMO is missing or failed ([`crate::sumo`]).
     Sumo(SumoError),
+    /// The ECU in the loop could not be started or failed ([`crate::ecu_in_loop`]).
+    Hil(HilError),
 }
 
 impl SimError {
@@ -98,6 +100,7 @@ impl fmt::Display for SimError {
             SimError::DuplicateSeed(s) => write!(f, "seed {s} appears in more than one shard"),
             SimError::Usage(e) => write!(f, "{e}"),
             SimError::Sumo(e) => write!(f, "sumo: {e}"),
+            SimError::Hil(e) => write!(f, "ECU in the loop: {e}"),
         }
     }
 }
@@ -111,6 +114,7 @@ impl std::error::Error for SimError {
             SimError::Csv { source, .. } => Some(source),
             SimError::Json(e) => Some(e),
             SimError::Sumo(e) => Some(e),
+            SimError::Hil(e) => Some(e),
             _ => None,
         }
     }
@@ -119,6 +123,12 @@ impl std::error::Error for SimError {
 impl From<ScenarioError> for SimError {
     fn from(e: ScenarioError) -> Self {
         SimError::Scenario(e)
+    }
+}
+
+impl From<HilError> for SimError {
+    fn from(e: HilError) -> Self {
+        SimError::Hil(e)
     }
 }
 
@@ -172,3 +182,48 @@ impl fmt::Display for SumoError {
 }
 
 impl std::error::Error for SumoError {}
+
+/// Why the ECU in the loop could not be used ([`crate::ecu_in_loop`]).
+#[derive(Debug)]
+pub enum HilError {
+    /// `qemu-system-arm` is not on the `PATH`.
+    QemuMissing,
+    /// The firmware image is not there.
+    ImageMissing(PathBuf),
+    /// QEMU or the socket failed.
+    Io(String),
+    /// The ECU did not answer a set-up or stop within the time allowed.
+    NoAnswer(&'static str),
+    /// The ECU refused the car.
+    Refused(ftic_core::ecu_link::EcuRefusal),
+    /// The ECU answered something that does not fit the message sent.
+    Protocol(String),
+    /// No connected car of the scenario has this UID.
+    NoSuchCar(u32),
+    /// The run asks for something the link does not carry.
+    Unsupported(&'static str),
+}
+
+impl fmt::Display for HilError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            HilError::QemuMissing => write!(
+                f,
+                "`qemu-system-arm` not found: install QEMU (firmware/hil.sh does, or `apt-get install qemu-system-arm`)"
+            ),
+            HilError::ImageMissing(p) => write!(
+                f,
+                "no firmware image at {}: build it with `cd firmware && cargo build --profile release-hil --features hil` (firmware/hil.sh does)",
+                p.display()
+            ),
+            HilError::Io(m) => write!(f, "{m}"),
+            HilError::NoAnswer(what) => write!(f, "the ECU did not answer the {what}"),
+            HilError::Refused(r) => write!(f, "the ECU refused the car: {r}"),
+            HilError::Protocol(m) => write!(f, "unexpected answer: {m}"),
+            HilError::NoSuchCar(uid) => write!(f, "no connected car with UID {uid} in the scenario"),
+            HilError::Unsupported(what) => write!(f, "not carried on the ECU link: {what}"),
+        }
+    }
+}
+
+impl std::error::Error for HilError {}

@@ -69,6 +69,73 @@ struct SourceArgs {
     mix: MixArgs,
 }
 
+/// The ECU in the loop for `run` (docs/FIRMWARE.md): one car driven by the firmware.
+#[derive(Args)]
+struct HilArgs {
+    /// Drive the car with this UID by the firmware image under QEMU, over its UART (the other
+    /// cars run here); the ECU's figures go to stderr.
+    #[arg(long, value_name = "UID")]
+    hil: Option<u32>,
+    /// The `hil` firmware image (default: firmware/target/thumbv7em-none-eabihf/release-hil/ftic-firmware).
+    #[arg(long, requires = "hil")]
+    hil_image: Option<PathBuf>,
+    /// QEMU machine of the image: mps2-an386 or netduinoplus2.
+    #[arg(long, default_value = "mps2-an386", requires = "hil")]
+    hil_machine: String,
+    /// Run QEMU with -icount shift=0, so that the ECU's step costs are instruction counts.
+    #[arg(long, requires = "hil")]
+    hil_icount: bool,
+    /// The ECU's code in process instead of QEMU (no emulator needed).
+    #[arg(long, requires = "hil")]
+    hil_loopback: bool,
+    /// Pace the slots at T of wall clock; an answer after its slot's end is a deadline miss (the
+    /// slot is lost) and makes the run fail.
+    #[arg(long, requires = "hil")]
+    hil_realtime: bool,
+    /// Lockstep: how long to wait for the ECU's answer before the slot counts as lost.
+    #[arg(long, default_value_t = 2000, requires = "hil")]
+    hil_timeout_ms: u64,
+    /// Corrupt the serial line: each message each way is hit (a flipped or lost byte, a lost
+    /// terminator) with this probability, seeded by the scenario's seed.
+    #[arg(long, requires = "hil")]
+    hil_link_faults: Option<f64>,
+}
+
+impl HilArgs {
+    /// The options of the ECU in the loop, if asked for.
+    fn options(&self, s: &Scenario) -> Option<ftic_host_sim::ecu_in_loop::HilOptions> {
+        use ftic_host_sim::ecu_in_loop::{EcuHost, HilOptions, LinkFaults, Pacing};
+        let uid = self.hil?;
+        let host = if self.hil_loopback {
+            EcuHost::Loopback
+        } else {
+            EcuHost::Qemu {
+                image: self
+                    .hil_image
+                    .clone()
+                    .unwrap_or_else(ftic_host_sim::qemu_ecu::default_image),
+                machine: self.hil_machine.clone(),
+                icount: self.hil_icount,
+            }
+        };
+        let pacing = if self.hil_realtime {
+            Pacing::RealTime {
+                slot: std::time::Duration::from_secs_f32(s.params().slot_s),
+            }
+        } else {
+            Pacing::Lockstep {
+                timeout: std::time::Duration::from_millis(self.hil_timeout_ms),
+            }
+        };
+        Some(HilOptions {
+            uid,
+            host,
+            pacing,
+            faults: self.hil_link_faults.map(|r| LinkFaults::new(r, s.seed)),
+        })
+    }
+}
+
 /// What `sweep` draws beyond the paper's model (and `run`/`export` with --random or --traffic).
 #[derive(Args)]
 struct MixArgs {
@@ -152,6 +219,8 @@ enum Cmd {
         /// Print one JSON object instead of the summary.
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        hil: HilArgs,
     },
     /// Print the slot-by-slot time diagram of the ENTER exchange (paper Fig. 6).
     Diagram {
@@ -378,9 +447,20 @@ fn real_main() -> Result<ExitCode, SimError> {
             time_space,
             cars_csv,
             json,
+            hil,
         } => {
             let s = src.load()?;
-            let (report, records) = run(&s, trace.is_some() || time_space.is_some())?;
+            let keep = trace.is_some() || time_space.is_some();
+            let mut in_time = true;
+            let (report, records) = match hil.options(&s) {
+                Some(opts) => {
+                    let (report, records, ecu) = ftic_host_sim::ecu_in_loop::run(&s, opts, keep)?;
+                    eprint!("{ecu}");
+                    in_time = ecu.stats.deadline_misses == 0;
+                    (report, records)
+                }
+                None => run(&s, keep)?,
+            };
             if let Some(path) = trace {
                 ftic_host_sim::trace::write_jsonl(&path, &records)?;
             }
@@ -395,7 +475,7 @@ fn real_main() -> Result<ExitCode, SimError> {
             } else {
                 say_raw!("{report}");
             }
-            Ok(exit(report.is_safe()))
+            Ok(exit(report.is_safe() && in_time))
         }
         Cmd::Diagram { src, svg, slots } => {
             let s = src.load()?;

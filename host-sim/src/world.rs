@@ -10,6 +10,8 @@
 
 use crate::adversary::Adversary;
 use crate::clock::CarClock;
+use crate::ecu_in_loop::{EcuCar, EcuLink};
+use crate::error::HilError;
 use crate::error::{ScenarioError, SimError};
 use crate::human::{Human, HumanState, HumanView};
 use crate::monitor::{free_flow_slots, CarReport, Monitor, RunReport, SlotView};
@@ -21,7 +23,9 @@ use crate::sensor_faults::CarSensors;
 use crate::sensors;
 use crate::trace::TraceRecord;
 use crate::vehicle::{self, Vehicle};
-use ftic_core::controller::{Event, Phase, SlotOutput};
+use ftic_core::controller::{Event, Mode, Phase, SlotOutput};
+use ftic_core::ecu_link::{CarSetup, EcuSummary, ECU_LINK_VERSION};
+use ftic_core::mainctrl::Agreement;
 use ftic_core::{
     conformance, Controller, DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Route, Zone,
 };
@@ -64,6 +68,10 @@ pub struct SimCar {
     pub sensors: CarSensors,
     /// What the actuator holds when a tick comes late.
     pub hold: Hold,
+    /// Driven by an ECU behind a link ([`World::attach_ecu`]), not by `ctrl`.
+    pub on_ecu: bool,
+    /// The agreement the ECU reported in the last slot, when `on_ecu`.
+    pub ecu_agreement: Option<Agreement>,
 }
 
 /// The actuator's side of a late tick ([`ftic_core::controller::clock::late_accel`]): the last
@@ -74,6 +82,8 @@ pub struct Hold {
     pub accel: f32,
     /// The phase after the last step.
     pub phase: Phase,
+    /// The mode after the last step.
+    pub mode: Mode,
     /// Late slots since the last step.
     pub late: u32,
 }
@@ -84,15 +94,37 @@ impl Hold {
         Hold {
             accel: out.hold_accel,
             phase: out.phase,
+            mode: out.mode,
             late: 0,
         }
     }
 }
 
 impl SimCar {
+    /// The controller's mode (the ECU's last reported one, when `on_ecu`).
+    pub fn mode(&self) -> Mode {
+        if self.on_ecu {
+            self.hold.mode
+        } else {
+            self.ctrl.mode()
+        }
+    }
+
+    /// The last MAINCTRL agreement of its controller.
+    pub fn agreement(&self) -> Option<&Agreement> {
+        if self.on_ecu {
+            self.ecu_agreement.as_ref()
+        } else {
+            self.ctrl.agreement()
+        }
+    }
+
     /// The controller's phase; for a human driver the phase its position implies (approach,
     /// crossing once past the line, done once out).
     pub fn phase(&self, p: &Params) -> Phase {
+        if self.on_ecu {
+            return self.hold.phase;
+        }
         if self.human.is_none() {
             return self.ctrl.phase();
         }
@@ -177,6 +209,8 @@ pub struct World {
     adversary: Option<(Adversary, ChaCha8Rng)>,
     /// Every connected car's keys, with signed frames ([`Params::signed_frames`]).
     pki: Option<Pki>,
+    /// The car driven by an ECU in the loop ([`World::attach_ecu`]).
+    ecu: Option<EcuCar>,
 }
 
 /// Records one car's conformance vector while the world runs.
@@ -215,6 +249,7 @@ impl World {
                 mode: human.as_ref().map(|_| c.driver.name().to_string()),
                 ..Default::default()
             });
+            let (ctrl_phase, ctrl_mode) = (ctrl.phase(), ctrl.mode());
             let light = if human.is_some() {
                 Light::Off
             } else {
@@ -239,9 +274,12 @@ impl World {
                 sensors: CarSensors::new(c.sensor_fault, scenario.seed, c.uid),
                 hold: Hold {
                     accel: 0.0,
-                    phase: Phase::Approach,
+                    phase: ctrl_phase,
+                    mode: ctrl_mode,
                     late: 0,
                 },
+                on_ecu: false,
+                ecu_agreement: None,
             });
         }
         let pki = if params.signed_frames {
@@ -258,6 +296,7 @@ impl World {
         };
         Ok(World {
             pki,
+            ecu: None,
             channel: Channel::new(&scenario.channel)?,
             rng: ChaCha8Rng::seed_from_u64(scenario.seed),
             monitor: Monitor::new(&scenario.name, scenario.seed, reports, free, arrival),
@@ -368,15 +407,29 @@ impl World {
                 records.push(Self::late_slot(car, i, t, own, front, others));
                 continue;
             };
-            let frame = ftic_core::SensorFrame {
-                own,
-                front,
-                others: &others,
-            };
-            let rx_refs: Vec<&[u8]> = rx.iter().map(|b| b.as_slice()).collect();
-            let out = match self.pki.as_ref().and_then(|k| k.auth(car.vehicle.uid)) {
-                Some(mut auth) => car.ctrl.step_with(t_car, &frame, &rx_refs, &mut auth),
-                None => car.ctrl.step(t_car, &frame, &rx_refs),
+            let out = match self.ecu.as_mut().filter(|e| e.index == i) {
+                Some(ecu) => match ecu.step(t_car, (own, front, &others), &rx) {
+                    Some((out, agreement)) => {
+                        car.ecu_agreement = agreement;
+                        out
+                    }
+                    None => {
+                        records.push(Self::late_slot(car, i, t, own, front, others));
+                        continue;
+                    }
+                },
+                None => {
+                    let frame = ftic_core::SensorFrame {
+                        own,
+                        front,
+                        others: &others,
+                    };
+                    let rx_refs: Vec<&[u8]> = rx.iter().map(|b| b.as_slice()).collect();
+                    match self.pki.as_ref().and_then(|k| k.auth(car.vehicle.uid)) {
+                        Some(mut auth) => car.ctrl.step_with(t_car, &frame, &rx_refs, &mut auth),
+                        None => car.ctrl.step(t_car, &frame, &rx_refs),
+                    }
+                }
             };
             car.vehicle.light = out.light;
             car.hold = Hold::after(&out);
@@ -409,11 +462,13 @@ impl World {
         front: Option<FrontObstacle>,
         others: Vec<DetectedCar>,
     ) -> CarSlot {
-        let Hold { accel, phase, late } = car.hold;
+        let Hold {
+            accel, phase, late, ..
+        } = car.hold;
         car.hold.late = late.saturating_add(1);
         let p = car.ctrl.params();
         let accel = ftic_core::controller::clock::late_accel(accel, phase, late + 1, p.brake_max);
-        let mut out = SlotOutput::held(accel, car.ctrl.mode(), phase);
+        let mut out = SlotOutput::held(accel, car.mode(), phase);
         out.light = car.vehicle.light;
         CarSlot::silent(i, t, (own, front, others), out, car.vehicle.clone())
     }
@@ -572,7 +627,7 @@ impl World {
                 .iter()
                 .any(|e| matches!(e, Event::MainCtrl { .. }));
             let car = &self.cars[rec.index];
-            if let Some(a) = car.ctrl.agreement().filter(|_| concluded) {
+            if let Some(a) = car.agreement().filter(|_| concluded) {
                 self.monitor.on_agreement(rec.index, car.vehicle.uid, a);
             }
         }
@@ -653,14 +708,62 @@ impl World {
     }
 
     fn run_while(mut self, more: impl Fn(&World) -> bool) -> (RunReport, Vec<TraceRecord>) {
+        self.run_slots(more);
+        let trace = self.trace.take().unwrap_or_default();
+        (self.monitor.finish(), trace)
+    }
+
+    fn run_slots(&mut self, more: impl Fn(&World) -> bool) {
         while self.slot < self.scenario.max_slots {
             self.step();
-            if !more(&self) {
+            if !more(self) {
                 break;
             }
         }
+    }
+
+    /// Hands car `uid` to the ECU behind `link` ([`crate::ecu_in_loop`]): sets it up there;
+    /// from the next slot on, its controller runs on the ECU.
+    pub fn attach_ecu(&mut self, uid: u32, mut link: EcuLink) -> Result<(), HilError> {
+        if self.pki.is_some() {
+            return Err(HilError::Unsupported("signed frames (the keys)"));
+        }
+        let index = self
+            .cars
+            .iter()
+            .position(|c| c.vehicle.uid == uid && c.human.is_none())
+            .ok_or(HilError::NoSuchCar(uid))?;
+        let route = self.cars[index].vehicle.route;
+        link.start(CarSetup {
+            version: ECU_LINK_VERSION,
+            uid,
+            clane: route.clane(),
+            nlane: route.nlane(),
+            params: self.params,
+        })?;
+        self.cars[index].on_ecu = true;
+        self.ecu = Some(EcuCar {
+            index,
+            link,
+            error: None,
+            inputs_cut: 0,
+        });
+        Ok(())
+    }
+
+    /// [`World::run`] with an ECU attached: also the ECU's car (its link statistics) and the
+    /// ECU's own summary, or the first link failure.
+    pub fn run_with_ecu(
+        mut self,
+    ) -> Result<(RunReport, Vec<TraceRecord>, EcuCar, EcuSummary), HilError> {
+        self.run_slots(|w| !w.all_done());
+        let mut ecu = self.ecu.take().ok_or(HilError::NoSuchCar(0))?;
+        if let Some(e) = ecu.error.take() {
+            return Err(e);
+        }
+        let summary = ecu.link.stop()?;
         let trace = self.trace.take().unwrap_or_default();
-        (self.monitor.finish(), trace)
+        Ok((self.monitor.finish(), trace, ecu, summary))
     }
 }
 

@@ -1,0 +1,158 @@
+//! The conformance run (the default image): every golden vector of `replay::VECTORS` through a
+//! fresh controller in the slot loop — `Ticker::every(T)` → read the sensors →
+//! `Controller::step` → hand the frame to the radio if the slot has not ended
+//! (`ftic_core::slot_clock`; a late step sends nothing and counts as a deadline miss) — every
+//! output compared bit for bit with the host's; then the memory and cost figures, and with
+//! `signed` the P-256 self-test. The exit code says whether all matched.
+
+use crate::io::{Radio, Sensors};
+use crate::{board, replay, stack, time_driver, PEERS};
+use embassy_time::{Duration, Instant, Ticker};
+use ftic_core::controller::SlotOutput;
+use ftic_core::slot_clock::SlotClock;
+use ftic_core::{Controller, Route, SensorFrame};
+
+/// The replay runs the slot ticker fast (20 ms, about seven times the worst step seen under QEMU) so that
+/// CI replays hundreds of slots in seconds;
+/// on the road the ticker runs at the protocol's `T` (`Params::slot_s`, 100 ms). A step that
+/// ends after its slot sends nothing and counts as a deadline miss, which fails the replay.
+const REPLAY_SLOT: Duration = Duration::from_millis(20);
+
+/// One slot of the application: the whole per-slot work of the ECU. The frame goes out only if
+/// `in_time()` still holds when it is ready (a frame sent after its slot would be read as the
+/// next slot's; `ftic_core::slot_clock`); the second value is true on such a deadline miss.
+fn slot<B: Sensors + Radio>(
+    ctrl: &mut Controller<PEERS>,
+    slot: u32,
+    board: &mut B,
+    in_time: impl FnOnce() -> bool,
+) -> Option<(SlotOutput, bool)> {
+    let rx = board.received();
+    let mut refs: heapless::Vec<&[u8], { ftic_core::conformance::MAX_RX }> = heapless::Vec::new();
+    for b in rx.iter() {
+        let _ = refs.push(b.as_slice());
+    }
+    let out = {
+        let r = board.read(slot)?;
+        let frame = SensorFrame {
+            own: r.own,
+            front: r.front,
+            others: r.others,
+        };
+        ctrl.step(slot, &frame, &refs)
+    };
+    let on_time = in_time();
+    if let Some(tx) = out.tx_bytes().filter(|_| on_time) {
+        board.transmit(&tx);
+    }
+    Some((out, !on_time))
+}
+
+/// Replays every vector and exits with 0 if all matched in time.
+pub async fn run() -> ! {
+    defmt::info!(
+        "ftic-firmware on {}: replaying {} vectors",
+        board::NAME,
+        replay::VECTORS.len()
+    );
+    let start = Instant::now();
+    let (mut slots, mut mismatches) = (0u32, 0u32);
+    let (mut cost_sum, mut cost_max) = (0u64, 0u64);
+    let mut ticker = Ticker::every(REPLAY_SLOT);
+    // slot k of the replay starts at the ticker's k-th tick
+    let epoch = (Instant::now() + REPLAY_SLOT).as_micros();
+    let Ok(clock) = SlotClock::new(epoch, REPLAY_SLOT.as_micros()) else {
+        semihosting::process::exit(3)
+    };
+    let (mut k, mut misses) = (0u32, 0u32);
+    for (name, bytes) in replay::VECTORS {
+        let Some((h, mut io)) = replay::VectorIo::open(bytes) else {
+            defmt::error!("{}: bad vector header", name);
+            mismatches += 1;
+            continue;
+        };
+        let route = match Route::new(h.clane, h.nlane) {
+            Ok(r) => r,
+            Err(_) => {
+                mismatches += 1;
+                continue;
+            }
+        };
+        let mut ctrl: Controller<PEERS> = match Controller::new(h.uid, route, h.params) {
+            Ok(c) => c,
+            Err(e) => {
+                defmt::error!("{}: {}", name, e);
+                mismatches += 1;
+                continue;
+            }
+        };
+        while let Some(t) = io.advance() {
+            ticker.next().await;
+            k = k.saturating_add(1);
+            let c0 = time_driver::counts();
+            let out = slot(&mut ctrl, t, &mut io, || {
+                clock.in_time(k, Instant::now().as_micros())
+            });
+            let cost = time_driver::counts() - c0;
+            cost_sum += cost;
+            cost_max = cost_max.max(cost);
+            if let Some((out, missed)) = out {
+                misses += u32::from(missed);
+                io.verify(&out);
+            }
+        }
+        defmt::info!("{}: {} slots, {} mismatches", name, io.slots, io.mismatches);
+        slots += io.slots;
+        mismatches += io.mismatches;
+    }
+    let elapsed = start.elapsed().as_millis();
+    let (hw, size) = stack::high_water(board::RAM_START);
+    defmt::info!(
+        "summary: slots replayed {}, mismatches {}, deadline misses {}, stack high-water {} of {} bytes, Controller<{}> {} bytes, {} ms",
+        slots,
+        mismatches,
+        misses,
+        hw,
+        size,
+        PEERS,
+        core::mem::size_of::<Controller<PEERS>>(),
+        elapsed
+    );
+    let ns_per_count = 1_000_000_000 / u64::from(board::CORE_HZ);
+    defmt::info!(
+        "step cost over the replay (Controller<{}>): mean {} max {} SysTick counts = {} / {} instructions at -icount shift=0",
+        PEERS,
+        cost_sum / u64::from(slots.max(1)),
+        cost_max,
+        cost_sum * ns_per_count / u64::from(slots.max(1)),
+        cost_max * ns_per_count
+    );
+    #[cfg(feature = "cost")]
+    crate::synthetic::report(ns_per_count);
+    defmt::info!(
+        "sizes: Controller<2> {} B, <4> {} B, <8> {} B, <16> {} B, SlotOutput {} B, frame buffer {} B, vector record {} B",
+        core::mem::size_of::<Controller<2>>(),
+        core::mem::size_of::<Controller<4>>(),
+        core::mem::size_of::<Controller<8>>(),
+        core::mem::size_of::<Controller<16>>(),
+        core::mem::size_of::<SlotOutput>(),
+        ftic_core::MAX_FRAME,
+        core::mem::size_of::<ftic_core::conformance::SlotRecord>()
+    );
+    #[cfg(feature = "signed")]
+    let crypto_ok = {
+        let t0 = time_driver::counts();
+        let ok = crate::crypto::self_test();
+        defmt::info!(
+            "P-256 self-test (key from bytes, 2 verifies, 1 sign): {} instructions at -icount shift=0",
+            (time_driver::counts() - t0) * ns_per_count
+        );
+        #[cfg(feature = "cost")]
+        crate::synthetic::report_signed(ns_per_count);
+        ok
+    };
+    #[cfg(not(feature = "signed"))]
+    let crypto_ok = true;
+    let ok = mismatches == 0 && misses == 0 && slots > 0 && crypto_ok;
+    semihosting::process::exit(if ok { 0 } else { 1 })
+}
