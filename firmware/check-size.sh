@@ -3,7 +3,8 @@
 # ftic-firmware.size (fails on growth past MARGIN percent) and checks the budgets:
 # application flash (text minus the golden vectors) <= 64 KiB, static RAM (data + bss) <= 16 KiB.
 # Usage: firmware/check-size.sh [--update | --budget-only]   (ELF=path overrides the image; with
-# --budget-only only the budgets are checked, not the growth against ftic-firmware.size)
+# --budget-only only the budgets are checked, not the growth against ftic-firmware.size; NO_VECTORS=1
+# for an image without the golden vectors, such as the ECU-in-the-loop image)
 set -euo pipefail
 cd "$(dirname "$0")"
 MARGIN="${MARGIN:-5}"
@@ -11,6 +12,7 @@ elf=${ELF:-target/thumbv7em-none-eabihf/release/ftic-firmware}
 size_tool=$(command -v arm-none-eabi-size || command -v llvm-size)
 read -r text data bss _ < <("$size_tool" "$elf" | awk 'NR==2 {print $1, $2, $3, $4}')
 vectors=$(cat vectors/*.bin | wc -c)
+[ "${NO_VECTORS:-0}" = 1 ] && vectors=0
 app_flash=$((text + data - vectors))
 ram=$((data + bss))
 printf 'text %d  data %d  bss %d  (golden vectors %d)  application flash %d / 65536  static RAM %d / 16384\n' \

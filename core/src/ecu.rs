@@ -11,8 +11,8 @@
 
 use crate::controller::Controller;
 use crate::ecu_link::{
-    CarSetup, EcuRefusal, EcuSummary, FromEcu, MessageRx, SlotInputs, SlotReport, ToEcu,
-    ECU_LINK_VERSION, MAX_RX, MAX_TO_ECU_WIRE,
+    encode, CarSetup, EcuLinkError, EcuRefusal, EcuSummary, FromEcu, MessageRx, SlotInputs,
+    SlotReport, ToEcu, ECU_LINK_VERSION, MAX_RX, MAX_TO_ECU_WIRE,
 };
 use crate::geometry::Route;
 use crate::sensor::SensorFrame;
@@ -23,6 +23,8 @@ pub struct Ecu<const N: usize> {
     rx: MessageRx<ToEcu, MAX_TO_ECU_WIRE>,
     summary: EcuSummary,
     counter_hz: u32,
+    /// Cycle counter when the last message's terminator arrived.
+    message_start: u64,
 }
 
 impl<const N: usize> Ecu<N> {
@@ -37,8 +39,11 @@ impl<const N: usize> Ecu<N> {
                 max_step_cycles: 0,
                 total_step_cycles: 0,
                 stack_bytes: 0,
+                max_message_cycles: 0,
+                total_message_cycles: 0,
             },
             counter_hz,
+            message_start: 0,
         }
     }
 
@@ -51,6 +56,9 @@ impl<const N: usize> Ecu<N> {
     /// send; a dropped chunk is counted and answered by nothing. `cycles` reads the cycle
     /// counter (it is called twice around each step).
     pub fn push(&mut self, b: u8, cycles: &mut impl FnMut() -> u64) -> Option<FromEcu> {
+        if b == 0 {
+            self.message_start = cycles();
+        }
         match self.rx.push(b)? {
             Ok(msg) => Some(self.run(msg, cycles)),
             Err(_) => {
@@ -58,6 +66,28 @@ impl<const N: usize> Ecu<N> {
                 None
             }
         }
+    }
+
+    /// Encodes `reply` (the answer [`Ecu::push`] returned) for the line into `buf`; for a slot,
+    /// counts the whole message's cost — from its terminator through decoding, the step and
+    /// this encoding — in [`EcuSummary::max_message_cycles`].
+    pub fn encode(
+        &mut self,
+        reply: &FromEcu,
+        buf: &mut [u8],
+        cycles: &mut impl FnMut() -> u64,
+    ) -> Result<usize, EcuLinkError> {
+        let n = encode(reply, buf)?;
+        if !matches!(reply, FromEcu::Slot(_)) {
+            return Ok(n);
+        }
+        let cost = cycles().saturating_sub(self.message_start);
+        let s = &mut self.summary;
+        s.max_message_cycles = s
+            .max_message_cycles
+            .max(u32::try_from(cost).unwrap_or(u32::MAX));
+        s.total_message_cycles = s.total_message_cycles.saturating_add(cost);
+        Ok(n)
     }
 
     /// Runs one message.
@@ -131,7 +161,7 @@ impl<const N: usize> Ecu<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ecu_link::{encode, MAX_FROM_ECU_WIRE};
+    use crate::ecu_link::MAX_FROM_ECU_WIRE;
     use crate::fixture;
     use crate::geometry::{Arm, Turn};
     use crate::params::Params;
@@ -152,7 +182,7 @@ mod tests {
             .collect();
         for r in &replies {
             let mut out = [0u8; MAX_FROM_ECU_WIRE];
-            encode(r, &mut out).unwrap();
+            ecu.encode(r, &mut out, &mut cycles).unwrap();
         }
         replies
     }
@@ -223,6 +253,8 @@ mod tests {
         }
         let s = ecu.summary();
         assert_eq!((s.slots, s.link_errors, s.max_step_cycles), (59, 0, 5));
+        // terminator, the step's two reads, the encoding: three counts of 5 apart
+        assert_eq!(s.max_message_cycles, 15);
         assert_eq!(send(&mut ecu, &ToEcu::Stop, |_| ()), [FromEcu::Summary(s)]);
     }
 

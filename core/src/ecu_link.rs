@@ -75,6 +75,8 @@ pub struct SlotInputs {
 /// A message to the ECU.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+// no allocator to box the large variant in, and only one message is held at a time
+#[allow(clippy::large_enum_variant)]
 pub enum ToEcu {
     /// Build a fresh controller for this car; answered by [`FromEcu::Ready`] or
     /// [`FromEcu::Refused`].
@@ -203,11 +205,17 @@ pub struct EcuSummary {
     pub total_step_cycles: u64,
     /// Stack high-water mark in bytes (0 where not measured).
     pub stack_bytes: u32,
+    /// The most expensive slot message, from its terminator to its answer encoded (CRC,
+    /// decoding, the step, encoding), in the ECU's cycle counter ([`crate::ecu::Ecu::encode`]).
+    pub max_message_cycles: u32,
+    /// Sum over all answered slot messages (for the mean).
+    pub total_message_cycles: u64,
 }
 
 /// A message from the ECU.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+#[allow(clippy::large_enum_variant)] // as for `ToEcu`
 pub enum FromEcu {
     /// The controller is built.
     Ready {

@@ -1,5 +1,5 @@
 //! The conformance run (the default image): every golden vector of `replay::VECTORS` through a
-//! fresh controller in the slot loop — `Ticker::every(T)` → read the sensors →
+//! fresh controller in the slot loop — a timer at each slot's start → read the sensors →
 //! `Controller::step` → hand the frame to the radio if the slot has not ended
 //! (`ftic_core::slot_clock`; a late step sends nothing and counts as a deadline miss) — every
 //! output compared bit for bit with the host's; then the memory and cost figures, and with
@@ -7,7 +7,7 @@
 
 use crate::io::{Radio, Sensors};
 use crate::{board, replay, stack, time_driver, PEERS};
-use embassy_time::{Duration, Instant, Ticker};
+use embassy_time::{Duration, Instant, Timer};
 use ftic_core::controller::SlotOutput;
 use ftic_core::slot_clock::SlotClock;
 use ftic_core::{Controller, Route, SensorFrame};
@@ -58,10 +58,11 @@ pub async fn run() -> ! {
     let start = Instant::now();
     let (mut slots, mut mismatches) = (0u32, 0u32);
     let (mut cost_sum, mut cost_max) = (0u64, 0u64);
-    let mut ticker = Ticker::every(REPLAY_SLOT);
-    // slot k of the replay starts at the ticker's k-th tick
-    let epoch = (Instant::now() + REPLAY_SLOT).as_micros();
-    let Ok(clock) = SlotClock::new(epoch, REPLAY_SLOT.as_micros()) else {
+    // slot k of the replay starts at epoch + (k − 1)·T: the tick and the slot clock read the same
+    // instant (a `Ticker` created a moment before the epoch is read can be a millisecond tick
+    // off it, and every step then looks late)
+    let epoch = Instant::now() + REPLAY_SLOT;
+    let Ok(clock) = SlotClock::new(epoch.as_micros(), REPLAY_SLOT.as_micros()) else {
         semihosting::process::exit(3)
     };
     let (mut k, mut misses) = (0u32, 0u32);
@@ -87,7 +88,7 @@ pub async fn run() -> ! {
             }
         };
         while let Some(t) = io.advance() {
-            ticker.next().await;
+            Timer::at(epoch + REPLAY_SLOT * k).await;
             k = k.saturating_add(1);
             let c0 = time_driver::counts();
             let out = slot(&mut ctrl, t, &mut io, || {

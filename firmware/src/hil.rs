@@ -9,7 +9,7 @@
 use crate::io::SerialPort;
 use crate::{board, stack, time_driver, PEERS};
 use ftic_core::ecu::Ecu;
-use ftic_core::ecu_link::{encode, FromEcu, MAX_FROM_ECU_WIRE};
+use ftic_core::ecu_link::{FromEcu, MAX_FROM_ECU_WIRE};
 
 /// Serves the link until `Stop`, then exits with 0.
 pub fn run() -> ! {
@@ -36,17 +36,19 @@ pub fn run() -> ! {
             } else {
                 None
             };
-            match encode(&reply, &mut wire) {
+            match ecu.encode(&reply, &mut wire, &mut cycles) {
                 Ok(k) => uart.write(wire.get(..k).unwrap_or(&[])),
                 Err(e) => defmt::error!("reply not encoded: {}", e),
             }
             if let Some(s) = stop {
                 defmt::info!(
-                    "summary: slots {}, link errors {}, step max {} mean {} counts, stack high-water {} bytes",
+                    "summary: slots {}, link errors {}, step max {} mean {} counts, message max {} mean {} counts, stack high-water {} bytes",
                     s.slots,
                     s.link_errors,
                     s.max_step_cycles,
                     s.total_step_cycles / u64::from(s.slots.max(1)),
+                    s.max_message_cycles,
+                    s.total_message_cycles / u64::from(s.slots.max(1)),
                     s.stack_bytes
                 );
                 semihosting::process::exit(0)

@@ -1,6 +1,6 @@
 //! ftic on an ECU-class MCU. Two images of one application:
 //! - the conformance run (default, `conformance.rs`): one embassy task runs the slot loop —
-//!   `Ticker::every(T)` → read the sensors → `Controller::step` → hand the frame to the radio if
+//!   a timer at each slot's start → read the sensors → `Controller::step` → hand the frame to the radio if
 //!   the slot has not ended — with sensors and radio fed from golden vectors exported by the host
 //!   simulator; every slot's outputs are compared bit for bit, and the exit code says whether all
 //!   matched;

@@ -47,7 +47,7 @@ impl LinkFaults {
     pub fn new(rate: f64, seed: u64) -> LinkFaults {
         LinkFaults {
             rate,
-            rng: ChaCha8Rng::seed_from_u64(seed ^ 0xEC0_11_4E),
+            rng: ChaCha8Rng::seed_from_u64(seed ^ 0x0EC0_114E),
             injected: 0,
         }
     }
@@ -138,6 +138,8 @@ pub struct EcuLink {
 
 /// How long a set-up or stop may take (QEMU boots within it).
 const CONTROL_TIMEOUT: Duration = Duration::from_secs(20);
+/// How often an unanswered set-up is sent again.
+pub const SETUP_RETRY: Duration = Duration::from_millis(500);
 
 impl EcuLink {
     /// A link over `port`, paced by `pacing`, with optional line faults.
@@ -155,19 +157,24 @@ impl EcuLink {
         }
     }
 
-    /// Sets the car up; fails if the ECU refuses it or does not answer.
+    /// Sets the car up; fails if the ECU refuses it or does not answer. The set-up is sent
+    /// again every [`SETUP_RETRY`] until the ECU answers: a UART that is not enabled yet (the
+    /// ECU still booting) drops what it receives.
     pub fn start(&mut self, setup: CarSetup) -> Result<(), HilError> {
-        let deadline = Instant::now() + CONTROL_TIMEOUT;
-        self.send(&ToEcu::Start(setup), false)?;
-        match self.answer(deadline, |_| true)? {
-            Some(FromEcu::Ready { uid, counter_hz }) if uid == setup.uid => {
-                self.counter_hz = counter_hz;
-                Ok(())
+        let give_up = Instant::now() + CONTROL_TIMEOUT;
+        while Instant::now() < give_up {
+            self.send(&ToEcu::Start(setup), false)?;
+            match self.answer(Instant::now() + SETUP_RETRY, false, |_| true)? {
+                Some(FromEcu::Ready { uid, counter_hz }) if uid == setup.uid => {
+                    self.counter_hz = counter_hz;
+                    return Ok(());
+                }
+                Some(FromEcu::Refused(r)) => return Err(HilError::Refused(r)),
+                Some(other) => return Err(HilError::Protocol(format!("{other:?} to a set-up"))),
+                None => {}
             }
-            Some(FromEcu::Refused(r)) => Err(HilError::Refused(r)),
-            Some(other) => Err(HilError::Protocol(format!("{other:?} to a set-up"))),
-            None => Err(HilError::NoAnswer("set-up")),
         }
+        Err(HilError::NoAnswer("set-up"))
     }
 
     /// Runs slot `inputs.slot` on the ECU; `None` if the slot is lost (no timely answer).
@@ -179,6 +186,7 @@ impl EcuLink {
         self.send(&ToEcu::Slot(inputs), true)?;
         let answer = self.answer(
             deadline,
+            true,
             |m| matches!(m, FromEcu::Slot(r) if r.slot == slot),
         )?;
         match answer {
@@ -204,7 +212,7 @@ impl EcuLink {
         let deadline = Instant::now() + CONTROL_TIMEOUT;
         self.send(&ToEcu::Stop, false)?;
         self.stats.faults_injected = self.faults.as_ref().map_or(0, |f| f.injected);
-        match self.answer(deadline, |m| matches!(m, FromEcu::Summary(_)))? {
+        match self.answer(deadline, false, |m| matches!(m, FromEcu::Summary(_)))? {
             Some(FromEcu::Summary(s)) => Ok(s),
             Some(other) => Err(HilError::Protocol(format!("{other:?} to a stop"))),
             None => Err(HilError::NoAnswer("stop")),
@@ -240,17 +248,19 @@ impl EcuLink {
     }
 
     /// Reads until a message that `wanted` accepts (others are stale answers of lost slots and
-    /// are dropped), or `None` at `deadline`. Bytes after it stay for the next call.
+    /// are dropped), or `None` at `deadline`. Bytes after it stay for the next call. Line
+    /// faults hit only `faulty` (slot) answers.
     fn answer(
         &mut self,
         deadline: Instant,
+        faulty: bool,
         wanted: impl Fn(&FromEcu) -> bool,
     ) -> Result<Option<FromEcu>, HilError> {
         loop {
             while let Some(end) = self.pending.iter().position(|&b| b == 0) {
                 let mut msg: Vec<u8> = self.pending.drain(..=end).collect();
                 self.stats.max_wire.1 = self.stats.max_wire.1.max(msg.len());
-                if let Some(f) = self.faults.as_mut() {
+                if let Some(f) = self.faults.as_mut().filter(|_| faulty) {
                     f.apply(&mut msg);
                 }
                 for b in msg {
@@ -275,14 +285,15 @@ impl EcuLink {
 }
 
 /// The firmware's ECU application in process: the same `ftic_core::ecu::Ecu` behind the same
-/// bytes, without an emulator. Its cycle counter is the host's clock in nanoseconds.
-pub struct LoopbackEcu {
-    ecu: Ecu<{ crate::world::SIM_PEERS }>,
+/// bytes, without an emulator, with room for `N` competitors. Its cycle counter is the host's
+/// clock in nanoseconds.
+pub struct LoopbackEcu<const N: usize> {
+    ecu: Ecu<N>,
     outbox: Vec<u8>,
     epoch: Instant,
 }
 
-impl Default for LoopbackEcu {
+impl<const N: usize> Default for LoopbackEcu<N> {
     fn default() -> Self {
         LoopbackEcu {
             ecu: Ecu::new(1_000_000_000),
@@ -292,14 +303,17 @@ impl Default for LoopbackEcu {
     }
 }
 
-impl EcuTransport for LoopbackEcu {
+impl<const N: usize> EcuTransport for LoopbackEcu<N> {
     fn send(&mut self, bytes: &[u8]) -> Result<(), HilError> {
         let epoch = self.epoch;
         let mut cycles = || epoch.elapsed().as_nanos() as u64;
         for &b in bytes {
             if let Some(reply) = self.ecu.push(b, &mut cycles) {
                 let mut buf = [0u8; MAX_FROM_ECU_WIRE];
-                let n = encode(&reply, &mut buf).map_err(|e| HilError::Protocol(e.to_string()))?;
+                let n = self
+                    .ecu
+                    .encode(&reply, &mut buf, &mut cycles)
+                    .map_err(|e| HilError::Protocol(e.to_string()))?;
                 self.outbox.extend_from_slice(&buf[..n]);
             }
         }
@@ -314,7 +328,7 @@ impl EcuTransport for LoopbackEcu {
     }
 }
 
-/// The car of a world that an ECU drives ([`crate::World::attach_ecu`]).
+/// The car of a world that an ECU drives (`World::attach_ecu`).
 pub struct EcuCar {
     /// Its index in the scenario.
     pub index: usize,
@@ -371,151 +385,4 @@ impl EcuCar {
             }
         }
     }
-}
-
-/// Where the ECU of `ftic-sim run --hil` runs.
-#[derive(Clone, Debug, PartialEq)]
-pub enum EcuHost {
-    /// The firmware image under QEMU.
-    Qemu {
-        /// The `hil` image ([`crate::qemu_ecu::default_image`] unless given).
-        image: std::path::PathBuf,
-        /// QEMU's machine: `mps2-an386` or `netduinoplus2` (with the matching image).
-        machine: String,
-        /// `-icount shift=0`: the ECU's cycle counts are instruction counts.
-        icount: bool,
-    },
-    /// [`LoopbackEcu`], in process.
-    Loopback,
-}
-
-/// What `ftic-sim run --hil` asks for.
-#[derive(Clone, Debug)]
-pub struct HilOptions {
-    /// The UID of the car the ECU drives.
-    pub uid: u32,
-    /// Where the ECU runs.
-    pub host: EcuHost,
-    /// Lockstep or real time.
-    pub pacing: Pacing,
-    /// Line faults, if any.
-    pub faults: Option<LinkFaults>,
-}
-
-/// What the ECU in the loop measured over a run.
-#[derive(Clone, Debug, PartialEq)]
-pub struct HilReport {
-    /// The car.
-    pub uid: u32,
-    /// Lockstep or real time.
-    pub pacing: Pacing,
-    /// The link's view.
-    pub stats: HilStats,
-    /// The ECU's own summary.
-    pub ecu: EcuSummary,
-    /// Frequency of the ECU's cycle counter.
-    pub counter_hz: u32,
-    /// See [`EcuCar::inputs_cut`].
-    pub inputs_cut: u32,
-}
-
-impl HilReport {
-    /// Microseconds of `cycles` of the ECU's counter.
-    fn us(&self, cycles: f64) -> f64 {
-        cycles * 1e6 / f64::from(self.counter_hz.max(1))
-    }
-}
-
-impl std::fmt::Display for HilReport {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let s = &self.stats;
-        let ms = |d: Duration| d.as_secs_f64() * 1e3;
-        let mode = match self.pacing {
-            Pacing::Lockstep { .. } => "lockstep".to_string(),
-            Pacing::RealTime { slot } => format!("real time, {} ms slots", slot.as_millis()),
-        };
-        writeln!(f, "ECU in the loop: car {} ({mode})", self.uid)?;
-        writeln!(
-            f,
-            "  slots {} sent, {} answered by the ECU, {} lost, {} deadline misses",
-            s.slots, self.ecu.slots, s.lost, s.deadline_misses
-        )?;
-        let mean =
-            s.latencies.iter().map(|d| ms(*d)).sum::<f64>() / s.latencies.len().max(1) as f64;
-        writeln!(
-            f,
-            "  reply latency: mean {mean:.3} ms, p99 {:.3} ms, max {:.3} ms",
-            ms(s.latency_quantile(0.99)),
-            ms(s.latency_quantile(1.0))
-        )?;
-        let slots = u64::from(s.slots.max(1));
-        writeln!(
-            f,
-            "  link: {} B/slot to the ECU (largest message {} B), {} B/slot back (largest {} B)",
-            s.bytes_to_ecu / slots,
-            s.max_wire.0,
-            s.bytes_from_ecu / slots,
-            s.max_wire.1
-        )?;
-        writeln!(
-            f,
-            "  link errors: {} counted by the ECU, {} by this side, {} messages hit by injected faults",
-            self.ecu.link_errors, s.rx_errors, s.faults_injected
-        )?;
-        let steps = u64::from(self.ecu.slots.max(1));
-        writeln!(
-            f,
-            "  ECU step: mean {:.1} us, max {:.1} us ({} / {} counts at {} Hz); stack high-water {} B",
-            self.us((self.ecu.total_step_cycles / steps) as f64),
-            self.us(f64::from(self.ecu.max_step_cycles)),
-            self.ecu.total_step_cycles / steps,
-            self.ecu.max_step_cycles,
-            self.counter_hz,
-            self.ecu.stack_bytes
-        )?;
-        if self.inputs_cut > 0 {
-            writeln!(
-                f,
-                "  {} detections or frames did not fit a message and were left out",
-                self.inputs_cut
-            )?;
-        }
-        Ok(())
-    }
-}
-
-/// Runs `scenario` with car `opts.uid` on an ECU: the run's report and trace (as without the
-/// ECU), and what the ECU in the loop measured.
-pub fn run(
-    scenario: &crate::scenario::Scenario,
-    opts: HilOptions,
-    trace: bool,
-) -> Result<
-    (
-        crate::monitor::RunReport,
-        Vec<crate::trace::TraceRecord>,
-        HilReport,
-    ),
-    crate::error::SimError,
-> {
-    let port: Box<dyn EcuTransport> = match &opts.host {
-        EcuHost::Qemu {
-            image,
-            machine,
-            icount,
-        } => Box::new(crate::qemu_ecu::QemuEcu::launch(image, machine, *icount)?),
-        EcuHost::Loopback => Box::new(LoopbackEcu::default()),
-    };
-    let mut world = crate::World::new(scenario, trace)?;
-    world.attach_ecu(opts.uid, EcuLink::new(port, opts.pacing, opts.faults))?;
-    let (report, records, car, ecu) = world.run_with_ecu()?;
-    let hil = HilReport {
-        uid: opts.uid,
-        pacing: opts.pacing,
-        counter_hz: car.link.counter_hz,
-        stats: car.link.stats,
-        ecu,
-        inputs_cut: car.inputs_cut,
-    };
-    Ok((report, records, hil))
 }

@@ -18,6 +18,7 @@ pub mod efficiency;
 pub mod error;
 pub mod fault_injection;
 pub mod grid;
+pub mod hil;
 pub mod human;
 pub mod lockstep;
 pub mod mixed_check;

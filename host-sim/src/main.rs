@@ -103,8 +103,9 @@ struct HilArgs {
 
 impl HilArgs {
     /// The options of the ECU in the loop, if asked for.
-    fn options(&self, s: &Scenario) -> Option<ftic_host_sim::ecu_in_loop::HilOptions> {
-        use ftic_host_sim::ecu_in_loop::{EcuHost, HilOptions, LinkFaults, Pacing};
+    fn options(&self, s: &Scenario) -> Option<ftic_host_sim::hil::HilOptions> {
+        use ftic_host_sim::ecu_in_loop::{LinkFaults, Pacing};
+        use ftic_host_sim::hil::{EcuHost, HilOptions};
         let uid = self.hil?;
         let host = if self.hil_loopback {
             EcuHost::Loopback
@@ -454,7 +455,7 @@ fn real_main() -> Result<ExitCode, SimError> {
             let mut in_time = true;
             let (report, records) = match hil.options(&s) {
                 Some(opts) => {
-                    let (report, records, ecu) = ftic_host_sim::ecu_in_loop::run(&s, opts, keep)?;
+                    let (report, records, ecu) = ftic_host_sim::hil::run(&s, opts, keep)?;
                     eprint!("{ecu}");
                     in_time = ecu.stats.deadline_misses == 0;
                     (report, records)

@@ -2,6 +2,7 @@
 //! (`firmware/hil.sh` builds it) with its first UART on a loopback TCP socket that this side
 //! listens on; the bytes of [`crate::ecu_in_loop`] go through that socket. QEMU does not model
 //! the UART's line rate, so what the latency measures is the emulated ECU's work and the socket.
+//! The firmware's defmt log (semihosting, QEMU's stdout) is kept if `FTIC_HIL_LOG` names a file.
 
 use crate::ecu_in_loop::EcuTransport;
 use crate::error::HilError;
@@ -48,7 +49,7 @@ impl QemuEcu {
             .args(["-semihosting-config", "enable=on,target=native", "-kernel"])
             .arg(image)
             .stdin(Stdio::null())
-            .stdout(Stdio::null())
+            .stdout(log_file()?)
             .stderr(Stdio::piped());
         let mut child = cmd.spawn().map_err(|e| match e.kind() {
             ErrorKind::NotFound => HilError::QemuMissing,
@@ -62,6 +63,17 @@ impl QemuEcu {
                 Err(e)
             }
         }
+    }
+}
+
+/// Where the firmware's defmt log goes: the file named by `FTIC_HIL_LOG` (decode it with
+/// `defmt-print -e IMAGE < FILE`), or nowhere.
+fn log_file() -> Result<Stdio, HilError> {
+    match std::env::var_os("FTIC_HIL_LOG") {
+        Some(path) => std::fs::File::create(&path)
+            .map(Stdio::from)
+            .map_err(|e| HilError::Io(format!("FTIC_HIL_LOG {}: {e}", Path::new(&path).display()))),
+        None => Ok(Stdio::null()),
     }
 }
 

@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# The ECU in the loop (docs/FIRMWARE.md): builds the `hil` firmware image, checks its memory
+# budgets, and drives one car of live simulations by it under QEMU, over its UART:
+# - fig6b, fig6c, fig6d and the lossy random round 15831, lockstep: report and trace byte-identical
+#   to the host-only run (and 0 collisions, or the run exits non-zero);
+# - the lossy round with a corrupted serial line: the ECU counts the errors, the car ends safe, and
+#   the run equals the one with the ECU's code in process (--hil-loopback);
+# - the ECU's work per slot in instructions (-icount shift=0);
+# - real time: 1 000+ slots of T = 100 ms with three other cars, 0 deadline misses;
+# - fig6c on the second board (netduinoplus2, STM32F405 USART1).
+# Installs QEMU, binutils, flip-link and the target if missing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SUDO=""
+[ "$(id -u)" = 0 ] || SUDO=sudo
+if ! command -v qemu-system-arm >/dev/null || ! command -v arm-none-eabi-size >/dev/null; then
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq qemu-system-arm binutils-arm-none-eabi >/dev/null
+fi
+command -v flip-link >/dev/null || cargo install --locked flip-link
+rustup target add thumbv7em-none-eabihf >/dev/null
+
+out=target/hil
+mkdir -p "$out"
+cargo build --release -q -p ftic-host-sim --bin ftic-sim
+sim=target/release/ftic-sim
+image=firmware/target/thumbv7em-none-eabihf/release-hil/ftic-firmware
+
+echo "--- the hil image (mps2-an386) and its memory budgets"
+(cd firmware && cargo build -q --profile release-hil --features hil)
+(cd firmware && NO_VECTORS=1 ELF="target/thumbv7em-none-eabihf/release-hil/ftic-firmware" ./check-size.sh --budget-only)
+
+same() { # name, ftic-sim source args..., then -- and the HIL args
+  local name=$1; shift
+  local src=() hil=()
+  while [ "$1" != -- ]; do src+=("$1"); shift; done; shift
+  hil=("$@")
+  "$sim" run "${src[@]}" --json --trace "$out/$name.host.jsonl" > "$out/$name.host.json"
+  "$sim" run "${src[@]}" --json --trace "$out/$name.ecu.jsonl" "${hil[@]}" > "$out/$name.ecu.json" 2> "$out/$name.ecu.txt"
+  cmp "$out/$name.host.json" "$out/$name.ecu.json"
+  cmp "$out/$name.host.jsonl" "$out/$name.ecu.jsonl"
+  echo "$name: report and trace identical with the ECU in the loop ($(grep -o 'slots [0-9]* sent' "$out/$name.ecu.txt"))"
+}
+
+echo "--- lockstep: identical to the host-only run"
+for f in fig6b fig6c fig6d; do
+  same "$f" --builtin "$f" -- --hil 2 --hil-image "$image"
+done
+same random15831 --random 15831 -- --hil 32 --hil-image "$image"
+
+echo "--- a corrupted serial line: errors counted, slots lost, the car ends safe; the same run as"
+echo "    with the ECU's code in process (the faults are seeded, the lost slots the same)"
+faults=(--random 15831 --hil 32 --hil-link-faults 0.1 --hil-timeout-ms 500)
+"$sim" run "${faults[@]}" --hil-image "$image" --json --trace "$out/faults.ecu.jsonl" \
+  > "$out/faults.ecu.json" 2> "$out/faults.ecu.txt"
+"$sim" run "${faults[@]}" --hil-loopback --json --trace "$out/faults.loopback.jsonl" \
+  > "$out/faults.loopback.json" 2> "$out/faults.loopback.txt"
+cat "$out/faults.ecu.txt"
+cmp "$out/faults.ecu.json" "$out/faults.loopback.json"
+cmp "$out/faults.ecu.jsonl" "$out/faults.loopback.jsonl"
+errors=$(sed -n 's/.*link errors: \([0-9]*\) counted by the ECU.*/\1/p' "$out/faults.ecu.txt")
+[ "${errors:-0}" -gt 0 ] || { echo "the ECU counted no link errors" >&2; exit 1; }
+
+echo "--- the ECU's work per slot in instructions (QEMU -icount shift=0)"
+"$sim" run --random 15831 --hil 32 --hil-image "$image" --hil-icount --json 2>&1 >/dev/null | grep -E 'instructions|stack'
+
+echo "--- real time: T = 100 ms of wall clock, 1 000+ slots, three other cars"
+"$sim" run firmware/hil/long-approach.toml --json > "$out/realtime.host.json"
+"$sim" run firmware/hil/long-approach.toml --json --hil 2 --hil-image "$image" --hil-realtime \
+  > "$out/realtime.ecu.json" 2> "$out/realtime.ecu.txt"
+cat "$out/realtime.ecu.txt"
+cmp "$out/realtime.host.json" "$out/realtime.ecu.json"
+slots=$(sed -n 's/.*slots \([0-9]*\) sent.*/\1/p' "$out/realtime.ecu.txt")
+[ "$slots" -ge 1000 ] || { echo "only $slots real-time slots" >&2; exit 1; }
+
+echo "--- the second board: netduinoplus2 (STM32F405, USART1)"
+(cd firmware && cargo build -q --profile release-hil --no-default-features --features board-netduinoplus2,hil \
+  --target-dir target/netduinoplus2)
+same fig6c-netduinoplus2 --builtin fig6c -- --hil 2 --hil-machine netduinoplus2 \
+  --hil-image firmware/target/netduinoplus2/thumbv7em-none-eabihf/release-hil/ftic-firmware
+echo "ECU in the loop OK"
