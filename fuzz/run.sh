@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 secs="${1:-60}"
-for t in decode_frame controller_step; do
+for t in decode_frame controller_step ecu_link; do
   mkdir -p "corpus/$t" "artifacts/$t"
   # work on a copy so the committed seed corpus stays small
   work=$(mktemp -d)

@@ -161,7 +161,7 @@ impl<const N: usize> Ecu<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ecu_link::MAX_FROM_ECU_WIRE;
+    use crate::ecu_link::{encode, MAX_FROM_ECU_WIRE};
     use crate::fixture;
     use crate::geometry::{Arm, Turn};
     use crate::params::Params;
@@ -275,5 +275,42 @@ mod tests {
         assert_eq!(r.slot, 3);
         assert_eq!(r.link_errors, 3, "one flipped byte, one message cut in two");
         assert_eq!(ecu.summary().slots, 1);
+    }
+
+    proptest::proptest! {
+        /// Any bytes on the line, before and between valid messages: no panic, every answer
+        /// encodes within `MAX_FROM_ECU_WIRE`, and a valid message after a terminator is still
+        /// answered.
+        #[test]
+        fn any_line_input_is_survived(
+            noise in proptest::collection::vec(proptest::prelude::any::<u8>(), 0..2000),
+            cut in 0usize..2000,
+        ) {
+            let mut ecu: Ecu<4> = Ecu::new(1);
+            let mut clock = 0u64;
+            let mut cycles = || { clock += 1; clock };
+            let mut start = [0u8; MAX_TO_ECU_WIRE];
+            let n = encode(&setup(ECU_LINK_VERSION, Params::default()), &mut start).unwrap();
+            let mut slot = [0u8; MAX_TO_ECU_WIRE];
+            let k = encode(&inputs(1), &mut slot).unwrap();
+            let cut = cut.min(noise.len());
+            let line = noise[..cut]
+                .iter()
+                .chain(&[0])
+                .chain(&start[..n])
+                .chain(&noise[cut..])
+                .chain(&[0])
+                .chain(&slot[..k]);
+            let mut last = None;
+            for &b in line {
+                if let Some(reply) = ecu.push(b, &mut cycles) {
+                    let mut out = [0u8; MAX_FROM_ECU_WIRE];
+                    proptest::prop_assert!(ecu.encode(&reply, &mut out, &mut cycles).is_ok());
+                    last = Some(reply);
+                }
+            }
+            let answered = matches!(&last, Some(FromEcu::Slot(r)) if r.slot == 1);
+            proptest::prop_assert!(answered, "{:?}", last);
+        }
     }
 }

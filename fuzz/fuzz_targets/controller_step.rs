@@ -4,6 +4,7 @@
 #![no_main]
 
 use ftic_core::controller::MAX_EVENTS;
+use ftic_core::geometry::Turn;
 use ftic_core::{Arm, Controller, DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Route, SensorFrame, Zone, MAX_FRAME};
 use libfuzzer_sys::arbitrary::{self, Arbitrary};
 use libfuzzer_sys::fuzz_target;
@@ -53,7 +54,9 @@ fuzz_target!(|input: Input| {
                 distance_m: c.distance,
                 speed: c.speed,
                 zone: [Zone::Approaching, Zone::Inside, Zone::Exited][usize::from(c.zone % 3)],
-                light: [Light::Off, Light::Negotiating, Light::Decided, Light::Crossing][usize::from(c.light % 4)],
+                light: [Light::Off, Light::Negotiating, Light::Decided, Light::Crossing, Light::Sd, Light::SdOnly]
+                    [usize::from(c.light % 6)],
+                indicator: [None, Some(Turn::Left), Some(Turn::Straight), Some(Turn::Right)][usize::from(c.light / 6 % 4)],
             })
             .collect();
         let frame = SensorFrame {
@@ -64,7 +67,7 @@ fuzz_target!(|input: Input| {
         let rx: Vec<&[u8]> = s.rx.iter().take(16).map(|b| b.as_slice()).collect();
         let out = car.step(slot, &frame, &rx);
         assert!(out.accel.is_finite() && out.accel >= -p.brake_max && out.accel <= p.accel_max, "{}", out.accel);
-        assert!(out.tx.as_ref().is_none_or(|b| b.len() <= MAX_FRAME));
+        assert!(out.tx_bytes().is_none_or(|b| b.len() <= MAX_FRAME));
         assert!(out.events.len() <= MAX_EVENTS);
     }
 });

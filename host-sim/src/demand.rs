@@ -124,6 +124,93 @@ impl Demand {
         }
     }
 
+    /// The demand of a SUMO route file on the four-arm network: every `<vehicle>` (its route
+    /// inline or named) and every `<trip from= to=>` that drives `in{k}` then `out{m}`, due at
+    /// its `depart` time; UIDs 1.. in departure order. Anything else — another edge, a route
+    /// through more edges, a U-turn, a `depart` that is not a time — is an error naming the
+    /// vehicle. `seed` seeds the ftic side (sensor noise, radio).
+    pub fn from_sumo_routes(xml: &str, seed: u64) -> Result<Demand, String> {
+        let doc = roxmltree::Document::parse(xml).map_err(|e| e.to_string())?;
+        let named: std::collections::HashMap<&str, &str> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("route"))
+            .filter_map(|n| Some((n.attribute("id")?, n.attribute("edges")?)))
+            .collect();
+        let arm = |edge: &str, prefix: &str| -> Option<u8> {
+            edge.strip_prefix(prefix)?
+                .parse()
+                .ok()
+                .filter(|k| (1..=4).contains(k))
+        };
+        let mut trips = Vec::new();
+        for v in doc
+            .descendants()
+            .filter(|n| n.has_tag_name("vehicle") || n.has_tag_name("trip"))
+        {
+            let id = v.attribute("id").unwrap_or("?");
+            let edges = if v.has_tag_name("trip") {
+                format!(
+                    "{} {}",
+                    v.attribute("from").unwrap_or(""),
+                    v.attribute("to").unwrap_or("")
+                )
+            } else if let Some(r) = v.attribute("route") {
+                named
+                    .get(r)
+                    .ok_or(format!("vehicle {id}: no route `{r}`"))?
+                    .to_string()
+            } else {
+                v.children()
+                    .find(|c| c.has_tag_name("route"))
+                    .and_then(|c| c.attribute("edges"))
+                    .ok_or(format!("vehicle {id}: no route"))?
+                    .to_string()
+            };
+            let e: Vec<&str> = edges.split_whitespace().collect();
+            let (clane, nlane) = match e.as_slice() {
+                [a, b] => (arm(a, "in"), arm(b, "out")),
+                _ => (None, None),
+            };
+            let (Some(clane), Some(nlane)) = (clane, nlane) else {
+                return Err(format!(
+                    "vehicle {id}: route `{edges}` is not `in<k> out<m>` of the four-arm network (docs/SUMO.md)"
+                ));
+            };
+            if clane == nlane {
+                return Err(format!("vehicle {id}: a U-turn (`{edges}`)"));
+            }
+            let depart: f64 = v
+                .attribute("depart")
+                .and_then(|d| d.parse().ok())
+                .filter(|d: &f64| d.is_finite() && *d >= 0.0)
+                .ok_or(format!("vehicle {id}: `depart` is not a time in seconds"))?;
+            trips.push(Trip {
+                id: 0,
+                slot: (depart / STEP_S).round() as u32 + 1,
+                clane,
+                nlane,
+            });
+        }
+        if trips.is_empty() {
+            return Err("no vehicles or trips".into());
+        }
+        trips.sort_by_key(|t| (t.slot, t.clane));
+        for (i, t) in trips.iter_mut().enumerate() {
+            t.id = i as u32 + 1;
+        }
+        let duration_s = trips
+            .iter()
+            .map(|t| t.depart_s())
+            .fold(0.0, f64::max)
+            .max(STEP_S);
+        Ok(Demand {
+            rate_per_lane: trips.len() as f64 / 4.0 / duration_s,
+            duration_s,
+            seed,
+            trips,
+        })
+    }
+
     /// The ftic scenario of this demand over `channel`, with `params` (every car 200 m out at
     /// [`DESIRED_SPEED`]); it runs until every car has left, or an hour after the last arrival.
     pub fn scenario(&self, channel: ChannelConfig, params: ParamsOverride) -> Scenario {
@@ -239,5 +326,48 @@ mod tests {
             t.depart_s()
         )));
         assert!(xml.contains(&format!(r#"edges="in{} out{}""#, t.clane, t.nlane)));
+    }
+}
+
+#[cfg(test)]
+mod route_file_tests {
+    use super::*;
+
+    #[test]
+    fn a_route_file_gives_back_the_demand_it_was_written_from() {
+        let d = Demand::poisson(0.1, 120.0, 4);
+        let back = Demand::from_sumo_routes(&d.sumo_routes(), 4).unwrap();
+        assert_eq!(back.trips, d.trips);
+        let named = r#"<routes><route id="a" edges="in3 out1"/>
+            <vehicle id="x" depart="2.5" route="a"/><trip id="y" depart="0" from="in2" to="out4"/></routes>"#;
+        let t = Demand::from_sumo_routes(named, 1).unwrap().trips;
+        assert_eq!((t[0].clane, t[0].nlane, t[0].slot), (2, 4, 1));
+        assert_eq!((t[1].clane, t[1].nlane, t[1].slot), (3, 1, 26));
+    }
+
+    #[test]
+    fn routes_off_the_four_arm_network_are_refused_by_vehicle() {
+        for (xml, what) in [
+            (
+                r#"<routes><vehicle id="v9" depart="1"><route edges="in1 mid out3"/></vehicle></routes>"#,
+                "v9",
+            ),
+            (
+                r#"<routes><trip id="t" depart="1" from="in1" to="out1"/></routes>"#,
+                "U-turn",
+            ),
+            (
+                r#"<routes><trip id="t" depart="soon" from="in1" to="out2"/></routes>"#,
+                "depart",
+            ),
+            (
+                r#"<routes><trip id="t" depart="1" from="in5" to="out2"/></routes>"#,
+                "in<k> out<m>",
+            ),
+            ("<routes/>", "no vehicles"),
+        ] {
+            let err = Demand::from_sumo_routes(xml, 1).unwrap_err();
+            assert!(err.contains(what), "{err}");
+        }
     }
 }

@@ -11,6 +11,7 @@ pub mod analysis;
 pub mod check;
 pub mod clock;
 pub mod clock_check;
+pub mod cosim;
 pub mod demand;
 pub mod diagram;
 pub mod ecu_in_loop;

@@ -339,6 +339,36 @@ enum Cmd {
     /// Efficiency side by side with SUMO's junction controls on the same Poisson demand: time
     /// loss per car, throughput (docs/EFFICIENCY.md). Needs SUMO (bench/efficiency/run.sh
     /// installs it); exits 2 if an ftic car collided.
+    /// Co-simulate with SUMO over TraCI (docs/SUMO.md): ftic's controllers decide, SUMO moves the
+    /// cars on an unregulated junction and is the independent safety oracle (collisions, SSM
+    /// time-to-collision and post-encroachment time), next to ftic's own monitor. Needs SUMO;
+    /// exits 2 on a collision in either monitor or a vehicle that did not arrive.
+    Sumo {
+        /// Poisson demand `RATE:SEED[:perfect|harsh|silent]`, cars per second per lane, as
+        /// `ftic-sim efficiency` draws it.
+        #[arg(long, default_value = "0.1:1")]
+        demand: String,
+        /// Seconds of demand.
+        #[arg(long, default_value_t = 120.0)]
+        duration: f64,
+        /// Your SUMO route file instead of --demand: every vehicle or trip must drive
+        /// `in<k> out<m>` (docs/SUMO.md); --demand's SEED and RADIO still apply.
+        #[arg(long)]
+        routes: Option<PathBuf>,
+        /// Your SUMO network instead of the one built here: the four-arm junction with edges
+        /// in1..in4, out1..out4 of one lane each (docs/SUMO.md).
+        #[arg(long)]
+        net: Option<PathBuf>,
+        /// Start sumo-gui instead of sumo.
+        #[arg(long)]
+        gui: bool,
+        /// Directory for SUMO's network, routes and outputs (tripinfo, FCD, SSM).
+        #[arg(long, default_value = "target/cosim")]
+        out: PathBuf,
+        /// Print one JSON object instead of the summary.
+        #[arg(long)]
+        json: bool,
+    },
     Efficiency {
         /// Demands, cars per second per lane, comma-separated.
         #[arg(long, value_delimiter = ',', default_value = "0.02,0.05,0.1,0.15,0.2")]
@@ -593,6 +623,44 @@ fn real_main() -> Result<ExitCode, SimError> {
             std::fs::write(&out, &bytes).map_err(|e| SimError::io(&out, e))?;
             say!("wrote {} bytes to {}", bytes.len(), out.display());
             Ok(ExitCode::SUCCESS)
+        }
+        Cmd::Sumo {
+            demand,
+            duration,
+            routes,
+            net,
+            gui,
+            out,
+            json,
+        } => {
+            let Source::Demand { rate, seed, radio } = Source::demand(&demand)? else {
+                return Err(SimError::Usage("--demand takes RATE:SEED[:RADIO]".into()));
+            };
+            if !(duration.is_finite() && duration > 0.0) {
+                return Err(SimError::Usage("--duration must be positive".into()));
+            }
+            let demand = match routes {
+                Some(path) => {
+                    let xml = std::fs::read_to_string(&path).map_err(|e| SimError::io(&path, e))?;
+                    ftic_host_sim::demand::Demand::from_sumo_routes(&xml, seed)
+                        .map_err(|m| SimError::Usage(format!("{}: {m}", path.display())))?
+                }
+                None => ftic_host_sim::demand::Demand::poisson(rate, duration, seed),
+            };
+            let opts = ftic_host_sim::cosim::CosimOptions {
+                demand,
+                radio,
+                gui,
+                net,
+                dir: out,
+            };
+            let report = ftic_host_sim::cosim::run(&opts)?;
+            if json {
+                say!("{}", serde_json::to_string(&report)?);
+            } else {
+                say!("{report}");
+            }
+            Ok(exit(report.is_safe()))
         }
         Cmd::Efficiency {
             rates,

@@ -204,21 +204,30 @@ impl Sumo {
                     "1",
                 ]);
         })?;
-        let trips = parse_tripinfo(&read(&tripinfo)?).map_err(|message| SumoError::Output {
-            path: tripinfo.clone(),
-            message,
-        })?;
-        let (collisions, teleports) =
-            parse_statistics(&read(&stats)?).map_err(|message| SumoError::Output {
-                path: stats.clone(),
-                message,
-            })?;
-        Ok(SumoRun {
-            trips,
-            collisions,
-            teleports,
-        })
+        read_outputs(&tripinfo, &stats)
     }
+}
+
+/// Reads a run's trip records and safety statistics back.
+pub fn read_outputs(tripinfo: &Path, stats: &Path) -> Result<SumoRun, SumoError> {
+    let trips = parse_tripinfo(&read(tripinfo)?).map_err(|message| SumoError::Output {
+        path: tripinfo.to_path_buf(),
+        message,
+    })?;
+    let (collisions, teleports) = read_statistics(stats)?;
+    Ok(SumoRun {
+        trips,
+        collisions,
+        teleports,
+    })
+}
+
+/// Reads the collisions and teleports of a statistics file.
+pub fn read_statistics(stats: &Path) -> Result<(u32, u32), SumoError> {
+    parse_statistics(&read(stats)?).map_err(|message| SumoError::Output {
+        path: stats.to_path_buf(),
+        message,
+    })
 }
 
 fn attr<T: std::str::FromStr>(n: &roxmltree::Node<'_, '_>, name: &str) -> Result<T, String> {

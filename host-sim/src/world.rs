@@ -344,6 +344,40 @@ impl World {
         &self.records
     }
 
+    /// Runs one slot whose motion is done outside the world (a co-simulation: [`crate::cosim`]):
+    /// sensing, the controllers and the radio as in [`World::step`], then `mover` moves the
+    /// cars — it gets every car and the slot's records (their commands in `out.accel`), sets
+    /// each moved car's `vehicle` (x, v, a) and retires the ones that left, and returns every
+    /// car's motion over the slot for the monitor — then the monitor, the trace and the vector
+    /// recorder read the slot as usual.
+    pub fn step_moved_by<E>(
+        &mut self,
+        mover: impl FnOnce(&mut [SimCar], &[CarSlot]) -> Result<Vec<SlotMotion>, E>,
+    ) -> Result<&[CarSlot], E> {
+        let t = self.slot + 1;
+        self.slot = t;
+        for i in 0..self.cars.len() {
+            let c = &self.cars[i];
+            if !c.active && !c.retired && c.arrival_slot <= t && self.entry_free(i) {
+                self.cars[i].active = true;
+            }
+        }
+        let mut records = self.sense_and_decide(t);
+        self.broadcast(t, &mut records);
+        self.motions = mover(&mut self.cars, &records)?;
+        for rec in records.iter_mut() {
+            rec.vehicle = self.cars[rec.index].vehicle.clone();
+        }
+        self.observe(t, &records);
+        self.records = records;
+        Ok(&self.records)
+    }
+
+    /// The run's report so far (what [`World::run`] returns at its end).
+    pub fn into_report(self) -> RunReport {
+        self.monitor.finish()
+    }
+
     /// True if car `i` can appear at its start point without overlapping or crowding a car on
     /// its lane: every car ahead is at least the new car's stopping distance plus the follow gap
     /// away, and the new car is that far ahead of every car behind. A car whose entry is not free

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# ftic in SUMO over TraCI (docs/SUMO.md), as CI runs it: a short Poisson demand (≥ 40 vehicles,
+# all four arms, every turn) co-simulated with a perfect and with the paper's harsh correlated
+# channel. Each run must end with 0 collisions in SUMO's oracle and in ftic's monitor, every
+# vehicle arrived, a minimum PET reported, and the oracle's self-test (a forced crash SUMO must
+# see) passed; `ftic-sim sumo` exits non-zero otherwise. Installs SUMO if missing.
+#   bench/cosim/run.sh [DURATION_S]      (default 120)
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+if ! command -v sumo >/dev/null || ! command -v netconvert >/dev/null; then
+  SUDO=""; [ "$(id -u)" = 0 ] || SUDO=sudo
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq sumo >/dev/null
+fi
+duration="${1:-120}"
+cargo build --release -q -p ftic-host-sim --bin ftic-sim
+for radio in perfect harsh; do
+  out="target/cosim-$radio"
+  target/release/ftic-sim sumo --demand "0.1:1:$radio" --duration "$duration" --out "$out" --json > "$out.json"
+  python3 - "$out.json" "$radio" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+routes = {(c["route"]) for c in r["ftic"]["cars"]}
+print(f"{sys.argv[2]}: {r['vehicles']} vehicles, {len(routes)} routes, {r['arrived']} arrived, "
+      f"SUMO collisions {r['sumo_collisions']}, ftic collisions {r['ftic']['collisions']}, "
+      f"min TTC {r['min_ttc_s']} s, min PET {r['min_pet_s']} s, {r['slots']} slots in {r['wall_s']:.1f} s")
+assert r["vehicles"] >= 40, "fewer than 40 vehicles"
+assert len(routes) == 12, f"not every turn of every arm: {sorted(routes)}"
+assert r["sumo_collisions"] == 0 and r["ftic"]["collisions"] == 0 and r["ftic"]["rear_end"] == 0
+assert r["arrived"] == r["vehicles"], "a vehicle did not arrive"
+assert r["min_pet_s"] is not None, "no PET measured"
+assert r["oracle"]["collisions"] >= 1
+PY
+done
+echo "co-simulation OK"
