@@ -26,7 +26,11 @@ cargo build --release -q -p ftic-host-sim --bin ftic-sim
 sim=target/release/ftic-sim
 image=firmware/target/thumbv7em-none-eabihf/release-hil/ftic-firmware
 
-echo "--- the hil image (mps2-an386) and its memory budgets"
+echo "--- the hil images and their memory budgets"
+# the STM32 image first, copied aside, then the mps2-an386 one at the default path: one target
+# directory, so the second build reuses the first one's dependencies
+(cd firmware && cargo build -q --profile release-hil --no-default-features --features board-netduinoplus2,hil)
+cp "$image" "$out/ftic-firmware-netduinoplus2"
 (cd firmware && cargo build -q --profile release-hil --features hil)
 (cd firmware && NO_VECTORS=1 ELF="target/thumbv7em-none-eabihf/release-hil/ftic-firmware" ./check-size.sh --budget-only)
 
@@ -74,8 +78,6 @@ slots=$(sed -n 's/.*slots \([0-9]*\) sent.*/\1/p' "$out/realtime.ecu.txt")
 [ "$slots" -ge 1000 ] || { echo "only $slots real-time slots" >&2; exit 1; }
 
 echo "--- the second board: netduinoplus2 (STM32F405, USART1)"
-(cd firmware && cargo build -q --profile release-hil --no-default-features --features board-netduinoplus2,hil \
-  --target-dir target/netduinoplus2)
 same fig6c-netduinoplus2 --builtin fig6c -- --hil 2 --hil-machine netduinoplus2 \
-  --hil-image firmware/target/netduinoplus2/thumbv7em-none-eabihf/release-hil/ftic-firmware
+  --hil-image "$out/ftic-firmware-netduinoplus2"
 echo "ECU in the loop OK"

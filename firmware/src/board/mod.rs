@@ -10,8 +10,10 @@ mod mps2_an386;
 pub use mps2_an386::*;
 #[cfg(all(feature = "hil", feature = "board-mps2-an386"))]
 mod cmsdk_uart;
-#[cfg(all(feature = "hil", feature = "board-mps2-an386"))]
-pub use cmsdk_uart::Uart;
+#[cfg(feature = "hil")]
+mod polled_uart;
+#[cfg(feature = "hil")]
+pub use polled_uart::Uart;
 
 #[cfg(all(feature = "board-netduinoplus2", not(feature = "board-mps2-an386")))]
 mod netduinoplus2;
@@ -19,5 +21,3 @@ mod netduinoplus2;
 pub use netduinoplus2::*;
 #[cfg(all(feature = "hil", feature = "board-netduinoplus2"))]
 mod stm32_usart;
-#[cfg(all(feature = "hil", feature = "board-netduinoplus2"))]
-pub use stm32_usart::Uart;
