@@ -132,8 +132,6 @@ pub struct EcuLink {
     pub counter_hz: u32,
     /// What the link saw.
     pub stats: HilStats,
-    /// Cycles of the steps, one per answered slot.
-    pub step_cycles: Vec<u32>,
 }
 
 /// How long a set-up or stop may take (QEMU boots within it).
@@ -153,7 +151,6 @@ impl EcuLink {
             epoch: None,
             counter_hz: 0,
             stats: HilStats::default(),
-            step_cycles: Vec::new(),
         }
     }
 
@@ -192,7 +189,6 @@ impl EcuLink {
         match answer {
             Some(FromEcu::Slot(report)) => {
                 self.stats.latencies.push(sent.elapsed());
-                self.step_cycles.push(report.step_cycles);
                 Ok(Some(report))
             }
             Some(FromEcu::Refused(r)) => Err(HilError::Refused(r)),

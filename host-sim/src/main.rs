@@ -103,10 +103,17 @@ struct HilArgs {
 
 impl HilArgs {
     /// The options of the ECU in the loop, if asked for.
-    fn options(&self, s: &Scenario) -> Option<ftic_host_sim::hil::HilOptions> {
+    fn options(&self, s: &Scenario) -> Result<Option<ftic_host_sim::hil::HilOptions>, SimError> {
         use ftic_host_sim::ecu_in_loop::{LinkFaults, Pacing};
         use ftic_host_sim::hil::{EcuHost, HilOptions};
-        let uid = self.hil?;
+        let Some(uid) = self.hil else {
+            return Ok(None);
+        };
+        if let Some(p) = self.hil_link_faults.filter(|p| !(0.0..=1.0).contains(p)) {
+            return Err(SimError::Usage(format!(
+                "--hil-link-faults takes a probability in 0..=1, not {p}"
+            )));
+        }
         let host = if self.hil_loopback {
             EcuHost::Loopback
         } else {
@@ -128,12 +135,12 @@ impl HilArgs {
                 timeout: std::time::Duration::from_millis(self.hil_timeout_ms),
             }
         };
-        Some(HilOptions {
+        Ok(Some(HilOptions {
             uid,
             host,
             pacing,
             faults: self.hil_link_faults.map(|r| LinkFaults::new(r, s.seed)),
-        })
+        }))
     }
 }
 
@@ -483,7 +490,7 @@ fn real_main() -> Result<ExitCode, SimError> {
             let s = src.load()?;
             let keep = trace.is_some() || time_space.is_some();
             let mut in_time = true;
-            let (report, records) = match hil.options(&s) {
+            let (report, records) = match hil.options(&s)? {
                 Some(opts) => {
                     let (report, records, ecu) = ftic_host_sim::hil::run(&s, opts, keep)?;
                     eprint!("{ecu}");
