@@ -117,19 +117,39 @@ impl TrackMemory {
     }
 }
 
+/// Detections whose ranks [`fill_by_arm`] computes once and keeps (one byte each, on the
+/// stack); a longer list takes the same order computed without the table.
+const RANKED: usize = 256;
+
 /// Adds `now` to `out` while it has room: first every arm's nearest detection, then every
 /// arm's second nearest, and so on, so that the cars that reach the intersection first on each
 /// arm are never the ones left out (a car farther back on its lane cannot pass the ones ahead).
-/// Returns the number left out.
+/// Within one rank the sensors' order is kept. Returns the number left out.
 fn fill_by_arm(now: &[DetectedCar], out: &mut Merged) -> usize {
+    // the rank of `d`: detections on its arm strictly nearer than it
     let rank = |d: &DetectedCar| {
         now.iter()
             .filter(|o| o.arm == d.arm && o.distance_m < d.distance_m)
             .count()
     };
+    let mut table = [u8::MAX; RANKED];
+    let ranked = now.len() <= RANKED;
+    if ranked {
+        for (t, d) in table.iter_mut().zip(now) {
+            // a rank of 255 or more cannot be reached: `out` fills up first
+            *t = u8::try_from(rank(d)).unwrap_or(u8::MAX);
+        }
+    }
+    let rank_of = |i: usize, d: &DetectedCar| {
+        if ranked {
+            table.get(i).map_or(usize::MAX, |&r| usize::from(r))
+        } else {
+            rank(d)
+        }
+    };
     let mut left = now.len();
     for r in 0..now.len() {
-        for d in now.iter().filter(|d| rank(d) == r) {
+        for (_, d) in now.iter().enumerate().filter(|(i, d)| rank_of(*i, d) == r) {
             if out.push(*d).is_err() {
                 return left;
             }
@@ -285,5 +305,57 @@ mod tests {
             merged.iter().filter(|d| d.track < 100).count() == TRACK_MEMORY,
             "ghosts kept"
         );
+    }
+
+    /// The order `fill_by_arm` must give, written the plain way (each rank counted anew).
+    fn fill_by_arm_reference(now: &[DetectedCar], out: &mut Merged) -> usize {
+        let rank = |d: &DetectedCar| {
+            now.iter()
+                .filter(|o| o.arm == d.arm && o.distance_m < d.distance_m)
+                .count()
+        };
+        let mut left = now.len();
+        for r in 0..now.len() {
+            for d in now.iter().filter(|d| rank(d) == r) {
+                if out.push(*d).is_err() {
+                    return left;
+                }
+                left -= 1;
+            }
+            if left == 0 {
+                break;
+            }
+        }
+        left
+    }
+
+    #[test]
+    fn the_rank_table_keeps_the_order_of_the_plain_count() {
+        for n in [0usize, 5, 47, 60, 256, 257, 300] {
+            let now: std::vec::Vec<DetectedCar> = (0..n)
+                .map(|k| DetectedCar {
+                    arm: Arm::ALL[k * 7 % 4],
+                    // ties, a NaN and an infinity among them
+                    distance_m: match k % 37 {
+                        3 => f32::NAN,
+                        5 => f32::INFINITY,
+                        _ => ((k * 31) % 23) as f32,
+                    },
+                    ..det(k as u16, 0.0)
+                })
+                .collect();
+            for ghosts in [0usize, 10] {
+                let (mut a, mut b) = (Merged::new(), Merged::new());
+                for _ in 0..ghosts {
+                    a.push(det(999, 1.0)).unwrap();
+                    b.push(det(999, 1.0)).unwrap();
+                }
+                let la = fill_by_arm(&now, &mut a);
+                let lb = fill_by_arm_reference(&now, &mut b);
+                assert_eq!(la, lb, "n {n}");
+                let key = |m: &Merged| m.iter().map(|d| d.track).collect::<std::vec::Vec<_>>();
+                assert_eq!(key(&a), key(&b), "n {n} ghosts {ghosts}");
+            }
+        }
     }
 }
