@@ -5,15 +5,7 @@
 # with the `signed` feature, whose P-256 self-test against the host's signature must pass.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-SUDO=""
-[ "$(id -u)" = 0 ] || SUDO=sudo
-if ! command -v qemu-system-arm >/dev/null || ! command -v arm-none-eabi-size >/dev/null; then
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq qemu-system-arm binutils-arm-none-eabi >/dev/null
-fi
-command -v flip-link >/dev/null || cargo install --locked flip-link
-command -v defmt-print >/dev/null || cargo install --locked defmt-print
-rustup target add thumbv7em-none-eabihf >/dev/null
+source firmware/install-tools.sh
 
 echo "--- golden vectors equal a fresh export"
 mkdir -p target/vectors

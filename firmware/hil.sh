@@ -11,14 +11,7 @@
 # Installs QEMU, binutils, flip-link and the target if missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-SUDO=""
-[ "$(id -u)" = 0 ] || SUDO=sudo
-if ! command -v qemu-system-arm >/dev/null || ! command -v arm-none-eabi-size >/dev/null; then
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq qemu-system-arm binutils-arm-none-eabi >/dev/null
-fi
-command -v flip-link >/dev/null || cargo install --locked flip-link
-rustup target add thumbv7em-none-eabihf >/dev/null
+source firmware/install-tools.sh
 
 out=target/hil
 mkdir -p "$out"

@@ -7,11 +7,7 @@
 #   bench/cosim/run.sh [DURATION_S]      (default 120)
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-if ! command -v sumo >/dev/null || ! command -v netconvert >/dev/null; then
-  SUDO=""; [ "$(id -u)" = 0 ] || SUDO=sudo
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq sumo >/dev/null
-fi
+source bench/sumo/install.sh
 duration="${1:-120}"
 cargo build --release -q -p ftic-host-sim --bin ftic-sim
 for radio in perfect harsh; do

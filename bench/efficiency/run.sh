@@ -9,9 +9,5 @@
 #   bench/efficiency/run.sh --out /tmp/eff --seeds 1 --duration 120
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-if ! command -v sumo >/dev/null || ! command -v netconvert >/dev/null; then
-  SUDO=""; [ "$(id -u)" = 0 ] || SUDO=sudo
-  $SUDO apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq sumo >/dev/null
-fi
+source bench/sumo/install.sh
 cargo run --release -q -p ftic-host-sim --bin ftic-sim -- efficiency "$@"

@@ -6,18 +6,21 @@
 #
 #   bench/sumo/run.sh            # N = 10 25 50, DURATION = 120 s, 3 repetitions (median)
 #   N_LIST="10 100" REPS=5 bench/sumo/run.sh
+#   N_LIST=50 REPS=1 KEEP=target/sumo-bench bench/sumo/run.sh   # keeps target/sumo-bench/scenario.toml
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 N_LIST="${N_LIST:-10 25 50}"
 DURATION="${DURATION:-120}"
 REPS="${REPS:-3}"
-if ! command -v sumo >/dev/null; then
-  SUDO=""; [ "$(id -u)" = 0 ] || SUDO=sudo
-  $SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq sumo >/dev/null
-fi
+source bench/sumo/install.sh
 cargo build --release -q -p ftic-host-sim --bin ftic-sim
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+# KEEP=DIR keeps the generated networks, routes and ftic scenarios (scenario.toml is the last N's)
+if [ -n "${KEEP:-}" ]; then
+  work="$KEEP"; mkdir -p "$work"
+else
+  work=$(mktemp -d)
+  trap 'rm -rf "$work"' EXIT
+fi
 
 python3 - "$work" <<'PY'
 import sys

@@ -22,7 +22,7 @@
 //! monitor watches the same run. Client: the `traci-rs` crate (0.2, pure Rust; checked against
 //! SUMO 1.15, TraCI API 20).
 
-use crate::demand::{Demand, ARM_M, STEP_S};
+use crate::demand::{Demand, STEP_S};
 use crate::efficiency::Radio;
 use crate::error::{SimError, SumoError};
 use crate::monitor::RunReport;
@@ -250,6 +250,8 @@ struct Mover {
     /// Cars added to SUMO (by index), and those that appeared there.
     added: HashSet<usize>,
     seen: HashSet<usize>,
+    /// The run's lane width (ftic's path lengths), m.
+    lane_width_m: f32,
     /// Per car: metres of its ftic route per metre of the SUMO lane it is on (≠ 1 only on the
     /// junction's internal lanes, whose lengths differ from ftic's paths).
     scale: HashMap<usize, f64>,
@@ -277,28 +279,7 @@ impl Mover {
                     car.vehicle.route.nlane().index() + 1,
                 );
                 let pos = (self.lanes.in_len[usize::from(k)] + car.vehicle.x).max(0.0);
-                let vehicle = VehicleScope::default();
-                vehicle
-                    .add(
-                        c,
-                        &id,
-                        &format!("r{k}{m}"),
-                        "ftic",
-                        "now".into(),
-                        "first",
-                        &format!("{pos:.3}"),
-                        &format!("{:.3}", car.vehicle.v),
-                        "current",
-                        "max",
-                        "current",
-                        "",
-                        "",
-                        "",
-                        0,
-                        0,
-                    )
-                    .map_err(traci)?;
-                vehicle.set_speed_mode(c, &id, 0).map_err(traci)?;
+                add_ftic_vehicle(c, &id, &format!("r{k}{m}"), pos, car.vehicle.v)?;
             }
             let scale = self.scale.get(&rec.index).copied().unwrap_or(1.0);
             let target = (car.vehicle.v + f64::from(rec.out.accel) * dt).max(0.0) / scale;
@@ -354,8 +335,7 @@ impl Mover {
         let lane = v.get_lane_id(c, id).map_err(traci)?;
         let pos = v.get_lane_position(c, id).map_err(traci)?;
         let speed = v.get_speed(c, id).map_err(traci)?;
-        let p = ftic_core::Params::default();
-        let path = f64::from(car.vehicle.route.path_length(p.lane_width_m));
+        let path = f64::from(car.vehicle.route.path_length(self.lane_width_m));
         let k = usize::from(car.vehicle.route.clane().index() + 1);
         if lane.starts_with("in") {
             return Ok((pos - self.lanes.in_len[k], speed, 1.0));
@@ -501,6 +481,39 @@ fn launch(
     }
 }
 
+/// Adds vehicle `id` of ftic's type on `route` now, its front `pos` metres down its first lane
+/// at `speed`, and switches every one of SUMO's own checks off for it (speed mode 0).
+fn add_ftic_vehicle(
+    c: &mut TraciClient,
+    id: &str,
+    route: &str,
+    pos: f64,
+    speed: f64,
+) -> Result<(), SumoError> {
+    let v = VehicleScope::default();
+    let (pos, speed) = (format!("{pos:.3}"), format!("{speed:.3}"));
+    v.add(
+        c,
+        id,
+        route,
+        "ftic",
+        "now".into(),
+        "first",
+        &pos,
+        &speed,
+        "current",
+        "max",
+        "current",
+        "",
+        "",
+        "",
+        0,
+        0,
+    )
+    .map_err(traci)?;
+    v.set_speed_mode(c, id, 0).map_err(traci)
+}
+
 /// The oracle's own check: with the co-simulation's options on `net`, two cars on crossing
 /// routes (arm 1 straight, arm 2 straight) are driven into each other at 10 m/s with speed mode
 /// 0. Returns SUMO's collision count and the PET it measured; fails unless SUMO saw the crash.
@@ -516,27 +529,7 @@ pub fn oracle_self_test(net: &Path, dir: &Path) -> Result<OracleCheck, SumoError
     let v = VehicleScope::default();
     let len = LaneScope::default().get_length(c, "in1_0").map_err(traci)?;
     for (id, route) in [("crash-a", "r13"), ("crash-b", "r24")] {
-        let pos = format!("{:.2}", len - 20.0);
-        v.add(
-            c,
-            id,
-            route,
-            "ftic",
-            "now".into(),
-            "first",
-            &pos,
-            "10",
-            "current",
-            "max",
-            "current",
-            "",
-            "",
-            "",
-            0,
-            0,
-        )
-        .map_err(traci)?;
-        v.set_speed_mode(c, id, 0).map_err(traci)?;
+        add_ftic_vehicle(c, id, route, len - 20.0, 10.0)?;
     }
     for _ in 0..100 {
         c.simulation_step(0.0).map_err(traci)?;
@@ -610,6 +603,7 @@ pub fn run(opts: &CosimOptions) -> Result<CosimReport, SimError> {
     let mut world = World::new(&scenario, false)?;
     let session = start(&net, opts, &files)?;
     let mut mover = Mover {
+        lane_width_m: world.params.lane_width_m,
         session,
         lanes,
         added: HashSet::new(),
@@ -623,7 +617,6 @@ pub fn run(opts: &CosimOptions) -> Result<CosimReport, SimError> {
     drop(mover);
     let sumo_run = crate::sumo::read_outputs(&files.tripinfo, &opts.dir.join("cosim-stats.xml"))?;
     let (min_ttc_s, min_pet_s, ssm_conflicts) = parse_ssm(&files.ssm)?;
-    let _ = ARM_M;
     Ok(CosimReport {
         sumo: sumo.version,
         vehicles: opts.demand.trips.len(),

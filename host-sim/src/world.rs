@@ -80,9 +80,9 @@ pub struct SimCar {
 pub struct Hold {
     /// `SlotOutput::hold_accel` of the last step.
     pub accel: f32,
-    /// The phase after the last step.
+    /// The phase after the last step (the controller's phase until its next step).
     pub phase: Phase,
-    /// The mode after the last step.
+    /// The mode after the last step (likewise).
     pub mode: Mode,
     /// Late slots since the last step.
     pub late: u32,
@@ -101,13 +101,9 @@ impl Hold {
 }
 
 impl SimCar {
-    /// The controller's mode (the ECU's last reported one, when `on_ecu`).
+    /// The controller's mode after its last step (on this host or on an ECU).
     pub fn mode(&self) -> Mode {
-        if self.on_ecu {
-            self.hold.mode
-        } else {
-            self.ctrl.mode()
-        }
+        self.hold.mode
     }
 
     /// The last MAINCTRL agreement of its controller.
@@ -122,11 +118,9 @@ impl SimCar {
     /// The controller's phase; for a human driver the phase its position implies (approach,
     /// crossing once past the line, done once out).
     pub fn phase(&self, p: &Params) -> Phase {
-        if self.on_ecu {
-            return self.hold.phase;
-        }
         if self.human.is_none() {
-            return self.ctrl.phase();
+            // the phase its last step returned, whether it ran here or on an ECU
+            return self.hold.phase;
         }
         match self.vehicle.zone(p) {
             Zone::Approaching => Phase::Approach,
@@ -328,6 +322,14 @@ impl World {
     /// Runs one slot and returns one record per car on the road, which the monitor, the trace
     /// and the vector recorder have consumed.
     pub fn step(&mut self) -> &[CarSlot] {
+        let (t, mut records) = self.begin_slot();
+        self.motion(&mut records);
+        self.end_slot(t, records)
+    }
+
+    /// The part of a slot before the motion: the cars due enter, every car senses and decides,
+    /// the radio delivers.
+    fn begin_slot(&mut self) -> (u32, Vec<CarSlot>) {
         let t = self.slot + 1;
         self.slot = t;
         for i in 0..self.cars.len() {
@@ -338,7 +340,11 @@ impl World {
         }
         let mut records = self.sense_and_decide(t);
         self.broadcast(t, &mut records);
-        self.motion(&mut records);
+        (t, records)
+    }
+
+    /// The part after it: the monitor, the trace and the vector recorder read the records.
+    fn end_slot(&mut self, t: u32, records: Vec<CarSlot>) -> &[CarSlot] {
         self.observe(t, &records);
         self.records = records;
         &self.records
@@ -354,23 +360,12 @@ impl World {
         &mut self,
         mover: impl FnOnce(&mut [SimCar], &[CarSlot]) -> Result<Vec<SlotMotion>, E>,
     ) -> Result<&[CarSlot], E> {
-        let t = self.slot + 1;
-        self.slot = t;
-        for i in 0..self.cars.len() {
-            let c = &self.cars[i];
-            if !c.active && !c.retired && c.arrival_slot <= t && self.entry_free(i) {
-                self.cars[i].active = true;
-            }
-        }
-        let mut records = self.sense_and_decide(t);
-        self.broadcast(t, &mut records);
+        let (t, mut records) = self.begin_slot();
         self.motions = mover(&mut self.cars, &records)?;
         for rec in records.iter_mut() {
             rec.vehicle = self.cars[rec.index].vehicle.clone();
         }
-        self.observe(t, &records);
-        self.records = records;
-        Ok(&self.records)
+        Ok(self.end_slot(t, records))
     }
 
     /// The run's report so far (what [`World::run`] returns at its end).
@@ -791,7 +786,9 @@ impl World {
         mut self,
     ) -> Result<(RunReport, Vec<TraceRecord>, EcuCar, EcuSummary), HilError> {
         self.run_slots(|w| !w.all_done());
-        let mut ecu = self.ecu.take().ok_or(HilError::NoSuchCar(0))?;
+        let mut ecu = self.ecu.take().ok_or(HilError::Unsupported(
+            "a run with an ECU before one is attached",
+        ))?;
         if let Some(e) = ecu.error.take() {
             return Err(e);
         }

@@ -8,6 +8,7 @@ use ftic_core::geometry::Arm;
 use ftic_host_sim::ecu_in_loop::{EcuLink, LinkFaults, LoopbackEcu, Pacing};
 use ftic_host_sim::error::{HilError, SimError};
 use ftic_host_sim::hil::{self, EcuHost, HilOptions};
+use ftic_host_sim::radio::ChannelConfig;
 use ftic_host_sim::world::SIM_PEERS;
 use ftic_host_sim::{traffic, Scenario, World};
 use std::time::Duration;
@@ -53,9 +54,9 @@ fn the_paper_cases_and_a_lossy_round_run_on_the_ecu_exactly_as_on_the_host() {
         assert_identical(&Scenario::builtin(name).unwrap(), 2);
     }
     let lossy = traffic::random_round(15831);
-    assert_ne!(
-        json(&lossy.channel),
-        json(&Scenario::builtin("fig6b").unwrap().channel)
+    assert!(
+        matches!(lossy.channel, ChannelConfig::GilbertElliott { .. }),
+        "round 15831 is the lossy (Gilbert-Elliott) one"
     );
     assert_identical(&lossy, 32);
 }
