@@ -95,15 +95,26 @@ impl CrossCheck {
     }
 }
 
+/// A 64-bit digest of the detections' tracks, distances and speeds, one multiply-mix per
+/// detection (byte-wise FNV cost ten: with a hundred cars in range this ran in every car's
+/// every slot). Two views with equal digests are taken as equal; a collision could only make
+/// a car wait (a frozen view blocks commits), never commit.
 fn view_digest(raw: &[DetectedCar]) -> u64 {
-    use core::hash::Hasher;
-    let mut h = crate::digest::Fnv64::default();
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325 ^ raw.len() as u64;
     for d in raw {
-        h.write_u16(d.track);
-        crate::digest::write_f32(&mut h, d.distance_m);
-        crate::digest::write_f32(&mut h, d.speed);
+        let w = u64::from(d.distance_m.to_bits()) | u64::from(d.speed.to_bits()) << 32;
+        h = mix(h ^ w ^ u64::from(d.track).rotate_left(24));
     }
-    h.finish()
+    h
+}
+
+/// A 64-bit finaliser (MurmurHash3's `fmix64`): every input bit reaches every output bit.
+fn mix(mut x: u64) -> u64 {
+    x ^= x >> 33;
+    x = x.wrapping_mul(0xff51_afd7_ed55_8ccd);
+    x ^= x >> 33;
+    x = x.wrapping_mul(0xc4ce_b9fe_1a85_ec53);
+    x ^ x >> 33
 }
 
 #[cfg(test)]

@@ -55,6 +55,7 @@
     )
 )]
 
+pub mod arm_order;
 pub mod auth;
 pub mod conformance;
 pub mod controller;

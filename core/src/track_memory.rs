@@ -13,6 +13,8 @@ use crate::sensor::{DetectedCar, Light, Zone};
 
 /// Tracks remembered at most (the nearest win).
 pub const TRACK_MEMORY: usize = 16;
+// `TrackMemory::seen_in` marks the remembered tracks in a `u32`
+const _: () = assert!(TRACK_MEMORY <= 32);
 /// Slots a track is filled in after it was last seen (2 s at `T` = 100 ms).
 pub const MEMORY_SLOTS: u32 = 20;
 /// Capacity of a merged detection list: the sensor frame's detections plus ghosts.
@@ -61,8 +63,12 @@ impl TrackMemory {
             e.age = e.age.saturating_add(elapsed);
             e.reach = e.reach.saturating_add(elapsed).saturating_add(uncertain);
         }
-        self.entries
-            .retain(|e| e.age <= MEMORY_SLOTS && !now.iter().any(|d| d.track == e.det.track));
+        let seen = self.seen_in(now);
+        let mut k = 0;
+        self.entries.retain(|e| {
+            k += 1;
+            e.age <= MEMORY_SLOTS && seen & 1 << (k - 1) == 0
+        });
         let ghosts = self.entries.iter().map(|e| ghost(&e.det, e.reach, p));
         let mut out = Merged::new();
         let left_out = if now.len() + self.entries.len() <= MERGED_MAX {
@@ -71,12 +77,30 @@ impl TrackMemory {
             0
         } else {
             out.extend(ghosts);
-            fill_by_arm(now, &mut out)
+            crate::arm_order::fill_by_arm(now, &mut out)
         };
+        let mut far = None;
         for d in now {
-            self.remember(*d);
+            self.remember(*d, &mut far);
         }
         (out, left_out)
+    }
+
+    /// Bit `k` set: the `k`-th remembered track is among `now` (one pass over `now`, comparing
+    /// each detection with every remembered track at once).
+    fn seen_in(&self, now: &[DetectedCar]) -> u32 {
+        let mut tracks = [0u16; TRACK_MEMORY];
+        for (t, e) in tracks.iter_mut().zip(&self.entries) {
+            *t = e.det.track;
+        }
+        let mut seen = 0u32;
+        for d in now {
+            for (k, t) in tracks.iter().enumerate() {
+                seen |= u32::from(*t == d.track) << k;
+            }
+        }
+        let held = (1u64 << self.entries.len()) - 1;
+        seen & held as u32
     }
 
     /// Feeds the remembered tracks into `h` ([`crate::digest`]).
@@ -94,7 +118,10 @@ impl TrackMemory {
         }
     }
 
-    fn remember(&mut self, d: DetectedCar) {
+    /// Remembers `d`; when the memory is full, in place of the farthest track if that is
+    /// farther than `d`. `far` caches the farthest track's index and distance between the calls
+    /// of one slot (`None`: not known yet).
+    fn remember(&mut self, d: DetectedCar, far: &mut Option<(usize, f32)>) {
         if d.zone == Zone::Exited || !d.is_finite() {
             return;
         }
@@ -103,63 +130,25 @@ impl TrackMemory {
             age: 0,
             reach: 0,
         };
-        if self.entries.push(new).is_ok() {
+        if !self.entries.is_full() {
+            let _ = self.entries.push(new);
             return;
         }
-        // full: the farthest remembered track makes room for a nearer one
-        let far = self
-            .entries
-            .iter_mut()
-            .max_by(|a, b| a.det.distance_m.total_cmp(&b.det.distance_m));
-        if let Some(far) = far.filter(|f| f.det.distance_m > d.distance_m) {
-            *far = new;
-        }
-    }
-}
-
-/// Detections whose ranks [`fill_by_arm`] computes once and keeps (one byte each, on the
-/// stack); a longer list takes the same order computed without the table.
-const RANKED: usize = 256;
-
-/// Adds `now` to `out` while it has room: first every arm's nearest detection, then every
-/// arm's second nearest, and so on, so that the cars that reach the intersection first on each
-/// arm are never the ones left out (a car farther back on its lane cannot pass the ones ahead).
-/// Within one rank the sensors' order is kept. Returns the number left out.
-fn fill_by_arm(now: &[DetectedCar], out: &mut Merged) -> usize {
-    // the rank of `d`: detections on its arm strictly nearer than it
-    let rank = |d: &DetectedCar| {
-        now.iter()
-            .filter(|o| o.arm == d.arm && o.distance_m < d.distance_m)
-            .count()
-    };
-    let mut table = [u8::MAX; RANKED];
-    let ranked = now.len() <= RANKED;
-    if ranked {
-        for (t, d) in table.iter_mut().zip(now) {
-            // a rank of 255 or more cannot be reached: `out` fills up first
-            *t = u8::try_from(rank(d)).unwrap_or(u8::MAX);
-        }
-    }
-    let rank_of = |i: usize, d: &DetectedCar| {
-        if ranked {
-            table.get(i).map_or(usize::MAX, |&r| usize::from(r))
-        } else {
-            rank(d)
-        }
-    };
-    let mut left = now.len();
-    for r in 0..now.len() {
-        for (_, d) in now.iter().enumerate().filter(|(i, d)| rank_of(*i, d) == r) {
-            if out.push(*d).is_err() {
-                return left;
+        // full: the farthest remembered track (the last of equals) makes room for a nearer one
+        let (k, distance) = *far.get_or_insert_with(|| {
+            self.entries
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.det.distance_m.total_cmp(&b.1.det.distance_m))
+                .map_or((0, f32::NAN), |(k, e)| (k, e.det.distance_m))
+        });
+        if distance > d.distance_m {
+            if let Some(f) = self.entries.get_mut(k) {
+                *f = new;
+                *far = None;
             }
-            left -= 1;
-        }
-        if left == 0 {
-            break;
         }
     }
-    left
 }
 
 /// `d` after `age` slots: an approaching car moved forward at its speed, accelerating at
@@ -305,57 +294,5 @@ mod tests {
             merged.iter().filter(|d| d.track < 100).count() == TRACK_MEMORY,
             "ghosts kept"
         );
-    }
-
-    /// The order `fill_by_arm` must give, written the plain way (each rank counted anew).
-    fn fill_by_arm_reference(now: &[DetectedCar], out: &mut Merged) -> usize {
-        let rank = |d: &DetectedCar| {
-            now.iter()
-                .filter(|o| o.arm == d.arm && o.distance_m < d.distance_m)
-                .count()
-        };
-        let mut left = now.len();
-        for r in 0..now.len() {
-            for d in now.iter().filter(|d| rank(d) == r) {
-                if out.push(*d).is_err() {
-                    return left;
-                }
-                left -= 1;
-            }
-            if left == 0 {
-                break;
-            }
-        }
-        left
-    }
-
-    #[test]
-    fn the_rank_table_keeps_the_order_of_the_plain_count() {
-        for n in [0usize, 5, 47, 60, 256, 257, 300] {
-            let now: std::vec::Vec<DetectedCar> = (0..n)
-                .map(|k| DetectedCar {
-                    arm: Arm::ALL[k * 7 % 4],
-                    // ties, a NaN and an infinity among them
-                    distance_m: match k % 37 {
-                        3 => f32::NAN,
-                        5 => f32::INFINITY,
-                        _ => ((k * 31) % 23) as f32,
-                    },
-                    ..det(k as u16, 0.0)
-                })
-                .collect();
-            for ghosts in [0usize, 10] {
-                let (mut a, mut b) = (Merged::new(), Merged::new());
-                for _ in 0..ghosts {
-                    a.push(det(999, 1.0)).unwrap();
-                    b.push(det(999, 1.0)).unwrap();
-                }
-                let la = fill_by_arm(&now, &mut a);
-                let lb = fill_by_arm_reference(&now, &mut b);
-                assert_eq!(la, lb, "n {n}");
-                let key = |m: &Merged| m.iter().map(|d| d.track).collect::<std::vec::Vec<_>>();
-                assert_eq!(key(&a), key(&b), "n {n} ghosts {ghosts}");
-            }
-        }
     }
 }

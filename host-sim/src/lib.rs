@@ -26,6 +26,7 @@ pub mod mixed_check;
 pub mod monitor;
 pub mod montecarlo;
 pub mod motion;
+pub mod pair_checks;
 pub mod paper;
 pub mod pki;
 pub mod progress;

@@ -185,6 +185,10 @@ struct MixArgs {
     /// P-256 key; with --attacks the adversary then also forges MSGACKs and restamps frames.
     #[arg(long)]
     signed: bool,
+    /// Occluding sensors: every car sees only the nearest K cars on each lane
+    /// (`[sensors] nearest_per_lane = K`; by default every car within the horizon).
+    #[arg(long, value_name = "K")]
+    occlude: Option<u32>,
 }
 
 impl MixArgs {
@@ -203,6 +207,7 @@ impl MixArgs {
             no_content_acks: self.no_content_acks,
             no_plausibility: self.no_plausibility,
             signed: self.signed,
+            occlude: self.occlude,
         };
         faults.validate()?;
         Ok((self.unconnected, faults))

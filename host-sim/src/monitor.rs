@@ -4,12 +4,13 @@
 //! at most 2F+2 slots), and per car `t_EN`, crossing delay against free flow and the deciding mode.
 
 use crate::agreement_monitor::AgreementMonitor;
-use crate::motion::{intervals_overlap, min_separation, SlotMotion};
+use crate::motion::SlotMotion;
+use crate::pair_checks::PairChecks;
 use crate::vehicle::Vehicle;
 use ftic_core::controller::{Event, Phase};
 use ftic_core::kinematics;
 use ftic_core::mainctrl::Agreement;
-use ftic_core::{Arm, Mode, Params, Subsection, SubsectionSet, Zone};
+use ftic_core::{Mode, Params, Zone};
 use serde::{Deserialize, Serialize};
 
 /// Two cars found in one subsection.
@@ -158,91 +159,12 @@ pub struct SlotView<'a> {
 }
 
 /// Subsections (bit mask) that the two cars occupied at one same instant of the slot.
-fn shared_during(ci: &Vehicle, mi: &SlotMotion, cj: &Vehicle, mj: &SlotMotion, p: &Params) -> u8 {
-    let (w, l) = (f64::from(p.lane_width_m), f64::from(p.car_length_m));
-    let window = |v: &Vehicle, m: &SlotMotion, s: Subsection| {
-        let i = (0..v.route.subsection_count()).find(|&i| v.route.subsection(i) == Some(s))?;
-        let start = f64::from(v.route.subsection_entry(i, p.lane_width_m));
-        m.time_in(start, start + w + l)
-    };
-    let mut bits = 0;
-    for s in Arm::ALL.map(Subsection::entry_of) {
-        if let (Some(a), Some(b)) = (window(ci, mi, s), window(cj, mj, s)) {
-            if intervals_overlap(a, b) {
-                bits |= SubsectionSet::single(s).bits();
-            }
-        }
-    }
-    bits
-}
-
-/// The two cars' lane coordinates offset and the lanes they share: the same incoming lane (both
-/// fronts at or before the line) or the same outgoing lane (both fronts past their path).
-fn lane_contact_at_end(ci: &Vehicle, cj: &Vehicle, p: &Params) -> bool {
-    let l = f64::from(p.car_length_m);
-    let incoming = ci.route.clane() == cj.route.clane() && ci.x <= 0.0 && cj.x <= 0.0;
-    let (ui, uj) = (out_coordinate(ci, p), out_coordinate(cj, p));
-    let outgoing = ci.route.nlane() == cj.route.nlane() && ui > 0.0 && uj > 0.0;
-    (incoming && (ci.x - cj.x).abs() < l) || (outgoing && (ui - uj).abs() < l)
-}
-
-/// Metres of the front past the end of the car's path through `S`.
-fn out_coordinate(c: &Vehicle, p: &Params) -> f64 {
-    c.x - f64::from(c.route.path_length(p.lane_width_m))
-}
-
-/// A rear-end contact at any instant of the slot: on the incoming lane while both fronts are
-/// before the line (a prefix of the slot, the motion being monotone), on the outgoing lane while
-/// both are past their paths (a suffix).
-fn lane_contact_during(
-    ci: &Vehicle,
-    mi: &SlotMotion,
-    cj: &Vehicle,
-    mj: &SlotMotion,
-    p: &Params,
-) -> bool {
-    let l = f64::from(p.car_length_m);
-    let dt = mi.dt;
-    if ci.route.clane() == cj.route.clane() {
-        let until = [mi, mj]
-            .iter()
-            .map(|m| {
-                if m.x0 > 0.0 {
-                    -1.0
-                } else {
-                    m.time_to_reach(f64::MIN_POSITIVE).unwrap_or(dt)
-                }
-            })
-            .fold(dt, f64::min);
-        if until >= 0.0 && min_separation(mi, mj, 0.0, 0.0, until).0 < l {
-            return true;
-        }
-    }
-    if ci.route.nlane() == cj.route.nlane() {
-        let (pi, pj) = (
-            f64::from(ci.route.path_length(p.lane_width_m)),
-            f64::from(cj.route.path_length(p.lane_width_m)),
-        );
-        let from = [(mi, pi), (mj, pj)]
-            .iter()
-            .map(|(m, path)| m.time_to_reach(path + 1e-9).unwrap_or(f64::INFINITY))
-            .fold(0.0, f64::max);
-        if from <= dt && min_separation(mi, mj, pj - pi, from, dt).0 < l {
-            return true;
-        }
-    }
-    false
-}
-
 /// Accumulates a run's checks slot by slot.
 #[derive(Clone, Debug, Default)]
 pub struct Monitor {
     /// The report being built.
     pub report: RunReport,
-    // per pair (i, j), i < j, at index i * n + j
-    open_overlaps: Vec<bool>,
-    open_rear: Vec<bool>,
-    inconsistency: Vec<u32>,
+    pairs: PairChecks,
     free_flow: Vec<u32>,
     arrival: Vec<u32>,
     agreements: AgreementMonitor,
@@ -268,9 +190,7 @@ impl Monitor {
             free_flow,
             arrival,
             agreements: AgreementMonitor::new(n),
-            open_overlaps: vec![false; n * n],
-            open_rear: vec![false; n * n],
-            inconsistency: vec![0; n * n],
+            pairs: PairChecks::default(),
         }
     }
 
@@ -321,18 +241,12 @@ impl Monitor {
         self.report.slots = slot;
         let active = world.active;
         self.report.car_slots += active.iter().filter(|&&a| a).count() as u64;
-        let n = world.cars.len();
-        for i in 0..n {
-            if !active.get(i).copied().unwrap_or(false) {
-                continue;
-            }
-            self.record_crossing(i, slot, &world.cars[i], p);
-            for j in (i + 1)..n {
-                if active.get(j).copied().unwrap_or(false) {
-                    self.check_pair(slot, i, j, &world, p);
-                }
+        for (i, c) in world.cars.iter().enumerate() {
+            if active.get(i).copied().unwrap_or(false) {
+                self.record_crossing(i, slot, c, p);
             }
         }
+        self.pairs.on_slot(slot, &world, p, &mut self.report);
     }
 
     fn record_crossing(&mut self, i: usize, slot: u32, c: &Vehicle, p: &Params) {
@@ -348,42 +262,6 @@ impl Monitor {
             let ff = self.free_flow.get(i).copied().unwrap_or(took);
             r.delay_s = Some(f64::from(took.saturating_sub(ff)) * f64::from(p.slot_s));
         }
-    }
-
-    fn check_pair(&mut self, slot: u32, i: usize, j: usize, w: &SlotView<'_>, p: &Params) {
-        let n = w.cars.len();
-        let (ci, cj) = (&w.cars[i], &w.cars[j]);
-        let (mi, mj) = (&w.motion[i], &w.motion[j]);
-        let k = i * n + j;
-        // collisions in S: a shared subsection at the slot's end, or at any time during it
-        let at_end = ci.occupied(p).intersection(cj.occupied(p));
-        let during = shared_during(ci, mi, cj, mj, p);
-        let shared = at_end.bits() | during;
-        if shared != 0 && !self.open_overlaps[k] {
-            self.report.collision_list.push(Collision {
-                slot,
-                uids: (ci.uid, cj.uid),
-                subsections: shared,
-            });
-            self.report.collisions += 1;
-        }
-        self.open_overlaps[k] = !at_end.is_empty();
-        // rear-end contacts along a lane, before or after the intersection
-        let contact_end = lane_contact_at_end(ci, cj, p);
-        if (contact_end || lane_contact_during(ci, mi, cj, mj, p)) && !self.open_rear[k] {
-            self.report.rear_end += 1;
-        }
-        self.open_rear[k] = contact_end;
-        // V2V/SD inconsistency between two cars of the same round
-        let (Some(&pi), Some(&pj)) = (w.phases.get(i), w.phases.get(j)) else {
-            return;
-        };
-        let negotiating = |ph: Phase| matches!(ph, Phase::Enter | Phase::Ack);
-        let incons =
-            (pi == Phase::SdOnly && negotiating(pj)) || (pj == Phase::SdOnly && negotiating(pi));
-        let run = &mut self.inconsistency[k];
-        *run = if incons { *run + 1 } else { 0 };
-        self.report.max_inconsistency_slots = self.report.max_inconsistency_slots.max(*run);
     }
 
     /// Closes the run: cars that never left violate liveness.
@@ -402,6 +280,7 @@ impl Monitor {
 mod tests {
     use super::*;
     use ftic_core::geometry::Turn;
+    use ftic_core::Arm;
     use ftic_core::{Light, Route};
 
     fn car(uid: u32, arm: Arm, turn: Turn, x0: f64, v0: f64) -> (Vehicle, SlotMotion) {

@@ -106,7 +106,10 @@ impl CarSensors {
             }
             SensorFault::Blind { arm } => dets.retain(|d| d.arm.index() + 1 != arm),
         }
-        self.last.clone_from(dets);
+        // only a sensor that will freeze needs the last view
+        if matches!(self.fault, SensorFault::Stuck { .. }) {
+            self.last.clone_from(dets);
+        }
     }
 
     fn phantom(&mut self, own: Arm) -> DetectedCar {

@@ -4,10 +4,11 @@
 
 use crate::error::ScenarioError;
 use crate::vehicle::Vehicle;
-use ftic_core::{DetectedCar, FrontObstacle, OwnMeasurement, Params};
+use ftic_core::{DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Route, Zone};
 use rand::Rng;
 use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
+use std::cmp::Ordering;
 
 /// Sensor noise and ranges (the `[sensors]` table of a scenario).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -28,6 +29,12 @@ pub struct SensorConfig {
     /// Range within which an obstacle ahead on the own lane counts for COND2, metres (by default
     /// the sensing horizon: a follower never competes while its leader is on the lane).
     pub front_range_m: f64,
+    /// Occlusion: at most this many cars are seen on each lane — the nearest to the intersection
+    /// on each incoming lane (cars inside it count with their incoming lane) and the nearest to
+    /// it on each outgoing lane; the cars behind them are hidden. `None` (the default): every car
+    /// within the horizon, as the paper assumes. With no lane holding more, the detections (and
+    /// their noise draws) are the same.
+    pub nearest_per_lane: Option<u32>,
 }
 
 impl Default for SensorConfig {
@@ -40,6 +47,7 @@ impl Default for SensorConfig {
             sigma_other_speed: 0.1,
             horizon_m: 200.0,
             front_range_m: 200.0,
+            nearest_per_lane: None,
         }
     }
 }
@@ -63,6 +71,12 @@ impl SensorConfig {
                 });
             }
         }
+        if self.nearest_per_lane == Some(0) {
+            return Err(ScenarioError {
+                field: "sensors.nearest_per_lane".into(),
+                message: "must be at least 1 (leave it out to see every car)".into(),
+            });
+        }
         Ok(())
     }
 }
@@ -84,39 +98,147 @@ pub fn own<R: Rng>(car: &Vehicle, cfg: &SensorConfig, rng: &mut R) -> OwnMeasure
     }
 }
 
-/// What car `me` detects of the other cars on the road (`all[me]` and cars with
-/// `active[j] == false` are skipped); the track id is the car's index.
+/// What the sensors read of one car on the road, computed once per slot ([`Road`]) instead of
+/// once per observer.
+#[derive(Clone, Copy, Debug)]
+struct Seen {
+    index: usize,
+    x: f64,
+    v: f64,
+    /// Metres from the intersection: before it, or after leaving it.
+    away: f64,
+    /// Metres of the front past the end of its path through `S`.
+    out: f64,
+    zone: Zone,
+    light: Light,
+    route: Route,
+}
+
+/// The cars on the road at the start of a slot, as every car's sensors read them.
+#[derive(Clone, Debug, Default)]
+pub struct Road {
+    seen: Vec<Seen>,
+    /// Per lane, positions in `seen` nearest to the intersection first: the incoming lanes
+    /// (`Arm::ALL` order; cars not yet out of `S`), then the outgoing lanes (cars out of it).
+    lanes: [Vec<usize>; 8],
+}
+
+impl Road {
+    /// The number of cars on the road.
+    pub fn len(&self) -> usize {
+        self.seen.len()
+    }
+
+    /// True if no car is on the road.
+    pub fn is_empty(&self) -> bool {
+        self.seen.is_empty()
+    }
+
+    /// The cars of `all` with `active[j]` set (reusing the buffer).
+    pub fn read<'a>(
+        &mut self,
+        all: impl IntoIterator<Item = &'a Vehicle>,
+        active: &[bool],
+        p: &Params,
+    ) {
+        self.seen.clear();
+        for (j, c) in all.into_iter().enumerate() {
+            if !active.get(j).copied().unwrap_or(false) {
+                continue;
+            }
+            let path = f64::from(c.route.path_length(p.lane_width_m));
+            self.seen.push(Seen {
+                index: j,
+                x: c.x,
+                v: c.v,
+                away: if c.x <= 0.0 {
+                    -c.x
+                } else {
+                    (c.x - path).max(0.0)
+                },
+                out: c.x - path,
+                zone: c.zone(p),
+                light: c.light,
+                route: c.route,
+            });
+        }
+        for lane in self.lanes.iter_mut() {
+            lane.clear();
+        }
+        for (k, c) in self.seen.iter().enumerate() {
+            let lane = match c.zone {
+                Zone::Exited => 4 + c.route.nlane().index(),
+                _ => c.route.clane().index(),
+            };
+            self.lanes[usize::from(lane)].push(k);
+        }
+        let seen = &self.seen;
+        let (incoming, outgoing) = self.lanes.split_at_mut(4);
+        for lane in incoming {
+            // the front-most first: the largest position along the route
+            lane.sort_by(|&a, &b| seen[b].x.total_cmp(&seen[a].x).then(a.cmp(&b)));
+        }
+        for lane in outgoing {
+            lane.sort_by(|&a, &b| seen[a].out.total_cmp(&seen[b].out).then(a.cmp(&b)));
+        }
+    }
+
+    /// The positions in `seen` of the cars `me` sees with at most `k` per lane, in the order of
+    /// `seen`.
+    fn visible(&self, me: usize, k: usize, into: &mut Vec<usize>) {
+        into.clear();
+        for lane in &self.lanes {
+            into.extend(
+                lane.iter()
+                    .copied()
+                    .filter(|&s| self.seen[s].index != me)
+                    .take(k),
+            );
+        }
+        into.sort_unstable();
+    }
+}
+
+/// What car `me` detects of the other cars on the `road` (within the sensing horizon); the
+/// track id is the car's index.
 pub fn detect<R: Rng>(
     me: usize,
-    all: &[&Vehicle],
-    active: &[bool],
-    p: &Params,
+    road: &Road,
     cfg: &SensorConfig,
     rng: &mut R,
     out: &mut Vec<DetectedCar>,
 ) {
     out.clear();
-    for (j, c) in all.iter().enumerate() {
-        if j == me || !active.get(j).copied().unwrap_or(false) {
-            continue;
+    if let Some(k) = cfg.nearest_per_lane {
+        let k = usize::try_from(k).unwrap_or(usize::MAX);
+        if road.lanes.iter().any(|l| l.len() > k) {
+            let mut visible = Vec::with_capacity(8 * k);
+            road.visible(me, k, &mut visible);
+            let seen = visible.iter().map(|&s| &road.seen[s]);
+            return push_detections(seen, me, cfg, rng, out);
         }
-        let zone = c.zone(p);
-        let path = f64::from(c.route.path_length(p.lane_width_m));
-        // distance from the intersection: before it, or after leaving it
-        let away = if c.x <= 0.0 {
-            -c.x
-        } else {
-            (c.x - path).max(0.0)
-        };
-        if away > cfg.horizon_m {
-            continue;
-        }
+    }
+    push_detections(road.seen.iter(), me, cfg, rng, out);
+}
+
+/// The noisy detections of `cars` within the horizon (not `me`), in their order.
+fn push_detections<'a, R: Rng>(
+    cars: impl Iterator<Item = &'a Seen>,
+    me: usize,
+    cfg: &SensorConfig,
+    rng: &mut R,
+    out: &mut Vec<DetectedCar>,
+) {
+    // `away` not above the horizon: a NaN position is detected (and rejected by the core)
+    for c in cars
+        .filter(|c| c.index != me && c.away.partial_cmp(&cfg.horizon_m) != Some(Ordering::Greater))
+    {
         out.push(DetectedCar {
-            track: j as u16,
+            track: c.index as u16,
             arm: c.route.clane(),
             distance_m: noisy(-c.x, cfg.sigma_other_m, rng) as f32,
             speed: noisy(c.v, cfg.sigma_other_speed, rng).max(0.0) as f32,
-            zone,
+            zone: c.zone,
             light: c.light,
             // every car shows its turn; the core trusts only a connected car's
             indicator: Some(c.route.turn()),
@@ -129,35 +251,123 @@ pub fn detect<R: Rng>(
 /// the line, on its outgoing lane (a car whose front is out of the intersection, measured along
 /// the outgoing lane), so that a faster car follows a slower one after the exit too.
 pub fn front(
-    me: usize,
-    all: &[&Vehicle],
-    active: &[bool],
+    me: &Vehicle,
+    me_index: usize,
+    road: &Road,
     p: &Params,
     cfg: &SensorConfig,
 ) -> Option<FrontObstacle> {
-    let c = all.get(me)?;
     let w = f64::from(p.lane_width_m);
     let l = f64::from(p.car_length_m);
-    let out = |v: &Vehicle| v.x - f64::from(v.route.path_length(p.lane_width_m));
-    let ahead = |j: usize, o: &Vehicle| -> Option<f64> {
-        if j == me || !active.get(j).copied().unwrap_or(false) {
+    let out_me = me.x - f64::from(me.route.path_length(p.lane_width_m));
+    let ahead = |o: &Seen| -> Option<f64> {
+        if o.index == me_index {
             return None;
         }
-        if c.x <= 0.0 {
-            let on_lane = o.route.clane() == c.route.clane() && o.x > c.x && o.x - l < w;
-            on_lane.then_some(o.x - l - c.x)
+        if me.x <= 0.0 {
+            let on_lane = o.route.clane() == me.route.clane() && o.x > me.x && o.x - l < w;
+            on_lane.then_some(o.x - l - me.x)
         } else {
-            let on_lane = o.route.nlane() == c.route.nlane() && out(o) > 0.0 && out(o) > out(c);
-            on_lane.then(|| out(o) - l - out(c))
+            let on_lane = o.route.nlane() == me.route.nlane() && o.out > 0.0 && o.out > out_me;
+            on_lane.then_some(o.out - l - out_me)
         }
     };
-    all.iter()
-        .enumerate()
-        .filter_map(|(j, o)| ahead(j, o).map(|gap| (gap, o.v)))
+    road.seen
+        .iter()
+        .filter_map(|o| ahead(o).map(|gap| (gap, o.v)))
         .filter(|(gap, _)| *gap <= cfg.front_range_m)
         .min_by(|a, b| a.0.total_cmp(&b.0))
         .map(|(gap, v)| FrontObstacle {
             gap_m: gap as f32,
             speed: v as f32,
         })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ftic_core::geometry::{Arm, Turn};
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    fn car(uid: u32, arm: Arm, turn: Turn, x: f64) -> Vehicle {
+        Vehicle {
+            uid,
+            route: Route::with_turn(arm, turn),
+            x,
+            v: 8.0,
+            a: 0.0,
+            light: Light::Off,
+        }
+    }
+
+    fn detect_all(cars: &[Vehicle], me: usize, cfg: &SensorConfig) -> Vec<DetectedCar> {
+        let p = Params::default();
+        let mut road = Road::default();
+        road.read(cars, &vec![true; cars.len()], &p);
+        let mut out = Vec::new();
+        detect(me, &road, cfg, &mut ChaCha8Rng::seed_from_u64(7), &mut out);
+        out
+    }
+
+    /// A queue of ten on A2, six cars gone down A3's outgoing lane, the observer on A1: with
+    /// occlusion it sees A2's four front cars (the one inside first) and A3's four nearest
+    /// leaving cars; without, everyone.
+    #[test]
+    fn occluding_sensors_see_the_nearest_cars_of_each_lane() {
+        let mut cars = vec![car(1, Arm::A1, Turn::Straight, -30.0)];
+        cars.push(car(2, Arm::A2, Turn::Right, 2.0));
+        for k in 0..9 {
+            cars.push(car(
+                3 + k,
+                Arm::A2,
+                Turn::Straight,
+                -5.0 - 7.0 * f64::from(k),
+            ));
+        }
+        for k in 0..6 {
+            cars.push(car(
+                20 + k,
+                Arm::A1,
+                Turn::Straight,
+                40.0 + 9.0 * f64::from(k),
+            ));
+        }
+        let all = detect_all(&cars, 0, &SensorConfig::default());
+        assert_eq!(all.len(), cars.len() - 1);
+        let cfg = SensorConfig {
+            nearest_per_lane: Some(4),
+            ..SensorConfig::default()
+        };
+        let seen: Vec<u16> = detect_all(&cars, 0, &cfg).iter().map(|d| d.track).collect();
+        // A2: the car inside (index 1) and the three queued nearest the line; outgoing A3
+        // (A1 straight leaves on A3): the four just out
+        assert_eq!(seen, vec![1, 2, 3, 4, 11, 12, 13, 14]);
+    }
+
+    /// With no lane holding more cars than the bound, occlusion changes nothing: the same
+    /// detections with the same noise.
+    #[test]
+    fn occlusion_without_a_long_lane_is_the_paper_sensor() {
+        let cars = vec![
+            car(1, Arm::A1, Turn::Straight, -30.0),
+            car(2, Arm::A2, Turn::Left, -12.0),
+            car(3, Arm::A2, Turn::Straight, -25.0),
+            car(4, Arm::A4, Turn::Right, 3.0),
+        ];
+        let cfg = SensorConfig {
+            nearest_per_lane: Some(2),
+            ..SensorConfig::default()
+        };
+        assert_eq!(
+            detect_all(&cars, 0, &cfg),
+            detect_all(&cars, 0, &SensorConfig::default())
+        );
+        assert!(SensorConfig {
+            nearest_per_lane: Some(0),
+            ..SensorConfig::default()
+        }
+        .validate()
+        .is_err());
+    }
 }

@@ -68,6 +68,9 @@ pub struct Faults {
     /// Signed frames (`Params::signed_frames`, every car with P-256 keys); the adversary then
     /// draws from every class ([`AttackClass::SIGNED`]).
     pub signed: bool,
+    /// Occluding sensors that see the nearest this many cars per lane
+    /// ([`crate::sensors::SensorConfig::nearest_per_lane`]).
+    pub occlude: Option<u32>,
 }
 
 /// Most forged frames the adversary of a sweep run injects.
@@ -85,6 +88,7 @@ impl Faults {
         no_content_acks: false,
         no_plausibility: false,
         signed: false,
+        occlude: None,
     };
 
     /// `s` with these faults, drawn from `seed`.
@@ -102,6 +106,9 @@ impl Faults {
         }
         if self.signed {
             s.params.signed_frames = Some(true);
+        }
+        if self.occlude.is_some() {
+            s.sensors.nearest_per_lane = self.occlude;
         }
         if self.attacks > 0.0 {
             let all = AttackClass::withstood(self.signed).to_vec();
@@ -124,6 +131,9 @@ impl Faults {
         }
         if !(0.0..=1.0).contains(&self.attacks) {
             return Err(SimError::Usage("--attacks must be in 0..=1".into()));
+        }
+        if self.occlude == Some(0) {
+            return Err(SimError::Usage("--occlude must be at least 1".into()));
         }
         Ok(())
     }

@@ -103,8 +103,11 @@ fn arm_point(k: u8, w: f64, incoming: bool, dist: f64) -> (f64, f64) {
 
 /// Euclidean distance between two cars.
 pub fn distance(a: &Vehicle, b: &Vehicle, p: &Params) -> f64 {
-    let (ax, ay) = a.position_2d(p);
-    let (bx, by) = b.position_2d(p);
+    planar_distance(a.position_2d(p), b.position_2d(p))
+}
+
+/// Euclidean distance between two points of the plane ([`Vehicle::position_2d`]).
+pub fn planar_distance((ax, ay): (f64, f64), (bx, by): (f64, f64)) -> f64 {
     ((ax - bx).powi(2) + (ay - by).powi(2)).sqrt()
 }
 

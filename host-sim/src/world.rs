@@ -74,6 +74,12 @@ pub struct SimCar {
     pub ecu_agreement: Option<Agreement>,
 }
 
+/// One car's sensor readings of a slot: its own state, the obstacle ahead, the other cars.
+type Sensed = (OwnMeasurement, Option<FrontObstacle>, Vec<DetectedCar>);
+
+/// From this many cars on the road a slot steps their controllers in parallel.
+const PARALLEL_CARS: usize = 24;
+
 /// The actuator's side of a late tick ([`ftic_core::controller::clock::late_accel`]): the last
 /// step's hold command and phase, and the late slots since.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -195,6 +201,8 @@ pub struct World {
     pub slot: u32,
     channel: Channel,
     rng: ChaCha8Rng,
+    /// The cars as the sensors read them this slot (a buffer reused from slot to slot).
+    road: sensors::Road,
     monitor: Monitor,
     trace: Option<Vec<TraceRecord>>,
     vector: Option<VectorRecorder>,
@@ -293,6 +301,7 @@ impl World {
             ecu: None,
             channel: Channel::new(&scenario.channel)?,
             rng: ChaCha8Rng::seed_from_u64(scenario.seed),
+            road: sensors::Road::default(),
             monitor: Monitor::new(&scenario.name, scenario.seed, reports, free, arrival),
             trace: trace.then(Vec::new),
             vector: None,
@@ -405,79 +414,145 @@ impl World {
     ///    included) and steps its controller with what it received during slot `t − 1`.
     fn sense_and_decide(&mut self, t: u32) -> Vec<CarSlot> {
         let p = self.params;
-        let snapshot: Vec<&Vehicle> = self.cars.iter().map(|c| &c.vehicle).collect();
         let active: Vec<bool> = self.cars.iter().map(|c| c.active).collect();
+        let mut road = std::mem::take(&mut self.road);
+        road.read(self.cars.iter().map(|c| &c.vehicle), &active, &p);
         let mut sensed = Vec::new();
-        for (i, me) in snapshot.iter().enumerate() {
+        for (i, car) in self.cars.iter().enumerate() {
             if !active[i] {
                 continue;
             }
-            let own = sensors::own(me, &self.scenario.sensors, &mut self.rng);
-            let mut others = Vec::new();
+            let me = &car.vehicle;
             let cfg = &self.scenario.sensors;
-            sensors::detect(i, &snapshot, &active, &p, cfg, &mut self.rng, &mut others);
-            let front = sensors::front(i, &snapshot, &active, &p, cfg);
+            let own = sensors::own(me, cfg, &mut self.rng);
+            let mut others = Vec::with_capacity(road.len());
+            sensors::detect(i, &road, cfg, &mut self.rng, &mut others);
+            let front = sensors::front(me, i, &road, &p, cfg);
             sensed.push((i, own, front, others));
         }
+        self.road = road;
         for (i, _, _, others) in sensed.iter_mut() {
             let c = &mut self.cars[*i];
             c.sensors.apply(t, c.vehicle.route.clane(), others);
         }
         let first = self.first_in_line();
-        let mut records = Vec::with_capacity(sensed.len());
+        let n = self.cars.len();
+        let mut inputs: Vec<Option<Sensed>> = (0..n).map(|_| None).collect();
+        let many = sensed.len() >= PARALLEL_CARS;
         for (i, own, front, others) in sensed {
-            if self.cars[i].human.is_some() {
-                records.push(self.human_slot(i, t, own, front, others, first[i]));
-                continue;
+            inputs[i] = Some((own, front, others));
+        }
+        // the connected cars without an ECU step their controllers, each touching only its own
+        // car: in parallel when many are on the road (the same results in any order)
+        let ecu_index = self.ecu.as_ref().map(|e| e.index);
+        let pki = self.pki.as_ref();
+        let connected = |(i, (car, input)): (usize, (&mut SimCar, &mut Option<Sensed>))| {
+            if car.human.is_some() || ecu_index == Some(i) {
+                return None;
             }
-            let car = &mut self.cars[i];
-            let rx = std::mem::take(&mut car.inbox);
-            let Some(t_car) = car.clock.read(t) else {
-                records.push(Self::late_slot(car, i, t, own, front, others));
+            let input = input.take()?;
+            Some(Self::connected_slot(car, i, t, input, pki))
+        };
+        let mut done: Vec<Option<CarSlot>> = if many {
+            use rayon::prelude::*;
+            self.cars
+                .par_iter_mut()
+                .zip(inputs.par_iter_mut())
+                .enumerate()
+                .map(connected)
+                .collect()
+        } else {
+            self.cars
+                .iter_mut()
+                .zip(inputs.iter_mut())
+                .enumerate()
+                .map(connected)
+                .collect()
+        };
+        // the human drivers and the car on the ECU, one by one
+        for (i, input) in inputs.into_iter().enumerate() {
+            let Some((own, front, others)) = input else {
                 continue;
             };
-            let out = match self.ecu.as_mut().filter(|e| e.index == i) {
-                Some(ecu) => match ecu.step(t_car, (own, front, &others), &rx) {
-                    Some((out, agreement)) => {
-                        car.ecu_agreement = agreement;
-                        out
-                    }
-                    None => {
-                        records.push(Self::late_slot(car, i, t, own, front, others));
-                        continue;
-                    }
-                },
-                None => {
-                    let frame = ftic_core::SensorFrame {
-                        own,
-                        front,
-                        others: &others,
-                    };
-                    let rx_refs: Vec<&[u8]> = rx.iter().map(|b| b.as_slice()).collect();
-                    match self.pki.as_ref().and_then(|k| k.auth(car.vehicle.uid)) {
-                        Some(mut auth) => car.ctrl.step_with(t_car, &frame, &rx_refs, &mut auth),
-                        None => car.ctrl.step(t_car, &frame, &rx_refs),
-                    }
-                }
-            };
-            car.vehicle.light = out.light;
-            car.hold = Hold::after(&out);
-            let tx = out.tx_bytes().map(|b| b.to_vec());
-            records.push(CarSlot {
-                index: i,
-                slot: t,
-                own,
-                front,
-                others,
-                rx,
-                out,
-                tx,
-                rx_from: Vec::new(),
-                lost_from: Vec::new(),
-                vehicle: car.vehicle.clone(),
+            done[i] = Some(if self.cars[i].human.is_some() {
+                self.human_slot(i, t, own, front, others, first[i])
+            } else {
+                self.ecu_slot(i, t, (own, front, others))
             });
         }
-        records
+        done.into_iter().flatten().collect()
+    }
+
+    /// The slot of connected car `i` whose controller runs here: its controller steps with the
+    /// slot's sensor frame and the frames of the last slot, unless its tick is late.
+    fn connected_slot(
+        car: &mut SimCar,
+        i: usize,
+        t: u32,
+        (own, front, others): Sensed,
+        pki: Option<&Pki>,
+    ) -> CarSlot {
+        let rx = std::mem::take(&mut car.inbox);
+        let Some(t_car) = car.clock.read(t) else {
+            return Self::late_slot(car, i, t, own, front, others);
+        };
+        let frame = ftic_core::SensorFrame {
+            own,
+            front,
+            others: &others,
+        };
+        let rx_refs: Vec<&[u8]> = rx.iter().map(|b| b.as_slice()).collect();
+        let out = match pki.and_then(|k| k.auth(car.vehicle.uid)) {
+            Some(mut auth) => car.ctrl.step_with(t_car, &frame, &rx_refs, &mut auth),
+            None => car.ctrl.step(t_car, &frame, &rx_refs),
+        };
+        Self::record(car, i, t, (own, front, others), rx, out)
+    }
+
+    /// The slot of the car driven by the ECU ([`World::attach_ecu`]).
+    fn ecu_slot(&mut self, i: usize, t: u32, (own, front, others): Sensed) -> CarSlot {
+        let car = &mut self.cars[i];
+        let rx = std::mem::take(&mut car.inbox);
+        let Some(t_car) = car.clock.read(t) else {
+            return Self::late_slot(car, i, t, own, front, others);
+        };
+        let Some(ecu) = self.ecu.as_mut() else {
+            return Self::late_slot(car, i, t, own, front, others);
+        };
+        match ecu.step(t_car, (own, front, &others), &rx) {
+            Some((out, agreement)) => {
+                car.ecu_agreement = agreement;
+                Self::record(car, i, t, (own, front, others), rx, out)
+            }
+            None => Self::late_slot(car, i, t, own, front, others),
+        }
+    }
+
+    /// The record of a stepped car's slot; the car shows the step's light and holds its command.
+    fn record(
+        car: &mut SimCar,
+        i: usize,
+        t: u32,
+        (own, front, others): Sensed,
+        rx: Vec<Vec<u8>>,
+        out: SlotOutput,
+    ) -> CarSlot {
+        car.vehicle.light = out.light;
+        car.hold = Hold::after(&out);
+        let tx = out.tx_bytes().map(|b| b.to_vec());
+        CarSlot {
+            index: i,
+            slot: t,
+            own,
+            front,
+            others,
+            rx,
+            out,
+            tx,
+            rx_from: Vec::new(),
+            lost_from: Vec::new(),
+            vehicle: car.vehicle.clone(),
+        }
     }
 
     /// A slot whose tick came too late for car `i` ([`crate::clock::ClockFault::Late`]): its
@@ -577,16 +652,24 @@ impl World {
     ///    step `t + 1`).
     fn broadcast(&mut self, t: u32, records: &mut [CarSlot]) {
         let p = self.params;
+        // every car's place in the plane, once per slot
+        let places: Vec<(f64, f64)> = records
+            .iter()
+            .map(|r| self.cars[r.index].vehicle.position_2d(&p))
+            .collect();
+        let senders: Vec<usize> = (0..records.len())
+            .filter(|&s| records[s].tx.is_some())
+            .collect();
         for r in 0..records.len() {
             let ri = records[r].index;
             let mut inbox = Vec::new();
-            for s in 0..records.len() {
+            for &s in &senders {
                 let Some(bytes) = records[s].tx.as_ref().filter(|_| s != r) else {
                     continue;
                 };
                 let si = records[s].index;
                 let (vs, vr) = (&self.cars[si].vehicle, &self.cars[ri].vehicle);
-                let d = vehicle::distance(vs, vr, &p);
+                let d = vehicle::planar_distance(places[s], places[r]);
                 if self.channel.delivered(t, vs.uid, vr.uid, d, &mut self.rng) {
                     inbox.push(bytes.clone());
                     records[r].rx_from.push(vs.uid);

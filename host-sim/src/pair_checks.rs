@@ -1,0 +1,382 @@
+//! The monitor's checks between pairs of cars, slot by slot ([`crate::monitor`]): collisions in
+//! `S` (two cars in one subsection at one instant), rear-end contacts along a lane, and the
+//! V2V/SD inconsistency (one car fell back to SD while another still negotiates). Each is found
+//! over the slot's continuous motion ([`crate::motion`]), not only at slot ends.
+//!
+//! Only the pairs that can meet are looked at: collisions among the cars that were in `S`
+//! during the slot, rear-end contacts among the cars that share a lane, inconsistencies between
+//! the cars in SD only and the ones negotiating; the state carried from slot to slot (overlaps
+//! and contacts still open, inconsistency runs) is kept for those pairs only. Every other pair
+//! would find nothing, so the results are those of checking every pair, at a cost that grows
+//! with the cars on each lane and in `S` instead of with the square of all cars.
+
+use crate::monitor::{Collision, RunReport, SlotView};
+use crate::motion::{intervals_overlap, min_separation, SlotMotion};
+use crate::vehicle::Vehicle;
+use ftic_core::controller::Phase;
+use ftic_core::{Arm, Params, Subsection, SubsectionSet};
+use std::collections::{HashMap, HashSet};
+
+/// A pair of car indices, the lower first.
+type Pair = (usize, usize);
+
+/// The pair checks' state and per-slot buffers (reused from slot to slot).
+#[derive(Clone, Debug, Default)]
+pub struct PairChecks {
+    /// Pairs that shared a subsection at the last slot's end (an overlap counts once).
+    open_overlaps: HashSet<Pair>,
+    /// Pairs in rear-end contact at the last slot's end.
+    open_rear: HashSet<Pair>,
+    /// Pairs inconsistent for this many slots in a row, up to the last slot.
+    inconsistency: HashMap<Pair, u32>,
+    extents: Vec<Option<Extent>>,
+    in_s: Vec<usize>,
+    by_clane: [Vec<usize>; 4],
+    by_nlane: [Vec<usize>; 4],
+    sd_only: Vec<usize>,
+    negotiating: Vec<usize>,
+    next_overlaps: HashSet<Pair>,
+    next_rear: HashSet<Pair>,
+    next_inconsistency: HashMap<Pair, u32>,
+}
+
+impl PairChecks {
+    /// Checks slot `slot` into `report` (collisions, rear-end contacts, the longest
+    /// inconsistency).
+    pub fn on_slot(&mut self, slot: u32, w: &SlotView<'_>, p: &Params, report: &mut RunReport) {
+        self.group(w, p);
+        self.collisions(slot, w, report);
+        self.rear_ends(w, p, report);
+        self.inconsistencies(report);
+    }
+
+    /// Sorts this slot's cars on the road into the groups whose pairs can meet.
+    fn group(&mut self, w: &SlotView<'_>, p: &Params) {
+        self.extents.clear();
+        self.in_s.clear();
+        self.sd_only.clear();
+        self.negotiating.clear();
+        for g in self.by_clane.iter_mut().chain(self.by_nlane.iter_mut()) {
+            g.clear();
+        }
+        for (i, (v, m)) in w.cars.iter().zip(w.motion).enumerate() {
+            let on = w.active.get(i).copied().unwrap_or(false);
+            let e = on.then(|| Extent::new(v, m, p));
+            if let Some(e) = &e {
+                if !e.occupied.is_empty() || e.windows.iter().any(Option::is_some) {
+                    self.in_s.push(i);
+                }
+                self.by_clane[usize::from(v.route.clane().index())].push(i);
+                self.by_nlane[usize::from(v.route.nlane().index())].push(i);
+                match w.phases.get(i) {
+                    Some(Phase::SdOnly) => self.sd_only.push(i),
+                    Some(Phase::Enter | Phase::Ack) => self.negotiating.push(i),
+                    _ => {}
+                }
+            }
+            self.extents.push(e);
+        }
+    }
+
+    /// Collisions among the cars in `S`, in the order of their indices.
+    fn collisions(&mut self, slot: u32, w: &SlotView<'_>, report: &mut RunReport) {
+        for (x, &i) in self.in_s.iter().enumerate() {
+            for &j in &self.in_s[x + 1..] {
+                let (Some(a), Some(b)) = (&self.extents[i], &self.extents[j]) else {
+                    continue;
+                };
+                // a shared subsection at the slot's end, or at any time during it
+                let at_end = a.occupied.intersection(b.occupied);
+                let shared = at_end.bits() | shared_during(a, b);
+                if shared != 0 && !self.open_overlaps.contains(&(i, j)) {
+                    report.collision_list.push(Collision {
+                        slot,
+                        uids: (w.cars[i].uid, w.cars[j].uid),
+                        subsections: shared,
+                    });
+                    report.collisions += 1;
+                }
+                if !at_end.is_empty() {
+                    self.next_overlaps.insert((i, j));
+                }
+            }
+        }
+        std::mem::swap(&mut self.open_overlaps, &mut self.next_overlaps);
+        self.next_overlaps.clear();
+    }
+
+    /// Rear-end contacts among the cars of one incoming lane, and among the cars of one
+    /// outgoing lane that came from different ones (the others were checked with their lane).
+    fn rear_ends(&mut self, w: &SlotView<'_>, p: &Params, report: &mut RunReport) {
+        for (lanes, same_clane_done) in [(&self.by_clane, false), (&self.by_nlane, true)] {
+            for g in lanes {
+                for (x, &i) in g.iter().enumerate() {
+                    for &j in &g[x + 1..] {
+                        let (ci, cj) = (&w.cars[i], &w.cars[j]);
+                        if same_clane_done && ci.route.clane() == cj.route.clane() {
+                            continue;
+                        }
+                        let (Some(a), Some(b)) = (&self.extents[i], &self.extents[j]) else {
+                            continue;
+                        };
+                        let contact_end = lane_contact_at_end(ci, cj, p);
+                        let during = || lane_contact_during((ci, a), (cj, b), a.motion.dt, p);
+                        if (contact_end || during()) && !self.open_rear.contains(&(i, j)) {
+                            report.rear_end += 1;
+                        }
+                        if contact_end {
+                            self.next_rear.insert((i, j));
+                        }
+                    }
+                }
+            }
+        }
+        std::mem::swap(&mut self.open_rear, &mut self.next_rear);
+        self.next_rear.clear();
+    }
+
+    /// One car in SD only while another negotiates (paper Sec. IV-B: at most 2F+2 slots).
+    fn inconsistencies(&mut self, report: &mut RunReport) {
+        for &s in &self.sd_only {
+            for &g in &self.negotiating {
+                let pair = (s.min(g), s.max(g));
+                let run = self.inconsistency.get(&pair).copied().unwrap_or(0) + 1;
+                report.max_inconsistency_slots = report.max_inconsistency_slots.max(run);
+                self.next_inconsistency.insert(pair, run);
+            }
+        }
+        std::mem::swap(&mut self.inconsistency, &mut self.next_inconsistency);
+        self.next_inconsistency.clear();
+    }
+}
+
+/// Subsections (bit mask) that the two cars occupied at one same instant of the slot.
+fn shared_during(a: &Extent, b: &Extent) -> u8 {
+    let mut bits = 0;
+    for (s, (wa, wb)) in Arm::ALL
+        .map(Subsection::entry_of)
+        .iter()
+        .zip(a.windows.iter().zip(&b.windows))
+    {
+        if let (Some(wa), Some(wb)) = (wa, wb) {
+            if intervals_overlap(*wa, *wb) {
+                bits |= SubsectionSet::single(*s).bits();
+            }
+        }
+    }
+    bits
+}
+
+/// The two cars' lane coordinates offset and the lanes they share: the same incoming lane (both
+/// fronts at or before the line) or the same outgoing lane (both fronts past their path).
+fn lane_contact_at_end(ci: &Vehicle, cj: &Vehicle, p: &Params) -> bool {
+    let l = f64::from(p.car_length_m);
+    let incoming = ci.route.clane() == cj.route.clane() && ci.x <= 0.0 && cj.x <= 0.0;
+    let (ui, uj) = (out_coordinate(ci, p), out_coordinate(cj, p));
+    let outgoing = ci.route.nlane() == cj.route.nlane() && ui > 0.0 && uj > 0.0;
+    (incoming && (ci.x - cj.x).abs() < l) || (outgoing && (ui - uj).abs() < l)
+}
+
+/// Metres of the front past the end of the car's path through `S`.
+fn out_coordinate(c: &Vehicle, p: &Params) -> f64 {
+    c.x - f64::from(c.route.path_length(p.lane_width_m))
+}
+
+/// A rear-end contact at any instant of the slot: on the incoming lane while both fronts are
+/// before the line (a prefix of the slot, the motion being monotone), on the outgoing lane while
+/// both are past their paths (a suffix). Two cars whose fronts stay farther apart than a car
+/// length over the whole slot (their position ranges, [`Extent::range`]) are not checked
+/// further: `min_separation` could only find a larger distance.
+fn lane_contact_during(
+    (ci, a): (&Vehicle, &Extent),
+    (cj, b): (&Vehicle, &Extent),
+    dt: f64,
+    p: &Params,
+) -> bool {
+    let l = f64::from(p.car_length_m);
+    let apart = |offset: f64| {
+        let gap = (b.range.0 - (a.range.1 + offset)).max(a.range.0 + offset - b.range.1);
+        gap > l + 1e-6
+    };
+    if ci.route.clane() == cj.route.clane() && !apart(0.0) {
+        let until = a.in_until.min(b.in_until).min(dt);
+        if until >= 0.0 && min_separation(&a.motion, &b.motion, 0.0, 0.0, until).0 < l {
+            return true;
+        }
+    }
+    if ci.route.nlane() == cj.route.nlane() && !apart(b.path - a.path) {
+        let from = a.out_from.max(b.out_from).max(0.0);
+        if from <= dt && min_separation(&a.motion, &b.motion, b.path - a.path, from, dt).0 < l {
+            return true;
+        }
+    }
+    false
+}
+
+/// What the pair checks need of one car in one slot, computed once per car and slot instead of
+/// once per pair.
+#[derive(Clone, Copy, Debug)]
+struct Extent {
+    motion: SlotMotion,
+    /// Subsections occupied at the slot's end.
+    occupied: SubsectionSet,
+    /// Per subsection `S(k)` (`Arm::ALL` order): when during the slot the body was in it.
+    windows: [Option<(f64, f64)>; 4],
+    /// Until when the front is before the line (−1: past it at the start).
+    in_until: f64,
+    /// From when the front is past its path through `S` (∞: not within the slot).
+    out_from: f64,
+    /// Length of the path through `S`, metres.
+    path: f64,
+    /// The front's positions over the slot, `[x0, end]` (the motion is monotone).
+    range: (f64, f64),
+}
+
+impl Extent {
+    fn new(v: &Vehicle, m: &SlotMotion, p: &Params) -> Extent {
+        let (w, l) = (f64::from(p.lane_width_m), f64::from(p.car_length_m));
+        let window = |s: Subsection| {
+            let i = (0..v.route.subsection_count()).find(|&i| v.route.subsection(i) == Some(s))?;
+            let start = f64::from(v.route.subsection_entry(i, p.lane_width_m));
+            m.time_in(start, start + w + l)
+        };
+        let path = f64::from(v.route.path_length(p.lane_width_m));
+        Extent {
+            motion: *m,
+            occupied: v.occupied(p),
+            windows: Arm::ALL.map(|a| window(Subsection::entry_of(a))),
+            in_until: if m.x0 > 0.0 {
+                -1.0
+            } else {
+                m.time_to_reach(f64::MIN_POSITIVE).unwrap_or(m.dt)
+            },
+            out_from: m.time_to_reach(path + 1e-9).unwrap_or(f64::INFINITY),
+            path,
+            range: (m.x0, m.end()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ftic_core::geometry::Turn;
+    use ftic_core::{Light, Route};
+    use rand::{Rng, SeedableRng};
+
+    /// Every pair checked, with per-pair state in n × n tables (the monitor before the groups).
+    #[derive(Default)]
+    struct AllPairs {
+        open_overlaps: Vec<bool>,
+        open_rear: Vec<bool>,
+        inconsistency: Vec<u32>,
+    }
+
+    impl AllPairs {
+        fn on_slot(&mut self, slot: u32, w: &SlotView<'_>, p: &Params, report: &mut RunReport) {
+            let n = w.cars.len();
+            if self.open_overlaps.is_empty() {
+                *self = AllPairs {
+                    open_overlaps: vec![false; n * n],
+                    open_rear: vec![false; n * n],
+                    inconsistency: vec![0; n * n],
+                };
+            }
+            let e: Vec<Extent> = (0..n)
+                .map(|i| Extent::new(&w.cars[i], &w.motion[i], p))
+                .collect();
+            for i in 0..n {
+                for j in (i + 1)..n {
+                    if !(w.active[i] && w.active[j]) {
+                        continue;
+                    }
+                    let (ci, cj, k) = (&w.cars[i], &w.cars[j], i * n + j);
+                    let at_end = e[i].occupied.intersection(e[j].occupied);
+                    let shared = at_end.bits() | shared_during(&e[i], &e[j]);
+                    if shared != 0 && !self.open_overlaps[k] {
+                        report.collision_list.push(Collision {
+                            slot,
+                            uids: (ci.uid, cj.uid),
+                            subsections: shared,
+                        });
+                        report.collisions += 1;
+                    }
+                    self.open_overlaps[k] = !at_end.is_empty();
+                    let end = lane_contact_at_end(ci, cj, p);
+                    let during = lane_contact_during((ci, &e[i]), (cj, &e[j]), 0.1, p);
+                    if (end || during) && !self.open_rear[k] {
+                        report.rear_end += 1;
+                    }
+                    self.open_rear[k] = end;
+                    let neg = |ph: Phase| matches!(ph, Phase::Enter | Phase::Ack);
+                    let (pi, pj) = (w.phases[i], w.phases[j]);
+                    let incons =
+                        (pi == Phase::SdOnly && neg(pj)) || (pj == Phase::SdOnly && neg(pi));
+                    let run = &mut self.inconsistency[k];
+                    *run = if incons { *run + 1 } else { 0 };
+                    report.max_inconsistency_slots = report.max_inconsistency_slots.max(*run);
+                }
+            }
+        }
+    }
+
+    /// Random crowded slots around the intersection (cars in `S`, queues, overtaking at any
+    /// speed, random phases and cars leaving the road): the groups find exactly what checking
+    /// every pair finds, in the same order.
+    #[test]
+    fn the_groups_find_what_every_pair_finds() {
+        let p = Params::default();
+        let phases = [Phase::SdOnly, Phase::Enter, Phase::Ack, Phase::Approach];
+        let mut seen = (0, 0, 0);
+        for seed in 0..200u64 {
+            let mut rng = rand::rngs::StdRng::seed_from_u64(seed);
+            let n = rng.random_range(2..14);
+            let mut cars: Vec<Vehicle> = (0..n)
+                .map(|k| Vehicle {
+                    uid: k as u32 + 1,
+                    route: Route::with_turn(
+                        Arm::ALL[rng.random_range(0..4)],
+                        [Turn::Left, Turn::Straight, Turn::Right][rng.random_range(0..3)],
+                    ),
+                    x: rng.random_range(-30.0..30.0),
+                    v: rng.random_range(0.0..40.0),
+                    a: 0.0,
+                    light: Light::Off,
+                })
+                .collect();
+            let (mut fast, mut plain) = (PairChecks::default(), AllPairs::default());
+            let (mut rf, mut rp) = (RunReport::default(), RunReport::default());
+            let mut active = vec![true; n];
+            for slot in 1..40 {
+                let motion: Vec<SlotMotion> = cars
+                    .iter_mut()
+                    .map(|c| c.advance(rng.random_range(-6.0..2.0), &p, 0.1))
+                    .collect();
+                let ph: Vec<Phase> = (0..n).map(|_| phases[rng.random_range(0..4)]).collect();
+                if rng.random_bool(0.05) {
+                    let k = rng.random_range(0..n);
+                    active[k] = false;
+                }
+                let w = SlotView {
+                    cars: &cars,
+                    motion: &motion,
+                    active: &active,
+                    phases: &ph,
+                };
+                fast.on_slot(slot, &w, &p, &mut rf);
+                plain.on_slot(slot, &w, &p, &mut rp);
+            }
+            assert_eq!(rf.collision_list, rp.collision_list, "seed {seed}");
+            assert_eq!(
+                (rf.collisions, rf.rear_end, rf.max_inconsistency_slots),
+                (rp.collisions, rp.rear_end, rp.max_inconsistency_slots),
+                "seed {seed}"
+            );
+            seen.0 += rf.collisions;
+            seen.1 += rf.rear_end;
+            seen.2 = seen.2.max(rf.max_inconsistency_slots);
+        }
+        // the random slots do hold every kind of finding
+        assert!(seen.0 > 100 && seen.1 > 100 && seen.2 >= 2, "{seen:?}");
+    }
+}
