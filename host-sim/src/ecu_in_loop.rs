@@ -345,7 +345,7 @@ impl EcuCar {
         &mut self,
         slot: u32,
         (own, front, others): (OwnMeasurement, Option<FrontObstacle>, &[DetectedCar]),
-        rx: &[Vec<u8>],
+        rx: &[crate::world::FrameBytes],
     ) -> Option<(SlotOutput, Option<Agreement>)> {
         if self.error.is_some() {
             return None;

@@ -20,6 +20,14 @@ use std::collections::{HashMap, HashSet};
 /// A pair of car indices, the lower first.
 type Pair = (usize, usize);
 
+/// A car on a lane: the lowest and highest coordinate its front had along the lane during the
+/// slot (the slot's motion and the car's end position), and its index.
+type Lane = (f64, f64, usize);
+
+/// Two cars whose spans on a lane are farther apart than a car length and this much are not in
+/// contact at any instant of the slot (`lane_contact_during` tells apart by 1e-6 m).
+const SPAN_MARGIN_M: f64 = 1e-3;
+
 /// The pair checks' state and per-slot buffers (reused from slot to slot).
 #[derive(Clone, Debug, Default)]
 pub struct PairChecks {
@@ -29,10 +37,15 @@ pub struct PairChecks {
     open_rear: HashSet<Pair>,
     /// Pairs inconsistent for this many slots in a row, up to the last slot.
     inconsistency: HashMap<Pair, u32>,
-    extents: Vec<Option<Extent>>,
+    /// The extents of the cars on the road, in the order of their indices.
+    extents: Vec<Extent>,
+    /// Per car index, its position in `extents` (valid for the cars on the road only).
+    at: Vec<usize>,
     in_s: Vec<usize>,
-    by_clane: [Vec<usize>; 4],
-    by_nlane: [Vec<usize>; 4],
+    /// Per incoming lane, then per outgoing lane: the cars on it with the span their fronts
+    /// covered along it during the slot (`Lane`), by the span's start.
+    by_clane: [Vec<Lane>; 4],
+    by_nlane: [Vec<Lane>; 4],
     sd_only: Vec<usize>,
     negotiating: Vec<usize>,
     next_overlaps: HashSet<Pair>,
@@ -59,22 +72,31 @@ impl PairChecks {
         for g in self.by_clane.iter_mut().chain(self.by_nlane.iter_mut()) {
             g.clear();
         }
+        self.at.resize(w.cars.len(), usize::MAX);
         for (i, (v, m)) in w.cars.iter().zip(w.motion).enumerate() {
-            let on = w.active.get(i).copied().unwrap_or(false);
-            let e = on.then(|| Extent::new(v, m, p));
-            if let Some(e) = &e {
-                if !e.occupied.is_empty() || e.windows.iter().any(Option::is_some) {
-                    self.in_s.push(i);
-                }
-                self.by_clane[usize::from(v.route.clane().index())].push(i);
-                self.by_nlane[usize::from(v.route.nlane().index())].push(i);
-                match w.phases.get(i) {
-                    Some(Phase::SdOnly) => self.sd_only.push(i),
-                    Some(Phase::Enter | Phase::Ack) => self.negotiating.push(i),
-                    _ => {}
-                }
+            if !w.active.get(i).copied().unwrap_or(false) {
+                continue;
             }
+            let e = Extent::new(v, m, p);
+            if !e.occupied.is_empty() || e.windows.iter().any(Option::is_some) {
+                self.in_s.push(i);
+            }
+            let (lo, hi) = (
+                e.range.0.min(e.range.1).min(v.x),
+                e.range.0.max(e.range.1).max(v.x),
+            );
+            self.by_clane[usize::from(v.route.clane().index())].push((lo, hi, i));
+            self.by_nlane[usize::from(v.route.nlane().index())].push((lo - e.path, hi - e.path, i));
+            match w.phases.get(i) {
+                Some(Phase::SdOnly) => self.sd_only.push(i),
+                Some(Phase::Enter | Phase::Ack) => self.negotiating.push(i),
+                _ => {}
+            }
+            self.at[i] = self.extents.len();
             self.extents.push(e);
+        }
+        for g in self.by_clane.iter_mut().chain(self.by_nlane.iter_mut()) {
+            g.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.2.cmp(&b.2)));
         }
     }
 
@@ -82,9 +104,7 @@ impl PairChecks {
     fn collisions(&mut self, slot: u32, w: &SlotView<'_>, report: &mut RunReport) {
         for (x, &i) in self.in_s.iter().enumerate() {
             for &j in &self.in_s[x + 1..] {
-                let (Some(a), Some(b)) = (&self.extents[i], &self.extents[j]) else {
-                    continue;
-                };
+                let (a, b) = (&self.extents[self.at[i]], &self.extents[self.at[j]]);
                 // a shared subsection at the slot's end, or at any time during it
                 let at_end = a.occupied.intersection(b.occupied);
                 let shared = at_end.bits() | shared_during(a, b);
@@ -107,20 +127,25 @@ impl PairChecks {
 
     /// Rear-end contacts among the cars of one incoming lane, and among the cars of one
     /// outgoing lane that came from different ones (the others were checked with their lane).
+    /// Along a lane only cars whose spans come within a car length can touch: each car is
+    /// paired with the ones after it in span order until a span starts too far ahead.
     fn rear_ends(&mut self, w: &SlotView<'_>, p: &Params, report: &mut RunReport) {
+        let reach = f64::from(p.car_length_m) + SPAN_MARGIN_M;
         for (lanes, same_clane_done) in [(&self.by_clane, false), (&self.by_nlane, true)] {
             for g in lanes {
-                for (x, &i) in g.iter().enumerate() {
-                    for &j in &g[x + 1..] {
+                for (x, &(_, hi, a)) in g.iter().enumerate() {
+                    for &(lo, _, b) in &g[x + 1..] {
+                        if lo > hi + reach {
+                            break;
+                        }
+                        let (i, j) = (a.min(b), a.max(b));
                         let (ci, cj) = (&w.cars[i], &w.cars[j]);
                         if same_clane_done && ci.route.clane() == cj.route.clane() {
                             continue;
                         }
-                        let (Some(a), Some(b)) = (&self.extents[i], &self.extents[j]) else {
-                            continue;
-                        };
+                        let (ei, ej) = (&self.extents[self.at[i]], &self.extents[self.at[j]]);
                         let contact_end = lane_contact_at_end(ci, cj, p);
-                        let during = || lane_contact_during((ci, a), (cj, b), a.motion.dt, p);
+                        let during = || lane_contact_during((ci, ei), (cj, ej), ei.motion.dt, p);
                         if (contact_end || during()) && !self.open_rear.contains(&(i, j)) {
                             report.rear_end += 1;
                         }

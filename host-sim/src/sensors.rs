@@ -257,6 +257,49 @@ pub fn front(
     p: &Params,
     cfg: &SensorConfig,
 ) -> Option<FrontObstacle> {
+    let nearest = if me.x <= 0.0 {
+        front_on_incoming(me, me_index, road, p)
+    } else {
+        front_by_scan(me, me_index, road, p)
+    };
+    nearest
+        .filter(|(gap, _)| *gap <= cfg.front_range_m)
+        .map(|(gap, v)| FrontObstacle {
+            gap_m: gap as f32,
+            speed: v as f32,
+        })
+}
+
+/// Before the line: the car ahead on the own incoming lane, from the lane's list (front-most
+/// first), so a car looks at the few cars ahead of it instead of every car: the candidates are
+/// the list's prefix ahead of `me`; the gap grows with the position, so the nearest are its last
+/// entries, and among equal gaps the lowest index wins (as [`front_by_scan`] finds it).
+fn front_on_incoming(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Option<(f64, f64)> {
+    let (w, l) = (f64::from(p.lane_width_m), f64::from(p.car_length_m));
+    let lane = &road.lanes[usize::from(me.route.clane().index())];
+    let ahead = lane.partition_point(|&s| road.seen[s].x > me.x);
+    let mut best: Option<(f64, usize, f64)> = None;
+    for o in lane[..ahead].iter().rev().map(|&s| &road.seen[s]) {
+        if o.index == me_index {
+            continue;
+        }
+        let gap = o.x - l - me.x;
+        match best {
+            Some((g, ..)) if gap > g => break,
+            // farther cars have a larger rear position: none passes this test either
+            None if o.x - l >= w => break,
+            Some((_, k, _)) if o.index > k || o.x - l >= w => {}
+            _ => best = Some((gap, o.index, o.v)),
+        }
+    }
+    best.map(|(gap, _, v)| (gap, v))
+}
+
+/// The obstacle ahead by looking at every car: before the line on the own incoming lane (a car
+/// whose rear has not cleared the lane's first subsection), past it on the own outgoing lane (a
+/// car whose front is farther out, measured along the outgoing lane); the nearest, the lowest
+/// index among equals.
+fn front_by_scan(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Option<(f64, f64)> {
     let w = f64::from(p.lane_width_m);
     let l = f64::from(p.car_length_m);
     let out_me = me.x - f64::from(me.route.path_length(p.lane_width_m));
@@ -275,12 +318,7 @@ pub fn front(
     road.seen
         .iter()
         .filter_map(|o| ahead(o).map(|gap| (gap, o.v)))
-        .filter(|(gap, _)| *gap <= cfg.front_range_m)
         .min_by(|a, b| a.0.total_cmp(&b.0))
-        .map(|(gap, v)| FrontObstacle {
-            gap_m: gap as f32,
-            speed: v as f32,
-        })
 }
 
 #[cfg(test)]
@@ -369,5 +407,39 @@ mod tests {
         }
         .validate()
         .is_err());
+    }
+
+    /// The lane lists find the car ahead that looking at every car finds, on crowded lanes with
+    /// ties and cars inside and out.
+    #[test]
+    fn the_car_ahead_from_the_lane_list_is_the_one_a_scan_finds() {
+        use rand::Rng;
+        let p = Params::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut found = 0;
+        for _ in 0..300 {
+            let n = rng.random_range(1..30);
+            let cars: Vec<Vehicle> = (0..n)
+                .map(|k| {
+                    let arm = Arm::ALL[rng.random_range(0..2)];
+                    let turn = [Turn::Left, Turn::Straight, Turn::Right][rng.random_range(0..3)];
+                    // coarse positions: ties
+                    let x = f64::from(rng.random_range(-40i32..20)) * 0.5;
+                    car(k, arm, turn, x)
+                })
+                .collect();
+            let mut road = Road::default();
+            road.read(&cars, &vec![true; n as usize], &p);
+            for (i, me) in cars.iter().enumerate().filter(|(_, c)| c.x <= 0.0) {
+                let lanes = front_on_incoming(me, i, &road, &p);
+                assert_eq!(
+                    lanes,
+                    front_by_scan(me, i, &road, &p),
+                    "car {i} of {cars:?}"
+                );
+                found += usize::from(lanes.is_some());
+            }
+        }
+        assert!(found > 500, "{found}");
     }
 }

@@ -61,7 +61,7 @@ pub struct SimCar {
     /// Left the simulated area (done, and 200 m down its outgoing arm, where SUMO's routes end).
     pub retired: bool,
     /// Frames delivered to it during the last slot.
-    pub inbox: Vec<Vec<u8>>,
+    pub inbox: Vec<FrameBytes>,
     /// Its slot clock ([`crate::clock`]).
     pub clock: CarClock,
     /// Its sensors' fault for other cars ([`crate::sensor_faults`]).
@@ -74,11 +74,17 @@ pub struct SimCar {
     pub ecu_agreement: Option<Agreement>,
 }
 
+/// The bytes of one broadcast frame, shared by every receiver that got it (one allocation per
+/// sender and slot, not one per receiver).
+pub type FrameBytes = std::sync::Arc<[u8]>;
+
 /// One car's sensor readings of a slot: its own state, the obstacle ahead, the other cars.
 type Sensed = (OwnMeasurement, Option<FrontObstacle>, Vec<DetectedCar>);
 
-/// From this many cars on the road a slot steps their controllers in parallel.
-const PARALLEL_CARS: usize = 24;
+/// From this many detections in all the cars' sensor frames of a slot (the controllers' work
+/// grows with them) the slot steps the controllers in parallel; below it, waking a second
+/// thread costs more than it saves (measured with `bench/sumo/run.sh` on a 2-core machine).
+const PARALLEL_DETECTIONS: usize = 4000;
 
 /// The actuator's side of a late tick ([`ftic_core::controller::clock::late_accel`]): the last
 /// step's hold command and phase, and the late slots since.
@@ -151,7 +157,7 @@ pub struct CarSlot {
     /// Detected cars.
     pub others: Vec<DetectedCar>,
     /// Frames received during the previous slot, as read by the controller.
-    pub rx: Vec<Vec<u8>>,
+    pub rx: Vec<FrameBytes>,
     /// What the controller returned.
     pub out: SlotOutput,
     /// The bytes broadcast (the encoding of `out.tx`).
@@ -208,6 +214,12 @@ pub struct World {
     vector: Option<VectorRecorder>,
     records: Vec<CarSlot>,
     motions: Vec<SlotMotion>,
+    /// The cars on the road, this slot (a buffer reused from slot to slot).
+    on_road: Vec<usize>,
+    /// What the monitor reads of every car (entries of cars off the road are stale and unread).
+    view_cars: Vec<Vehicle>,
+    view_phases: Vec<Phase>,
+    view_active: Vec<bool>,
     adversary: Option<(Adversary, ChaCha8Rng)>,
     /// Every connected car's keys, with signed frames ([`Params::signed_frames`]).
     pki: Option<Pki>,
@@ -307,6 +319,10 @@ impl World {
             vector: None,
             records: Vec::new(),
             motions: Vec::new(),
+            on_road: Vec::new(),
+            view_cars: Vec::new(),
+            view_phases: Vec::new(),
+            view_active: Vec::new(),
             adversary: scenario.adversary.clone().map(|a| {
                 let rng = ChaCha8Rng::seed_from_u64(scenario.seed ^ ADVERSARY_SEED);
                 (Adversary::new(a, scenario.cars.len()), rng)
@@ -341,12 +357,17 @@ impl World {
     fn begin_slot(&mut self) -> (u32, Vec<CarSlot>) {
         let t = self.slot + 1;
         self.slot = t;
+        let mut on_road = std::mem::take(&mut self.on_road);
+        on_road.clear();
+        on_road.extend((0..self.cars.len()).filter(|&i| self.cars[i].active));
         for i in 0..self.cars.len() {
             let c = &self.cars[i];
-            if !c.active && !c.retired && c.arrival_slot <= t && self.entry_free(i) {
+            if !c.active && !c.retired && c.arrival_slot <= t && self.entry_free(i, &on_road) {
                 self.cars[i].active = true;
+                on_road.push(i);
             }
         }
+        self.on_road = on_road;
         let mut records = self.sense_and_decide(t);
         self.broadcast(t, &mut records);
         (t, records)
@@ -386,7 +407,7 @@ impl World {
     /// its lane: every car ahead is at least the new car's stopping distance plus the follow gap
     /// away, and the new car is that far ahead of every car behind. A car whose entry is not free
     /// waits off the map (its delay counts from its scheduled arrival).
-    fn entry_free(&self, i: usize) -> bool {
+    fn entry_free(&self, i: usize, on_road: &[usize]) -> bool {
         let p = &self.params;
         let me = &self.cars[i].vehicle;
         let l = f64::from(p.car_length_m);
@@ -397,7 +418,8 @@ impl World {
             )) + ENTRY_GAP_M
                 + v * f64::from(p.slot_s)
         };
-        self.cars.iter().enumerate().all(|(j, o)| {
+        on_road.iter().all(|&j| {
+            let o = &self.cars[j];
             if j == i || !o.active || o.vehicle.route.clane() != me.route.clane() {
                 return true;
             }
@@ -436,51 +458,41 @@ impl World {
             c.sensors.apply(t, c.vehicle.route.clane(), others);
         }
         let first = self.first_in_line();
-        let n = self.cars.len();
-        let mut inputs: Vec<Option<Sensed>> = (0..n).map(|_| None).collect();
-        let many = sensed.len() >= PARALLEL_CARS;
-        for (i, own, front, others) in sensed {
-            inputs[i] = Some((own, front, others));
-        }
+        let many = sensed.iter().map(|s| s.3.len()).sum::<usize>() >= PARALLEL_DETECTIONS;
         // the connected cars without an ECU step their controllers, each touching only its own
-        // car: in parallel when many are on the road (the same results in any order)
+        // car: in parallel when the slot holds much work (the same results in any order); the
+        // others come back for the pass after it
         let ecu_index = self.ecu.as_ref().map(|e| e.index);
         let pki = self.pki.as_ref();
-        let connected = |(i, (car, input)): (usize, (&mut SimCar, &mut Option<Sensed>))| {
-            if car.human.is_some() || ecu_index == Some(i) {
-                return None;
+        let mut sensed = sensed.into_iter().peekable();
+        let mut jobs: Vec<(usize, &mut SimCar, Sensed)> = Vec::with_capacity(sensed.len());
+        for (i, car) in self.cars.iter_mut().enumerate() {
+            if let Some((_, own, front, others)) = sensed.next_if(|s| s.0 == i) {
+                jobs.push((i, car, (own, front, others)));
             }
-            let input = input.take()?;
-            Some(Self::connected_slot(car, i, t, input, pki))
+        }
+        let connected = |(i, car, input): (usize, &mut SimCar, Sensed)| {
+            if car.human.is_some() || ecu_index == Some(i) {
+                return Err((i, input));
+            }
+            Ok(Self::connected_slot(car, i, t, input, pki))
         };
-        let mut done: Vec<Option<CarSlot>> = if many {
+        let done: Vec<Result<CarSlot, (usize, Sensed)>> = if many {
             use rayon::prelude::*;
-            self.cars
-                .par_iter_mut()
-                .zip(inputs.par_iter_mut())
-                .enumerate()
-                .map(connected)
-                .collect()
+            jobs.into_par_iter().map(connected).collect()
         } else {
-            self.cars
-                .iter_mut()
-                .zip(inputs.iter_mut())
-                .enumerate()
-                .map(connected)
-                .collect()
+            jobs.into_iter().map(connected).collect()
         };
         // the human drivers and the car on the ECU, one by one
-        for (i, input) in inputs.into_iter().enumerate() {
-            let Some((own, front, others)) = input else {
-                continue;
-            };
-            done[i] = Some(if self.cars[i].human.is_some() {
-                self.human_slot(i, t, own, front, others, first[i])
-            } else {
-                self.ecu_slot(i, t, (own, front, others))
-            });
-        }
-        done.into_iter().flatten().collect()
+        done.into_iter()
+            .map(|d| match d {
+                Ok(slot) => slot,
+                Err((i, (own, front, others))) if self.cars[i].human.is_some() => {
+                    self.human_slot(i, t, own, front, others, first[i])
+                }
+                Err((i, input)) => self.ecu_slot(i, t, input),
+            })
+            .collect()
     }
 
     /// The slot of connected car `i` whose controller runs here: its controller steps with the
@@ -501,7 +513,7 @@ impl World {
             front,
             others: &others,
         };
-        let rx_refs: Vec<&[u8]> = rx.iter().map(|b| b.as_slice()).collect();
+        let rx_refs: Vec<&[u8]> = rx.iter().map(|b| &b[..]).collect();
         let out = match pki.and_then(|k| k.auth(car.vehicle.uid)) {
             Some(mut auth) => car.ctrl.step_with(t_car, &frame, &rx_refs, &mut auth),
             None => car.ctrl.step(t_car, &frame, &rx_refs),
@@ -534,7 +546,7 @@ impl World {
         i: usize,
         t: u32,
         (own, front, others): Sensed,
-        rx: Vec<Vec<u8>>,
+        rx: Vec<FrameBytes>,
         out: SlotOutput,
     ) -> CarSlot {
         car.vehicle.light = out.light;
@@ -657,16 +669,19 @@ impl World {
             .iter()
             .map(|r| self.cars[r.index].vehicle.position_2d(&p))
             .collect();
-        let senders: Vec<usize> = (0..records.len())
-            .filter(|&s| records[s].tx.is_some())
+        let senders: Vec<(usize, FrameBytes)> = records
+            .iter()
+            .enumerate()
+            .filter_map(|(s, r)| Some((s, FrameBytes::from(r.tx.as_deref()?))))
             .collect();
         for r in 0..records.len() {
             let ri = records[r].index;
             let mut inbox = Vec::new();
-            for &s in &senders {
-                let Some(bytes) = records[s].tx.as_ref().filter(|_| s != r) else {
+            for (s, bytes) in &senders {
+                let s = *s;
+                if s == r {
                     continue;
-                };
+                }
                 let si = records[s].index;
                 let (vs, vr) = (&self.cars[si].vehicle, &self.cars[ri].vehicle);
                 let d = vehicle::planar_distance(places[s], places[r]);
@@ -698,7 +713,7 @@ impl World {
                 continue;
             }
             let inbox = &mut self.cars[i].inbox;
-            inbox.splice(0..0, frames);
+            inbox.splice(0..0, frames.into_iter().map(FrameBytes::from));
         }
     }
 
@@ -707,11 +722,9 @@ impl World {
     fn motion(&mut self, records: &mut [CarSlot]) {
         let p = self.params;
         let dt = f64::from(p.slot_s);
-        self.motions = self
-            .cars
-            .iter()
-            .map(|c| SlotMotion::still(c.vehicle.x, dt))
-            .collect();
+        self.motions.clear();
+        self.motions
+            .extend(self.cars.iter().map(|c| SlotMotion::still(c.vehicle.x, dt)));
         for rec in records.iter_mut() {
             let c = &mut self.cars[rec.index];
             self.motions[rec.index] = c.vehicle.advance(f64::from(rec.out.accel), &p, dt);
@@ -743,14 +756,28 @@ impl World {
                 self.monitor.on_agreement(rec.index, car.vehicle.uid, a);
             }
         }
-        let vehicles: Vec<Vehicle> = self.cars.iter().map(|c| c.vehicle.clone()).collect();
-        let active: Vec<bool> = self.cars.iter().map(|c| c.active).collect();
-        let phases: Vec<Phase> = self.cars.iter().map(|c| c.phase(&p)).collect();
+        let n = self.cars.len();
+        if self.view_cars.len() != n {
+            self.view_cars = self.cars.iter().map(|c| c.vehicle.clone()).collect();
+            self.view_phases = self.cars.iter().map(|c| c.phase(&p)).collect();
+        }
+        self.view_active.clear();
+        self.view_active.extend(self.cars.iter().map(|c| c.active));
+        // the cars on the road and the ones that just left it (a retired car is not read)
+        for i in self
+            .on_road
+            .iter()
+            .copied()
+            .chain(records.iter().map(|r| r.index))
+        {
+            self.view_cars[i].clone_from(&self.cars[i].vehicle);
+            self.view_phases[i] = self.cars[i].phase(&p);
+        }
         let view = SlotView {
-            cars: &vehicles,
+            cars: &self.view_cars,
             motion: &self.motions,
-            active: &active,
-            phases: &phases,
+            active: &self.view_active,
+            phases: &self.view_phases,
         };
         self.monitor.on_slot(t, view, &p);
         if let Some(trace) = self.trace.as_mut() {
