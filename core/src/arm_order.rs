@@ -16,7 +16,7 @@ use crate::track_memory::Merged;
 /// A detection's rank is the number of detections on its arm that have not left and are
 /// strictly nearer than it (a NaN distance is nearer than nothing, and nothing is nearer than
 /// it). The ranks come from one sort of packed integer keys by arm and distance, the output
-/// order from a second by rank and index: O(n log n) per car and slot, where counting every rank
+/// order from a counting sort by rank, stable in the index: O(n log n) per car and slot, where counting every rank
 /// ([`fill_by_arm_plain`], kept for lists longer than 256) is O(n²) and more.
 pub fn fill_by_arm(now: &[DetectedCar], out: &mut Merged) -> usize {
     match now.len() {
@@ -27,10 +27,10 @@ pub fn fill_by_arm(now: &[DetectedCar], out: &mut Merged) -> usize {
 }
 
 /// The rank of a car that has left: after every rank of a list of 256.
-const LAST_RANK: u64 = 256;
+const LAST_RANK: u16 = 256;
 
-/// [`fill_by_arm`] for lists of at most `K` ≤ 256 detections, with one array of `K` keys on the
-/// stack (8·`K` bytes: the small size keeps an MCU's stack small).
+/// [`fill_by_arm`] for lists of at most `K` ≤ 256 detections, with `K` keys and `K` ranks on the
+/// stack (10·`K` bytes: the small size keeps an MCU's stack small).
 #[inline(never)]
 fn fill_sorted<const K: usize>(now: &[DetectedCar], out: &mut Merged) -> usize {
     let n = now.len().min(K);
@@ -46,12 +46,13 @@ fn fill_sorted<const K: usize>(now: &[DetectedCar], out: &mut Merged) -> usize {
             | k;
     }
     keys.sort_unstable();
-    // in place: each key becomes (rank << 8 | index)
+    // every detection's rank, by index
+    let mut ranks = [0u16; K];
     // on the current arm: the numbers before this one, the last one and its rank
-    let mut run: Option<(crate::geometry::Arm, u64, f32, u64)> = None;
-    for key in keys.iter_mut() {
-        let k = *key & 0xff;
-        let Some(d) = usize::try_from(k).ok().and_then(|k| now.get(k)) else {
+    let mut run: Option<(crate::geometry::Arm, u16, f32, u16)> = None;
+    for key in keys.iter() {
+        let k = usize::try_from(*key & 0xff).unwrap_or(usize::MAX);
+        let (Some(d), Some(slot)) = (now.get(k), ranks.get_mut(k)) else {
             continue;
         };
         let (before, last, last_rank) = match run {
@@ -71,12 +72,34 @@ fn fill_sorted<const K: usize>(now: &[DetectedCar], out: &mut Merged) -> usize {
         if !d.distance_m.is_nan() {
             run = Some((d.arm, before + 1, d.distance_m, rank));
         }
-        *key = rank << 8 | k;
+        *slot = rank;
     }
-    keys.sort_unstable();
+    // a counting sort by rank, stable in the index: where each rank's detections start
+    let ranks = ranks.get(..n).unwrap_or_default();
+    let mut start = [0u16; LAST_RANK as usize + 2];
+    for &r in ranks {
+        if let Some(c) = start.get_mut(usize::from(r) + 1) {
+            *c += 1;
+        }
+    }
+    for r in 1..start.len() {
+        let before = start.get(r - 1).copied().unwrap_or(0);
+        if let Some(c) = start.get_mut(r) {
+            *c += before;
+        }
+    }
+    let order = keys;
+    for (k, &r) in (0u64..).zip(ranks) {
+        if let Some(at) = start.get_mut(usize::from(r)) {
+            if let Some(o) = order.get_mut(usize::from(*at)) {
+                *o = k;
+            }
+            *at += 1;
+        }
+    }
     let mut left = now.len();
-    for key in keys.iter() {
-        let Some(d) = usize::try_from(key & 0xff).ok().and_then(|k| now.get(k)) else {
+    for &k in order.iter() {
+        let Some(d) = usize::try_from(k).ok().and_then(|k| now.get(k)) else {
             continue;
         };
         if out.push(*d).is_err() {
