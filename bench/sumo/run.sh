@@ -6,12 +6,12 @@
 # sensors (every car within 200 m seen by every car) and with occluding sensors (the nearest
 # OCCLUDE cars per lane, `[sensors] nearest_per_lane`) — and the ratios, for several N.
 #
-#   bench/sumo/run.sh            # N = 10 25 50 and 500 over 5000 s, 3 repetitions (median)
+#   bench/sumo/run.sh            # N = 10 25 50 over 120 s, 500 over 5000 s and 10000 s, 3 repetitions (median)
 #   N_LIST="10 100:600" REPS=5 bench/sumo/run.sh     # N or N:DURATION per entry
 #   N_LIST=50 REPS=1 KEEP=target/sumo-bench bench/sumo/run.sh   # keeps target/sumo-bench/scenario.toml
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-N_LIST="${N_LIST:-10 25 50 500:5000}"
+N_LIST="${N_LIST:-10 25 50 500:5000 500:10000}"
 OCCLUDE="${OCCLUDE:-4}"
 DURATION="${DURATION:-120}"
 REPS="${REPS:-3}"

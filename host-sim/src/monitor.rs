@@ -144,16 +144,17 @@ pub fn free_flow_slots(distance_m: f64, speed: f64, clear_m: f64, p: &Params) ->
     u32::MAX
 }
 
-/// What the monitor reads of one slot: per car, its state at the slot's end, how it moved during
-/// the slot, whether it is on the road and its controller's phase (all indexed alike).
+/// What the monitor reads of one slot: the cars on the road and, per car, its state at the
+/// slot's end, how it moved during the slot and its controller's phase (indexed alike; entries of
+/// cars off the road are not read).
 #[derive(Clone, Copy, Debug)]
 pub struct SlotView<'a> {
     /// True state after the slot's motion.
     pub cars: &'a [Vehicle],
     /// The motion during the slot.
     pub motion: &'a [SlotMotion],
-    /// On the road.
-    pub active: &'a [bool],
+    /// The indices of the cars on the road, ascending.
+    pub on_road: &'a [usize],
     /// Controller phase (a car without V2V reports [`Phase::SdOnly`]).
     pub phases: &'a [Phase],
 }
@@ -239,12 +240,9 @@ impl Monitor {
     /// ([`crate::motion`]), not only at slot ends, so no speed or slot length hides an overlap.
     pub fn on_slot(&mut self, slot: u32, world: SlotView<'_>, p: &Params) {
         self.report.slots = slot;
-        let active = world.active;
-        self.report.car_slots += active.iter().filter(|&&a| a).count() as u64;
-        for (i, c) in world.cars.iter().enumerate() {
-            if active.get(i).copied().unwrap_or(false) {
-                self.record_crossing(i, slot, c, p);
-            }
+        self.report.car_slots += world.on_road.len() as u64;
+        for &i in world.on_road {
+            self.record_crossing(i, slot, &world.cars[i], p);
         }
         self.pairs.on_slot(slot, &world, p, &mut self.report);
     }
@@ -311,7 +309,7 @@ mod tests {
         let view = SlotView {
             cars: &vehicles,
             motion: &motion,
-            active: &vec![true; n],
+            on_road: &(0..n).collect::<Vec<_>>(),
             phases: &vec![Phase::SdOnly; n],
         };
         m.on_slot(1, view, &p);

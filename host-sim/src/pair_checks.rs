@@ -73,10 +73,8 @@ impl PairChecks {
             g.clear();
         }
         self.at.resize(w.cars.len(), usize::MAX);
-        for (i, (v, m)) in w.cars.iter().zip(w.motion).enumerate() {
-            if !w.active.get(i).copied().unwrap_or(false) {
-                continue;
-            }
+        for &i in w.on_road {
+            let (v, m) = (&w.cars[i], &w.motion[i]);
             let e = Extent::new(v, m, p);
             if !e.occupied.is_empty() || e.windows.iter().any(Option::is_some) {
                 self.in_s.push(i);
@@ -312,7 +310,7 @@ mod tests {
                 .collect();
             for i in 0..n {
                 for j in (i + 1)..n {
-                    if !(w.active[i] && w.active[j]) {
+                    if !(w.on_road.contains(&i) && w.on_road.contains(&j)) {
                         continue;
                     }
                     let (ci, cj, k) = (&w.cars[i], &w.cars[j], i * n + j);
@@ -382,10 +380,11 @@ mod tests {
                     let k = rng.random_range(0..n);
                     active[k] = false;
                 }
+                let on_road: Vec<usize> = (0..n).filter(|&k| active[k]).collect();
                 let w = SlotView {
                     cars: &cars,
                     motion: &motion,
-                    active: &active,
+                    on_road: &on_road,
                     phases: &ph,
                 };
                 fast.on_slot(slot, &w, &p, &mut rf);

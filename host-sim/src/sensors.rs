@@ -134,18 +134,15 @@ impl Road {
         self.seen.is_empty()
     }
 
-    /// The cars of `all` with `active[j]` set (reusing the buffer).
+    /// The cars on the road, as (index, car) in the order of their indices (reusing the
+    /// buffers).
     pub fn read<'a>(
         &mut self,
-        all: impl IntoIterator<Item = &'a Vehicle>,
-        active: &[bool],
+        on_road: impl IntoIterator<Item = (usize, &'a Vehicle)>,
         p: &Params,
     ) {
         self.seen.clear();
-        for (j, c) in all.into_iter().enumerate() {
-            if !active.get(j).copied().unwrap_or(false) {
-                continue;
-            }
+        for (j, c) in on_road {
             let path = f64::from(c.route.path_length(p.lane_width_m));
             self.seen.push(Seen {
                 index: j,
@@ -342,7 +339,7 @@ mod tests {
     fn detect_all(cars: &[Vehicle], me: usize, cfg: &SensorConfig) -> Vec<DetectedCar> {
         let p = Params::default();
         let mut road = Road::default();
-        road.read(cars, &vec![true; cars.len()], &p);
+        road.read(cars.iter().enumerate(), &p);
         let mut out = Vec::new();
         detect(me, &road, cfg, &mut ChaCha8Rng::seed_from_u64(7), &mut out);
         out
@@ -429,7 +426,7 @@ mod tests {
                 })
                 .collect();
             let mut road = Road::default();
-            road.read(&cars, &vec![true; n as usize], &p);
+            road.read(cars.iter().enumerate(), &p);
             for (i, me) in cars.iter().enumerate().filter(|(_, c)| c.x <= 0.0) {
                 let lanes = front_on_incoming(me, i, &road, &p);
                 assert_eq!(

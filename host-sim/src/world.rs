@@ -214,12 +214,13 @@ pub struct World {
     vector: Option<VectorRecorder>,
     records: Vec<CarSlot>,
     motions: Vec<SlotMotion>,
-    /// The cars on the road, this slot (a buffer reused from slot to slot).
+    /// The cars on the road, ascending (kept from slot to slot).
     on_road: Vec<usize>,
+    /// The cars that have not entered yet, by arrival slot then index.
+    pending: Vec<usize>,
     /// What the monitor reads of every car (entries of cars off the road are stale and unread).
     view_cars: Vec<Vehicle>,
     view_phases: Vec<Phase>,
-    view_active: Vec<bool>,
     adversary: Option<(Adversary, ChaCha8Rng)>,
     /// Every connected car's keys, with signed frames ([`Params::signed_frames`]).
     pki: Option<Pki>,
@@ -308,6 +309,8 @@ impl World {
         } else {
             None
         };
+        let mut pending: Vec<usize> = (0..cars.len()).collect();
+        pending.sort_by_key(|&i| (cars[i].arrival_slot, i));
         Ok(World {
             pki,
             ecu: None,
@@ -320,9 +323,9 @@ impl World {
             records: Vec::new(),
             motions: Vec::new(),
             on_road: Vec::new(),
+            pending,
             view_cars: Vec::new(),
             view_phases: Vec::new(),
-            view_active: Vec::new(),
             adversary: scenario.adversary.clone().map(|a| {
                 let rng = ChaCha8Rng::seed_from_u64(scenario.seed ^ ADVERSARY_SEED);
                 (Adversary::new(a, scenario.cars.len()), rng)
@@ -357,17 +360,7 @@ impl World {
     fn begin_slot(&mut self) -> (u32, Vec<CarSlot>) {
         let t = self.slot + 1;
         self.slot = t;
-        let mut on_road = std::mem::take(&mut self.on_road);
-        on_road.clear();
-        on_road.extend((0..self.cars.len()).filter(|&i| self.cars[i].active));
-        for i in 0..self.cars.len() {
-            let c = &self.cars[i];
-            if !c.active && !c.retired && c.arrival_slot <= t && self.entry_free(i, &on_road) {
-                self.cars[i].active = true;
-                on_road.push(i);
-            }
-        }
-        self.on_road = on_road;
+        self.enter_due_cars(t);
         let mut records = self.sense_and_decide(t);
         self.broadcast(t, &mut records);
         (t, records)
@@ -403,6 +396,35 @@ impl World {
         self.monitor.finish()
     }
 
+    /// Keeps the list of the cars on the road (a car may have left it in the last slot's motion)
+    /// and lets the cars due by slot `t` enter, in the order of their indices, each whose entry
+    /// is free ([`World::entry_free`], counting the ones that entered before it); the others wait
+    /// off the map. Only the cars on the road and the ones due are looked at.
+    fn enter_due_cars(&mut self, t: u32) {
+        let mut on_road = std::mem::take(&mut self.on_road);
+        on_road.retain(|&i| self.cars[i].active);
+        let due = self
+            .pending
+            .partition_point(|&i| self.cars[i].arrival_slot <= t);
+        let mut candidates: Vec<usize> = self.pending.drain(..due).collect();
+        candidates.sort_unstable();
+        let mut waiting = Vec::new();
+        for i in candidates {
+            let c = &self.cars[i];
+            if !c.active && !c.retired && self.entry_free(i, &on_road) {
+                self.cars[i].active = true;
+                let at = on_road.partition_point(|&j| j < i);
+                on_road.insert(at, i);
+            } else if !c.active && !c.retired {
+                waiting.push(i);
+            }
+        }
+        // the waiting cars stay first in line, by arrival slot then index
+        waiting.sort_by_key(|&i| (self.cars[i].arrival_slot, i));
+        self.pending.splice(0..0, waiting);
+        self.on_road = on_road;
+    }
+
     /// True if car `i` can appear at its start point without overlapping or crowding a car on
     /// its lane: every car ahead is at least the new car's stopping distance plus the follow gap
     /// away, and the new car is that far ahead of every car behind. A car whose entry is not free
@@ -436,15 +458,11 @@ impl World {
     ///    included) and steps its controller with what it received during slot `t − 1`.
     fn sense_and_decide(&mut self, t: u32) -> Vec<CarSlot> {
         let p = self.params;
-        let active: Vec<bool> = self.cars.iter().map(|c| c.active).collect();
         let mut road = std::mem::take(&mut self.road);
-        road.read(self.cars.iter().map(|c| &c.vehicle), &active, &p);
-        let mut sensed = Vec::new();
-        for (i, car) in self.cars.iter().enumerate() {
-            if !active[i] {
-                continue;
-            }
-            let me = &car.vehicle;
+        road.read(self.on_road.iter().map(|&i| (i, &self.cars[i].vehicle)), &p);
+        let mut sensed = Vec::with_capacity(self.on_road.len());
+        for &i in &self.on_road {
+            let me = &self.cars[i].vehicle;
             let cfg = &self.scenario.sensors;
             let own = sensors::own(me, cfg, &mut self.rng);
             let mut others = Vec::with_capacity(road.len());
@@ -464,12 +482,19 @@ impl World {
         // others come back for the pass after it
         let ecu_index = self.ecu.as_ref().map(|e| e.index);
         let pki = self.pki.as_ref();
-        let mut sensed = sensed.into_iter().peekable();
         let mut jobs: Vec<(usize, &mut SimCar, Sensed)> = Vec::with_capacity(sensed.len());
-        for (i, car) in self.cars.iter_mut().enumerate() {
-            if let Some((_, own, front, others)) = sensed.next_if(|s| s.0 == i) {
-                jobs.push((i, car, (own, front, others)));
-            }
+        // each car of the list (ascending indices) borrowed on its own
+        let (mut rest, mut base): (&mut [SimCar], usize) = (&mut self.cars, 0);
+        for (i, own, front, others) in sensed {
+            let Some((car, tail)) = std::mem::take(&mut rest)
+                .split_at_mut(i - base)
+                .1
+                .split_first_mut()
+            else {
+                break;
+            };
+            jobs.push((i, car, (own, front, others)));
+            (rest, base) = (tail, i + 1);
         }
         let connected = |(i, car, input): (usize, &mut SimCar, Sensed)| {
             if car.human.is_some() || ecu_index == Some(i) {
@@ -722,9 +747,14 @@ impl World {
     fn motion(&mut self, records: &mut [CarSlot]) {
         let p = self.params;
         let dt = f64::from(p.slot_s);
-        self.motions.clear();
-        self.motions
-            .extend(self.cars.iter().map(|c| SlotMotion::still(c.vehicle.x, dt)));
+        // only the cars on the road move (and only their entries are read)
+        if self.motions.len() != self.cars.len() {
+            self.motions = self
+                .cars
+                .iter()
+                .map(|c| SlotMotion::still(c.vehicle.x, dt))
+                .collect();
+        }
         for rec in records.iter_mut() {
             let c = &mut self.cars[rec.index];
             self.motions[rec.index] = c.vehicle.advance(f64::from(rec.out.accel), &p, dt);
@@ -761,22 +791,16 @@ impl World {
             self.view_cars = self.cars.iter().map(|c| c.vehicle.clone()).collect();
             self.view_phases = self.cars.iter().map(|c| c.phase(&p)).collect();
         }
-        self.view_active.clear();
-        self.view_active.extend(self.cars.iter().map(|c| c.active));
-        // the cars on the road and the ones that just left it (a retired car is not read)
-        for i in self
-            .on_road
-            .iter()
-            .copied()
-            .chain(records.iter().map(|r| r.index))
-        {
+        // the cars on the road after the motion (a car that left in it is not read)
+        self.on_road.retain(|&i| self.cars[i].active);
+        for &i in &self.on_road {
             self.view_cars[i].clone_from(&self.cars[i].vehicle);
             self.view_phases[i] = self.cars[i].phase(&p);
         }
         let view = SlotView {
             cars: &self.view_cars,
             motion: &self.motions,
-            active: &self.view_active,
+            on_road: &self.on_road,
             phases: &self.view_phases,
         };
         self.monitor.on_slot(t, view, &p);
