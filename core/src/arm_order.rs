@@ -1,5 +1,5 @@
 //! Which detections a full list keeps (ours, outside the paper's model; `docs/PROTOCOL.md` §12):
-//! when the sensors report more cars than [`crate::track_memory::MERGED_MAX`] holds, every arm's
+//! when the sensors report more cars than a list holds ([`crate::track_memory::MERGED_MAX`]), every arm's
 //! nearest cars are kept — first every arm's nearest, then every arm's second nearest, and so on
 //! — so that the cars that reach the intersection first on each arm are never the ones left out
 //! (a car farther back on its lane cannot pass the ones ahead). Cars that have left
@@ -8,7 +8,6 @@
 //! approaching and inside cars out of a full list.
 
 use crate::sensor::{DetectedCar, Zone};
-use crate::track_memory::Merged;
 
 /// Adds `now` to `out` while it has room, in the order of the module doc; within one rank the
 /// sensors' order is kept. Returns the number left out.
@@ -18,10 +17,13 @@ use crate::track_memory::Merged;
 /// it). The ranks come from one sort of packed integer keys by arm and distance, the output
 /// order from a counting sort by rank, stable in the index: O(n log n) per car and slot, where counting every rank
 /// ([`fill_by_arm_plain`], kept for lists longer than 256) is O(n²) and more.
-pub fn fill_by_arm(now: &[DetectedCar], out: &mut Merged) -> usize {
+pub fn fill_by_arm<const M: usize>(
+    now: &[DetectedCar],
+    out: &mut heapless::Vec<DetectedCar, M>,
+) -> usize {
     match now.len() {
-        0..=64 => fill_sorted::<64>(now, out),
-        65..=256 => fill_sorted::<256>(now, out),
+        0..=64 => fill_sorted::<64, M>(now, out),
+        65..=256 => fill_sorted::<256, M>(now, out),
         _ => fill_by_arm_plain(now, out),
     }
 }
@@ -32,7 +34,10 @@ const LAST_RANK: u16 = 256;
 /// [`fill_by_arm`] for lists of at most `K` ≤ 256 detections, with `K` keys and `K` ranks on the
 /// stack (10·`K` bytes: the small size keeps an MCU's stack small).
 #[inline(never)]
-fn fill_sorted<const K: usize>(now: &[DetectedCar], out: &mut Merged) -> usize {
+fn fill_sorted<const K: usize, const M: usize>(
+    now: &[DetectedCar],
+    out: &mut heapless::Vec<DetectedCar, M>,
+) -> usize {
     let n = now.len().min(K);
     // one key per detection, sorted as integers: the cars that left last, then arm, then NaN
     // before every number, then the distance in `total_cmp` order, then the index (< 256)
@@ -111,7 +116,10 @@ fn fill_sorted<const K: usize>(now: &[DetectedCar], out: &mut Merged) -> usize {
 }
 
 /// [`fill_by_arm`] the plain way, each rank counted anew.
-pub fn fill_by_arm_plain(now: &[DetectedCar], out: &mut Merged) -> usize {
+pub fn fill_by_arm_plain<const M: usize>(
+    now: &[DetectedCar],
+    out: &mut heapless::Vec<DetectedCar, M>,
+) -> usize {
     let here = |d: &&DetectedCar| d.zone != Zone::Exited;
     let rank = |d: &DetectedCar| {
         now.iter()
@@ -157,6 +165,7 @@ mod tests {
     use super::*;
     use crate::geometry::Arm;
     use crate::sensor::Light;
+    use crate::track_memory::Merged;
 
     fn det(track: u16, arm: Arm, distance_m: f32, zone: Zone) -> DetectedCar {
         DetectedCar {

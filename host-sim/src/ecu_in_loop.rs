@@ -345,7 +345,7 @@ impl EcuCar {
         &mut self,
         slot: u32,
         (own, front, others): (OwnMeasurement, Option<FrontObstacle>, &[DetectedCar]),
-        rx: &[crate::world::FrameBytes],
+        rx: &[impl AsRef<[u8]>],
     ) -> Option<(SlotOutput, Option<Agreement>)> {
         if self.error.is_some() {
             return None;
@@ -361,7 +361,7 @@ impl EcuCar {
             self.inputs_cut += u32::from(inputs.others.push(*d).is_err());
         }
         for f in rx {
-            let fits = heapless::Vec::from_slice(f)
+            let fits = heapless::Vec::from_slice(f.as_ref())
                 .ok()
                 .and_then(|f| inputs.rx.push(f).ok());
             self.inputs_cut += u32::from(fits.is_none());

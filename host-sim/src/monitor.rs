@@ -4,25 +4,15 @@
 //! at most 2F+2 slots), and per car `t_EN`, crossing delay against free flow and the deciding mode.
 
 use crate::agreement_monitor::AgreementMonitor;
-use crate::motion::SlotMotion;
+pub use crate::pair_checks::Collision;
 use crate::pair_checks::PairChecks;
+pub use crate::slot_view::SlotView;
 use crate::vehicle::Vehicle;
-use ftic_core::controller::{Event, Phase};
+use ftic_core::controller::Event;
 use ftic_core::kinematics;
 use ftic_core::mainctrl::Agreement;
 use ftic_core::{Mode, Params, Zone};
 use serde::{Deserialize, Serialize};
-
-/// Two cars found in one subsection.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct Collision {
-    /// First slot of the overlap.
-    pub slot: u32,
-    /// The two UIDs.
-    pub uids: (u32, u32),
-    /// Shared subsections as a bit mask (bit i = S(i+1)).
-    pub subsections: u8,
-}
 
 /// Per-car results.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -144,22 +134,6 @@ pub fn free_flow_slots(distance_m: f64, speed: f64, clear_m: f64, p: &Params) ->
     u32::MAX
 }
 
-/// What the monitor reads of one slot: the cars on the road and, per car, its state at the
-/// slot's end, how it moved during the slot and its controller's phase (indexed alike; entries of
-/// cars off the road are not read).
-#[derive(Clone, Copy, Debug)]
-pub struct SlotView<'a> {
-    /// True state after the slot's motion.
-    pub cars: &'a [Vehicle],
-    /// The motion during the slot.
-    pub motion: &'a [SlotMotion],
-    /// The indices of the cars on the road, ascending.
-    pub on_road: &'a [usize],
-    /// Controller phase (a car without V2V reports [`Phase::SdOnly`]).
-    pub phases: &'a [Phase],
-}
-
-/// Subsections (bit mask) that the two cars occupied at one same instant of the slot.
 /// Accumulates a run's checks slot by slot.
 #[derive(Clone, Debug, Default)]
 pub struct Monitor {
@@ -244,7 +218,7 @@ impl Monitor {
         for &i in world.on_road {
             self.record_crossing(i, slot, &world.cars[i], p);
         }
-        self.pairs.on_slot(slot, &world, p, &mut self.report);
+        self.pairs.on_slot(slot, &world, p);
     }
 
     fn record_crossing(&mut self, i: usize, slot: u32, c: &Vehicle, p: &Params) {
@@ -264,6 +238,11 @@ impl Monitor {
 
     /// Closes the run: cars that never left violate liveness.
     pub fn finish(mut self) -> RunReport {
+        let found = self.pairs.findings();
+        self.report.collision_list.clone_from(&found.collisions);
+        self.report.collisions = found.collisions.len();
+        self.report.rear_end = found.rear_end;
+        self.report.max_inconsistency_slots = found.max_inconsistency_slots;
         self.report.liveness_violations = self
             .report
             .cars
@@ -277,6 +256,8 @@ impl Monitor {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::motion::SlotMotion;
+    use ftic_core::controller::Phase;
     use ftic_core::geometry::Turn;
     use ftic_core::Arm;
     use ftic_core::{Light, Route};

@@ -10,12 +10,36 @@
 //! would find nothing, so the results are those of checking every pair, at a cost that grows
 //! with the cars on each lane and in `S` instead of with the square of all cars.
 
-use crate::monitor::{Collision, RunReport, SlotView};
 use crate::motion::{intervals_overlap, min_separation, SlotMotion};
+use crate::slot_view::SlotView;
 use crate::vehicle::Vehicle;
 use ftic_core::controller::Phase;
 use ftic_core::{Arm, Params, Subsection, SubsectionSet};
+use serde::{Deserialize, Serialize};
 use std::collections::{HashMap, HashSet};
+
+/// Two cars found in one subsection.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Collision {
+    /// First slot of the overlap.
+    pub slot: u32,
+    /// The two UIDs.
+    pub uids: (u32, u32),
+    /// Shared subsections as a bit mask (bit i = S(i+1)).
+    pub subsections: u8,
+}
+
+/// What the pair checks found over the slots so far.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PairFindings {
+    /// Every collision, in the order found (slot, then the pair's indices).
+    pub collisions: Vec<Collision>,
+    /// Rear-end contacts between cars on the same lane.
+    pub rear_end: usize,
+    /// Longest run of slots in which one car had fallen back to SD while another still
+    /// negotiated.
+    pub max_inconsistency_slots: u32,
+}
 
 /// A pair of car indices, the lower first.
 type Pair = (usize, usize);
@@ -35,6 +59,8 @@ pub struct PairChecks {
     open_overlaps: HashSet<Pair>,
     /// Pairs in rear-end contact at the last slot's end.
     open_rear: HashSet<Pair>,
+    /// What was found so far.
+    found: PairFindings,
     /// Pairs inconsistent for this many slots in a row, up to the last slot.
     inconsistency: HashMap<Pair, u32>,
     /// The extents of the cars on the road, in the order of their indices.
@@ -54,13 +80,17 @@ pub struct PairChecks {
 }
 
 impl PairChecks {
-    /// Checks slot `slot` into `report` (collisions, rear-end contacts, the longest
-    /// inconsistency).
-    pub fn on_slot(&mut self, slot: u32, w: &SlotView<'_>, p: &Params, report: &mut RunReport) {
+    /// Checks slot `slot` (collisions, rear-end contacts, the longest inconsistency).
+    pub fn on_slot(&mut self, slot: u32, w: &SlotView<'_>, p: &Params) {
         self.group(w, p);
-        self.collisions(slot, w, report);
-        self.rear_ends(w, p, report);
-        self.inconsistencies(report);
+        self.collisions(slot, w);
+        self.rear_ends(w, p);
+        self.inconsistencies();
+    }
+
+    /// What was found so far.
+    pub fn findings(&self) -> &PairFindings {
+        &self.found
     }
 
     /// Sorts this slot's cars on the road into the groups whose pairs can meet.
@@ -99,7 +129,7 @@ impl PairChecks {
     }
 
     /// Collisions among the cars in `S`, in the order of their indices.
-    fn collisions(&mut self, slot: u32, w: &SlotView<'_>, report: &mut RunReport) {
+    fn collisions(&mut self, slot: u32, w: &SlotView<'_>) {
         for (x, &i) in self.in_s.iter().enumerate() {
             for &j in &self.in_s[x + 1..] {
                 let (a, b) = (&self.extents[self.at[i]], &self.extents[self.at[j]]);
@@ -107,12 +137,11 @@ impl PairChecks {
                 let at_end = a.occupied.intersection(b.occupied);
                 let shared = at_end.bits() | shared_during(a, b);
                 if shared != 0 && !self.open_overlaps.contains(&(i, j)) {
-                    report.collision_list.push(Collision {
+                    self.found.collisions.push(Collision {
                         slot,
                         uids: (w.cars[i].uid, w.cars[j].uid),
                         subsections: shared,
                     });
-                    report.collisions += 1;
                 }
                 if !at_end.is_empty() {
                     self.next_overlaps.insert((i, j));
@@ -127,7 +156,7 @@ impl PairChecks {
     /// outgoing lane that came from different ones (the others were checked with their lane).
     /// Along a lane only cars whose spans come within a car length can touch: each car is
     /// paired with the ones after it in span order until a span starts too far ahead.
-    fn rear_ends(&mut self, w: &SlotView<'_>, p: &Params, report: &mut RunReport) {
+    fn rear_ends(&mut self, w: &SlotView<'_>, p: &Params) {
         let reach = f64::from(p.car_length_m) + SPAN_MARGIN_M;
         for (lanes, same_clane_done) in [(&self.by_clane, false), (&self.by_nlane, true)] {
             for g in lanes {
@@ -145,7 +174,7 @@ impl PairChecks {
                         let contact_end = lane_contact_at_end(ci, cj, p);
                         let during = || lane_contact_during((ci, ei), (cj, ej), ei.motion.dt, p);
                         if (contact_end || during()) && !self.open_rear.contains(&(i, j)) {
-                            report.rear_end += 1;
+                            self.found.rear_end += 1;
                         }
                         if contact_end {
                             self.next_rear.insert((i, j));
@@ -159,12 +188,13 @@ impl PairChecks {
     }
 
     /// One car in SD only while another negotiates (paper Sec. IV-B: at most 2F+2 slots).
-    fn inconsistencies(&mut self, report: &mut RunReport) {
+    fn inconsistencies(&mut self) {
         for &s in &self.sd_only {
             for &g in &self.negotiating {
                 let pair = (s.min(g), s.max(g));
                 let run = self.inconsistency.get(&pair).copied().unwrap_or(0) + 1;
-                report.max_inconsistency_slots = report.max_inconsistency_slots.max(run);
+                let longest = &mut self.found.max_inconsistency_slots;
+                *longest = (*longest).max(run);
                 self.next_inconsistency.insert(pair, run);
             }
         }
@@ -296,7 +326,7 @@ mod tests {
     }
 
     impl AllPairs {
-        fn on_slot(&mut self, slot: u32, w: &SlotView<'_>, p: &Params, report: &mut RunReport) {
+        fn on_slot(&mut self, slot: u32, w: &SlotView<'_>, p: &Params, report: &mut PairFindings) {
             let n = w.cars.len();
             if self.open_overlaps.is_empty() {
                 *self = AllPairs {
@@ -317,12 +347,11 @@ mod tests {
                     let at_end = e[i].occupied.intersection(e[j].occupied);
                     let shared = at_end.bits() | shared_during(&e[i], &e[j]);
                     if shared != 0 && !self.open_overlaps[k] {
-                        report.collision_list.push(Collision {
+                        report.collisions.push(Collision {
                             slot,
                             uids: (ci.uid, cj.uid),
                             subsections: shared,
                         });
-                        report.collisions += 1;
                     }
                     self.open_overlaps[k] = !at_end.is_empty();
                     let end = lane_contact_at_end(ci, cj, p);
@@ -368,7 +397,7 @@ mod tests {
                 })
                 .collect();
             let (mut fast, mut plain) = (PairChecks::default(), AllPairs::default());
-            let (mut rf, mut rp) = (RunReport::default(), RunReport::default());
+            let mut rp = PairFindings::default();
             let mut active = vec![true; n];
             for slot in 1..40 {
                 let motion: Vec<SlotMotion> = cars
@@ -387,16 +416,12 @@ mod tests {
                     on_road: &on_road,
                     phases: &ph,
                 };
-                fast.on_slot(slot, &w, &p, &mut rf);
+                fast.on_slot(slot, &w, &p);
                 plain.on_slot(slot, &w, &p, &mut rp);
             }
-            assert_eq!(rf.collision_list, rp.collision_list, "seed {seed}");
-            assert_eq!(
-                (rf.collisions, rf.rear_end, rf.max_inconsistency_slots),
-                (rp.collisions, rp.rear_end, rp.max_inconsistency_slots),
-                "seed {seed}"
-            );
-            seen.0 += rf.collisions;
+            let rf = fast.findings();
+            assert_eq!(rf, &rp, "seed {seed}");
+            seen.0 += rf.collisions.len();
             seen.1 += rf.rear_end;
             seen.2 = seen.2.max(rf.max_inconsistency_slots);
         }
