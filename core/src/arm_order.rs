@@ -22,8 +22,7 @@ pub fn fill_by_arm<const M: usize>(
     out: &mut heapless::Vec<DetectedCar, M>,
 ) -> usize {
     match now.len() {
-        0..=64 => fill_sorted::<64, M>(now, out),
-        65..=256 => fill_sorted::<256, M>(now, out),
+        0..=256 => fill_sorted::<256, M>(now, out),
         _ => fill_by_arm_plain(now, out),
     }
 }
@@ -32,7 +31,7 @@ pub fn fill_by_arm<const M: usize>(
 const LAST_RANK: u16 = 256;
 
 /// [`fill_by_arm`] for lists of at most `K` ≤ 256 detections, with `K` keys and `K` ranks on the
-/// stack (10·`K` bytes: the small size keeps an MCU's stack small).
+/// stack (10·`K` bytes and the rank counts).
 #[inline(never)]
 fn fill_sorted<const K: usize, const M: usize>(
     now: &[DetectedCar],
@@ -50,7 +49,7 @@ fn fill_sorted<const K: usize, const M: usize>(
             | u64::from(total_order_bits(d.distance_m)) << 8
             | k;
     }
-    keys.sort_unstable();
+    sort_keys(keys);
     // every detection's rank, by index
     let mut ranks = [0u16; K];
     // on the current arm: the numbers before this one, the last one and its rank
@@ -150,6 +149,32 @@ pub fn fill_by_arm_plain<const M: usize>(
     left
 }
 
+/// Sorts `keys` ascending: a shell sort with Ciura's gaps — a few dozen bytes of code, where the
+/// core's `sort_unstable` adds several KiB to an MCU image (7.9 KiB measured in this one), and
+/// about as fast on the host for the few hundred keys of a detection list.
+fn sort_keys(keys: &mut [u64]) {
+    const GAPS: [usize; 7] = [301, 132, 57, 23, 10, 4, 1];
+    let n = keys.len();
+    for gap in GAPS.into_iter().filter(|&g| g < n) {
+        for i in gap..n {
+            let Some(&v) = keys.get(i) else { continue };
+            let mut j = i;
+            while let Some(&u) = j.checked_sub(gap).and_then(|k| keys.get(k)) {
+                if u <= v {
+                    break;
+                }
+                if let Some(slot) = keys.get_mut(j) {
+                    *slot = u;
+                }
+                j -= gap;
+            }
+            if let Some(slot) = keys.get_mut(j) {
+                *slot = v;
+            }
+        }
+    }
+}
+
 /// The bits of `x` as an unsigned integer in [`f32::total_cmp`]'s order.
 fn total_order_bits(x: f32) -> u32 {
     let b = x.to_bits();
@@ -181,6 +206,16 @@ mod tests {
 
     fn tracks(m: &Merged) -> std::vec::Vec<u16> {
         m.iter().map(|d| d.track).collect()
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn the_shell_sort_sorts(mut keys in proptest::collection::vec(proptest::num::u64::ANY, 0..400)) {
+            let mut want = keys.clone();
+            want.sort_unstable();
+            sort_keys(&mut keys);
+            proptest::prop_assert_eq!(keys, want);
+        }
     }
 
     #[test]
