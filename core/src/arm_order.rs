@@ -22,25 +22,28 @@ pub fn fill_by_arm<const M: usize>(
     out: &mut heapless::Vec<DetectedCar, M>,
 ) -> usize {
     match now.len() {
-        0..=256 => fill_sorted::<256, M>(now, out),
+        0..=RANKED => fill_sorted(now, out),
         _ => fill_by_arm_plain(now, out),
     }
 }
 
-/// The rank of a car that has left: after every rank of a list of 256.
-const LAST_RANK: u16 = 256;
+/// The longest list ordered by sorting; a longer one takes [`fill_by_arm_plain`].
+const RANKED: usize = 256;
 
-/// [`fill_by_arm`] for lists of at most `K` ≤ 256 detections, with `K` keys and `K` ranks on the
-/// stack (10·`K` bytes and the rank counts).
+/// The rank of a car that has left: after every rank of a list of [`RANKED`].
+const LAST_RANK: u16 = RANKED as u16;
+
+/// [`fill_by_arm`] for lists of at most [`RANKED`] detections, with that many keys and ranks on
+/// the stack (10 bytes each, and the rank counts).
 #[inline(never)]
-fn fill_sorted<const K: usize, const M: usize>(
+fn fill_sorted<const M: usize>(
     now: &[DetectedCar],
     out: &mut heapless::Vec<DetectedCar, M>,
 ) -> usize {
-    let n = now.len().min(K);
+    let n = now.len().min(RANKED);
     // one key per detection, sorted as integers: the cars that left last, then arm, then NaN
     // before every number, then the distance in `total_cmp` order, then the index (< 256)
-    let mut keys = [0u64; K];
+    let mut keys = [0u64; RANKED];
     let keys = keys.get_mut(..n).unwrap_or_default();
     for ((key, d), k) in keys.iter_mut().zip(now).zip(0u64..) {
         *key = u64::from(d.zone == Zone::Exited) << 43
@@ -51,7 +54,7 @@ fn fill_sorted<const K: usize, const M: usize>(
     }
     sort_keys(keys);
     // every detection's rank, by index
-    let mut ranks = [0u16; K];
+    let mut ranks = [0u16; RANKED];
     // on the current arm: the numbers before this one, the last one and its rank
     let mut run: Option<(crate::geometry::Arm, u16, f32, u16)> = None;
     for key in keys.iter() {

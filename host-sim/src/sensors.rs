@@ -257,7 +257,7 @@ pub fn front(
     let nearest = if me.x <= 0.0 {
         front_on_incoming(me, me_index, road, p)
     } else {
-        front_by_scan(me, me_index, road, p)
+        front_on_outgoing(me, me_index, road, p)
     };
     nearest
         .filter(|(gap, _)| *gap <= cfg.front_range_m)
@@ -270,7 +270,7 @@ pub fn front(
 /// Before the line: the car ahead on the own incoming lane, from the lane's list (front-most
 /// first), so a car looks at the few cars ahead of it instead of every car: the candidates are
 /// the list's prefix ahead of `me`; the gap grows with the position, so the nearest are its last
-/// entries, and among equal gaps the lowest index wins (as [`front_by_scan`] finds it).
+/// entries, and among equal gaps the lowest index wins (as a scan of every car finds it, tested).
 fn front_on_incoming(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Option<(f64, f64)> {
     let (w, l) = (f64::from(p.lane_width_m), f64::from(p.car_length_m));
     let lane = &road.lanes[usize::from(me.route.clane().index())];
@@ -292,29 +292,18 @@ fn front_on_incoming(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> 
     best.map(|(gap, _, v)| (gap, v))
 }
 
-/// The obstacle ahead by looking at every car: before the line on the own incoming lane (a car
-/// whose rear has not cleared the lane's first subsection), past it on the own outgoing lane (a
-/// car whose front is farther out, measured along the outgoing lane); the nearest, the lowest
-/// index among equals.
-fn front_by_scan(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Option<(f64, f64)> {
-    let w = f64::from(p.lane_width_m);
+/// Past the line: the car ahead on the own outgoing lane (a car whose front is farther out,
+/// measured along the outgoing lane), by looking at every car — the candidates are on that
+/// lane's list and, still inside with their fronts out, on the incoming ones; the nearest, the
+/// lowest index among equals.
+fn front_on_outgoing(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Option<(f64, f64)> {
     let l = f64::from(p.car_length_m);
     let out_me = me.x - f64::from(me.route.path_length(p.lane_width_m));
-    let ahead = |o: &Seen| -> Option<f64> {
-        if o.index == me_index {
-            return None;
-        }
-        if me.x <= 0.0 {
-            let on_lane = o.route.clane() == me.route.clane() && o.x > me.x && o.x - l < w;
-            on_lane.then_some(o.x - l - me.x)
-        } else {
-            let on_lane = o.route.nlane() == me.route.nlane() && o.out > 0.0 && o.out > out_me;
-            on_lane.then_some(o.out - l - out_me)
-        }
-    };
     road.seen
         .iter()
-        .filter_map(|o| ahead(o).map(|gap| (gap, o.v)))
+        .filter(|o| o.index != me_index)
+        .filter(|o| o.route.nlane() == me.route.nlane() && o.out > 0.0 && o.out > out_me)
+        .map(|o| (o.out - l - out_me, o.v))
         .min_by(|a, b| a.0.total_cmp(&b.0))
 }
 
@@ -404,6 +393,18 @@ mod tests {
         }
         .validate()
         .is_err());
+    }
+
+    /// The car ahead before the line by looking at every car (the rule `front_on_incoming`
+    /// implements with the lane list).
+    fn front_by_scan(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Option<(f64, f64)> {
+        let (w, l) = (f64::from(p.lane_width_m), f64::from(p.car_length_m));
+        road.seen
+            .iter()
+            .filter(|o| o.index != me_index)
+            .filter(|o| o.route.clane() == me.route.clane() && o.x > me.x && o.x - l < w)
+            .map(|o| (o.x - l - me.x, o.v))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
     }
 
     /// The lane lists find the car ahead that looking at every car finds, on crowded lanes with

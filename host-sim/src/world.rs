@@ -396,26 +396,25 @@ impl World {
         self.monitor.finish()
     }
 
-    /// Keeps the list of the cars on the road (a car may have left it in the last slot's motion)
-    /// and lets the cars due by slot `t` enter, in the order of their indices, each whose entry
+    /// Lets the cars due by slot `t` enter (the list of the cars on the road is kept by
+    /// [`World::observe`] after each motion), in the order of their indices, each whose entry
     /// is free ([`World::entry_free`], counting the ones that entered before it); the others wait
     /// off the map. Only the cars on the road and the ones due are looked at.
     fn enter_due_cars(&mut self, t: u32) {
         let mut on_road = std::mem::take(&mut self.on_road);
-        on_road.retain(|&i| self.cars[i].active);
         let due = self
             .pending
             .partition_point(|&i| self.cars[i].arrival_slot <= t);
         let mut candidates: Vec<usize> = self.pending.drain(..due).collect();
         candidates.sort_unstable();
         let mut waiting = Vec::new();
+        // a pending car has never been on the road
         for i in candidates {
-            let c = &self.cars[i];
-            if !c.active && !c.retired && self.entry_free(i, &on_road) {
+            if self.entry_free(i, &on_road) {
                 self.cars[i].active = true;
                 let at = on_road.partition_point(|&j| j < i);
                 on_road.insert(at, i);
-            } else if !c.active && !c.retired {
+            } else {
                 waiting.push(i);
             }
         }
