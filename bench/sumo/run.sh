@@ -2,17 +2,17 @@
 # Side by side with SUMO (not part of CI): the same four-arm intersection (one incoming and one
 # outgoing lane per arm, 200 m arms), the same arrivals (N cars per lane, evenly spaced over
 # DURATION seconds, the same random routes), the same step (100 ms), both headless on this
-# machine. Reports vehicle-steps per second for SUMO and for ftic-sim twice — with the paper's
-# sensors (every car within 200 m seen by every car) and with occluding sensors (the nearest
-# OCCLUDE cars per lane, `[sensors] nearest_per_lane`) — and the ratios, for several N.
+# machine. Reports vehicle-steps per second for SUMO and for ftic-sim twice — with its default
+# sensors (the four cars nearest the intersection on each lane, `[sensors] nearest_per_lane`) and
+# with the paper's (every car within 200 m seen by every car, `nearest_per_lane = 0`) — and the
+# ratios, for several N.
 #
 #   bench/sumo/run.sh            # N = 10 25 50 over 120 s, 500 over 5000 s and 10000 s, 3 repetitions (median)
 #   N_LIST="10 100:600" REPS=5 bench/sumo/run.sh     # N or N:DURATION per entry
-#   N_LIST=50 REPS=1 KEEP=target/sumo-bench bench/sumo/run.sh   # keeps target/sumo-bench/scenario.toml
+#   N_LIST=50 REPS=1 KEEP=target/sumo-bench bench/sumo/run.sh   # keeps target/sumo-bench/{scenario,paper}.toml
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 N_LIST="${N_LIST:-10 25 50 500:5000 500:10000}"
-OCCLUDE="${OCCLUDE:-4}"
 DURATION="${DURATION:-120}"
 REPS="${REPS:-3}"
 source bench/sumo/install.sh
@@ -54,14 +54,14 @@ ftic_rate() {
   cs=$(printf '%s' "$json" | python3 -c 'import json,sys; print(json.load(sys.stdin)["car_slots"])')
   python3 -c "print($cs / ($end - $start))"
 }
-printf '%6s %8s %9s %12s %14s %8s %14s %8s\n' N duration vehicles sumo_steps_s ftic_steps_s ratio occluded_s ratio
+printf '%6s %8s %9s %12s %14s %8s %15s %8s\n' N duration vehicles sumo_steps_s ftic_steps_s ratio paper_sensors_s ratio
 for entry in $N_LIST; do
   N=${entry%%:*}
   DUR=$DURATION
   [ "$entry" != "$N" ] && DUR=${entry#*:}
-  python3 - "$work" "$N" "$DUR" "$OCCLUDE" <<'PY'
+  python3 - "$work" "$N" "$DUR" <<'PY'
 import sys, random
-w, n, dur, occlude = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4])
+w, n, dur = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
 rng = random.Random(42)
 cars = []
 for lane in range(1, 5):
@@ -75,23 +75,23 @@ with open(f"{w}/rou.xml", "w") as f:
     for i, (t, c, nl) in enumerate(cars):
         f.write(f'  <vehicle id="v{i}" type="car" depart="{t}" departSpeed="max" departLane="first">\n    <route edges="in{c} out{nl}"/>\n  </vehicle>\n')
     f.write('</routes>\n')
-for name, sensors in (("scenario", ""), ("occluded", f"[sensors]\nnearest_per_lane = {occlude}\n\n")):
+for name, sensors in (("scenario", ""), ("paper", "[sensors]\nnearest_per_lane = 0\n\n")):
     with open(f"{w}/{name}.toml", "w") as f:
         f.write(f'name = "sumo-{n}"\nseed = 1\nmax_slots = {int(dur * 10) + 6000}\n\n{sensors}')
         for i, (t, c, nl) in enumerate(cars):
             f.write(f'[[cars]]\nuid = {i + 1}\nclane = {c}\nnlane = {nl}\ndistance_m = 200.0\nspeed = 12.0\narrival_slot = {int(t * 10) + 1}\n\n')
 PY
-  sumo_rates=(); ftic_rates=(); occl_rates=()
+  sumo_rates=(); ftic_rates=(); paper_rates=()
   for r in $(seq "$REPS"); do
     out=$(sumo -n "$work/net.net.xml" -r "$work/rou.xml" --step-length 0.1 --no-step-log true --duration-log.statistics true --no-warnings true 2>&1)
     ups=$(printf '%s\n' "$out" | sed -n 's/.*UPS: \([0-9.]*\).*/\1/p' | head -1)
     sumo_rates+=("${ups:-0}")
     ftic_rates+=("$(ftic_rate "$work/scenario.toml")")
-    occl_rates+=("$(ftic_rate "$work/occluded.toml")")
+    paper_rates+=("$(ftic_rate "$work/paper.toml")")
   done
   s=$(printf '%s\n' "${sumo_rates[@]}" | median)
   f=$(printf '%s\n' "${ftic_rates[@]}" | median)
-  o=$(printf '%s\n' "${occl_rates[@]}" | median)
-  printf '%6s %8s %9s %12.0f %14.0f %8.2f %14.0f %8.2f\n' "$N" "$DUR" "$((4 * N))" "$s" "$f" \
+  o=$(printf '%s\n' "${paper_rates[@]}" | median)
+  printf '%6s %8s %9s %12.0f %14.0f %8.2f %15.0f %8.2f\n' "$N" "$DUR" "$((4 * N))" "$s" "$f" \
     "$(python3 -c "print($f / max($s, 1e-9))")" "$o" "$(python3 -c "print($o / max($s, 1e-9))")"
 done

@@ -576,6 +576,8 @@ pub struct CheckSummary {
     pub sensors: GridReport,
     /// The efficiency rules' check ([`crate::route_check`]).
     pub routes: GridReport,
+    /// The sensor-sight check ([`crate::sight_check`]).
+    pub sight: GridReport,
 }
 
 impl CheckSummary {
@@ -595,6 +597,7 @@ impl CheckSummary {
             + self.clock.violations()
             + self.sensors.violations()
             + self.routes.violations()
+            + self.sight.violations()
     }
 }
 
@@ -630,6 +633,7 @@ impl fmt::Display for CheckSummary {
         writeln!(f, "{}: {}", crate::clock_check::DESCRIPTION, self.clock)?;
         writeln!(f, "{}: {}", crate::sensor_check::DESCRIPTION, self.sensors)?;
         writeln!(f, "{}: {}", crate::route_check::DESCRIPTION, self.routes)?;
+        writeln!(f, "{}: {}", crate::sight_check::DESCRIPTION, self.sight)?;
         write!(f, "violations {}", self.violations())
     }
 }
@@ -654,5 +658,6 @@ pub fn run_all(cfg: &CheckConfig) -> CheckSummary {
         clock: crate::clock_check::clock(&cfg.params),
         sensors: crate::sensor_check::sensors(&cfg.params),
         routes: crate::route_check::routes(&cfg.params),
+        sight: crate::sight_check::sight(&cfg.params),
     }
 }

@@ -37,6 +37,7 @@ pub mod scenario;
 pub mod sensor_check;
 pub mod sensor_faults;
 pub mod sensors;
+pub mod sight_check;
 pub mod slot_view;
 pub mod source;
 pub mod sumo;

@@ -185,8 +185,8 @@ struct MixArgs {
     /// P-256 key; with --attacks the adversary then also forges MSGACKs and restamps frames.
     #[arg(long)]
     signed: bool,
-    /// Occluding sensors: every car sees only the nearest K cars on each lane
-    /// (`[sensors] nearest_per_lane = K`; by default every car within the horizon).
+    /// Occluding sensors: every car sees only the nearest K cars on each lane, 0 every car
+    /// within the horizon as the paper assumes (`[sensors] nearest_per_lane = K`; by default 4).
     #[arg(long, value_name = "K")]
     occlude: Option<u32>,
 }

@@ -29,11 +29,13 @@ pub struct SensorConfig {
     /// Range within which an obstacle ahead on the own lane counts for COND2, metres (by default
     /// the sensing horizon: a follower never competes while its leader is on the lane).
     pub front_range_m: f64,
-    /// Occlusion: at most this many cars are seen on each lane — the nearest to the intersection
-    /// on each incoming lane (cars inside it count with their incoming lane) and the nearest to
-    /// it on each outgoing lane; the cars behind them are hidden. `None` (the default): every car
-    /// within the horizon, as the paper assumes. With no lane holding more, the detections (and
-    /// their noise draws) are the same.
+    /// Occlusion: this many cars are seen on each lane — the nearest to the intersection on each
+    /// incoming lane (cars inside it count with their incoming lane) and the nearest to it on
+    /// each outgoing lane; of the cars behind them only those that some rule of the core may act
+    /// on (inside, with a competing light, or near their line: docs/PROTOCOL.md §12). `0`: every car within the
+    /// horizon, as the paper assumes. Not given (`None`): [`NEAREST_PER_LANE`], or every car in
+    /// the paper mode ([`SensorConfig::lane_bound`]). With no lane holding more, the detections
+    /// (and their noise draws) are the same.
     pub nearest_per_lane: Option<u32>,
 }
 
@@ -52,7 +54,32 @@ impl Default for SensorConfig {
     }
 }
 
+/// The cars seen per lane when a scenario does not say ([`SensorConfig::nearest_per_lane`]): a
+/// queue's front four, as a camera or radar sees it, and enough for every rule (PROTOCOL §12: a
+/// rule reads each arm's front car and the cars inside, the nearest on their lanes).
+pub const NEAREST_PER_LANE: u32 = 4;
+
 impl SensorConfig {
+    /// The default noise with the paper's sight: every car within the horizon.
+    pub fn paper() -> SensorConfig {
+        SensorConfig {
+            nearest_per_lane: Some(0),
+            ..SensorConfig::default()
+        }
+    }
+
+    /// The most cars seen per lane, `None` for every car: the scenario's
+    /// [`SensorConfig::nearest_per_lane`] (`0`: every car), or if it does not say,
+    /// [`NEAREST_PER_LANE`] — every car in the `paper` mode.
+    pub fn lane_bound(&self, paper: bool) -> Option<usize> {
+        let k = match self.nearest_per_lane {
+            Some(k) => k,
+            None if paper => 0,
+            None => NEAREST_PER_LANE,
+        };
+        (k > 0).then(|| usize::try_from(k).unwrap_or(usize::MAX))
+    }
+
     /// Validates every field.
     pub fn validate(&self) -> Result<(), ScenarioError> {
         for (name, v) in [
@@ -70,12 +97,6 @@ impl SensorConfig {
                     message: "must be finite and ≥ 0".into(),
                 });
             }
-        }
-        if self.nearest_per_lane == Some(0) {
-            return Err(ScenarioError {
-                field: "sensors.nearest_per_lane".into(),
-                message: "must be at least 1 (leave it out to see every car)".into(),
-            });
         }
         Ok(())
     }
@@ -112,6 +133,28 @@ struct Seen {
     zone: Zone,
     light: Light,
     route: Route,
+    /// A car some rule of the core may act on: always seen ([`Road::visible`]).
+    salient: bool,
+}
+
+/// Margins on the true speed and distance (against the sensing noise) within which an
+/// approaching car counts as near its line ([`ftic_core::sd::claim_distance`]).
+const NEAR_SPEED_MARGIN: f64 = 1.0;
+const NEAR_DISTANCE_MARGIN_M: f64 = 5.0;
+
+/// True for a car that some rule of the core may act on (docs/PROTOCOL.md §12): inside, with a
+/// competing light (negotiating, decided, crossing), or approaching within its claim distance
+/// of the line (which covers every car that cannot stop before it any more) — the cars the SD
+/// rule, the V2V guards and the exit wait can be held up by.
+fn salient(zone: Zone, light: Light, away: f64, v: f64, p: &Params) -> bool {
+    match zone {
+        Zone::Inside => true,
+        Zone::Exited => false,
+        Zone::Approaching => {
+            let claim = ftic_core::sd::claim_distance((v + NEAR_SPEED_MARGIN) as f32, p);
+            light.is_on() || away <= f64::from(claim) + NEAR_DISTANCE_MARGIN_M
+        }
+    }
 }
 
 /// The cars on the road at the start of a slot, as every car's sensors read them.
@@ -144,19 +187,22 @@ impl Road {
         self.seen.clear();
         for (j, c) in on_road {
             let path = f64::from(c.route.path_length(p.lane_width_m));
+            let away = if c.x <= 0.0 {
+                -c.x
+            } else {
+                (c.x - path).max(0.0)
+            };
+            let zone = c.zone(p);
             self.seen.push(Seen {
                 index: j,
                 x: c.x,
                 v: c.v,
-                away: if c.x <= 0.0 {
-                    -c.x
-                } else {
-                    (c.x - path).max(0.0)
-                },
+                away,
                 out: c.x - path,
-                zone: c.zone(p),
+                zone,
                 light: c.light,
                 route: c.route,
+                salient: salient(zone, c.light, away, c.v, p),
             });
         }
         for lane in self.lanes.iter_mut() {
@@ -180,34 +226,31 @@ impl Road {
         }
     }
 
-    /// The positions in `seen` of the cars `me` sees with at most `k` per lane, in the order of
-    /// `seen`.
+    /// The positions in `seen` of the cars `me` sees, in the order of `seen`: the `k` nearest
+    /// the intersection on each lane, and behind them every salient car ([`salient`]).
     fn visible(&self, me: usize, k: usize, into: &mut Vec<usize>) {
         into.clear();
         for lane in &self.lanes {
-            into.extend(
-                lane.iter()
-                    .copied()
-                    .filter(|&s| self.seen[s].index != me)
-                    .take(k),
-            );
+            let mut others = lane.iter().copied().filter(|&s| self.seen[s].index != me);
+            into.extend(others.by_ref().take(k));
+            into.extend(others.filter(|&s| self.seen[s].salient));
         }
         into.sort_unstable();
     }
 }
 
-/// What car `me` detects of the other cars on the `road` (within the sensing horizon); the
-/// track id is the car's index.
+/// What car `me` detects of the other cars on the `road` (within the sensing horizon), at most
+/// `lane_bound` per lane ([`SensorConfig::lane_bound`]); the track id is the car's index.
 pub fn detect<R: Rng>(
     me: usize,
     road: &Road,
     cfg: &SensorConfig,
+    lane_bound: Option<usize>,
     rng: &mut R,
     out: &mut Vec<DetectedCar>,
 ) {
     out.clear();
-    if let Some(k) = cfg.nearest_per_lane {
-        let k = usize::try_from(k).unwrap_or(usize::MAX);
+    if let Some(k) = lane_bound {
         if road.lanes.iter().any(|l| l.len() > k) {
             let mut visible = Vec::with_capacity(8 * k);
             road.visible(me, k, &mut visible);
@@ -330,7 +373,14 @@ mod tests {
         let mut road = Road::default();
         road.read(cars.iter().enumerate(), &p);
         let mut out = Vec::new();
-        detect(me, &road, cfg, &mut ChaCha8Rng::seed_from_u64(7), &mut out);
+        detect(
+            me,
+            &road,
+            cfg,
+            cfg.lane_bound(false),
+            &mut ChaCha8Rng::seed_from_u64(7),
+            &mut out,
+        );
         out
     }
 
@@ -357,16 +407,41 @@ mod tests {
                 40.0 + 9.0 * f64::from(k),
             ));
         }
-        let all = detect_all(&cars, 0, &SensorConfig::default());
+        let all = detect_all(&cars, 0, &SensorConfig::paper());
         assert_eq!(all.len(), cars.len() - 1);
-        let cfg = SensorConfig {
-            nearest_per_lane: Some(4),
-            ..SensorConfig::default()
-        };
-        let seen: Vec<u16> = detect_all(&cars, 0, &cfg).iter().map(|d| d.track).collect();
+        let seen: Vec<u16> = detect_all(&cars, 0, &SensorConfig::default())
+            .iter()
+            .map(|d| d.track)
+            .collect();
         // A2: the car inside (index 1) and the three queued nearest the line; outgoing A3
         // (A1 straight leaves on A3): the four just out
         assert_eq!(seen, vec![1, 2, 3, 4, 11, 12, 13, 14]);
+    }
+
+    /// Behind a lane's four nearest cars the sensors still see every car a rule may act on: one
+    /// that could claim the intersection (near its line at speed) and one with a competing light;
+    /// the others behind stay hidden. A5 and A9 would be hidden by the four alone.
+    #[test]
+    fn cars_a_rule_may_act_on_are_seen_behind_a_queue() {
+        let mut cars = vec![car(1, Arm::A1, Turn::Straight, -30.0)];
+        // A2: three cars inside (left turns), one at its line, then one close behind at 8 m/s
+        for (k, x) in [14.0, 8.0, 2.0, -0.5, -7.0, -40.0, -60.0]
+            .into_iter()
+            .enumerate()
+        {
+            cars.push(car(2 + k as u32, Arm::A2, Turn::Left, x));
+        }
+        cars[7].light = Light::Crossing; // committed, far back
+        let cfg = SensorConfig::default();
+        let seen: Vec<u16> = detect_all(&cars, 0, &cfg).iter().map(|d| d.track).collect();
+        assert_eq!(seen, vec![1, 2, 3, 4, 5, 7]);
+        let p = Params::default();
+        assert!(salient(Zone::Approaching, Light::Off, 7.0, 8.0, &p));
+        assert!(!salient(Zone::Approaching, Light::Off, 40.0, 8.0, &p));
+        assert!(salient(Zone::Approaching, Light::Decided, 60.0, 0.0, &p));
+        assert!(!salient(Zone::Approaching, Light::SdOnly, 60.0, 0.0, &p));
+        assert!(salient(Zone::Inside, Light::Off, 0.0, 0.0, &p));
+        assert!(!salient(Zone::Exited, Light::Crossing, 0.0, 12.0, &p));
     }
 
     /// With no lane holding more cars than the bound, occlusion changes nothing: the same
@@ -385,14 +460,23 @@ mod tests {
         };
         assert_eq!(
             detect_all(&cars, 0, &cfg),
-            detect_all(&cars, 0, &SensorConfig::default())
+            detect_all(&cars, 0, &SensorConfig::paper())
         );
-        assert!(SensorConfig {
-            nearest_per_lane: Some(0),
+    }
+
+    /// The paper's sensors (every car) with `0` or in the paper mode; four per lane otherwise.
+    #[test]
+    fn the_lane_bound_is_four_unless_the_paper_or_the_scenario_says() {
+        let default = SensorConfig::default();
+        assert_eq!(default.lane_bound(false), Some(4));
+        assert_eq!(default.lane_bound(true), None);
+        assert_eq!(SensorConfig::paper().lane_bound(false), None);
+        let two = SensorConfig {
+            nearest_per_lane: Some(2),
             ..SensorConfig::default()
-        }
-        .validate()
-        .is_err());
+        };
+        assert_eq!(two.lane_bound(true), Some(2));
+        assert!(SensorConfig::paper().validate().is_ok());
     }
 
     /// The car ahead before the line by looking at every car (the rule `front_on_incoming`

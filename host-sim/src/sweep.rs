@@ -68,8 +68,8 @@ pub struct Faults {
     /// Signed frames (`Params::signed_frames`, every car with P-256 keys); the adversary then
     /// draws from every class ([`AttackClass::SIGNED`]).
     pub signed: bool,
-    /// Occluding sensors that see the nearest this many cars per lane
-    /// ([`crate::sensors::SensorConfig::nearest_per_lane`]).
+    /// Sensors that see the nearest this many cars per lane, `0` every car
+    /// ([`crate::sensors::SensorConfig::nearest_per_lane`]; by default the scenario's).
     pub occlude: Option<u32>,
 }
 
@@ -131,9 +131,6 @@ impl Faults {
         }
         if !(0.0..=1.0).contains(&self.attacks) {
             return Err(SimError::Usage("--attacks must be in 0..=1".into()));
-        }
-        if self.occlude == Some(0) {
-            return Err(SimError::Usage("--occlude must be at least 1".into()));
         }
         Ok(())
     }

@@ -460,12 +460,16 @@ impl World {
         let mut road = std::mem::take(&mut self.road);
         road.read(self.on_road.iter().map(|&i| (i, &self.cars[i].vehicle)), &p);
         let mut sensed = Vec::with_capacity(self.on_road.len());
+        let paper = self.scenario.params.paper_mode == Some(true);
+        let lane_bound = self.scenario.sensors.lane_bound(paper);
+        // `lane_bound` cars on each of the eight lanes (and the few salient ones behind them)
+        let most = lane_bound.map_or(road.len(), |k| road.len().min(k.saturating_mul(8)));
         for &i in &self.on_road {
             let me = &self.cars[i].vehicle;
             let cfg = &self.scenario.sensors;
             let own = sensors::own(me, cfg, &mut self.rng);
-            let mut others = Vec::with_capacity(road.len());
-            sensors::detect(i, &road, cfg, &mut self.rng, &mut others);
+            let mut others = Vec::with_capacity(most);
+            sensors::detect(i, &road, cfg, lane_bound, &mut self.rng, &mut others);
             let front = sensors::front(me, i, &road, &p, cfg);
             sensed.push((i, own, front, others));
         }
