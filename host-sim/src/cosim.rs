@@ -34,7 +34,10 @@ use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
-use traci_rs::{LaneScope, TraciClient, VehicleScope};
+use traci_rs::constants::{
+    CMD_SUBSCRIBE_VEHICLE_VARIABLE, INVALID_DOUBLE_VALUE, VAR_LANEPOSITION, VAR_LANE_ID, VAR_SPEED,
+};
+use traci_rs::{LaneScope, TraciClient, TraciValue, VehicleScope};
 
 /// What to co-simulate.
 #[derive(Clone, Debug)]
@@ -331,10 +334,10 @@ impl Mover {
     /// planned.
     fn read(&mut self, car: &SimCar, id: &str) -> Result<(f64, f64, f64), SumoError> {
         let c = &mut self.session.client;
-        let v = VehicleScope::default();
-        let lane = v.get_lane_id(c, id).map_err(traci)?;
-        let pos = v.get_lane_position(c, id).map_err(traci)?;
-        let speed = v.get_speed(c, id).map_err(traci)?;
+        let (lane, pos, speed) = match subscribed(c, id) {
+            Some(read) => read,
+            None => first_read(c, id)?,
+        };
         let path = f64::from(car.vehicle.route.path_length(self.lane_width_m));
         let k = usize::from(car.vehicle.route.clane().index() + 1);
         if lane.starts_with("in") {
@@ -352,6 +355,42 @@ impl Mover {
         let scale = path / len.max(1e-6);
         Ok(((offset + pos) * scale, speed * scale, scale))
     }
+}
+
+/// What a vehicle's subscription ([`first_read`]) returned with the last step: its lane, its
+/// position on it and its speed.
+fn subscribed(c: &TraciClient, id: &str) -> Option<(String, f64, f64)> {
+    let r = c.vehicle.subscription_results.get(id)?;
+    match (
+        r.get(&VAR_LANE_ID)?,
+        r.get(&VAR_LANEPOSITION)?,
+        r.get(&VAR_SPEED)?,
+    ) {
+        (TraciValue::String(lane), TraciValue::Double(pos), TraciValue::Double(speed)) => {
+            Some((lane.clone(), *pos, *speed))
+        }
+        _ => None,
+    }
+}
+
+/// A vehicle's lane, position on it and speed read one by one the first time it is seen, and
+/// its subscription to the three from then on: SUMO sends them with every step's answer, so a
+/// car costs one round trip per slot (its speed command) instead of four.
+fn first_read(c: &mut TraciClient, id: &str) -> Result<(String, f64, f64), SumoError> {
+    let v = VehicleScope::default();
+    let lane = v.get_lane_id(c, id).map_err(traci)?;
+    let pos = v.get_lane_position(c, id).map_err(traci)?;
+    let speed = v.get_speed(c, id).map_err(traci)?;
+    let vars = [VAR_LANE_ID, VAR_LANEPOSITION, VAR_SPEED];
+    c.subscribe_object_variable(
+        CMD_SUBSCRIBE_VEHICLE_VARIABLE,
+        id,
+        INVALID_DOUBLE_VALUE,
+        INVALID_DOUBLE_VALUE,
+        &vars,
+    )
+    .map_err(traci)?;
+    Ok((lane, pos, speed))
 }
 
 /// SUMO's route file for the co-simulation: ftic's car as a vehicle type, and the 12 routes
