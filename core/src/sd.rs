@@ -52,25 +52,26 @@ pub fn competitor_radius(speed: f32, p: &Params) -> f32 {
 /// others broke agreement in the checker (`docs/PROTOCOL.md` §15); a round that has it ends at
 /// once instead (`FallbackReason::PeerLeft`).
 pub fn competitors(own: Arm, others: &[DetectedCar], p: &Params) -> ArmSet {
-    let mut set = ArmSet::EMPTY;
-    for arm in Arm::ALL {
-        if arm == own {
+    // per arm, the first of the nearest candidates (one pass)
+    let mut front: [Option<&DetectedCar>; 4] = [None; 4];
+    for c in others {
+        if c.arm == own
+            || !c.is_finite()
+            || c.zone != Zone::Approaching
+            || c.light == Light::Crossing
+            || mixed::is_unconnected(c, p)
+        {
             continue;
         }
-        let front = others
-            .iter()
-            .filter(|c| {
-                c.arm == arm
-                    && c.is_finite()
-                    && c.zone == Zone::Approaching
-                    && c.light != Light::Crossing
-                    && !mixed::is_unconnected(c, p)
-            })
-            .min_by(|a, b| a.distance_m.total_cmp(&b.distance_m));
-        if let Some(c) = front {
-            if c.distance_m <= competitor_radius(c.speed, p) {
-                set = set.with(arm);
-            }
+        let best = &mut front[usize::from(c.arm.index())];
+        if best.is_none_or(|b| c.distance_m.total_cmp(&b.distance_m).is_lt()) {
+            *best = Some(c);
+        }
+    }
+    let mut set = ArmSet::EMPTY;
+    for c in front.into_iter().flatten() {
+        if c.distance_m <= competitor_radius(c.speed, p) {
+            set = set.with(c.arm);
         }
     }
     set

@@ -164,6 +164,8 @@ pub struct Road {
     /// Per lane, positions in `seen` nearest to the intersection first: the incoming lanes
     /// (`Arm::ALL` order; cars not yet out of `S`), then the outgoing lanes (cars out of it).
     lanes: [Vec<usize>; 8],
+    /// The buffer of [`Road::visible`], kept from car to car.
+    visible: Vec<usize>,
 }
 
 impl Road {
@@ -243,7 +245,7 @@ impl Road {
 /// `lane_bound` per lane ([`SensorConfig::lane_bound`]); the track id is the car's index.
 pub fn detect<R: Rng>(
     me: usize,
-    road: &Road,
+    road: &mut Road,
     cfg: &SensorConfig,
     lane_bound: Option<usize>,
     rng: &mut R,
@@ -252,10 +254,12 @@ pub fn detect<R: Rng>(
     out.clear();
     if let Some(k) = lane_bound {
         if road.lanes.iter().any(|l| l.len() > k) {
-            let mut visible = Vec::with_capacity(8 * k);
+            let mut visible = std::mem::take(&mut road.visible);
             road.visible(me, k, &mut visible);
             let seen = visible.iter().map(|&s| &road.seen[s]);
-            return push_detections(seen, me, cfg, rng, out);
+            push_detections(seen, me, cfg, rng, out);
+            road.visible = visible;
+            return;
         }
     }
     push_detections(road.seen.iter(), me, cfg, rng, out);
@@ -375,7 +379,7 @@ mod tests {
         let mut out = Vec::new();
         detect(
             me,
-            &road,
+            &mut road,
             cfg,
             cfg.lane_bound(false),
             &mut ChaCha8Rng::seed_from_u64(7),

@@ -469,7 +469,7 @@ impl World {
             let cfg = &self.scenario.sensors;
             let own = sensors::own(me, cfg, &mut self.rng);
             let mut others = Vec::with_capacity(most);
-            sensors::detect(i, &road, cfg, lane_bound, &mut self.rng, &mut others);
+            sensors::detect(i, &mut road, cfg, lane_bound, &mut self.rng, &mut others);
             let front = sensors::front(me, i, &road, &p, cfg);
             sensed.push((i, own, front, others));
         }
