@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # ftic in SUMO over TraCI (docs/SUMO.md), as CI runs it: a short Poisson demand (≥ 40 vehicles,
 # all four arms, every turn) co-simulated with a perfect and with the paper's harsh correlated
-# channel. Each run must end with 0 collisions in SUMO's oracle and in ftic's monitor, every
+# channel, and with a perfect channel and a quarter of the cars driven by SUMO itself (cars
+# without V2V, `--humans 0.25`). Each run must end with 0 collisions in SUMO's oracle and in ftic's monitor, every
 # vehicle arrived, a minimum PET reported, and the oracle's self-test (a forced crash SUMO must
 # see) passed; `ftic-sim sumo` exits non-zero otherwise. Installs SUMO if missing.
 #   bench/cosim/run.sh [DURATION_S]      (default 120)
@@ -10,14 +11,16 @@ cd "$(dirname "$0")/../.."
 source bench/sumo/install.sh
 duration="${1:-120}"
 cargo build --release -q -p ftic-host-sim --bin ftic-sim
-for radio in perfect harsh; do
-  out="target/cosim-$radio"
-  target/release/ftic-sim sumo --demand "0.1:1:$radio" --duration "$duration" --out "$out" --json > "$out.json"
+# perfect and harsh channel with ftic cars only, then a quarter of the cars driven by SUMO itself
+for run in perfect:0 harsh:0 perfect:0.25; do
+  radio=${run%%:*}; humans=${run#*:}
+  out="target/cosim-$radio-$humans"
+  target/release/ftic-sim sumo --demand "0.1:1:$radio" --duration "$duration" --humans "$humans" --out "$out" --json > "$out.json"
   python3 - "$out.json" "$radio" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
 routes = {(c["route"]) for c in r["ftic"]["cars"]}
-print(f"{sys.argv[2]}: {r['vehicles']} vehicles, {len(routes)} routes, {r['arrived']} arrived, "
+print(f"{sys.argv[2]}: {r['vehicles']} vehicles ({r['humans']} driven by SUMO), {len(routes)} routes, {r['arrived']} arrived, "
       f"SUMO collisions {r['sumo_collisions']}, ftic collisions {r['ftic']['collisions']}, "
       f"min TTC {r['min_ttc_s']} s, min PET {r['min_pet_s']} s, {r['slots']} slots in {r['wall_s']:.1f} s")
 assert r["vehicles"] >= 40, "fewer than 40 vehicles"

@@ -63,9 +63,10 @@ pub fn competitors(own: Arm, others: &[DetectedCar], p: &Params) -> ArmSet {
         {
             continue;
         }
-        let best = &mut front[usize::from(c.arm.index())];
-        if best.is_none_or(|b| c.distance_m.total_cmp(&b.distance_m).is_lt()) {
-            *best = Some(c);
+        if let Some(best) = front.get_mut(usize::from(c.arm.index())) {
+            if best.is_none_or(|b| c.distance_m.total_cmp(&b.distance_m).is_lt()) {
+                *best = Some(c);
+            }
         }
     }
     let mut set = ArmSet::EMPTY;

@@ -52,7 +52,18 @@ pub struct CosimOptions {
     pub net: Option<PathBuf>,
     /// Where SUMO's network, routes and outputs (tripinfo, FCD, SSM, statistics) go.
     pub dir: PathBuf,
+    /// The share of the demand's vehicles that SUMO drives itself (its car-following model and
+    /// the junction's right of way, [`HUMAN_TYPE`]): cars without V2V next to the ftic cars,
+    /// drawn with the demand's seed ([`human_drivers`]).
+    pub humans: f64,
 }
+
+/// SUMO's vehicle type of the cars it drives itself: SUMO's default passenger car (Krauss
+/// car-following with driver imperfection `sigma` 0.5, 2.6 m/s² up, 4.5 m/s² braking) with
+/// ftic's car length and desired speed; it keeps SUMO's own checks (right of way at the priority
+/// junction included). Within the mixed-traffic model of PROTOCOL §10: it follows the car ahead,
+/// accelerates at most 3 m/s² and drives at most 1.25 × the cruise speed.
+pub const HUMAN_TYPE: &str = "human";
 
 /// What a co-simulation gave: SUMO's oracle next to ftic's monitor.
 #[derive(Clone, Debug, serde::Serialize)]
@@ -61,6 +72,8 @@ pub struct CosimReport {
     pub sumo: String,
     /// Vehicles the demand has.
     pub vehicles: usize,
+    /// Of them, the vehicles SUMO drove itself ([`CosimOptions::humans`]).
+    pub humans: usize,
     /// Vehicles that reached the end of their route in SUMO.
     pub arrived: usize,
     /// Collisions SUMO detected (lanes and junction).
@@ -75,8 +88,12 @@ pub struct CosimReport {
     pub slots: u32,
     /// Wall-clock seconds of the whole co-simulation.
     pub wall_s: f64,
-    /// ftic's own monitor on the same run.
+    /// ftic's own monitor on the same run (without the pairs of [`CosimReport::sumo_pairs`]).
     pub ftic: RunReport,
+    /// Overlaps ftic's monitor saw between two cars that SUMO drives itself, left out of
+    /// `ftic`: nothing ftic decided, and ftic sees them on its own subsection grid, onto which
+    /// their positions in SUMO's larger junction are mapped; SUMO's oracle judges them.
+    pub sumo_pairs: usize,
     /// The oracle's self-test before the run ([`oracle_self_test`]).
     pub oracle: OracleCheck,
     /// The output files.
@@ -115,9 +132,10 @@ impl std::fmt::Display for CosimReport {
         )?;
         writeln!(
             f,
-            "SUMO (oracle): {} of {} vehicles arrived, {} collisions, {} SSM conflicts, min TTC {}, min PET {}",
+            "SUMO (oracle): {} of {} vehicles arrived ({} driven by SUMO itself), {} collisions, {} SSM conflicts, min TTC {}, min PET {}",
             self.arrived,
             self.vehicles,
+            self.humans,
             self.sumo_collisions,
             self.ssm_conflicts,
             s(self.min_ttc_s),
@@ -131,11 +149,12 @@ impl std::fmt::Display for CosimReport {
         )?;
         writeln!(
             f,
-            "ftic's monitor: {} collisions, {} rear-end contacts, {} liveness violations, {} disagreements",
+            "ftic's monitor: {} collisions, {} rear-end contacts, {} liveness violations, {} disagreements ({} overlaps of two SUMO-driven cars left to SUMO)",
             self.ftic.collisions,
             self.ftic.rear_end,
             self.ftic.liveness_violations,
-            self.ftic.disagreements
+            self.ftic.disagreements,
+            self.sumo_pairs
         )?;
         write!(
             f,
@@ -282,7 +301,11 @@ impl Mover {
                     car.vehicle.route.nlane().index() + 1,
                 );
                 let pos = (self.lanes.in_len[usize::from(k)] + car.vehicle.x).max(0.0);
-                add_ftic_vehicle(c, &id, &format!("r{k}{m}"), pos, car.vehicle.v)?;
+                let human = car.human.is_some();
+                add_vehicle(c, &id, &format!("r{k}{m}"), pos, car.vehicle.v, human)?;
+            }
+            if car.human.is_some() {
+                continue; // SUMO drives it
             }
             let scale = self.scale.get(&rec.index).copied().unwrap_or(1.0);
             let target = (car.vehicle.v + f64::from(rec.out.accel) * dt).max(0.0) / scale;
@@ -403,6 +426,10 @@ fn routes() -> String {
         "  <vType id=\"ftic\" length=\"{}\" minGap=\"0\" accel=\"{}\" decel=\"{}\" emergencyDecel=\"{}\" maxSpeed=\"{}\" sigma=\"0\" speedFactor=\"1\" speedDev=\"0\"/>\n",
         p.car_length_m, p.accel_max, p.brake_max, p.brake_max, 50.0
     ));
+    s.push_str(&format!(
+        "  <vType id=\"{HUMAN_TYPE}\" length=\"{}\" accel=\"2.6\" decel=\"4.5\" sigma=\"0.5\" maxSpeed=\"{}\"/>\n",
+        p.car_length_m, p.cruise_speed
+    ));
     for k in 1..=4 {
         for m in 1..=4 {
             if k != m {
@@ -520,14 +547,16 @@ fn launch(
     }
 }
 
-/// Adds vehicle `id` of ftic's type on `route` now, its front `pos` metres down its first lane
-/// at `speed`, and switches every one of SUMO's own checks off for it (speed mode 0).
-fn add_ftic_vehicle(
+/// Adds vehicle `id` on `route` now, its front `pos` metres down its first lane at `speed`: of
+/// ftic's type with every one of SUMO's own checks off (speed mode 0), or a `human` that SUMO
+/// drives ([`HUMAN_TYPE`]).
+fn add_vehicle(
     c: &mut TraciClient,
     id: &str,
     route: &str,
     pos: f64,
     speed: f64,
+    human: bool,
 ) -> Result<(), SumoError> {
     let v = VehicleScope::default();
     let (pos, speed) = (format!("{pos:.3}"), format!("{speed:.3}"));
@@ -535,7 +564,7 @@ fn add_ftic_vehicle(
         c,
         id,
         route,
-        "ftic",
+        if human { HUMAN_TYPE } else { "ftic" },
         "now".into(),
         "first",
         &pos,
@@ -550,6 +579,9 @@ fn add_ftic_vehicle(
         0,
     )
     .map_err(traci)?;
+    if human {
+        return Ok(());
+    }
     v.set_speed_mode(c, id, 0).map_err(traci)
 }
 
@@ -568,7 +600,7 @@ pub fn oracle_self_test(net: &Path, dir: &Path) -> Result<OracleCheck, SumoError
     let v = VehicleScope::default();
     let len = LaneScope::default().get_length(c, "in1_0").map_err(traci)?;
     for (id, route) in [("crash-a", "r13"), ("crash-b", "r24")] {
-        add_ftic_vehicle(c, id, route, len - 20.0, 10.0)?;
+        add_vehicle(c, id, route, len - 20.0, 10.0, false)?;
     }
     for _ in 0..100 {
         c.simulation_step(0.0).map_err(traci)?;
@@ -636,9 +668,10 @@ pub fn run(opts: &CosimOptions) -> Result<CosimReport, SimError> {
         fcd: opts.dir.join("cosim-fcd.xml"),
         ssm: opts.dir.join("cosim-ssm.xml"),
     };
-    let scenario = opts
+    let mut scenario = opts
         .demand
         .scenario(opts.radio.channel(), ParamsOverride::default());
+    let humans = human_drivers(&mut scenario, opts.humans, opts.demand.seed);
     let mut world = World::new(&scenario, false)?;
     let session = start(&net, opts, &files)?;
     let mut mover = Mover {
@@ -654,11 +687,20 @@ pub fn run(opts: &CosimOptions) -> Result<CosimReport, SimError> {
     }
     let slots = world.slot;
     drop(mover);
+    let sumo_driven: HashSet<u32> = world
+        .cars
+        .iter()
+        .filter(|c| c.human.is_some())
+        .map(|c| c.vehicle.uid)
+        .collect();
+    let mut ftic = world.into_report();
+    let sumo_pairs = leave_to_sumo(&mut ftic, &sumo_driven);
     let sumo_run = crate::sumo::read_outputs(&files.tripinfo, &opts.dir.join("cosim-stats.xml"))?;
     let (min_ttc_s, min_pet_s, ssm_conflicts) = parse_ssm(&files.ssm)?;
     Ok(CosimReport {
         sumo: sumo.version,
         vehicles: opts.demand.trips.len(),
+        humans,
         arrived: sumo_run.trips.len(),
         sumo_collisions: sumo_run.collisions,
         min_ttc_s,
@@ -666,10 +708,40 @@ pub fn run(opts: &CosimOptions) -> Result<CosimReport, SimError> {
         ssm_conflicts,
         slots,
         wall_s: t0.elapsed().as_secs_f64(),
-        ftic: world.into_report(),
+        ftic,
+        sumo_pairs,
         oracle,
         files,
     })
+}
+
+/// Takes the collisions between two cars of `sumo_driven` out of `report` and returns how many
+/// ([`CosimReport::sumo_pairs`]).
+pub fn leave_to_sumo(report: &mut RunReport, sumo_driven: &HashSet<u32>) -> usize {
+    let before = report.collision_list.len();
+    report
+        .collision_list
+        .retain(|c| !(sumo_driven.contains(&c.uids.0) && sumo_driven.contains(&c.uids.1)));
+    let left = before - report.collision_list.len();
+    report.collisions = report.collisions.saturating_sub(left);
+    left
+}
+
+/// Makes each car of `scenario` one that SUMO drives itself ([`HUMAN_TYPE`]) with probability
+/// `share`, drawn from `seed`; returns how many. In the world they are cars without V2V
+/// (`Driver::Constant`, whose own command SUMO never receives): the ftic cars sense them and
+/// treat them by the mixed-traffic rules.
+pub fn human_drivers(scenario: &mut crate::scenario::Scenario, share: f64, seed: u64) -> usize {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed ^ 0x4855_4d41_4e53_0000);
+    let mut n = 0;
+    for car in &mut scenario.cars {
+        if share > 0.0 && rng.random::<f64>() < share {
+            car.driver = crate::human::Driver::Constant;
+            n += 1;
+        }
+    }
+    n
 }
 
 /// The smallest TTC and PET in an SSM log, and its number of conflicts.
@@ -720,6 +792,50 @@ mod tests {
         s += "<connection from=\"in1\" to=\"out3\" via=\":C_7_0\"/>\n";
         s += "</net>\n";
         s
+    }
+
+    /// Only overlaps of two SUMO-driven cars are left to SUMO; one with an ftic car stays.
+    #[test]
+    fn only_pairs_of_two_sumo_driven_cars_are_left_to_sumo() {
+        use crate::pair_checks::Collision;
+        let mut r = RunReport {
+            collisions: 3,
+            collision_list: [(1, 2), (2, 3), (3, 4)]
+                .into_iter()
+                .map(|uids| Collision {
+                    slot: 10,
+                    uids,
+                    subsections: 1,
+                })
+                .collect(),
+            ..RunReport::default()
+        };
+        let sumo_driven: HashSet<u32> = [2, 3].into_iter().collect();
+        assert_eq!(leave_to_sumo(&mut r, &sumo_driven), 1);
+        assert_eq!(r.collisions, 2);
+        let left: Vec<_> = r.collision_list.iter().map(|c| c.uids).collect();
+        assert_eq!(left, vec![(1, 2), (3, 4)]);
+    }
+
+    /// The share of SUMO-driven cars is drawn from the seed: none at 0, all at 1, the same
+    /// cars for the same seed.
+    #[test]
+    fn sumo_driven_cars_are_drawn_from_the_seed() {
+        let d = Demand::poisson(0.1, 120.0, 1);
+        let draw = |share: f64| {
+            let mut s = d.scenario(
+                crate::radio::ChannelConfig::Perfect,
+                ParamsOverride::default(),
+            );
+            let n = human_drivers(&mut s, share, d.seed);
+            let which: Vec<bool> = s.cars.iter().map(|c| !c.driver.is_connected()).collect();
+            (n, which)
+        };
+        assert_eq!(draw(0.0).0, 0);
+        assert_eq!(draw(1.0).0, d.trips.len());
+        let (n, which) = draw(0.25);
+        assert!(n > 0 && n < d.trips.len(), "{n}");
+        assert_eq!(draw(0.25), (n, which));
     }
 
     #[test]

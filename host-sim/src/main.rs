@@ -374,6 +374,10 @@ enum Cmd {
         /// Start sumo-gui instead of sumo.
         #[arg(long)]
         gui: bool,
+        /// The share of vehicles that SUMO drives itself (cars without V2V: SUMO's
+        /// car-following and right of way), drawn with the demand's seed.
+        #[arg(long, default_value_t = 0.0)]
+        humans: f64,
         /// Directory for SUMO's network, routes and outputs (tripinfo, FCD, SSM).
         #[arg(long, default_value = "target/cosim")]
         out: PathBuf,
@@ -642,9 +646,13 @@ fn real_main() -> Result<ExitCode, SimError> {
             routes,
             net,
             gui,
+            humans,
             out,
             json,
         } => {
+            if !(0.0..=1.0).contains(&humans) {
+                return Err(SimError::Usage("--humans must be in 0..=1".into()));
+            }
             let Source::Demand { rate, seed, radio } = Source::demand(&demand)? else {
                 return Err(SimError::Usage("--demand takes RATE:SEED[:RADIO]".into()));
             };
@@ -665,6 +673,7 @@ fn real_main() -> Result<ExitCode, SimError> {
                 gui,
                 net,
                 dir: out,
+                humans,
             };
             let report = ftic_host_sim::cosim::run(&opts)?;
             if json {
