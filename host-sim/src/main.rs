@@ -185,8 +185,9 @@ struct MixArgs {
     /// P-256 key; with --attacks the adversary then also forges MSGACKs and restamps frames.
     #[arg(long)]
     signed: bool,
-    /// Occluding sensors: every car sees only the nearest K cars on each lane, 0 every car
-    /// within the horizon as the paper assumes (`[sensors] nearest_per_lane = K`; by default 4).
+    /// Occluding sensors: every car sees the nearest K cars on each lane and behind them only the
+    /// cars a rule may act on; 0: every car within the horizon, as the paper assumes
+    /// (`[sensors] nearest_per_lane = K`; by default 4).
     #[arg(long, value_name = "K")]
     occlude: Option<u32>,
 }

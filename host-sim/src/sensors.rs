@@ -31,11 +31,11 @@ pub struct SensorConfig {
     pub front_range_m: f64,
     /// Occlusion: this many cars are seen on each lane — the nearest to the intersection on each
     /// incoming lane (cars inside it count with their incoming lane) and the nearest to it on
-    /// each outgoing lane; of the cars behind them only those that some rule of the core may act
-    /// on (inside, with a competing light, or near their line: docs/PROTOCOL.md §12). `0`: every car within the
-    /// horizon, as the paper assumes. Not given (`None`): [`NEAREST_PER_LANE`], or every car in
-    /// the paper mode ([`SensorConfig::lane_bound`]). With no lane holding more, the detections
-    /// (and their noise draws) are the same.
+    /// each outgoing lane; of the cars behind them only those that some rule of the core may
+    /// act on (inside, with a competing light, or near their line: docs/PROTOCOL.md §12). `0`:
+    /// every car within the horizon, as the paper assumes. Not given (`None`):
+    /// [`NEAREST_PER_LANE`], or every car in the paper mode ([`SensorConfig::lane_bound`]).
+    /// With no lane holding more, the detections (and their noise draws) are the same.
     pub nearest_per_lane: Option<u32>,
 }
 
@@ -55,8 +55,8 @@ impl Default for SensorConfig {
 }
 
 /// The cars seen per lane when a scenario does not say ([`SensorConfig::nearest_per_lane`]): a
-/// queue's front four, as a camera or radar sees it, and enough for every rule (PROTOCOL §12: a
-/// rule reads each arm's front car and the cars inside, the nearest on their lanes).
+/// queue's front four, as a camera or radar sees it; behind them the sensors still show every car
+/// a rule may act on (docs/PROTOCOL.md §12).
 pub const NEAREST_PER_LANE: u32 = 4;
 
 impl SensorConfig {
