@@ -295,16 +295,16 @@ impl Mover {
         for rec in records {
             let car = &cars[rec.index];
             let id = vid(car.vehicle.uid);
+            let human = car.human.is_some();
             if self.added.insert(rec.index) {
                 let (k, m) = (
                     car.vehicle.route.clane().index() + 1,
                     car.vehicle.route.nlane().index() + 1,
                 );
                 let pos = (self.lanes.in_len[usize::from(k)] + car.vehicle.x).max(0.0);
-                let human = car.human.is_some();
                 add_vehicle(c, &id, &format!("r{k}{m}"), pos, car.vehicle.v, human)?;
             }
-            if car.human.is_some() {
+            if human {
                 continue; // SUMO drives it
             }
             let scale = self.scale.get(&rec.index).copied().unwrap_or(1.0);

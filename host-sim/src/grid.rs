@@ -79,9 +79,8 @@ impl TwoCars {
             .iter()
             .enumerate()
             .map(|(i, r)| {
-                let (clane, nlane) = (r.clane().index() + 1, r.nlane().index() + 1);
                 let d = 100.0 + if i == 1 { self.offset } else { 0.0 };
-                let mut c = CarConfig::new(i as u32 + 1, clane, nlane, d, 10.0);
+                let mut c = CarConfig::on_route(i as u32 + 1, *r, d, 10.0);
                 match self.fault {
                     _ if i != self.faulted => {}
                     Fault::Clock(f) => c.clock = f,

@@ -56,13 +56,9 @@ fn scenario(
     offset: f64,
     seed: u64,
 ) -> Scenario {
-    let lanes = |r: Route| (r.clane().index() + 1, r.nlane().index() + 1);
-    let car = |uid, r: Route, distance_m, driver| {
-        let (clane, nlane) = lanes(r);
-        CarConfig {
-            driver,
-            ..CarConfig::new(uid, clane, nlane, distance_m, speed)
-        }
+    let car = |uid, r: Route, distance_m, driver| CarConfig {
+        driver,
+        ..CarConfig::on_route(uid, r, distance_m, speed)
     };
     Scenario {
         name: format!("mixed-{seed}"),

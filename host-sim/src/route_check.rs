@@ -16,10 +16,6 @@ use ftic_core::{Params, Route};
 /// What the grid covers, as `ftic-sim check` prints it.
 pub const DESCRIPTION: &str = "routes: 2 connected cars on every route pair + a follower of each turn behind the first, no radio and perfect, 2 speeds, offsets -30..=30 m";
 
-fn lanes(r: Route) -> (u8, u8) {
-    (r.clane().index() + 1, r.nlane().index() + 1)
-}
-
 /// The scenarios of the grid, with `params` as overrides.
 pub fn grid(params: &Params) -> Vec<Scenario> {
     let mut out = Vec::new();
@@ -35,10 +31,17 @@ pub fn grid(params: &Params) -> Vec<Scenario> {
                     for k in 0..=20 {
                         let offset = -30.0 + 3.0 * f64::from(k);
                         let n = out.len();
-                        let mut cars =
-                            vec![car(1, a, 100.0, speed), car(2, b, 100.0 + offset, speed)];
+                        let mut cars = vec![
+                            CarConfig::on_route(1, a, 100.0, speed),
+                            CarConfig::on_route(2, b, 100.0 + offset, speed),
+                        ];
                         if let Some(t) = follower {
-                            cars.push(car(3, Route::with_turn(a.clane(), t), 112.0, speed));
+                            cars.push(CarConfig::on_route(
+                                3,
+                                Route::with_turn(a.clane(), t),
+                                112.0,
+                                speed,
+                            ));
                         }
                         out.push(Scenario {
                             name: format!("routes-{n}"),
@@ -64,11 +67,6 @@ pub fn grid(params: &Params) -> Vec<Scenario> {
         }
     }
     out
-}
-
-fn car(uid: u32, r: Route, distance_m: f64, speed: f64) -> CarConfig {
-    let (clane, nlane) = lanes(r);
-    CarConfig::new(uid, clane, nlane, distance_m, speed)
 }
 
 /// Runs the grid (in parallel) and sums the reports.

@@ -48,6 +48,12 @@ pub struct CarConfig {
 }
 
 impl CarConfig {
+    /// [`CarConfig::new`] for the car driving `route`.
+    pub fn on_route(uid: u32, route: Route, distance_m: f64, speed: f64) -> CarConfig {
+        let (clane, nlane) = (route.clane().index() + 1, route.nlane().index() + 1);
+        CarConfig::new(uid, clane, nlane, distance_m, speed)
+    }
+
     /// A connected car with a perfect clock, appearing in slot 1.
     pub fn new(uid: u32, clane: u8, nlane: u8, distance_m: f64, speed: f64) -> CarConfig {
         CarConfig {
@@ -129,9 +135,14 @@ pub struct ParamsOverride {
 }
 
 impl ParamsOverride {
+    /// True in the paper mode ([`ParamsOverride::paper_mode`]).
+    pub fn is_paper_mode(&self) -> bool {
+        self.paper_mode == Some(true)
+    }
+
     /// The core parameters with these overrides (sensor noise comes from `sensors`).
     pub fn apply(&self, sensors: &SensorConfig) -> Params {
-        let mut p = if self.paper_mode == Some(true) {
+        let mut p = if self.is_paper_mode() {
             Params::paper()
         } else {
             Params::default()

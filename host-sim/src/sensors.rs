@@ -424,7 +424,7 @@ mod tests {
 
     /// Behind a lane's four nearest cars the sensors still see every car a rule may act on: one
     /// that could claim the intersection (near its line at speed) and one with a competing light;
-    /// the others behind stay hidden. A5 and A9 would be hidden by the four alone.
+    /// the others behind stay hidden. Cars 5 and 7 would be hidden by the four alone.
     #[test]
     fn cars_a_rule_may_act_on_are_seen_behind_a_queue() {
         let mut cars = vec![car(1, Arm::A1, Turn::Straight, -30.0)];

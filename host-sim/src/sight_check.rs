@@ -24,16 +24,6 @@ pub const QUEUE: u32 = 6;
 /// Cars seen per lane ([`SensorConfig::nearest_per_lane`]): the default and the least.
 pub const SIGHTS: [u32; 2] = [4, 1];
 
-fn car(uid: u32, r: Route, distance_m: f64, speed: f64) -> CarConfig {
-    CarConfig::new(
-        uid,
-        r.clane().index() + 1,
-        r.nlane().index() + 1,
-        distance_m,
-        speed,
-    )
-}
-
 /// The standing queue on `lead`'s arm: `lead` 1 m before the line, the others 2 m apart behind
 /// it, all turning `follow`.
 pub fn queue(lead: Route, follow: Turn, p: &Params) -> Vec<CarConfig> {
@@ -45,7 +35,7 @@ pub fn queue(lead: Route, follow: Turn, p: &Params) -> Vec<CarConfig> {
             } else {
                 Route::with_turn(lead.clane(), follow)
             };
-            car(2 + k, r, 1.0 + spacing * f64::from(k), 0.0)
+            CarConfig::on_route(2 + k, r, 1.0 + spacing * f64::from(k), 0.0)
         })
         .collect()
 }
@@ -70,7 +60,7 @@ pub struct SightRun {
 impl SightRun {
     /// The scenario, named `sight-{n}`, with `params` as overrides.
     pub fn scenario(&self, n: usize, params: &Params) -> Scenario {
-        let mut cars = vec![car(1, self.cross, self.distance_m, 6.0)];
+        let mut cars = vec![CarConfig::on_route(1, self.cross, self.distance_m, 6.0)];
         cars.extend(queue(self.lead, self.follow, params));
         Scenario {
             name: format!("sight-{n}"),

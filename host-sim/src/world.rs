@@ -460,8 +460,10 @@ impl World {
         let mut road = std::mem::take(&mut self.road);
         road.read(self.on_road.iter().map(|&i| (i, &self.cars[i].vehicle)), &p);
         let mut sensed = Vec::with_capacity(self.on_road.len());
-        let paper = self.scenario.params.paper_mode == Some(true);
-        let lane_bound = self.scenario.sensors.lane_bound(paper);
+        let lane_bound = self
+            .scenario
+            .sensors
+            .lane_bound(self.scenario.params.is_paper_mode());
         // `lane_bound` cars on each of the eight lanes (and the few salient ones behind them)
         let most = lane_bound.map_or(road.len(), |k| road.len().min(k.saturating_mul(8)));
         for &i in &self.on_road {

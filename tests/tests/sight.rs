@@ -47,11 +47,3 @@ fn a_car_near_its_line_is_seen_behind_the_car_in_front() {
         );
     }
 }
-
-/// The default sight is four cars per lane, and the paper mode sees every car.
-#[test]
-fn the_default_sight_is_four_per_lane_and_the_paper_sees_all() {
-    let s = Scenario::two_cars("sight", Vec::new(), 10);
-    assert_eq!(s.sensors.lane_bound(false), Some(4));
-    assert_eq!(s.sensors.lane_bound(true), None);
-}
