@@ -574,6 +574,8 @@ pub struct CheckSummary {
     pub clock: GridReport,
     /// The sensor-fault check ([`crate::sensor_check`]).
     pub sensors: GridReport,
+    /// The sensor-channel check ([`crate::channel_check`]).
+    pub channels: GridReport,
     /// The efficiency rules' check ([`crate::route_check`]).
     pub routes: GridReport,
     /// The sensor-sight check ([`crate::sight_check`]).
@@ -596,6 +598,7 @@ impl CheckSummary {
             + self.mixed.violations()
             + self.clock.violations()
             + self.sensors.violations()
+            + self.channels.violations()
             + self.routes.violations()
             + self.sight.violations()
     }
@@ -632,6 +635,12 @@ impl fmt::Display for CheckSummary {
         writeln!(f, "{}: {}", crate::mixed_check::DESCRIPTION, self.mixed)?;
         writeln!(f, "{}: {}", crate::clock_check::DESCRIPTION, self.clock)?;
         writeln!(f, "{}: {}", crate::sensor_check::DESCRIPTION, self.sensors)?;
+        writeln!(
+            f,
+            "{}: {}",
+            crate::channel_check::DESCRIPTION,
+            self.channels
+        )?;
         writeln!(f, "{}: {}", crate::route_check::DESCRIPTION, self.routes)?;
         writeln!(f, "{}: {}", crate::sight_check::DESCRIPTION, self.sight)?;
         write!(f, "violations {}", self.violations())
@@ -657,6 +666,7 @@ pub fn run_all(cfg: &CheckConfig) -> CheckSummary {
         mixed: crate::mixed_check::mixed(&cfg.params),
         clock: crate::clock_check::clock(&cfg.params),
         sensors: crate::sensor_check::sensors(&cfg.params),
+        channels: crate::channel_check::channels(&cfg.params),
         routes: crate::route_check::routes(&cfg.params),
         sight: crate::sight_check::sight(&cfg.params),
     }

@@ -8,6 +8,7 @@
 pub mod adversary;
 pub mod agreement_monitor;
 pub mod analysis;
+pub mod channel_check;
 pub mod check;
 pub mod clock;
 pub mod clock_check;
@@ -36,6 +37,7 @@ pub mod route_check;
 pub mod scenario;
 pub mod sensor_check;
 pub mod sensor_faults;
+pub mod sensor_fusion;
 pub mod sensors;
 pub mod sight_check;
 pub mod slot_view;

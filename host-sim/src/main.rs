@@ -190,6 +190,10 @@ struct MixArgs {
     /// (`[sensors] nearest_per_lane = K`; by default 4).
     #[arg(long, value_name = "K")]
     occlude: Option<u32>,
+    /// Sensor channels per car for the other cars, 1 or 2 (`[sensors] channels`; by default 2: a
+    /// sensor fault hits one, the other is fused in).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u8).range(1..=2))]
+    sensor_channels: Option<u8>,
 }
 
 impl MixArgs {
@@ -209,6 +213,7 @@ impl MixArgs {
             no_plausibility: self.no_plausibility,
             signed: self.signed,
             occlude: self.occlude,
+            sensor_channels: self.sensor_channels,
         };
         faults.validate()?;
         Ok((self.unconnected, faults))

@@ -497,6 +497,10 @@ speed = 12.0
             "channel.bursts[0].car"
         );
         assert_eq!(
+            field_of(&GOOD.replace("[channel]", "[sensors]\nchannels = 3\n[channel]")),
+            "sensors.channels"
+        );
+        assert_eq!(
             field_of(&GOOD.replace("model = \"bursts\"", "model = \"telepathy\"")),
             "toml"
         );

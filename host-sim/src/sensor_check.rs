@@ -1,10 +1,11 @@
 //! The sensor part of `ftic-sim check` (`docs/PROTOCOL.md` §12): two connected cars on every
-//! route pair, one of them with missed detections (p = 0.3 and 0.5 per detection and slot) or
+//! route pair, each car with one sensor channel, one of them with missed detections (p = 0.3 and 0.5 per detection and slot) or
 //! phantom detections (p = 0.3 per slot), three seeds each, two arrival offsets, with a perfect
 //! channel and with every frame lost — the sensor faults for which the track memory and the
 //! blocking rules leave a guarantee. Every run must end with no collision, no rear-end contact
-//! and both cars across. Stuck and blind sensors have no such guarantee (they end in a safe
-//! stop when detected and are measured by `sweep --sensor-faults`).
+//! and both cars across. Stuck and blind sensors have no such guarantee with one channel (they
+//! end in a safe stop when detected and are measured by `sweep --sensor-faults
+//! --sensor-channels 1`); a second channel covers them ([`crate::channel_check`]).
 
 use crate::grid::{two_car_grid, Fault, GridReport};
 use crate::scenario::Scenario;
@@ -12,7 +13,7 @@ use crate::sensor_faults::SensorFault;
 use ftic_core::Params;
 
 /// What the grid covers, as `ftic-sim check` prints it.
-pub const DESCRIPTION: &str = "sensors: 2 connected cars, one with missed (p 0.3, 0.5) or phantom (p 0.3) detections, 3 seeds, every route pair, perfect and lost channel";
+pub const DESCRIPTION: &str = "sensors: 2 connected cars with one sensor channel each, one with missed (p 0.3, 0.5) or phantom (p 0.3) detections, 3 seeds, every route pair, perfect and lost channel";
 
 /// The scenarios of the grid, with `params` as overrides.
 pub fn grid(params: &Params) -> Vec<Scenario> {
@@ -25,7 +26,13 @@ pub fn grid(params: &Params) -> Vec<Scenario> {
         .iter()
         .flat_map(|f| (1..=3).map(move |seed| (Fault::Sensor(*f), seed)))
         .collect();
-    two_car_grid("sensors", &cases, params)
+    // one sensor channel: what the core's track memory guarantees on its own (a second,
+    // healthy channel would fill every miss in: crate::channel_check)
+    let mut grid = two_car_grid("sensors", &cases, params);
+    for s in &mut grid {
+        s.sensors.channels = 1;
+    }
+    grid
 }
 
 /// Runs the grid (in parallel) and sums the reports.

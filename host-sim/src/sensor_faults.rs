@@ -11,7 +11,11 @@
 //! * [`SensorFault::Blind`] — cars on arm `arm` (lane number 1..=4) are never seen.
 //!
 //! The draws come from the car's own seeded stream, so faults do not shift the world's.
+//!
+//! A fault hits the car's primary channel; with two channels ([`crate::sensors::SensorConfig::channels`])
+//! the healthy secondary channel is fused in ([`crate::sensor_fusion`]).
 
+use crate::sensor_fusion::Fusion;
 use ftic_core::{Arm, DetectedCar, Light, Zone};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -69,12 +73,15 @@ impl SensorFault {
     }
 }
 
-/// A car's sensor fault with its seeded stream and, once stuck, the frozen detections.
+/// A car's sensor fault with its seeded stream and, once stuck, the frozen detections; the
+/// fusion with the secondary channel and that channel's own noise stream.
 #[derive(Clone, Debug)]
 pub struct CarSensors {
     fault: SensorFault,
     rng: ChaCha8Rng,
     last: Vec<DetectedCar>,
+    noise: ChaCha8Rng,
+    fusion: Fusion,
 }
 
 impl CarSensors {
@@ -85,10 +92,41 @@ impl CarSensors {
             fault,
             rng: ChaCha8Rng::seed_from_u64(stream),
             last: Vec::new(),
+            noise: ChaCha8Rng::seed_from_u64(stream ^ 0x2C4A_77E1_0000_0000),
+            fusion: Fusion::default(),
         }
     }
 
-    /// Applies the fault to world slot `t`'s detections of a car on arm `own`.
+    /// True if the primary channel has a fault. Two healthy channels report the same tracks
+    /// and the fusion keeps the primary's readings, so only a faulty car needs its secondary.
+    pub fn is_faulty(&self) -> bool {
+        self.fault != SensorFault::None
+    }
+
+    /// The secondary channel's own noise stream.
+    pub fn secondary_noise(&mut self) -> &mut ChaCha8Rng {
+        &mut self.noise
+    }
+
+    /// The fusion with the secondary channel.
+    pub fn fusion(&self) -> &Fusion {
+        &self.fusion
+    }
+
+    /// Applies the fault to the primary channel's `dets` ([`CarSensors::apply`]) and fuses the
+    /// healthy `secondary` channel's detections in.
+    pub fn apply_fused(
+        &mut self,
+        t: u32,
+        own: Arm,
+        dets: &mut Vec<DetectedCar>,
+        secondary: &[DetectedCar],
+    ) {
+        self.apply(t, own, dets);
+        self.fusion.fuse(dets, secondary);
+    }
+
+    /// Applies the fault to world slot `t`'s detections of a car on arm `own` (one channel).
     pub fn apply(&mut self, t: u32, own: Arm, dets: &mut Vec<DetectedCar>) {
         match self.fault {
             SensorFault::None => {}

@@ -37,7 +37,15 @@ pub struct SensorConfig {
     /// [`NEAREST_PER_LANE`], or every car in the paper mode ([`SensorConfig::lane_bound`]).
     /// With no lane holding more, the detections (and their noise draws) are the same.
     pub nearest_per_lane: Option<u32>,
+    /// Independent sensor channels for the other cars, 1 or 2 (default [`SENSOR_CHANNELS`]). A
+    /// sensor fault hits the primary channel; a second, healthy channel is fused in
+    /// ([`crate::sensor_fusion`], docs/PROTOCOL.md §12). Without faults two channels give
+    /// exactly the detections of one.
+    pub channels: u8,
 }
+
+/// The sensor channels of a car when a scenario does not say ([`SensorConfig::channels`]).
+pub const SENSOR_CHANNELS: u8 = 2;
 
 impl Default for SensorConfig {
     fn default() -> Self {
@@ -50,6 +58,7 @@ impl Default for SensorConfig {
             horizon_m: 200.0,
             front_range_m: 200.0,
             nearest_per_lane: None,
+            channels: SENSOR_CHANNELS,
         }
     }
 }
@@ -97,6 +106,12 @@ impl SensorConfig {
                     message: "must be finite and ≥ 0".into(),
                 });
             }
+        }
+        if !(1..=2).contains(&self.channels) {
+            return Err(ScenarioError {
+                field: "sensors.channels".into(),
+                message: format!("{} channels (1 or 2)", self.channels),
+            });
         }
         Ok(())
     }

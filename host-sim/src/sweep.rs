@@ -71,6 +71,9 @@ pub struct Faults {
     /// Sensors that see the nearest this many cars per lane, `0` every car
     /// ([`crate::sensors::SensorConfig::nearest_per_lane`]; by default the scenario's).
     pub occlude: Option<u32>,
+    /// Sensor channels per car, 1 or 2 ([`crate::sensors::SensorConfig::channels`]; by default
+    /// the scenario's).
+    pub sensor_channels: Option<u8>,
 }
 
 /// Most forged frames the adversary of a sweep run injects.
@@ -89,6 +92,7 @@ impl Faults {
         no_plausibility: false,
         signed: false,
         occlude: None,
+        sensor_channels: None,
     };
 
     /// `s` with these faults, drawn from `seed`.
@@ -109,6 +113,9 @@ impl Faults {
         }
         if self.occlude.is_some() {
             s.sensors.nearest_per_lane = self.occlude;
+        }
+        if let Some(c) = self.sensor_channels {
+            s.sensors.channels = c;
         }
         if self.attacks > 0.0 {
             let all = AttackClass::withstood(self.signed).to_vec();

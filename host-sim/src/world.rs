@@ -466,6 +466,7 @@ impl World {
             .lane_bound(self.scenario.params.is_paper_mode());
         // `lane_bound` cars on each of the eight lanes (and the few salient ones behind them)
         let most = lane_bound.map_or(road.len(), |k| road.len().min(k.saturating_mul(8)));
+        let mut secondary = Vec::new();
         for &i in &self.on_road {
             let me = &self.cars[i].vehicle;
             let cfg = &self.scenario.sensors;
@@ -473,13 +474,18 @@ impl World {
             let mut others = Vec::with_capacity(most);
             sensors::detect(i, &mut road, cfg, lane_bound, &mut self.rng, &mut others);
             let front = sensors::front(me, i, &road, &p, cfg);
+            let c = &mut self.cars[i];
+            let lane = c.vehicle.route.clane();
+            if cfg.channels >= 2 && c.sensors.is_faulty() {
+                let noise = c.sensors.secondary_noise();
+                sensors::detect(i, &mut road, cfg, lane_bound, noise, &mut secondary);
+                c.sensors.apply_fused(t, lane, &mut others, &secondary);
+            } else {
+                c.sensors.apply(t, lane, &mut others);
+            }
             sensed.push((i, own, front, others));
         }
         self.road = road;
-        for (i, _, _, others) in sensed.iter_mut() {
-            let c = &mut self.cars[*i];
-            c.sensors.apply(t, c.vehicle.route.clane(), others);
-        }
         let first = self.first_in_line();
         let many = sensed.iter().map(|s| s.3.len()).sum::<usize>() >= PARALLEL_DETECTIONS;
         // the connected cars without an ECU step their controllers, each touching only its own

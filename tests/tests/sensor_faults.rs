@@ -1,6 +1,8 @@
 //! Sensor faults (issue 12, part 3; `docs/PROTOCOL.md` §12): missed, phantom, stuck and blind
-//! detections of other cars, through the full simulator, with and without the sensor checks.
+//! detections of other cars, through the full simulator: with one sensor channel, with and
+//! without the core's sensor checks; with a second, healthy channel fused in (the default).
 
+use ftic_host_sim::human::Driver;
 use ftic_host_sim::progress::Silent;
 use ftic_host_sim::radio::ChannelConfig;
 use ftic_host_sim::sensor_faults::{SensorFault, SensorFaultKind};
@@ -8,15 +10,33 @@ use ftic_host_sim::sweep::{self, Faults, Kind};
 use ftic_host_sim::{run, RunReport, Scenario};
 
 /// The Fig. 6 crossing (car 1 on arm 1 at 140 m, car 2 on arm 2 at 145 m, perfect channel);
-/// car 2 has `fault`.
+/// car 2 has `fault` on its one sensor channel.
 fn crossing(fault: SensorFault, checks: bool, seed: u64) -> Scenario {
     let mut s = Scenario::two_cars("sensors", Vec::new(), 10);
     s.channel = ChannelConfig::Perfect;
     s.cars[1].distance_m = 145.0;
     s.cars[1].sensor_fault = fault;
     s.params.sensor_checks = Some(checks);
+    s.sensors.channels = 1;
     s.seed = seed;
     s
+}
+
+/// The same crossing with car 1 a human at constant speed who sends nothing and never yields,
+/// and `channels` sensor channels on car 2.
+fn silent_crossing(fault: SensorFault, channels: u8, seed: u64) -> Scenario {
+    let mut s = crossing(fault, true, seed);
+    s.cars[0].driver = Driver::Constant;
+    s.sensors.channels = channels;
+    s
+}
+
+/// Collisions and liveness violations of [`silent_crossing`] over seeds 1..=20.
+fn silent_totals(fault: SensorFault, channels: u8) -> (usize, usize) {
+    (1..=20).fold((0, 0), |(c, l), seed| {
+        let r = report(&silent_crossing(fault, channels, seed));
+        (c + r.collisions, l + r.liveness_violations)
+    })
 }
 
 fn report(s: &Scenario) -> RunReport {
@@ -61,6 +81,7 @@ fn missed_detections_are_filled_in() {
     let faults = Faults {
         sensors: 0.5,
         sensor_kind: Some(SensorFaultKind::Miss),
+        sensor_channels: Some(1),
         ..Faults::NONE
     };
     let rows = sweep::sweep(Kind::Rounds, faults, 1, 300, None, &Silent);
@@ -117,6 +138,7 @@ fn sweep_regressions_with_every_fault_class() {
         clock: 0.25,
         sensors: 0.25,
         sensor_kind: Some(kind),
+        sensor_channels: Some(1),
         ..Faults::NONE
     };
     let mixed = Kind::MixedRounds(0.25);
@@ -136,4 +158,43 @@ fn sweep_regressions_with_every_fault_class() {
             "seed {seed}: {r}"
         );
     }
+}
+
+/// The faults nothing inside a car with one sensor can tell from a true road, next to a car
+/// that sends nothing: a sensor blind to its arm, a sensor frozen on the empty road of the first
+/// slot. With one channel the car commits into the human (the issue's 16–20 of 20); with a
+/// second, healthy channel fused in, none collides and both cross.
+#[test]
+fn a_second_channel_covers_what_one_sensor_cannot_tell() {
+    for fault in [SensorFault::Blind { arm: 1 }, SensorFault::Stuck { at: 1 }] {
+        let (collisions, _) = silent_totals(fault, 1);
+        assert!(
+            collisions >= 10,
+            "{fault:?}: {collisions} of 20 with one channel"
+        );
+        assert_eq!(
+            silent_totals(fault, 2),
+            (0, 0),
+            "{fault:?} with two channels"
+        );
+    }
+}
+
+/// Every sensor fault kind on one channel, with humans and clock faults: with two channels no
+/// collision, rear-end contact or car left standing; with one, the stuck and blind sensors
+/// collide.
+#[test]
+fn every_sensor_fault_kind_with_two_channels_is_safe_and_live() {
+    let faults = |channels| Faults {
+        clock: 0.25,
+        sensors: 0.5,
+        sensor_channels: Some(channels),
+        ..Faults::NONE
+    };
+    let mixed = Kind::MixedRounds(0.25);
+    let two = sweep::summarize(&sweep::sweep(mixed, faults(2), 1, 2000, None, &Silent));
+    assert!(two.is_safe() && two.liveness_violations == 0, "{two}");
+    assert!(two.sensor_faults >= 2000);
+    let one = sweep::summarize(&sweep::sweep(mixed, faults(1), 1, 2000, None, &Silent));
+    assert!(one.collisions > 0, "{one}");
 }
