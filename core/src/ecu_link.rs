@@ -17,7 +17,7 @@ use crate::controller::{Event, Mode, Phase, SlotOutput, MAX_EVENTS};
 use crate::geometry::Arm;
 use crate::link::{Chunk, CobsRx};
 use crate::mainctrl::Agreement;
-use crate::message::{Frame, MessageError, MAX_FRAME};
+use crate::message::{MessageError, ValidFrame, MAX_FRAME};
 use crate::params::Params;
 use crate::sensor::{DetectedCar, FrontObstacle, Light, OwnMeasurement};
 use core::fmt;
@@ -142,7 +142,7 @@ impl SlotReport {
     /// receiver of it would. Signed frames are not carried on the link (`seal` is `None`).
     pub fn output(&self) -> Result<SlotOutput, MessageError> {
         let tx = match &self.tx {
-            Some(bytes) => Some(Frame::decode(bytes)?),
+            Some(bytes) => Some(ValidFrame::decode(bytes)?),
             None => None,
         };
         Ok(SlotOutput {
@@ -338,7 +338,7 @@ mod tests {
     use super::*;
     use crate::fixture;
     use crate::geometry::{Route, Turn};
-    use crate::message::{ArmSet, HeldDigest, MsgAck, MsgEnter};
+    use crate::message::{ArmSet, Frame, HeldDigest, MsgAck, MsgEnter};
 
     fn full_frame(uid: u32) -> heapless::Vec<u8, MAX_FRAME> {
         let enter = MsgEnter::new(uid, Route::with_turn(Arm::A2, Turn::Left), 1.0e9).unwrap();

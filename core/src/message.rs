@@ -236,6 +236,55 @@ pub struct Frame {
     pub ack: Option<MsgAck>,
 }
 
+/// A [`Frame`] that passed [`Frame::validate`]: what the controller sends. Only
+/// [`ValidFrame::new`] makes one, so its encoding ([`ValidFrame::encode_sealed`]) need not check
+/// it again on the way to the radio.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct ValidFrame(Frame);
+
+impl ValidFrame {
+    /// `frame` if it is valid, else why not.
+    pub fn new(frame: Frame) -> Result<ValidFrame, MessageError> {
+        frame.validate()?;
+        Ok(ValidFrame(frame))
+    }
+
+    /// The frame.
+    pub fn frame(&self) -> &Frame {
+        &self.0
+    }
+
+    /// Decodes a frame from exactly `bytes` ([`Frame::decode`], which validates it).
+    pub fn decode(bytes: &[u8]) -> Result<ValidFrame, MessageError> {
+        Frame::decode(bytes).map(ValidFrame)
+    }
+
+    /// Its canonical bytes followed by `seal`, as [`Sealed::encode`] writes them, without
+    /// validating again. Every frame fits [`MAX_FRAME`] with its seal (the compile-time layout
+    /// below), so this is `None` never in practice.
+    pub fn encode_sealed(&self, seal: Option<&Signature>) -> Option<heapless::Vec<u8, MAX_FRAME>> {
+        let mut buf = [0u8; MAX_FRAME];
+        let n = postcard::to_slice(&self.0, &mut buf).ok()?.len();
+        let end = match seal {
+            Some(sig) => {
+                let end = n + SIGNATURE_LEN;
+                buf.get_mut(n..end)?.copy_from_slice(&sig.to_bytes());
+                end
+            }
+            None => n,
+        };
+        heapless::Vec::from_slice(buf.get(..end)?).ok()
+    }
+}
+
+impl core::ops::Deref for ValidFrame {
+    type Target = Frame;
+    fn deref(&self) -> &Frame {
+        &self.0
+    }
+}
+
 /// A frame as it goes on the air: the [`Frame`]'s encoding, followed, with signed frames, by its
 /// sender's 64-byte signature over it ([`crate::Params::signed_frames`],
 /// [`crate::auth::frame_tbs`]). The seal is outside the signed bytes and outside the `Frame`, so
@@ -522,6 +571,31 @@ mod tests {
                 assert_eq!(Frame::decode(&bytes).unwrap(), f);
             }
         }
+    }
+
+    /// A valid frame encodes at the edge without a second check to exactly what the checked
+    /// encoder writes, with and without its seal; an invalid one is never a `ValidFrame`.
+    #[test]
+    fn valid_frames_encode_as_the_checked_encoder_does() {
+        let sig = Signature::from_bytes(&[9; SIGNATURE_LEN]);
+        for uid in [1, 300_000, u32::MAX] {
+            let e = MsgEnter::new(uid, route(), 12.5).unwrap();
+            let a = MsgAck::new(uid, ArmSet::single(Arm::A4), HeldDigest([7; 16]));
+            for f in [
+                Frame::new(uid, u32::MAX, Some(e), None),
+                Frame::new(uid, 300, Some(e), Some(a)),
+            ] {
+                let v = ValidFrame::new(f).unwrap();
+                for seal in [None, Some(sig)] {
+                    let want = f.with_seal(seal).encode_vec().unwrap();
+                    assert_eq!(v.encode_sealed(seal.as_ref()), Some(want));
+                }
+                assert_eq!(ValidFrame::decode(&enc(&f)), Ok(v));
+            }
+        }
+        let e = MsgEnter::new(4, route(), 1.0).unwrap();
+        let not_its_own = Frame::new(5, 1, Some(e), None);
+        assert_eq!(ValidFrame::new(not_its_own), Err(MessageError::UidMismatch));
     }
 
     #[test]

@@ -7,7 +7,7 @@ use crate::auth::AuthError;
 use crate::enter::RxOutcome;
 use crate::estimator::EstimatorError;
 use crate::geometry::{Arm, ArmSet};
-use crate::message::{Frame, MessageError, Signature, MAX_FRAME};
+use crate::message::{MessageError, Signature, ValidFrame, MAX_FRAME};
 use crate::sensor::Light;
 use serde::{Deserialize, Serialize};
 
@@ -144,9 +144,9 @@ pub enum Event {
 /// What one [`super::Controller::step`] returns.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SlotOutput {
-    /// The frame to broadcast in this slot, if any; already validated, so
-    /// [`SlotOutput::tx_bytes`] (the radio's edge) always encodes it.
-    pub tx: Option<Frame>,
+    /// The frame to broadcast in this slot, if any; validated ([`ValidFrame`]), so
+    /// [`SlotOutput::tx_bytes`] (the radio's edge) encodes it without checking it again.
+    pub tx: Option<ValidFrame>,
     /// Its signature, with signed frames ([`crate::Params::signed_frames`]): sent after it.
     pub seal: Option<Signature>,
     /// The acceleration command, m/s², within `[−brake_max, accel_max]`.
@@ -206,10 +206,9 @@ impl SlotOutput {
     }
 
     /// The bytes of [`SlotOutput::tx`] and its [`SlotOutput::seal`] for the radio. A frame in
-    /// `tx` was validated by the controller and fits [`MAX_FRAME`] (a compile-time bound), so
-    /// this is `None` only when nothing is sent.
+    /// `tx` is a [`ValidFrame`] and fits [`MAX_FRAME`] (a compile-time bound), so this is `None`
+    /// only when nothing is sent.
     pub fn tx_bytes(&self) -> Option<heapless::Vec<u8, MAX_FRAME>> {
-        let frame = self.tx?;
-        frame.with_seal(self.seal).encode_vec().ok()
+        self.tx?.encode_sealed(self.seal.as_ref())
     }
 }

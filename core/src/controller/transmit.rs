@@ -7,7 +7,7 @@ use super::output::{Event, SlotOutput};
 use super::state::State;
 use super::Controller;
 use crate::auth::{sign_frame, Authenticator};
-use crate::message::{Frame, MsgAck, MsgEnter};
+use crate::message::{Frame, MsgAck, MsgEnter, ValidFrame};
 
 /// The ACK linger: after MAINCTRL a car keeps confirming the agreed set, so that a peer that
 /// lost the last `MSGACK` still completes the round instead of falling back.
@@ -61,11 +61,13 @@ impl<const N: usize> Controller<N> {
             self.linger = Linger::Idle;
             return;
         };
-        let frame = Frame::new(self.uid, slot, enter, ack);
-        if let Err(e) = frame.validate() {
-            out.push(Event::Encode(e));
-            return;
-        }
+        let frame = match ValidFrame::new(Frame::new(self.uid, slot, enter, ack)) {
+            Ok(f) => f,
+            Err(e) => {
+                out.push(Event::Encode(e));
+                return;
+            }
+        };
         if !self.params.signed_frames {
             out.tx = Some(frame);
             return;
