@@ -43,6 +43,10 @@ pub enum AuthError {
     BadSignature,
     /// A frame that must be signed came without a signature.
     Unsigned,
+    /// The sender's certificate is not valid at this time (expired, or not yet valid).
+    Expired,
+    /// The sender's certificate is on a revocation list the trust anchor signed.
+    Revoked,
 }
 
 impl fmt::Display for AuthError {
@@ -52,6 +56,8 @@ impl fmt::Display for AuthError {
             AuthError::UnknownSigner => write!(f, "no valid certificate for the sender"),
             AuthError::BadSignature => write!(f, "signature does not verify"),
             AuthError::Unsigned => write!(f, "frame is not signed"),
+            AuthError::Expired => write!(f, "the sender's certificate is not valid now"),
+            AuthError::Revoked => write!(f, "the sender's certificate is revoked"),
         }
     }
 }

@@ -78,13 +78,13 @@ fn crypto(c: &mut Criterion) {
     );
     let pki = ftic_host_sim::pki::Pki::new(1, [f.sender, 99]).unwrap();
     let tbs = frame_tbs(&both);
-    let sig = pki.auth(f.sender).unwrap().sign(tbs.as_bytes()).unwrap();
+    let sig = pki.auth(f.sender, 0).unwrap().sign(tbs.as_bytes()).unwrap();
     c.bench_function("p256/sign", |b| {
-        let mut a = pki.auth(f.sender).unwrap();
+        let mut a = pki.auth(f.sender, 0).unwrap();
         b.iter(|| black_box(a.sign(black_box(tbs.as_bytes()))))
     });
     c.bench_function("p256/verify", |b| {
-        let mut a = pki.auth(99).unwrap();
+        let mut a = pki.auth(99, 0).unwrap();
         b.iter(|| black_box(a.verify(f.sender, black_box(tbs.as_bytes()), &sig)))
     });
 }

@@ -22,7 +22,7 @@ fn main() {
         Some(MsgAck::new(f.sender, ArmSet::single(Arm::A2), digest)),
     );
     let pki = Pki::new(1, [f.sender]).expect("keys");
-    let mut auth = pki.auth(f.sender).expect("keys of the sender");
+    let mut auth = pki.auth(f.sender, 0).expect("keys of the sender");
     let tbs = frame_tbs(&frame);
     let sig = auth.sign(tbs.as_bytes()).expect("sign");
     let keys = auth.car;

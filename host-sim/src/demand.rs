@@ -227,6 +227,7 @@ impl Demand {
                 driver: Default::default(),
                 clock: Default::default(),
                 sensor_fault: Default::default(),
+                certificate: Default::default(),
             })
             .collect();
         let last = self.trips.iter().map(|t| t.slot).max().unwrap_or(1);

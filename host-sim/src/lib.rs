@@ -33,6 +33,7 @@ pub mod pki;
 pub mod progress;
 pub mod qemu_ecu;
 pub mod radio;
+pub mod revocation;
 pub mod route_check;
 pub mod scenario;
 pub mod sensor_check;

@@ -3,18 +3,21 @@
 //! core with — ECDSA P-256 (RustCrypto `p256`, RFC 6979 deterministic nonces) for the simulator,
 //! and a symbolic one for the model checker.
 //!
-//! A certificate binds a UID to a P-256 public key and is signed by the anchor, like an
-//! IEEE 1609.2 pseudonym certificate (without validity periods and permissions, which the
-//! simulator has no use for). A car admits a certificate into its keyring once, after checking
-//! the anchor's signature; from then on a frame claiming that UID is checked against that key
-//! ([`P256Auth`]). Every key is derived from the run's seed, so runs reproduce.
+//! A certificate binds a UID to a P-256 public key for a validity period and is signed by the
+//! anchor, like an IEEE 1609.2 pseudonym certificate (start and end in seconds of the run's
+//! clock, as 1609.2's `Time32` start and duration; no permissions, which the simulator has no
+//! use for). A car admits a certificate into its keyring once, after checking the anchor's
+//! signature and that it is not revoked ([`crate::revocation`]); from then on a frame claiming
+//! that UID is checked against that key and that period at the time it is read ([`P256Auth`]).
+//! Every key is derived from the run's seed, so runs reproduce.
 
 use ftic_core::auth::{AuthError, Authenticator};
 use ftic_core::message::Signature;
 use p256::ecdsa::signature::{Signer, Verifier};
 use p256::ecdsa::{SigningKey, VerifyingKey};
+use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// Domain tag of a certificate's to-be-signed bytes.
 const CERT_DOMAIN: &[u8; 8] = b"ftic-ce3";
@@ -48,23 +51,72 @@ fn from_core(sig: &Signature) -> Result<p256::ecdsa::Signature, AuthError> {
     p256::ecdsa::Signature::from_slice(&sig.to_bytes()).map_err(|_| AuthError::BadSignature)
 }
 
-/// A car's certificate: its UID and public key (SEC 1 compressed), signed by the anchor.
+/// When a certificate may be used: seconds of the run's clock, `start` included, `end` not.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Validity {
+    /// First second of use.
+    pub start_s: u32,
+    /// First second after it.
+    pub end_s: u32,
+}
+
+impl Validity {
+    /// A week from the run's start: longer than any run (1609.2 pseudonym certificates live
+    /// about that long).
+    pub const WEEK: Validity = Validity {
+        start_s: 0,
+        end_s: 7 * 24 * 3600,
+    };
+
+    /// True if `now_s` lies in the period.
+    pub fn contains(&self, now_s: u32) -> bool {
+        (self.start_s..self.end_s).contains(&now_s)
+    }
+}
+
+/// A car's certificate: its UID, public key (SEC 1 compressed) and validity, signed by the
+/// anchor.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Certificate {
     /// The UID it certifies.
     pub uid: u32,
     /// The car's public key, SEC 1 compressed (33 bytes).
     pub key: Vec<u8>,
+    /// When it may be used.
+    pub validity: Validity,
     /// The anchor's signature over [`Certificate::tbs`].
     pub sig: Signature,
 }
 
 impl Certificate {
-    /// What the anchor signs: a domain tag, the UID (LE) and the key.
-    pub fn tbs(uid: u32, key: &[u8]) -> Vec<u8> {
-        [&CERT_DOMAIN[..], &uid.to_le_bytes(), key].concat()
+    /// What the anchor signs: a domain tag, the UID, start and end (LE) and the key.
+    pub fn tbs(uid: u32, validity: Validity, key: &[u8]) -> Vec<u8> {
+        [
+            &CERT_DOMAIN[..],
+            &uid.to_le_bytes(),
+            &validity.start_s.to_le_bytes(),
+            &validity.end_s.to_le_bytes(),
+            key,
+        ]
+        .concat()
+    }
+
+    /// Its name on a revocation list: the last 8 bytes of the SHA-256 of its bytes (to-be-signed
+    /// part and signature), as IEEE 1609.2's `HashedId8`.
+    pub fn hashed_id8(&self) -> HashedId8 {
+        let d = Sha256::new()
+            .chain_update(Certificate::tbs(self.uid, self.validity, &self.key))
+            .chain_update(self.sig.to_bytes())
+            .finalize();
+        let mut id = [0u8; 8];
+        id.copy_from_slice(&d[24..]);
+        HashedId8(id)
     }
 }
+
+/// A certificate's 8-byte name ([`Certificate::hashed_id8`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct HashedId8(pub [u8; 8]);
 
 /// The trust anchor (a certificate authority's root key).
 #[derive(Clone, Debug)]
@@ -85,23 +137,40 @@ impl TrustAnchor {
         *self.key.verifying_key()
     }
 
-    /// Issues the certificate of `uid` for `key`.
-    pub fn issue(&self, uid: u32, key: &VerifyingKey) -> Certificate {
+    /// Issues the certificate of `uid` for `key`, valid for `validity`.
+    pub fn issue(&self, uid: u32, key: &VerifyingKey, validity: Validity) -> Certificate {
         let key = key.to_sec1_point(true).as_bytes().to_vec();
-        let sig: p256::ecdsa::Signature = self.key.sign(&Certificate::tbs(uid, &key));
+        let sig: p256::ecdsa::Signature = self.key.sign(&Certificate::tbs(uid, validity, &key));
         Certificate {
             uid,
             key,
+            validity,
             sig: to_core(&sig),
         }
     }
+
+    /// Signs `tbs` with the anchor's key (a revocation list, [`crate::revocation`]).
+    pub(crate) fn sign(&self, tbs: &[u8]) -> Signature {
+        let sig: p256::ecdsa::Signature = self.key.sign(tbs);
+        to_core(&sig)
+    }
 }
 
-/// The certificates a car has verified, by UID.
+/// A certificate a keyring admitted: the key, its validity and its name.
+#[derive(Clone, Debug)]
+struct Admitted {
+    key: VerifyingKey,
+    validity: Validity,
+    id: HashedId8,
+}
+
+/// The certificates a car has verified, by UID, and the certificates revoked.
 #[derive(Clone, Debug)]
 pub struct Keyring {
     anchor: VerifyingKey,
-    keys: HashMap<u32, VerifyingKey>,
+    keys: HashMap<u32, Admitted>,
+    revoked: HashSet<HashedId8>,
+    refused: HashMap<u32, AuthError>,
 }
 
 impl Keyring {
@@ -110,23 +179,65 @@ impl Keyring {
         Keyring {
             anchor,
             keys: HashMap::new(),
+            revoked: HashSet::new(),
+            refused: HashMap::new(),
         }
     }
 
-    /// Verifies `cert` against the anchor and, if it holds, admits its key for its UID.
+    /// The anchor's public key.
+    pub fn anchor(&self) -> &VerifyingKey {
+        &self.anchor
+    }
+
+    /// Verifies `cert` against the anchor and, if it holds and the certificate is not revoked,
+    /// admits its key for its UID (its validity is checked at each use, [`Keyring::key_at`]).
     pub fn admit(&mut self, cert: &Certificate) -> Result<(), AuthError> {
         let sig = from_core(&cert.sig)?;
         self.anchor
-            .verify(&Certificate::tbs(cert.uid, &cert.key), &sig)
+            .verify(&Certificate::tbs(cert.uid, cert.validity, &cert.key), &sig)
             .map_err(|_| AuthError::BadSignature)?;
+        let id = cert.hashed_id8();
+        if self.revoked.contains(&id) {
+            self.refused.insert(cert.uid, AuthError::Revoked);
+            return Err(AuthError::Revoked);
+        }
         let key = VerifyingKey::from_sec1_bytes(&cert.key).map_err(|_| AuthError::BadSignature)?;
-        self.keys.insert(cert.uid, key);
+        let validity = cert.validity;
+        self.keys.insert(cert.uid, Admitted { key, validity, id });
         Ok(())
     }
 
-    /// The verified key of `uid`.
+    /// Marks `id` revoked and drops an admitted certificate of that name (true if there was
+    /// one); the caller has checked the anchor's signature over the list
+    /// ([`crate::revocation::Crl::apply`]).
+    pub(crate) fn revoke(&mut self, id: HashedId8) -> bool {
+        self.revoked.insert(id);
+        let Some(uid) = self.keys.iter().find(|(_, a)| a.id == id).map(|(u, _)| *u) else {
+            return false;
+        };
+        self.keys.remove(&uid);
+        self.refused.insert(uid, AuthError::Revoked);
+        true
+    }
+
+    /// The verified key of `uid`, whatever the time.
     pub fn key(&self, uid: u32) -> Option<&VerifyingKey> {
-        self.keys.get(&uid)
+        self.keys.get(&uid).map(|a| &a.key)
+    }
+
+    /// The verified key of `uid` for use at `now_s`: `Revoked` for a revoked certificate,
+    /// `UnknownSigner` without an admitted one, `Expired` outside its validity.
+    pub fn key_at(&self, uid: u32, now_s: u32) -> Result<&VerifyingKey, AuthError> {
+        let refused = self.refused.get(&uid).copied();
+        let a = self
+            .keys
+            .get(&uid)
+            .ok_or(refused.unwrap_or(AuthError::UnknownSigner))?;
+        if a.validity.contains(now_s) {
+            Ok(&a.key)
+        } else {
+            Err(AuthError::Expired)
+        }
     }
 }
 
@@ -139,10 +250,16 @@ pub struct CarKeys {
 }
 
 impl CarKeys {
-    /// The keys of `uid` in the run with `seed`, certified by `anchor`.
+    /// The keys of `uid` in the run with `seed`, certified by `anchor` for a week
+    /// ([`Validity::WEEK`]).
     pub fn derive(seed: u64, uid: u32, anchor: &TrustAnchor) -> CarKeys {
+        CarKeys::derive_valid(seed, uid, anchor, Validity::WEEK)
+    }
+
+    /// The same with a certificate valid for `validity`.
+    pub fn derive_valid(seed: u64, uid: u32, anchor: &TrustAnchor, validity: Validity) -> CarKeys {
         let signing = derive_key(b"ftic-car", seed, uid);
-        let cert = anchor.issue(uid, signing.verifying_key());
+        let cert = anchor.issue(uid, signing.verifying_key(), validity);
         CarKeys { signing, cert }
     }
 
@@ -165,14 +282,17 @@ impl CarKeys {
     }
 }
 
-/// Signs with a car's key and verifies against a keyring: what a car's driver passes to
-/// [`ftic_core::Controller::step_with`].
+/// Signs with a car's key and verifies against a keyring at a time: what a car's driver passes
+/// to [`ftic_core::Controller::step_with`].
 #[derive(Clone, Copy, Debug)]
 pub struct P256Auth<'a> {
     /// The car's own keys.
     pub car: &'a CarKeys,
     /// The certificates it has verified.
     pub ring: &'a Keyring,
+    /// The time of the slot, seconds of the run's clock: a sender's certificate must be valid
+    /// then.
+    pub now_s: u32,
 }
 
 impl Authenticator for P256Auth<'_> {
@@ -182,15 +302,60 @@ impl Authenticator for P256Auth<'_> {
     }
 
     fn verify(&mut self, signer: u32, tbs: &[u8], sig: &Signature) -> Result<(), AuthError> {
-        let key = self.ring.key(signer).ok_or(AuthError::UnknownSigner)?;
+        let key = self.ring.key_at(signer, self.now_s)?;
         key.verify(tbs, &from_core(sig)?)
             .map_err(|_| AuthError::BadSignature)
     }
 }
 
+/// What a car's certificate is in a scenario (`certificate = { status = … }` of a car, for
+/// signed frames): valid for the whole run (the default), expiring, not yet valid, or revoked
+/// (on the revocation list every car holds from the start).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", tag = "status", deny_unknown_fields)]
+pub enum CertStatus {
+    /// Valid for a week from the run's start ([`Validity::WEEK`]).
+    #[default]
+    Valid,
+    /// Valid from the start until second `at_s` of the run.
+    Expires {
+        /// First second it is no longer valid.
+        at_s: u32,
+    },
+    /// Valid from second `at_s` of the run on.
+    From {
+        /// First second it is valid.
+        at_s: u32,
+    },
+    /// Valid, but revoked by the anchor's revocation list.
+    Revoked,
+}
+
+impl CertStatus {
+    /// True for the default (serde's `skip_serializing_if` form).
+    pub fn is_valid(s: &CertStatus) -> bool {
+        *s == CertStatus::Valid
+    }
+
+    fn validity(self) -> Validity {
+        match self {
+            CertStatus::Valid | CertStatus::Revoked => Validity::WEEK,
+            CertStatus::Expires { at_s } => Validity {
+                start_s: 0,
+                end_s: at_s,
+            },
+            CertStatus::From { at_s } => Validity {
+                start_s: at_s,
+                ..Validity::WEEK
+            },
+        }
+    }
+}
+
 /// The keys of a whole run: the anchor, every connected car's keys and one keyring in which
-/// every car's certificate was verified (in a real deployment each car builds its own from the
-/// certificates it hears; here they would all be equal).
+/// every car's certificate was verified and the anchor's revocation list applied (in a real
+/// deployment each car builds its own from the certificates and lists it hears; here they
+/// would all be equal).
 #[derive(Clone, Debug)]
 pub struct Pki {
     cars: HashMap<u32, CarKeys>,
@@ -198,24 +363,42 @@ pub struct Pki {
 }
 
 impl Pki {
-    /// Keys for the cars `uids` in the run with `seed`.
+    /// Keys for the cars `uids` in the run with `seed`, every certificate valid.
     pub fn new(seed: u64, uids: impl IntoIterator<Item = u32>) -> Result<Pki, AuthError> {
-        let anchor = TrustAnchor::from_seed(seed);
-        let mut ring = Keyring::new(anchor.public());
-        let mut cars = HashMap::new();
-        for uid in uids {
-            let keys = CarKeys::derive(seed, uid, &anchor);
-            ring.admit(&keys.cert)?;
-            cars.insert(uid, keys);
-        }
-        Ok(Pki { cars, ring })
+        Pki::with_certificates(seed, uids.into_iter().map(|u| (u, CertStatus::Valid)))
     }
 
-    /// The authenticator of car `uid`, if it has keys.
-    pub fn auth(&self, uid: u32) -> Option<P256Auth<'_>> {
+    /// Keys for the cars `(uid, status)` in the run with `seed`: certificates valid as their
+    /// status says; the revoked ones on a revocation list the anchor signs, which the keyring
+    /// applies.
+    pub fn with_certificates(
+        seed: u64,
+        cars: impl IntoIterator<Item = (u32, CertStatus)>,
+    ) -> Result<Pki, AuthError> {
+        let anchor = TrustAnchor::from_seed(seed);
+        let mut ring = Keyring::new(anchor.public());
+        let mut keys = HashMap::new();
+        let mut revoked = Vec::new();
+        for (uid, status) in cars {
+            let k = CarKeys::derive_valid(seed, uid, &anchor, status.validity());
+            ring.admit(&k.cert)?;
+            if status == CertStatus::Revoked {
+                revoked.push(k.cert.hashed_id8());
+            }
+            keys.insert(uid, k);
+        }
+        if !revoked.is_empty() {
+            crate::revocation::Crl::issue(&anchor, 0, revoked).apply(&mut ring)?;
+        }
+        Ok(Pki { cars: keys, ring })
+    }
+
+    /// The authenticator of car `uid` at second `now_s` of the run, if it has keys.
+    pub fn auth(&self, uid: u32, now_s: u32) -> Option<P256Auth<'_>> {
         Some(P256Auth {
             car: self.cars.get(&uid)?,
             ring: &self.ring,
+            now_s,
         })
     }
 }
@@ -270,11 +453,11 @@ mod tests {
     #[test]
     fn p256_signatures_verify_only_for_their_signer_and_bytes() {
         let pki = Pki::new(7, [1, 2]).unwrap();
-        let mut a = pki.auth(1).unwrap();
+        let mut a = pki.auth(1, 0).unwrap();
         let sig = a.sign(b"hello").unwrap();
         // deterministic (RFC 6979)
         assert_eq!(sig, a.sign(b"hello").unwrap());
-        let mut b = pki.auth(2).unwrap();
+        let mut b = pki.auth(2, 0).unwrap();
         assert_eq!(b.verify(1, b"hello", &sig), Ok(()));
         assert_eq!(b.verify(1, b"hellp", &sig), Err(AuthError::BadSignature));
         assert_eq!(b.verify(2, b"hello", &sig), Err(AuthError::BadSignature));

@@ -90,6 +90,7 @@ pub fn random_round(seed: u64) -> Scenario {
             driver: Default::default(),
             clock: Default::default(),
             sensor_fault: Default::default(),
+            certificate: Default::default(),
         })
         .collect();
     let uids: Vec<u32> = cars.iter().map(|c| c.uid).collect();
@@ -198,6 +199,7 @@ pub fn poisson_traffic(
                 driver: Default::default(),
                 clock: Default::default(),
                 sensor_fault: Default::default(),
+                certificate: Default::default(),
             });
             uid += 1;
         }
@@ -213,6 +215,7 @@ pub fn poisson_traffic(
             driver: Default::default(),
             clock: Default::default(),
             sensor_fault: Default::default(),
+            certificate: Default::default(),
         });
     }
     let uids: Vec<u32> = cars.iter().map(|c| c.uid).collect();

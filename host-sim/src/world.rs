@@ -298,14 +298,17 @@ impl World {
             });
         }
         let pki = if params.signed_frames {
-            let uids = cars
+            let certs = scenario
+                .cars
                 .iter()
-                .filter(|c| c.human.is_none())
-                .map(|c| c.vehicle.uid);
-            Some(Pki::new(scenario.seed, uids).map_err(|e| ScenarioError {
-                field: "params.signed_frames".into(),
-                message: e.to_string(),
-            })?)
+                .filter(|c| c.driver.is_connected())
+                .map(|c| (c.uid, c.certificate));
+            Some(
+                Pki::with_certificates(scenario.seed, certs).map_err(|e| ScenarioError {
+                    field: "params.signed_frames".into(),
+                    message: e.to_string(),
+                })?,
+            )
         } else {
             None
         };
@@ -493,6 +496,8 @@ impl World {
         // others come back for the pass after it
         let ecu_index = self.ecu.as_ref().map(|e| e.index);
         let pki = self.pki.as_ref();
+        // the certificates' clock: seconds of the run (`pki::Validity`)
+        let now_s = (f64::from(t) * f64::from(p.slot_s)) as u32;
         let mut jobs: Vec<(usize, &mut SimCar, Sensed)> = Vec::with_capacity(sensed.len());
         // each car of the list (ascending indices) borrowed on its own
         let (mut rest, mut base): (&mut [SimCar], usize) = (&mut self.cars, 0);
@@ -511,7 +516,13 @@ impl World {
             if car.human.is_some() || ecu_index == Some(i) {
                 return Err((i, input));
             }
-            Ok(Self::connected_slot(car, i, t, input, pki))
+            Ok(Self::connected_slot(
+                car,
+                i,
+                t,
+                input,
+                pki.map(|k| (k, now_s)),
+            ))
         };
         let done: Vec<Result<CarSlot, (usize, Sensed)>> = if many {
             use rayon::prelude::*;
@@ -538,7 +549,7 @@ impl World {
         i: usize,
         t: u32,
         (own, front, others): Sensed,
-        pki: Option<&Pki>,
+        pki: Option<(&Pki, u32)>,
     ) -> CarSlot {
         let rx = std::mem::take(&mut car.inbox);
         let Some(t_car) = car.clock.read(t) else {
@@ -550,7 +561,7 @@ impl World {
             others: &others,
         };
         let rx_refs: Vec<&[u8]> = rx.iter().map(|b| &b[..]).collect();
-        let out = match pki.and_then(|k| k.auth(car.vehicle.uid)) {
+        let out = match pki.and_then(|(k, now_s)| k.auth(car.vehicle.uid, now_s)) {
             Some(mut auth) => car.ctrl.step_with(t_car, &frame, &rx_refs, &mut auth),
             None => car.ctrl.step(t_car, &frame, &rx_refs),
         };

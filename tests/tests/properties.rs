@@ -87,6 +87,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                         driver: Default::default(),
                         clock: Default::default(),
                         sensor_fault: Default::default(),
+                        certificate: Default::default(),
                     })
                     .collect(),
             }

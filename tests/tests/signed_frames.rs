@@ -198,3 +198,46 @@ fn signing_changes_no_decision() {
         assert_eq!(a.collisions, b.collisions, "{name}");
     }
 }
+
+/// Certificates with a validity and a revocation list (`docs/SECURITY.md`): a car whose
+/// certificate is revoked, expired, or not yet valid signs frames that the other car drops as
+/// `Revoked` / `Expired` — for it a car that sends nothing, so its round falls back and both
+/// cross by SD without a collision. With a valid certificate the same crossing is decided by V2V.
+#[test]
+fn revoked_and_expired_certificates_make_a_car_that_sends_nothing() {
+    use ftic_host_sim::pki::CertStatus;
+    let scenario = |status: CertStatus| {
+        let mut s = Scenario::two_cars("certificates", Vec::new(), 3);
+        s.params.signed_frames = Some(true);
+        s.channel = ftic_host_sim::radio::ChannelConfig::Perfect;
+        s.cars[1].certificate = status;
+        s
+    };
+    let (valid, _) = ftic_host_sim::run(&scenario(CertStatus::Valid), false).unwrap();
+    assert!(valid.is_safe(), "{valid}");
+    assert!(valid.cars.iter().all(|c| c.t_en.is_some()), "{valid}");
+    for (status, error) in [
+        (CertStatus::Revoked, AuthError::Revoked),
+        (CertStatus::Expires { at_s: 0 }, AuthError::Expired),
+        (CertStatus::From { at_s: 3600 }, AuthError::Expired),
+    ] {
+        let (r, trace) = ftic_host_sim::run(&scenario(status), true).unwrap();
+        assert!(r.is_safe() && r.liveness_violations == 0, "{status:?}: {r}");
+        assert!(
+            r.cars
+                .iter()
+                .all(|c| c.t_en.is_none() && c.mode.as_deref() == Some("sd")),
+            "{status:?}: {r}"
+        );
+        let dropped = trace
+            .iter()
+            .any(|t| t.uid == 1 && t.events.contains(&Event::Unauthentic { sender: 2, error }));
+        assert!(
+            dropped,
+            "{status:?}: car 1 drops car 2's frames as {error:?}"
+        );
+    }
+    // a certificate that expires mid-run: the frames of the first seconds count
+    let (r, _) = ftic_host_sim::run(&scenario(CertStatus::Expires { at_s: 600 }), false).unwrap();
+    assert_eq!(r.cars, valid.cars);
+}
