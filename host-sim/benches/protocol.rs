@@ -76,7 +76,7 @@ fn crypto(c: &mut Criterion) {
         f.enter,
         Some(MsgAck::new(f.sender, ArmSet::single(Arm::A2), digest)),
     );
-    let pki = ftic_host_sim::pki::Pki::new(1, [f.sender, 99]).unwrap();
+    let pki = ftic_host_sim::keys::Pki::new(1, [f.sender, 99]).unwrap();
     let tbs = frame_tbs(&both);
     let sig = pki.auth(f.sender, 0).unwrap().sign(tbs.as_bytes()).unwrap();
     c.bench_function("p256/sign", |b| {

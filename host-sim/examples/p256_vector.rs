@@ -6,7 +6,7 @@ use ftic_core::auth::{frame_tbs, Authenticator};
 use ftic_core::fixture;
 use ftic_core::message::HeldDigest;
 use ftic_core::{Arm, ArmSet, Frame, MsgAck};
-use ftic_host_sim::pki::Pki;
+use ftic_host_sim::keys::Pki;
 
 fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("0x{b:02x}, ")).collect()

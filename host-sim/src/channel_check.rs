@@ -6,9 +6,9 @@
 //! constant speed who never yields; every ordered route pair, four arrival offsets. Every run
 //! must end with no collision, no rear-end contact and both cars across.
 
-use crate::grid::{route_pairs, GridReport};
+use crate::grid::{every_frame_lost, route_pairs, GridReport};
 use crate::human::Driver;
-use crate::radio::{Burst, ChannelConfig};
+use crate::radio::ChannelConfig;
 use crate::scenario::{CarConfig, Scenario};
 use crate::sensor_faults::SensorFault;
 use crate::sensors::{SensorConfig, SENSOR_CHANNELS};
@@ -78,15 +78,7 @@ fn scenario(
         second.driver = Driver::Constant;
     }
     let channel = if other == Other::Lost {
-        let burst = |car| Burst {
-            car,
-            first_slot: 1,
-            len: 10_000,
-            from: None,
-        };
-        ChannelConfig::Bursts {
-            bursts: vec![burst(1), burst(2)],
-        }
+        every_frame_lost(&[1, 2])
     } else {
         ChannelConfig::Perfect
     };

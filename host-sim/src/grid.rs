@@ -90,15 +90,7 @@ impl TwoCars {
             })
             .collect();
         let channel = if self.lost {
-            let burst = |car| Burst {
-                car,
-                first_slot: 1,
-                len: 10_000,
-                from: None,
-            };
-            ChannelConfig::Bursts {
-                bursts: vec![burst(1), burst(2)],
-            }
+            every_frame_lost(&[1, 2])
         } else {
             ChannelConfig::Perfect
         };
@@ -120,6 +112,19 @@ impl TwoCars {
             adversary: None,
             cars,
         }
+    }
+}
+
+/// A channel on which every frame to the cars `uids` is lost, from slot 1 on (they decide by SD).
+pub fn every_frame_lost(uids: &[u32]) -> ChannelConfig {
+    let burst = |car| Burst {
+        car,
+        first_slot: 1,
+        len: 10_000,
+        from: None,
+    };
+    ChannelConfig::Bursts {
+        bursts: uids.iter().map(|&u| burst(u)).collect(),
     }
 }
 

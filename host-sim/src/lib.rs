@@ -22,6 +22,7 @@ pub mod fault_injection;
 pub mod grid;
 pub mod hil;
 pub mod human;
+pub mod keys;
 pub mod lockstep;
 pub mod mixed_check;
 pub mod monitor;

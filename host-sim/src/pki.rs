@@ -15,7 +15,6 @@ use ftic_core::auth::{AuthError, Authenticator};
 use ftic_core::message::Signature;
 use p256::ecdsa::signature::{Signer, Verifier};
 use p256::ecdsa::{SigningKey, VerifyingKey};
-use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::collections::{HashMap, HashSet};
 
@@ -308,101 +307,6 @@ impl Authenticator for P256Auth<'_> {
     }
 }
 
-/// What a car's certificate is in a scenario (`certificate = { status = … }` of a car, for
-/// signed frames): valid for the whole run (the default), expiring, not yet valid, or revoked
-/// (on the revocation list every car holds from the start).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case", tag = "status", deny_unknown_fields)]
-pub enum CertStatus {
-    /// Valid for a week from the run's start ([`Validity::WEEK`]).
-    #[default]
-    Valid,
-    /// Valid from the start until second `at_s` of the run.
-    Expires {
-        /// First second it is no longer valid.
-        at_s: u32,
-    },
-    /// Valid from second `at_s` of the run on.
-    From {
-        /// First second it is valid.
-        at_s: u32,
-    },
-    /// Valid, but revoked by the anchor's revocation list.
-    Revoked,
-}
-
-impl CertStatus {
-    /// True for the default (serde's `skip_serializing_if` form).
-    pub fn is_valid(s: &CertStatus) -> bool {
-        *s == CertStatus::Valid
-    }
-
-    fn validity(self) -> Validity {
-        match self {
-            CertStatus::Valid | CertStatus::Revoked => Validity::WEEK,
-            CertStatus::Expires { at_s } => Validity {
-                start_s: 0,
-                end_s: at_s,
-            },
-            CertStatus::From { at_s } => Validity {
-                start_s: at_s,
-                ..Validity::WEEK
-            },
-        }
-    }
-}
-
-/// The keys of a whole run: the anchor, every connected car's keys and one keyring in which
-/// every car's certificate was verified and the anchor's revocation list applied (in a real
-/// deployment each car builds its own from the certificates and lists it hears; here they
-/// would all be equal).
-#[derive(Clone, Debug)]
-pub struct Pki {
-    cars: HashMap<u32, CarKeys>,
-    ring: Keyring,
-}
-
-impl Pki {
-    /// Keys for the cars `uids` in the run with `seed`, every certificate valid.
-    pub fn new(seed: u64, uids: impl IntoIterator<Item = u32>) -> Result<Pki, AuthError> {
-        Pki::with_certificates(seed, uids.into_iter().map(|u| (u, CertStatus::Valid)))
-    }
-
-    /// Keys for the cars `(uid, status)` in the run with `seed`: certificates valid as their
-    /// status says; the revoked ones on a revocation list the anchor signs, which the keyring
-    /// applies.
-    pub fn with_certificates(
-        seed: u64,
-        cars: impl IntoIterator<Item = (u32, CertStatus)>,
-    ) -> Result<Pki, AuthError> {
-        let anchor = TrustAnchor::from_seed(seed);
-        let mut ring = Keyring::new(anchor.public());
-        let mut keys = HashMap::new();
-        let mut revoked = Vec::new();
-        for (uid, status) in cars {
-            let k = CarKeys::derive_valid(seed, uid, &anchor, status.validity());
-            ring.admit(&k.cert)?;
-            if status == CertStatus::Revoked {
-                revoked.push(k.cert.hashed_id8());
-            }
-            keys.insert(uid, k);
-        }
-        if !revoked.is_empty() {
-            crate::revocation::Crl::issue(&anchor, 0, revoked).apply(&mut ring)?;
-        }
-        Ok(Pki { cars: keys, ring })
-    }
-
-    /// The authenticator of car `uid` at second `now_s` of the run, if it has keys.
-    pub fn auth(&self, uid: u32, now_s: u32) -> Option<P256Auth<'_>> {
-        Some(P256Auth {
-            car: self.cars.get(&uid)?,
-            ring: &self.ring,
-            now_s,
-        })
-    }
-}
-
 /// Symbolic signatures for the model checker (the Dolev–Yao abstraction): a signature is a
 /// digest of the signer and the signed bytes, which only [`Authenticator::sign`] produces. The
 /// checker's adversary never calls it, so it can copy genuine signatures but not make new
@@ -449,23 +353,6 @@ impl Authenticator for SymbolicAuth {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn p256_signatures_verify_only_for_their_signer_and_bytes() {
-        let pki = Pki::new(7, [1, 2]).unwrap();
-        let mut a = pki.auth(1, 0).unwrap();
-        let sig = a.sign(b"hello").unwrap();
-        // deterministic (RFC 6979)
-        assert_eq!(sig, a.sign(b"hello").unwrap());
-        let mut b = pki.auth(2, 0).unwrap();
-        assert_eq!(b.verify(1, b"hello", &sig), Ok(()));
-        assert_eq!(b.verify(1, b"hellp", &sig), Err(AuthError::BadSignature));
-        assert_eq!(b.verify(2, b"hello", &sig), Err(AuthError::BadSignature));
-        assert_eq!(b.verify(3, b"hello", &sig), Err(AuthError::UnknownSigner));
-        let mut bad = sig;
-        bad.s[31] ^= 1;
-        assert_eq!(b.verify(1, b"hello", &bad), Err(AuthError::BadSignature));
-    }
 
     #[test]
     fn a_certificate_from_another_anchor_is_refused() {

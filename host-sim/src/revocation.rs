@@ -68,8 +68,7 @@ impl Crl {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::pki::{CarKeys, CertStatus, Pki, Validity};
-    use ftic_core::auth::Authenticator;
+    use crate::pki::{CarKeys, Validity};
 
     #[test]
     fn a_revoked_certificate_is_dropped_and_never_admitted_again() {
@@ -99,28 +98,6 @@ mod tests {
         altered.revoked.push(keys.cert.hashed_id8());
         assert_eq!(altered.apply(&mut ring), Err(AuthError::BadSignature));
         assert!(ring.key_at(5, 0).is_ok());
-    }
-
-    #[test]
-    fn frames_are_checked_against_the_certificate_at_the_time_they_are_read() {
-        let pki = Pki::with_certificates(
-            8,
-            [
-                (1, CertStatus::Valid),
-                (2, CertStatus::Expires { at_s: 30 }),
-                (3, CertStatus::From { at_s: 30 }),
-                (4, CertStatus::Revoked),
-            ],
-        )
-        .unwrap();
-        let sig = |uid| pki.auth(uid, 0).unwrap().sign(b"frame").unwrap();
-        let verify = |uid, now_s| pki.auth(1, now_s).unwrap().verify(uid, b"frame", &sig(uid));
-        assert_eq!(verify(2, 29), Ok(()));
-        assert_eq!(verify(2, 30), Err(AuthError::Expired));
-        assert_eq!(verify(3, 29), Err(AuthError::Expired));
-        assert_eq!(verify(3, 30), Ok(()));
-        assert_eq!(verify(4, 0), Err(AuthError::Revoked));
-        assert_eq!(verify(1, 0), Ok(()));
     }
 
     #[test]

@@ -4,7 +4,7 @@
 use crate::clock::ClockFault;
 pub use crate::error::ScenarioError;
 use crate::human::Driver;
-use crate::pki::CertStatus;
+use crate::keys::CertStatus;
 use crate::radio::{Burst, ChannelConfig};
 use crate::sensor_faults::SensorFault;
 use crate::sensors::SensorConfig;
@@ -46,7 +46,7 @@ pub struct CarConfig {
     /// table such as `sensor_fault = { kind = "miss", p = 0.2 }`.
     #[serde(default, skip_serializing_if = "SensorFault::is_none")]
     pub sensor_fault: SensorFault,
-    /// Its certificate, with signed frames ([`crate::pki::CertStatus`]); valid by default. A
+    /// Its certificate, with signed frames ([`crate::keys::CertStatus`]); valid by default. A
     /// table such as `certificate = { status = "expires", at_s = 20 }` or `{ status = "revoked" }`.
     #[serde(default, skip_serializing_if = "CertStatus::is_valid")]
     pub certificate: CertStatus,

@@ -205,7 +205,7 @@ fn signing_changes_no_decision() {
 /// cross by SD without a collision. With a valid certificate the same crossing is decided by V2V.
 #[test]
 fn revoked_and_expired_certificates_make_a_car_that_sends_nothing() {
-    use ftic_host_sim::pki::CertStatus;
+    use ftic_host_sim::keys::CertStatus;
     let scenario = |status: CertStatus| {
         let mut s = Scenario::two_cars("certificates", Vec::new(), 3);
         s.params.signed_frames = Some(true);

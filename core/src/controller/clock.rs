@@ -19,41 +19,15 @@
 //! [`LATE_HOLD_SLOTS`] slots in a row, which keeps the decision point's promise (the car can still
 //! stop before the line), then full braking until a step runs again.
 
+pub use super::clock_fault::ClockFault;
+pub use super::late::{late_accel, LATE_HOLD_SLOTS};
 use super::output::{Event, FallbackReason, SlotOutput};
-use super::state::{Phase, State, Transition};
+use super::state::{State, Transition};
 use super::Controller;
-use serde::{Deserialize, Serialize};
 
 /// Largest number of skipped slots taken as lost slots rather than as a clock fault (1 s at
 /// `T` = 100 ms).
 pub const MAX_SLOT_GAP: u32 = 10;
-
-/// Late slots in a row for which an actuator applies [`SlotOutput::hold_accel`]; after them it
-/// brakes fully unless the car has committed ([`SlotOutput::late_accel`]).
-pub const LATE_HOLD_SLOTS: u32 = 3;
-
-/// A slot index the clock cannot be trusted on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub enum ClockFault {
-    /// The same index as the last step.
-    Repeat,
-    /// An index this many slots before the last one.
-    Back(u32),
-    /// An index this many slots after the next one (more than [`MAX_SLOT_GAP`]).
-    Jump(u32),
-}
-
-/// The actuator's command in the `late`-th slot in a row (from 1) without a step, after a step
-/// that returned `hold` ([`SlotOutput::hold_accel`]) in `phase`: `hold` for up to
-/// [`LATE_HOLD_SLOTS`] slots or once committed, then `-brake_max`.
-pub fn late_accel(hold: f32, phase: Phase, late: u32, brake_max: f32) -> f32 {
-    if matches!(phase, Phase::Crossing | Phase::Done) || late <= LATE_HOLD_SLOTS {
-        hold
-    } else {
-        -brake_max
-    }
-}
 
 /// Slots of clock uncertainty taken into account at most when an estimate is widened (10 s):
 /// beyond that this slot's measurements place the car alone anyway.
@@ -181,17 +155,6 @@ mod tests {
             classify(Some(0), u32::MAX),
             Err(ClockFault::Jump(u32::MAX - 1))
         );
-    }
-
-    #[test]
-    fn a_late_actuator_holds_then_brakes_unless_committed() {
-        let late = |phase, n| late_accel(1.5, phase, n, 6.0);
-        assert_eq!(late(Phase::SdOnly, 1), 1.5);
-        assert_eq!(late(Phase::SdOnly, LATE_HOLD_SLOTS), 1.5);
-        assert_eq!(late(Phase::SdOnly, LATE_HOLD_SLOTS + 1), -6.0);
-        assert_eq!(late(Phase::Proceed, u32::MAX), -6.0);
-        assert_eq!(late(Phase::Crossing, LATE_HOLD_SLOTS + 1), 1.5);
-        assert_eq!(late(Phase::Done, u32::MAX), 1.5);
     }
 
     #[test]

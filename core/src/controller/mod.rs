@@ -24,8 +24,11 @@
 
 mod authenticate;
 pub mod clock;
+mod clock_fault;
 mod drive;
 mod estimate;
+mod late;
+mod mode;
 mod negotiate;
 pub mod output;
 mod sense;

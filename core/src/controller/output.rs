@@ -1,7 +1,9 @@
 //! What one slot of a [`super::Controller`] returns: the frame to broadcast, the acceleration
 //! command, who decides, the phase and light, and the events of the slot.
 
-use super::clock::ClockFault;
+use super::clock_fault::ClockFault;
+use super::late::late_accel;
+pub use super::mode::{FallbackReason, Mode};
 use super::state::Phase;
 use crate::auth::AuthError;
 use crate::enter::RxOutcome;
@@ -13,45 +15,6 @@ use serde::{Deserialize, Serialize};
 
 /// Largest number of events one [`SlotOutput`] holds; more are counted in `events_dropped`.
 pub const MAX_EVENTS: usize = 8;
-
-/// Which system makes the crossing decision.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[cfg_attr(feature = "defmt", derive(defmt::Format))]
-#[serde(rename_all = "lowercase")]
-pub enum Mode {
-    /// The sensor detector (Alg. 1, SD crossing rule).
-    Sd,
-    /// V2V (Alg. 2a, MAINCTRL).
-    V2v,
-}
-
-/// Why a car fell back to SD.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub enum FallbackReason {
-    /// `f > F` in Alg. 2a.
-    Failures,
-    /// The EXIT wait passed its deadline (`docs/DESIGN.md` §3.4).
-    ExitTimeout,
-    /// A car with priority could not commit by its deadline (an earlier car never cleared).
-    ProceedTimeout,
-    /// Another car on the own lane sent an `MSGENTER`: competitors are no longer identified.
-    SameLane,
-    /// The slot clock repeated, stepped back or jumped ([`super::clock`]).
-    Clock,
-    /// Two different `MSGENTER`s arrived for one lane of the round: one of them is forged,
-    /// stale or from a faulty car, and the round cannot be trusted to agree
-    /// (`docs/PROTOCOL.md` §13; with [`crate::Params::content_acks`]).
-    Conflict,
-    /// A competitor of the round shows that it left V2V for good ([`crate::Light::SdOnly`]):
-    /// the round can never complete, so leave now rather than after `F + 1` failures
-    /// (`docs/PROTOCOL.md` §15; with [`crate::Params::sd_only_light`]).
-    PeerLeft,
-    /// A peer's `MSGENTER` claims a `τ_MTI` that the car the sensors see on its lane cannot
-    /// achieve: an insider's lie or a sensor fault; the round cannot be trusted
-    /// (`docs/PROTOCOL.md` §16; with [`crate::Params::plausible_mti`]).
-    Implausible,
-}
 
 /// Something that happened in a slot, for traces, time diagrams and logs.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -154,7 +117,7 @@ pub struct SlotOutput {
     /// The command the actuator holds if the next slot's command is late (the ECU's tick missed
     /// its slot; [`SlotOutput::late_accel`]): `accel` if the car has committed (stopping inside
     /// the intersection helps nobody) or can still stop before the line after
-    /// [`super::clock::LATE_HOLD_SLOTS`] more slots at `accel`; full braking otherwise, because
+    /// [`super::late::LATE_HOLD_SLOTS`] more slots at `accel`; full braking otherwise, because
     /// the decision point assumes the car can brake from the next slot.
     pub hold_accel: f32,
     /// Who decides.
@@ -177,10 +140,10 @@ impl SlotOutput {
     }
 
     /// The actuator's command in the `late`-th slot in a row (from 1) without a new step after
-    /// this output: [`SlotOutput::hold_accel`] for up to [`super::clock::LATE_HOLD_SLOTS`] slots
+    /// this output: [`SlotOutput::hold_accel`] for up to [`super::late::LATE_HOLD_SLOTS`] slots
     /// or once committed, then `-brake_max`.
     pub fn late_accel(&self, late: u32, brake_max: f32) -> f32 {
-        super::clock::late_accel(self.hold_accel, self.phase, late, brake_max)
+        late_accel(self.hold_accel, self.phase, late, brake_max)
     }
 
     /// An output that repeats `accel` with nothing sent and no events.

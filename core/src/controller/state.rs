@@ -16,7 +16,7 @@
 //! Every assignment of the state happens in `Controller::apply`, from a
 //! [`Transition`] that a stage of the slot returns.
 
-use super::output::{FallbackReason, Mode};
+use super::mode::{FallbackReason, Mode};
 use crate::enter::{EnterRound, RoundState};
 use crate::exit::ExitWait;
 use crate::geometry::{ArmSet, Route};
