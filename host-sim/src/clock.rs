@@ -14,6 +14,7 @@
 //!   (`SlotOutput::hold_accel`). The draws come from the car's own seeded stream, so faults
 //!   do not shift the world's random stream.
 
+use crate::error::RangeError;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -65,22 +66,18 @@ impl ClockFault {
     }
 
     /// `Err` with the reason if a field is out of range.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), RangeError> {
         match *self {
-            ClockFault::Late { p } if !(0.0..=1.0).contains(&p) => {
-                Err(format!("late tick probability {p} is not in [0, 1]"))
-            }
+            ClockFault::Late { p } if !(0.0..=1.0).contains(&p) => Err(RangeError::Probability(p)),
             ClockFault::Offset { slots } if slots.unsigned_abs() > u64::from(u32::MAX / 2) => {
-                Err(format!("offset {slots} is beyond the slot counter's range"))
+                Err(RangeError::Offset(slots))
             }
             ClockFault::StepBack { by, .. }
             | ClockFault::Jump { by, .. }
             | ClockFault::Spike { by, .. }
                 if by > u32::MAX / 2 =>
             {
-                Err(format!(
-                    "a step of {by} slots is beyond the counter's range"
-                ))
+                Err(RangeError::Step(by))
             }
             _ => Ok(()),
         }

@@ -24,7 +24,7 @@
 
 use crate::demand::{Demand, STEP_S};
 use crate::efficiency::Radio;
-use crate::error::{SimError, SumoError};
+use crate::error::{SimError, SumoError, XmlError};
 use crate::monitor::RunReport;
 use crate::motion::SlotMotion;
 use crate::scenario::ParamsOverride;
@@ -209,15 +209,15 @@ pub struct Lanes {
 impl Lanes {
     /// Reads the lanes of the four-arm network `net` (netconvert's output): the in-lanes'
     /// lengths and every internal path `in{k} → out{m}` followed through its `via` lanes.
-    pub fn from_net(net: &str) -> Result<Lanes, String> {
-        let doc = roxmltree::Document::parse(net).map_err(|e| e.to_string())?;
+    pub fn from_net(net: &str) -> Result<Lanes, XmlError> {
+        let doc = roxmltree::Document::parse(net).map_err(XmlError::Syntax)?;
         let mut length = HashMap::new();
         for lane in doc.descendants().filter(|n| n.has_tag_name("lane")) {
             let id = lane.attribute("id").unwrap_or_default();
             let len: f64 = lane
                 .attribute("length")
                 .and_then(|l| l.parse().ok())
-                .ok_or(format!("lane {id} without a length"))?;
+                .ok_or_else(|| XmlError::LaneWithoutLength(id.to_string()))?;
             length.insert(id.to_string(), len);
         }
         let mut via = HashMap::new();
@@ -237,7 +237,7 @@ impl Lanes {
             let id = format!("in{k}_0");
             lanes.in_len[k] = *length
                 .get(&id)
-                .ok_or(format!("no lane {id}: not the four-arm network"))?;
+                .ok_or_else(|| XmlError::MissingLane(id.clone()))?;
             for m in (1..=4).filter(|&m| m != k) {
                 let to = format!("out{m}");
                 let mut chain = Vec::new();
@@ -246,7 +246,7 @@ impl Lanes {
                     chain.push(v.clone());
                     from = v.rsplit_once('_').map_or(v.clone(), |(e, _)| e.to_string());
                     if chain.len() > 4 {
-                        return Err(format!("the path in{k} -> out{m} does not end"));
+                        return Err(XmlError::EndlessPath { from: k, to: m });
                     }
                 }
                 let total: f64 = chain
@@ -658,9 +658,9 @@ pub fn run(opts: &CosimOptions) -> Result<CosimReport, SimError> {
         None => sumo.network(&opts.dir, JunctionControl::Priority)?,
     };
     let net_xml = std::fs::read_to_string(&net).map_err(|e| SimError::io(&net, e))?;
-    let lanes = Lanes::from_net(&net_xml).map_err(|message| SumoError::Output {
+    let lanes = Lanes::from_net(&net_xml).map_err(|source| SumoError::Xml {
         path: net.clone(),
-        message,
+        source,
     })?;
     let oracle = oracle_self_test(&net, &opts.dir)?;
     let files = CosimFiles {
@@ -751,7 +751,10 @@ pub fn parse_ssm(path: &Path) -> Result<(Option<f64>, Option<f64>, usize), SumoE
         message,
     };
     let xml = std::fs::read_to_string(path).map_err(|e| out(e.to_string()))?;
-    let doc = roxmltree::Document::parse(&xml).map_err(|e| out(e.to_string()))?;
+    let doc = roxmltree::Document::parse(&xml).map_err(|e| SumoError::Xml {
+        path: path.to_path_buf(),
+        source: XmlError::Syntax(e),
+    })?;
     let (mut ttc, mut pet, mut n) = (None::<f64>, None::<f64>, 0);
     let min = |m: &mut Option<f64>, v: f64| *m = Some(m.map_or(v, |m| m.min(v)));
     for c in doc.descendants().filter(|n| n.has_tag_name("conflict")) {
@@ -853,8 +856,12 @@ mod tests {
         let err =
             Lanes::from_net("<net><edge id=\"a\"><lane id=\"a_0\" length=\"5\"/></edge></net>")
                 .unwrap_err();
-        assert!(err.contains("in1_0") && err.contains("four-arm"), "{err}");
-        assert!(Lanes::from_net("not xml").is_err());
+        assert_eq!(err, XmlError::MissingLane("in1_0".into()));
+        assert!(err.to_string().contains("four-arm"), "{err}");
+        assert!(matches!(
+            Lanes::from_net("not xml"),
+            Err(XmlError::Syntax(_))
+        ));
     }
 
     #[test]

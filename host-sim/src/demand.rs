@@ -3,6 +3,7 @@
 //! [`Scenario`] and a SUMO route file, so that both simulators drive **the same arrivals,
 //! routes and speeds**. A pure function of its seed.
 
+use crate::error::XmlError;
 use crate::radio::ChannelConfig;
 use crate::scenario::{CarConfig, ParamsOverride, Scenario};
 use ftic_core::Params;
@@ -129,8 +130,8 @@ impl Demand {
     /// its `depart` time; UIDs 1.. in departure order. Anything else — another edge, a route
     /// through more edges, a U-turn, a `depart` that is not a time — is an error naming the
     /// vehicle. `seed` seeds the ftic side (sensor noise, radio).
-    pub fn from_sumo_routes(xml: &str, seed: u64) -> Result<Demand, String> {
-        let doc = roxmltree::Document::parse(xml).map_err(|e| e.to_string())?;
+    pub fn from_sumo_routes(xml: &str, seed: u64) -> Result<Demand, XmlError> {
+        let doc = roxmltree::Document::parse(xml).map_err(XmlError::Syntax)?;
         let named: std::collections::HashMap<&str, &str> = doc
             .descendants()
             .filter(|n| n.has_tag_name("route"))
@@ -157,13 +158,19 @@ impl Demand {
             } else if let Some(r) = v.attribute("route") {
                 named
                     .get(r)
-                    .ok_or(format!("vehicle {id}: no route `{r}`"))?
+                    .ok_or_else(|| XmlError::NoRoute {
+                        vehicle: id.to_string(),
+                        route: Some(r.to_string()),
+                    })?
                     .to_string()
             } else {
                 v.children()
                     .find(|c| c.has_tag_name("route"))
                     .and_then(|c| c.attribute("edges"))
-                    .ok_or(format!("vehicle {id}: no route"))?
+                    .ok_or_else(|| XmlError::NoRoute {
+                        vehicle: id.to_string(),
+                        route: None,
+                    })?
                     .to_string()
             };
             let e: Vec<&str> = edges.split_whitespace().collect();
@@ -172,18 +179,24 @@ impl Demand {
                 _ => (None, None),
             };
             let (Some(clane), Some(nlane)) = (clane, nlane) else {
-                return Err(format!(
-                    "vehicle {id}: route `{edges}` is not `in<k> out<m>` of the four-arm network (docs/SUMO.md)"
-                ));
+                return Err(XmlError::NotAnArmRoute {
+                    vehicle: id.to_string(),
+                    edges,
+                });
             };
             if clane == nlane {
-                return Err(format!("vehicle {id}: a U-turn (`{edges}`)"));
+                return Err(XmlError::UTurn {
+                    vehicle: id.to_string(),
+                    edges,
+                });
             }
             let depart: f64 = v
                 .attribute("depart")
                 .and_then(|d| d.parse().ok())
                 .filter(|d: &f64| d.is_finite() && *d >= 0.0)
-                .ok_or(format!("vehicle {id}: `depart` is not a time in seconds"))?;
+                .ok_or_else(|| XmlError::BadDepart {
+                    vehicle: id.to_string(),
+                })?;
             trips.push(Trip {
                 id: 0,
                 slot: (depart / STEP_S).round() as u32 + 1,
@@ -192,7 +205,7 @@ impl Demand {
             });
         }
         if trips.is_empty() {
-            return Err("no vehicles or trips".into());
+            return Err(XmlError::NoVehicles);
         }
         trips.sort_by_key(|t| (t.slot, t.clane));
         for (i, t) in trips.iter_mut().enumerate() {
@@ -367,7 +380,7 @@ mod route_file_tests {
             ),
             ("<routes/>", "no vehicles"),
         ] {
-            let err = Demand::from_sumo_routes(xml, 1).unwrap_err();
+            let err = Demand::from_sumo_routes(xml, 1).unwrap_err().to_string();
             assert!(err.contains(what), "{err}");
         }
     }

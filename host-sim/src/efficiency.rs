@@ -56,14 +56,16 @@ impl Radio {
 }
 
 impl std::str::FromStr for Radio {
-    type Err = String;
+    type Err = SimError;
     /// `perfect`, `harsh` or `silent`.
-    fn from_str(s: &str) -> Result<Radio, String> {
+    fn from_str(s: &str) -> Result<Radio, SimError> {
         match s {
             "perfect" => Ok(Radio::Perfect),
             "harsh" => Ok(Radio::Harsh),
             "silent" => Ok(Radio::Silent),
-            _ => Err(format!("unknown radio `{s}` (perfect, harsh or silent)")),
+            _ => Err(SimError::Usage(format!(
+                "unknown radio `{s}` (perfect, harsh or silent)"
+            ))),
         }
     }
 }

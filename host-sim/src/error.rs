@@ -159,12 +159,19 @@ pub enum SumoError {
         /// What it printed on stderr (its last lines), or why it did not start.
         message: String,
     },
-    /// A SUMO output file is missing or does not parse.
+    /// A SUMO file could not be read or written.
     Output {
         /// The file.
         path: PathBuf,
         /// What is wrong.
         message: String,
+    },
+    /// A SUMO file does not parse, or is not what ftic can use.
+    Xml {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        source: XmlError,
     },
 }
 
@@ -177,6 +184,7 @@ impl fmt::Display for SumoError {
             ),
             SumoError::Failed { tool, message } => write!(f, "{tool} failed: {message}"),
             SumoError::Output { path, message } => write!(f, "{}: {message}", path.display()),
+            SumoError::Xml { path, source } => write!(f, "{}: {source}", path.display()),
         }
     }
 }
@@ -227,3 +235,131 @@ impl fmt::Display for HilError {
 }
 
 impl std::error::Error for HilError {}
+
+/// A fault model's parameter out of its range ([`crate::clock::ClockFault::validate`],
+/// [`crate::sensor_faults::SensorFault::validate`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RangeError {
+    /// A probability outside `[0, 1]`.
+    Probability(f64),
+    /// A lane number outside `1..=4`.
+    Arm(u8),
+    /// A clock offset beyond the slot counter's range.
+    Offset(i64),
+    /// A clock step beyond the slot counter's range.
+    Step(u32),
+}
+
+impl fmt::Display for RangeError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            RangeError::Probability(p) => write!(f, "probability {p} is not in [0, 1]"),
+            RangeError::Arm(a) => write!(f, "unknown arm {a} (lanes are 1..=4)"),
+            RangeError::Offset(s) => write!(f, "offset {s} is beyond the slot counter's range"),
+            RangeError::Step(by) => write!(f, "a step of {by} slots is beyond the counter's range"),
+        }
+    }
+}
+
+impl std::error::Error for RangeError {}
+
+/// What is wrong with a SUMO XML file: a network, a route file, an output
+/// ([`crate::sumo`], [`crate::demand::Demand::from_sumo_routes`], [`crate::cosim::Lanes::from_net`]).
+#[derive(Clone, Debug, PartialEq)]
+pub enum XmlError {
+    /// Not well-formed XML.
+    Syntax(roxmltree::Error),
+    /// An element without an attribute it needs.
+    MissingAttribute {
+        /// The element's tag.
+        element: String,
+        /// The attribute.
+        attribute: String,
+    },
+    /// An attribute whose value does not parse.
+    BadAttribute {
+        /// The attribute.
+        attribute: String,
+        /// Its value.
+        value: String,
+    },
+    /// An element the file must hold is not there.
+    MissingElement(String),
+    /// A vehicle id that is not `v<number>`.
+    BadVehicleId(String),
+    /// A vehicle without a route, or naming a route the file does not define.
+    NoRoute {
+        /// The vehicle.
+        vehicle: String,
+        /// The route it names, if any.
+        route: Option<String>,
+    },
+    /// A route that is not `in<k> out<m>` of the four-arm network.
+    NotAnArmRoute {
+        /// The vehicle.
+        vehicle: String,
+        /// Its edges.
+        edges: String,
+    },
+    /// A route back onto its own arm.
+    UTurn {
+        /// The vehicle.
+        vehicle: String,
+        /// Its edges.
+        edges: String,
+    },
+    /// A `depart` that is not a time in seconds.
+    BadDepart {
+        /// The vehicle.
+        vehicle: String,
+    },
+    /// A route file without vehicles or trips.
+    NoVehicles,
+    /// A network lane without a length.
+    LaneWithoutLength(String),
+    /// A lane the four-arm network has and this one does not.
+    MissingLane(String),
+    /// An internal path `in{from} → out{to}` whose `via` chain does not end.
+    EndlessPath {
+        /// The incoming arm.
+        from: usize,
+        /// The outgoing arm.
+        to: usize,
+    },
+}
+
+impl fmt::Display for XmlError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            XmlError::Syntax(e) => write!(f, "{e}"),
+            XmlError::MissingAttribute { element, attribute } => {
+                write!(f, "<{element}> without `{attribute}`")
+            }
+            XmlError::BadAttribute { attribute, value } => {
+                write!(f, "`{attribute}=\"{value}\"` does not parse")
+            }
+            XmlError::MissingElement(tag) => write!(f, "no <{tag}>"),
+            XmlError::BadVehicleId(id) => write!(f, "vehicle id `{id}` is not v<number>"),
+            XmlError::NoRoute { vehicle, route: Some(r) } => {
+                write!(f, "vehicle {vehicle}: no route `{r}`")
+            }
+            XmlError::NoRoute { vehicle, route: None } => write!(f, "vehicle {vehicle}: no route"),
+            XmlError::NotAnArmRoute { vehicle, edges } => write!(
+                f,
+                "vehicle {vehicle}: route `{edges}` is not `in<k> out<m>` of the four-arm network (docs/SUMO.md)"
+            ),
+            XmlError::UTurn { vehicle, edges } => write!(f, "vehicle {vehicle}: a U-turn (`{edges}`)"),
+            XmlError::BadDepart { vehicle } => {
+                write!(f, "vehicle {vehicle}: `depart` is not a time in seconds")
+            }
+            XmlError::NoVehicles => write!(f, "no vehicles or trips"),
+            XmlError::LaneWithoutLength(id) => write!(f, "lane {id} without a length"),
+            XmlError::MissingLane(id) => write!(f, "no lane {id}: not the four-arm network"),
+            XmlError::EndlessPath { from, to } => {
+                write!(f, "the path in{from} -> out{to} does not end")
+            }
+        }
+    }
+}
+
+impl std::error::Error for XmlError {}

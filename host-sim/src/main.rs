@@ -668,8 +668,14 @@ fn real_main() -> Result<ExitCode, SimError> {
             let demand = match routes {
                 Some(path) => {
                     let xml = std::fs::read_to_string(&path).map_err(|e| SimError::io(&path, e))?;
-                    ftic_host_sim::demand::Demand::from_sumo_routes(&xml, seed)
-                        .map_err(|m| SimError::Usage(format!("{}: {m}", path.display())))?
+                    ftic_host_sim::demand::Demand::from_sumo_routes(&xml, seed).map_err(
+                        |source| {
+                            SimError::Sumo(ftic_host_sim::error::SumoError::Xml {
+                                path: path.clone(),
+                                source,
+                            })
+                        },
+                    )?
                 }
                 None => ftic_host_sim::demand::Demand::poisson(rate, duration, seed),
             };

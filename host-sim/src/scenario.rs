@@ -304,10 +304,12 @@ impl Scenario {
             if c.arrival_slot == 0 {
                 return Err(err(f("arrival_slot"), "slots start at 1"));
             }
-            c.clock.validate().map_err(|m| err(f("clock"), m))?;
+            c.clock
+                .validate()
+                .map_err(|e| err(f("clock"), e.to_string()))?;
             c.sensor_fault
                 .validate()
-                .map_err(|m| err(f("sensor_fault"), m))?;
+                .map_err(|e| err(f("sensor_fault"), e.to_string()))?;
             if !c.driver.is_connected() && c.clock != ClockFault::None {
                 return Err(err(f("clock"), "a car without V2V has no slot clock"));
             }

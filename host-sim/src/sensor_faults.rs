@@ -15,6 +15,7 @@
 //! A fault hits the car's primary channel; with two channels ([`crate::sensors::SensorConfig::channels`])
 //! the healthy secondary channel is fused in ([`crate::sensor_fusion`]).
 
+use crate::error::RangeError;
 use crate::sensor_fusion::Fusion;
 use ftic_core::{Arm, DetectedCar, Light, Zone};
 use rand::{Rng, SeedableRng};
@@ -60,14 +61,12 @@ impl SensorFault {
     }
 
     /// `Err` with the reason if a field is out of range.
-    pub fn validate(&self) -> Result<(), String> {
+    pub fn validate(&self) -> Result<(), RangeError> {
         match *self {
             SensorFault::Miss { p } | SensorFault::False { p } if !(0.0..=1.0).contains(&p) => {
-                Err(format!("probability {p} is not in [0, 1]"))
+                Err(RangeError::Probability(p))
             }
-            SensorFault::Blind { arm } if !(1..=4).contains(&arm) => {
-                Err(format!("unknown arm {arm} (lanes are 1..=4)"))
-            }
+            SensorFault::Blind { arm } if !(1..=4).contains(&arm) => Err(RangeError::Arm(arm)),
             _ => Ok(()),
         }
     }

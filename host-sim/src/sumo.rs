@@ -6,6 +6,7 @@
 //! [`SumoError::NotInstalled`], never silently.
 
 use crate::demand::{Demand, ARM_M, STEP_S};
+use crate::error::XmlError;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -210,9 +211,9 @@ impl Sumo {
 
 /// Reads a run's trip records and safety statistics back.
 pub fn read_outputs(tripinfo: &Path, stats: &Path) -> Result<SumoRun, SumoError> {
-    let trips = parse_tripinfo(&read(tripinfo)?).map_err(|message| SumoError::Output {
+    let trips = parse_tripinfo(&read(tripinfo)?).map_err(|source| SumoError::Xml {
         path: tripinfo.to_path_buf(),
-        message,
+        source,
     })?;
     let (collisions, teleports) = read_statistics(stats)?;
     Ok(SumoRun {
@@ -224,23 +225,28 @@ pub fn read_outputs(tripinfo: &Path, stats: &Path) -> Result<SumoRun, SumoError>
 
 /// Reads the collisions and teleports of a statistics file.
 pub fn read_statistics(stats: &Path) -> Result<(u32, u32), SumoError> {
-    parse_statistics(&read(stats)?).map_err(|message| SumoError::Output {
+    parse_statistics(&read(stats)?).map_err(|source| SumoError::Xml {
         path: stats.to_path_buf(),
-        message,
+        source,
     })
 }
 
-fn attr<T: std::str::FromStr>(n: &roxmltree::Node<'_, '_>, name: &str) -> Result<T, String> {
+fn attr<T: std::str::FromStr>(n: &roxmltree::Node<'_, '_>, name: &str) -> Result<T, XmlError> {
     let v = n
         .attribute(name)
-        .ok_or_else(|| format!("<{}> without `{name}`", n.tag_name().name()))?;
-    v.parse()
-        .map_err(|_| format!("`{name}=\"{v}\"` does not parse"))
+        .ok_or_else(|| XmlError::MissingAttribute {
+            element: n.tag_name().name().to_string(),
+            attribute: name.to_string(),
+        })?;
+    v.parse().map_err(|_| XmlError::BadAttribute {
+        attribute: name.to_string(),
+        value: v.to_string(),
+    })
 }
 
 /// Reads SUMO's `tripinfo` output.
-pub fn parse_tripinfo(xml: &str) -> Result<Vec<SumoTrip>, String> {
-    let doc = roxmltree::Document::parse(xml).map_err(|e| e.to_string())?;
+pub fn parse_tripinfo(xml: &str) -> Result<Vec<SumoTrip>, XmlError> {
+    let doc = roxmltree::Document::parse(xml).map_err(XmlError::Syntax)?;
     doc.descendants()
         .filter(|n| n.has_tag_name("tripinfo"))
         .map(|n| {
@@ -248,7 +254,7 @@ pub fn parse_tripinfo(xml: &str) -> Result<Vec<SumoTrip>, String> {
             let id = id
                 .strip_prefix('v')
                 .and_then(|s| s.parse().ok())
-                .ok_or_else(|| format!("vehicle id `{id}` is not v<number>"))?;
+                .ok_or(XmlError::BadVehicleId(id))?;
             let depart: f64 = attr(&n, "depart")?;
             let delay: f64 = attr(&n, "departDelay")?;
             Ok(SumoTrip {
@@ -262,12 +268,12 @@ pub fn parse_tripinfo(xml: &str) -> Result<Vec<SumoTrip>, String> {
 }
 
 /// Reads the collisions and teleports of SUMO's `statistic-output`.
-pub fn parse_statistics(xml: &str) -> Result<(u32, u32), String> {
-    let doc = roxmltree::Document::parse(xml).map_err(|e| e.to_string())?;
+pub fn parse_statistics(xml: &str) -> Result<(u32, u32), XmlError> {
+    let doc = roxmltree::Document::parse(xml).map_err(XmlError::Syntax)?;
     let find = |tag: &str| {
         doc.descendants()
             .find(|n| n.has_tag_name(tag))
-            .ok_or_else(|| format!("no <{tag}>"))
+            .ok_or_else(|| XmlError::MissingElement(tag.to_string()))
     };
     Ok((
         attr(&find("safety")?, "collisions")?,

@@ -285,13 +285,16 @@ pub struct Shard {
 }
 
 impl std::str::FromStr for Shard {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Shard, String> {
-        let (k, n) = s.split_once('/').ok_or("shard must be K/N, e.g. 3/8")?;
-        let k: u32 = k.parse().map_err(|_| "K must be a number")?;
-        let n: u32 = n.parse().map_err(|_| "N must be a number")?;
+    type Err = SimError;
+    fn from_str(s: &str) -> Result<Shard, SimError> {
+        let usage = |m: &str| SimError::Usage(m.to_string());
+        let (k, n) = s
+            .split_once('/')
+            .ok_or_else(|| usage("shard must be K/N, e.g. 3/8"))?;
+        let k: u32 = k.parse().map_err(|_| usage("K must be a number"))?;
+        let n: u32 = n.parse().map_err(|_| usage("N must be a number"))?;
         if n == 0 || k == 0 || k > n {
-            return Err("need 1 <= K <= N".into());
+            return Err(usage("need 1 <= K <= N"));
         }
         Ok(Shard { k, n })
     }

@@ -200,5 +200,5 @@ fn the_demand_sweep_runs_the_benchmark_demand_and_reports_the_longest_wait() {
         assert_eq!(summary.max_delay_s, row.max_delay_s);
     }
     assert!("radio".parse::<Radio>().is_err());
-    assert_eq!("harsh".parse::<Radio>(), Ok(Radio::Harsh));
+    assert_eq!("harsh".parse::<Radio>().ok(), Some(Radio::Harsh));
 }
