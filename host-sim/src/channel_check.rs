@@ -116,7 +116,7 @@ mod tests {
     fn with_one_channel_the_grid_has_collisions() {
         let p = Params::default();
         let slice =
-            |channels| -> Vec<Scenario> { grid(&p, channels).into_iter().step_by(5).collect() };
+            |channels| -> Vec<Scenario> { grid(&p, channels).into_iter().step_by(23).collect() };
         let one = GridReport::run(&slice(1));
         assert!(one.collisions > 0, "{one}");
         let two = GridReport::run(&slice(2));

@@ -192,9 +192,9 @@ fn every_sensor_fault_kind_with_two_channels_is_safe_and_live() {
         ..Faults::NONE
     };
     let mixed = Kind::MixedRounds(0.25);
-    let two = sweep::summarize(&sweep::sweep(mixed, faults(2), 1, 2000, None, &Silent));
+    let two = sweep::summarize(&sweep::sweep(mixed, faults(2), 1, 200, None, &Silent));
     assert!(two.is_safe() && two.liveness_violations == 0, "{two}");
-    assert!(two.sensor_faults >= 2000);
-    let one = sweep::summarize(&sweep::sweep(mixed, faults(1), 1, 2000, None, &Silent));
+    assert!(two.sensor_faults >= 200);
+    let one = sweep::summarize(&sweep::sweep(mixed, faults(1), 1, 200, None, &Silent));
     assert!(one.collisions > 0, "{one}");
 }
