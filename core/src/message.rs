@@ -250,11 +250,6 @@ impl ValidFrame {
         Ok(ValidFrame(frame))
     }
 
-    /// The frame.
-    pub fn frame(&self) -> &Frame {
-        &self.0
-    }
-
     /// Decodes a frame from exactly `bytes` ([`Frame::decode`], which validates it).
     pub fn decode(bytes: &[u8]) -> Result<ValidFrame, MessageError> {
         Frame::decode(bytes).map(ValidFrame)

@@ -219,11 +219,6 @@ impl Keyring {
         true
     }
 
-    /// The verified key of `uid`, whatever the time.
-    pub fn key(&self, uid: u32) -> Option<&VerifyingKey> {
-        self.keys.get(&uid).map(|a| &a.key)
-    }
-
     /// The verified key of `uid` for use at `now_s`: `Revoked` for a revoked certificate,
     /// `UnknownSigner` without an admitted one, `Expired` outside its validity.
     pub fn key_at(&self, uid: u32, now_s: u32) -> Result<&VerifyingKey, AuthError> {

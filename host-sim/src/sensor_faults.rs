@@ -107,11 +107,6 @@ impl CarSensors {
         &mut self.noise
     }
 
-    /// The fusion with the secondary channel.
-    pub fn fusion(&self) -> &Fusion {
-        &self.fusion
-    }
-
     /// Applies the fault to the primary channel's `dets` ([`CarSensors::apply`]) and fuses the
     /// healthy `secondary` channel's detections in.
     pub fn apply_fused(

@@ -84,14 +84,10 @@ impl Fusion {
             primary == self.last[0].as_slice(),
             secondary == self.last[1].as_slice(),
         ];
+        let moves = [moving(primary), moving(secondary)];
         // a moving car in a list that changed is live evidence against a list that did not
-        let live = [
-            !repeats[0] && moving(primary),
-            !repeats[1] && moving(secondary),
-        ];
-        let stuck = |i: usize| {
-            repeats[i] && (moving(if i == 0 { primary } else { secondary }) || live[1 - i])
-        };
+        let live = [!repeats[0] && moves[0], !repeats[1] && moves[1]];
+        let stuck = |i: usize| repeats[i] && (moves[i] || live[1 - i]);
         match (stuck(0), stuck(1)) {
             (true, false) => Some(Channel::Primary),
             (false, true) => Some(Channel::Secondary),

@@ -237,7 +237,7 @@ fn revoked_and_expired_certificates_make_a_car_that_sends_nothing() {
             "{status:?}: car 1 drops car 2's frames as {error:?}"
         );
     }
-    // a certificate that expires mid-run: the frames of the first seconds count
+    // a certificate that expires only after the run (at 600 s; the run ends by 60 s) changes nothing
     let (r, _) = ftic_host_sim::run(&scenario(CertStatus::Expires { at_s: 600 }), false).unwrap();
     assert_eq!(r.cars, valid.cars);
 }
