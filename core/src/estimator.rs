@@ -270,6 +270,12 @@ impl Kalman {
         libm::sqrtf(if v > 0.0 { v } else { 0.0 })
     }
 
+    /// Standard deviation of the velocity estimate.
+    pub fn velocity_std(&self) -> f32 {
+        let v = self.p.m22;
+        libm::sqrtf(if v > 0.0 { v } else { 0.0 })
+    }
+
     /// The covariance matrix `P`.
     pub fn covariance(&self) -> Matrix3<f32> {
         self.p

@@ -150,11 +150,21 @@ fn run<const N: usize>(c: &mut Controller<N>, slot: u32, others: &[DetectedCar],
     c.step(slot, &frame, &rx);
 }
 
+/// The fixtures' parameters: the defaults with yield to SD off ([`Params::yield_to_sd`]), so
+/// that the car without priority waits for an exit as Alg. 2b has it — the step [`Stage::Exit`]
+/// measures (with the default it falls back to SD instead, a cheaper step).
+pub fn fixture_params() -> Params {
+    Params {
+        yield_to_sd: false,
+        ..Params::default()
+    }
+}
+
 /// The controller with capacity `N` brought to `stage`; `None` only if `N` is not a valid
 /// capacity.
 pub fn prepare<const N: usize>(stage: Stage) -> Option<Prepared<N>> {
     let route = Route::with_turn(Arm::A1, Turn::Straight);
-    let mut c: Controller<N> = Controller::new(1, route, Params::default()).ok()?;
+    let mut c: Controller<N> = Controller::new(1, route, fixture_params()).ok()?;
     let comp = N.min(3);
     let held = (0..comp).fold(ArmSet::single(Arm::A1), |s, k| s.with(arm(k)));
     let mut rx: heapless::Vec<Bytes, MAX_INPUTS> = heapless::Vec::new();

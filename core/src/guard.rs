@@ -3,36 +3,49 @@
 //! or committed, and every conflicting proceeding car ahead of it in the crossing order has
 //! cleared the collision area.
 
-use crate::geometry::{Arm, ArmSet, Route, SubsectionSet};
+use crate::geometry::{ArmSet, Route, SubsectionSet};
+use crate::indicator;
 use crate::params::Params;
 use crate::sd::blocks_as_committed;
 use crate::sensor::{DetectedCar, Light, Zone};
+use crate::timed_clearance::{self, Reach};
 use crate::tracks::TrackMap;
 
 /// The guard a V2V car with priority applies before committing: no car on another arm is
 /// inside or committed, except on the `trusted` lanes: round members whose crossing MAINCTRL
 /// already orders (earlier proceeding cars, checked by [`member_cleared`], and proceeding cars
 /// whose routes do not conflict). Every other member that is crossing has left the round
-/// (fallen back to SD) and is treated like any other car.
+/// (fallen back to SD) and is treated like any other car: as in the SD rule, with route-aware
+/// SD one whose signalled route cannot conflict with `own` any more blocks nothing
+/// ([`indicator::cannot_conflict`]), and with timed clearance neither does one that surely
+/// leaves the collision area before the own car, at most at `reach`, can get there
+/// ([`timed_clearance::clears_in_time`]).
 pub fn v2v_clear(
-    own: Arm,
+    own: Route,
+    reach: &Reach,
     trusted: ArmSet,
     tracks: &TrackMap,
     others: &[DetectedCar],
     p: &Params,
 ) -> bool {
     others.iter().all(|c| {
-        c.arm == own
+        c.arm == own.clane()
             || (trusted.contains(c.arm) && tracks.is_member(c))
             || !blocks_as_committed(c, p)
+            || indicator::cannot_conflict(own, c, p)
+            || timed_clearance::clears_in_time(own, reach, c, others, p)
     })
 }
 
 /// The guard between two cars of one round that both proceed: a car may commit only once every
 /// conflicting car ahead of it in the crossing order has committed and its rear has left the
 /// collision area `col` (sensed as the member's track; an exited member is clear). This keeps
-/// MAINCTRL's order even when the earlier car was delayed (e.g. by its own guard).
+/// MAINCTRL's order even when the earlier car was delayed (e.g. by its own guard). With timed
+/// clearance a committed member that surely leaves `col` before the own car on `own`, at most
+/// at `reach`, can get there counts as cleared ([`timed_clearance::clears_in_time`]).
 pub fn member_cleared(
+    own: Route,
+    reach: &Reach,
     member: Route,
     col: SubsectionSet,
     tracks: &TrackMap,
@@ -52,29 +65,35 @@ pub fn member_cleared(
             c.is_finite()
                 && c.light == Light::Crossing
                 && c.zone == Zone::Inside
-                && -c.distance_m - p.car_length_m >= exit + p.sense_margin_m
+                && (-c.distance_m - p.car_length_m >= exit + p.sense_margin_m
+                    || timed_clearance::clears_in_time(own, reach, c, others, p))
         })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::Turn;
+    use crate::geometry::{Arm, Turn};
     use crate::sd::tests::car;
+
+    /// The own route of the tests: A2 straight (crosses A1 straight in S2).
+    const OWN: Route = Route::with_turn(Arm::A2, Turn::Straight);
 
     #[test]
     fn v2v_guard_ignores_members() {
         let inside = car(Arm::A3, -2.0, 5.0, Zone::Inside, Light::Crossing);
         let tracks = TrackMap::from_sensors(ArmSet::single(Arm::A3), &[inside]);
         assert!(v2v_clear(
-            Arm::A1,
+            OWN,
+            &Reach::UNKNOWN,
             ArmSet::single(Arm::A3),
             &tracks,
             &[inside],
             &Params::default()
         ));
         assert!(!v2v_clear(
-            Arm::A1,
+            OWN,
+            &Reach::UNKNOWN,
             ArmSet::single(Arm::A2),
             &tracks,
             &[inside],
@@ -88,7 +107,8 @@ mod tests {
             ..inside
         };
         assert!(!v2v_clear(
-            Arm::A1,
+            OWN,
+            &Reach::UNKNOWN,
             ArmSet::single(Arm::A3),
             &tracks,
             &[inside, follower],
@@ -104,6 +124,8 @@ mod tests {
         let at = |d: f32, zone, light| [car(Arm::A1, d, 10.0, zone, light)];
         let t = TrackMap::default();
         assert!(!member_cleared(
+            OWN,
+            &Reach::UNKNOWN,
             m,
             col,
             &t,
@@ -111,6 +133,8 @@ mod tests {
             &p
         ));
         assert!(!member_cleared(
+            OWN,
+            &Reach::UNKNOWN,
             m,
             col,
             &t,
@@ -118,6 +142,8 @@ mod tests {
             &p
         ));
         assert!(!member_cleared(
+            OWN,
+            &Reach::UNKNOWN,
             m,
             col,
             &t,
@@ -126,6 +152,8 @@ mod tests {
         ));
         // rear at 13.5 - 4.5 = 9 m >= 7 + 2 m margin
         assert!(member_cleared(
+            OWN,
+            &Reach::UNKNOWN,
             m,
             col,
             &t,
@@ -133,12 +161,14 @@ mod tests {
             &p
         ));
         assert!(member_cleared(
+            OWN,
+            &Reach::UNKNOWN,
             m,
             col,
             &t,
             &at(-20.0, Zone::Exited, Light::Off),
             &p
         ));
-        assert!(member_cleared(m, col, &t, &[], &p));
+        assert!(member_cleared(OWN, &Reach::UNKNOWN, m, col, &t, &[], &p));
     }
 }

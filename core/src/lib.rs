@@ -82,6 +82,7 @@ pub mod plausibility;
 pub mod sd;
 pub mod sensor;
 pub mod slot_clock;
+pub mod timed_clearance;
 pub mod track_memory;
 pub mod tracks;
 

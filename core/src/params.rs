@@ -91,6 +91,15 @@ pub struct Params {
     /// cannot achieve makes the car leave the round (`FallbackReason::Implausible`). `false` is
     /// the paper's model, in which every car is honest.
     pub plausible_mti: bool,
+    /// Timed clearance (ours, `docs/PROTOCOL.md` §15.3, [`crate::timed_clearance`]): a car may
+    /// commit while a committed connected car is still in their collision area if that car surely
+    /// leaves it before the own car can reach it. `false` is the paper's model, in which a car
+    /// waits until the other's rear has left.
+    pub timed_clearance: bool,
+    /// Yield to SD (ours, `docs/PROTOCOL.md` §15.4): a car that a round gives no priority falls
+    /// back to SD at once (`FallbackReason::Yielded`) and crosses by the SD rule, instead of
+    /// waiting for an exit (Alg. 2b) and competing in a new round. `false` is the paper's model.
+    pub yield_to_sd: bool,
 }
 
 impl Default for Params {
@@ -123,13 +132,15 @@ impl Default for Params {
             route_aware_sd: true,
             sd_only_light: true,
             plausible_mti: true,
+            timed_clearance: true,
+            yield_to_sd: true,
         }
     }
 }
 
 impl Params {
     /// The paper's model exactly: the defaults with every departure of ours switched off (the
-    /// ACK linger, mixed traffic, the sensor cross-checks, content-bound ACKs, signed frames, route-aware SD, the SD-only light and the `τ_MTI` plausibility check). The worked cases of Fig. 6, the `t_EN` table and
+    /// ACK linger, mixed traffic, the sensor cross-checks, content-bound ACKs, signed frames, route-aware SD, the SD-only light, the `τ_MTI` plausibility check, timed clearance and yield to SD). The worked cases of Fig. 6, the `t_EN` table and
     /// `ftic-sim paper` are reproduced in this mode.
     pub fn paper() -> Params {
         Params {
@@ -141,6 +152,8 @@ impl Params {
             route_aware_sd: false,
             sd_only_light: false,
             plausible_mti: false,
+            timed_clearance: false,
+            yield_to_sd: false,
             ..Params::default()
         }
     }
@@ -155,6 +168,8 @@ impl Params {
             && !self.route_aware_sd
             && !self.sd_only_light
             && !self.plausible_mti
+            && !self.timed_clearance
+            && !self.yield_to_sd
     }
 }
 

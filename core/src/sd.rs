@@ -20,6 +20,7 @@ use crate::message::ArmSet;
 use crate::mixed;
 use crate::params::Params;
 use crate::sensor::{DetectedCar, Light, SensorFrame, Zone};
+use crate::timed_clearance::{self, Reach};
 
 /// COND1–COND3 evaluated on one sensor frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -188,10 +189,15 @@ pub(crate) fn blocks_as_committed(c: &DetectedCar, p: &Params) -> bool {
 /// another arm within its claim distance, and by any car on a lower-index arm within its claim
 /// distance. Safe with no radio at all; deadlock-free because the precedence is a total order and
 /// committed cars never wait. With route-aware SD ([`crate::indicator`], `docs/PROTOCOL.md`
-/// §15) a car that signals a route that cannot conflict with `own` any more blocks nothing.
-pub fn sd_clear(own: Route, others: &[DetectedCar], p: &Params) -> bool {
+/// §15) a car that signals a route that cannot conflict with `own` any more blocks nothing, and
+/// with timed clearance ([`crate::timed_clearance`]) neither does a committed car that surely
+/// leaves the collision area before the own car, at most at `reach`, can get there.
+pub fn sd_clear(own: Route, reach: &Reach, others: &[DetectedCar], p: &Params) -> bool {
     for c in others {
-        if c.arm == own.clane() || indicator::cannot_conflict(own, c, p) {
+        if c.arm == own.clane()
+            || indicator::cannot_conflict(own, c, p)
+            || timed_clearance::clears_in_time(own, reach, c, others, p)
+        {
             continue;
         }
         if blocks_as_committed(c, p) {
@@ -258,12 +264,14 @@ pub(crate) mod tests {
         let far = car(Arm::A1, 80.0, 12.0, Zone::Approaching, Light::Off);
         assert!(sd_clear(
             Route::with_turn(Arm::A2, Turn::Straight),
+            &Reach::UNKNOWN,
             &[far],
             &p
         ));
         let near_low = car(Arm::A1, 2.0, 0.0, Zone::Approaching, Light::Off);
         assert!(!sd_clear(
             Route::with_turn(Arm::A2, Turn::Straight),
+            &Reach::UNKNOWN,
             &[near_low],
             &p
         ));
@@ -271,36 +279,42 @@ pub(crate) mod tests {
         let near_high = car(Arm::A2, 2.0, 0.0, Zone::Approaching, Light::Off);
         assert!(sd_clear(
             Route::with_turn(Arm::A1, Turn::Straight),
+            &Reach::UNKNOWN,
             &[near_high],
             &p
         ));
         let lit = car(Arm::A3, 2.0, 0.0, Zone::Approaching, Light::Decided);
         assert!(!sd_clear(
             Route::with_turn(Arm::A1, Turn::Straight),
+            &Reach::UNKNOWN,
             &[lit],
             &p
         ));
         let inside = car(Arm::A4, -2.0, 5.0, Zone::Inside, Light::Off);
         assert!(!sd_clear(
             Route::with_turn(Arm::A1, Turn::Straight),
+            &Reach::UNKNOWN,
             &[inside],
             &p
         ));
         let committed = car(Arm::A4, 30.0, 12.0, Zone::Approaching, Light::Crossing);
         assert!(!sd_clear(
             Route::with_turn(Arm::A1, Turn::Straight),
+            &Reach::UNKNOWN,
             &[committed],
             &p
         ));
         let nan = car(Arm::A4, f32::NAN, 12.0, Zone::Approaching, Light::Off);
         assert!(!sd_clear(
             Route::with_turn(Arm::A1, Turn::Straight),
+            &Reach::UNKNOWN,
             &[nan],
             &p
         ));
         let exited = car(Arm::A4, -20.0, 12.0, Zone::Exited, Light::Off);
         assert!(sd_clear(
             Route::with_turn(Arm::A1, Turn::Straight),
+            &Reach::UNKNOWN,
             &[exited],
             &p
         ));

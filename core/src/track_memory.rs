@@ -153,7 +153,7 @@ impl TrackMemory {
 
 /// `d` after `age` slots: an approaching car moved forward at its speed, accelerating at
 /// `accel_max`, and held at its line, inside, once it could have reached it; a car inside kept
-/// where it was seen. A car last seen deciding by SD ([`Light::Sd`], [`Light::SdOnly`]) is taken as committed
+/// where it was seen, standing. A car last seen deciding by SD ([`Light::Sd`], [`Light::SdOnly`]) is taken as committed
 /// ([`Light::Crossing`]): it may have committed since, and the V2V guard that waits for a
 /// member ahead to clear its collision area ([`crate::guard::member_cleared`]) ignores a
 /// member showing `Sd` (it fell back) but not one showing `Crossing`. Every other light is kept:
@@ -170,9 +170,15 @@ fn ghost(d: &DetectedCar, age: u32, p: &Params) -> DetectedCar {
         Zone::Approaching => (0.0, Zone::Inside),
         _ => (d.distance_m, Zone::Inside),
     };
+    // a ghost inside is taken as standing: no rule reads the speed of a car inside but timed
+    // clearance (crate::timed_clearance), which must never count a lost track as leaving
+    let speed = match zone {
+        Zone::Inside => 0.0,
+        _ => d.speed + p.accel_max * t,
+    };
     DetectedCar {
         distance_m,
-        speed: d.speed + p.accel_max * t,
+        speed,
         zone,
         light: match d.light {
             Light::Sd | Light::SdOnly => Light::Crossing,

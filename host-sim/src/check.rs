@@ -578,6 +578,8 @@ pub struct CheckSummary {
     pub channels: GridReport,
     /// The efficiency rules' check ([`crate::route_check`]).
     pub routes: GridReport,
+    /// The pipelining rules' check ([`crate::pipeline_check`]).
+    pub pipeline: GridReport,
     /// The sensor-sight check ([`crate::sight_check`]).
     pub sight: GridReport,
 }
@@ -600,6 +602,7 @@ impl CheckSummary {
             + self.sensors.violations()
             + self.channels.violations()
             + self.routes.violations()
+            + self.pipeline.violations()
             + self.sight.violations()
     }
 }
@@ -642,6 +645,12 @@ impl fmt::Display for CheckSummary {
             self.channels
         )?;
         writeln!(f, "{}: {}", crate::route_check::DESCRIPTION, self.routes)?;
+        writeln!(
+            f,
+            "{}: {}",
+            crate::pipeline_check::DESCRIPTION,
+            self.pipeline
+        )?;
         writeln!(f, "{}: {}", crate::sight_check::DESCRIPTION, self.sight)?;
         write!(f, "violations {}", self.violations())
     }
@@ -668,6 +677,7 @@ pub fn run_all(cfg: &CheckConfig) -> CheckSummary {
         sensors: crate::sensor_check::sensors(&cfg.params),
         channels: crate::channel_check::channels(&cfg.params),
         routes: crate::route_check::routes(&cfg.params),
+        pipeline: crate::pipeline_check::pipeline(&cfg.params),
         sight: crate::sight_check::sight(&cfg.params),
     }
 }

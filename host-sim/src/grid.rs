@@ -23,6 +23,8 @@ pub fn overrides(params: &Params) -> ParamsOverride {
         route_aware_sd: Some(params.route_aware_sd),
         sd_only_light: Some(params.sd_only_light),
         plausible_mti: Some(params.plausible_mti),
+        timed_clearance: Some(params.timed_clearance),
+        yield_to_sd: Some(params.yield_to_sd),
         max_failures: Some(params.max_failures),
         ..Default::default()
     }

@@ -30,6 +30,7 @@ pub mod montecarlo;
 pub mod motion;
 pub mod pair_checks;
 pub mod paper;
+pub mod pipeline_check;
 pub mod pki;
 pub mod progress;
 pub mod qemu_ecu;

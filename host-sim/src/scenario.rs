@@ -135,6 +135,11 @@ pub struct ParamsOverride {
     pub sd_only_light: Option<bool>,
     /// The `τ_MTI` plausibility check (`false`: the paper's model, every car honest).
     pub plausible_mti: Option<bool>,
+    /// Timed clearance (`false`: the paper's model, a car waits until a conflicting car's rear
+    /// has left their collision area).
+    pub timed_clearance: Option<bool>,
+    /// Yield to SD (`false`: the paper's model, a car without priority waits for an exit).
+    pub yield_to_sd: Option<bool>,
     /// The paper's model exactly: every departure of ours off ([`Params::paper`]) before the
     /// other overrides apply.
     pub paper_mode: Option<bool>,
@@ -177,7 +182,9 @@ impl ParamsOverride {
             signed_frames,
             route_aware_sd,
             sd_only_light,
-            plausible_mti
+            plausible_mti,
+            timed_clearance,
+            yield_to_sd
         );
         p.sigma_pos_m = sensors.sigma_pos_m.max(1e-3) as f32;
         p.sigma_vel = sensors.sigma_vel.max(1e-3) as f32;

@@ -69,9 +69,17 @@ fn run(params: Params, slots: u32) -> (Controller<4>, Vec<Event>) {
 /// With the check the honest car leaves the round at once (`Implausible`) and never agrees on
 /// an order that puts the liar first; without it (the paper's trust in every car) the round
 /// completes, the liar ranks first and the honest car waits behind a car that is 150 m away.
+///
+/// Yield to SD is off for both: with it, a controller that believes it is 4 m from its line
+/// leaves the round for the SD rule at its decision point (`docs/PROTOCOL.md` §15.4), and the
+/// liar here is one that keeps negotiating.
 #[test]
 fn an_implausible_mti_is_caught_and_only_by_the_check() {
-    let (honest, events) = run(Params::default(), 12);
+    let checked = Params {
+        yield_to_sd: false,
+        ..Params::default()
+    };
+    let (honest, events) = run(checked, 12);
     assert!(
         events.contains(&Event::Fallback(FallbackReason::Implausible)),
         "{events:?}"
@@ -81,7 +89,7 @@ fn an_implausible_mti_is_caught_and_only_by_the_check() {
 
     let off = Params {
         plausible_mti: false,
-        ..Params::default()
+        ..checked
     };
     let (trusting, events) = run(off, 12);
     assert!(!events.contains(&Event::Fallback(FallbackReason::Implausible)));

@@ -348,6 +348,7 @@ fn nan_own_position_and_bad_detections() {
     };
     assert!(!ftic_core::sd::sd_clear(
         ftic_core::Route::with_turn(ftic_core::Arm::A1, ftic_core::geometry::Turn::Straight),
+        &ftic_core::timed_clearance::Reach::UNKNOWN,
         &[nan],
         &p
     ));

@@ -11,6 +11,7 @@ use super::tuning::{
 use super::Controller;
 use crate::geometry::ArmSet;
 use crate::sensor::SensorFrame;
+use crate::timed_clearance::Reach;
 use crate::{guard, kinematics, mixed, sd};
 
 impl<const N: usize> Controller<N> {
@@ -84,15 +85,38 @@ impl<const N: usize> Controller<N> {
     /// The V2V permission of a car with priority: [`guard::v2v_clear`] for unordered cars and
     /// [`guard::member_cleared`] for every conflicting proceeding car ahead in the order.
     fn v2v_permitted(&self, pr: &Priority, sense: &SensorFrame<'_>) -> bool {
-        let own = self.route.clane();
-        guard::v2v_clear(own, pr.trusted, &pr.tracks, sense.others, &self.params)
+        let (own, reach, p) = (self.route, self.reach(), &self.params);
+        guard::v2v_clear(own, &reach, pr.trusted, &pr.tracks, sense.others, p)
             && pr.ahead.iter().all(|m| match m {
                 None => false,
                 Some(r) => {
-                    let col = self.route.col(*r);
-                    guard::member_cleared(*r, col, &pr.tracks, sense.others, &self.params)
+                    let col = own.col(*r);
+                    guard::member_cleared(own, &reach, *r, col, &pr.tracks, sense.others, p)
                 }
             })
+    }
+
+    /// True if every other car's sensors see this car within its claim distance
+    /// ([`sd::claim_distance`]): its farthest possible distance to the line, `POSITION_SIGMAS`
+    /// deviations back, is inside the claim distance of its slowest possible speed less the
+    /// sensing margin (the other cars' sensing error). A car that leaves V2V for the SD rule
+    /// (yield to SD, `docs/PROTOCOL.md` §15.4) commits only then, so that a car which yields to it
+    /// by the SD rule never misses that it claims the intersection.
+    fn surely_claiming(&self) -> bool {
+        let p = &self.params;
+        let sigmas = POSITION_SIGMAS;
+        let farthest = -(self.kf.position() - sigmas * self.kf.position_std());
+        let slowest = self.kf.velocity() - sigmas * self.kf.velocity_std();
+        farthest <= sd::claim_distance(slowest, p) - p.sense_margin_m
+    }
+
+    /// Where the car can be at most ([`Reach`]): the worst-case position and
+    /// the estimated speed plus [`POSITION_SIGMAS`] deviations.
+    fn reach(&self) -> Reach {
+        Reach {
+            front_m: self.worst_position(),
+            speed: self.kf.velocity() + POSITION_SIGMAS * self.kf.velocity_std(),
+        }
     }
 
     /// The permission to commit now, by the current state's rule, and with mixed traffic the
@@ -101,8 +125,18 @@ impl<const N: usize> Controller<N> {
     fn permission(&self, sense: &SensorFrame<'_>) -> Option<Mode> {
         let own = self.route.clane();
         let (mode, trusted) = match &self.state {
+            State::Negotiating(_) | State::Yield(_)
+                if self.params.yield_to_sd && self.surely_claiming() =>
+            {
+                (
+                    sd::sd_clear(self.route, &self.reach(), sense.others, &self.params)
+                        .then_some(Mode::Sd),
+                    ArmSet::EMPTY,
+                )
+            }
             State::Approach(_) | State::SdOnly => (
-                sd::sd_clear(self.route, sense.others, &self.params).then_some(Mode::Sd),
+                sd::sd_clear(self.route, &self.reach(), sense.others, &self.params)
+                    .then_some(Mode::Sd),
                 ArmSet::EMPTY,
             ),
             State::Proceed(pr) => (
