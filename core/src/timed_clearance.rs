@@ -67,7 +67,9 @@ impl Reach {
 
 /// True if `c`, a car in the collision area of the own route `own`, surely leaves it before a
 /// car with `reach` can get there (the module doc), with `others` the cars the sensors see
-/// (`c` among them or not). Always `false` with [`Params::timed_clearance`] off.
+/// (`c` among them or not). Always `false` with [`Params::timed_clearance`] off. Never inlined:
+/// three guards call it, and one copy keeps the size-optimized signed image within its flash.
+#[inline(never)]
 pub fn clears_in_time(
     own: Route,
     reach: &Reach,

@@ -59,7 +59,7 @@ impl TrackMap {
 /// taking the front-most of them took a car that crossed before the round for the member, so
 /// that the V2V guard trusted it (found by timed clearance, `docs/PROTOCOL.md` §15.3); then any
 /// other car, the nearest first.
-fn member_rank(c: &DetectedCar) -> (u8, f32) {
+pub fn member_rank(c: &DetectedCar) -> (u8, f32) {
     match c.light {
         Light::Crossing => (1, -c.distance_m),
         l if l.is_on() => (0, c.distance_m),

@@ -1,11 +1,13 @@
 //! The pipelining rules' part of `ftic-sim check` (timed clearance and yield to SD,
 //! `docs/PROTOCOL.md` §15.3–15.4): a car that reaches its line while a conflicting car is still
-//! in their collision area. For every ordered pair of conflicting routes from two arms, a third
-//! car ahead of the crossing one on its outgoing lane or none (a connected car that starts from
-//! rest at its line and crawls away in front of it, or a human at a constant 1 m/s whose route
-//! no car knows), no radio and a perfect channel, and arrival offsets of the waiting car from
-//! −6 m to +30 m in 2 m steps: one run of the full simulator (noisy sensors, continuous-motion
-//! monitor). Every run must end with no collision, no rear-end contact and every car across.
+//! in their collision area. For every ordered pair of conflicting routes from two arms, the
+//! crossing car moving or standing at its line, a third car ([`Third`]: none, a connected car
+//! that starts from rest at its line and crawls away in front of the crossing one on its outgoing
+//! lane, a human at a constant 1 m/s onto that lane whose route no car knows, or a follower of
+//! each turn behind the crossing car), no radio and a perfect channel, and arrival offsets of the
+//! waiting car from −6 m to +30 m in 2 m steps: one run of the full simulator (noisy sensors,
+//! continuous-motion monitor). Every run must end with no collision, no rear-end contact and
+//! every car across.
 
 use crate::grid::{route_pairs, GridReport};
 use crate::human::Driver;
@@ -15,7 +17,7 @@ use ftic_core::geometry::{Arm, Turn};
 use ftic_core::{Params, Route};
 
 /// What the grid covers, as `ftic-sim check` prints it.
-pub const DESCRIPTION: &str = "pipeline: a car at its line while a conflicting car crosses, every conflicting route pair, a slow car ahead of the crossing one (none, connected from rest, human at 1 m/s), no radio and perfect, offsets -6..=30 m";
+pub const DESCRIPTION: &str = "pipeline: a car at its line while a conflicting car crosses (moving or from rest), every conflicting route pair, a third car (none, a slow connected or human car ahead of the crossing one, a follower of each turn behind it), no radio and perfect, offsets -6..=30 m";
 
 /// The third car of a run: ahead of the crossing one on its outgoing lane, or behind it on its
 /// incoming lane.
