@@ -30,6 +30,41 @@ pub fn overrides(params: &Params) -> ParamsOverride {
     }
 }
 
+/// Run `n` of a grid named `prefix`: `cars` over no radio (`silent`, every car decides by SD) or a
+/// perfect channel, with `params` as overrides, 2 000 slots at most, seeded by `n`; the
+/// description ends with the channel.
+pub fn channel_run(
+    prefix: &str,
+    n: usize,
+    what: String,
+    silent: bool,
+    params: &Params,
+    cars: Vec<CarConfig>,
+) -> Scenario {
+    Scenario {
+        name: format!("{prefix}-{n}"),
+        description: format!(
+            "{what}, {}",
+            if silent {
+                "no radio"
+            } else {
+                "perfect channel"
+            }
+        ),
+        seed: n as u64,
+        max_slots: 2000,
+        params: overrides(params),
+        sensors: Default::default(),
+        channel: if silent {
+            ChannelConfig::Silent
+        } else {
+            ChannelConfig::Perfect
+        },
+        adversary: None,
+        cars,
+    }
+}
+
 /// Every ordered pair of routes from two different arms (108).
 pub fn route_pairs() -> Vec<[Route; 2]> {
     let turns = [Turn::Right, Turn::Straight, Turn::Left];

@@ -9,9 +9,8 @@
 //! continuous-motion monitor). Every run must end with no collision, no rear-end contact and
 //! every car across.
 
-use crate::grid::{route_pairs, GridReport};
+use crate::grid::{channel_run, route_pairs, GridReport};
 use crate::human::Driver;
-use crate::radio::ChannelConfig;
 use crate::scenario::{CarConfig, Scenario};
 use ftic_core::geometry::{Arm, Turn};
 use ftic_core::{Params, Route};
@@ -107,25 +106,11 @@ pub fn grid(params: &Params) -> Vec<Scenario> {
                         continue;
                     };
                     let n = out.len();
-                    out.push(Scenario {
-                        name: format!("pipeline-{n}"),
-                        description: format!(
-                            "{a} crossing{}, {b} (offset {offset} m) waiting, third car {third:?}, {}",
-                            if standing { " from rest" } else { "" },
-                            if silent { "no radio" } else { "perfect channel" }
-                        ),
-                        seed: n as u64,
-                        max_slots: 2000,
-                        params: crate::grid::overrides(params),
-                        sensors: Default::default(),
-                        channel: if silent {
-                            ChannelConfig::Silent
-                        } else {
-                            ChannelConfig::Perfect
-                        },
-                        adversary: None,
-                        cars,
-                    });
+                    let what = format!(
+                        "{a} crossing{}, {b} (offset {offset} m) waiting, third car {third:?}",
+                        if standing { " from rest" } else { "" },
+                    );
+                    out.push(channel_run("pipeline", n, what, silent, params, cars));
                 }
             }
         }

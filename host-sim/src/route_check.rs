@@ -7,8 +7,7 @@
 //! one run of the full simulator (noisy sensors, continuous-motion monitor). Every run must end
 //! with no collision, no rear-end contact and every car across.
 
-use crate::grid::{route_pairs, GridReport};
-use crate::radio::ChannelConfig;
+use crate::grid::{channel_run, route_pairs, GridReport};
 use crate::scenario::{CarConfig, Scenario};
 use ftic_core::geometry::Turn;
 use ftic_core::{Params, Route};
@@ -43,24 +42,10 @@ pub fn grid(params: &Params) -> Vec<Scenario> {
                                 speed,
                             ));
                         }
-                        out.push(Scenario {
-                            name: format!("routes-{n}"),
-                            description: format!(
-                                "{a} and {b} (offset {offset} m), follower {follower:?}, {speed} m/s, {}",
-                                if silent { "no radio" } else { "perfect channel" }
-                            ),
-                            seed: n as u64,
-                            max_slots: 2000,
-                            params: crate::grid::overrides(params),
-                            sensors: Default::default(),
-                            channel: if silent {
-                                ChannelConfig::Silent
-                            } else {
-                                ChannelConfig::Perfect
-                            },
-                            adversary: None,
-                            cars,
-                        });
+                        let what = format!(
+                            "{a} and {b} (offset {offset} m), follower {follower:?}, {speed} m/s"
+                        );
+                        out.push(channel_run("routes", n, what, silent, params, cars));
                     }
                 }
             }
