@@ -119,26 +119,22 @@ impl<const N: usize> Controller<N> {
         }
     }
 
-    /// The permission to commit now, by the current state's rule, and with mixed traffic the
-    /// arrival-gap rule for cars without V2V ([`mixed::unconnected_clear`]); `None` if it gives
-    /// none.
+    /// The permission to commit now, by the current state's rule (with yield to SD, the SD rule
+    /// also for a car that V2V makes wait), and with mixed traffic the arrival-gap rule for cars
+    /// without V2V ([`mixed::unconnected_clear`]); `None` if it gives none.
     fn permission(&self, sense: &SensorFrame<'_>) -> Option<Mode> {
         let own = self.route.clane();
+        let sd_rule = || {
+            let clear = sd::sd_clear(self.route, &self.reach(), sense.others, &self.params);
+            (clear.then_some(Mode::Sd), ArmSet::EMPTY)
+        };
         let (mode, trusted) = match &self.state {
+            State::Approach(_) | State::SdOnly => sd_rule(),
             State::Negotiating(_) | State::Yield(_)
                 if self.params.yield_to_sd && self.surely_claiming() =>
             {
-                (
-                    sd::sd_clear(self.route, &self.reach(), sense.others, &self.params)
-                        .then_some(Mode::Sd),
-                    ArmSet::EMPTY,
-                )
+                sd_rule()
             }
-            State::Approach(_) | State::SdOnly => (
-                sd::sd_clear(self.route, &self.reach(), sense.others, &self.params)
-                    .then_some(Mode::Sd),
-                ArmSet::EMPTY,
-            ),
             State::Proceed(pr) => (
                 self.v2v_permitted(pr, sense).then_some(Mode::V2v),
                 pr.trusted,
