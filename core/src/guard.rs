@@ -116,6 +116,33 @@ mod tests {
         ));
     }
 
+    /// An unordered car inside whose signalled route cannot conflict with the own one (route-aware
+    /// SD, `docs/PROTOCOL.md` §15.1) blocks a V2V car no more than an SD one; without the rule, or
+    /// on a conflicting route, it blocks.
+    #[test]
+    fn v2v_guard_skips_an_unordered_car_that_cannot_conflict() {
+        let p = Params::default();
+        // OWN is A2 straight; A4 straight (the opposite arm) shares no subsection with it
+        let opposite = DetectedCar {
+            indicator: Some(Turn::Straight),
+            ..car(Arm::A4, -2.0, 5.0, Zone::Inside, Light::Crossing)
+        };
+        assert!(OWN
+            .col(Route::with_turn(Arm::A4, Turn::Straight))
+            .is_empty());
+        let t = TrackMap::default();
+        let clear = |c: DetectedCar, p: &Params| {
+            v2v_clear(OWN, &Reach::UNKNOWN, ArmSet::EMPTY, &t, &[c], p)
+        };
+        assert!(clear(opposite, &p));
+        assert!(!clear(opposite, &Params::paper()));
+        let crossing = DetectedCar {
+            arm: Arm::A1,
+            ..opposite
+        };
+        assert!(!clear(crossing, &p));
+    }
+
     #[test]
     fn member_cleared_waits_for_commit_and_for_the_rear_to_leave_col() {
         let p = Params::default();
