@@ -43,8 +43,14 @@ pub fn cannot_conflict(own: Route, c: &DetectedCar, p: &Params) -> bool {
     if col.is_empty() {
         return true;
     }
+    c.zone == Zone::Inside && rear_to_clear(r, col, c, p) <= 0.0
+}
+
+/// Metres the rear of `c`, on route `r`, still has to go to be the sensing margin past the far
+/// end of `col` (≤ 0: it has cleared; infinite if `r` does not cross `col`).
+pub fn rear_to_clear(r: Route, col: SubsectionSet, c: &DetectedCar, p: &Params) -> f32 {
     let exit = r.col_exit(col, p.lane_width_m).unwrap_or(f32::INFINITY);
-    c.zone == Zone::Inside && -c.distance_m - p.car_length_m >= exit + p.sense_margin_m
+    exit + p.sense_margin_m - (-c.distance_m - p.car_length_m)
 }
 
 #[cfg(test)]

@@ -67,9 +67,7 @@ impl Reach {
 
 /// True if `c`, a car in the collision area of the own route `own`, surely leaves it before a
 /// car with `reach` can get there (the module doc), with `others` the cars the sensors see
-/// (`c` among them or not). Always `false` with [`Params::timed_clearance`] off. Never inlined:
-/// three guards call it, and one copy keeps the size-optimized signed image within its flash.
-#[inline(never)]
+/// (`c` among them or not). Always `false` with [`Params::timed_clearance`] off.
 pub fn clears_in_time(
     own: Route,
     reach: &Reach,
@@ -89,18 +87,14 @@ pub fn clears_in_time(
         return false;
     };
     let col = own.col(r);
-    let (Some(exit), Some(entry)) = (
-        r.col_exit(col, p.lane_width_m),
-        own.col_entry(col, p.lane_width_m),
-    ) else {
+    let Some(entry) = own.col_entry(col, p.lane_width_m) else {
         return false;
     };
     let v_c = (c.speed - SPEED_MARGIN).min(p.cruise_speed);
     if v_c.is_nan() || v_c < MIN_SPEED {
         return false;
     }
-    let rear = -c.distance_m - p.car_length_m;
-    let to_clear = (exit + p.sense_margin_m - rear).max(0.0);
+    let to_clear = indicator::rear_to_clear(r, col, c, p).max(0.0);
     let t_c = to_clear / v_c;
     t_c + CLEARANCE_MARGIN_S <= earliest_arrival(entry - reach.front_m, reach.speed, p)
         && free_ahead(

@@ -221,3 +221,43 @@ impl Harness {
         )
     }
 }
+
+/// A scenario of the rule tests (`tests/tests/efficiency_rules.rs`, `tests/tests/pipelining.rs`):
+/// `cars` over `channel` with `params`, seeded by `seed`, 3 000 slots at most.
+pub fn rule_scenario(
+    name: &str,
+    seed: u64,
+    cars: Vec<ftic_host_sim::scenario::CarConfig>,
+    channel: ftic_host_sim::radio::ChannelConfig,
+    params: ftic_host_sim::scenario::ParamsOverride,
+) -> Scenario {
+    Scenario {
+        name: name.into(),
+        description: String::new(),
+        seed,
+        max_slots: 3000,
+        params,
+        sensors: Default::default(),
+        channel,
+        adversary: None,
+        cars,
+    }
+}
+
+/// The mean time loss per car of `demand` over `channel` with `params` (the efficiency
+/// benchmark's metric, `ftic_host_sim::efficiency`), after asserting that no car collided, ran
+/// into another or was left unfinished.
+pub fn queue_loss(
+    demand: &ftic_host_sim::demand::Demand,
+    channel: ftic_host_sim::radio::ChannelConfig,
+    params: ftic_host_sim::scenario::ParamsOverride,
+) -> f64 {
+    let s = demand.scenario(channel, params);
+    let p = s.params();
+    let report = World::new(&s, false)
+        .expect("a demand scenario is valid")
+        .run_to_retirement();
+    let o = ftic_host_sim::efficiency::ftic_outcome(demand, &report, &p);
+    assert_eq!((o.collisions, o.rear_end, o.unfinished()), (0, 0, 0));
+    o.trips.iter().map(|t| t.loss_s).sum::<f64>() / o.trips.len().max(1) as f64
+}

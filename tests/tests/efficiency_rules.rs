@@ -11,17 +11,7 @@ use ftic_host_sim::scenario::{CarConfig, ParamsOverride};
 use ftic_host_sim::{run, RunReport, Scenario};
 
 fn scenario(cars: Vec<CarConfig>, channel: ChannelConfig, params: ParamsOverride) -> Scenario {
-    Scenario {
-        name: "efficiency-rule".into(),
-        description: String::new(),
-        seed: 3,
-        max_slots: 3000,
-        params,
-        sensors: Default::default(),
-        channel,
-        adversary: None,
-        cars,
-    }
+    ftic_tests::rule_scenario("efficiency-rule", 3, cars, channel, params)
 }
 
 /// Slots in which both cars were inside the intersection at once.
@@ -150,31 +140,16 @@ fn the_sd_only_light_ends_a_round_that_waits_for_a_car_gone_to_sd() {
 #[test]
 fn in_queues_the_rules_cut_the_time_loss() {
     let demand = Demand::poisson(0.1, 120.0, 2);
-    let mean = |o: &efficiency::Outcome| {
-        o.trips.iter().map(|t| t.loss_s).sum::<f64>() / o.trips.len().max(1) as f64
+    let on = ftic_tests::queue_loss(&demand, ChannelConfig::Perfect, Default::default());
+    let off = ParamsOverride {
+        route_aware_sd: Some(false),
+        sd_only_light: Some(false),
+        ..Default::default()
     };
-    let on = efficiency::run_ftic(&demand, Radio::Perfect, false).unwrap();
-    let s = demand.scenario(
-        ChannelConfig::Perfect,
-        ParamsOverride {
-            route_aware_sd: Some(false),
-            sd_only_light: Some(false),
-            ..Default::default()
-        },
-    );
-    let p = s.params();
-    let report = ftic_host_sim::World::new(&s, false)
-        .unwrap()
-        .run_to_retirement();
-    let off = efficiency::ftic_outcome(&demand, &report, &p);
-    for o in [&on, &off] {
-        assert_eq!((o.collisions, o.rear_end, o.unfinished()), (0, 0, 0));
-    }
+    let off = ftic_tests::queue_loss(&demand, ChannelConfig::Perfect, off);
     assert!(
-        2.0 * mean(&on) < mean(&off),
-        "mean loss {:.1} s with the rules, {:.1} s without",
-        mean(&on),
-        mean(&off)
+        2.0 * on < off,
+        "mean loss {on:.1} s with the rules, {off:.1} s without"
     );
 }
 

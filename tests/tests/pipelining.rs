@@ -8,24 +8,13 @@ use ftic_core::controller::{Event, Mode, Phase};
 use ftic_core::geometry::{Arm, Turn};
 use ftic_core::Route;
 use ftic_host_sim::demand::Demand;
-use ftic_host_sim::efficiency;
 use ftic_host_sim::radio::ChannelConfig;
 use ftic_host_sim::scenario::{CarConfig, ParamsOverride};
 use ftic_host_sim::trace::TraceRecord;
 use ftic_host_sim::{run, Scenario};
 
 fn scenario(cars: Vec<CarConfig>, channel: ChannelConfig, params: ParamsOverride) -> Scenario {
-    Scenario {
-        name: "pipelining".into(),
-        description: String::new(),
-        seed: 5,
-        max_slots: 3000,
-        params,
-        sensors: Default::default(),
-        channel,
-        adversary: None,
-        cars,
-    }
+    ftic_tests::rule_scenario("pipelining", 5, cars, channel, params)
 }
 
 /// The first slot in which car `uid` is in `phase`.
@@ -141,16 +130,7 @@ fn yield_to_sd_lets_a_car_without_priority_cross_by_the_sd_rule() {
 #[test]
 fn in_queues_each_pipelining_rule_cuts_the_time_loss() {
     let demand = Demand::poisson(0.2, 120.0, 0);
-    let mean_loss = |channel: ChannelConfig, params: ParamsOverride| {
-        let s = demand.scenario(channel, params);
-        let p = s.params();
-        let report = ftic_host_sim::World::new(&s, false)
-            .unwrap()
-            .run_to_retirement();
-        let o = efficiency::ftic_outcome(&demand, &report, &p);
-        assert_eq!((o.collisions, o.rear_end, o.unfinished()), (0, 0, 0));
-        o.trips.iter().map(|t| t.loss_s).sum::<f64>() / o.trips.len().max(1) as f64
-    };
+    let mean_loss = |channel, params| ftic_tests::queue_loss(&demand, channel, params);
     let off = |timed, yielding| ParamsOverride {
         timed_clearance: Some(timed),
         yield_to_sd: Some(yielding),
