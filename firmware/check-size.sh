@@ -4,14 +4,19 @@
 # application flash (text minus the golden vectors) <= 64 KiB, static RAM (data + bss) <= 16 KiB.
 # Usage: firmware/check-size.sh [--update | --budget-only]   (ELF=path overrides the image; with
 # --budget-only only the budgets are checked, not the growth against ftic-firmware.size; NO_VECTORS=1
-# for an image without the golden vectors, such as the ECU-in-the-loop image)
+# for an image without the golden vectors, such as the ECU-in-the-loop image; SIGNED=1 for the signed
+# image, which also holds the signed runs' vectors, vectors/*_signed.bin)
 set -euo pipefail
 cd "$(dirname "$0")"
 MARGIN="${MARGIN:-5}"
 elf=${ELF:-target/thumbv7em-none-eabihf/release/ftic-firmware}
 size_tool=$(command -v arm-none-eabi-size || command -v llvm-size)
 read -r text data bss _ < <("$size_tool" "$elf" | awk 'NR==2 {print $1, $2, $3, $4}')
-vectors=$(cat vectors/*.bin | wc -c)
+if [ "${SIGNED:-0}" = 1 ]; then
+  vectors=$(cat vectors/*.bin | wc -c)
+else
+  vectors=$(find vectors -name '*.bin' ! -name '*_signed.bin' -exec cat {} + | wc -c)
+fi
 [ "${NO_VECTORS:-0}" = 1 ] && vectors=0
 app_flash=$((text + data - vectors))
 ram=$((data + bss))

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Firmware CI: installs QEMU, binutils, flip-link and defmt-print if missing; checks the golden
-# vectors (and the P-256 test vector) are what the simulator exports; replays them in QEMU on both
-# boards; checks that a corrupted vector fails; runs the fixed-memory audit; and runs the replay
-# with the `signed` feature, whose P-256 self-test against the host's signature must pass.
+# vectors (unsigned and signed runs) are what the simulator exports; replays them in QEMU on both
+# boards; checks that a corrupted vector fails; runs the fixed-memory audit; and runs the signed
+# image, which replays the signed runs' vectors too (every frame signed bit for bit as the host
+# signed it, every peer's signature verified) and checks that altered signatures are rejected.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source firmware/install-tools.sh
@@ -16,11 +17,10 @@ for f in fig6b fig6c fig6d; do
 done
 $sim vector --random 15831 --uid 32 --out target/vectors/random15831_car32.bin >/dev/null
 cmp target/vectors/random15831_car32.bin firmware/vectors/random15831_car32.bin
-
-echo "--- the P-256 test vector equals a fresh export from the host"
-cargo run --release -q -p ftic-host-sim --example p256_vector > target/vectors/crypto_vector.rs
-rustfmt --edition 2021 target/vectors/crypto_vector.rs
-cmp target/vectors/crypto_vector.rs firmware/src/crypto_vector.rs
+$sim vector --builtin fig6b --uid 2 --signed --out target/vectors/fig6b_car2_signed.bin >/dev/null
+cmp target/vectors/fig6b_car2_signed.bin firmware/vectors/fig6b_car2_signed.bin
+$sim vector --random 15831 --uid 32 --signed --out target/vectors/random15831_car32_signed.bin >/dev/null
+cmp target/vectors/random15831_car32_signed.bin firmware/vectors/random15831_car32_signed.bin
 
 cd firmware
 echo "--- replay on mps2-an386 (Cortex-M4F)"
@@ -40,9 +40,10 @@ if FTIC_QEMU_TIMEOUT=120 cargo run --release --features corrupt-vector; then
   exit 1
 fi
 
-echo "--- signed frames: the MCU's P-256 verifies the host's signature and signs bit for bit like it;"
-echo "    the size-optimized signed image fits the flash budget"
+echo "--- signed frames: the signed runs' vectors replay bit for bit (the MCU's P-256 signs as the"
+echo "    host signs and verifies the host's signatures), altered signatures are rejected, and the"
+echo "    size-optimized signed image fits the flash budget"
 FTIC_QEMU_TIMEOUT=300 cargo run --profile release-signed --features signed
 cargo build --profile release-signed --features signed
-ELF=target/thumbv7em-none-eabihf/release-signed/ftic-firmware ./check-size.sh --budget-only
+SIGNED=1 ELF=target/thumbv7em-none-eabihf/release-signed/ftic-firmware ./check-size.sh --budget-only
 

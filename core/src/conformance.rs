@@ -6,7 +6,17 @@
 //! A vector is a postcard [`VectorHeader`] followed by `slots` postcard [`SlotRecord`]s,
 //! concatenated. [`Replay`] reads and checks one record at a time with fixed capacity and no
 //! allocation, so it runs from flash on a small MCU.
+//!
+//! A vector of a run with signed frames ([`Params::signed_frames`], `docs/SECURITY.md`) carries
+//! the keys its car's step needs ([`VectorKeys`]): its own private scalar and the public keys
+//! of the cars whose certificates it had admitted. Its records hold the frames as they went on
+//! the air, seals included, so a replay that matches bit for bit has verified every peer's
+//! signature the host verified (a frame that fails is dropped unread and the outputs would
+//! differ) and signed every frame exactly as the host did (RFC 6979: deterministic). The
+//! certificate checks themselves (the anchor's signature, validity, revocation) are the
+//! keyring's, done before the slot loop; the vector holds their outcome.
 
+use crate::auth::{Authenticator, Unsigned};
 use crate::controller::{Controller, ControllerError, Mode, Phase};
 use crate::geometry::{Arm, Route};
 use crate::message::MAX_FRAME;
@@ -15,17 +25,123 @@ use crate::sensor::{DetectedCar, FrontObstacle, OwnMeasurement, SensorFrame};
 use core::fmt;
 use serde::{Deserialize, Serialize};
 
-/// Version of the vector format.
-pub const VECTOR_VERSION: u8 = 1;
+/// Version of the vector format (2: the header carries the keys of a signed run).
+pub const VECTOR_VERSION: u8 = 2;
 /// Most detected cars one record holds.
 pub const MAX_OTHERS: usize = 8;
 /// Most received frames one record holds.
 pub const MAX_RX: usize = 4;
+/// Most peers' keys a signed vector holds.
+pub const MAX_KEYS: usize = 8;
+
+/// A peer's P-256 public key as its affine coordinates, big-endian (SEC 1 uncompressed without
+/// the `04` prefix: a verifier need not decompress points).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct PeerKey {
+    /// The UID its certificate binds it to.
+    pub uid: u32,
+    /// `x`.
+    pub x: [u8; 32],
+    /// `y`.
+    pub y: [u8; 32],
+}
+
+/// Bytes of one [`PeerKey`] in [`VectorKeys`]: the UID (little-endian), `x` and `y`.
+pub const PEER_KEY_LEN: usize = 4 + 32 + 32;
+
+impl PeerKey {
+    /// The SEC 1 uncompressed encoding `04 ‖ x ‖ y`.
+    pub fn to_uncompressed(&self) -> [u8; 65] {
+        let mut out = [4u8; 65];
+        for (o, b) in out
+            .iter_mut()
+            .skip(1)
+            .zip(self.x.iter().chain(self.y.iter()))
+        {
+            *o = *b;
+        }
+        out
+    }
+
+    fn from_bytes(b: &[u8]) -> Option<PeerKey> {
+        let mut k = PeerKey {
+            uid: u32::from_le_bytes(b.get(..4)?.try_into().ok()?),
+            x: [0; 32],
+            y: [0; 32],
+        };
+        k.x.copy_from_slice(b.get(4..36)?);
+        k.y.copy_from_slice(b.get(36..PEER_KEY_LEN)?);
+        Some(k)
+    }
+
+    fn write(&self, out: &mut [u8]) -> Option<()> {
+        out.get_mut(..4)?.copy_from_slice(&self.uid.to_le_bytes());
+        out.get_mut(4..36)?.copy_from_slice(&self.x);
+        out.get_mut(36..PEER_KEY_LEN)?.copy_from_slice(&self.y);
+        Some(())
+    }
+}
+
+/// The keys of a signed vector's car, as the header carries them: its private scalar
+/// (big-endian, 32 bytes), then one [`PeerKey`] ([`PEER_KEY_LEN`] bytes) per car whose
+/// certificate it admitted. Test keys of a simulated run (derived from its seed), never a real
+/// car's. Kept as the header's bytes and read in place, so that an image decodes no more than it
+/// uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct VectorKeys<'a> {
+    bytes: &'a [u8],
+}
+
+/// Most bytes of [`VectorKeys`]: the secret and [`MAX_KEYS`] peers.
+pub const VECTOR_KEYS_MAX: usize = 32 + MAX_KEYS * PEER_KEY_LEN;
+
+impl<'a> VectorKeys<'a> {
+    /// The keys in `bytes`; `None` unless it is a secret and whole peer keys, at most
+    /// [`MAX_KEYS`] of them.
+    pub fn parse(bytes: &'a [u8]) -> Option<VectorKeys<'a>> {
+        let peers = bytes.len().checked_sub(32)?;
+        (peers % PEER_KEY_LEN == 0 && peers / PEER_KEY_LEN <= MAX_KEYS)
+            .then_some(VectorKeys { bytes })
+    }
+
+    /// The car's private scalar, big-endian.
+    pub fn secret(&self) -> [u8; 32] {
+        let mut s = [0u8; 32];
+        if let Some(b) = self.bytes.get(..32) {
+            s.copy_from_slice(b);
+        }
+        s
+    }
+
+    /// The peers' keys.
+    pub fn peers(&self) -> impl Iterator<Item = PeerKey> + 'a {
+        self.bytes
+            .get(32..)
+            .unwrap_or(&[])
+            .chunks_exact(PEER_KEY_LEN)
+            .filter_map(PeerKey::from_bytes)
+    }
+
+    /// Writes `secret` and `peers` into `out` (host side); the number of bytes, or `None` if
+    /// they do not fit in `out` or exceed [`MAX_KEYS`].
+    pub fn encode(secret: &[u8; 32], peers: &[PeerKey], out: &mut [u8]) -> Option<usize> {
+        if peers.len() > MAX_KEYS {
+            return None;
+        }
+        out.get_mut(..32)?.copy_from_slice(secret);
+        for (i, p) in peers.iter().enumerate() {
+            p.write(out.get_mut(32 + i * PEER_KEY_LEN..)?)?;
+        }
+        Some(32 + peers.len() * PEER_KEY_LEN)
+    }
+}
 
 /// What the vector is about.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub struct VectorHeader {
+pub struct VectorHeader<'a> {
     /// [`VECTOR_VERSION`].
     pub version: u8,
     /// The car's UID.
@@ -38,6 +154,19 @@ pub struct VectorHeader {
     pub params: Params,
     /// Number of records that follow.
     pub slots: u32,
+    /// With signed frames: the keys its step signs and verifies with, as bytes
+    /// ([`VectorHeader::keys`] reads them).
+    #[serde(borrow)]
+    pub key_bytes: Option<&'a [u8]>,
+}
+
+impl<'a> VectorHeader<'a> {
+    /// The keys of a signed vector: `None` for an unsigned one, `Some(Err)` if the bytes are not
+    /// keys.
+    pub fn keys(&self) -> Option<Result<VectorKeys<'a>, VectorError>> {
+        self.key_bytes
+            .map(|b| VectorKeys::parse(b).ok_or(VectorError::Malformed))
+    }
 }
 
 /// One slot: the inputs of `Controller::step` and what it returned on the host.
@@ -129,7 +258,7 @@ pub struct Replay<'v, const N: usize> {
     rest: &'v [u8],
     left: u32,
     /// The vector's header.
-    pub header: VectorHeader,
+    pub header: VectorHeader<'v>,
     /// The controller under test.
     pub controller: Controller<N>,
 }
@@ -137,7 +266,7 @@ pub struct Replay<'v, const N: usize> {
 impl<'v, const N: usize> Replay<'v, N> {
     /// Reads the header and builds the controller.
     pub fn new(bytes: &'v [u8]) -> Result<Self, VectorError> {
-        let (header, rest): (VectorHeader, _) =
+        let (header, rest): (VectorHeader<'v>, _) =
             postcard::take_from_bytes(bytes).map_err(|_| VectorError::Malformed)?;
         if header.version != VECTOR_VERSION {
             return Err(VectorError::Version(header.version));
@@ -153,8 +282,18 @@ impl<'v, const N: usize> Replay<'v, N> {
         })
     }
 
-    /// Replays the next record; `None` when all are done (`Err(Trailing)` if bytes remain).
+    /// Replays the next record unsigned; `None` when all are done (`Err(Trailing)` if bytes
+    /// remain).
     pub fn next_slot(&mut self) -> Option<Result<(u32, SlotCheck), VectorError>> {
+        self.next_slot_with(&mut Unsigned)
+    }
+
+    /// Replays the next record, signing and verifying with `auth` (built from
+    /// [`VectorHeader::keys`] for a signed vector).
+    pub fn next_slot_with<A: Authenticator + ?Sized>(
+        &mut self,
+        auth: &mut A,
+    ) -> Option<Result<(u32, SlotCheck), VectorError>> {
         if self.left == 0 {
             return if self.rest.is_empty() {
                 None
@@ -168,11 +307,20 @@ impl<'v, const N: usize> Replay<'v, N> {
         };
         self.rest = rest;
         self.left -= 1;
-        Some(Ok((rec.slot, self.check(&rec))))
+        Some(Ok((rec.slot, self.check_with(&rec, auth))))
     }
 
-    /// Steps the controller with `rec`'s inputs and compares with its outputs.
+    /// Steps the controller with `rec`'s inputs, unsigned, and compares with its outputs.
     pub fn check(&mut self, rec: &SlotRecord) -> SlotCheck {
+        self.check_with(rec, &mut Unsigned)
+    }
+
+    /// Steps the controller with `rec`'s inputs and `auth`, and compares with its outputs.
+    pub fn check_with<A: Authenticator + ?Sized>(
+        &mut self,
+        rec: &SlotRecord,
+        auth: &mut A,
+    ) -> SlotCheck {
         let mut rx: heapless::Vec<&[u8], MAX_RX> = heapless::Vec::new();
         for b in rec.rx.iter() {
             let _ = rx.push(b.as_slice());
@@ -182,7 +330,7 @@ impl<'v, const N: usize> Replay<'v, N> {
             front: rec.front,
             others: &rec.others,
         };
-        let out = self.controller.step(rec.slot, &frame, &rx);
+        let out = self.controller.step_with(rec.slot, &frame, &rx, auth);
         SlotCheck {
             tx: out.tx_bytes().as_deref() != rec.tx.as_deref(),
             accel: out.accel.to_bits() != rec.accel_bits,

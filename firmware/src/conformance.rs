@@ -2,15 +2,59 @@
 //! fresh controller in the slot loop — a timer at each slot's start → read the sensors →
 //! `Controller::step` → hand the frame to the radio if the slot has not ended
 //! (`ftic_core::slot_clock`; a late step sends nothing and counts as a deadline miss) — every
-//! output compared bit for bit with the host's; then the memory and cost figures, and with
-//! `signed` the P-256 self-test. The exit code says whether all matched.
+//! output compared bit for bit with the host's (with `signed`, the signed runs' vectors too, and
+//! after each that altered signatures are rejected); then the memory and cost figures. The exit
+//! code says whether all matched.
 
 use crate::io::{Radio, Sensors};
 use crate::{board, replay, stack, time_driver, PEERS};
 use embassy_time::{Duration, Instant, Timer};
+use ftic_core::conformance::VectorHeader;
 use ftic_core::controller::SlotOutput;
 use ftic_core::slot_clock::SlotClock;
 use ftic_core::{Controller, Route, SensorFrame};
+
+/// What the slots of a vector are stepped with: its keys in the signed image
+/// (`crypto::ReplayAuth`), none in the unsigned one.
+#[cfg(feature = "signed")]
+type ReplayAuth = crate::crypto::ReplayAuth;
+/// What the slots of a vector are stepped with: no keys in the unsigned image.
+#[cfg(not(feature = "signed"))]
+type ReplayAuth = ftic_core::auth::Unsigned;
+
+/// The authenticator for the vector with header `h`; `None` if it cannot be replayed here (a
+/// signed vector in the unsigned image, or keys that are not valid P-256 keys).
+fn replay_auth(h: &VectorHeader<'_>) -> Option<ReplayAuth> {
+    #[cfg(feature = "signed")]
+    return crate::crypto::ReplayAuth::new(h.keys().transpose().ok()?);
+    #[cfg(not(feature = "signed"))]
+    return h.key_bytes.is_none().then_some(ftic_core::auth::Unsigned);
+}
+
+/// Opens vector `name`: its slots, a fresh controller for its car and what it signs and
+/// verifies with; `None` (logged) if the vector cannot be replayed.
+#[inline(never)]
+fn open(
+    name: &str,
+    bytes: &'static [u8],
+) -> Option<(Controller<PEERS>, replay::VectorIo, ReplayAuth)> {
+    let Some((h, io)) = replay::VectorIo::open(bytes) else {
+        defmt::error!("{}: bad vector header", name);
+        return None;
+    };
+    let Some(auth) = replay_auth(&h) else {
+        defmt::error!("{}: its keys cannot be used in this image", name);
+        return None;
+    };
+    let route = Route::new(h.clane, h.nlane).ok()?;
+    match Controller::new(h.uid, route, h.params) {
+        Ok(c) => Some((c, io, auth)),
+        Err(e) => {
+            defmt::error!("{}: {}", name, e);
+            None
+        }
+    }
+}
 
 /// The replay runs the slot ticker fast (20 ms, about seven times the worst step seen under QEMU) so that
 /// CI replays hundreds of slots in seconds;
@@ -25,6 +69,7 @@ fn slot<B: Sensors + Radio>(
     ctrl: &mut Controller<PEERS>,
     slot: u32,
     board: &mut B,
+    auth: &mut ReplayAuth,
     in_time: impl FnOnce() -> bool,
 ) -> Option<(SlotOutput, bool)> {
     let rx = board.received();
@@ -39,7 +84,7 @@ fn slot<B: Sensors + Radio>(
             front: r.front,
             others: r.others,
         };
-        ctrl.step(slot, &frame, &refs)
+        step(ctrl, slot, &frame, &refs, auth)
     };
     let on_time = in_time();
     if let Some(tx) = out.tx_bytes().filter(|_| on_time) {
@@ -48,12 +93,38 @@ fn slot<B: Sensors + Radio>(
     Some((out, !on_time))
 }
 
+/// The controller's step with the vector's keys (the signed image: `step_with` is generic, so
+/// it is compiled here, at this image's `opt-level`).
+#[cfg(feature = "signed")]
+fn step(
+    ctrl: &mut Controller<PEERS>,
+    slot: u32,
+    frame: &SensorFrame<'_>,
+    rx: &[&[u8]],
+    auth: &mut ReplayAuth,
+) -> SlotOutput {
+    ctrl.step_with(slot, frame, rx, auth)
+}
+
+/// The controller's unsigned step (`Controller::step`: not generic, so compiled with the core's
+/// `opt-level`, `Cargo.toml`).
+#[cfg(not(feature = "signed"))]
+fn step(
+    ctrl: &mut Controller<PEERS>,
+    slot: u32,
+    frame: &SensorFrame<'_>,
+    rx: &[&[u8]],
+    _: &mut ReplayAuth,
+) -> SlotOutput {
+    ctrl.step(slot, frame, rx)
+}
+
 /// Replays every vector and exits with 0 if all matched in time.
 pub async fn run() -> ! {
     defmt::info!(
         "ftic-firmware on {}: replaying {} vectors",
         board::NAME,
-        replay::VECTORS.len()
+        replay::VECTORS.len() + replay::SIGNED_VECTORS.len()
     );
     let start = Instant::now();
     let (mut slots, mut mismatches) = (0u32, 0u32);
@@ -66,32 +137,16 @@ pub async fn run() -> ! {
         semihosting::process::exit(3)
     };
     let (mut k, mut misses) = (0u32, 0u32);
-    for (name, bytes) in replay::VECTORS {
-        let Some((h, mut io)) = replay::VectorIo::open(bytes) else {
-            defmt::error!("{}: bad vector header", name);
+    for (name, bytes) in replay::VECTORS.into_iter().chain(replay::SIGNED_VECTORS) {
+        let Some((mut ctrl, mut io, mut auth)) = open(name, bytes) else {
             mismatches += 1;
             continue;
-        };
-        let route = match Route::new(h.clane, h.nlane) {
-            Ok(r) => r,
-            Err(_) => {
-                mismatches += 1;
-                continue;
-            }
-        };
-        let mut ctrl: Controller<PEERS> = match Controller::new(h.uid, route, h.params) {
-            Ok(c) => c,
-            Err(e) => {
-                defmt::error!("{}: {}", name, e);
-                mismatches += 1;
-                continue;
-            }
         };
         while let Some(t) = io.advance() {
             Timer::at(epoch + REPLAY_SLOT * k).await;
             k = k.saturating_add(1);
             let c0 = time_driver::counts();
-            let out = slot(&mut ctrl, t, &mut io, || {
+            let out = slot(&mut ctrl, t, &mut io, &mut auth, || {
                 clock.in_time(k, Instant::now().as_micros())
             });
             let cost = time_driver::counts() - c0;
@@ -101,6 +156,11 @@ pub async fn run() -> ! {
                 misses += u32::from(missed);
                 io.verify(&out);
             }
+        }
+        #[cfg(feature = "signed")]
+        if !auth.rejects_forgeries() {
+            defmt::error!("{}: a changed byte or signature verified", name);
+            mismatches += 1;
         }
         defmt::info!("{}: {} slots, {} mismatches", name, io.slots, io.mismatches);
         slots += io.slots;
@@ -140,20 +200,8 @@ pub async fn run() -> ! {
         ftic_core::MAX_FRAME,
         core::mem::size_of::<ftic_core::conformance::SlotRecord>()
     );
-    #[cfg(feature = "signed")]
-    let crypto_ok = {
-        let t0 = time_driver::counts();
-        let ok = crate::crypto::self_test();
-        defmt::info!(
-            "P-256 self-test (key from bytes, 2 verifies, 1 sign): {} instructions at -icount shift=0",
-            (time_driver::counts() - t0) * ns_per_count
-        );
-        #[cfg(feature = "cost")]
-        crate::synthetic::report_signed(ns_per_count);
-        ok
-    };
-    #[cfg(not(feature = "signed"))]
-    let crypto_ok = true;
-    let ok = mismatches == 0 && misses == 0 && slots > 0 && crypto_ok;
+    #[cfg(all(feature = "signed", feature = "cost"))]
+    crate::synthetic::report_signed(ns_per_count);
+    let ok = mismatches == 0 && misses == 0 && slots > 0;
     semihosting::process::exit(if ok { 0 } else { 1 })
 }

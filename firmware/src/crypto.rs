@@ -2,7 +2,10 @@
 //! [`Authenticator`] for signed frames, on `p256-cm4` (a Rust port of Emil Lenngren's
 //! P256-Cortex-M4 assembly; vendored with one fix, `vendor/p256-cm4/VENDORED.md`) with RFC 6979
 //! nonces from the `rfc6979` crate, the one RustCrypto's `p256` uses on the host — so a frame
-//! signed here is bit for bit the frame the host signs ([`self_test`]).
+//! signed here is bit for bit the frame the host signs: the signed golden vectors
+//! (`replay::SIGNED_VECTORS`) replay bit for bit only if every frame is signed as the host
+//! signed it and every peer's host-made signature verifies; [`ReplayAuth::rejects_forgeries`]
+//! checks the other side, that altered bytes or signatures do not verify.
 //!
 //! `p256-cm4` holds 256-bit integers as eight little-endian words; keys and signatures on the
 //! wire are big-endian bytes. Public keys are taken uncompressed: the crate's point
@@ -10,6 +13,7 @@
 
 use crypto_bigint::U256;
 use ftic_core::auth::{AuthError, Authenticator};
+use ftic_core::conformance::{VectorKeys, MAX_KEYS};
 use ftic_core::message::Signature;
 use sha2::{Digest, Sha256};
 
@@ -47,13 +51,6 @@ impl PublicKey {
     pub fn from_uncompressed(sec1: &[u8; 65]) -> Option<PublicKey> {
         let (mut x, mut y) = ([0u32; 8], [0u32; 8]);
         p256_cm4::octet_string_to_point(&mut x, &mut y, sec1).then_some(PublicKey { x, y })
-    }
-
-    /// The SEC 1 compressed encoding (what a certificate carries).
-    pub fn to_compressed(self) -> [u8; 33] {
-        let mut out = [0u8; 33];
-        p256_cm4::point_to_octet_string_compressed(&mut out, &self.x, &self.y);
-        out
     }
 }
 
@@ -115,8 +112,7 @@ impl<const K: usize> Authenticator for McuAuth<K> {
             .iter()
             .find(|(uid, _)| *uid == signer)
             .ok_or(AuthError::UnknownSigner)?;
-        let z: [u8; 32] = Sha256::digest(tbs).into();
-        if p256_cm4::verify(&key.x, &key.y, &z, &words(&sig.r), &words(&sig.s)) {
+        if verifies(key, tbs, sig) {
             Ok(())
         } else {
             Err(AuthError::BadSignature)
@@ -124,30 +120,64 @@ impl<const K: usize> Authenticator for McuAuth<K> {
     }
 }
 
-/// Checks this implementation against the host's (`crypto_vector.rs`): the key pair derived
-/// here from the host's secret is the host's public key (compressed and uncompressed), the
-/// host's signature verifies, a changed byte does not, and the signature made here over the same
-/// bytes is the host's, bit for bit. `true` if all hold.
-pub fn self_test() -> bool {
-    use crate::crypto_vector as v;
-    let Some(mut me) = McuAuth::<1>::new(v::SECRET) else {
-        return false;
-    };
-    let decoded = PublicKey::from_uncompressed(&v::PUBLIC_UNCOMPRESSED);
-    let same_key = decoded == Some(me.public()) && me.public().to_compressed() == v::PUBLIC;
-    let admitted = decoded.is_some_and(|k| me.admit(v::UID, k));
-    let host_sig = Signature::from_bytes(&v::SIG);
-    let verifies = me.verify(v::UID, &v::TBS, &host_sig).is_ok();
-    let mut bad = v::TBS;
-    bad[10] ^= 1;
-    let rejects = me.verify(v::UID, &bad, &host_sig) == Err(AuthError::BadSignature);
-    let same_sig = me.sign(&v::TBS).map(|s| s.to_bytes()) == Ok(v::SIG);
-    defmt::info!(
-        "P-256 against the host: key {} verify {} reject {} RFC 6979 signature identical {}",
-        same_key,
-        verifies,
-        rejects,
-        same_sig
-    );
-    same_key && admitted && verifies && rejects && same_sig
+/// True if `sig` is a signature of `tbs` under `key`.
+fn verifies(key: &PublicKey, tbs: &[u8], sig: &Signature) -> bool {
+    let z: [u8; 32] = Sha256::digest(tbs).into();
+    p256_cm4::verify(&key.x, &key.y, &z, &words(&sig.r), &words(&sig.s))
+}
+
+/// What a vector's slots are replayed with in the signed image: the vector's keys
+/// ([`VectorKeys`]) for a signed vector, none for an unsigned one (which then signs nothing
+/// and accepts no signature, as `ftic_core::auth::Unsigned`). One type for both, so that the
+/// image holds one instance of the controller's step.
+pub struct ReplayAuth(Option<McuAuth<MAX_KEYS>>);
+
+impl ReplayAuth {
+    /// From a vector header's keys; `None` if a key is not a valid scalar or curve point.
+    pub fn new(keys: Option<VectorKeys<'_>>) -> Option<ReplayAuth> {
+        let Some(k) = keys else {
+            return Some(ReplayAuth(None));
+        };
+        let mut me = McuAuth::new(k.secret())?;
+        for p in k.peers() {
+            let key = PublicKey::from_uncompressed(&p.to_uncompressed())?;
+            me.admit(p.uid, key).then_some(())?;
+        }
+        Some(ReplayAuth(Some(me)))
+    }
+}
+
+impl ReplayAuth {
+    /// Checks that this implementation rejects what it must (the signed vectors' bit-exact
+    /// replay shows only that it accepts the host's signatures and reproduces them): a signature
+    /// made here over a fixed string verifies under the car's own public key, and neither the
+    /// string with one byte changed nor the signature with one byte changed does. `true` for an
+    /// unsigned vector (nothing to check).
+    pub fn rejects_forgeries(&mut self) -> bool {
+        let Some(me) = self.0.as_mut() else {
+            return true;
+        };
+        let tbs = *b"ftic: a forgery must not verify";
+        let Ok(sig) = me.sign(&tbs) else {
+            return false;
+        };
+        let (mut bad_tbs, mut bad_sig) = (tbs, sig);
+        bad_tbs[5] ^= 1;
+        bad_sig.s[31] ^= 1;
+        let key = me.public();
+        verifies(&key, &tbs, &sig)
+            && !verifies(&key, &bad_tbs, &sig)
+            && !verifies(&key, &tbs, &bad_sig)
+    }
+}
+
+impl Authenticator for ReplayAuth {
+    fn sign(&mut self, tbs: &[u8]) -> Result<Signature, AuthError> {
+        self.0.as_mut().ok_or(AuthError::NoKey)?.sign(tbs)
+    }
+
+    fn verify(&mut self, signer: u32, tbs: &[u8], sig: &Signature) -> Result<(), AuthError> {
+        let me = self.0.as_mut().ok_or(AuthError::UnknownSigner)?;
+        me.verify(signer, tbs, sig)
+    }
 }

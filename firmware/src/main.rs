@@ -16,8 +16,6 @@ mod board;
 mod conformance;
 #[cfg(feature = "signed")]
 mod crypto;
-#[cfg(feature = "signed")]
-mod crypto_vector;
 #[cfg(feature = "hil")]
 mod hil;
 #[allow(dead_code)]
@@ -49,9 +47,14 @@ async fn main(_spawner: Spawner) {
     conformance::run().await
 }
 
+/// A panic (none is expected: the core has none on any input) logs where it happened and exits
+/// with 101. Only the location, not the message: formatting the message would link
+/// `core::fmt` (about 1.6 KB of flash, which the signed image does not have to spare).
 #[panic_handler]
 fn panic(info: &core::panic::PanicInfo) -> ! {
-    defmt::error!("panic: {}", defmt::Display2Format(info));
+    if let Some(l) = info.location() {
+        defmt::error!("panic at {}:{}", l.file(), l.line());
+    }
     semihosting::process::exit(101)
 }
 

@@ -6,7 +6,7 @@ use ftic_core::conformance::{SlotRecord, VectorHeader, VECTOR_VERSION};
 use ftic_core::controller::SlotOutput;
 use ftic_core::MAX_FRAME;
 
-/// The vectors built into the image: scenario name and bytes.
+/// The vectors of unsigned runs built into every image: scenario name and bytes.
 pub const VECTORS: [(&str, &[u8]); 4] = [
     ("fig6b car 2", include_bytes!("../vectors/fig6b_car2.bin")),
     ("fig6c car 2", include_bytes!("../vectors/fig6c_car2.bin")),
@@ -16,6 +16,24 @@ pub const VECTORS: [(&str, &[u8]); 4] = [
         include_bytes!("../vectors/random15831_car32.bin"),
     ),
 ];
+
+/// The vectors of signed runs (`ftic-sim vector --signed`), built into the signed image: their
+/// headers carry the keys (`ftic_core::conformance::VectorKeys`).
+#[cfg(feature = "signed")]
+pub const SIGNED_VECTORS: [(&str, &[u8]); 2] = [
+    (
+        "fig6b car 2 signed",
+        include_bytes!("../vectors/fig6b_car2_signed.bin"),
+    ),
+    (
+        "random-15831 car 32 signed",
+        include_bytes!("../vectors/random15831_car32_signed.bin"),
+    ),
+];
+
+/// No signed vectors without the `signed` feature.
+#[cfg(not(feature = "signed"))]
+pub const SIGNED_VECTORS: [(&str, &[u8]); 0] = [];
 
 /// A vector being replayed.
 pub struct VectorIo {
@@ -32,16 +50,17 @@ pub struct VectorIo {
 
 impl VectorIo {
     /// Opens a vector; `None` if its header does not decode.
-    pub fn open(bytes: &'static [u8]) -> Option<(VectorHeader, VectorIo)> {
-        let (h, rest): (VectorHeader, _) = postcard::take_from_bytes(bytes).ok()?;
+    pub fn open(bytes: &'static [u8]) -> Option<(VectorHeader<'static>, VectorIo)> {
+        let (h, rest): (VectorHeader<'static>, _) = postcard::take_from_bytes(bytes).ok()?;
         if h.version != VECTOR_VERSION {
             return None;
         }
+        let left = h.slots;
         Some((
             h,
             VectorIo {
                 rest,
-                left: h.slots,
+                left,
                 index: 0,
                 current: None,
                 sent: None,

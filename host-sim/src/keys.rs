@@ -6,6 +6,7 @@
 use crate::pki::{CarKeys, Keyring, P256Auth, TrustAnchor, Validity};
 use crate::revocation::Crl;
 use ftic_core::auth::AuthError;
+use ftic_core::conformance::{PeerKey, VectorKeys, VECTOR_KEYS_MAX};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 
@@ -92,6 +93,54 @@ impl Pki {
             Crl::issue(&anchor, 0, revoked).apply(&mut ring)?;
         }
         Ok(Pki { cars: keys, ring })
+    }
+
+    /// The keys a conformance vector of car `uid` over seconds `first_s..=last_s` of the run
+    /// carries: its private scalar and the key of every other car whose certificate its keyring
+    /// holds valid over that whole span. An error if `uid` has no keys, if a certificate's
+    /// validity begins or ends inside the span (the vector's keyring has no clock), or if the
+    /// keys do not fit the format. The bytes are [`VectorKeys`]'.
+    pub fn vector_keys(&self, uid: u32, first_s: u32, last_s: u32) -> Result<Vec<u8>, String> {
+        let own = self
+            .cars
+            .get(&uid)
+            .ok_or(format!("car {uid} has no keys"))?;
+        let mut admitted: Vec<_> = self.ring.admitted().filter(|a| a.0 != uid).collect();
+        admitted.sort_by_key(|a| a.0);
+        let mut peers = Vec::new();
+        for (peer, key, validity) in admitted {
+            match (validity.contains(first_s), validity.contains(last_s)) {
+                (true, true) => {}
+                (false, false) if validity.end_s <= first_s || validity.start_s > last_s => {
+                    continue
+                }
+                _ => {
+                    return Err(format!(
+                        "the certificate of car {peer} is valid for only part of the recording"
+                    ))
+                }
+            }
+            let point = key.to_sec1_point(false);
+            let bytes = point.as_bytes();
+            let (Some(x), Some(y)) = (bytes.get(1..33), bytes.get(33..65)) else {
+                return Err(format!("the key of car {peer} is not an affine point"));
+            };
+            let mut k = PeerKey {
+                uid: peer,
+                x: [0; 32],
+                y: [0; 32],
+            };
+            k.x.copy_from_slice(x);
+            k.y.copy_from_slice(y);
+            peers.push(k);
+        }
+        let mut out = vec![0u8; VECTOR_KEYS_MAX];
+        let n = VectorKeys::encode(&own.secret_bytes(), &peers, &mut out).ok_or(format!(
+            "more than {} peers' keys",
+            ftic_core::conformance::MAX_KEYS
+        ))?;
+        out.truncate(n);
+        Ok(out)
     }
 
     /// The authenticator of car `uid` at second `now_s` of the run, if it has keys.

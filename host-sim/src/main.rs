@@ -183,6 +183,7 @@ struct MixArgs {
     no_plausibility: bool,
     /// Signed frames (`[params] signed_frames = true`): every connected car signs with its own
     /// P-256 key; with --attacks the adversary then also forges MSGACKs and restamps frames.
+    /// Applies to every source (a file or built-in too: `vector --builtin fig6b --signed`).
     #[arg(long)]
     signed: bool,
     /// Occluding sensors: every car sees the nearest K cars on each lane and behind them only the

@@ -219,6 +219,11 @@ impl Keyring {
         true
     }
 
+    /// Every admitted certificate's UID, key and validity (revoked ones are not admitted).
+    pub fn admitted(&self) -> impl Iterator<Item = (u32, &VerifyingKey, Validity)> {
+        self.keys.iter().map(|(u, a)| (*u, &a.key, a.validity))
+    }
+
     /// The verified key of `uid` for use at `now_s`: `Revoked` for a revoked certificate,
     /// `UnknownSigner` without an admitted one, `Expired` outside its validity.
     pub fn key_at(&self, uid: u32, now_s: u32) -> Result<&VerifyingKey, AuthError> {
@@ -297,6 +302,49 @@ impl Authenticator for P256Auth<'_> {
 
     fn verify(&mut self, signer: u32, tbs: &[u8], sig: &Signature) -> Result<(), AuthError> {
         let key = self.ring.key_at(signer, self.now_s)?;
+        key.verify(tbs, &from_core(sig)?)
+            .map_err(|_| AuthError::BadSignature)
+    }
+}
+
+/// A conformance vector's keys ([`ftic_core::conformance::VectorKeys`]) as an authenticator:
+/// what the host's replay of a signed vector signs and verifies with (the firmware's is
+/// `firmware/src/crypto.rs`). The keyring is the vector's: its certificates were checked when
+/// it was recorded.
+#[derive(Clone, Debug)]
+pub struct VectorAuth {
+    signing: SigningKey,
+    ring: Vec<(u32, VerifyingKey)>,
+}
+
+impl VectorAuth {
+    /// From a vector's keys; `BadSignature` if a key is not a valid scalar or curve point.
+    pub fn new(keys: &ftic_core::conformance::VectorKeys) -> Result<VectorAuth, AuthError> {
+        let signing = SigningKey::from_slice(&keys.secret()).map_err(|_| AuthError::NoKey)?;
+        let ring = keys
+            .peers()
+            .map(|k| {
+                VerifyingKey::from_sec1_bytes(&k.to_uncompressed())
+                    .map(|v| (k.uid, v))
+                    .map_err(|_| AuthError::BadSignature)
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(VectorAuth { signing, ring })
+    }
+}
+
+impl Authenticator for VectorAuth {
+    fn sign(&mut self, tbs: &[u8]) -> Result<Signature, AuthError> {
+        let sig: p256::ecdsa::Signature = self.signing.sign(tbs);
+        Ok(to_core(&sig))
+    }
+
+    fn verify(&mut self, signer: u32, tbs: &[u8], sig: &Signature) -> Result<(), AuthError> {
+        let (_, key) = self
+            .ring
+            .iter()
+            .find(|(u, _)| *u == signer)
+            .ok_or(AuthError::UnknownSigner)?;
         key.verify(tbs, &from_core(sig)?)
             .map_err(|_| AuthError::BadSignature)
     }

@@ -78,7 +78,8 @@ impl Source {
     /// Loads the scenario; `seed` overrides its seed. A random round or traffic run gets the
     /// share `unconnected` of cars without V2V exactly as `ftic-sim sweep --unconnected` draws
     /// it (files and built-ins say per car who drives it).
-    /// `faults` are applied to random rounds and traffic as `sweep --clock-faults` does.
+    /// `faults` are applied to random rounds and traffic as `sweep --clock-faults` does;
+    /// `faults.signed` to every source.
     pub fn load(
         &self,
         seed: Option<u64>,
@@ -121,6 +122,9 @@ impl Source {
         };
         if let Some(seed) = seed {
             s.seed = seed;
+        }
+        if faults.signed {
+            s.params.signed_frames = Some(true);
         }
         Ok(s)
     }

@@ -234,6 +234,8 @@ struct VectorRecorder {
     records: Vec<u8>,
     count: u32,
     overflow: bool,
+    /// The first and last slot recorded (of the run's clock).
+    span: Option<(u32, u32)>,
 }
 
 impl World {
@@ -496,8 +498,7 @@ impl World {
         // others come back for the pass after it
         let ecu_index = self.ecu.as_ref().map(|e| e.index);
         let pki = self.pki.as_ref();
-        // the certificates' clock: seconds of the run (`pki::Validity`)
-        let now_s = (f64::from(t) * f64::from(p.slot_s)) as u32;
+        let now_s = run_second(t, &p);
         let mut jobs: Vec<(usize, &mut SimCar, Sensed)> = Vec::with_capacity(sensed.len());
         // each car of the list (ascending indices) borrowed on its own
         let (mut rest, mut base): (&mut [SimCar], usize) = (&mut self.cars, 0);
@@ -832,7 +833,7 @@ impl World {
         }
         if let Some(v) = self.vector.as_mut() {
             if let Some(rec) = records.iter().find(|r| r.index == v.car) {
-                v.push(rec);
+                v.push(rec, t);
             }
         }
     }
@@ -844,6 +845,7 @@ impl World {
             records: Vec::new(),
             count: 0,
             overflow: false,
+            span: None,
         });
     }
 
@@ -864,6 +866,16 @@ impl World {
             .cars
             .get(v.car)
             .ok_or(SimError::Vector("no such car".into()))?;
+        let keys = match (&self.pki, v.span) {
+            (Some(pki), Some((first, last))) => {
+                let second = |t: u32| run_second(t, &self.params);
+                Some(
+                    pki.vector_keys(c.vehicle.uid, second(first), second(last))
+                        .map_err(SimError::Vector)?,
+                )
+            }
+            _ => None,
+        };
         let header = conformance::VectorHeader {
             version: conformance::VECTOR_VERSION,
             uid: c.vehicle.uid,
@@ -871,8 +883,9 @@ impl World {
             nlane: c.vehicle.route.nlane(),
             params: self.params,
             slots: v.count,
+            key_bytes: keys.as_deref(),
         };
-        let mut buf = vec![0u8; 512];
+        let mut buf = vec![0u8; 1024];
         let n = conformance::encode_into(&header, &mut buf)
             .map_err(|e| SimError::Vector(e.to_string()))?;
         buf.truncate(n);
@@ -954,8 +967,14 @@ impl World {
     }
 }
 
+/// The certificates' clock: the second of the run slot `t` lies in (`pki::Validity`).
+fn run_second(t: u32, p: &Params) -> u32 {
+    (f64::from(t) * f64::from(p.slot_s)) as u32
+}
+
 impl VectorRecorder {
-    fn push(&mut self, rec: &CarSlot) {
+    fn push(&mut self, rec: &CarSlot, t: u32) {
+        self.span = Some((self.span.map_or(t, |s| s.0), t));
         let others = heapless::Vec::from_slice(&rec.others);
         let mut rxv: heapless::Vec<
             heapless::Vec<u8, { ftic_core::MAX_FRAME }>,
