@@ -12,10 +12,10 @@ echo "--- golden vectors equal a fresh export"
 mkdir -p target/vectors
 sim="cargo run --release -q -p ftic-host-sim --bin ftic-sim --"
 for f in fig6b fig6c fig6d; do
-  $sim vector --builtin "$f" --uid 2 --out "target/vectors/${f}_car2.bin" >/dev/null
+  $sim vector --builtin "$f" --uid 2 --unsigned --out "target/vectors/${f}_car2.bin" >/dev/null
   cmp "target/vectors/${f}_car2.bin" "firmware/vectors/${f}_car2.bin"
 done
-$sim vector --random 15831 --uid 32 --out target/vectors/random15831_car32.bin >/dev/null
+$sim vector --random 15831 --uid 32 --unsigned --out target/vectors/random15831_car32.bin >/dev/null
 cmp target/vectors/random15831_car32.bin firmware/vectors/random15831_car32.bin
 $sim vector --builtin fig6b --uid 2 --signed --out target/vectors/fig6b_car2_signed.bin >/dev/null
 cmp target/vectors/fig6b_car2_signed.bin firmware/vectors/fig6b_car2_signed.bin

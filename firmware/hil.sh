@@ -41,13 +41,13 @@ same() { # name, ftic-sim source args..., then -- and the HIL args
 
 echo "--- lockstep: identical to the host-only run"
 for f in fig6b fig6c fig6d; do
-  same "$f" --builtin "$f" -- --hil 2 --hil-image "$image"
+  same "$f" --builtin "$f" --unsigned -- --hil 2 --hil-image "$image"
 done
-same random15831 --random 15831 -- --hil 32 --hil-image "$image"
+same random15831 --random 15831 --unsigned -- --hil 32 --hil-image "$image"
 
 echo "--- a corrupted serial line: errors counted, slots lost, the car ends safe; the same run as"
 echo "    with the ECU's code in process (the faults are seeded, the lost slots the same)"
-faults=(--random 15831 --hil 32 --hil-link-faults 0.1 --hil-timeout-ms 500)
+faults=(--random 15831 --unsigned --hil 32 --hil-link-faults 0.1 --hil-timeout-ms 500)
 "$sim" run "${faults[@]}" --hil-image "$image" --json --trace "$out/faults.ecu.jsonl" \
   > "$out/faults.ecu.json" 2> "$out/faults.ecu.txt"
 "$sim" run "${faults[@]}" --hil-loopback --json --trace "$out/faults.loopback.jsonl" \
@@ -59,11 +59,11 @@ errors=$(sed -n 's/.*link errors: \([0-9]*\) counted by the ECU.*/\1/p' "$out/fa
 [ "${errors:-0}" -gt 0 ] || { echo "the ECU counted no link errors" >&2; exit 1; }
 
 echo "--- the ECU's work per slot in instructions (QEMU -icount shift=0)"
-"$sim" run --random 15831 --hil 32 --hil-image "$image" --hil-icount --json 2>&1 >/dev/null | grep -E 'instructions|stack'
+"$sim" run --random 15831 --unsigned --hil 32 --hil-image "$image" --hil-icount --json 2>&1 >/dev/null | grep -E 'instructions|stack'
 
 echo "--- real time: T = 100 ms of wall clock, 1 000+ slots, three other cars"
-"$sim" run firmware/hil/long-approach.toml --json > "$out/realtime.host.json"
-"$sim" run firmware/hil/long-approach.toml --json --hil 2 --hil-image "$image" --hil-realtime \
+"$sim" run firmware/hil/long-approach.toml --unsigned --json > "$out/realtime.host.json"
+"$sim" run firmware/hil/long-approach.toml --unsigned --json --hil 2 --hil-image "$image" --hil-realtime \
   > "$out/realtime.ecu.json" 2> "$out/realtime.ecu.txt"
 cat "$out/realtime.ecu.txt"
 cmp "$out/realtime.host.json" "$out/realtime.ecu.json"
@@ -71,6 +71,6 @@ slots=$(sed -n 's/.*slots \([0-9]*\) sent.*/\1/p' "$out/realtime.ecu.txt")
 [ "$slots" -ge 1000 ] || { echo "only $slots real-time slots" >&2; exit 1; }
 
 echo "--- the second board: netduinoplus2 (STM32F405, USART1)"
-same fig6c-netduinoplus2 --builtin fig6c -- --hil 2 --hil-machine netduinoplus2 \
+same fig6c-netduinoplus2 --builtin fig6c --unsigned -- --hil 2 --hil-machine netduinoplus2 \
   --hil-image "$out/ftic-firmware-netduinoplus2"
 echo "ECU in the loop OK"

@@ -5,7 +5,8 @@
 # machine. Reports vehicle-steps per second for SUMO and for ftic-sim twice — with its default
 # sensors (the four cars nearest the intersection on each lane, `[sensors] nearest_per_lane`) and
 # with the paper's (every car within 200 m seen by every car, `nearest_per_lane = 0`) — and the
-# ratios, for several N.
+# ratios, for several N. ftic-sim runs unsigned (the outcome is the same signed, PROTOCOL §14; SUMO
+# simulates no radio security either); SIGNED=1 runs it with its default signed frames.
 #
 #   bench/sumo/run.sh            # N = 10 25 50 over 120 s, 500 over 5000 s and 10000 s, 3 repetitions (median)
 #   N_LIST="10 100:600" REPS=5 bench/sumo/run.sh     # N or N:DURATION per entry
@@ -47,9 +48,10 @@ netconvert --node-files "$work/nodes.nod.xml" --edge-files "$work/edges.edg.xml"
 median() { sort -g | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
 # car-slots per second of one ftic-sim run of scenario $1
 ftic_rate() {
-  local start end json cs
+  local start end json cs sign=--unsigned
+  [ -n "${SIGNED:-}" ] && sign=--signed
   start=$(date +%s.%N)
-  json=$(./target/release/ftic-sim run "$1" --json || true)
+  json=$(./target/release/ftic-sim run "$1" "$sign" --json || true)
   end=$(date +%s.%N)
   cs=$(printf '%s' "$json" | python3 -c 'import json,sys; print(json.load(sys.stdin)["car_slots"])')
   python3 -c "print($cs / ($end - $start))"

@@ -465,9 +465,12 @@ mod tests {
 
     #[test]
     fn a_report_gives_back_the_output_it_was_made_of() {
-        let mut ctrl: crate::Controller<4> =
-            crate::Controller::new(7, Route::with_turn(Arm::A1, Turn::Left), Params::default())
-                .unwrap();
+        let mut ctrl: crate::Controller<4> = crate::Controller::new(
+            7,
+            Route::with_turn(Arm::A1, Turn::Left),
+            fixture::fixture_params(),
+        )
+        .unwrap();
         let others = fixture::others(1, Light::Negotiating);
         for t in 1..40 {
             let frame = crate::SensorFrame {

@@ -152,10 +152,13 @@ fn run<const N: usize>(c: &mut Controller<N>, slot: u32, others: &[DetectedCar],
 
 /// The fixtures' parameters: the defaults with yield to SD off ([`Params::yield_to_sd`]), so
 /// that the car without priority waits for an exit as Alg. 2b has it — the step [`Stage::Exit`]
-/// measures (with the default it falls back to SD instead, a cheaper step).
+/// measures (with the default it falls back to SD instead, a cheaper step) — and unsigned
+/// frames: the fixtures measure the protocol's step; the signed step's cost is the firmware's
+/// `synthetic` measurement (which switches signing on).
 pub fn fixture_params() -> Params {
     Params {
         yield_to_sd: false,
+        signed_frames: false,
         ..Params::default()
     }
 }

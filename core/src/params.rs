@@ -68,12 +68,13 @@ pub struct Params {
     /// (not only the same lanes), and a second, different `MSGENTER` for a lane of the round
     /// falls back to SD. `false` is the paper's model, in which every frame is genuine.
     pub content_acks: bool,
-    /// Signed frames (ours, [`crate::auth`], `docs/PROTOCOL.md` §14): the round announcement
-    /// and every `MSGACK` are signed (ECDSA P-256) and a message is acted on only if its
-    /// sender's signature verifies. Needs an [`crate::auth::Authenticator`] with this car's key
-    /// ([`crate::Controller::step_with`]); without one the car stays in SD. Off by default until
-    /// the firmware carries a verifier (`docs/SECURITY.md`); `false` is the paper's model, in
-    /// which every frame is genuine.
+    /// Signed frames (ours, [`crate::auth`], `docs/PROTOCOL.md` §14): every frame carries its
+    /// sender's ECDSA P-256 signature over sender, slot and contents, and a frame is acted on
+    /// only if that signature verifies. Needs an [`crate::auth::Authenticator`] with this car's
+    /// key ([`crate::Controller::step_with`]); without one ([`crate::Controller::step`]) the car
+    /// stays in SD, the safe side. On by default (`docs/SECURITY.md`: unsigned, a forged `MSGACK`
+    /// can break agreement); `false` is the paper's model, in which every frame is genuine, and
+    /// what a driver without keys must set.
     pub signed_frames: bool,
     /// Route-aware SD (ours, `docs/PROTOCOL.md` §15): a connected car's indicator shows its
     /// turn ([`crate::DetectedCar::indicator`]); the SD rule ignores a car whose signalled route
@@ -128,7 +129,7 @@ impl Default for Params {
             mixed_traffic: true,
             sensor_checks: true,
             content_acks: true,
-            signed_frames: false,
+            signed_frames: true,
             route_aware_sd: true,
             sd_only_light: true,
             plausible_mti: true,

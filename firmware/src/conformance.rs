@@ -142,6 +142,7 @@ pub async fn run() -> ! {
             mismatches += 1;
             continue;
         };
+        let mut vector_max = 0u64;
         while let Some(t) = io.advance() {
             Timer::at(epoch + REPLAY_SLOT * k).await;
             k = k.saturating_add(1);
@@ -152,6 +153,7 @@ pub async fn run() -> ! {
             let cost = time_driver::counts() - c0;
             cost_sum += cost;
             cost_max = cost_max.max(cost);
+            vector_max = vector_max.max(cost);
             if let Some((out, missed)) = out {
                 misses += u32::from(missed);
                 io.verify(&out);
@@ -162,7 +164,13 @@ pub async fn run() -> ! {
             defmt::error!("{}: a changed byte or signature verified", name);
             mismatches += 1;
         }
-        defmt::info!("{}: {} slots, {} mismatches", name, io.slots, io.mismatches);
+        defmt::info!(
+            "{}: {} slots, {} mismatches, dearest step {} SysTick counts",
+            name,
+            io.slots,
+            io.mismatches,
+            vector_max
+        );
         slots += io.slots;
         mismatches += io.mismatches;
     }

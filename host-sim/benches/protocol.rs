@@ -103,8 +103,15 @@ fn estimator(c: &mut Criterion) {
 }
 
 fn simulator(c: &mut Criterion) {
+    // the simulator's own work, unsigned: signed frames give the same runs and add the P-256
+    // costs measured above (docs/PERFORMANCE.md)
+    let faults = sweep::Faults {
+        signed: Some(false),
+        ..sweep::Faults::NONE
+    };
     // one run of the 4-car crossroads: car-slots = slots × cars on the road
-    let s = Scenario::builtin("crossroads").unwrap();
+    let mut s = Scenario::builtin("crossroads").unwrap();
+    s.params.signed_frames = Some(false);
     let mut w = World::new(&s, false).unwrap();
     let mut car_slots = 0u64;
     while w.slot < s.max_slots && !w.all_done() {
@@ -119,8 +126,8 @@ fn simulator(c: &mut Criterion) {
     // 64 random rounds over all cores vs one
     let rounds: u64 = (1..=64)
         .map(|seed| {
-            sweep::run_one(sweep::Kind::Rounds, sweep::Faults::NONE, seed).slots as u64
-                * sweep::run_one(sweep::Kind::Rounds, sweep::Faults::NONE, seed).cars as u64
+            sweep::run_one(sweep::Kind::Rounds, faults, seed).slots as u64
+                * sweep::run_one(sweep::Kind::Rounds, faults, seed).cars as u64
         })
         .sum();
     g.throughput(Throughput::Elements(rounds));
@@ -129,16 +136,7 @@ fn simulator(c: &mut Criterion) {
         .build()
         .unwrap();
     g.sample_size(10);
-    let sweep64 = || {
-        sweep::sweep(
-            sweep::Kind::Rounds,
-            sweep::Faults::NONE,
-            1,
-            64,
-            None,
-            &Silent,
-        )
-    };
+    let sweep64 = || sweep::sweep(sweep::Kind::Rounds, faults, 1, 64, None, &Silent);
     g.bench_function("sweep 64/1 core", |b| {
         b.iter(|| one.install(|| black_box(sweep64())))
     });
@@ -156,7 +154,11 @@ fn monte_carlo(c: &mut Criterion) {
             black_box(montecarlo::run(
                 ftic_host_sim::radio::pdr(0.0013, 400.0),
                 Model::Correlated(0.9),
-                Params::default(),
+                // unsigned, as `ftic-sim paper` runs its Monte Carlo
+                Params {
+                    signed_frames: false,
+                    ..Params::default()
+                },
                 n,
                 1,
             ))

@@ -186,6 +186,12 @@ struct MixArgs {
     /// Applies to every source (a file or built-in too: `vector --builtin fig6b --signed`).
     #[arg(long)]
     signed: bool,
+    /// Unsigned frames (`[params] signed_frames = false`) in every run: what the paper's model
+    /// and the ECU link (which carries no keys) use; without an adversary a run's outcome is
+    /// the same as signed (a signature changes no decision on a genuine frame), at a fraction of
+    /// the host's time.
+    #[arg(long, conflicts_with = "signed")]
+    unsigned: bool,
     /// Occluding sensors: every car sees the nearest K cars on each lane and behind them only the
     /// cars a rule may act on; 0: every car within the horizon, as the paper assumes
     /// (`[sensors] nearest_per_lane = K`; by default 4).
@@ -212,7 +218,11 @@ impl MixArgs {
             attack_class: self.attack_class,
             no_content_acks: self.no_content_acks,
             no_plausibility: self.no_plausibility,
-            signed: self.signed,
+            signed: match (self.signed, self.unsigned) {
+                (true, _) => Some(true),
+                (_, true) => Some(false),
+                _ => None,
+            },
             occlude: self.occlude,
             sensor_channels: self.sensor_channels,
         };
@@ -596,7 +606,7 @@ fn real_main() -> Result<ExitCode, SimError> {
             let params = Params {
                 max_failures,
                 ack_linger: !no_linger,
-                ..Params::default()
+                ..check::default_params()
             };
             let summary = check::run_all(&check::CheckConfig {
                 params,

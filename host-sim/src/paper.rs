@@ -28,10 +28,13 @@ pub const PAPER_F: u16 = 30;
 
 const ENVS: [(Env, &str); 2] = [(Env::Open, "open"), (Env::Harsh, "harsh")];
 
-/// The core's default parameters with `F = max_failures` (the Monte Carlo's cars).
+/// The core's default parameters with `F = max_failures` (the Monte Carlo's cars), unsigned:
+/// the Monte Carlo steps its controllers without keys, and a signature changes no decision on
+/// a genuine frame (`docs/PROTOCOL.md` §14).
 fn with_f(max_failures: u16) -> ftic_core::Params {
     ftic_core::Params {
         max_failures,
+        signed_frames: false,
         ..ftic_core::Params::default()
     }
 }

@@ -123,8 +123,8 @@ impl Source {
         if let Some(seed) = seed {
             s.seed = seed;
         }
-        if faults.signed {
-            s.params.signed_frames = Some(true);
+        if let Some(signed) = faults.signed {
+            s.params.signed_frames = Some(signed);
         }
         Ok(s)
     }

@@ -65,9 +65,10 @@ pub struct Faults {
     pub no_content_acks: bool,
     /// Switch the `τ_MTI` plausibility check off (`Params::plausible_mti`).
     pub no_plausibility: bool,
-    /// Signed frames (`Params::signed_frames`, every car with P-256 keys); the adversary then
-    /// draws from every class ([`AttackClass::SIGNED`]).
-    pub signed: bool,
+    /// Signed (`Some(true)`: every car with P-256 keys) or unsigned (`Some(false)`) frames in
+    /// every run (`Params::signed_frames`); `None`: as the scenario says. With signed frames the
+    /// adversary draws from every class ([`AttackClass::SIGNED`]).
+    pub signed: Option<bool>,
     /// Sensors that see the nearest this many cars per lane, `0` every car
     /// ([`crate::sensors::SensorConfig::nearest_per_lane`]; by default the scenario's).
     pub occlude: Option<u32>,
@@ -90,7 +91,7 @@ impl Faults {
         attack_class: None,
         no_content_acks: false,
         no_plausibility: false,
-        signed: false,
+        signed: None,
         occlude: None,
         sensor_channels: None,
     };
@@ -108,8 +109,8 @@ impl Faults {
         if self.no_plausibility {
             s.params.plausible_mti = Some(false);
         }
-        if self.signed {
-            s.params.signed_frames = Some(true);
+        if let Some(signed) = self.signed {
+            s.params.signed_frames = Some(signed);
         }
         if self.occlude.is_some() {
             s.sensors.nearest_per_lane = self.occlude;
@@ -118,7 +119,7 @@ impl Faults {
             s.sensors.channels = c;
         }
         if self.attacks > 0.0 {
-            let all = AttackClass::withstood(self.signed).to_vec();
+            let all = AttackClass::withstood(s.params().signed_frames).to_vec();
             s.adversary = Some(AdversaryConfig {
                 classes: self.attack_class.map_or(all, |c| vec![c]),
                 rate: self.attacks,

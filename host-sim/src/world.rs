@@ -924,7 +924,9 @@ impl World {
     /// from the next slot on, its controller runs on the ECU.
     pub fn attach_ecu(&mut self, uid: u32, mut link: EcuLink) -> Result<(), HilError> {
         if self.pki.is_some() {
-            return Err(HilError::Unsupported("signed frames (the keys)"));
+            return Err(HilError::Unsupported(
+                "signed frames (the keys; run it with --unsigned or `[params] signed_frames = false`)",
+            ));
         }
         let index = self
             .cars

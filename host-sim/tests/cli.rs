@@ -116,7 +116,7 @@ fn bad_scenario_files_are_rejected_naming_the_field() {
 fn small_sweep_is_safe_and_shards_merge_into_the_single_run() {
     let whole = tmp("whole.csv");
     let out = sim()
-        .args(["sweep", "--runs", "300", "--quiet", "--out"])
+        .args(["sweep", "--runs", "300", "--unsigned", "--quiet", "--out"])
         .arg(&whole)
         .output()
         .unwrap();
@@ -138,6 +138,7 @@ fn small_sweep_is_safe_and_shards_merge_into_the_single_run() {
                 "sweep",
                 "--runs",
                 "300",
+                "--unsigned",
                 "--quiet",
                 "--shard",
                 &format!("{k}/3"),

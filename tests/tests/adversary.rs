@@ -7,11 +7,13 @@ use ftic_host_sim::adversary::{forgeries, AttackClass, Heard, Overheard};
 use ftic_host_sim::check::{self, CheckCase};
 use ftic_tests::{crossing_case, Harness, CROSSING};
 
+/// Unsigned frames: what an attacker achieves without signatures (signed:
+/// `tests/tests/signed_frames.rs`).
 fn params(content_acks: bool) -> Params {
     Params {
         max_failures: 3,
         content_acks,
-        ..Params::default()
+        ..ftic_tests::unsigned()
     }
 }
 
@@ -202,6 +204,7 @@ fn attacks_in_the_simulator_never_collide_or_disagree() {
         s.max_slots = 1500;
         s.cars[1].distance_m = 140.0 + (seed % 21) as f64 / 10.0 - 1.0;
         s.params.content_acks = Some(content_acks);
+        s.params.signed_frames = Some(false);
         s.adversary = Some(AdversaryConfig {
             classes: vec![class],
             rate: 0.3,

@@ -85,7 +85,8 @@ fn vectors_replay_bit_exactly_on_the_host() {
         .map(|n| (Scenario::builtin(n).unwrap(), 2))
         .collect();
     cases.push((sweep::scenario(sweep::Kind::Rounds, 15831), 32));
-    for (s, uid) in cases {
+    for (mut s, uid) in cases {
+        s.params.signed_frames = Some(false);
         let index = s.cars.iter().position(|c| c.uid == uid).unwrap();
         let v = world::vector(&s, index, 10_000).unwrap();
         let (slots, bad) = replay(&v).unwrap();
@@ -96,7 +97,8 @@ fn vectors_replay_bit_exactly_on_the_host() {
 
 #[test]
 fn a_corrupted_vector_is_caught() {
-    let s = Scenario::builtin("fig6c").unwrap();
+    let mut s = Scenario::builtin("fig6c").unwrap();
+    s.params.signed_frames = Some(false);
     let v = world::vector(&s, 1, 10_000).unwrap();
     // the last record ends with accel_bits (varint), mode, phase: flip the low bit of the last
     // accel byte, which keeps the vector decodable but the expected acceleration wrong

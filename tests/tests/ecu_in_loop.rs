@@ -28,6 +28,12 @@ fn opts(uid: u32, faults: Option<LinkFaults>) -> HilOptions {
     }
 }
 
+/// `s` with unsigned frames: the ECU link carries no keys (`docs/FIRMWARE.md`).
+fn unsigned(mut s: Scenario) -> Scenario {
+    s.params.signed_frames = Some(false);
+    s
+}
+
 fn json<T: serde::Serialize>(v: &T) -> String {
     serde_json::to_string(v).unwrap()
 }
@@ -51,9 +57,9 @@ fn assert_identical(s: &Scenario, uid: u32) {
 #[test]
 fn the_paper_cases_and_a_lossy_round_run_on_the_ecu_exactly_as_on_the_host() {
     for name in ["fig6b", "fig6c", "fig6d"] {
-        assert_identical(&Scenario::builtin(name).unwrap(), 2);
+        assert_identical(&unsigned(Scenario::builtin(name).unwrap()), 2);
     }
-    let lossy = traffic::random_round(15831);
+    let lossy = unsigned(traffic::random_round(15831));
     assert!(
         matches!(lossy.channel, ChannelConfig::GilbertElliott { .. }),
         "round 15831 is the lossy (Gilbert-Elliott) one"
@@ -65,7 +71,7 @@ fn the_paper_cases_and_a_lossy_round_run_on_the_ecu_exactly_as_on_the_host() {
 fn a_corrupted_line_loses_slots_that_the_ecu_counts_and_the_car_ends_safe() {
     let mut lost_any = false;
     for seed in [15831, 3, 7, 11] {
-        let s = traffic::random_round(seed);
+        let s = unsigned(traffic::random_round(seed));
         let uid = s.cars[0].uid;
         let (report, _, hil) =
             hil::run(&s, opts(uid, Some(LinkFaults::new(0.15, seed))), false).unwrap();
@@ -86,7 +92,7 @@ fn a_corrupted_line_loses_slots_that_the_ecu_counts_and_the_car_ends_safe() {
 
 #[test]
 fn what_the_link_cannot_carry_is_refused_clearly() {
-    let s = Scenario::builtin("fig6c").unwrap();
+    let s = unsigned(Scenario::builtin("fig6c").unwrap());
     let link = || {
         EcuLink::new(
             Box::new(LoopbackEcu::<SIM_PEERS>::default()),

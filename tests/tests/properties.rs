@@ -121,9 +121,10 @@ proptest! {
     /// noise and arrivals (real P-256 keys).
     #[test]
     fn signed_runs_decide_as_unsigned_ones(s in scenario()) {
-        let mut signed = s.clone();
+        let (mut unsigned, mut signed) = (s.clone(), s.clone());
+        unsigned.params.signed_frames = Some(false);
         signed.params.signed_frames = Some(true);
-        let (a, _) = run(&s, false).unwrap();
+        let (a, _) = run(&unsigned, false).unwrap();
         let (b, _) = run(&signed, false).unwrap();
         prop_assert_eq!(a.cars, b.cars, "{}", s.to_toml().unwrap_or_default());
     }

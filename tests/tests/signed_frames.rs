@@ -4,6 +4,7 @@
 
 use ftic_core::auth::AuthError;
 use ftic_core::controller::{Event, Phase};
+use ftic_core::message::{SIGNATURE_LEN, UNSIGNED_FRAME_MAX_ENCODED};
 use ftic_core::{Frame, MsgEnter, Params, Route};
 use ftic_host_sim::adversary::{forgeries, AdversaryConfig, AttackClass, Overheard};
 use ftic_host_sim::check::{self, CheckCase};
@@ -185,18 +186,39 @@ fn attacks_in_the_simulator_with_p256_change_nothing() {
 }
 
 /// Without an adversary, signing changes no decision: the built-in scenarios give the same
-/// per-car results signed and unsigned.
+/// per-car results signed (the default: every frame sent carries a seal) and unsigned.
 #[test]
 fn signing_changes_no_decision() {
+    let mut sent = [0, 0];
     for name in Scenario::BUILTINS {
-        let s = Scenario::builtin(name).unwrap();
-        let mut signed = s.clone();
-        signed.params.signed_frames = Some(true);
-        let (a, _) = ftic_host_sim::run(&s, false).unwrap();
-        let (b, _) = ftic_host_sim::run(&signed, false).unwrap();
+        let signed = Scenario::builtin(name).unwrap();
+        let mut unsigned = signed.clone();
+        unsigned.params.signed_frames = Some(false);
+        let (a, ta) = ftic_host_sim::run(&unsigned, true).unwrap();
+        let (b, tb) = ftic_host_sim::run(&signed, true).unwrap();
         assert_eq!(a.cars, b.cars, "{name}");
         assert_eq!(a.collisions, b.collisions, "{name}");
+        // the default signs: every frame sent carries its 64-byte seal; unsigned, none does
+        let (ua, sb) = (sizes(&ta), sizes(&tb));
+        assert!(
+            ua.iter().all(|&n| n <= UNSIGNED_FRAME_MAX_ENCODED),
+            "{name}"
+        );
+        assert!(sb.iter().all(|&n| n > SIGNATURE_LEN), "{name}");
+        assert_eq!(ua.len(), sb.len(), "{name}: the same frames");
+        sent[0] += ua.len();
+        sent[1] += sb.len();
     }
+    assert!(sent[1] > 100, "{sent:?}");
+}
+
+/// The sizes of the frames sent in a trace.
+fn sizes(trace: &[ftic_host_sim::trace::TraceRecord]) -> Vec<usize> {
+    trace
+        .iter()
+        .map(|r| r.tx_bytes)
+        .filter(|&n| n > 0)
+        .collect()
 }
 
 /// Certificates with a validity and a revocation list (`docs/SECURITY.md`): a car whose
