@@ -93,8 +93,7 @@ fn slot<B: Sensors + Radio>(
     Some((out, !on_time))
 }
 
-/// The controller's step with the vector's keys (the signed image: `step_with` is generic, so
-/// it is compiled here, at this image's `opt-level`).
+/// The controller's step with the vector's keys (the signed image).
 #[cfg(feature = "signed")]
 fn step(
     ctrl: &mut Controller<PEERS>,
@@ -106,8 +105,9 @@ fn step(
     ctrl.step_with(slot, frame, rx, auth)
 }
 
-/// The controller's unsigned step (`Controller::step`: not generic, so compiled with the core's
-/// `opt-level`, `Cargo.toml`).
+/// The controller's unsigned step (the default image): `Controller::step`, the call whose cost
+/// docs/PERFORMANCE.md gives (the generic `step_with` would be instantiated in this crate, whose
+/// `opt-level` is not the core's).
 #[cfg(not(feature = "signed"))]
 fn step(
     ctrl: &mut Controller<PEERS>,
