@@ -166,8 +166,8 @@ struct MixArgs {
     #[arg(long)]
     no_sensor_checks: bool,
     /// A radio adversary: probability per receiver and slot of a forged frame (replayed,
-    /// conflicting or Sybil; with --signed also forged MSGACKs and restamped frames), 0..=1, at
-    /// most 20 per run.
+    /// conflicting or Sybil; with signed frames, the default, also forged MSGACKs and restamped
+    /// frames), 0..=1, at most 20 per run.
     #[arg(long, default_value_t = 0.0)]
     attacks: f64,
     /// With --attacks: only this class.
@@ -181,9 +181,9 @@ struct MixArgs {
     /// it changes (PROTOCOL §16).
     #[arg(long)]
     no_plausibility: bool,
-    /// Signed frames (`[params] signed_frames = true`): every connected car signs with its own
-    /// P-256 key; with --attacks the adversary then also forges MSGACKs and restamps frames.
-    /// Applies to every source (a file or built-in too: `vector --builtin fig6b --signed`).
+    /// Signed frames (`[params] signed_frames = true`, the default; this overrides a file that
+    /// says otherwise): every connected car signs with its own P-256 key; with --attacks the
+    /// adversary then also forges MSGACKs and restamps frames. Applies to every source.
     #[arg(long)]
     signed: bool,
     /// Unsigned frames (`[params] signed_frames = false`) in every run: what the paper's model
