@@ -197,14 +197,6 @@ mod tests {
         })
     }
 
-    /// The link carries no keys: an ECU runs unsigned frames only.
-    fn unsigned() -> Params {
-        Params {
-            signed_frames: false,
-            ..Params::default()
-        }
-    }
-
     fn inputs(t: u32) -> ToEcu {
         ToEcu::Slot(SlotInputs {
             slot: t,
@@ -217,7 +209,7 @@ mod tests {
 
     #[test]
     fn it_steps_exactly_like_a_local_controller() {
-        let p = unsigned();
+        let p = Params::unsigned();
         let mut ecu: Ecu<4> = Ecu::new(25_000_000);
         assert_eq!(
             send(&mut ecu, &inputs(1), |_| ()),
@@ -269,7 +261,11 @@ mod tests {
     #[test]
     fn a_corrupted_message_is_counted_and_loses_its_slot_only() {
         let mut ecu: Ecu<4> = Ecu::new(1);
-        send(&mut ecu, &setup(ECU_LINK_VERSION, unsigned()), |_| ());
+        send(
+            &mut ecu,
+            &setup(ECU_LINK_VERSION, Params::unsigned()),
+            |_| (),
+        );
         assert!(send(&mut ecu, &inputs(1), |b| b[5] ^= 0x10).is_empty());
         assert!(send(&mut ecu, &inputs(2), |b| b[3] = 0).len() <= 1);
         let got = send(&mut ecu, &inputs(3), |_| ());
@@ -294,7 +290,7 @@ mod tests {
             let mut clock = 0u64;
             let mut cycles = || { clock += 1; clock };
             let mut start = [0u8; MAX_TO_ECU_WIRE];
-            let n = encode(&setup(ECU_LINK_VERSION, unsigned()), &mut start).unwrap();
+            let n = encode(&setup(ECU_LINK_VERSION, Params::unsigned()), &mut start).unwrap();
             let mut slot = [0u8; MAX_TO_ECU_WIRE];
             let k = encode(&inputs(1), &mut slot).unwrap();
             let cut = cut.min(noise.len());

@@ -158,8 +158,7 @@ fn run<const N: usize>(c: &mut Controller<N>, slot: u32, others: &[DetectedCar],
 pub fn fixture_params() -> Params {
     Params {
         yield_to_sd: false,
-        signed_frames: false,
-        ..Params::default()
+        ..Params::unsigned()
     }
 }
 

@@ -140,6 +140,17 @@ impl Default for Params {
 }
 
 impl Params {
+    /// The defaults with unsigned frames ([`Params::signed_frames`] off): what a driver without
+    /// keys must run (the ECU link carries none; [`crate::Controller::step`] signs nothing), and
+    /// what a host tool uses where signatures are not what it is about — without an adversary a
+    /// signature changes no decision on a genuine frame (`docs/PROTOCOL.md` §14).
+    pub fn unsigned() -> Params {
+        Params {
+            signed_frames: false,
+            ..Params::default()
+        }
+    }
+
     /// The paper's model exactly: the defaults with every departure of ours switched off (the
     /// ACK linger, mixed traffic, the sensor cross-checks, content-bound ACKs, signed frames, route-aware SD, the SD-only light, the `τ_MTI` plausibility check, timed clearance and yield to SD). The worked cases of Fig. 6, the `t_EN` table and
     /// `ftic-sim paper` are reproduced in this mode.

@@ -39,7 +39,7 @@ struct Input {
 fuzz_target!(|input: Input| {
     // unsigned: the fuzzed bytes reach every rule (signed, a frame without a valid seal is
     // dropped unread; `properties.rs` feeds a signed controller arbitrary bytes)
-    let p = Params { signed_frames: false, ..Params::default() };
+    let p = Params::unsigned();
     let route = Route::from_index(usize::from(input.route) % 12).expect("12 routes");
     let Ok(mut car) = Controller::<4>::new(input.uid, route, p) else { return };
     let mut slot = 0u32;

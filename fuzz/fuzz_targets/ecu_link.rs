@@ -15,7 +15,7 @@ fuzz_target!(|line: &[u8]| {
         clock += 1;
         clock
     };
-    let setup = ToEcu::Start(CarSetup { version: ECU_LINK_VERSION, uid: 1, clane: Arm::A1, nlane: Arm::A3, params: Params { signed_frames: false, ..Params::default() } });
+    let setup = ToEcu::Start(CarSetup { version: ECU_LINK_VERSION, uid: 1, clane: Arm::A1, nlane: Arm::A3, params: Params::unsigned() });
     let mut start = [0u8; MAX_TO_ECU_WIRE];
     let n = encode(&setup, &mut start).expect("the set-up fits");
     let mut errors = 0;

@@ -155,10 +155,7 @@ fn monte_carlo(c: &mut Criterion) {
                 ftic_host_sim::radio::pdr(0.0013, 400.0),
                 Model::Correlated(0.9),
                 // unsigned, as `ftic-sim paper` runs its Monte Carlo
-                Params {
-                    signed_frames: false,
-                    ..Params::default()
-                },
+                Params::unsigned(),
                 n,
                 1,
             ))

@@ -114,7 +114,7 @@ mod tests {
     /// can fail, and it is the second channel that passes it.
     #[test]
     fn with_one_channel_the_grid_has_collisions() {
-        let p = crate::check::default_params();
+        let p = Params::unsigned();
         let slice =
             |channels| -> Vec<Scenario> { grid(&p, channels).into_iter().step_by(23).collect() };
         let one = GridReport::run(&slice(1));

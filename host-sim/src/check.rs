@@ -523,18 +523,10 @@ pub fn physical(horizon: u32, params: Params) -> PhysicalReport {
     totals
 }
 
-/// The parameters `ftic-sim check` explores (with its `F`): the defaults with unsigned frames.
-/// A signature turns every forgery into a receive omission (`docs/PROTOCOL.md` §14), so the
+/// What `ftic-sim check` explores. `ftic-sim check` takes [`Params::unsigned`] with its `F`: a
+/// signature turns every forgery into a receive omission (`docs/PROTOCOL.md` §14), so the
 /// protocol's rules are checked unsigned, where they do the work; the adversary cases
 /// ([`adversary_cases`]) run signed frames too, with symbolic signatures.
-pub fn default_params() -> Params {
-    Params {
-        signed_frames: false,
-        ..Params::default()
-    }
-}
-
-/// What `ftic-sim check` explores.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CheckConfig {
     /// The cars' parameters (`F` small, so that the horizons cover bursts longer than it).

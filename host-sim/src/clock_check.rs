@@ -49,7 +49,7 @@ mod tests {
 
     #[test]
     fn the_grid_faults_one_car_per_run() {
-        let g = grid(&crate::check::default_params());
+        let g = grid(&Params::unsigned());
         assert_eq!(g.len(), 108 * (12 * 5 + 3) * 2 * 2 * 2);
         for s in g.iter().step_by(97) {
             s.validate().unwrap();

@@ -121,18 +121,11 @@ impl Pki {
                 }
             }
             let point = key.to_sec1_point(false);
-            let bytes = point.as_bytes();
-            let (Some(x), Some(y)) = (bytes.get(1..33), bytes.get(33..65)) else {
+            let affine = |r: std::ops::Range<usize>| point.as_bytes().get(r)?.try_into().ok();
+            let (Some(x), Some(y)) = (affine(1..33), affine(33..65)) else {
                 return Err(format!("the key of car {peer} is not an affine point"));
             };
-            let mut k = PeerKey {
-                uid: peer,
-                x: [0; 32],
-                y: [0; 32],
-            };
-            k.x.copy_from_slice(x);
-            k.y.copy_from_slice(y);
-            peers.push(k);
+            peers.push(PeerKey { uid: peer, x, y });
         }
         let mut out = vec![0u8; VECTOR_KEYS_MAX];
         let n = VectorKeys::encode(&own.secret_bytes(), &peers, &mut out).ok_or(format!(

@@ -606,7 +606,7 @@ fn real_main() -> Result<ExitCode, SimError> {
             let params = Params {
                 max_failures,
                 ack_linger: !no_linger,
-                ..check::default_params()
+                ..Params::unsigned()
             };
             let summary = check::run_all(&check::CheckConfig {
                 params,

@@ -103,8 +103,7 @@ mod tests {
     fn f_(max_failures: u16) -> Params {
         Params {
             max_failures,
-            signed_frames: false,
-            ..Params::default()
+            ..Params::unsigned()
         }
     }
 

@@ -34,8 +34,7 @@ const ENVS: [(Env, &str); 2] = [(Env::Open, "open"), (Env::Harsh, "harsh")];
 fn with_f(max_failures: u16) -> ftic_core::Params {
     ftic_core::Params {
         max_failures,
-        signed_frames: false,
-        ..ftic_core::Params::default()
+        ..ftic_core::Params::unsigned()
     }
 }
 

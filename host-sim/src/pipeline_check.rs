@@ -134,7 +134,7 @@ mod tests {
             // two arms are excluded, the third other arm always has a route onto the lane
             assert!(r.is_some_and(|r| r.nlane() == a.nlane() && r.clane() != a.clane()));
         }
-        let g = grid(&crate::check::default_params());
+        let g = grid(&Params::unsigned());
         let slice: Vec<Scenario> = g.into_iter().step_by(41).collect();
         let report = GridReport::run(&slice);
         assert_eq!(report.violations(), 0, "{report}");

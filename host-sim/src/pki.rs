@@ -50,6 +50,18 @@ fn from_core(sig: &Signature) -> Result<p256::ecdsa::Signature, AuthError> {
     p256::ecdsa::Signature::from_slice(&sig.to_bytes()).map_err(|_| AuthError::BadSignature)
 }
 
+/// `key`'s signature over `tbs` (RFC 6979: deterministic).
+fn sign_with(key: &SigningKey, tbs: &[u8]) -> Signature {
+    let sig: p256::ecdsa::Signature = key.sign(tbs);
+    to_core(&sig)
+}
+
+/// `Ok` if `sig` is `key`'s signature over `tbs`, else `BadSignature`.
+fn verify_with(key: &VerifyingKey, tbs: &[u8], sig: &Signature) -> Result<(), AuthError> {
+    key.verify(tbs, &from_core(sig)?)
+        .map_err(|_| AuthError::BadSignature)
+}
+
 /// When a certificate may be used: seconds of the run's clock, `start` included, `end` not.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Validity {
@@ -139,19 +151,18 @@ impl TrustAnchor {
     /// Issues the certificate of `uid` for `key`, valid for `validity`.
     pub fn issue(&self, uid: u32, key: &VerifyingKey, validity: Validity) -> Certificate {
         let key = key.to_sec1_point(true).as_bytes().to_vec();
-        let sig: p256::ecdsa::Signature = self.key.sign(&Certificate::tbs(uid, validity, &key));
+        let sig = sign_with(&self.key, &Certificate::tbs(uid, validity, &key));
         Certificate {
             uid,
             key,
             validity,
-            sig: to_core(&sig),
+            sig,
         }
     }
 
     /// Signs `tbs` with the anchor's key (a revocation list, [`crate::revocation`]).
     pub(crate) fn sign(&self, tbs: &[u8]) -> Signature {
-        let sig: p256::ecdsa::Signature = self.key.sign(tbs);
-        to_core(&sig)
+        sign_with(&self.key, tbs)
     }
 }
 
@@ -296,14 +307,11 @@ pub struct P256Auth<'a> {
 
 impl Authenticator for P256Auth<'_> {
     fn sign(&mut self, tbs: &[u8]) -> Result<Signature, AuthError> {
-        let sig: p256::ecdsa::Signature = self.car.signing.sign(tbs);
-        Ok(to_core(&sig))
+        Ok(sign_with(&self.car.signing, tbs))
     }
 
     fn verify(&mut self, signer: u32, tbs: &[u8], sig: &Signature) -> Result<(), AuthError> {
-        let key = self.ring.key_at(signer, self.now_s)?;
-        key.verify(tbs, &from_core(sig)?)
-            .map_err(|_| AuthError::BadSignature)
+        verify_with(self.ring.key_at(signer, self.now_s)?, tbs, sig)
     }
 }
 
@@ -318,7 +326,8 @@ pub struct VectorAuth {
 }
 
 impl VectorAuth {
-    /// From a vector's keys; `BadSignature` if a key is not a valid scalar or curve point.
+    /// From a vector's keys; `NoKey` if the secret is not a valid scalar, `BadSignature` if a
+    /// peer's key is not a curve point.
     pub fn new(keys: &ftic_core::conformance::VectorKeys) -> Result<VectorAuth, AuthError> {
         let signing = SigningKey::from_slice(&keys.secret()).map_err(|_| AuthError::NoKey)?;
         let ring = keys
@@ -335,8 +344,7 @@ impl VectorAuth {
 
 impl Authenticator for VectorAuth {
     fn sign(&mut self, tbs: &[u8]) -> Result<Signature, AuthError> {
-        let sig: p256::ecdsa::Signature = self.signing.sign(tbs);
-        Ok(to_core(&sig))
+        Ok(sign_with(&self.signing, tbs))
     }
 
     fn verify(&mut self, signer: u32, tbs: &[u8], sig: &Signature) -> Result<(), AuthError> {
@@ -345,8 +353,7 @@ impl Authenticator for VectorAuth {
             .iter()
             .find(|(u, _)| *u == signer)
             .ok_or(AuthError::UnknownSigner)?;
-        key.verify(tbs, &from_core(sig)?)
-            .map_err(|_| AuthError::BadSignature)
+        verify_with(key, tbs, sig)
     }
 }
 

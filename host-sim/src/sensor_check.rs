@@ -50,12 +50,12 @@ mod tests {
     fn without_the_sensor_checks_the_grid_has_collisions() {
         let p = Params {
             sensor_checks: false,
-            ..crate::check::default_params()
+            ..Params::unsigned()
         };
         let slice: Vec<Scenario> = grid(&p).into_iter().step_by(6).collect();
         let r = GridReport::run(&slice);
         assert!(r.collisions > 0, "{r}");
-        let p = crate::check::default_params();
+        let p = Params::unsigned();
         let slice: Vec<Scenario> = grid(&p).into_iter().step_by(6).collect();
         assert_eq!(GridReport::run(&slice).violations(), 0);
     }

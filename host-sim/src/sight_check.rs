@@ -132,7 +132,7 @@ mod tests {
     /// Every scenario is valid, and the queue is longer than the widest sight.
     #[test]
     fn the_grid_is_valid_and_its_queues_are_longer_than_the_sight() {
-        let g = grid(&crate::check::default_params());
+        let g = grid(&Params::unsigned());
         assert_eq!(g.len(), 108 * 3 * SIGHTS.len() * 2 * 12);
         for s in g.iter().step_by(97) {
             s.validate().unwrap();

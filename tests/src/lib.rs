@@ -128,25 +128,14 @@ pub struct Harness {
     last: Vec<ftic_core::SlotOutput>,
 }
 
-/// The default parameters with unsigned frames: for tests that step controllers without keys
-/// (`Controller::step`), inject hand-made frames or show what an attacker achieves without
-/// signatures (`docs/SECURITY.md`, the rows marked *unsigned only*), and for runs on the ECU
-/// link, which carries no keys. Signed, a hand-made frame is dropped unread
-/// (`tests/tests/signed_frames.rs`).
-pub fn unsigned() -> ftic_core::Params {
-    ftic_core::Params {
-        signed_frames: false,
-        ..Default::default()
-    }
-}
-
 impl Harness {
-    /// Cars on the given routes (lane numbers) with `F = max_failures`, unsigned ([`unsigned`]:
-    /// a test may inject any bytes).
+    /// Cars on the given routes (lane numbers) with `F = max_failures`, unsigned
+    /// (`Params::unsigned`: a test may inject any bytes; signed, a hand-made frame is dropped
+    /// unread, `tests/tests/signed_frames.rs`).
     pub fn new(routes: &[(u8, u8)], max_failures: u16) -> Harness {
         let p = ftic_core::Params {
             max_failures,
-            ..unsigned()
+            ..ftic_core::Params::unsigned()
         };
         Harness::with_params(routes, p)
     }

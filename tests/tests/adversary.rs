@@ -13,7 +13,7 @@ fn params(content_acks: bool) -> Params {
     Params {
         max_failures: 3,
         content_acks,
-        ..ftic_tests::unsigned()
+        ..Params::unsigned()
     }
 }
 

@@ -77,7 +77,7 @@ fn run(params: Params, slots: u32) -> (Controller<4>, Vec<Event>) {
 fn an_implausible_mti_is_caught_and_only_by_the_check() {
     let checked = Params {
         yield_to_sd: false,
-        ..ftic_tests::unsigned()
+        ..Params::unsigned()
     };
     let (honest, events) = run(checked, 12);
     assert!(

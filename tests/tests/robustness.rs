@@ -163,7 +163,7 @@ fn conflicting_msgenter_falls_back_and_the_paper_mode_keeps_the_first() {
     };
     let (_, outs) = run(Params {
         max_failures: 10,
-        ..ftic_tests::unsigned()
+        ..Params::unsigned()
     });
     assert!(has(&outs[0], |e| *e
         == Event::Fallback(FallbackReason::Conflict)));
