@@ -22,6 +22,7 @@
 //! | [`exit`] | Alg. 2b: the (bounded) EXIT wait |
 //! | [`params`] | the protocol constants `T, F, ε, τ_TH, D, R` and the dynamics limits |
 //! | [`mixed`] | ours: cars without V2V next to connected ones (outside the paper's model) |
+//! | [`own_path`] | ours: car following along the whole path, and committing behind a leader |
 //! | [`controller`] | one car: composes all of the above behind [`Controller::step`] |
 //! | [`link`] | COBS framing of frames for a serial radio modem |
 //! | [`conformance`] | golden vectors: replay a host run on another build (the firmware) |
@@ -77,6 +78,7 @@ pub mod link;
 pub mod mainctrl;
 pub mod message;
 pub mod mixed;
+pub mod own_path;
 pub mod params;
 pub mod plausibility;
 pub mod sd;

@@ -101,6 +101,13 @@ pub struct Params {
     /// back to SD at once (`FallbackReason::Yielded`) and crosses by the SD rule, instead of
     /// waiting for an exit (Alg. 2b) and competing in a new round. `false` is the paper's model.
     pub yield_to_sd: bool,
+    /// Car following along the whole path (ours, `docs/PROTOCOL.md` §17, [`crate::own_path`]):
+    /// a car follows the cars ahead on its own path inside the intersection and out of it too,
+    /// brakes fully below the safe gap, and commits only when every car that may be ahead on
+    /// its path is at least the safe gap ahead (and a car of its own arm ahead before the line
+    /// has committed). `false` is the paper's model, in which COND2 follows the car ahead on the
+    /// own lane only and the own arm's cars inside are left to it.
+    pub path_following: bool,
 }
 
 impl Default for Params {
@@ -135,6 +142,7 @@ impl Default for Params {
             plausible_mti: true,
             timed_clearance: true,
             yield_to_sd: true,
+            path_following: true,
         }
     }
 }
@@ -152,7 +160,7 @@ impl Params {
     }
 
     /// The paper's model exactly: the defaults with every departure of ours switched off (the
-    /// ACK linger, mixed traffic, the sensor cross-checks, content-bound ACKs, signed frames, route-aware SD, the SD-only light, the `τ_MTI` plausibility check, timed clearance and yield to SD). The worked cases of Fig. 6, the `t_EN` table and
+    /// ACK linger, mixed traffic, the sensor cross-checks, content-bound ACKs, signed frames, route-aware SD, the SD-only light, the `τ_MTI` plausibility check, timed clearance, yield to SD and car following along the path). The worked cases of Fig. 6, the `t_EN` table and
     /// `ftic-sim paper` are reproduced in this mode.
     pub fn paper() -> Params {
         Params {
@@ -166,6 +174,7 @@ impl Params {
             plausible_mti: false,
             timed_clearance: false,
             yield_to_sd: false,
+            path_following: false,
             ..Params::default()
         }
     }
@@ -182,6 +191,7 @@ impl Params {
             && !self.plausible_mti
             && !self.timed_clearance
             && !self.yield_to_sd
+            && !self.path_following
     }
 }
 

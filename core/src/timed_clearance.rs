@@ -31,6 +31,7 @@ use crate::controller::tuning::{
 };
 use crate::geometry::Route;
 use crate::indicator;
+use crate::own_path;
 use crate::params::Params;
 use crate::sensor::{DetectedCar, Light, Zone};
 
@@ -168,6 +169,13 @@ pub fn free_ahead(
         if !d.is_finite() {
             return false;
         }
+        let v_ahead = (d.speed - SPEED_MARGIN - p.brake_max * clearing.seconds).max(0.0);
+        let need = free_gap_m(clearing.travel, v_max, v_ahead, p) + p.car_length_m;
+        // a car of its own arm ahead on the part of its path they share (PROTOCOL §17)
+        let ahead = c.distance_m - d.distance_m;
+        if p.path_following && ahead > 0.0 && own_path::on_shared_part(r, d, p) {
+            return ahead >= need;
+        }
         let (nearest, farthest) = match indicator::signalled_route(d, p) {
             Some(rd) if rd.nlane() != r.nlane() => return true,
             Some(rd) => {
@@ -177,8 +185,6 @@ pub fn free_ahead(
             // a path of one to three subsections
             None => (-d.distance_m - 3.0 * w, -d.distance_m - w),
         };
-        let v_ahead = (d.speed - SPEED_MARGIN - p.brake_max * clearing.seconds).max(0.0);
-        let need = free_gap_m(clearing.travel, v_max, v_ahead, p) + p.car_length_m;
         farthest <= s_c || nearest - s_c >= need
     })
 }

@@ -25,6 +25,7 @@ pub fn overrides(params: &Params) -> ParamsOverride {
         plausible_mti: Some(params.plausible_mti),
         timed_clearance: Some(params.timed_clearance),
         yield_to_sd: Some(params.yield_to_sd),
+        path_following: Some(params.path_following),
         max_failures: Some(params.max_failures),
         ..Default::default()
     }

@@ -6,9 +6,11 @@
 //! * [`Driver::Constant`] — keeps its speed and never yields: the worst case for the connected
 //!   cars, who must stay clear of it on their own.
 //! * [`Driver::StopGo`] — stops at the line, waits at least [`STOP_WAIT_S`], then goes when no
-//!   car is in the intersection, none approaching on another arm is moving and due within
-//!   [`HUMAN_GAP_S`], and no human who stopped earlier (ties: the lower arm) is waiting: an
-//!   all-way stop. A stopped connected car does not hold it up (its light says it yields).
+//!   car is in the intersection, none approaching on another arm is moving and due before it has
+//!   crossed ([`Human::clear_time`]) plus [`HUMAN_GAP_S`], no human who stopped earlier (ties:
+//!   the lower arm) is waiting and none is on its way through (at its line, inside, or unable to
+//!   stop): an all-way stop. A stopped connected car does not hold it up (its light says it
+//!   yields).
 //! * [`Driver::Gap`] — drives on and, when it must decide (its comfortable stopping distance
 //!   from the line), goes if no car is inside or due before it has crossed plus [`HUMAN_GAP_S`];
 //!   otherwise it stops and continues as a stop-and-go driver.
@@ -68,6 +70,9 @@ pub const STOP_WAIT_S: f64 = 1.0;
 pub const HUMAN_GAP_S: f64 = 5.0;
 /// Comfortable deceleration of a human driver, m/s².
 pub const HUMAN_BRAKE: f64 = 3.0;
+/// A human driver standing within this distance of its stopping point is waiting at its line,
+/// metres.
+pub const AT_LINE_M: f64 = 2.0;
 
 /// Where a human driver is in its crossing.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -133,9 +138,7 @@ impl Human {
         if self.state == HumanState::Approach && self.model == Driver::Gap {
             let decide_at = me.v * me.v / (2.0 * HUMAN_BRAKE) + me.v * f64::from(p.slot_s) + 2.0;
             if to_line <= decide_at {
-                let own = (-me.x
-                    + f64::from(me.route.path_length(p.lane_width_m) + p.car_length_m))
-                    / me.v.max(f64::from(STANDING_SPEED));
+                let own = self.clear_time(me, p);
                 self.state = if intersection_free(view.others, own + HUMAN_GAP_S) {
                     HumanState::Go
                 } else {
@@ -158,7 +161,7 @@ impl Human {
                     ));
                     a = a.min(stop);
                 }
-                if me.v < 0.05 && to_line < 2.0 {
+                if me.v < 0.05 && to_line < AT_LINE_M {
                     self.state = HumanState::Waiting { since: view.slot };
                 }
             }
@@ -167,7 +170,7 @@ impl Human {
                 let waited = f64::from(view.slot.saturating_sub(since)) * f64::from(p.slot_s);
                 if waited >= STOP_WAIT_S
                     && view.first_in_line
-                    && intersection_free(view.others, HUMAN_GAP_S)
+                    && intersection_free(view.others, self.clear_time(me, p) + HUMAN_GAP_S)
                 {
                     self.state = HumanState::Go;
                 } else {
@@ -179,12 +182,32 @@ impl Human {
     }
 }
 
-/// A human's car following: the same gap law and constants as a connected car's.
+impl Human {
+    /// Seconds until its rear has left the intersection: from its speed, accelerating at
+    /// `accel_max` to its speed of choice (or keeping a higher speed).
+    pub fn clear_time(&self, me: &Vehicle, p: &Params) -> f64 {
+        let d = -me.x + f64::from(me.route.path_length(p.lane_width_m) + p.car_length_m);
+        let (v, a) = (me.v.max(0.0), f64::from(p.accel_max));
+        let top = self.desired_speed.max(v).max(f64::from(STANDING_SPEED));
+        let t_ramp = (top - v) / a;
+        let d_ramp = v * t_ramp + 0.5 * a * t_ramp * t_ramp;
+        if d <= d_ramp {
+            ((v * v + 2.0 * a * d).sqrt() - v) / a
+        } else {
+            t_ramp + (d - d_ramp) / top
+        }
+    }
+}
+
+/// A human's car following: the same gap law and constants as a connected car's, with its
+/// full braking below the safe gap (docs/PROTOCOL.md §17).
 fn follow(v: f64, front: Option<FrontObstacle>, p: &Params) -> Option<f32> {
     use ftic_core::controller::tuning::*;
     let f = front?;
     let v = v as f32;
-    let a = if f.gap_m < FOLLOW_MIN_GAP_M {
+    let too_close = f.gap_m < FOLLOW_MIN_GAP_M
+        || (p.path_following && f.gap_m < ftic_core::own_path::safe_gap_m(v, f.speed, p));
+    let a = if too_close {
         -p.brake_max
     } else {
         FOLLOW_GAP_GAIN * (f.gap_m - (FOLLOW_GAP_M + FOLLOW_TIME_GAP_S * v))

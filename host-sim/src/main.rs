@@ -61,6 +61,10 @@ struct SourceArgs {
     /// `ftic-sim efficiency` runs it.
     #[arg(long, conflicts_with_all = ["file", "builtin", "random", "traffic"])]
     demand: Option<String>,
+    /// The random queues of `ftic-sim sweep --queues` for this seed (with --unconnected: the
+    /// share of human drivers).
+    #[arg(long, conflicts_with_all = ["file", "builtin", "random", "traffic", "demand"])]
+    queues: Option<u64>,
     /// Override the scenario's seed.
     #[arg(long)]
     seed: Option<u64>,
@@ -280,6 +284,12 @@ enum Cmd {
         /// per lane) instead of single rounds, over `--radio`.
         #[arg(long)]
         demand: Option<f64>,
+        /// Random queues instead of single rounds: one to four cars on two to four arms, every car
+        /// on a route of its own, a share `--unconnected` of human drivers, perfect, lossy or no
+        /// radio (docs/ROBUSTNESS.md). A failing run is shrunk to the smallest failing scenario,
+        /// written next to the CSV (`OUT.failing.toml`).
+        #[arg(long, conflicts_with_all = ["demand", "traffic"])]
+        queues: bool,
         /// With --demand: the channel (perfect, harsh: the paper's correlated xi = 0.9, silent: no
         /// radio).
         #[arg(long, default_value = "perfect", requires = "demand")]
@@ -437,6 +447,10 @@ impl SourceArgs {
             let (unconnected, faults) = self.mix.parse()?;
             return Source::demand(spec)?.load(self.seed, unconnected, faults);
         }
+        if let Some(seed) = self.queues {
+            let (unconnected, faults) = self.mix.parse()?;
+            return Source::Queues(seed).load(self.seed, unconnected, faults);
+        }
         let src = match (&self.file, &self.builtin, self.random, &self.traffic) {
             (_, _, Some(seed), _) => Source::Random(seed),
             (_, _, None, Some(spec)) => Source::traffic(spec)?,
@@ -492,6 +506,32 @@ fn exit(safe: bool) -> ExitCode {
 
 /// Writes a sweep's CSV and prints its summary; exit 2 on any collision, rear-end contact,
 /// disagreement or (unless `stops_allowed`) liveness violation.
+/// Shrinks the first unsafe run of `rows` ([`ftic_host_sim::queues::shrink`]) and writes it as
+/// `OUT.failing.toml`.
+fn shrink_first_failure(
+    kind: sweep::Kind,
+    faults: sweep::Faults,
+    rows: &[sweep::Row],
+    out: &Path,
+) -> Result<(), SimError> {
+    let Some(row) = rows.iter().find(|r| !r.is_safe()) else {
+        return Ok(());
+    };
+    let s = sweep::scenario_with(kind, faults, row.seed);
+    let fails = |t: &Scenario| ftic_host_sim::run(t, false).is_ok_and(|(r, _)| !r.is_safe());
+    let small = ftic_host_sim::queues::shrink(&s, &fails, 400);
+    let path = PathBuf::from(format!("{}.failing.toml", out.display()));
+    let text = small.to_toml().map_err(|e| SimError::Usage(e.to_string()))?;
+    std::fs::write(&path, text).map_err(|e| SimError::io(&path, e))?;
+    say!(
+        "seed {} failed; shrunk to {} cars: {}",
+        row.seed,
+        small.cars.len(),
+        path.display()
+    );
+    Ok(())
+}
+
 fn write_sweep(out: &Path, rows: &[sweep::Row], stops_allowed: bool) -> Result<ExitCode, SimError> {
     sweep::write_csv(out, rows)?;
     let s = sweep::summarize(rows);
@@ -565,6 +605,7 @@ fn real_main() -> Result<ExitCode, SimError> {
             traffic,
             demand,
             radio,
+            queues,
             mix,
             shard,
             out,
@@ -572,6 +613,13 @@ fn real_main() -> Result<ExitCode, SimError> {
             stops_allowed,
         } => {
             let (unconnected, faults) = mix.parse()?;
+            if queues {
+                let bar = Bar::new(quiet, "{bar:40} {pos}/{len} runs  {per_sec}  eta {eta}");
+                let kind = sweep::Kind::Queues(unconnected);
+                let rows = sweep::sweep(kind, faults, first_seed, runs, shard, &bar);
+                shrink_first_failure(kind, faults, &rows, &out)?;
+                return write_sweep(&out, &rows, stops_allowed);
+            }
             let kind = match (demand, traffic, unconnected > 0.0) {
                 (Some(_), _, true) => {
                     return Err(SimError::Usage(

@@ -10,6 +10,7 @@
 //! would find nothing, so the results are those of checking every pair, at a cost that grows
 //! with the cars on each lane and in `S` instead of with the square of all cars.
 
+use crate::footprint;
 use crate::motion::{intervals_overlap, min_separation, SlotMotion};
 use crate::slot_view::SlotView;
 use crate::vehicle::Vehicle;
@@ -76,6 +77,8 @@ pub struct PairChecks {
     negotiating: Vec<usize>,
     next_overlaps: HashSet<Pair>,
     next_rear: HashSet<Pair>,
+    /// The pairs in rear-end contact during this slot.
+    rear_now: HashSet<Pair>,
     next_inconsistency: HashMap<Pair, u32>,
 }
 
@@ -83,7 +86,7 @@ impl PairChecks {
     /// Checks slot `slot` (collisions, rear-end contacts, the longest inconsistency).
     pub fn on_slot(&mut self, slot: u32, w: &SlotView<'_>, p: &Params) {
         self.group(w, p);
-        self.collisions(slot, w);
+        self.collisions(slot, w, p);
         self.rear_ends(w, p);
         self.inconsistencies();
     }
@@ -106,7 +109,7 @@ impl PairChecks {
         for &i in w.on_road {
             let (v, m) = (&w.cars[i], &w.motion[i]);
             let e = Extent::new(v, m, p);
-            if !e.occupied.is_empty() || e.windows.iter().any(Option::is_some) {
+            if e.in_s() {
                 self.in_s.push(i);
             }
             let (lo, hi) = (
@@ -128,22 +131,28 @@ impl PairChecks {
         }
     }
 
-    /// Collisions among the cars in `S`, in the order of their indices.
-    fn collisions(&mut self, slot: u32, w: &SlotView<'_>) {
+    /// Collisions among the cars in `S` of different incoming lanes, in the order of their
+    /// indices: the paper's zone check (two cars of conflicting movements in one subsection at
+    /// one instant, a protocol violation even without contact), and their bodies touching in
+    /// the plane ([`footprint`]). Cars of one incoming lane share their path: theirs are the
+    /// rear-end contacts ([`PairChecks::rear_ends`]).
+    fn collisions(&mut self, slot: u32, w: &SlotView<'_>, p: &Params) {
         for (x, &i) in self.in_s.iter().enumerate() {
             for &j in &self.in_s[x + 1..] {
+                let (ci, cj) = (&w.cars[i], &w.cars[j]);
+                if ci.route.clane() == cj.route.clane() {
+                    continue;
+                }
                 let (a, b) = (&self.extents[self.at[i]], &self.extents[self.at[j]]);
-                // a shared subsection at the slot's end, or at any time during it
-                let at_end = a.occupied.intersection(b.occupied);
-                let shared = at_end.bits() | shared_during(a, b);
-                if shared != 0 && !self.open_overlaps.contains(&(i, j)) {
+                let (shared, open_at_end) = conflict(ci, a, cj, b, p);
+                if shared.is_some() && !self.open_overlaps.contains(&(i, j)) {
                     self.found.collisions.push(Collision {
                         slot,
-                        uids: (w.cars[i].uid, w.cars[j].uid),
-                        subsections: shared,
+                        uids: (ci.uid, cj.uid),
+                        subsections: shared.unwrap_or(0),
                     });
                 }
-                if !at_end.is_empty() {
+                if open_at_end {
                     self.next_overlaps.insert((i, j));
                 }
             }
@@ -157,6 +166,24 @@ impl PairChecks {
     /// Along a lane only cars whose spans come within a car length can touch: each car is
     /// paired with the ones after it in span order until a span starts too far ahead.
     fn rear_ends(&mut self, w: &SlotView<'_>, p: &Params) {
+        self.rear_now.clear();
+        // cars of one incoming lane in `S`: their bodies in the plane, wherever they touch
+        for (x, &i) in self.in_s.iter().enumerate() {
+            for &j in &self.in_s[x + 1..] {
+                let (ci, cj) = (&w.cars[i], &w.cars[j]);
+                if ci.route.clane() != cj.route.clane() {
+                    continue;
+                }
+                let (a, b) = (&self.extents[self.at[i]], &self.extents[self.at[j]]);
+                let c = footprint::contact(ci.route, &a.motion, cj.route, &b.motion, p);
+                if c.during {
+                    self.rear_now.insert((i, j));
+                }
+                if c.at_end {
+                    self.next_rear.insert((i, j));
+                }
+            }
+        }
         let reach = f64::from(p.car_length_m) + SPAN_MARGIN_M;
         for (lanes, same_clane_done) in [(&self.by_clane, false), (&self.by_nlane, true)] {
             for g in lanes {
@@ -173,8 +200,8 @@ impl PairChecks {
                         let (ei, ej) = (&self.extents[self.at[i]], &self.extents[self.at[j]]);
                         let contact_end = lane_contact_at_end(ci, cj, p);
                         let during = || lane_contact_during((ci, ei), (cj, ej), ei.motion.dt, p);
-                        if (contact_end || during()) && !self.open_rear.contains(&(i, j)) {
-                            self.found.rear_end += 1;
+                        if contact_end || during() {
+                            self.rear_now.insert((i, j));
                         }
                         if contact_end {
                             self.next_rear.insert((i, j));
@@ -183,6 +210,8 @@ impl PairChecks {
                 }
             }
         }
+        let open = &self.open_rear;
+        self.found.rear_end += self.rear_now.iter().filter(|k| !open.contains(k)).count();
         std::mem::swap(&mut self.open_rear, &mut self.next_rear);
         self.next_rear.clear();
     }
@@ -201,6 +230,19 @@ impl PairChecks {
         std::mem::swap(&mut self.inconsistency, &mut self.next_inconsistency);
         self.next_inconsistency.clear();
     }
+}
+
+/// Two cars of different incoming lanes in one slot: the subsections (bit mask) they shared at
+/// one instant, or `Some(0)` if they shared none but their bodies touched in the plane, or
+/// `None`; and whether they still share a subsection or touch at the slot's end.
+fn conflict(ci: &Vehicle, a: &Extent, cj: &Vehicle, b: &Extent, p: &Params) -> (Option<u8>, bool) {
+    let at_end = a.occupied.intersection(b.occupied);
+    let shared = at_end.bits() | shared_during(a, b);
+    if shared != 0 {
+        return (Some(shared), !at_end.is_empty());
+    }
+    let c = footprint::contact(ci.route, &a.motion, cj.route, &b.motion, p);
+    (c.during.then_some(0), c.at_end)
 }
 
 /// Subsections (bit mask) that the two cars occupied at one same instant of the slot.
@@ -286,6 +328,11 @@ struct Extent {
 }
 
 impl Extent {
+    /// True if the body was in `S` during the slot or is at its end.
+    fn in_s(&self) -> bool {
+        !self.occupied.is_empty() || self.windows.iter().any(Option::is_some)
+    }
+
     fn new(v: &Vehicle, m: &SlotMotion, p: &Params) -> Extent {
         let (w, l) = (f64::from(p.lane_width_m), f64::from(p.car_length_m));
         let window = |s: Subsection| {
@@ -344,18 +391,26 @@ mod tests {
                         continue;
                     }
                     let (ci, cj, k) = (&w.cars[i], &w.cars[j], i * n + j);
-                    let at_end = e[i].occupied.intersection(e[j].occupied);
-                    let shared = at_end.bits() | shared_during(&e[i], &e[j]);
-                    if shared != 0 && !self.open_overlaps[k] {
-                        report.collisions.push(Collision {
-                            slot,
-                            uids: (ci.uid, cj.uid),
-                            subsections: shared,
-                        });
+                    let both_in_s = e[i].in_s() && e[j].in_s();
+                    let one_lane = ci.route.clane() == cj.route.clane();
+                    if both_in_s && !one_lane {
+                        let (shared, open) = conflict(ci, &e[i], cj, &e[j], p);
+                        if let Some(bits) = shared.filter(|_| !self.open_overlaps[k]) {
+                            report.collisions.push(Collision {
+                                slot,
+                                uids: (ci.uid, cj.uid),
+                                subsections: bits,
+                            });
+                        }
+                        self.open_overlaps[k] = open;
+                    } else {
+                        self.open_overlaps[k] = false;
                     }
-                    self.open_overlaps[k] = !at_end.is_empty();
-                    let end = lane_contact_at_end(ci, cj, p);
-                    let during = lane_contact_during((ci, &e[i]), (cj, &e[j]), 0.1, p);
+                    let plane = (both_in_s && one_lane)
+                        .then(|| footprint::contact(ci.route, &e[i].motion, cj.route, &e[j].motion, p));
+                    let end = lane_contact_at_end(ci, cj, p) || plane.is_some_and(|c| c.at_end);
+                    let during = lane_contact_during((ci, &e[i]), (cj, &e[j]), 0.1, p)
+                        || plane.is_some_and(|c| c.during);
                     if (end || during) && !self.open_rear[k] {
                         report.rear_end += 1;
                     }

@@ -140,6 +140,9 @@ pub struct ParamsOverride {
     pub timed_clearance: Option<bool>,
     /// Yield to SD (`false`: the paper's model, a car without priority waits for an exit).
     pub yield_to_sd: Option<bool>,
+    /// Car following along the whole path (`false`: the paper's model, COND2 follows the car
+    /// ahead on the own lane only).
+    pub path_following: Option<bool>,
     /// The paper's model exactly: every departure of ours off ([`Params::paper`]) before the
     /// other overrides apply.
     pub paper_mode: Option<bool>,
@@ -184,7 +187,8 @@ impl ParamsOverride {
             sd_only_light,
             plausible_mti,
             timed_clearance,
-            yield_to_sd
+            yield_to_sd,
+            path_following
         );
         p.sigma_pos_m = sensors.sigma_pos_m.max(1e-3) as f32;
         p.sigma_vel = sensors.sigma_vel.max(1e-3) as f32;

@@ -305,18 +305,34 @@ fn push_detections<'a, R: Rng>(
     }
 }
 
-/// The nearest obstacle ahead of `me` on its lane within `front_range_m`: before the line, on
-/// its own incoming lane (a car whose rear has not cleared the lane's first subsection); past
-/// the line, on its outgoing lane (a car whose front is out of the intersection, measured along
-/// the outgoing lane), so that a faster car follows a slower one after the exit too.
+/// The nearest obstacle ahead of `me` on its lane within `front_range_m`. With
+/// [`Params::path_following`] (docs/PROTOCOL.md §17): the nearest car ahead on its own path — a
+/// car of its incoming lane whose rear is still on the part of the path both routes share
+/// (before the line, inside, and on the outgoing lane for the same route), and past the line a
+/// car ahead on its outgoing lane — before the line too if `whole_path` (a car that has committed
+/// to entering, or a human driver: COND2 does not matter to them any more). Without (the paper's
+/// sensors): before the line, on its own
+/// incoming lane (a car whose rear has not cleared the lane's first subsection); past the line,
+/// on its outgoing lane (a car whose front is out of the intersection, measured along the
+/// outgoing lane), so that a faster car follows a slower one after the exit too.
 pub fn front(
     me: &Vehicle,
     me_index: usize,
     road: &Road,
     p: &Params,
     cfg: &SensorConfig,
+    whole_path: bool,
 ) -> Option<FrontObstacle> {
-    let nearest = if me.x <= 0.0 {
+    let nearest = if p.path_following {
+        let on_path = front_on_path(me, me_index, road, p);
+        let out = (me.x > 0.0 || whole_path)
+            .then(|| front_on_outgoing(me, me_index, road, p))
+            .flatten();
+        match (on_path, out) {
+            (Some(a), Some(b)) => Some(if b.0 < a.0 { b } else { a }),
+            (a, b) => a.or(b),
+        }
+    } else if me.x <= 0.0 {
         front_on_incoming(me, me_index, road, p)
     } else {
         front_on_outgoing(me, me_index, road, p)
@@ -349,6 +365,37 @@ fn front_on_incoming(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> 
             None if o.x - l >= w => break,
             Some((_, k, _)) if o.index > k || o.x - l >= w => {}
             _ => best = Some((gap, o.index, o.v)),
+        }
+    }
+    best.map(|(gap, _, v)| (gap, v))
+}
+
+/// Metres of `a`'s path (from the line) that `b`, a car of the same incoming lane, shares with
+/// it: the subsections both cross, or all of it and the outgoing lane on the same route.
+fn shared_m(a: Route, b: Route, p: &Params) -> f64 {
+    if a == b {
+        f64::INFINITY
+    } else {
+        f64::from(a.subsection_count().min(b.subsection_count())) * f64::from(p.lane_width_m)
+    }
+}
+
+/// The car ahead on the own path among the cars of the own incoming lane that are not out of
+/// the intersection: the nearest whose rear is still on the part of the path both share
+/// ([`shared_m`]), the lowest index among equal gaps.
+fn front_on_path(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Option<(f64, f64)> {
+    let l = f64::from(p.car_length_m);
+    let lane = &road.lanes[usize::from(me.route.clane().index())];
+    let ahead = lane.partition_point(|&s| road.seen[s].x > me.x);
+    let mut best: Option<(f64, usize, f64)> = None;
+    for o in lane[..ahead].iter().rev().map(|&s| &road.seen[s]) {
+        let gap = o.x - l - me.x;
+        if best.is_some_and(|(g, ..)| gap > g) {
+            break;
+        }
+        let better = best.is_none_or(|(g, k, _)| gap < g || o.index < k);
+        if o.index != me_index && o.x - l < shared_m(me.route, o.route, p) && better {
+            best = Some((gap, o.index, o.v));
         }
     }
     best.map(|(gap, _, v)| (gap, v))

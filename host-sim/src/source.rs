@@ -1,5 +1,6 @@
 //! Where a scenario comes from: a TOML file, a built-in scenario, a sweep's random round, or a
-//! Poisson-traffic run (the `ftic-sim` CLI's `FILE`, `--builtin`, `--random` and `--traffic`).
+//! Poisson-traffic run, random queues, or the efficiency benchmark's demand (the `ftic-sim` CLI's
+//! `FILE`, `--builtin`, `--random`, `--traffic`, `--queues` and `--demand`).
 
 use crate::demand::Demand;
 use crate::efficiency::{self, Radio};
@@ -24,6 +25,9 @@ pub enum Source {
         /// The seed.
         seed: u64,
     },
+    /// The random queues of `ftic-sim sweep --queues` for this seed
+    /// ([`crate::queues::queue_scenario`]).
+    Queues(u64),
     /// The efficiency benchmark's demand ([`crate::demand::Demand::poisson`] over
     /// [`efficiency::DURATION_S`]) at `rate` cars/s per lane over `radio`, as
     /// `ftic-sim efficiency` runs it.
@@ -103,6 +107,7 @@ impl Source {
             Source::Traffic { rate, seed } => {
                 sweep::scenario_with(Kind::Traffic(*rate), faults, *seed)
             }
+            Source::Queues(seed) => sweep::scenario_with(Kind::Queues(unconnected), faults, *seed),
             Source::Demand { rate, seed, radio } => {
                 Demand::poisson(*rate, efficiency::DURATION_S, *seed)
                     .scenario(radio.channel(), Default::default())

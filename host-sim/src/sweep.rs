@@ -34,6 +34,9 @@ pub enum Kind {
         /// Share without V2V.
         unconnected: f64,
     },
+    /// [`crate::queues::queue_scenario`] with this share of human drivers: queues of one to
+    /// four cars on two to four arms.
+    Queues(f64),
     /// The efficiency benchmark's demand ([`crate::demand::Demand::poisson`], 300 s) at `rate`
     /// over `radio`, as `ftic-sim efficiency` runs it for ftic.
     Demand {
@@ -189,6 +192,16 @@ pub struct Row {
     pub slots: u32,
 }
 
+impl Row {
+    /// True if the run had no collision, rear-end contact, liveness violation or disagreement.
+    pub fn is_safe(&self) -> bool {
+        self.collisions == 0
+            && self.rear_end == 0
+            && self.liveness_violations == 0
+            && self.disagreements == 0
+    }
+}
+
 /// The scenario a sweep runs for `seed`.
 pub fn scenario(kind: Kind, seed: u64) -> Scenario {
     match kind {
@@ -203,6 +216,7 @@ pub fn scenario(kind: Kind, seed: u64) -> Scenario {
             false,
             seed,
         ),
+        Kind::Queues(humans) => crate::queues::queue_scenario(seed, humans),
         Kind::Demand { rate, radio } => {
             crate::demand::Demand::poisson(rate, crate::efficiency::DURATION_S, seed)
                 .scenario(radio.channel(), Default::default())

@@ -478,7 +478,8 @@ impl World {
             let own = sensors::own(me, cfg, &mut self.rng);
             let mut others = Vec::with_capacity(most);
             sensors::detect(i, &mut road, cfg, lane_bound, &mut self.rng, &mut others);
-            let front = sensors::front(me, i, &road, &p, cfg);
+            let whole_path = me.light == Light::Crossing || self.cars[i].human.is_some();
+            let front = sensors::front(me, i, &road, &p, cfg, whole_path);
             let c = &mut self.cars[i];
             let lane = c.vehicle.route.clane();
             if cfg.channels >= 2 && c.sensors.is_faulty() {
@@ -691,7 +692,9 @@ impl World {
                 match c.human.as_ref().map(|h| h.state) {
                     _ if !c.active => None,
                     Some(HumanState::Waiting { since }) => Some((since, arm)),
-                    Some(HumanState::Go) if c.vehicle.zone(p) != Zone::Exited => Some((0, arm)),
+                    // on its way through: past its line, or unable to stop before it (a
+                    // constant-speed driver queued behind a car is not yet)
+                    Some(HumanState::Go) if on_its_way(&c.vehicle, p) => Some((0, arm)),
                     _ => None,
                 }
             })
@@ -970,6 +973,23 @@ impl World {
 }
 
 /// The certificates' clock: the second of the run slot `t` lies in (`pki::Validity`).
+/// True for a car inside the intersection, at its line (where a driver who has left its wait
+/// starts from), or moving towards it and unable to stop before its line at the human drivers'
+/// comfortable braking ([`crate::human::HUMAN_BRAKE`]): the car a human waiting at an all-way
+/// stop lets through first.
+fn on_its_way(v: &Vehicle, p: &Params) -> bool {
+    let at_line = f64::from(p.stop_gap_m) + crate::human::AT_LINE_M;
+    match v.zone(p) {
+        Zone::Inside => true,
+        Zone::Exited => false,
+        Zone::Approaching => {
+            -v.x <= at_line
+                || (v.v >= f64::from(ftic_core::mixed::STANDING_SPEED)
+                    && -v.x <= v.v * v.v / (2.0 * crate::human::HUMAN_BRAKE) + at_line)
+        }
+    }
+}
+
 fn run_second(t: u32, p: &Params) -> u32 {
     (f64::from(t) * f64::from(p.slot_s)) as u32
 }

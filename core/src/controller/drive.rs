@@ -12,7 +12,7 @@ use super::Controller;
 use crate::geometry::ArmSet;
 use crate::sensor::SensorFrame;
 use crate::timed_clearance::Reach;
-use crate::{guard, kinematics, mixed, sd};
+use crate::{guard, kinematics, mixed, own_path, sd};
 
 impl<const N: usize> Controller<N> {
     /// Desired acceleration `a_PR` (eq. (4)): steer towards the cruise speed.
@@ -20,20 +20,32 @@ impl<const N: usize> Controller<N> {
         kinematics::cruise_accel(v, self.params.cruise_speed, self.params.accel_max)
     }
 
-    /// Car following (COND2): keep a gap of [`FOLLOW_GAP_M`] + [`FOLLOW_TIME_GAP_S`]·v.
+    /// Car following (COND2): keep a gap of [`FOLLOW_GAP_M`] + [`FOLLOW_TIME_GAP_S`]·v to the
+    /// front obstacle; with [`crate::Params::path_following`] brake fully below the safe gap
+    /// ([`own_path::safe_gap_m`]) and follow the cars ahead on the own path past their line too
+    /// ([`own_path::a_path`], `docs/PROTOCOL.md` §17).
     fn a_follow(&self, sense: &SensorFrame<'_>, v: f32) -> Option<f32> {
         let p = &self.params;
-        let f = sense.front?;
+        let on_path = p
+            .path_following
+            .then(|| own_path::a_path(self.route, self.kf.position(), v, sense.others, p))
+            .flatten();
+        let Some(f) = sense.front else {
+            return on_path;
+        };
         if !(f.gap_m.is_finite() && f.speed.is_finite()) {
             return Some(-p.brake_max);
         }
         let gap_des = FOLLOW_GAP_M + FOLLOW_TIME_GAP_S * v;
-        let a = if f.gap_m < FOLLOW_MIN_GAP_M {
+        let too_close = f.gap_m < FOLLOW_MIN_GAP_M
+            || (p.path_following && f.gap_m < own_path::safe_gap_m(v, f.speed, p));
+        let a = if too_close {
             -p.brake_max
         } else {
             FOLLOW_GAP_GAIN * (f.gap_m - gap_des) + FOLLOW_SPEED_GAIN * (f.speed - v)
         };
-        Some(kinematics::clamp(a, -p.brake_max, p.accel_max))
+        let a = kinematics::clamp(a, -p.brake_max, p.accel_max);
+        Some(on_path.map_or(a, |b| b.min(a)))
     }
 
     /// The worst-case front position: the estimate plus [`POSITION_SIGMAS`] deviations.
@@ -143,6 +155,12 @@ impl<const N: usize> Controller<N> {
         };
         let mode = mode?;
         let p = &self.params;
+        let reach = self.reach();
+        if p.path_following
+            && !own_path::path_clear(self.route, self.kf.position(), &reach, sense.others, p)
+        {
+            return None;
+        }
         if !mixed::any_unconnected(own, sense.others, p) {
             return Some(mode);
         }

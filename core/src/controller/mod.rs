@@ -85,7 +85,7 @@ impl From<ParamsError> for ControllerError {
 
 /// Bound on the postcard encoding of [`Params`]: 16 `f32` (4 B), two `u16` and one `u32` varint
 /// (≤ 3 and ≤ 5 B) and ten `bool`s; `params_fit_the_digest_buffer` checks it.
-const PARAMS_ENCODED_MAX: usize = 16 * 4 + 2 * 3 + 5 + 10;
+const PARAMS_ENCODED_MAX: usize = 16 * 4 + 2 * 3 + 5 + 11;
 
 /// What a controller reports about its past; never read by the protocol (and so not part of
 /// its [`Controller::write_digest`]).
