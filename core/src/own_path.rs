@@ -13,7 +13,7 @@
 //! * [`safe_gap_m`] — the gap from which a follower at `v`, after one more slot at up to
 //!   `accel_max`, can still stop at `brake_max` behind a leader at `v_ahead` that starts braking
 //!   at `brake_max` now, with [`FOLLOW_MIN_GAP_M`] to spare;
-//! * [`leaders`] — every sensed car that may be ahead on the own path: a car of the own arm ahead
+//! * [`leader`] — every sensed car that may be ahead on the own path: a car of the own arm ahead
 //!   whose rear is still on the part of the path both routes share (the whole own path, and the
 //!   outgoing lane, if its route is not known or is the own route), and a car of another arm that
 //!   has left the intersection onto the own outgoing lane (every outgoing lane, if its route is
@@ -69,6 +69,8 @@ pub struct Leader {
     pub same_arm: bool,
     /// A car of the own arm that is still before its line.
     pub approaching: bool,
+    /// A car of the own arm inside the intersection.
+    pub inside: bool,
     /// It has committed (light [`Light::Crossing`]) and is connected.
     pub committed: bool,
 }
@@ -113,38 +115,32 @@ pub fn on_shared_part(own: Route, c: &DetectedCar, p: &Params) -> bool {
     c.arm == own.clane() && rear_on_path(own, c, p).is_some()
 }
 
-/// Every car of `others` that may be ahead of a car on `own` whose front is at `own_front`
-/// (metres past its stop line) on its path ([`rear_on_path`]); a car whose fields are not
-/// finite is at the own front (no gap), the safe side.
-pub fn leaders<'a>(
-    own: Route,
-    own_front: f32,
-    others: impl IntoIterator<Item = &'a DetectedCar> + 'a,
-    p: &'a Params,
-) -> impl Iterator<Item = Leader> + 'a {
-    others.into_iter().filter_map(move |c| {
-        let same_arm = c.arm == own.clane();
-        let committed = c.light == Light::Crossing && !mixed::is_unconnected(c, p);
-        if !c.is_finite() {
-            return same_arm.then_some(Leader {
-                gap_m: 0.0,
-                speed: 0.0,
-                same_arm,
-                approaching: true,
-                committed: false,
-            });
-        }
-        if same_arm && -c.distance_m <= own_front {
-            return None; // behind, or the own car itself
-        }
-        let rear = rear_on_path(own, c, p)?;
-        Some(Leader {
-            gap_m: rear - own_front - p.sense_margin_m,
-            speed: c.speed,
+/// The car `c` of `others` as a leader of a car on `own` whose front is at `own_front` (metres
+/// past its stop line), if it may be ahead on its path ([`rear_on_path`]); a car of the own arm
+/// whose fields are not finite is at the own front (no gap), the safe side.
+pub fn leader(own: Route, own_front: f32, c: &DetectedCar, p: &Params) -> Option<Leader> {
+    let same_arm = c.arm == own.clane();
+    if !c.is_finite() {
+        return same_arm.then_some(Leader {
+            gap_m: 0.0,
+            speed: 0.0,
             same_arm,
-            approaching: same_arm && c.zone == Zone::Approaching,
-            committed,
-        })
+            approaching: true,
+            inside: false,
+            committed: false,
+        });
+    }
+    if same_arm && -c.distance_m <= own_front {
+        return None; // behind, or the own car itself
+    }
+    let rear = rear_on_path(own, c, p)?;
+    Some(Leader {
+        gap_m: rear - own_front - p.sense_margin_m,
+        speed: c.speed,
+        same_arm,
+        approaching: same_arm && c.zone == Zone::Approaching,
+        inside: same_arm && c.zone == Zone::Inside,
+        committed: c.light == Light::Crossing && !mixed::is_unconnected(c, p),
     })
 }
 
@@ -156,7 +152,7 @@ pub fn path_clear(own: Route, own_front: f32, reach: &Reach, others: &[DetectedC
     if !reach.is_known() {
         return false;
     }
-    leaders(own, own_front, others, p).all(|l| {
+    others.iter().filter_map(|c| leader(own, own_front, c, p)).all(|l| {
         let v_ahead = l.speed - SPEED_MARGIN;
         (!l.approaching || l.committed)
             && l.gap_m + own_front - reach.front_m >= safe_gap_m(reach.speed, v_ahead, p)
@@ -171,9 +167,11 @@ pub fn path_clear(own: Route, own_front: f32, reach: &Reach, others: &[DetectedC
 /// is a leader for [`path_clear`], the safe side of a commit, but following it would slow a car
 /// down for a car that is most likely elsewhere.
 pub fn a_path(own: Route, own_front: f32, v: f32, others: &[DetectedCar], p: &Params) -> Option<f32> {
-    let inside = |c: &&DetectedCar| c.arm == own.clane() && c.zone == Zone::Inside;
     let mut accel: Option<f32> = None;
-    for l in leaders(own, own_front, others.iter().filter(inside), p) {
+    for l in others.iter().filter_map(|c| leader(own, own_front, c, p)) {
+        if !l.inside {
+            continue;
+        }
         let v_ahead = l.speed - SPEED_MARGIN;
         let a = if l.gap_m < safe_gap_m(v, v_ahead, p) {
             -p.brake_max

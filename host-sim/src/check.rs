@@ -585,6 +585,8 @@ pub struct CheckSummary {
     pub pipeline: GridReport,
     /// The sensor-sight check ([`crate::sight_check`]).
     pub sight: GridReport,
+    /// The path-following check ([`crate::follow_check`]).
+    pub follow: GridReport,
 }
 
 impl CheckSummary {
@@ -607,6 +609,7 @@ impl CheckSummary {
             + self.routes.violations()
             + self.pipeline.violations()
             + self.sight.violations()
+            + self.follow.violations()
     }
 }
 
@@ -655,6 +658,7 @@ impl fmt::Display for CheckSummary {
             self.pipeline
         )?;
         writeln!(f, "{}: {}", crate::sight_check::DESCRIPTION, self.sight)?;
+        writeln!(f, "{}: {}", crate::follow_check::DESCRIPTION, self.follow)?;
         write!(f, "violations {}", self.violations())
     }
 }
@@ -682,5 +686,6 @@ pub fn run_all(cfg: &CheckConfig) -> CheckSummary {
         routes: crate::route_check::routes(&cfg.params),
         pipeline: crate::pipeline_check::pipeline(&cfg.params),
         sight: crate::sight_check::sight(&cfg.params),
+        follow: crate::follow_check::follow(&cfg.params),
     }
 }

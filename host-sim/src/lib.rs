@@ -19,6 +19,7 @@ pub mod ecu_in_loop;
 pub mod efficiency;
 pub mod error;
 pub mod fault_injection;
+pub mod follow_check;
 pub mod footprint;
 pub mod grid;
 pub mod hil;

@@ -185,6 +185,10 @@ struct MixArgs {
     /// it changes (PROTOCOL §16).
     #[arg(long)]
     no_plausibility: bool,
+    /// Switch car following along the path off (`[params] path_following = false`), to see
+    /// what it prevents (PROTOCOL §17).
+    #[arg(long)]
+    no_path_following: bool,
     /// Signed frames (`[params] signed_frames = true`, the default; this overrides a file that
     /// says otherwise): every connected car signs with its own P-256 key; with --attacks the
     /// adversary then also forges MSGACKs and restamps frames. Applies to every source.
@@ -222,6 +226,7 @@ impl MixArgs {
             attack_class: self.attack_class,
             no_content_acks: self.no_content_acks,
             no_plausibility: self.no_plausibility,
+            no_path_following: self.no_path_following,
             signed: match (self.signed, self.unsigned) {
                 (true, _) => Some(true),
                 (_, true) => Some(false),

@@ -313,6 +313,28 @@ mod tests {
         assert_eq!(run_one(&[a, b_late]).collisions, 0);
     }
 
+    /// Two cars of one route inside the intersection 2.7 m apart (both in S1) at 2 m/s:
+    /// neither a collision nor a contact (the zone check is for conflicting movements); a follower
+    /// that drives into its leader inside is a rear-end contact, not a subsection collision; two
+    /// cars of crossing routes in their shared subsection are a collision without touching.
+    #[test]
+    fn cars_of_one_path_inside_are_checked_by_contact_and_crossing_ones_by_zone() {
+        // fronts at 7.5 m and 0.3 m at the slot's end: both bodies in S1, 2.7 m apart
+        let lead = car(1, Arm::A1, Turn::Left, 7.3, 2.0);
+        let close = car(2, Arm::A1, Turn::Left, 0.1, 2.0);
+        let p = Params::default();
+        assert!(!lead.0.occupied(&p).intersection(close.0.occupied(&p)).is_empty());
+        let r = run_one(&[lead.clone(), close]);
+        assert_eq!((r.collisions, r.rear_end), (0, 0), "{r:?}");
+        let into = car(2, Arm::A1, Turn::Left, 2.0, 40.0);
+        let r = run_one(&[lead.clone(), into]);
+        assert_eq!((r.collisions, r.rear_end), (0, 1), "{r:?}");
+        // arm 2 straight shares S2 with arm 1's left turn: one car each side of S2's diagonal
+        let crossing = car(2, Arm::A2, Turn::Straight, 4.0, 2.0);
+        let r = run_one(&[lead, crossing]);
+        assert_eq!(r.collisions, 1, "{r:?}");
+    }
+
     /// A fast follower that drives through its leader within one slot (ending ahead of it) is a
     /// rear-end contact, and so is a contact on the outgoing lane.
     #[test]

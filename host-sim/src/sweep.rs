@@ -68,6 +68,9 @@ pub struct Faults {
     pub no_content_acks: bool,
     /// Switch the `τ_MTI` plausibility check off (`Params::plausible_mti`).
     pub no_plausibility: bool,
+    /// Switch car following along the path off (`Params::path_following`), to see what it
+    /// prevents (docs/PROTOCOL.md §17).
+    pub no_path_following: bool,
     /// Signed (`Some(true)`: every car with P-256 keys) or unsigned (`Some(false)`) frames in
     /// every run (`Params::signed_frames`); `None`: as the scenario says. With signed frames the
     /// adversary draws from every class ([`AttackClass::SIGNED`]).
@@ -94,6 +97,7 @@ impl Faults {
         attack_class: None,
         no_content_acks: false,
         no_plausibility: false,
+        no_path_following: false,
         signed: None,
         occlude: None,
         sensor_channels: None,
@@ -111,6 +115,9 @@ impl Faults {
         }
         if self.no_plausibility {
             s.params.plausible_mti = Some(false);
+        }
+        if self.no_path_following {
+            s.params.path_following = Some(false);
         }
         if let Some(signed) = self.signed {
             s.params.signed_frames = Some(signed);
