@@ -9,6 +9,9 @@
 //! * [`SensorFault::Stuck`] — from world slot `at` on, the sensor repeats the detections of the
 //!   slot before.
 //! * [`SensorFault::Blind`] — cars on arm `arm` (lane number 1..=4) are never seen.
+//! * [`SensorFault::Turn`] — the turn indicator of each car is misread with probability `p`
+//!   (drawn once per car and run: a misclassifying camera), as the next turn (right → straight →
+//!   left → right).
 //!
 //! The draws come from the car's own seeded stream, so faults do not shift the world's.
 //!
@@ -17,6 +20,7 @@
 
 use crate::error::RangeError;
 use crate::sensor_fusion::Fusion;
+use ftic_core::geometry::Turn;
 use ftic_core::{Arm, DetectedCar, Light, Zone};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -52,6 +56,11 @@ pub enum SensorFault {
         /// Lane number of the arm, 1..=4.
         arm: u8,
     },
+    /// Misreads each car's turn indicator with probability `p` (once per car and run).
+    Turn {
+        /// Probability per car, in `[0, 1]`.
+        p: f64,
+    },
 }
 
 impl SensorFault {
@@ -63,7 +72,9 @@ impl SensorFault {
     /// `Err` with the reason if a field is out of range.
     pub fn validate(&self) -> Result<(), RangeError> {
         match *self {
-            SensorFault::Miss { p } | SensorFault::False { p } if !(0.0..=1.0).contains(&p) => {
+            SensorFault::Miss { p } | SensorFault::False { p } | SensorFault::Turn { p }
+                if !(0.0..=1.0).contains(&p) =>
+            {
                 Err(RangeError::Probability(p))
             }
             SensorFault::Blind { arm } if !(1..=4).contains(&arm) => Err(RangeError::Arm(arm)),
@@ -81,6 +92,8 @@ pub struct CarSensors {
     last: Vec<DetectedCar>,
     noise: ChaCha8Rng,
     fusion: Fusion,
+    /// Per track, whether [`SensorFault::Turn`] misreads it.
+    turns: std::collections::BTreeMap<u16, bool>,
 }
 
 impl CarSensors {
@@ -93,6 +106,7 @@ impl CarSensors {
             last: Vec::new(),
             noise: ChaCha8Rng::seed_from_u64(stream ^ 0x2C4A_77E1_0000_0000),
             fusion: Fusion::default(),
+            turns: Default::default(),
         }
     }
 
@@ -137,11 +151,27 @@ impl CarSensors {
                 }
             }
             SensorFault::Blind { arm } => dets.retain(|d| d.arm.index() + 1 != arm),
+            SensorFault::Turn { p } => {
+                for d in dets.iter_mut() {
+                    if self.misreads(d.track, p) {
+                        d.indicator = d.indicator.map(next_turn);
+                    }
+                }
+            }
         }
         // only a sensor that will freeze needs the last view
         if matches!(self.fault, SensorFault::Stuck { .. }) {
             self.last.clone_from(dets);
         }
+    }
+
+    /// True if this car's indicator is misread ([`SensorFault::Turn`]): drawn once per track.
+    fn misreads(&mut self, track: u16, p: f64) -> bool {
+        let rng = &mut self.rng;
+        *self
+            .turns
+            .entry(track)
+            .or_insert_with(|| rng.random_bool(p.clamp(0.0, 1.0)))
     }
 
     fn phantom(&mut self, own: Arm) -> DetectedCar {
@@ -159,6 +189,15 @@ impl CarSensors {
     }
 }
 
+/// The turn after `t` in the order right, straight, left, right: what a misread shows.
+fn next_turn(t: Turn) -> Turn {
+    match t {
+        Turn::Right => Turn::Straight,
+        Turn::Straight => Turn::Left,
+        Turn::Left => Turn::Right,
+    }
+}
+
 /// The kinds of sensor fault, for drawing only one of them.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum SensorFaultKind {
@@ -170,6 +209,8 @@ pub enum SensorFaultKind {
     Stuck,
     /// [`SensorFault::Blind`].
     Blind,
+    /// [`SensorFault::Turn`].
+    Turn,
 }
 
 /// A random sensor fault, as the sweeps draw one: missed detections (p 0.05–0.5), phantoms
@@ -180,13 +221,14 @@ pub fn random_fault(
     own_lane: u8,
     kind: Option<SensorFaultKind>,
 ) -> SensorFault {
-    let k = rng.random_range(0..4);
+    let k = rng.random_range(0..5);
     let k = match kind {
         None => k,
         Some(SensorFaultKind::Miss) => 0,
         Some(SensorFaultKind::False) => 1,
         Some(SensorFaultKind::Stuck) => 2,
         Some(SensorFaultKind::Blind) => 3,
+        Some(SensorFaultKind::Turn) => 4,
     };
     match k {
         0 => SensorFault::Miss {
@@ -197,6 +239,9 @@ pub fn random_fault(
         },
         2 => SensorFault::Stuck {
             at: rng.random_range(1..=200),
+        },
+        4 => SensorFault::Turn {
+            p: rng.random_range(0.3..=1.0),
         },
         _ => {
             let arm = (own_lane + rng.random_range(1..=3) - 1) % 4 + 1;

@@ -10,7 +10,11 @@
 //! * **Union.** A track that either channel reports is kept ("any channel sees an obstacle ⇒
 //!   obstacle"): a channel's missed, hidden or blind-sector car is reported by the other; a
 //!   phantom only adds a car, which can only hold a car back. Where both report a track, the
-//!   primary channel's reading is taken, so two healthy channels give exactly the primary's list.
+//!   primary channel's reading is taken, so two healthy channels give exactly the primary's list —
+//!   but for its turn indicator, which is kept only if both channels read the same turn: a
+//!   misread indicator (`SensorFault::Turn`) would otherwise make a route look as if it could not
+//!   conflict (docs/PROTOCOL.md §15.1), and a car whose indicator the channels disagree on counts
+//!   as one of unknown route, the safe side.
 //! * **Frozen channel out.** A channel whose list repeats bit for bit while some car it or the other
 //!   channel shows moves (a moving car's distance changes every slot, so a live channel cannot
 //!   repeat) is frozen: it is left out from that slot on, so its stale readings never override the
@@ -68,6 +72,13 @@ impl Fusion {
             }
             Some(Channel::Secondary) => {}
             None => {
+                for p in primary.iter_mut() {
+                    // an indicator counts only where both channels read it alike
+                    let other = secondary.iter().find(|s| s.track == p.track);
+                    if other.is_some_and(|s| s.indicator != p.indicator) {
+                        p.indicator = None;
+                    }
+                }
                 let extra: Vec<DetectedCar> = secondary
                     .iter()
                     .filter(|s| primary.iter().all(|p| p.track != s.track))

@@ -198,3 +198,33 @@ fn every_sensor_fault_kind_with_two_channels_is_safe_and_live() {
     let one = sweep::summarize(&sweep::sweep(mixed, faults(1), 1, 200, None, &Silent));
     assert!(one.collisions > 0, "{one}");
 }
+
+/// A misread turn indicator (PROTOCOL §15.1, `SensorFault::Turn`): car 1 goes straight from
+/// arm 1 and reads car 2's left turn from arm 3 (through S3, S4, S1: a conflict in S1) as a
+/// right turn (S3 only: no conflict), without radio, both at 10 m/s from 11 to 56 m. On one
+/// channel route-aware SD trusts the misread and the cars collide; with the second channel the
+/// fusion keeps the indicator only where both channels read it alike, and no run collides.
+#[test]
+fn a_misread_indicator_collides_on_one_channel_and_not_on_two() {
+    let run_with = |channels: u8, d1: f64, d2: f64| {
+        let mut s = Scenario::two_cars("turn", Vec::new(), 10);
+        s.channel = ChannelConfig::Silent;
+        s.sensors.channels = channels;
+        for (c, (clane, nlane, d)) in s.cars.iter_mut().zip([(1, 3, d1), (3, 2, d2)]) {
+            (c.clane, c.nlane, c.distance_m, c.speed) = (clane, nlane, d, 10.0);
+        }
+        s.cars[0].sensor_fault = SensorFault::Turn { p: 1.0 };
+        report(&s)
+    };
+    let starts: Vec<(f64, f64)> = (0..16)
+        .flat_map(|a| (0..16).map(move |b| (11.0 + 3.0 * f64::from(a), 11.0 + 3.0 * f64::from(b))))
+        .collect();
+    let unsafe_on = |channels| {
+        starts
+            .iter()
+            .filter(|&&(d1, d2)| !run_with(channels, d1, d2).is_safe())
+            .count()
+    };
+    assert!(unsafe_on(1) > 20, "{}", unsafe_on(1));
+    assert_eq!(unsafe_on(2), 0);
+}
