@@ -241,7 +241,7 @@ impl Params {
         check("slow_down_m", self.slow_down_m, 0.0, 1000.0)?;
         check("range_m", self.range_m, 1.0, 10_000.0)?;
         check("accel_max", self.accel_max, 0.05, 20.0)?;
-        check("brake_max", self.brake_max, 0.05, 20.0)?;
+        check("brake_max", self.brake_max, 1.0, 20.0)?;
         check("cruise_speed", self.cruise_speed, 0.5, 100.0)?;
         check("lane_width_m", self.lane_width_m, 0.5, 20.0)?;
         check("car_length_m", self.car_length_m, 0.1, 50.0)?;

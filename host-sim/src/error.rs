@@ -61,6 +61,9 @@ pub enum SimError {
     Vector(String),
     /// The same seed is in more than one shard.
     DuplicateSeed(u64),
+    /// Shard files that are not one whole sweep: of different sweeps, a shard missing or twice,
+    /// or a file that is no shard ([`crate::sweep::merge`]).
+    ShardSet(String),
     /// The command line asked for something that does not exist or does not parse.
     Usage(String),
     /// SUMO is missing or failed ([`crate::sumo`]).
@@ -98,6 +101,7 @@ impl fmt::Display for SimError {
             SimError::Plot(e) => write!(f, "plot: {e}"),
             SimError::Vector(e) => write!(f, "vector: {e}"),
             SimError::DuplicateSeed(s) => write!(f, "seed {s} appears in more than one shard"),
+            SimError::ShardSet(m) => write!(f, "not one whole sweep: {m}"),
             SimError::Usage(e) => write!(f, "{e}"),
             SimError::Sumo(e) => write!(f, "sumo: {e}"),
             SimError::Hil(e) => write!(f, "ECU in the loop: {e}"),

@@ -22,15 +22,30 @@ pub enum CertStatus {
     /// Valid from the start until second `at_s` of the run.
     Expires {
         /// First second it is no longer valid.
+        #[serde(deserialize_with = "whole_seconds")]
         at_s: u32,
     },
     /// Valid from second `at_s` of the run on.
     From {
         /// First second it is valid.
+        #[serde(deserialize_with = "whole_seconds")]
         at_s: u32,
     },
     /// Valid, but revoked by the anchor's revocation list.
     Revoked,
+}
+
+/// A second of the run in a scenario file: a whole number from 0 to `u32::MAX` (an error that
+/// names `at_s` otherwise, so that the scenario error names the field, not the table).
+fn whole_seconds<'de, D: serde::Deserializer<'de>>(d: D) -> Result<u32, D::Error> {
+    let v = f64::deserialize(d)?;
+    if v.is_finite() && v >= 0.0 && v.fract() == 0.0 && v <= f64::from(u32::MAX) {
+        Ok(v as u32)
+    } else {
+        Err(serde::de::Error::custom(format!(
+            "field `at_s`: {v} is not a whole number of seconds from 0"
+        )))
+    }
 }
 
 impl CertStatus {

@@ -537,8 +537,13 @@ fn shrink_first_failure(
     Ok(())
 }
 
-fn write_sweep(out: &Path, rows: &[sweep::Row], stops_allowed: bool) -> Result<ExitCode, SimError> {
-    sweep::write_csv(out, rows)?;
+fn write_sweep(
+    out: &Path,
+    rows: &[sweep::Row],
+    header: Option<&sweep::ShardHeader>,
+    stops_allowed: bool,
+) -> Result<ExitCode, SimError> {
+    sweep::write_csv(out, rows, header)?;
     let s = sweep::summarize(rows);
     say!("{s}\nwrote {}", out.display());
     Ok(exit(if stops_allowed {
@@ -623,7 +628,8 @@ fn real_main() -> Result<ExitCode, SimError> {
                 let kind = sweep::Kind::Queues(unconnected);
                 let rows = sweep::sweep(kind, faults, first_seed, runs, shard, &bar);
                 shrink_first_failure(kind, faults, &rows, &out)?;
-                return write_sweep(&out, &rows, stops_allowed);
+                let header = shard.map(|k| sweep::ShardHeader::new(kind, faults, first_seed, runs, k));
+                return write_sweep(&out, &rows, header.as_ref(), stops_allowed);
             }
             let kind = match (demand, traffic, unconnected > 0.0) {
                 (Some(_), _, true) => {
@@ -642,11 +648,12 @@ fn real_main() -> Result<ExitCode, SimError> {
             };
             let bar = Bar::new(quiet, "{bar:40} {pos}/{len} runs  {per_sec}  eta {eta}");
             let rows = sweep::sweep(kind, faults, first_seed, runs, shard, &bar);
-            write_sweep(&out, &rows, stops_allowed)
+            let header = shard.map(|k| sweep::ShardHeader::new(kind, faults, first_seed, runs, k));
+            write_sweep(&out, &rows, header.as_ref(), stops_allowed)
         }
         Cmd::Merge { inputs, out } => {
             let paths: Vec<&Path> = inputs.iter().map(|p| p.as_path()).collect();
-            write_sweep(&out, &sweep::merge(&paths)?, false)
+            write_sweep(&out, &sweep::merge(&paths)?, None, false)
         }
         Cmd::Check {
             max_failures,

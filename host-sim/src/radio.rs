@@ -222,6 +222,9 @@ pub struct PdrTable {
     rows: Vec<(f64, f64)>,
 }
 
+/// The largest PDR table file read, bytes (a table of distances and PDRs needs far less).
+pub const PDR_TABLE_MAX_BYTES: u64 = 1 << 20;
+
 impl PdrTable {
     /// Parses CSV text with header `distance_m,pdr`.
     pub fn from_csv(text: &str) -> Result<PdrTable, ScenarioError> {
@@ -261,12 +264,28 @@ impl PdrTable {
         Ok(PdrTable { rows })
     }
 
-    /// Reads a CSV file.
+    /// Reads a CSV file: a regular file of at most [`PDR_TABLE_MAX_BYTES`] (a device such as
+    /// `/dev/zero`, which never ends, or a huge file is refused instead of read).
     pub fn from_csv_file(path: &str) -> Result<PdrTable, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
+        use std::io::Read;
+        let bad = |message: String| ScenarioError {
             field: "channel.csv".into(),
-            message: format!("{path}: {e}"),
-        })?;
+            message,
+        };
+        let file = std::fs::File::open(path).map_err(|e| bad(format!("{path}: {e}")))?;
+        let meta = file.metadata().map_err(|e| bad(format!("{path}: {e}")))?;
+        if !meta.is_file() {
+            return Err(bad(format!("{path}: not a regular file")));
+        }
+        let mut text = String::new();
+        file.take(PDR_TABLE_MAX_BYTES + 1)
+            .read_to_string(&mut text)
+            .map_err(|e| bad(format!("{path}: {e}")))?;
+        if text.len() as u64 > PDR_TABLE_MAX_BYTES {
+            return Err(bad(format!(
+                "{path}: larger than {PDR_TABLE_MAX_BYTES} bytes"
+            )));
+        }
         PdrTable::from_csv(&text)
     }
 
@@ -466,5 +485,10 @@ mod tests {
         assert!(PdrTable::from_csv("distance_m,pdr\n0,1\n0,0.5\n").is_err());
         assert!(PdrTable::from_csv("distance_m,pdr\n0,1.5\n").is_err());
         assert!(PdrTable::from_csv("distance_m,pdr\nx,1\n").is_err());
+        // a file that never ends, or is no file, is refused instead of read
+        for path in ["/dev/zero", "/tmp"] {
+            let e = PdrTable::from_csv_file(path).unwrap_err();
+            assert_eq!(e.field, "channel.csv", "{e}");
+        }
     }
 }

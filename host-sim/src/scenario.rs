@@ -246,16 +246,23 @@ fn finite_nonneg(field: String, v: f64) -> Result<(), ScenarioError> {
 }
 
 impl Scenario {
-    /// Parses and validates TOML text.
+    /// Parses and validates TOML text. A field that does not parse is named by its path
+    /// (`cars[0].certificate.at_s`; a missing or unknown field by its table's path and its
+    /// name), a value that parses but cannot work by [`Scenario::validate`].
     pub fn from_toml(text: &str) -> Result<Scenario, ScenarioError> {
-        let s: Scenario = toml::from_str(text).map_err(|e| {
-            let msg = e.message().to_string();
-            // toml reports unknown fields as "unknown field `x`, expected ..."
-            let field = msg
-                .strip_prefix("unknown field `")
-                .and_then(|r| r.split('`').next())
-                .map(str::to_string)
-                .unwrap_or_else(|| "toml".to_string());
+        let de = toml::Deserializer::new(text);
+        let s: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
+            let msg = e.inner().message().to_string();
+            let path = e.path().to_string();
+            let named = ["missing field `", "unknown field `", "field `"]
+                .iter()
+                .find_map(|p| msg.strip_prefix(p).and_then(|r| r.split('`').next()));
+            let field = match (path.as_str(), named) {
+                (".", Some(name)) => name.to_string(),
+                (".", None) => "toml".to_string(),
+                (table, Some(name)) if !table.ends_with(name) => format!("{table}.{name}"),
+                (table, _) => table.to_string(),
+            };
             err(field, msg)
         })?;
         s.validate()?;
@@ -315,6 +322,15 @@ impl Scenario {
             if c.arrival_slot == 0 {
                 return Err(err(f("arrival_slot"), "slots start at 1"));
             }
+            if c.arrival_slot > self.max_slots {
+                return Err(err(
+                    f("arrival_slot"),
+                    format!(
+                        "slot {} is after the run's last slot (max_slots = {})",
+                        c.arrival_slot, self.max_slots
+                    ),
+                ));
+            }
             c.clock
                 .validate()
                 .map_err(|e| err(f("clock"), e.to_string()))?;
@@ -333,6 +349,49 @@ impl Scenario {
             };
             err(format!("params.{name}"), e.to_string())
         })?;
+        self.validate_sight()
+    }
+
+    /// The sensors against the dynamics: the horizon must reach every car a rule must act on —
+    /// a car at the fastest speed of the run (the cars' start speeds and
+    /// [`ftic_core::mixed::UNCONNECTED_SPEED_FACTOR`] × the cruise speed) within its claim
+    /// distance ([`ftic_core::sd::claim_distance`], set by `brake_max`), and as far out as it
+    /// gets while a car crosses on the longest path from rest plus the arrival gap (the
+    /// mixed-traffic rule's reach, [`ftic_core::mixed`]); the front range must cover the safe gap
+    /// behind a standing car at that speed ([`ftic_core::own_path::safe_gap_m`]).
+    fn validate_sight(&self) -> Result<(), ScenarioError> {
+        use ftic_core::geometry::{Arm, Turn};
+        use ftic_core::mixed;
+        let p = self.params();
+        let cruise = mixed::UNCONNECTED_SPEED_FACTOR * p.cruise_speed;
+        let fastest = self
+            .cars
+            .iter()
+            .map(|c| c.speed as f32)
+            .fold(cruise, f32::max);
+        let longest = Route::with_turn(Arm::A1, Turn::Left);
+        let crossing = mixed::clear_time(longest, -p.car_length_m, 0.0, &p);
+        let claim = ftic_core::sd::claim_distance(fastest, &p);
+        let need = f64::from(claim.max(fastest * (crossing + mixed::UNCONNECTED_GAP_S)));
+        if !(self.sensors.horizon_m >= need) {
+            return Err(err(
+                "sensors.horizon_m",
+                format!(
+                    "{} m is too short: cars at up to {fastest:.1} m/s (params.cruise_speed {} × {}, or a car's speed) must be seen {need:.0} m out (their claim distance at params.brake_max {}, and how far they get while a car crosses): raise the horizon, lower the cruise speed or raise brake_max",
+                    self.sensors.horizon_m, p.cruise_speed, mixed::UNCONNECTED_SPEED_FACTOR, p.brake_max
+                ),
+            ));
+        }
+        let gap = f64::from(ftic_core::own_path::safe_gap_m(fastest, 0.0, &p));
+        if !(self.sensors.front_range_m >= gap) {
+            return Err(err(
+                "sensors.front_range_m",
+                format!(
+                    "{} m is too short: a car at {fastest:.1} m/s must see a standing car {gap:.0} m ahead to stop behind it",
+                    self.sensors.front_range_m
+                ),
+            ));
+        }
         Ok(())
     }
 
@@ -471,7 +530,7 @@ speed = 12.0
         );
         assert_eq!(
             field_of(&GOOD.replace("uid = 2\n", "uid = 2\nwheels = 4\n")),
-            "wheels"
+            "cars[1].wheels"
         );
         assert_eq!(
             field_of(&GOOD.replace("clane = 2", "clane = 9")),
@@ -521,7 +580,31 @@ speed = 12.0
         );
         assert_eq!(
             field_of(&GOOD.replace("model = \"bursts\"", "model = \"telepathy\"")),
-            "toml"
+            "channel.model"
+        );
+        // fields that do not parse are named by their path
+        let cert = |at: &str| {
+            GOOD.replace(
+                "uid = 2\n",
+                &format!("uid = 2\ncertificate = {{ status = \"expires\", at_s = {at} }}\n"),
+            )
+        };
+        assert_eq!(field_of(&cert("-3")), "cars[1].certificate.at_s");
+        assert_eq!(field_of(&cert("nan")), "cars[1].certificate.at_s");
+        let adversary = format!("{GOOD}[adversary]\nclasses = [\"replay\"]\nrate = 0.1\n");
+        assert_eq!(field_of(&adversary), "adversary.budget");
+        // values that parse but cannot work
+        assert_eq!(
+            field_of(&GOOD.replace("uid = 2\n", "uid = 2\narrival_slot = 99999\n")),
+            "cars[1].arrival_slot"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("max_failures = 5", "max_failures = 5\ncruise_speed = 50.0")),
+            "sensors.horizon_m"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("max_failures = 5", "max_failures = 5\nbrake_max = 0.05")),
+            "params.brake_max"
         );
     }
 }

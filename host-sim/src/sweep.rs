@@ -349,28 +349,105 @@ pub fn sweep(
     rows
 }
 
-/// Writes rows as CSV.
-pub fn write_csv(path: &Path, rows: &[Row]) -> Result<(), SimError> {
-    let mut w = csv::Writer::from_path(path).map_err(|e| SimError::csv(path, e))?;
-    for r in rows {
-        w.serialize(r).map_err(|e| SimError::csv(path, e))?;
+/// What a shard file says of itself: its sweep (generator, faults and seeds) and which shard
+/// of it it holds — the first line of the file, `# ftic-sim sweep: <sweep>; shard K/N`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ShardHeader {
+    /// The sweep's generator, faults and seeds.
+    pub sweep: String,
+    /// Which shard.
+    pub shard: Shard,
+}
+
+/// The first line's prefix of a shard file.
+const SHARD_LINE: &str = "# ftic-sim sweep: ";
+
+impl ShardHeader {
+    /// The header of shard `shard` of the sweep of `kind` with `faults` over `count` seeds from
+    /// `first`.
+    pub fn new(kind: Kind, faults: Faults, first: u64, count: u64, shard: Shard) -> ShardHeader {
+        ShardHeader {
+            sweep: format!("{kind:?}; {faults:?}; seeds {first}..{}", first + count),
+            shard,
+        }
     }
-    w.flush().map_err(|e| SimError::io(path, e))
+
+    fn line(&self) -> String {
+        format!("{SHARD_LINE}{}; shard {}/{}\n", self.sweep, self.shard.k, self.shard.n)
+    }
+
+    fn parse(line: &str) -> Option<ShardHeader> {
+        let rest = line.strip_prefix(SHARD_LINE)?;
+        let (sweep, shard) = rest.rsplit_once("; shard ")?;
+        Some(ShardHeader {
+            sweep: sweep.to_string(),
+            shard: shard.trim().parse().ok()?,
+        })
+    }
 }
 
-/// Reads rows from CSV.
-pub fn read_csv(path: &Path) -> Result<Vec<Row>, SimError> {
-    let mut r = csv::Reader::from_path(path).map_err(|e| SimError::csv(path, e))?;
-    r.deserialize()
+/// Writes rows as CSV, after the shard's header line if it is one (a whole sweep's file holds
+/// the rows only).
+pub fn write_csv(path: &Path, rows: &[Row], header: Option<&ShardHeader>) -> Result<(), SimError> {
+    let mut bytes = header.map(ShardHeader::line).unwrap_or_default().into_bytes();
+    {
+        let mut w = csv::Writer::from_writer(&mut bytes);
+        for r in rows {
+            w.serialize(r).map_err(|e| SimError::csv(path, e))?;
+        }
+        w.flush().map_err(|e| SimError::io(path, e))?;
+    }
+    std::fs::write(path, bytes).map_err(|e| SimError::io(path, e))
+}
+
+/// Reads rows from CSV, and the shard header if the file has one.
+pub fn read_csv(path: &Path) -> Result<(Option<ShardHeader>, Vec<Row>), SimError> {
+    let text = std::fs::read_to_string(path).map_err(|e| SimError::io(path, e))?;
+    let (header, body) = match text.split_once('\n') {
+        Some((first, rest)) if first.starts_with(SHARD_LINE) => (ShardHeader::parse(first), rest),
+        _ => (None, text.as_str()),
+    };
+    let mut r = csv::Reader::from_reader(body.as_bytes());
+    let rows = r
+        .deserialize()
         .map(|row| row.map_err(|e| SimError::csv(path, e)))
-        .collect()
+        .collect::<Result<Vec<Row>, SimError>>()?;
+    Ok((header, rows))
 }
 
-/// Joins shard files: the union of their rows sorted by seed; a seed twice is an error.
+/// Joins shard files into the file a single sweep writes: every file must be a shard of one
+/// same sweep, every shard `1..=N` there once; the union of their rows sorted by seed (a seed
+/// twice is an error).
 pub fn merge(paths: &[&Path]) -> Result<Vec<Row>, SimError> {
     let mut rows = Vec::new();
+    let mut first: Option<ShardHeader> = None;
+    let mut seen = Vec::new();
     for p in paths {
-        rows.extend(read_csv(p)?);
+        let (header, r) = read_csv(p)?;
+        let h = header.ok_or_else(|| {
+            SimError::ShardSet(format!("{} is no shard file (written without --shard)", p.display()))
+        })?;
+        let f = first.get_or_insert_with(|| h.clone());
+        if h.sweep != f.sweep || h.shard.n != f.shard.n {
+            return Err(SimError::ShardSet(format!(
+                "{} is shard {}/{} of `{}`, not of `{}` ({} shards)",
+                p.display(), h.shard.k, h.shard.n, h.sweep, f.sweep, f.shard.n
+            )));
+        }
+        if seen.contains(&h.shard.k) {
+            return Err(SimError::ShardSet(format!("shard {}/{} twice", h.shard.k, h.shard.n)));
+        }
+        seen.push(h.shard.k);
+        rows.extend(r);
+    }
+    if let Some(f) = &first {
+        let missing: Vec<String> = (1..=f.shard.n)
+            .filter(|k| !seen.contains(k))
+            .map(|k| format!("{k}/{}", f.shard.n))
+            .collect();
+        if !missing.is_empty() {
+            return Err(SimError::ShardSet(format!("shards {} missing", missing.join(", "))));
+        }
     }
     rows.sort_by_key(|r| r.seed);
     if let Some(w) = rows.windows(2).find(|w| w[0].seed == w[1].seed) {
@@ -499,5 +576,41 @@ impl fmt::Display for Summary {
             write!(f, "\ncars with a sensor fault {}", self.sensor_faults)?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::progress::Silent;
+
+    /// Two shards of one sweep merge into exactly the single run's rows; a shard of another
+    /// sweep, a missing shard, a shard twice and a file written without `--shard` are refused.
+    #[test]
+    fn merge_takes_one_whole_sweep_only() {
+        let dir = std::env::temp_dir().join(format!("ftic-merge-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let shard = |kind, k| {
+            let s = Shard { k, n: 2 };
+            let rows = sweep(kind, Faults::NONE, 1, 6, Some(s), &Silent);
+            let path = dir.join(format!("{kind:?}-{k}.csv"));
+            let header = ShardHeader::new(kind, Faults::NONE, 1, 6, s);
+            write_csv(&path, &rows, Some(&header)).unwrap();
+            path
+        };
+        let (a1, a2) = (shard(Kind::Rounds, 1), shard(Kind::Rounds, 2));
+        let whole = sweep(Kind::Rounds, Faults::NONE, 1, 6, None, &Silent);
+        assert_eq!(merge(&[&a2, &a1]).unwrap(), whole);
+        let other = shard(Kind::Traffic(0.1), 2);
+        let refused = |paths: &[&Path]| matches!(merge(paths), Err(SimError::ShardSet(_)));
+        assert!(refused(&[&a1, &other]));
+        assert!(refused(&[&a1]));
+        assert!(refused(&[&a1, &a1]));
+        let plain = dir.join("plain.csv");
+        write_csv(&plain, &whole, None).unwrap();
+        assert!(refused(&[&plain]));
+        // a whole sweep's file holds the rows only, as before
+        assert!(std::fs::read_to_string(&plain).unwrap().starts_with("seed,"));
+        std::fs::remove_dir_all(&dir).ok();
     }
 }
