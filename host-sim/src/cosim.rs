@@ -232,6 +232,7 @@ impl Lanes {
                 );
             }
         }
+        check_shape(&doc, &length, &via)?;
         let mut lanes = Lanes::default();
         for k in 1..=4usize {
             let id = format!("in{k}_0");
@@ -263,6 +264,53 @@ impl Lanes {
         }
         Ok(lanes)
     }
+}
+
+/// What the co-simulation needs of a network besides its lanes' lengths: the arms' edges
+/// `in1..in4` and `out1..out4` with one lane each, a connection from every `in{k}` to every
+/// `out{m}` (`m ≠ k`), and no `unregulated` junction (SUMO detects junction collisions only on
+/// regulated ones, so it could not be the oracle there).
+fn check_shape(
+    doc: &roxmltree::Document<'_>,
+    length: &HashMap<String, f64>,
+    via: &HashMap<(String, String), String>,
+) -> Result<(), XmlError> {
+    for k in 1..=4usize {
+        for edge in [format!("in{k}"), format!("out{k}")] {
+            let lane0 = format!("{edge}_0");
+            if !length.contains_key(&lane0) {
+                return Err(XmlError::MissingLane(lane0));
+            }
+            let lanes = length
+                .keys()
+                .filter(|id| id.rsplit_once('_').is_some_and(|(e, n)| e == edge && n.parse::<u32>().is_ok()))
+                .count();
+            if lanes != 1 {
+                return Err(XmlError::LaneCount { edge, lanes });
+            }
+        }
+    }
+    let connected: std::collections::HashSet<(&str, &str)> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("connection"))
+        .filter_map(|c| Some((c.attribute("from")?, c.attribute("to")?)))
+        .collect();
+    for k in 1..=4usize {
+        for m in (1..=4).filter(|&m| m != k) {
+            let (from, to) = (format!("in{k}"), format!("out{m}"));
+            if !connected.contains(&(from.as_str(), to.as_str())) && !via.contains_key(&(from, to)) {
+                return Err(XmlError::NoConnection { from: k, to: m });
+            }
+        }
+    }
+    if let Some(j) = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("junction"))
+        .find(|j| j.attribute("type") == Some("unregulated"))
+    {
+        return Err(XmlError::Unregulated(j.attribute("id").unwrap_or("?").to_string()));
+    }
+    Ok(())
 }
 
 /// The co-simulation's side of each slot: SUMO's vehicles and the mapping of positions.
@@ -793,6 +841,11 @@ mod tests {
         s += "<connection from=\":C_8\" to=\"out4\" via=\":C_13_0\"/>\n";
         s += "<connection from=\":C_13\" to=\"out4\"/>\n";
         s += "<connection from=\"in1\" to=\"out3\" via=\":C_7_0\"/>\n";
+        for (k, m) in (1..=4).flat_map(|k| (1..=4).map(move |m| (k, m))) {
+            if k != m && !(k == 1 && (m == 3 || m == 4)) {
+                s += &format!("<connection from=\"in{k}\" to=\"out{m}\"/>\n");
+            }
+        }
         s += "</net>\n";
         s
     }
@@ -849,6 +902,29 @@ mod tests {
         assert_eq!(lanes.internal[":C_8_0"], (total, 0.0));
         assert_eq!(lanes.internal[":C_13_0"], (total, 4.5));
         assert_eq!(lanes.internal[":C_7_0"], (15.0, 0.0));
+    }
+
+    /// A network the co-simulation cannot drive is refused with what it lacks: a second lane on
+    /// an arm, a missing route, an unregulated junction.
+    #[test]
+    fn a_network_that_is_not_the_four_arm_cross_says_what_it_lacks() {
+        let two_lanes = net().replace(
+            "<lane id=\"in2_0\" length=\"192.5\"/>",
+            "<lane id=\"in2_0\" length=\"192.5\"/><lane id=\"in2_1\" length=\"192.5\"/>",
+        );
+        let e = Lanes::from_net(&two_lanes).unwrap_err();
+        assert_eq!(e, XmlError::LaneCount { edge: "in2".into(), lanes: 2 });
+        assert!(e.to_string().contains("one lane per arm"), "{e}");
+        let no_route = net().replace("<connection from=\"in2\" to=\"out4\"/>\n", "");
+        assert_eq!(
+            Lanes::from_net(&no_route).unwrap_err(),
+            XmlError::NoConnection { from: 2, to: 4 }
+        );
+        let unregulated = net().replace("</net>", "<junction id=\"C\" type=\"unregulated\"/></net>");
+        assert_eq!(
+            Lanes::from_net(&unregulated).unwrap_err(),
+            XmlError::Unregulated("C".into())
+        );
     }
 
     #[test]

@@ -323,6 +323,23 @@ pub enum XmlError {
     LaneWithoutLength(String),
     /// A lane the four-arm network has and this one does not.
     MissingLane(String),
+    /// An arm's edge with more lanes than the one the co-simulation drives (`docs/SUMO.md`).
+    LaneCount {
+        /// The edge.
+        edge: String,
+        /// Its lanes.
+        lanes: usize,
+    },
+    /// No connection through the junction for a route of the four-arm network.
+    NoConnection {
+        /// The incoming arm.
+        from: usize,
+        /// The outgoing arm.
+        to: usize,
+    },
+    /// A junction of type `unregulated`: SUMO detects no junction collisions there, so it
+    /// could not be the oracle.
+    Unregulated(String),
     /// An internal path `in{from} → out{to}` whose `via` chain does not end.
     EndlessPath {
         /// The incoming arm.
@@ -359,6 +376,18 @@ impl fmt::Display for XmlError {
             XmlError::NoVehicles => write!(f, "no vehicles or trips"),
             XmlError::LaneWithoutLength(id) => write!(f, "lane {id} without a length"),
             XmlError::MissingLane(id) => write!(f, "no lane {id}: not the four-arm network"),
+            XmlError::LaneCount { edge, lanes } => write!(
+                f,
+                "edge {edge} has {lanes} lanes: the co-simulation drives the four-arm network with one lane per arm and direction (docs/SUMO.md)"
+            ),
+            XmlError::NoConnection { from, to } => write!(
+                f,
+                "no connection from in{from} to out{to}: the four-arm network needs every route but U-turns"
+            ),
+            XmlError::Unregulated(id) => write!(
+                f,
+                "junction {id} is `unregulated`: SUMO detects no collisions there, so it cannot be the oracle (use priority or allway_stop)"
+            ),
             XmlError::EndlessPath { from, to } => {
                 write!(f, "the path in{from} -> out{to} does not end")
             }
