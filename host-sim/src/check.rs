@@ -587,6 +587,8 @@ pub struct CheckSummary {
     pub sight: GridReport,
     /// The path-following check ([`crate::follow_check`]).
     pub follow: GridReport,
+    /// The standing-humans check ([`crate::mixed_check::standing`]).
+    pub standing: GridReport,
 }
 
 impl CheckSummary {
@@ -610,6 +612,7 @@ impl CheckSummary {
             + self.pipeline.violations()
             + self.sight.violations()
             + self.follow.violations()
+            + self.standing.violations()
     }
 }
 
@@ -659,6 +662,12 @@ impl fmt::Display for CheckSummary {
         )?;
         writeln!(f, "{}: {}", crate::sight_check::DESCRIPTION, self.sight)?;
         writeln!(f, "{}: {}", crate::follow_check::DESCRIPTION, self.follow)?;
+        writeln!(
+            f,
+            "{}: {}",
+            crate::mixed_check::STANDING_DESCRIPTION,
+            self.standing
+        )?;
         write!(f, "violations {}", self.violations())
     }
 }
@@ -687,5 +696,6 @@ pub fn run_all(cfg: &CheckConfig) -> CheckSummary {
         pipeline: crate::pipeline_check::pipeline(&cfg.params),
         sight: crate::sight_check::sight(&cfg.params),
         follow: crate::follow_check::follow(&cfg.params),
+        standing: crate::mixed_check::standing(&cfg.params),
     }
 }

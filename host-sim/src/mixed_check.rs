@@ -83,3 +83,76 @@ fn scenario(
 pub fn mixed(params: &Params) -> GridReport {
     GridReport::run(&grid(params))
 }
+
+/// What the standing-humans grid covers, as `ftic-sim check` prints it.
+pub const STANDING_DESCRIPTION: &str = "mixed, standing: a stop-go human at rest at its line, 1 connected car on every other route 10..=90 m out at 10 m/s, alone or with a constant-speed human queued behind it";
+
+/// The standing-humans grid (`docs/ROBUSTNESS.md`): a stop-and-go human at rest 1 m before its
+/// line on every route; a connected car on every route of another arm, 10 to 90 m out in 4 m
+/// steps at 10 m/s; alone, or with a human at a constant 10 m/s 20 m behind it on its route
+/// (the deadlock: the connected car waits for the standing human, who must not wait for
+/// the queued one). Every car must cross.
+pub fn standing_grid(params: &Params) -> Vec<Scenario> {
+    let turns = [Turn::Right, Turn::Straight, Turn::Left];
+    let routes = || Arm::ALL.into_iter().flat_map(move |a| turns.map(|t| Route::with_turn(a, t)));
+    let mut out = Vec::new();
+    for human in routes() {
+        for own in routes().filter(|r| r.clane() != human.clane()) {
+            for queued in [false, true] {
+                for k in 0..=20 {
+                    let d = 10.0 + 4.0 * f64::from(k);
+                    let seed = out.len() as u64;
+                    let mut cars = vec![
+                        CarConfig::on_route(1, own, d, 10.0),
+                        CarConfig {
+                            driver: Driver::StopGo,
+                            ..CarConfig::on_route(2, human, 1.0, 0.0)
+                        },
+                    ];
+                    if queued {
+                        cars.push(CarConfig {
+                            driver: Driver::Constant,
+                            ..CarConfig::on_route(3, own, d + 20.0, 10.0)
+                        });
+                    }
+                    out.push(Scenario {
+                        name: format!("standing-{seed}"),
+                        description: format!(
+                            "{human} stop-go at rest at its line, {own} connected {d} m out{}",
+                            if queued { ", a constant human behind it" } else { "" }
+                        ),
+                        seed,
+                        max_slots: 1500,
+                        params: crate::grid::overrides(params),
+                        sensors: Default::default(),
+                        channel: Default::default(),
+                        adversary: None,
+                        cars,
+                    });
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Runs the standing-humans grid (in parallel) and sums the reports.
+pub fn standing(params: &Params) -> GridReport {
+    GridReport::run(&standing_grid(params))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every car crosses next to a standing human (a slice of the grid; `ftic-sim check` runs
+    /// all of it), and the deadlock case is in the grid.
+    #[test]
+    fn cars_cross_next_to_a_standing_human() {
+        let g = standing_grid(&Params::unsigned());
+        assert!(g.iter().any(|s| s.cars.len() == 3));
+        let slice: Vec<Scenario> = g.into_iter().step_by(17).collect();
+        let report = GridReport::run(&slice);
+        assert_eq!(report.violations(), 0, "{report}");
+    }
+}
