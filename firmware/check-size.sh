@@ -2,13 +2,15 @@
 # Fixed-memory audit of the release image: compares text/data/bss with the checked-in
 # ftic-firmware.size (fails on growth past MARGIN percent) and checks the budgets:
 # application flash (text minus the golden vectors) <= 64 KiB, static RAM (data + bss) <= 16 KiB.
-# Usage: firmware/check-size.sh [--update | --budget-only]   (ELF=path overrides the image; with
+# Usage: firmware/check-size.sh [--update | --budget-only]   (BUDGET=bytes overrides the 64 KiB
+# application flash budget — the signed image's is 128 KiB, docs/MEMORY.md; ELF=path overrides the image; with
 # --budget-only only the budgets are checked, not the growth against ftic-firmware.size; NO_VECTORS=1
 # for an image without the golden vectors, such as the ECU-in-the-loop image; SIGNED=1 for the signed
 # image, which also holds the signed runs' vectors, vectors/*_signed.bin)
 set -euo pipefail
 cd "$(dirname "$0")"
 MARGIN="${MARGIN:-5}"
+BUDGET="${BUDGET:-65536}"
 elf=${ELF:-target/thumbv7em-none-eabihf/release/ftic-firmware}
 size_tool=$(command -v arm-none-eabi-size || command -v llvm-size)
 read -r text data bss _ < <("$size_tool" "$elf" | awk 'NR==2 {print $1, $2, $3, $4}')
@@ -20,8 +22,8 @@ fi
 [ "${NO_VECTORS:-0}" = 1 ] && vectors=0
 app_flash=$((text + data - vectors))
 ram=$((data + bss))
-printf 'text %d  data %d  bss %d  (golden vectors %d)  application flash %d / 65536  static RAM %d / 16384\n' \
-  "$text" "$data" "$bss" "$vectors" "$app_flash" "$ram"
+printf 'text %d  data %d  bss %d  (golden vectors %d)  application flash %d / %d  static RAM %d / 16384\n' \
+  "$text" "$data" "$bss" "$vectors" "$app_flash" "$BUDGET" "$ram"
 if [ "${1:-}" = "--update" ]; then
   "$size_tool" "$elf" | sed 's|target/thumbv7em-none-eabihf/release/||' > ftic-firmware.size
   echo "updated ftic-firmware.size"
@@ -29,7 +31,7 @@ if [ "${1:-}" = "--update" ]; then
 fi
 fail=0
 if [ "${1:-}" = "--budget-only" ]; then
-  [ "$app_flash" -le 65536 ] || { echo "application flash $app_flash > 64 KiB" >&2; fail=1; }
+  [ "$app_flash" -le "$BUDGET" ] || { echo "application flash $app_flash > $BUDGET B" >&2; fail=1; }
   [ "$ram" -le 16384 ] || { echo "static RAM $ram > 16 KiB" >&2; fail=1; }
   exit "$fail"
 fi
@@ -42,6 +44,6 @@ for pair in "text $text $otext" "data $data $odata" "bss $bss $obss"; do
     fail=1
   fi
 done
-[ "$app_flash" -le 65536 ] || { echo "application flash $app_flash > 64 KiB" >&2; fail=1; }
+[ "$app_flash" -le "$BUDGET" ] || { echo "application flash $app_flash > $BUDGET B" >&2; fail=1; }
 [ "$ram" -le 16384 ] || { echo "static RAM $ram > 16 KiB" >&2; fail=1; }
 exit "$fail"

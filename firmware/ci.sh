@@ -42,8 +42,9 @@ fi
 
 echo "--- signed frames: the signed runs' vectors replay bit for bit (the MCU's P-256 signs as the"
 echo "    host signs and verifies the host's signatures), altered signatures are rejected, and the"
-echo "    size-optimized signed image fits the flash budget"
+echo "    size-optimized signed image fits its 128 KiB flash budget"
 FTIC_QEMU_TIMEOUT=300 cargo run --profile release-signed --features signed
 cargo build --profile release-signed --features signed
-SIGNED=1 ELF=target/thumbv7em-none-eabihf/release-signed/ftic-firmware ./check-size.sh --budget-only
+# the signed image's budget is 128 KiB (docs/MEMORY.md; it no longer fits 64 KiB since PROTOCOL §17)
+SIGNED=1 BUDGET=131072 ELF=target/thumbv7em-none-eabihf/release-signed/ftic-firmware ./check-size.sh --budget-only
 

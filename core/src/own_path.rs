@@ -148,15 +148,24 @@ pub fn leader(own: Route, own_front: f32, c: &DetectedCar, p: &Params) -> Option
 /// is at least [`safe_gap_m`] ahead of the own car at `reach` (at its sensed speed less the
 /// sensing margin), and every car of the own arm ahead that is still before its line has
 /// committed. `own_front` tells which cars of the own arm are ahead (the estimated front).
-pub fn path_clear(own: Route, own_front: f32, reach: &Reach, others: &[DetectedCar], p: &Params) -> bool {
+pub fn path_clear(
+    own: Route,
+    own_front: f32,
+    reach: &Reach,
+    others: &[DetectedCar],
+    p: &Params,
+) -> bool {
     if !reach.is_known() {
         return false;
     }
-    others.iter().filter_map(|c| leader(own, own_front, c, p)).all(|l| {
-        let v_ahead = l.speed - SPEED_MARGIN;
-        (!l.approaching || l.committed)
-            && l.gap_m + own_front - reach.front_m >= safe_gap_m(reach.speed, v_ahead, p)
-    })
+    others
+        .iter()
+        .filter_map(|c| leader(own, own_front, c, p))
+        .all(|l| {
+            let v_ahead = l.speed - SPEED_MARGIN;
+            (!l.approaching || l.committed)
+                && l.gap_m + own_front - reach.front_m >= safe_gap_m(reach.speed, v_ahead, p)
+        })
 }
 
 /// Car following on the cars of the own arm inside the intersection ahead on the own path (the
@@ -166,7 +175,13 @@ pub fn path_clear(own: Route, own_front: f32, reach: &Reach, others: &[DetectedC
 /// on the outgoing lanes are the front sensor's: a car of unknown route on some outgoing lane
 /// is a leader for [`path_clear`], the safe side of a commit, but following it would slow a car
 /// down for a car that is most likely elsewhere.
-pub fn a_path(own: Route, own_front: f32, v: f32, others: &[DetectedCar], p: &Params) -> Option<f32> {
+pub fn a_path(
+    own: Route,
+    own_front: f32,
+    v: f32,
+    others: &[DetectedCar],
+    p: &Params,
+) -> Option<f32> {
     let mut accel: Option<f32> = None;
     for l in others.iter().filter_map(|c| leader(own, own_front, c, p)) {
         if !l.inside {
@@ -202,7 +217,10 @@ mod tests {
         let p = Params::default();
         // at rest behind a car at rest: the response slot and the spare gap
         let g0 = safe_gap_m(0.0, 0.0, &p);
-        assert!((g0 - (0.01 + 0.04 / 12.0 + FOLLOW_MIN_GAP_M)).abs() < 1e-4, "{g0}");
+        assert!(
+            (g0 - (0.01 + 0.04 / 12.0 + FOLLOW_MIN_GAP_M)).abs() < 1e-4,
+            "{g0}"
+        );
         // 10 m/s behind 1 m/s: about 9 m more
         let g = safe_gap_m(10.0, 1.0, &p);
         assert!((g - (1.0 + 0.01 + 10.2 * 10.2 / 12.0 - 1.0 / 12.0 + 1.0)).abs() < 1e-3);
@@ -239,7 +257,13 @@ mod tests {
             light: Light::Off,
             ..right
         };
-        assert!(!path_clear(OWN, -6.0, &reach(-6.0, 10.0), &[human_right], &p));
+        assert!(!path_clear(
+            OWN,
+            -6.0,
+            &reach(-6.0, 10.0),
+            &[human_right],
+            &p
+        ));
         // following: full braking at speed, nothing to do far back at a crawl
         assert_eq!(a_path(OWN, -6.0, 10.0, &[lead], &p), Some(-p.brake_max));
         assert!(a_path(OWN, -30.0, 1.0, &[lead], &p).is_some_and(|a| a > 0.0));

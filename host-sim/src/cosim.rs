@@ -283,7 +283,10 @@ fn check_shape(
             }
             let lanes = length
                 .keys()
-                .filter(|id| id.rsplit_once('_').is_some_and(|(e, n)| e == edge && n.parse::<u32>().is_ok()))
+                .filter(|id| {
+                    id.rsplit_once('_')
+                        .is_some_and(|(e, n)| e == edge && n.parse::<u32>().is_ok())
+                })
                 .count();
             if lanes != 1 {
                 return Err(XmlError::LaneCount { edge, lanes });
@@ -298,7 +301,8 @@ fn check_shape(
     for k in 1..=4usize {
         for m in (1..=4).filter(|&m| m != k) {
             let (from, to) = (format!("in{k}"), format!("out{m}"));
-            if !connected.contains(&(from.as_str(), to.as_str())) && !via.contains_key(&(from, to)) {
+            if !connected.contains(&(from.as_str(), to.as_str())) && !via.contains_key(&(from, to))
+            {
                 return Err(XmlError::NoConnection { from: k, to: m });
             }
         }
@@ -308,7 +312,9 @@ fn check_shape(
         .filter(|n| n.has_tag_name("junction"))
         .find(|j| j.attribute("type") == Some("unregulated"))
     {
-        return Err(XmlError::Unregulated(j.attribute("id").unwrap_or("?").to_string()));
+        return Err(XmlError::Unregulated(
+            j.attribute("id").unwrap_or("?").to_string(),
+        ));
     }
     Ok(())
 }
@@ -913,14 +919,21 @@ mod tests {
             "<lane id=\"in2_0\" length=\"192.5\"/><lane id=\"in2_1\" length=\"192.5\"/>",
         );
         let e = Lanes::from_net(&two_lanes).unwrap_err();
-        assert_eq!(e, XmlError::LaneCount { edge: "in2".into(), lanes: 2 });
+        assert_eq!(
+            e,
+            XmlError::LaneCount {
+                edge: "in2".into(),
+                lanes: 2
+            }
+        );
         assert!(e.to_string().contains("one lane per arm"), "{e}");
         let no_route = net().replace("<connection from=\"in2\" to=\"out4\"/>\n", "");
         assert_eq!(
             Lanes::from_net(&no_route).unwrap_err(),
             XmlError::NoConnection { from: 2, to: 4 }
         );
-        let unregulated = net().replace("</net>", "<junction id=\"C\" type=\"unregulated\"/></net>");
+        let unregulated =
+            net().replace("</net>", "<junction id=\"C\" type=\"unregulated\"/></net>");
         assert_eq!(
             Lanes::from_net(&unregulated).unwrap_err(),
             XmlError::Unregulated("C".into())

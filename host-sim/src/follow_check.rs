@@ -85,7 +85,9 @@ pub fn grid(params: &Params) -> Vec<Scenario> {
                     for k in 0..=10 {
                         let behind = 10.0 + 5.0 * f64::from(k);
                         let n = out.len();
-                        let what = format!("leader {leader:?} on {lead}, follower on {follow} {behind} m behind");
+                        let what = format!(
+                            "leader {leader:?} on {lead}, follower on {follow} {behind} m behind"
+                        );
                         let cars = cars(lead, follow, leader, behind);
                         out.push(channel_run("follow", n, what, silent, params, cars));
                     }

@@ -64,7 +64,10 @@ fn local_point(turn: Turn, s: f64, w: f64) -> Point {
 
 /// The point at path coordinate `s` of `route` in the plane.
 pub fn point(route: Route, s: f64, p: &Params) -> Point {
-    turned(route.clane(), local_point(route.turn(), s, f64::from(p.lane_width_m)))
+    turned(
+        route.clane(),
+        local_point(route.turn(), s, f64::from(p.lane_width_m)),
+    )
 }
 
 /// A point of arm 1's frame in the frame of `arm`: arm k is arm 1 turned by (k − 1) · 90°
@@ -107,10 +110,11 @@ fn quads_overlap(a: &Quad, b: &Quad) -> bool {
             let (p0, p1) = (q[k], q[(k + 1) % 4]);
             let axis = (p0.1 - p1.1, p1.0 - p0.0);
             let proj = |r: &Quad| {
-                r.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
-                    let d = c.0 * axis.0 + c.1 * axis.1;
-                    (lo.min(d), hi.max(d))
-                })
+                r.iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), c| {
+                        let d = c.0 * axis.0 + c.1 * axis.1;
+                        (lo.min(d), hi.max(d))
+                    })
             };
             let ((alo, ahi), (blo, bhi)) = (proj(a), proj(b));
             let len = axis.0.hypot(axis.1).max(1e-12);

@@ -526,7 +526,9 @@ fn shrink_first_failure(
     let fails = |t: &Scenario| ftic_host_sim::run(t, false).is_ok_and(|(r, _)| !r.is_safe());
     let small = ftic_host_sim::queues::shrink(&s, &fails, 400);
     let path = PathBuf::from(format!("{}.failing.toml", out.display()));
-    let text = small.to_toml().map_err(|e| SimError::Usage(e.to_string()))?;
+    let text = small
+        .to_toml()
+        .map_err(|e| SimError::Usage(e.to_string()))?;
     std::fs::write(&path, text).map_err(|e| SimError::io(&path, e))?;
     say!(
         "seed {} failed; shrunk to {} cars: {}",
@@ -628,7 +630,8 @@ fn real_main() -> Result<ExitCode, SimError> {
                 let kind = sweep::Kind::Queues(unconnected);
                 let rows = sweep::sweep(kind, faults, first_seed, runs, shard, &bar);
                 shrink_first_failure(kind, faults, &rows, &out)?;
-                let header = shard.map(|k| sweep::ShardHeader::new(kind, faults, first_seed, runs, k));
+                let header =
+                    shard.map(|k| sweep::ShardHeader::new(kind, faults, first_seed, runs, k));
                 return write_sweep(&out, &rows, header.as_ref(), stops_allowed);
             }
             let kind = match (demand, traffic, unconnected > 0.0) {

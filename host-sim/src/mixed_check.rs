@@ -94,7 +94,11 @@ pub const STANDING_DESCRIPTION: &str = "mixed, standing: a stop-go human at rest
 /// the queued one). Every car must cross.
 pub fn standing_grid(params: &Params) -> Vec<Scenario> {
     let turns = [Turn::Right, Turn::Straight, Turn::Left];
-    let routes = || Arm::ALL.into_iter().flat_map(move |a| turns.map(|t| Route::with_turn(a, t)));
+    let routes = || {
+        Arm::ALL
+            .into_iter()
+            .flat_map(move |a| turns.map(|t| Route::with_turn(a, t)))
+    };
     let mut out = Vec::new();
     for human in routes() {
         for own in routes().filter(|r| r.clane() != human.clane()) {
@@ -119,7 +123,11 @@ pub fn standing_grid(params: &Params) -> Vec<Scenario> {
                         name: format!("standing-{seed}"),
                         description: format!(
                             "{human} stop-go at rest at its line, {own} connected {d} m out{}",
-                            if queued { ", a constant human behind it" } else { "" }
+                            if queued {
+                                ", a constant human behind it"
+                            } else {
+                                ""
+                            }
                         ),
                         seed,
                         max_slots: 1500,

@@ -323,7 +323,11 @@ mod tests {
         let lead = car(1, Arm::A1, Turn::Left, 7.3, 2.0);
         let close = car(2, Arm::A1, Turn::Left, 0.1, 2.0);
         let p = Params::default();
-        assert!(!lead.0.occupied(&p).intersection(close.0.occupied(&p)).is_empty());
+        assert!(!lead
+            .0
+            .occupied(&p)
+            .intersection(close.0.occupied(&p))
+            .is_empty());
         let r = run_one(&[lead.clone(), close]);
         assert_eq!((r.collisions, r.rear_end), (0, 0), "{r:?}");
         let into = car(2, Arm::A1, Turn::Left, 2.0, 40.0);

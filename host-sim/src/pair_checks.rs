@@ -406,8 +406,9 @@ mod tests {
                     } else {
                         self.open_overlaps[k] = false;
                     }
-                    let plane = (both_in_s && one_lane)
-                        .then(|| footprint::contact(ci.route, &e[i].motion, cj.route, &e[j].motion, p));
+                    let plane = (both_in_s && one_lane).then(|| {
+                        footprint::contact(ci.route, &e[i].motion, cj.route, &e[j].motion, p)
+                    });
                     let end = lane_contact_at_end(ci, cj, p) || plane.is_some_and(|c| c.at_end);
                     let during = lane_contact_during((ci, &e[i]), (cj, &e[j]), 0.1, p)
                         || plane.is_some_and(|c| c.during);

@@ -196,7 +196,10 @@ mod tests {
             assert!(constant.count() <= 1);
         }
         let lanes = |s: &Scenario| s.cars.iter().map(|c| c.clane).collect::<Vec<_>>();
-        assert_ne!(lanes(&queue_scenario(1, 0.3)), lanes(&queue_scenario(2, 0.3)));
+        assert_ne!(
+            lanes(&queue_scenario(1, 0.3)),
+            lanes(&queue_scenario(2, 0.3))
+        );
     }
 
     /// Shrinking keeps what makes the predicate fail and drops the rest.

@@ -373,7 +373,10 @@ impl ShardHeader {
     }
 
     fn line(&self) -> String {
-        format!("{SHARD_LINE}{}; shard {}/{}\n", self.sweep, self.shard.k, self.shard.n)
+        format!(
+            "{SHARD_LINE}{}; shard {}/{}\n",
+            self.sweep, self.shard.k, self.shard.n
+        )
     }
 
     fn parse(line: &str) -> Option<ShardHeader> {
@@ -389,7 +392,10 @@ impl ShardHeader {
 /// Writes rows as CSV, after the shard's header line if it is one (a whole sweep's file holds
 /// the rows only).
 pub fn write_csv(path: &Path, rows: &[Row], header: Option<&ShardHeader>) -> Result<(), SimError> {
-    let mut bytes = header.map(ShardHeader::line).unwrap_or_default().into_bytes();
+    let mut bytes = header
+        .map(ShardHeader::line)
+        .unwrap_or_default()
+        .into_bytes();
     {
         let mut w = csv::Writer::from_writer(&mut bytes);
         for r in rows {
@@ -425,17 +431,28 @@ pub fn merge(paths: &[&Path]) -> Result<Vec<Row>, SimError> {
     for p in paths {
         let (header, r) = read_csv(p)?;
         let h = header.ok_or_else(|| {
-            SimError::ShardSet(format!("{} is no shard file (written without --shard)", p.display()))
+            SimError::ShardSet(format!(
+                "{} is no shard file (written without --shard)",
+                p.display()
+            ))
         })?;
         let f = first.get_or_insert_with(|| h.clone());
         if h.sweep != f.sweep || h.shard.n != f.shard.n {
             return Err(SimError::ShardSet(format!(
                 "{} is shard {}/{} of `{}`, not of `{}` ({} shards)",
-                p.display(), h.shard.k, h.shard.n, h.sweep, f.sweep, f.shard.n
+                p.display(),
+                h.shard.k,
+                h.shard.n,
+                h.sweep,
+                f.sweep,
+                f.shard.n
             )));
         }
         if seen.contains(&h.shard.k) {
-            return Err(SimError::ShardSet(format!("shard {}/{} twice", h.shard.k, h.shard.n)));
+            return Err(SimError::ShardSet(format!(
+                "shard {}/{} twice",
+                h.shard.k, h.shard.n
+            )));
         }
         seen.push(h.shard.k);
         rows.extend(r);
@@ -446,7 +463,10 @@ pub fn merge(paths: &[&Path]) -> Result<Vec<Row>, SimError> {
             .map(|k| format!("{k}/{}", f.shard.n))
             .collect();
         if !missing.is_empty() {
-            return Err(SimError::ShardSet(format!("shards {} missing", missing.join(", "))));
+            return Err(SimError::ShardSet(format!(
+                "shards {} missing",
+                missing.join(", ")
+            )));
         }
     }
     rows.sort_by_key(|r| r.seed);
@@ -610,7 +630,9 @@ mod tests {
         write_csv(&plain, &whole, None).unwrap();
         assert!(refused(&[&plain]));
         // a whole sweep's file holds the rows only, as before
-        assert!(std::fs::read_to_string(&plain).unwrap().starts_with("seed,"));
+        assert!(std::fs::read_to_string(&plain)
+            .unwrap()
+            .starts_with("seed,"));
         std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -59,8 +59,20 @@ fn a_follower_never_drives_into_a_slow_human_inside() {
         for channel in [Radio::Perfect.channel(), Radio::Silent.channel()] {
             for params in [with_path_following, rules_off] {
                 let cars = vec![
-                    car(1, Route::with_turn(Arm::A1, lead), 30.0, 1.0, Driver::Constant),
-                    car(2, Route::with_turn(Arm::A1, follow), 60.0, 10.0, Driver::V2v),
+                    car(
+                        1,
+                        Route::with_turn(Arm::A1, lead),
+                        30.0,
+                        1.0,
+                        Driver::Constant,
+                    ),
+                    car(
+                        2,
+                        Route::with_turn(Arm::A1, follow),
+                        60.0,
+                        10.0,
+                        Driver::V2v,
+                    ),
                 ];
                 let s = scenario(cars.clone(), channel.clone(), params(true));
                 let r = report(&s);
@@ -102,11 +114,33 @@ fn a_follower_stays_behind_a_connected_leader_slowed_inside() {
 #[test]
 fn a_human_queued_behind_a_connected_car_holds_nobody_at_an_all_way_stop() {
     let cars = vec![
-        car(1, Route::with_turn(Arm::A1, Turn::Straight), 20.0, 8.0, Driver::V2v),
-        car(2, Route::with_turn(Arm::A1, Turn::Straight), 40.0, 8.0, Driver::Constant),
-        car(3, Route::with_turn(Arm::A2, Turn::Straight), 10.0, 3.0, Driver::StopGo),
+        car(
+            1,
+            Route::with_turn(Arm::A1, Turn::Straight),
+            20.0,
+            8.0,
+            Driver::V2v,
+        ),
+        car(
+            2,
+            Route::with_turn(Arm::A1, Turn::Straight),
+            40.0,
+            8.0,
+            Driver::Constant,
+        ),
+        car(
+            3,
+            Route::with_turn(Arm::A2, Turn::Straight),
+            10.0,
+            3.0,
+            Driver::StopGo,
+        ),
     ];
-    let r = report(&scenario(cars, Radio::Perfect.channel(), ParamsOverride::default()));
+    let r = report(&scenario(
+        cars,
+        Radio::Perfect.channel(),
+        ParamsOverride::default(),
+    ));
     assert!(r.is_safe(), "{r}");
     assert_eq!(r.liveness_violations, 0);
 }
