@@ -116,7 +116,7 @@ pub fn on_shared_part(own: Route, c: &DetectedCar, p: &Params) -> bool {
 }
 
 /// The car `c` of `others` as a leader of a car on `own` whose front is at `own_front` (metres
-/// past its stop line), if it may be ahead on its path ([`rear_on_path`]); a car of the own arm
+/// past its stop line), if it may be ahead on its path (the module doc); a car of the own arm
 /// whose fields are not finite is at the own front (no gap), the safe side.
 pub fn leader(own: Route, own_front: f32, c: &DetectedCar, p: &Params) -> Option<Leader> {
     let same_arm = c.arm == own.clane();

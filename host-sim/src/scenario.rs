@@ -373,7 +373,7 @@ impl Scenario {
         let crossing = mixed::clear_time(longest, -p.car_length_m, 0.0, &p);
         let claim = ftic_core::sd::claim_distance(fastest, &p);
         let need = f64::from(claim.max(fastest * (crossing + mixed::UNCONNECTED_GAP_S)));
-        if !(self.sensors.horizon_m >= need) {
+        if self.sensors.horizon_m < need {
             return Err(err(
                 "sensors.horizon_m",
                 format!(
@@ -383,7 +383,7 @@ impl Scenario {
             ));
         }
         let gap = f64::from(ftic_core::own_path::safe_gap_m(fastest, 0.0, &p));
-        if !(self.sensors.front_range_m >= gap) {
+        if self.sensors.front_range_m < gap {
             return Err(err(
                 "sensors.front_range_m",
                 format!(

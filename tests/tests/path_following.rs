@@ -145,12 +145,12 @@ fn a_human_queued_behind_a_connected_car_holds_nobody_at_an_all_way_stop() {
     assert_eq!(r.liveness_violations, 0);
 }
 
-/// The random queues of `ftic-sim sweep --queues` (a slice; CI runs thousands): clean with the
-/// rule, and with it off some follower drives into its leader.
+/// The random queues of `ftic-sim sweep --queues` (80 of them; CI runs thousands): clean with
+/// the rule, and with it off some follower drives into its leader.
 #[test]
 fn random_queues_are_clean_with_path_following_and_not_without() {
     let mut failed_without = 0;
-    for seed in 0..300 {
+    for seed in 0..80 {
         let s = ftic_host_sim::queues::queue_scenario(seed, 0.3);
         let r = report(&s);
         assert!(r.is_safe(), "queues seed {seed}: {r}");
@@ -158,5 +158,5 @@ fn random_queues_are_clean_with_path_following_and_not_without() {
         off.params.path_following = Some(false);
         failed_without += usize::from(!report(&off).is_safe());
     }
-    assert!(failed_without > 0);
+    assert!(failed_without > 0, "{failed_without}");
 }
