@@ -80,6 +80,10 @@ fn one() -> u32 {
     1
 }
 
+fn default_name() -> String {
+    "scenario".into()
+}
+
 fn default_seed() -> u64 {
     1
 }
@@ -201,7 +205,8 @@ impl ParamsOverride {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
-    /// Name used in reports.
+    /// Name used in reports (`scenario` if the file gives none).
+    #[serde(default = "default_name")]
     pub name: String,
     /// Free text.
     #[serde(default)]

@@ -88,6 +88,20 @@ fn a_follower_never_drives_into_a_slow_human_inside() {
     assert!(failures_without >= 8, "{failures_without}");
 }
 
+/// The issue's scenario file as a new user wrote it (no name, the defaults): clean, the
+/// follower crosses after the leader; at fd15f91 it reported collisions in slots 375 and 390.
+#[test]
+fn the_issues_file_runs_clean() {
+    let text = "[[cars]]\nuid = 1\nclane = 1\nnlane = 4\ndistance_m = 30.0\nspeed = 1.0\n\
+        arrival_slot = 1\ndriver = \"constant\"\n[[cars]]\nuid = 2\nclane = 1\nnlane = 4\n\
+        distance_m = 60.0\nspeed = 10.0\narrival_slot = 1\n";
+    let s = Scenario::from_toml(text).expect("the issue's file parses");
+    let r = report(&s);
+    assert!(r.is_safe(), "{r}");
+    let crossed = |uid| r.cars.iter().find(|c| c.uid == uid).and_then(|c| c.crossed_slot);
+    assert!(crossed(2) > crossed(1), "{r}");
+}
+
 /// Two connected cars on one route, the leader slowed inside by a human at a constant 1 m/s that
 /// merges onto its outgoing lane just ahead of it: the follower stays behind the leader.
 #[test]
