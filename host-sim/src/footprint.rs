@@ -6,10 +6,16 @@
 //! `[−w, w]²` (`w` the lane width) split into the four quadrants `S1..S4`; arm 1 comes from the
 //! south on its incoming lane `x = w/2` (heading north, stop line `y = −w`) and leaves south on
 //! `x = −w/2`; the other arms are arm 1 turned by 90° counter-clockwise per arm. Through the
-//! intersection a straight route is the lane's line, a right turn the quarter circle of radius
-//! `w/2` about the corner of its quadrant, a left turn the quarter circle of radius `3w/2` about
-//! the far corner; a route's path coordinate (its length `n·w` for `n` subsections, as the core
-//! counts it) is spread evenly over its curve. A body is the car's path from its rear to its
+//! intersection every route has one piece per subsection it crosses, lying in that quadrant, so
+//! that the plane agrees with the paper's subsections: a straight route is the lane's line, a
+//! right turn the quarter circle of radius `w/2` about the outer corner of its quadrant, a left
+//! turn the lane's line through its first quadrant, the quarter circle of radius `w/2` about the
+//! intersection's centre through the second, and the outgoing lane's line through the third; each
+//! piece takes `w` of the route's path coordinate (its length `n·w`, as the core counts it),
+//! spread evenly over it. The lanes lie `w/2` from the quadrants' edges and a car is narrower than
+//! a lane, so two cars of routes that share no subsection never touch (tested). The plane is finer
+//! than the subsections: two cars of conflicting routes can touch while they are in neighbouring
+//! subsections (at a boundary the paper's model counts as a separation). A body is the car's path from its rear to its
 //! front, [`PIECES`] rectangles of the car's width along it, so a body bends with its path; two
 //! bodies touch if any two of their rectangles overlap (the separating-axis test).
 
@@ -20,7 +26,7 @@ use ftic_core::{Params, Route};
 /// The cars' width, metres (a mid-size passenger car).
 pub const CAR_WIDTH_M: f64 = 1.8;
 /// Rectangles per body.
-pub const PIECES: usize = 3;
+pub const PIECES: usize = 6;
 /// Largest distance a car's front moves between two sampled instants of a slot, metres.
 pub const SAMPLE_STEP_M: f64 = 0.2;
 /// Most sampled instants per slot.
@@ -40,16 +46,21 @@ fn local_point(turn: Turn, s: f64, w: f64) -> Point {
         return (w / 2.0, -w + s);
     }
     let f = (s / path).min(1.0);
+    let p = s.min(path);
     let inside = match turn {
         Turn::Straight => (w / 2.0, -w + 2.0 * w * f),
         Turn::Right => {
             let th = std::f64::consts::PI * (1.0 - f / 2.0);
             (w + w / 2.0 * th.cos(), -w + w / 2.0 * th.sin())
         }
-        Turn::Left => {
-            let th = std::f64::consts::FRAC_PI_2 * f;
-            (-w + 1.5 * w * th.cos(), -w + 1.5 * w * th.sin())
+        // one piece per subsection: on through S(k), a quarter circle of radius w/2 about the
+        // centre through S(k+1), then straight on through S(k+2)
+        Turn::Left if p <= w => (w / 2.0, -w + p),
+        Turn::Left if p <= 2.0 * w => {
+            let th = std::f64::consts::FRAC_PI_2 * (p - w) / w;
+            (w / 2.0 * th.cos(), w / 2.0 * th.sin())
         }
+        Turn::Left => (-(p - 2.0 * w), w / 2.0),
     };
     if s <= path {
         return inside;
@@ -209,6 +220,28 @@ mod tests {
         let left = Route::with_turn(Arm::A1, Turn::Left);
         assert!(!bodies_touch(&body(left, 8.0, &p), &body(left, 2.5, &p)));
         assert!(bodies_touch(&body(left, 8.0, &p), &body(left, 4.0, &p)));
+    }
+
+    /// The plane agrees with the paper's conflict table: two cars of routes that share no
+    /// subsection (`COL = ∅`, Sec. III-C) never touch, at every pair of positions through the
+    /// intersection 0.25 m apart; cars of conflicting routes do touch at some.
+    #[test]
+    fn routes_that_share_no_subsection_never_touch() {
+        let p = Params::default();
+        let routes: Vec<Route> = (0..12).filter_map(Route::from_index).collect();
+        let positions: Vec<f64> = (-8..=64).map(|k| f64::from(k) * 0.25).collect();
+        let touch_somewhere = |a: Route, b: Route| {
+            positions.iter().any(|&xa| {
+                positions
+                    .iter()
+                    .any(|&xb| bodies_touch(&body(a, xa, &p), &body(b, xb, &p)))
+            })
+        };
+        for &a in &routes {
+            for &b in routes.iter().filter(|b| b.clane() != a.clane()) {
+                assert_eq!(touch_somewhere(a, b), a.conflicts(b), "{a:?} {b:?}");
+            }
+        }
     }
 
     /// A drive-through within one slot is a contact even though the cars are apart at both ends.

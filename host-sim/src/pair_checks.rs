@@ -167,14 +167,14 @@ impl PairChecks {
     /// paired with the ones after it in span order until a span starts too far ahead.
     fn rear_ends(&mut self, w: &SlotView<'_>, p: &Params) {
         self.rear_now.clear();
-        // cars of one incoming lane in `S`: their bodies in the plane, wherever they touch
+        // cars of one path in `S`: their bodies in the plane, wherever they touch
         for (x, &i) in self.in_s.iter().enumerate() {
             for &j in &self.in_s[x + 1..] {
                 let (ci, cj) = (&w.cars[i], &w.cars[j]);
-                if ci.route.clane() != cj.route.clane() {
+                let (a, b) = (&self.extents[self.at[i]], &self.extents[self.at[j]]);
+                if !one_path(ci, a, cj, b) {
                     continue;
                 }
-                let (a, b) = (&self.extents[self.at[i]], &self.extents[self.at[j]]);
                 let c = footprint::contact(ci.route, &a.motion, cj.route, &b.motion, p);
                 if c.during {
                     self.rear_now.insert((i, j));
@@ -241,8 +241,23 @@ fn conflict(ci: &Vehicle, a: &Extent, cj: &Vehicle, b: &Extent, p: &Params) -> (
     if shared != 0 {
         return (Some(shared), !at_end.is_empty());
     }
+    if ci.route.nlane() == cj.route.nlane() {
+        // merged onto one lane: a contact is a rear-end one ([`one_path`])
+        return (None, false);
+    }
     let c = footprint::contact(ci.route, &a.motion, cj.route, &b.motion, p);
     (c.during.then_some(0), c.at_end)
+}
+
+/// True if two cars in `S` are on one path during the slot, so that a contact of theirs is a
+/// rear-end contact: they came from one incoming lane, or they go onto one outgoing lane and
+/// share no subsection in the slot (the one behind is still inside while the other has just
+/// merged out ahead of it).
+fn one_path(ci: &Vehicle, a: &Extent, cj: &Vehicle, b: &Extent) -> bool {
+    ci.route.clane() == cj.route.clane()
+        || (ci.route.nlane() == cj.route.nlane()
+            && a.occupied.intersection(b.occupied).is_empty()
+            && shared_during(a, b) == 0)
 }
 
 /// Subsections (bit mask) that the two cars occupied at one same instant of the slot.
@@ -392,7 +407,7 @@ mod tests {
                     }
                     let (ci, cj, k) = (&w.cars[i], &w.cars[j], i * n + j);
                     let both_in_s = e[i].in_s() && e[j].in_s();
-                    let one_lane = ci.route.clane() == cj.route.clane();
+                    let one_lane = one_path(ci, &e[i], cj, &e[j]);
                     if both_in_s && !one_lane {
                         let (shared, open) = conflict(ci, &e[i], cj, &e[j], p);
                         if let Some(bits) = shared.filter(|_| !self.open_overlaps[k]) {

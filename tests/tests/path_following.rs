@@ -98,7 +98,12 @@ fn the_issues_file_runs_clean() {
     let s = Scenario::from_toml(text).expect("the issue's file parses");
     let r = report(&s);
     assert!(r.is_safe(), "{r}");
-    let crossed = |uid| r.cars.iter().find(|c| c.uid == uid).and_then(|c| c.crossed_slot);
+    let crossed = |uid| {
+        r.cars
+            .iter()
+            .find(|c| c.uid == uid)
+            .and_then(|c| c.crossed_slot)
+    };
     assert!(crossed(2) > crossed(1), "{r}");
 }
 
