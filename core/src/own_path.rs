@@ -64,9 +64,6 @@ pub struct Leader {
     pub gap_m: f32,
     /// Its sensed speed, m/s.
     pub speed: f32,
-    /// A car of the own arm (it surely shares the path's first part); otherwise a car of another
-    /// arm that is, or may be, on the own outgoing lane.
-    pub same_arm: bool,
     /// A car of the own arm that is still before its line.
     pub approaching: bool,
     /// A car of the own arm inside the intersection.
@@ -78,7 +75,7 @@ pub struct Leader {
 /// Metres of the own path (from the stop line) that a car of the own arm on route `other` shares
 /// with it: the subsections both cross (every route of an arm begins with the same ones), all of
 /// it and the outgoing lane on the same route or if `other` is not known.
-fn shared_m(own: Route, other: Option<Route>, p: &Params) -> f32 {
+pub fn shared_m(own: Route, other: Option<Route>, p: &Params) -> f32 {
     match other {
         Some(r) if r != own => {
             f32::from(own.subsection_count().min(r.subsection_count())) * p.lane_width_m
@@ -124,7 +121,6 @@ pub fn leader(own: Route, own_front: f32, c: &DetectedCar, p: &Params) -> Option
         return same_arm.then_some(Leader {
             gap_m: 0.0,
             speed: 0.0,
-            same_arm,
             approaching: true,
             inside: false,
             committed: false,
@@ -137,7 +133,6 @@ pub fn leader(own: Route, own_front: f32, c: &DetectedCar, p: &Params) -> Option
     Some(Leader {
         gap_m: rear - own_front - p.sense_margin_m,
         speed: c.speed,
-        same_arm,
         approaching: same_arm && c.zone == Zone::Approaching,
         inside: same_arm && c.zone == Zone::Inside,
         committed: c.light == Light::Crossing && !mixed::is_unconnected(c, p),

@@ -105,7 +105,7 @@ pub fn standing_grid(params: &Params) -> Vec<Scenario> {
             for queued in [false, true] {
                 for k in 0..=20 {
                     let d = 10.0 + 4.0 * f64::from(k);
-                    let seed = out.len() as u64;
+                    let n = out.len();
                     let mut cars = vec![
                         CarConfig::on_route(1, own, d, 10.0),
                         CarConfig {
@@ -119,24 +119,17 @@ pub fn standing_grid(params: &Params) -> Vec<Scenario> {
                             ..CarConfig::on_route(3, own, d + 20.0, 10.0)
                         });
                     }
-                    out.push(Scenario {
-                        name: format!("standing-{seed}"),
-                        description: format!(
-                            "{human} stop-go at rest at its line, {own} connected {d} m out{}",
-                            if queued {
-                                ", a constant human behind it"
-                            } else {
-                                ""
-                            }
-                        ),
-                        seed,
-                        max_slots: 1500,
-                        params: crate::grid::overrides(params),
-                        sensors: Default::default(),
-                        channel: Default::default(),
-                        adversary: None,
-                        cars,
-                    });
+                    let what = format!(
+                        "{human} stop-go at rest at its line, {own} connected {d} m out{}",
+                        if queued {
+                            ", a constant human behind it"
+                        } else {
+                            ""
+                        }
+                    );
+                    out.push(crate::grid::channel_run(
+                        "standing", n, what, false, params, cars,
+                    ));
                 }
             }
         }

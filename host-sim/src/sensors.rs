@@ -370,19 +370,9 @@ fn front_on_incoming(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> 
     best.map(|(gap, _, v)| (gap, v))
 }
 
-/// Metres of `a`'s path (from the line) that `b`, a car of the same incoming lane, shares with
-/// it: the subsections both cross, or all of it and the outgoing lane on the same route.
-fn shared_m(a: Route, b: Route, p: &Params) -> f64 {
-    if a == b {
-        f64::INFINITY
-    } else {
-        f64::from(a.subsection_count().min(b.subsection_count())) * f64::from(p.lane_width_m)
-    }
-}
-
 /// The car ahead on the own path among the cars of the own incoming lane that are not out of
 /// the intersection: the nearest whose rear is still on the part of the path both share
-/// ([`shared_m`]), the lowest index among equal gaps.
+/// ([`ftic_core::own_path::shared_m`]), the lowest index among equal gaps.
 fn front_on_path(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Option<(f64, f64)> {
     let l = f64::from(p.car_length_m);
     let lane = &road.lanes[usize::from(me.route.clane().index())];
@@ -394,7 +384,8 @@ fn front_on_path(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Opti
             break;
         }
         let better = best.is_none_or(|(g, k, _)| gap < g || o.index < k);
-        if o.index != me_index && o.x - l < shared_m(me.route, o.route, p) && better {
+        let shared = f64::from(ftic_core::own_path::shared_m(me.route, Some(o.route), p));
+        if o.index != me_index && o.x - l < shared && better {
             best = Some((gap, o.index, o.v));
         }
     }
