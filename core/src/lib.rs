@@ -22,6 +22,7 @@
 //! | [`exit`] | Alg. 2b: the (bounded) EXIT wait |
 //! | [`params`] | the protocol constants `T, F, ε, τ_TH, D, R` and the dynamics limits |
 //! | [`mixed`] | ours: cars without V2V next to connected ones (outside the paper's model) |
+//! | [`holding`] | ours: when a connected car holds a car without V2V queued behind it |
 //! | [`own_path`] | ours: car following along the whole path, and committing behind a leader |
 //! | [`controller`] | one car: composes all of the above behind [`Controller::step`] |
 //! | [`link`] | COBS framing of frames for a serial radio modem |
@@ -72,6 +73,7 @@ pub mod fixture;
 pub mod geometry;
 pub mod guard;
 pub mod held_digest;
+pub mod holding;
 pub mod indicator;
 pub mod kinematics;
 pub mod link;

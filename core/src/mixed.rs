@@ -21,7 +21,8 @@
 //! The guarantee holds for any unconnected driver who keeps within those bounds and follows the
 //! car ahead on its own lane; it does not hold for one who accelerates harder or overtakes.
 
-use crate::geometry::{Arm, ArmSet, Route};
+use crate::geometry::{Arm, Route};
+use crate::holding::{self, OwnClaim};
 use crate::kinematics::{self, stopping_distance};
 use crate::params::Params;
 use crate::sensor::{DetectedCar, Light, Zone};
@@ -100,38 +101,18 @@ pub fn any_unconnected(own: Arm, others: &[DetectedCar], p: &Params) -> bool {
         .any(|c| c.arm != own && c.zone == Zone::Approaching && is_unconnected(c, p))
 }
 
-/// True if `h` holds the cars behind it on its lane until the own car has cleared: a connected
-/// car that approaches and has not committed, on a lane that is not `trusted`. Such a car does
-/// not enter while the own car is committed or inside (the SD rule and the V2V guards block on
-/// it), and the cars behind it cannot overtake it. A car on a `trusted` lane (a round member
-/// that MAINCTRL lets cross at the same time) may enter, so it holds nobody.
-pub fn holds(h: &DetectedCar, trusted: ArmSet, p: &Params) -> bool {
-    h.zone == Zone::Approaching
-        && h.is_finite()
-        && h.light != Light::Off
-        && h.light != Light::Crossing
-        && !cannot_stop(h, p)
-        && !trusted.contains(h.arm)
-}
-
-/// The arrival-gap rule: every unconnected car approaching on another arm than `own`, and not
-/// held by a connected car ahead of it on its lane ([`holds`]), arrives at least
+/// The arrival-gap rule: every unconnected car approaching on another arm than `own.arm`, and
+/// not held by a connected car ahead of it on its lane ([`holding::holds`]), arrives at least
 /// [`UNCONNECTED_GAP_S`] after `t_clear` (the own [`clear_time`]). Cars inside or unable to
 /// stop are the committed-car rule's ([`crate::sd::sd_clear`], [`crate::guard::v2v_clear`]).
-pub fn unconnected_clear(
-    own: Arm,
-    trusted: ArmSet,
-    t_clear: f32,
-    others: &[DetectedCar],
-    p: &Params,
-) -> bool {
+pub fn unconnected_clear(own: &OwnClaim, t_clear: f32, others: &[DetectedCar], p: &Params) -> bool {
     others.iter().all(|c| {
         let held = || {
             others
                 .iter()
-                .any(|h| h.arm == c.arm && h.distance_m < c.distance_m && holds(h, trusted, p))
+                .any(|h| h.arm == c.arm && h.distance_m < c.distance_m && holding::holds(h, own, p))
         };
-        c.arm == own
+        c.arm == own.arm
             || c.zone != Zone::Approaching
             || !is_unconnected(c, p)
             || earliest_arrival(c, p) >= t_clear + UNCONNECTED_GAP_S
@@ -142,7 +123,7 @@ pub fn unconnected_clear(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::Turn;
+    use crate::geometry::{ArmSet, Turn};
     use crate::sd::tests::car;
 
     #[test]
@@ -167,41 +148,48 @@ mod tests {
         let r = Route::with_turn(Arm::A1, Turn::Straight);
         let t = clear_time(r, -1.0, 0.0, &p);
         assert!(t > 3.0 && t < 5.0, "{t}");
-        let none = ArmSet::EMPTY;
+        let none = OwnClaim {
+            arm: Arm::A1,
+            trusted: ArmSet::EMPTY,
+            shown_lit: false,
+        };
         let near = car(Arm::A2, 40.0, 12.0, Zone::Approaching, Light::Off);
-        assert!(!unconnected_clear(Arm::A1, none, t, &[near], &p));
+        assert!(!unconnected_clear(&none, t, &[near], &p));
         let far = car(Arm::A2, 150.0, 12.0, Zone::Approaching, Light::Off);
-        assert!(unconnected_clear(Arm::A1, none, t, &[far], &p));
+        assert!(unconnected_clear(&none, t, &[far], &p));
         for light in [Light::Sd, Light::Negotiating] {
             let c = car(Arm::A2, 40.0, 12.0, Zone::Approaching, light);
-            assert!(unconnected_clear(Arm::A1, none, t, &[c], &p));
+            assert!(unconnected_clear(&none, t, &[c], &p));
         }
         let own = car(Arm::A1, 40.0, 12.0, Zone::Approaching, Light::Off);
-        assert!(unconnected_clear(Arm::A1, none, t, &[own], &p));
+        assert!(unconnected_clear(&none, t, &[own], &p));
         let paper = Params {
             mixed_traffic: false,
             ..p
         };
-        assert!(unconnected_clear(Arm::A1, none, t, &[near], &paper));
-        // queued behind a standing connected car, a human cannot arrive first...
+        assert!(unconnected_clear(&none, t, &[near], &paper));
+        // queued behind a standing connected car that yields to us, a human cannot arrive first...
         let queued = car(Arm::A2, 8.0, 0.0, Zone::Approaching, Light::Off);
         let leader = car(Arm::A2, 1.0, 0.0, Zone::Approaching, Light::Sd);
-        assert!(!unconnected_clear(Arm::A1, none, t, &[queued], &p));
-        assert!(unconnected_clear(Arm::A1, none, t, &[leader, queued], &p));
-        // ...unless that car has committed, or may cross with us (a trusted round member)
+        assert!(!unconnected_clear(&none, t, &[queued], &p));
+        assert!(unconnected_clear(&none, t, &[leader, queued], &p));
+        // ...unless that car has committed, may cross with us (a trusted round member), or has
+        // the SD rule's precedence over us (holding::holds)
         let gone = DetectedCar {
             light: Light::Crossing,
             ..leader
         };
-        assert!(!unconnected_clear(Arm::A1, none, t, &[gone, queued], &p));
-        let trusted = ArmSet::single(Arm::A2);
-        assert!(!unconnected_clear(
-            Arm::A1,
-            trusted,
-            t,
-            &[leader, queued],
-            &p
-        ));
+        assert!(!unconnected_clear(&none, t, &[gone, queued], &p));
+        let trusted = OwnClaim {
+            trusted: ArmSet::single(Arm::A2),
+            ..none
+        };
+        assert!(!unconnected_clear(&trusted, t, &[leader, queued], &p));
+        let higher = OwnClaim {
+            arm: Arm::A3,
+            ..none
+        };
+        assert!(!unconnected_clear(&higher, t, &[leader, queued], &p));
     }
 
     #[test]

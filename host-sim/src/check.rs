@@ -589,6 +589,8 @@ pub struct CheckSummary {
     pub follow: GridReport,
     /// The standing-humans check ([`crate::mixed_check::standing`]).
     pub standing: GridReport,
+    /// The holding check ([`crate::holding_check`]).
+    pub holding: GridReport,
 }
 
 impl CheckSummary {
@@ -613,6 +615,7 @@ impl CheckSummary {
             + self.sight.violations()
             + self.follow.violations()
             + self.standing.violations()
+            + self.holding.violations()
     }
 }
 
@@ -668,6 +671,7 @@ impl fmt::Display for CheckSummary {
             crate::mixed_check::STANDING_DESCRIPTION,
             self.standing
         )?;
+        writeln!(f, "{}: {}", crate::holding_check::DESCRIPTION, self.holding)?;
         write!(f, "violations {}", self.violations())
     }
 }
@@ -697,5 +701,6 @@ pub fn run_all(cfg: &CheckConfig) -> CheckSummary {
         sight: crate::sight_check::sight(&cfg.params),
         follow: crate::follow_check::follow(&cfg.params),
         standing: crate::mixed_check::standing(&cfg.params),
+        holding: crate::holding_check::holding(&cfg.params),
     }
 }

@@ -23,6 +23,7 @@ pub mod follow_check;
 pub mod footprint;
 pub mod grid;
 pub mod hil;
+pub mod holding_check;
 pub mod human;
 pub mod keys;
 pub mod lockstep;

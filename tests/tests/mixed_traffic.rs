@@ -82,6 +82,18 @@ fn humans_queued_behind_connected_cars_do_not_deadlock() {
     ));
 }
 
+/// A human queued behind a connected car that another car counted as held: route-aware SD let
+/// that connected car enter beside a committed car whose route it cannot conflict with, and the
+/// human following it turned across that car (1 collision before `ftic_core::holding`'s release
+/// and precedence rules, checked by reverting them; shrunk from a random queue with faults).
+#[test]
+fn a_held_human_is_not_released_into_a_committed_car() {
+    let s = Scenario::from_toml(include_str!("../scenarios/holder-releases-human.toml")).unwrap();
+    let (r, _) = run(&s, false).unwrap();
+    assert!(r.is_safe(), "{r}");
+    assert!(r.cars.iter().all(|c| c.crossed_slot.is_some()), "{r}");
+}
+
 /// Two humans of an all-way stop started one slot apart (the second saw the first still
 /// standing): the one who left its wait keeps its turn until it is through.
 #[test]

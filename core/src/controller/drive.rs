@@ -12,7 +12,7 @@ use super::Controller;
 use crate::geometry::ArmSet;
 use crate::sensor::SensorFrame;
 use crate::timed_clearance::Reach;
-use crate::{guard, kinematics, mixed, own_path, sd};
+use crate::{guard, holding, kinematics, mixed, own_path, sd};
 
 impl<const N: usize> Controller<N> {
     /// Desired acceleration `a_PR` (eq. (4)): steer towards the cruise speed.
@@ -96,8 +96,8 @@ impl<const N: usize> Controller<N> {
 
     /// The V2V permission of a car with priority: [`guard::v2v_clear`] for unordered cars and
     /// [`guard::member_cleared`] for every conflicting proceeding car ahead in the order.
-    fn v2v_permitted(&self, pr: &Priority, sense: &SensorFrame<'_>) -> bool {
-        let (own, reach, p) = (self.route, self.reach(), &self.params);
+    fn v2v_permitted(&self, pr: &Priority, sense: &SensorFrame<'_>, p: &crate::Params) -> bool {
+        let (own, reach) = (self.route, self.reach());
         guard::v2v_clear(own, &reach, pr.trusted, &pr.tracks, sense.others, p)
             && pr.ahead.iter().all(|m| match m {
                 None => false,
@@ -133,28 +133,35 @@ impl<const N: usize> Controller<N> {
 
     /// The permission to commit now, by the current state's rule (with yield to SD, the SD rule
     /// also for a car that V2V makes wait), and with mixed traffic the arrival-gap rule for cars
-    /// without V2V ([`mixed::unconnected_clear`]); `None` if it gives none.
-    fn permission(&self, sense: &SensorFrame<'_>) -> Option<Mode> {
+    /// without V2V ([`mixed::unconnected_clear`]); `None` if it gives none. A car with an
+    /// unconnected car behind it decides by the rules without the efficiency exemptions
+    /// ([`holding::release_params`]). `shown_lit`: the own light was on when the others sensed
+    /// it.
+    fn permission(&self, sense: &SensorFrame<'_>, shown_lit: bool) -> Option<Mode> {
         let own = self.route.clane();
+        let release;
+        let p = if holding::has_unconnected_follower(own, sense.others, &self.params) {
+            release = holding::release_params(&self.params);
+            &release
+        } else {
+            &self.params
+        };
         let sd_rule = || {
-            let clear = sd::sd_clear(self.route, &self.reach(), sense.others, &self.params);
+            let clear = sd::sd_clear(self.route, &self.reach(), sense.others, p);
             (clear.then_some(Mode::Sd), ArmSet::EMPTY)
         };
         let (mode, trusted) = match &self.state {
             State::Approach(_) | State::SdOnly => sd_rule(),
-            State::Negotiating(_) | State::Yield(_)
-                if self.params.yield_to_sd && self.surely_claiming() =>
-            {
+            State::Negotiating(_) | State::Yield(_) if p.yield_to_sd && self.surely_claiming() => {
                 sd_rule()
             }
             State::Proceed(pr) => (
-                self.v2v_permitted(pr, sense).then_some(Mode::V2v),
+                self.v2v_permitted(pr, sense, p).then_some(Mode::V2v),
                 pr.trusted,
             ),
             _ => (None, ArmSet::EMPTY),
         };
         let mode = mode?;
-        let p = &self.params;
         let reach = self.reach();
         if p.path_following
             && !own_path::path_clear(self.route, self.kf.position(), &reach, sense.others, p)
@@ -166,13 +173,22 @@ impl<const N: usize> Controller<N> {
         }
         let rear_bound = self.kf.position() - POSITION_SIGMAS * self.kf.position_std();
         let t_clear = mixed::clear_time(self.route, rear_bound, self.kf.velocity().max(0.0), p);
-        mixed::unconnected_clear(own, trusted, t_clear, sense.others, p).then_some(mode)
+        let claim = holding::OwnClaim {
+            arm: own,
+            trusted,
+            shown_lit,
+        };
+        mixed::unconnected_clear(&claim, t_clear, sense.others, p).then_some(mode)
     }
 
     /// The acceleration command of this slot, and the commit if the car is at its decision
     /// point with a permission. Without one — or while the sensor cross-checks block commits
     /// ([`crate::crosscheck`]) — it brakes to stop before the line.
-    pub(super) fn drive(&self, sense: &SensorFrame<'_>) -> (f32, Option<Transition<N>>) {
+    pub(super) fn drive(
+        &self,
+        sense: &SensorFrame<'_>,
+        shown_lit: bool,
+    ) -> (f32, Option<Transition<N>>) {
         let p = &self.params;
         let v = self.kf.velocity().max(0.0);
         let mut base = self.a_pr(v);
@@ -190,7 +206,7 @@ impl<const N: usize> Controller<N> {
             return (accel, None);
         }
         let blocked = self.params.sensor_checks && self.cross.blocks();
-        match self.permission(sense).filter(|_| !blocked) {
+        match self.permission(sense, shown_lit).filter(|_| !blocked) {
             Some(mode) => (base, Some(Transition::Commit(mode))),
             None => {
                 let stop = kinematics::stop_within(self.distance_left(), v, p.brake_max);

@@ -335,6 +335,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
     ) -> SlotOutput {
         let mut out = SlotOutput::new(self.last_accel, self.mode(), self.phase());
         out.light = out.phase.light_for(&self.params);
+        let shown_lit = out.light.is_on();
         let tick = self.clock(slot, &mut out);
         self.estimate(&sense.own, tick, &mut out);
         let merged = self.sense(sense.others, tick, &mut out);
@@ -366,7 +367,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         self.apply_opt(t, &mut out);
         let t = self.switch_to_v2v(slot, sense, competitors, &mut out);
         self.apply_opt(t, &mut out);
-        let (accel, t) = self.drive(sense);
+        let (accel, t) = self.drive(sense, shown_lit);
         self.apply_opt(t, &mut out);
         // an overshoot puts the car in `Crossing`, which may already be its exit
         for _ in 0..2 {

@@ -1,0 +1,133 @@
+//! Holding (ours, with mixed traffic; `docs/PROTOCOL.md` §10): when a connected car standing
+//! before its line *holds* a car without V2V queued behind it, and the rule that makes that true.
+//!
+//! The arrival-gap rule ([`crate::mixed::unconnected_clear`]) need not wait for an unconnected
+//! car `U` that cannot reach its line before a connected car `H` ahead of it on its lane does,
+//! provided `H` does not enter while the own car `C` is committed or inside. Two rules make that
+//! hold under the efficiency rules too, which let a car enter next to a committed one whose route
+//! cannot conflict (route-aware SD, timed clearance, `docs/PROTOCOL.md` §15) — the human behind
+//! it goes wherever it goes:
+//!
+//! * **release** — a connected car with an unconnected car behind it on its own arm takes no
+//!   such exemption: it decides by the SD rule and the V2V guards as if every other arm
+//!   conflicted ([`release_params`]), so it stays before its line while another arm's car is
+//!   committed or inside, and yields by the SD rule's precedence to one within its claim distance;
+//! * **precedence** — `C` counts `U` as held by `H` only if `H` would yield to `C` in that same
+//!   slot: `H` is unlit (it can commit only by the SD rule, not by a V2V grant that ignores
+//!   approaching cars) and `C` has the SD rule's precedence over `H` (its light was on when `H`
+//!   sensed it, or its arm is lower). `C` commits at its decision point, within its claim
+//!   distance in `H`'s sensors (the premise of the SD rule's argument, `docs/PROTOCOL.md` §7;
+//!   a car that leaves V2V for the SD rule commits only where it surely is, §15.4). So
+//!   of two connected cars with a human behind each, the one with precedence goes and the other
+//!   waits for the human behind it; neither waits for the other ([`holds`]).
+
+use crate::geometry::{Arm, ArmSet};
+use crate::mixed::{cannot_stop, is_unconnected};
+use crate::params::Params;
+use crate::sensor::{DetectedCar, Light, Zone};
+
+/// What the own car knows of itself when it judges whom a connected car holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct OwnClaim {
+    /// The own arm.
+    pub arm: Arm,
+    /// The lanes of round members that MAINCTRL lets cross at the same time as the own car.
+    pub trusted: ArmSet,
+    /// The own light was on (negotiating, decided, crossing) when the others sensed it, at the
+    /// start of this slot.
+    pub shown_lit: bool,
+}
+
+/// True if the connected car `h` holds the cars behind it on its lane until the own car has
+/// cleared: it approaches uncommitted, unlit and able to stop, on a lane the own car does not
+/// trust, and by the SD rule it yields to the own car (module docs: precedence).
+pub fn holds(h: &DetectedCar, own: &OwnClaim, p: &Params) -> bool {
+    h.zone == Zone::Approaching
+        && h.is_finite()
+        && matches!(h.light, Light::Sd | Light::SdOnly)
+        && !cannot_stop(h, p)
+        && !own.trusted.contains(h.arm)
+        && (own.shown_lit || own.arm.index() < h.arm.index())
+}
+
+/// True if an unconnected car approaches on the own arm: another car may count it as held by
+/// the own car, which must then decide without the efficiency exemptions (release).
+pub fn has_unconnected_follower(own: Arm, others: &[DetectedCar], p: &Params) -> bool {
+    others
+        .iter()
+        .any(|c| c.arm == own && c.zone == Zone::Approaching && is_unconnected(c, p))
+}
+
+/// The rules a car that holds an unconnected follower decides by: `p` without route-aware SD
+/// and timed clearance (every other arm's car conflicts, and a committed one blocks until it
+/// has left).
+pub fn release_params(p: &Params) -> Params {
+    Params {
+        route_aware_sd: false,
+        timed_clearance: false,
+        ..*p
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sd::tests::car;
+
+    fn claim(arm: Arm, shown_lit: bool) -> OwnClaim {
+        OwnClaim {
+            arm,
+            trusted: ArmSet::EMPTY,
+            shown_lit,
+        }
+    }
+
+    #[test]
+    fn only_an_unlit_car_that_yields_to_the_own_car_holds() {
+        let p = Params::default();
+        let h = car(Arm::A2, 1.0, 0.0, Zone::Approaching, Light::Sd);
+        // A1 has precedence over A2; A3 has it only while its light is on
+        assert!(holds(&h, &claim(Arm::A1, false), &p));
+        assert!(!holds(&h, &claim(Arm::A3, false), &p));
+        assert!(holds(&h, &claim(Arm::A3, true), &p));
+        // a lit car may hold a V2V grant that ignores approaching cars; a committed one goes
+        for light in [
+            Light::Negotiating,
+            Light::Decided,
+            Light::Crossing,
+            Light::Off,
+        ] {
+            let lit = DetectedCar { light, ..h };
+            assert!(!holds(&lit, &claim(Arm::A1, true), &p), "{light:?}");
+        }
+        let trusted = OwnClaim {
+            trusted: ArmSet::single(Arm::A2),
+            ..claim(Arm::A1, true)
+        };
+        assert!(!holds(&h, &trusted, &p));
+    }
+
+    #[test]
+    fn a_car_with_a_human_behind_decides_without_the_exemptions() {
+        let p = Params::default();
+        let human = car(Arm::A2, 20.0, 5.0, Zone::Approaching, Light::Off);
+        assert!(has_unconnected_follower(Arm::A2, &[human], &p));
+        assert!(!has_unconnected_follower(Arm::A1, &[human], &p));
+        let connected = DetectedCar {
+            light: Light::Sd,
+            ..human
+        };
+        assert!(!has_unconnected_follower(Arm::A2, &[connected], &p));
+        let r = release_params(&p);
+        assert!(!r.route_aware_sd && !r.timed_clearance);
+        assert_eq!(
+            Params {
+                route_aware_sd: true,
+                timed_clearance: true,
+                ..r
+            },
+            p
+        );
+    }
+}
