@@ -1,0 +1,144 @@
+//! `sumo` and `efficiency`: ftic in SUMO over TraCI, and side by side with SUMO's junction
+//! controls.
+
+use crate::{exit, say, say_raw};
+use clap::Args;
+use ftic_host_sim::source::Source;
+use ftic_host_sim::{efficiency, SimError};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Args)]
+pub struct SumoArgs {
+    /// Poisson demand `RATE:SEED[:perfect|harsh|silent]`, cars per second per lane, as
+    /// `ftic-sim efficiency` draws it.
+    #[arg(long, default_value = "0.1:1")]
+    demand: String,
+    /// Seconds of demand.
+    #[arg(long, default_value_t = 120.0)]
+    duration: f64,
+    /// Your SUMO route file instead of --demand: every vehicle or trip must drive
+    /// `in<k> out<m>` (docs/SUMO.md); --demand's SEED and RADIO still apply.
+    #[arg(long)]
+    routes: Option<PathBuf>,
+    /// Your SUMO network instead of the one built here: the four-arm junction with edges
+    /// in1..in4, out1..out4 of one lane each (docs/SUMO.md).
+    #[arg(long)]
+    net: Option<PathBuf>,
+    /// Start sumo-gui instead of sumo.
+    #[arg(long)]
+    gui: bool,
+    /// The share of vehicles that SUMO drives itself (cars without V2V: SUMO's
+    /// car-following and right of way), drawn with the demand's seed.
+    #[arg(long, default_value_t = 0.0)]
+    humans: f64,
+    /// Directory for SUMO's network, routes and outputs (tripinfo, FCD, SSM).
+    #[arg(long, default_value = "target/cosim")]
+    out: PathBuf,
+    /// Print one JSON object instead of the summary.
+    #[arg(long)]
+    json: bool,
+}
+
+impl SumoArgs {
+    /// Runs the subcommand.
+    pub fn exec(self) -> Result<ExitCode, SimError> {
+        let SumoArgs {
+            demand,
+            duration,
+            routes,
+            net,
+            gui,
+            humans,
+            out,
+            json,
+        } = self;
+        if !(0.0..=1.0).contains(&humans) {
+            return Err(SimError::Usage("--humans must be in 0..=1".into()));
+        }
+        let Source::Demand { rate, seed, radio } = Source::demand(&demand)? else {
+            return Err(SimError::Usage("--demand takes RATE:SEED[:RADIO]".into()));
+        };
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(SimError::Usage("--duration must be positive".into()));
+        }
+        let demand = match routes {
+            Some(path) => {
+                let xml = std::fs::read_to_string(&path).map_err(|e| SimError::io(&path, e))?;
+                ftic_host_sim::demand::Demand::from_sumo_routes(&xml, seed).map_err(|source| {
+                    SimError::Sumo(ftic_host_sim::error::SumoError::Xml {
+                        path: path.clone(),
+                        source,
+                    })
+                })?
+            }
+            None => ftic_host_sim::demand::Demand::poisson(rate, duration, seed),
+        };
+        let opts = ftic_host_sim::cosim::CosimOptions {
+            demand,
+            radio,
+            gui,
+            net,
+            dir: out,
+            humans,
+        };
+        let report = ftic_host_sim::cosim::run(&opts)?;
+        if json {
+            say!("{}", serde_json::to_string(&report)?);
+        } else {
+            say!("{report}");
+        }
+        Ok(exit(report.is_safe()))
+    }
+}
+
+#[derive(Args)]
+pub struct EfficiencyArgs {
+    /// Demands, cars per second per lane, comma-separated.
+    #[arg(long, value_delimiter = ',', default_value = "0.02,0.05,0.1,0.15,0.2")]
+    rates: Vec<f64>,
+    /// Seeds per rate.
+    #[arg(long, default_value_t = 3)]
+    seeds: u64,
+    /// Seconds of demand.
+    #[arg(long, default_value_t = efficiency::DURATION_S)]
+    duration: f64,
+    /// ftic in the paper's model (every departure of ours off).
+    #[arg(long)]
+    paper_rules: bool,
+    /// Output folder (efficiency.csv, efficiency.svg).
+    #[arg(long, default_value = "docs/efficiency")]
+    out: PathBuf,
+    /// Keep SUMO's network, route, tripinfo and statistics files under OUT/sumo.
+    #[arg(long)]
+    keep_sumo: bool,
+}
+
+impl EfficiencyArgs {
+    /// Runs the subcommand.
+    pub fn exec(self) -> Result<ExitCode, SimError> {
+        let EfficiencyArgs {
+            rates,
+            seeds,
+            duration,
+            paper_rules,
+            out,
+            keep_sumo,
+        } = self;
+        let plan = efficiency::Plan {
+            rates,
+            seeds,
+            duration_s: duration,
+            paper: paper_rules,
+        };
+        plan.validate()?;
+        let sumo = ftic_host_sim::sumo::Sumo::find()?;
+        let cells = efficiency::write_all(&plan, &sumo, &out, keep_sumo)?;
+        say_raw!("{}", efficiency::report(&plan, &sumo, &cells));
+        say!(
+            "wrote efficiency.csv and efficiency.svg to {}",
+            out.display()
+        );
+        Ok(exit(efficiency::ftic_is_safe(&cells)))
+    }
+}
