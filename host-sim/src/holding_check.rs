@@ -74,7 +74,7 @@ fn offsets() -> impl Iterator<Item = (f64, f64, bool)> {
 
 /// The scenarios of the grid, with `params` as overrides: for the crossing car the first route
 /// (in arm and turn order) of another arm that conflicts with the leader's and leaves a pair
-/// ([`beside`]).
+/// (`beside`).
 pub fn grid(params: &Params) -> Vec<Scenario> {
     let mut out = Vec::new();
     for holder in routes() {
