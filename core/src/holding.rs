@@ -51,6 +51,15 @@ pub fn holds(h: &DetectedCar, own: &OwnClaim, p: &Params) -> bool {
         && (own.shown_lit || own.arm.index() < h.arm.index())
 }
 
+/// True if the unconnected car `c` is held: a connected car ahead of it on its lane holds it
+/// ([`holds`]), so it cannot reach its line before that car does, which stays before its line
+/// until the own car has left (module docs).
+pub fn held(c: &DetectedCar, own: &OwnClaim, others: &[DetectedCar], p: &Params) -> bool {
+    others
+        .iter()
+        .any(|h| h.arm == c.arm && h.distance_m < c.distance_m && holds(h, own, p))
+}
+
 /// True if an unconnected car approaches on the own arm: another car may count it as held by
 /// the own car, which must then decide without the efficiency exemptions (release).
 pub fn has_unconnected_follower(own: Arm, others: &[DetectedCar], p: &Params) -> bool {
@@ -106,6 +115,41 @@ mod tests {
             ..claim(Arm::A1, true)
         };
         assert!(!holds(&h, &trusted, &p));
+    }
+
+    /// Queued behind a standing connected car that yields to us, a human cannot arrive first;
+    /// not so behind a committed car, a car of a trusted lane (it may cross with us), or one
+    /// with the SD rule's precedence over us.
+    #[test]
+    fn a_human_is_held_only_behind_a_car_that_yields_to_us() {
+        let p = Params::default();
+        let queued = car(Arm::A2, 8.0, 0.0, Zone::Approaching, Light::Off);
+        let leader = car(Arm::A2, 1.0, 0.0, Zone::Approaching, Light::Sd);
+        let own = claim(Arm::A1, false);
+        assert!(!held(&queued, &own, &[queued], &p));
+        assert!(held(&queued, &own, &[leader, queued], &p));
+        let gone = DetectedCar {
+            light: Light::Crossing,
+            ..leader
+        };
+        assert!(!held(&queued, &own, &[gone, queued], &p));
+        let trusted = OwnClaim {
+            trusted: ArmSet::single(Arm::A2),
+            ..own
+        };
+        assert!(!held(&queued, &trusted, &[leader, queued], &p));
+        assert!(!held(
+            &queued,
+            &claim(Arm::A3, false),
+            &[leader, queued],
+            &p
+        ));
+        // a connected car behind the human holds nothing
+        let behind = DetectedCar {
+            distance_m: 20.0,
+            ..leader
+        };
+        assert!(!held(&queued, &own, &[behind, queued], &p));
     }
 
     #[test]

@@ -219,6 +219,31 @@ pub fn clamp(x: f32, lo: f32, hi: f32) -> f32 {
     }
 }
 
+/// Where the own car can be, at most: the input of
+/// [`crate::timed_clearance::clears_in_time`] and [`crate::own_path::path_clear`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Reach {
+    /// The most advanced front position the estimate allows, metres past the stop line
+    /// (negative before it).
+    pub front_m: f32,
+    /// The fastest speed the estimate allows, m/s.
+    pub speed: f32,
+}
+
+impl Reach {
+    /// Unknown: no car clears in time (the rule is off for this check).
+    pub const UNKNOWN: Reach = Reach {
+        front_m: f32::INFINITY,
+        speed: f32::INFINITY,
+    };
+
+    /// True if both bounds are finite.
+    pub fn is_known(&self) -> bool {
+        self.front_m.is_finite() && self.speed.is_finite()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -22,7 +22,6 @@
 //! car ahead on its own lane; it does not hold for one who accelerates harder or overtakes.
 
 use crate::geometry::{Arm, Route};
-use crate::holding::{self, OwnClaim};
 use crate::kinematics::{self, stopping_distance};
 use crate::params::Params;
 use crate::sensor::{DetectedCar, Light, Zone};
@@ -101,29 +100,31 @@ pub fn any_unconnected(own: Arm, others: &[DetectedCar], p: &Params) -> bool {
         .any(|c| c.arm != own && c.zone == Zone::Approaching && is_unconnected(c, p))
 }
 
-/// The arrival-gap rule: every unconnected car approaching on another arm than `own.arm`, and
-/// not held by a connected car ahead of it on its lane ([`holding::holds`]), arrives at least
-/// [`UNCONNECTED_GAP_S`] after `t_clear` (the own [`clear_time`]). Cars inside or unable to
-/// stop are the committed-car rule's ([`crate::sd::sd_clear`], [`crate::guard::v2v_clear`]).
-pub fn unconnected_clear(own: &OwnClaim, t_clear: f32, others: &[DetectedCar], p: &Params) -> bool {
+/// The arrival-gap rule: every unconnected car approaching on another arm than `own`, and not
+/// `held` ([`crate::holding::held`]: behind a connected car on its lane that holds it), arrives
+/// at least [`UNCONNECTED_GAP_S`] after `t_clear` (the own [`clear_time`]). Cars inside or
+/// unable to stop are the committed-car rule's ([`crate::sd::sd_clear`],
+/// [`crate::guard::v2v_clear`]).
+pub fn unconnected_clear(
+    own: Arm,
+    t_clear: f32,
+    others: &[DetectedCar],
+    p: &Params,
+    held: impl Fn(&DetectedCar) -> bool,
+) -> bool {
     others.iter().all(|c| {
-        let held = || {
-            others
-                .iter()
-                .any(|h| h.arm == c.arm && h.distance_m < c.distance_m && holding::holds(h, own, p))
-        };
-        c.arm == own.arm
+        c.arm == own
             || c.zone != Zone::Approaching
             || !is_unconnected(c, p)
             || earliest_arrival(c, p) >= t_clear + UNCONNECTED_GAP_S
-            || held()
+            || held(c)
     })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{ArmSet, Turn};
+    use crate::geometry::Turn;
     use crate::sd::tests::car;
 
     #[test]
@@ -148,48 +149,26 @@ mod tests {
         let r = Route::with_turn(Arm::A1, Turn::Straight);
         let t = clear_time(r, -1.0, 0.0, &p);
         assert!(t > 3.0 && t < 5.0, "{t}");
-        let none = OwnClaim {
-            arm: Arm::A1,
-            trusted: ArmSet::EMPTY,
-            shown_lit: false,
+        let clear = |others: &[DetectedCar], p: &Params| {
+            unconnected_clear(Arm::A1, t, others, p, |_| false)
         };
         let near = car(Arm::A2, 40.0, 12.0, Zone::Approaching, Light::Off);
-        assert!(!unconnected_clear(&none, t, &[near], &p));
+        assert!(!clear(&[near], &p));
         let far = car(Arm::A2, 150.0, 12.0, Zone::Approaching, Light::Off);
-        assert!(unconnected_clear(&none, t, &[far], &p));
+        assert!(clear(&[far], &p));
         for light in [Light::Sd, Light::Negotiating] {
             let c = car(Arm::A2, 40.0, 12.0, Zone::Approaching, light);
-            assert!(unconnected_clear(&none, t, &[c], &p));
+            assert!(clear(&[c], &p));
         }
         let own = car(Arm::A1, 40.0, 12.0, Zone::Approaching, Light::Off);
-        assert!(unconnected_clear(&none, t, &[own], &p));
+        assert!(clear(&[own], &p));
         let paper = Params {
             mixed_traffic: false,
             ..p
         };
-        assert!(unconnected_clear(&none, t, &[near], &paper));
-        // queued behind a standing connected car that yields to us, a human cannot arrive first...
-        let queued = car(Arm::A2, 8.0, 0.0, Zone::Approaching, Light::Off);
-        let leader = car(Arm::A2, 1.0, 0.0, Zone::Approaching, Light::Sd);
-        assert!(!unconnected_clear(&none, t, &[queued], &p));
-        assert!(unconnected_clear(&none, t, &[leader, queued], &p));
-        // ...unless that car has committed, may cross with us (a trusted round member), or has
-        // the SD rule's precedence over us (holding::holds)
-        let gone = DetectedCar {
-            light: Light::Crossing,
-            ..leader
-        };
-        assert!(!unconnected_clear(&none, t, &[gone, queued], &p));
-        let trusted = OwnClaim {
-            trusted: ArmSet::single(Arm::A2),
-            ..none
-        };
-        assert!(!unconnected_clear(&trusted, t, &[leader, queued], &p));
-        let higher = OwnClaim {
-            arm: Arm::A3,
-            ..none
-        };
-        assert!(!unconnected_clear(&higher, t, &[leader, queued], &p));
+        assert!(clear(&[near], &paper));
+        // a held car is not waited for
+        assert!(unconnected_clear(Arm::A1, t, &[near], &p, |_| true));
     }
 
     #[test]

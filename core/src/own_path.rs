@@ -37,11 +37,10 @@ use crate::controller::tuning::{
 };
 use crate::geometry::Route;
 use crate::indicator;
-use crate::kinematics::{clamp, stopping_distance};
+use crate::kinematics::{clamp, stopping_distance, Reach};
 use crate::mixed;
 use crate::params::Params;
-use crate::sensor::{DetectedCar, Light, Zone};
-use crate::timed_clearance::{Reach, SPEED_MARGIN};
+use crate::sensor::{DetectedCar, Light, Zone, SPEED_MARGIN};
 
 /// The responsibility-sensitive safe gap (rear of the car ahead to the own front), metres: the
 /// own car at `v` accelerates at `accel_max` for one slot and then brakes at `brake_max`; the car

@@ -6,6 +6,10 @@
 use crate::geometry::{Arm, Turn};
 use serde::{Deserialize, Serialize};
 
+/// Taken off a sensed speed of another car where a rule needs its slowest possible speed (the
+/// sensors' speed error), m/s.
+pub const SPEED_MARGIN: f32 = 1.0;
+
 /// Noisy measurements of the car's own state. Position is metres along its route with the stop
 /// line at 0 (negative before the intersection).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]

@@ -37,34 +37,10 @@ use crate::sensor::{DetectedCar, Light, Zone};
 
 /// Seconds between the other car's rear leaving `COL` and the own front reaching it, at least.
 pub const CLEARANCE_MARGIN_S: f32 = 0.5;
-/// Taken off the sensed speed of the other car (the sensors' speed error), m/s.
-pub const SPEED_MARGIN: f32 = 1.0;
+pub use crate::kinematics::Reach;
+pub use crate::sensor::SPEED_MARGIN;
 /// The other car must move at least this fast (after [`SPEED_MARGIN`]), m/s.
 pub const MIN_SPEED: f32 = 1.0;
-
-/// Where the own car can be, at most: the input of [`clears_in_time`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub struct Reach {
-    /// The most advanced front position the estimate allows, metres past the stop line
-    /// (negative before it).
-    pub front_m: f32,
-    /// The fastest speed the estimate allows, m/s.
-    pub speed: f32,
-}
-
-impl Reach {
-    /// Unknown: no car clears in time (the rule is off for this check).
-    pub const UNKNOWN: Reach = Reach {
-        front_m: f32::INFINITY,
-        speed: f32::INFINITY,
-    };
-
-    /// True if both bounds are finite.
-    pub fn is_known(&self) -> bool {
-        self.front_m.is_finite() && self.speed.is_finite()
-    }
-}
 
 /// True if `c`, a car in the collision area of the own route `own`, surely leaves it before a
 /// car with `reach` can get there (the module doc), with `others` the cars the sensors see

@@ -178,7 +178,8 @@ impl<const N: usize> Controller<N> {
             trusted,
             shown_lit,
         };
-        mixed::unconnected_clear(&claim, t_clear, sense.others, p).then_some(mode)
+        let held = |c: &_| holding::held(c, &claim, sense.others, p);
+        mixed::unconnected_clear(own, t_clear, sense.others, p, held).then_some(mode)
     }
 
     /// The acceleration command of this slot, and the commit if the car is at its decision
