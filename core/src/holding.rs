@@ -22,8 +22,9 @@
 //!   waits for the human behind it; neither waits for the other ([`holds`]).
 
 use crate::geometry::{Arm, ArmSet};
-use crate::mixed::{cannot_stop, is_unconnected};
+use crate::mixed::{self, cannot_stop};
 use crate::params::Params;
+use crate::sd;
 use crate::sensor::{DetectedCar, Light, Zone};
 
 /// What the own car knows of itself when it judges whom a connected car holds.
@@ -48,7 +49,7 @@ pub fn holds(h: &DetectedCar, own: &OwnClaim, p: &Params) -> bool {
         && matches!(h.light, Light::Sd | Light::SdOnly)
         && !cannot_stop(h, p)
         && !own.trusted.contains(h.arm)
-        && (own.shown_lit || own.arm.index() < h.arm.index())
+        && sd::precedes(own.shown_lit, own.arm, h.arm)
 }
 
 /// True if the unconnected car `c` is held: a connected car ahead of it on its lane holds it
@@ -63,9 +64,7 @@ pub fn held(c: &DetectedCar, own: &OwnClaim, others: &[DetectedCar], p: &Params)
 /// True if an unconnected car approaches on the own arm: another car may count it as held by
 /// the own car, which must then decide without the efficiency exemptions (release).
 pub fn has_unconnected_follower(own: Arm, others: &[DetectedCar], p: &Params) -> bool {
-    others
-        .iter()
-        .any(|c| c.arm == own && c.zone == Zone::Approaching && is_unconnected(c, p))
+    mixed::approaching_unconnected(others, p).any(|c| c.arm == own)
 }
 
 /// The rules a car that holds an unconnected follower decides by: `p` without route-aware SD

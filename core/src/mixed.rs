@@ -95,9 +95,17 @@ pub fn clear_time(route: Route, x_rear_bound: f32, v: f32, p: &Params) -> f32 {
 /// True if any unconnected car approaches on another arm than `own` (the arrival-gap rule has
 /// something to check).
 pub fn any_unconnected(own: Arm, others: &[DetectedCar], p: &Params) -> bool {
+    approaching_unconnected(others, p).any(|c| c.arm != own)
+}
+
+/// The unconnected cars of `others` that approach their line, on any arm.
+pub fn approaching_unconnected<'a>(
+    others: &'a [DetectedCar],
+    p: &'a Params,
+) -> impl Iterator<Item = &'a DetectedCar> + 'a {
     others
         .iter()
-        .any(|c| c.arm != own && c.zone == Zone::Approaching && is_unconnected(c, p))
+        .filter(move |c| c.zone == Zone::Approaching && is_unconnected(c, p))
 }
 
 /// The arrival-gap rule: every unconnected car approaching on another arm than `own`, and not

@@ -170,6 +170,13 @@ pub fn claim_distance(speed: f32, p: &Params) -> f32 {
     stopping_distance(v2, p.brake_max) + 2.0 * v2 * p.slot_s + p.sense_margin_m + p.stop_gap_m
 }
 
+/// The SD rule's precedence: a car on `arm` whose light `lit` is on, or whose arm is lower, goes
+/// before a car on `other` (`docs/PROTOCOL.md` §7); [`crate::holding::holds`] relies on the
+/// same order.
+pub fn precedes(lit: bool, arm: Arm, other: Arm) -> bool {
+    lit || arm.index() < other.index()
+}
+
 /// True if `c` must be treated as committed: inside, or lit `Crossing` while approaching, or
 /// with non-finite fields (unknown state: assume the worst); with mixed traffic also any car
 /// that cannot stop before its line any more ([`mixed::cannot_stop`]).
@@ -207,7 +214,7 @@ pub fn sd_clear(own: Route, reach: &Reach, others: &[DetectedCar], p: &Params) -
             continue;
         }
         let near = c.distance_m <= claim_distance(c.speed, p);
-        if near && (c.light.is_on() || c.arm.index() < own.clane().index()) {
+        if near && precedes(c.light.is_on(), c.arm, own.clane()) {
             return false;
         }
     }
