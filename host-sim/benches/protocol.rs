@@ -9,9 +9,10 @@ use ftic_core::estimator::Kalman;
 use ftic_core::fixture::{self, Stage};
 use ftic_core::message::HeldDigest;
 use ftic_core::{Arm, ArmSet, Frame, MsgAck, Params};
-use ftic_host_sim::analysis::Model;
-use ftic_host_sim::progress::Silent;
-use ftic_host_sim::{montecarlo, sweep, Scenario, World};
+use ftic_host_sim::report::analysis::Model;
+use ftic_host_sim::report::progress::Silent;
+use ftic_host_sim::scenario::seeded;
+use ftic_host_sim::{report::montecarlo, report::sweep, Scenario, World};
 use std::hint::black_box;
 
 fn bench_stage<const MAX: usize>(
@@ -76,7 +77,7 @@ fn crypto(c: &mut Criterion) {
         f.enter,
         Some(MsgAck::new(f.sender, ArmSet::single(Arm::A2), digest)),
     );
-    let pki = ftic_host_sim::keys::Pki::new(1, [f.sender, 99]).unwrap();
+    let pki = ftic_host_sim::security::keys::Pki::new(1, [f.sender, 99]).unwrap();
     let tbs = frame_tbs(&both);
     let sig = pki.auth(f.sender, 0).unwrap().sign(tbs.as_bytes()).unwrap();
     c.bench_function("p256/sign", |b| {
@@ -105,9 +106,9 @@ fn estimator(c: &mut Criterion) {
 fn simulator(c: &mut Criterion) {
     // the simulator's own work, unsigned: signed frames give the same runs and add the P-256
     // costs measured above (docs/PERFORMANCE.md)
-    let faults = sweep::Faults {
+    let faults = seeded::Faults {
         signed: Some(false),
-        ..sweep::Faults::NONE
+        ..seeded::Faults::NONE
     };
     // one run of the 4-car crossroads: car-slots = slots × cars on the road
     let mut s = Scenario::builtin("crossroads").unwrap();
@@ -126,8 +127,8 @@ fn simulator(c: &mut Criterion) {
     // 64 random rounds over all cores vs one
     let rounds: u64 = (1..=64)
         .map(|seed| {
-            sweep::run_one(sweep::Kind::Rounds, faults, seed).slots as u64
-                * sweep::run_one(sweep::Kind::Rounds, faults, seed).cars as u64
+            sweep::run_one(seeded::Kind::Rounds, faults, seed).slots as u64
+                * sweep::run_one(seeded::Kind::Rounds, faults, seed).cars as u64
         })
         .sum();
     g.throughput(Throughput::Elements(rounds));
@@ -136,7 +137,7 @@ fn simulator(c: &mut Criterion) {
         .build()
         .unwrap();
     g.sample_size(10);
-    let sweep64 = || sweep::sweep(sweep::Kind::Rounds, faults, 1, 64, None, &Silent);
+    let sweep64 = || sweep::sweep(seeded::Kind::Rounds, faults, 1, 64, None, &Silent);
     g.bench_function("sweep 64/1 core", |b| {
         b.iter(|| one.install(|| black_box(sweep64())))
     });
@@ -152,7 +153,7 @@ fn monte_carlo(c: &mut Criterion) {
     g.bench_function("ENTER rounds, harsh 400 m, xi 0.9, F 30", |b| {
         b.iter(|| {
             black_box(montecarlo::run(
-                ftic_host_sim::radio::pdr(0.0013, 400.0),
+                ftic_host_sim::air::radio::pdr(0.0013, 400.0),
                 Model::Correlated(0.9),
                 // unsigned, as `ftic-sim paper` runs its Monte Carlo
                 Params::unsigned(),

@@ -62,13 +62,13 @@ pub enum SimError {
     /// The same seed is in more than one shard.
     DuplicateSeed(u64),
     /// Shard files that are not one whole sweep: of different sweeps, a shard missing or twice,
-    /// or a file that is no shard ([`crate::sweep::merge`]).
+    /// or a file that is no shard ([`crate::report::sweep::merge`]).
     ShardSet(String),
     /// The command line asked for something that does not exist or does not parse.
     Usage(String),
     /// SUMO is missing or failed ([`crate::sumo`]).
     Sumo(SumoError),
-    /// The ECU in the loop could not be started or failed ([`crate::ecu_in_loop`]).
+    /// The ECU in the loop could not be started or failed ([`crate::ecu::link`]).
     Hil(HilError),
 }
 
@@ -195,7 +195,7 @@ impl fmt::Display for SumoError {
 
 impl std::error::Error for SumoError {}
 
-/// Why the ECU in the loop could not be used ([`crate::ecu_in_loop`]).
+/// Why the ECU in the loop could not be used ([`crate::ecu::link`]).
 #[derive(Debug)]
 pub enum HilError {
     /// `qemu-system-arm` is not on the `PATH`.
@@ -240,8 +240,8 @@ impl fmt::Display for HilError {
 
 impl std::error::Error for HilError {}
 
-/// A fault model's parameter out of its range ([`crate::clock::ClockFault::validate`],
-/// [`crate::sensor_faults::SensorFault::validate`]).
+/// A fault model's parameter out of its range ([`crate::car::clock::ClockFault::validate`],
+/// [`crate::senses::sensor_faults::SensorFault::validate`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum RangeError {
     /// A probability outside `[0, 1]`.
@@ -268,7 +268,7 @@ impl fmt::Display for RangeError {
 impl std::error::Error for RangeError {}
 
 /// What is wrong with a SUMO XML file: a network, a route file, an output
-/// ([`crate::sumo`], [`crate::demand::Demand::from_sumo_routes`], [`crate::cosim::Lanes::from_net`]).
+/// ([`crate::sumo`], [`crate::scenario::demand::Demand::from_sumo_routes`], [`crate::sumo::cosim::Lanes::from_net`]).
 #[derive(Clone, Debug, PartialEq)]
 pub enum XmlError {
     /// Not well-formed XML.

@@ -3,9 +3,9 @@
 
 use ftic_core::controller::{Event, FallbackReason};
 use ftic_core::mainctrl::Agreement;
-use ftic_host_sim::lockstep::Lockstep;
-use ftic_host_sim::radio::Burst;
+use ftic_host_sim::air::radio::Burst;
 use ftic_host_sim::scenario::Scenario;
+use ftic_host_sim::world::lockstep::Lockstep;
 use ftic_host_sim::World;
 
 /// Two cars on crossing straight routes, lanes `1→3` and `2→4` (lane numbers).
@@ -16,7 +16,7 @@ pub const CROSSING: [(u8, u8); 2] = [(1, 3), (2, 4)];
 pub fn crossing_case(
     p: ftic_core::Params,
     horizon: u32,
-    classes: Vec<ftic_host_sim::adversary::AttackClass>,
+    classes: Vec<ftic_host_sim::air::adversary::AttackClass>,
     budget: u8,
 ) -> ftic_host_sim::check::CheckCase {
     ftic_host_sim::check::CheckCase {
@@ -86,7 +86,7 @@ pub fn first_round(s: &Scenario) -> RoundResult {
                 match e {
                     Event::MainCtrl { t_en, .. } => {
                         r.outcomes[i] = Some(Outcome::TEn(*t_en));
-                        r.agreements[i] = w.cars[i].ctrl.agreement().cloned();
+                        r.agreements[i] = w.cars[i].agreement().cloned();
                     }
                     // past F the other car may leave first and show it (PeerLeft,
                     // docs/PROTOCOL.md §15): the round ended in a fallback either way
@@ -117,7 +117,7 @@ pub fn agreed(r: &RoundResult) -> bool {
 }
 
 /// A direct harness over real controllers, with no simulator in between: the ideal approach of
-/// [`ftic_host_sim::lockstep`] (12 m/s from 140 m + 10 m·i, exact sensors), and the test decides
+/// [`ftic_host_sim::world::lockstep`] (12 m/s from 140 m + 10 m·i, exact sensors), and the test decides
 /// every slot what each car receives (so it can inject any bytes).
 #[derive(Clone)]
 pub struct Harness {
@@ -169,7 +169,7 @@ impl Harness {
         i: usize,
         slot: u32,
     ) -> (ftic_core::OwnMeasurement, Vec<ftic_core::DetectedCar>) {
-        ftic_host_sim::lockstep::exact_sensors(i, slot, &self.cars.cars)
+        ftic_host_sim::world::lockstep::exact_sensors(i, slot, &self.cars.cars)
     }
 
     /// Steps every car once. Car `i` receives what the others sent last slot unless
@@ -230,7 +230,7 @@ pub fn rule_scenario(
     name: &str,
     seed: u64,
     cars: Vec<ftic_host_sim::scenario::CarConfig>,
-    channel: ftic_host_sim::radio::ChannelConfig,
+    channel: ftic_host_sim::air::radio::ChannelConfig,
     params: ftic_host_sim::scenario::ParamsOverride,
 ) -> Scenario {
     Scenario {
@@ -247,11 +247,11 @@ pub fn rule_scenario(
 }
 
 /// The mean time loss per car of `demand` over `channel` with `params` (the efficiency
-/// benchmark's metric, `ftic_host_sim::efficiency`), after asserting that no car collided, ran
+/// benchmark's metric, `ftic_host_sim::sumo::efficiency`), after asserting that no car collided, ran
 /// into another or was left unfinished.
 pub fn queue_loss(
-    demand: &ftic_host_sim::demand::Demand,
-    channel: ftic_host_sim::radio::ChannelConfig,
+    demand: &ftic_host_sim::scenario::demand::Demand,
+    channel: ftic_host_sim::air::radio::ChannelConfig,
     params: ftic_host_sim::scenario::ParamsOverride,
 ) -> f64 {
     let s = demand.scenario(channel, params);
@@ -259,7 +259,7 @@ pub fn queue_loss(
     let report = World::new(&s, false)
         .expect("a demand scenario is valid")
         .run_to_retirement();
-    let o = ftic_host_sim::efficiency::ftic_outcome(demand, &report, &p);
+    let o = ftic_host_sim::sumo::efficiency::ftic_outcome(demand, &report, &p);
     assert_eq!((o.collisions, o.rear_end, o.unfinished()), (0, 0, 0));
     o.trips.iter().map(|t| t.loss_s).sum::<f64>() / o.trips.len().max(1) as f64
 }

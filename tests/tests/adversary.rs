@@ -3,7 +3,7 @@
 
 use ftic_core::controller::{Event, FallbackReason, Phase};
 use ftic_core::{Frame, MsgEnter, Params, Route};
-use ftic_host_sim::adversary::{forgeries, AttackClass, Heard, Overheard};
+use ftic_host_sim::air::adversary::{forgeries, AttackClass, Heard, Overheard};
 use ftic_host_sim::check::{self, CheckCase};
 use ftic_tests::{crossing_case, Harness, CROSSING};
 
@@ -196,7 +196,7 @@ fn conflicting_msgenters_in_one_slot_fall_back() {
 /// lanes-only ACKs (the paper's model) the conflicting frames break agreement.
 #[test]
 fn attacks_in_the_simulator_never_collide_or_disagree() {
-    use ftic_host_sim::adversary::AdversaryConfig;
+    use ftic_host_sim::air::adversary::AdversaryConfig;
     use ftic_host_sim::Scenario;
     let run = |class: AttackClass, seed: u64, content_acks: bool| {
         let mut s = Scenario::two_cars("attack", Vec::new(), 30);

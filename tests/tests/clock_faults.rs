@@ -1,11 +1,12 @@
 //! Clock faults (issue 12, part 2; `docs/PROTOCOL.md` §11): a slot index that repeats, steps
 //! back or jumps, and ticks that come too late, through the full simulator.
 
-use ftic_host_sim::clock::ClockFault;
-use ftic_host_sim::progress::Silent;
-use ftic_host_sim::radio::{Burst, ChannelConfig};
+use ftic_host_sim::air::radio::{Burst, ChannelConfig};
+use ftic_host_sim::car::clock::ClockFault;
+use ftic_host_sim::report::progress::Silent;
+use ftic_host_sim::report::sweep;
+use ftic_host_sim::scenario::seeded::{self, Faults, Kind};
 use ftic_host_sim::scenario::CarConfig;
-use ftic_host_sim::sweep::{self, Faults, Kind};
 use ftic_host_sim::{run, RunReport, Scenario};
 
 /// The Fig. 6 crossing (car 1 on arm 1 at 140 m, car 2 on arm 2 at `d2`) with every frame lost,
@@ -100,7 +101,7 @@ fn sweep_regressions_with_clock_faults() {
         ..Faults::NONE
     };
     for seed in [18595, 56758, 71924] {
-        assert_safe(&sweep::scenario_with(Kind::Rounds, faults, seed));
+        assert_safe(&seeded::scenario_with(Kind::Rounds, faults, seed));
     }
 }
 
@@ -133,7 +134,7 @@ fn a_clock_fault_is_a_scenario_field() {
     assert!(s.validate().is_err());
     let mut human = s.clone();
     human.cars[1] = CarConfig {
-        driver: ftic_host_sim::human::Driver::Constant,
+        driver: ftic_host_sim::car::human::Driver::Constant,
         clock: ClockFault::Jump { at: 1, by: 1 },
         ..CarConfig::new(2, 2, 4, 150.0, 12.0)
     };

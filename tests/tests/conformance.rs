@@ -4,8 +4,9 @@
 
 use ftic_core::auth::{Authenticator, Unsigned};
 use ftic_core::conformance::{PeerKey, Replay, VectorError, VectorKeys, VECTOR_KEYS_MAX};
-use ftic_host_sim::pki::VectorAuth;
-use ftic_host_sim::{sweep, world, Scenario};
+use ftic_host_sim::scenario::seeded;
+use ftic_host_sim::security::pki::VectorAuth;
+use ftic_host_sim::{world, Scenario};
 
 fn replay(bytes: &[u8]) -> Result<(u32, u32), VectorError> {
     replay_with(bytes, &mut Unsigned)
@@ -43,7 +44,7 @@ fn auth(secret: &[u8; 32], peers: &[PeerKey]) -> VectorAuth {
 fn signed_vectors() -> Vec<(String, Vec<u8>)> {
     let mut b = Scenario::builtin("fig6b").unwrap();
     b.params.signed_frames = Some(true);
-    let mut r = sweep::scenario(sweep::Kind::Rounds, 15831);
+    let mut r = seeded::scenario(seeded::Kind::Rounds, 15831);
     r.params.signed_frames = Some(true);
     [(b, 2), (r, 32)]
         .into_iter()
@@ -84,7 +85,7 @@ fn vectors_replay_bit_exactly_on_the_host() {
         .iter()
         .map(|n| (Scenario::builtin(n).unwrap(), 2))
         .collect();
-    cases.push((sweep::scenario(sweep::Kind::Rounds, 15831), 32));
+    cases.push((seeded::scenario(seeded::Kind::Rounds, 15831), 32));
     for (mut s, uid) in cases {
         s.params.signed_frames = Some(false);
         let index = s.cars.iter().position(|c| c.uid == uid).unwrap();

@@ -3,7 +3,7 @@
 //! digests behave identically from then on, which is what makes the checker's merging sound.
 
 use ftic_core::{Params, Route};
-use ftic_host_sim::lockstep::{Lockstep, StateBytes};
+use ftic_host_sim::world::lockstep::{Lockstep, StateBytes};
 use std::collections::HashMap;
 
 fn key(l: &Lockstep<4>) -> StateBytes {

@@ -5,12 +5,12 @@
 
 use ftic_core::ecu_link::{CarSetup, EcuRefusal, ECU_LINK_VERSION};
 use ftic_core::geometry::Arm;
-use ftic_host_sim::ecu_in_loop::{EcuLink, LinkFaults, LoopbackEcu, Pacing};
+use ftic_host_sim::air::radio::ChannelConfig;
+use ftic_host_sim::ecu::hil::{self, EcuHost, HilOptions};
+use ftic_host_sim::ecu::link::{EcuLink, LinkFaults, LoopbackEcu, Pacing};
 use ftic_host_sim::error::{HilError, SimError};
-use ftic_host_sim::hil::{self, EcuHost, HilOptions};
-use ftic_host_sim::radio::ChannelConfig;
 use ftic_host_sim::world::SIM_PEERS;
-use ftic_host_sim::{traffic, Scenario, World};
+use ftic_host_sim::{scenario::traffic, Scenario, World};
 use std::time::Duration;
 
 fn lockstep() -> Pacing {

@@ -4,9 +4,10 @@
 //! run with the rule switched off, and that the run stays safe.
 
 use ftic_core::controller::{Event, FallbackReason};
-use ftic_host_sim::demand::Demand;
-use ftic_host_sim::efficiency::{self, Radio};
-use ftic_host_sim::radio::{Burst, ChannelConfig};
+use ftic_host_sim::air::radio::Radio;
+use ftic_host_sim::air::radio::{Burst, ChannelConfig};
+use ftic_host_sim::report::sweep;
+use ftic_host_sim::scenario::demand::Demand;
 use ftic_host_sim::scenario::{CarConfig, ParamsOverride};
 use ftic_host_sim::{run, RunReport, Scenario};
 
@@ -15,7 +16,7 @@ fn scenario(cars: Vec<CarConfig>, channel: ChannelConfig, params: ParamsOverride
 }
 
 /// Slots in which both cars were inside the intersection at once.
-fn together(r: &RunReport, trace: &[ftic_host_sim::trace::TraceRecord]) -> usize {
+fn together(r: &RunReport, trace: &[ftic_host_sim::world::trace::TraceRecord]) -> usize {
     let inside = |uid: u32| -> std::collections::BTreeSet<u32> {
         trace
             .iter()
@@ -157,11 +158,11 @@ fn in_queues_the_rules_cut_the_time_loss() {
 /// `run --demand RATE:SEED:R`), and reports the longest wait next to the mean.
 #[test]
 fn the_demand_sweep_runs_the_benchmark_demand_and_reports_the_longest_wait() {
-    use ftic_host_sim::sweep::{self, Faults, Kind};
+    use ftic_host_sim::scenario::seeded::{self, Faults, Kind};
     for radio in [Radio::Perfect, Radio::Harsh, Radio::Silent] {
         let kind = Kind::Demand { rate: 0.05, radio };
-        let s = sweep::scenario(kind, 4);
-        let expected = Demand::poisson(0.05, efficiency::DURATION_S, 4)
+        let s = seeded::scenario(kind, 4);
+        let expected = Demand::poisson(0.05, ftic_host_sim::scenario::demand::DURATION_S, 4)
             .scenario(radio.channel(), Default::default());
         assert_eq!(s, expected);
         let row = sweep::run_one(kind, Faults::NONE, 4);

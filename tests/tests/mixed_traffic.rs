@@ -2,9 +2,9 @@
 //! `docs/PROTOCOL.md` §10, `docs/ROBUSTNESS.md` "Outside the model"), a monitor that checks the
 //! continuous motion, and a load generator that does not spawn cars on top of a queue.
 
-use ftic_host_sim::human::Driver;
+use ftic_host_sim::car::human::Driver;
+use ftic_host_sim::scenario::seeded::{self, Kind};
 use ftic_host_sim::scenario::{CarConfig, ParamsOverride};
-use ftic_host_sim::sweep::{self, Kind};
 use ftic_host_sim::{run, Scenario};
 
 fn car(uid: u32, clane: u8, nlane: u8, distance_m: f64, driver: Driver) -> CarConfig {
@@ -65,7 +65,7 @@ fn assert_safe(s: &Scenario) {
 #[test]
 fn mixed_rounds_are_safe_and_live() {
     for seed in 1..=200 {
-        assert_safe(&sweep::scenario(Kind::MixedRounds(0.25), seed));
+        assert_safe(&seeded::scenario(Kind::MixedRounds(0.25), seed));
     }
 }
 
@@ -73,7 +73,7 @@ fn mixed_rounds_are_safe_and_live() {
 /// four connected cars at the four lines waited for the humans behind each other for good.
 #[test]
 fn humans_queued_behind_connected_cars_do_not_deadlock() {
-    assert_safe(&sweep::scenario(
+    assert_safe(&seeded::scenario(
         Kind::MixedTraffic {
             rate: 0.1,
             unconnected: 0.25,
@@ -98,7 +98,7 @@ fn a_held_human_is_not_released_into_a_committed_car() {
 /// standing): the one who left its wait keeps its turn until it is through.
 #[test]
 fn humans_keep_their_turn_at_an_all_way_stop() {
-    assert_safe(&sweep::scenario(Kind::MixedRounds(0.25), 19));
+    assert_safe(&seeded::scenario(Kind::MixedRounds(0.25), 19));
 }
 
 /// Eight cars scheduled at the same place and slot: they enter one by one as the lane's entry

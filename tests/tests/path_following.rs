@@ -6,9 +6,9 @@
 
 use ftic_core::geometry::{Arm, Turn};
 use ftic_core::Route;
-use ftic_host_sim::efficiency::Radio;
-use ftic_host_sim::human::Driver;
-use ftic_host_sim::radio::ChannelConfig;
+use ftic_host_sim::air::radio::ChannelConfig;
+use ftic_host_sim::air::radio::Radio;
+use ftic_host_sim::car::human::Driver;
 use ftic_host_sim::scenario::{CarConfig, ParamsOverride};
 use ftic_host_sim::{run, RunReport, Scenario};
 
@@ -170,7 +170,7 @@ fn a_human_queued_behind_a_connected_car_holds_nobody_at_an_all_way_stop() {
 fn random_queues_are_clean_with_path_following_and_not_without() {
     let mut failed_without = 0;
     for seed in 0..80 {
-        let s = ftic_host_sim::queues::queue_scenario(seed, 0.3);
+        let s = ftic_host_sim::scenario::queues::queue_scenario(seed, 0.3);
         let r = report(&s);
         assert!(r.is_safe(), "queues seed {seed}: {r}");
         let mut off = s.clone();

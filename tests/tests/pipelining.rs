@@ -7,10 +7,10 @@
 use ftic_core::controller::{Event, Mode, Phase};
 use ftic_core::geometry::{Arm, Turn};
 use ftic_core::Route;
-use ftic_host_sim::demand::Demand;
-use ftic_host_sim::radio::ChannelConfig;
+use ftic_host_sim::air::radio::ChannelConfig;
+use ftic_host_sim::scenario::demand::Demand;
 use ftic_host_sim::scenario::{CarConfig, ParamsOverride};
-use ftic_host_sim::trace::TraceRecord;
+use ftic_host_sim::world::trace::TraceRecord;
 use ftic_host_sim::{run, Scenario};
 
 fn scenario(cars: Vec<CarConfig>, channel: ChannelConfig, params: ParamsOverride) -> Scenario {

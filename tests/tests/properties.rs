@@ -1,10 +1,10 @@
 //! Property tests over random routes, arrival times, sensor noise and loss: no collision,
 //! liveness, determinism (the same seed gives the same trace).
 
-use ftic_host_sim::radio::{Burst, ChannelConfig, Env};
+use ftic_host_sim::air::radio::{Burst, ChannelConfig, Env};
 use ftic_host_sim::run;
 use ftic_host_sim::scenario::{CarConfig, ParamsOverride, Scenario};
-use ftic_host_sim::sensors::SensorConfig;
+use ftic_host_sim::senses::sensors::SensorConfig;
 use proptest::prelude::*;
 
 fn channel() -> impl Strategy<Value = ChannelConfig> {
@@ -141,7 +141,7 @@ proptest! {
         seals in proptest::collection::vec(proptest::collection::vec(any::<u8>(), 64), 0..4),
     ) {
         use ftic_core::{Controller, Params, Route, SensorFrame};
-        use ftic_host_sim::pki::SymbolicAuth;
+        use ftic_host_sim::security::pki::SymbolicAuth;
         let p = Params { signed_frames: true, ..Params::default() };
         let mut car = Controller::<4>::new(1, Route::from_lane_numbers(1, 3).unwrap(), p).unwrap();
         let mut auth = SymbolicAuth { signer: 1, cars: 2 };
@@ -158,7 +158,7 @@ proptest! {
             .collect();
         for slot in 1..=4u32 {
             let (own, others) =
-                ftic_host_sim::lockstep::exact_sensors(0, slot, &[car.clone(), peer.clone()]);
+                ftic_host_sim::world::lockstep::exact_sensors(0, slot, &[car.clone(), peer.clone()]);
             let f = SensorFrame { own, front: None, others: &others };
             let refs: Vec<&[u8]> = rx.iter().chain(&forged).map(|b| b.as_slice()).collect();
             let out = car.step_with(slot, &f, &refs, &mut auth);

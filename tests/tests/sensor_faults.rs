@@ -2,11 +2,12 @@
 //! detections of other cars, through the full simulator: with one sensor channel, with and
 //! without the core's sensor checks; with a second, healthy channel fused in (the default).
 
-use ftic_host_sim::human::Driver;
-use ftic_host_sim::progress::Silent;
-use ftic_host_sim::radio::ChannelConfig;
-use ftic_host_sim::sensor_faults::{SensorFault, SensorFaultKind};
-use ftic_host_sim::sweep::{self, Faults, Kind};
+use ftic_host_sim::air::radio::ChannelConfig;
+use ftic_host_sim::car::human::Driver;
+use ftic_host_sim::report::progress::Silent;
+use ftic_host_sim::report::sweep;
+use ftic_host_sim::scenario::seeded::{self, Faults, Kind};
+use ftic_host_sim::senses::sensor_faults::{SensorFault, SensorFaultKind};
 use ftic_host_sim::{run, RunReport, Scenario};
 
 /// The Fig. 6 crossing (car 1 on arm 1 at 140 m, car 2 on arm 2 at 145 m, perfect channel);
@@ -151,7 +152,7 @@ fn sweep_regressions_with_every_fault_class() {
         (faults(SensorFaultKind::Miss), 35611),
         (faults(SensorFaultKind::False), 17599),
     ] {
-        let s = sweep::scenario_with(mixed, faults, seed);
+        let s = seeded::scenario_with(mixed, faults, seed);
         let r = report(&s);
         assert!(
             r.is_safe() && r.liveness_violations == 0,

@@ -4,8 +4,8 @@
 
 use ftic_core::geometry::{Arm, Turn};
 use ftic_core::{Params, Route};
-use ftic_host_sim::sensors::SensorConfig;
-use ftic_host_sim::sight_check::SightRun;
+use ftic_host_sim::check::sight::SightRun;
+use ftic_host_sim::senses::sensors::SensorConfig;
 use ftic_host_sim::{run, RunReport, Scenario};
 
 /// Six cars standing at arm 1's line — the front one going straight, the others turning left —

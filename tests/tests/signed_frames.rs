@@ -6,7 +6,7 @@ use ftic_core::auth::AuthError;
 use ftic_core::controller::{Event, Phase};
 use ftic_core::message::{SIGNATURE_LEN, UNSIGNED_FRAME_MAX_ENCODED};
 use ftic_core::{Frame, MsgEnter, Params, Route};
-use ftic_host_sim::adversary::{forgeries, AdversaryConfig, AttackClass, Overheard};
+use ftic_host_sim::air::adversary::{forgeries, AdversaryConfig, AttackClass, Overheard};
 use ftic_host_sim::check::{self, CheckCase};
 use ftic_host_sim::Scenario;
 use ftic_tests::{crossing_case, Harness, CROSSING};
@@ -123,8 +123,11 @@ fn a_car_without_keys_sends_nothing_and_its_round_falls_back() {
     let peers = [Controller::<4>::new(2, routes[1], params(true)).unwrap()];
     let mut signfails = 0;
     for slot in 1..=12 {
-        let (own, mut others) =
-            ftic_host_sim::lockstep::exact_sensors(0, slot, &[car.clone(), peers[0].clone()]);
+        let (own, mut others) = ftic_host_sim::world::lockstep::exact_sensors(
+            0,
+            slot,
+            &[car.clone(), peers[0].clone()],
+        );
         others.truncate(1);
         let f = SensorFrame {
             own,
@@ -213,7 +216,7 @@ fn signing_changes_no_decision() {
 }
 
 /// The sizes of the frames sent in a trace.
-fn sizes(trace: &[ftic_host_sim::trace::TraceRecord]) -> Vec<usize> {
+fn sizes(trace: &[ftic_host_sim::world::trace::TraceRecord]) -> Vec<usize> {
     trace
         .iter()
         .map(|r| r.tx_bytes)
@@ -227,11 +230,11 @@ fn sizes(trace: &[ftic_host_sim::trace::TraceRecord]) -> Vec<usize> {
 /// cross by SD without a collision. With a valid certificate the same crossing is decided by V2V.
 #[test]
 fn revoked_and_expired_certificates_make_a_car_that_sends_nothing() {
-    use ftic_host_sim::keys::CertStatus;
+    use ftic_host_sim::security::keys::CertStatus;
     let scenario = |status: CertStatus| {
         let mut s = Scenario::two_cars("certificates", Vec::new(), 3);
         s.params.signed_frames = Some(true);
-        s.channel = ftic_host_sim::radio::ChannelConfig::Perfect;
+        s.channel = ftic_host_sim::air::radio::ChannelConfig::Perfect;
         s.cars[1].certificate = status;
         s
     };

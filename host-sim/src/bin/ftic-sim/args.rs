@@ -2,10 +2,11 @@
 //! human drivers drawn into it, and the ECU in the loop.
 
 use clap::Args;
-use ftic_host_sim::adversary::AttackClass;
-use ftic_host_sim::sensor_faults::SensorFaultKind;
-use ftic_host_sim::source::Source;
-use ftic_host_sim::{sweep, Scenario, SimError};
+use ftic_host_sim::air::adversary::AttackClass;
+use ftic_host_sim::scenario::seeded;
+use ftic_host_sim::scenario::source::Source;
+use ftic_host_sim::senses::sensor_faults::SensorFaultKind;
+use ftic_host_sim::{Scenario, SimError};
 use std::path::PathBuf;
 
 #[derive(Args)]
@@ -74,9 +75,9 @@ impl HilArgs {
     pub fn options(
         &self,
         s: &Scenario,
-    ) -> Result<Option<ftic_host_sim::hil::HilOptions>, SimError> {
-        use ftic_host_sim::ecu_in_loop::{LinkFaults, Pacing};
-        use ftic_host_sim::hil::{EcuHost, HilOptions};
+    ) -> Result<Option<ftic_host_sim::ecu::hil::HilOptions>, SimError> {
+        use ftic_host_sim::ecu::hil::{EcuHost, HilOptions};
+        use ftic_host_sim::ecu::link::{LinkFaults, Pacing};
         let Some(uid) = self.hil else {
             return Ok(None);
         };
@@ -92,7 +93,7 @@ impl HilArgs {
                 image: self
                     .hil_image
                     .clone()
-                    .unwrap_or_else(ftic_host_sim::qemu_ecu::default_image),
+                    .unwrap_or_else(ftic_host_sim::ecu::qemu::default_image),
                 machine: self.hil_machine.clone(),
                 icount: self.hil_icount,
             }
@@ -130,7 +131,7 @@ pub struct MixArgs {
     #[arg(long, default_value_t = 0.0)]
     sensor_faults: f64,
     /// With --sensor-faults: only this kind.
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = named::<SensorFaultKind>(SensorFaultKind::ALL.map(SensorFaultKind::name)))]
     sensor_fault_kind: Option<SensorFaultKind>,
     /// Switch the sensor checks off (`[params] sensor_checks = false`) in every scenario, to
     /// measure what they buy.
@@ -142,7 +143,7 @@ pub struct MixArgs {
     #[arg(long, default_value_t = 0.0)]
     attacks: f64,
     /// With --attacks: only this class.
-    #[arg(long, value_enum)]
+    #[arg(long, value_parser = named::<AttackClass>(AttackClass::SIGNED.map(AttackClass::name)))]
     attack_class: Option<AttackClass>,
     /// Switch content-bound ACKs off (`[params] content_acks = false`), to measure what they
     /// buy.
@@ -180,11 +181,11 @@ pub struct MixArgs {
 
 impl MixArgs {
     /// The share without V2V and the faults, validated.
-    pub fn parse(&self) -> Result<(f64, sweep::Faults), SimError> {
+    pub fn parse(&self) -> Result<(f64, seeded::Faults), SimError> {
         if !(0.0..=1.0).contains(&self.unconnected) {
             return Err(SimError::Usage("--unconnected must be in 0..=1".into()));
         }
-        let faults = sweep::Faults {
+        let faults = seeded::Faults {
             clock: self.clock_faults,
             sensors: self.sensor_faults,
             sensor_kind: self.sensor_fault_kind,
@@ -231,4 +232,16 @@ impl SourceArgs {
         let (unconnected, faults) = self.mix.parse()?;
         src.load(self.seed, unconnected, faults)
     }
+}
+
+/// A parser of one of `names` into `T` (the library's types know their names; clap knows none of
+/// them).
+fn named<T>(
+    names: impl IntoIterator<Item = &'static str>,
+) -> impl clap::builder::TypedValueParser<Value = T>
+where
+    T: std::str::FromStr<Err = SimError> + Clone + Send + Sync + 'static,
+{
+    use clap::builder::TypedValueParser as _;
+    clap::builder::PossibleValuesParser::new(names).try_map(|s| s.parse::<T>())
 }

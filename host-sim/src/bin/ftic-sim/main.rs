@@ -11,7 +11,7 @@ mod sumo;
 mod sweep;
 
 use clap::{Parser, Subcommand};
-use ftic_host_sim::{diagram, Scenario, SimError};
+use ftic_host_sim::{report::diagram, Scenario, SimError};
 use std::process::ExitCode;
 
 /// Writes to stdout like `print!`, but a closed pipe (`ftic-sim … | head`) is not an error: the

@@ -5,7 +5,7 @@ use crate::args::SourceArgs;
 use crate::progress::Bar;
 use crate::say;
 use clap::Args;
-use ftic_host_sim::{paper, SimError};
+use ftic_host_sim::{report::paper, SimError};
 use std::path::PathBuf;
 use std::process::ExitCode;
 

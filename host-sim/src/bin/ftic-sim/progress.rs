@@ -1,6 +1,6 @@
 //! The progress bar of the long subcommands.
 
-use ftic_host_sim::progress::Progress;
+use ftic_host_sim::report::progress::Progress;
 use indicatif::{ProgressBar, ProgressStyle};
 
 /// A progress bar on the terminal (hidden with `--quiet`).

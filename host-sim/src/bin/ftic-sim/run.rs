@@ -3,7 +3,7 @@
 use crate::args::{HilArgs, SourceArgs};
 use crate::{exit, say, say_raw};
 use clap::Args;
-use ftic_host_sim::{diagram, run, SimError};
+use ftic_host_sim::{report::diagram, run, SimError};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -43,7 +43,7 @@ impl RunArgs {
         let mut in_time = true;
         let (report, records) = match hil.options(&s)? {
             Some(opts) => {
-                let (report, records, ecu) = ftic_host_sim::hil::run(&s, opts, keep)?;
+                let (report, records, ecu) = ftic_host_sim::ecu::hil::run(&s, opts, keep)?;
                 eprint!("{ecu}");
                 in_time = ecu.stats.deadline_misses == 0;
                 (report, records)
@@ -51,13 +51,13 @@ impl RunArgs {
             None => run(&s, keep)?,
         };
         if let Some(path) = trace {
-            ftic_host_sim::trace::write_jsonl(&path, &records)?;
+            ftic_host_sim::world::trace::write_jsonl(&path, &records)?;
         }
         if let Some(path) = time_space {
-            ftic_host_sim::time_space::write_svg(&path, &s, &records)?;
+            ftic_host_sim::report::time_space::write_svg(&path, &s, &records)?;
         }
         if let Some(path) = cars_csv {
-            ftic_host_sim::time_space::write_cars_csv(&path, &report)?;
+            ftic_host_sim::report::time_space::write_cars_csv(&path, &report)?;
         }
         if json {
             say!("{}", serde_json::to_string(&report)?);

@@ -3,8 +3,9 @@
 
 use crate::{exit, say, say_raw};
 use clap::Args;
-use ftic_host_sim::source::Source;
-use ftic_host_sim::{efficiency, SimError};
+use ftic_host_sim::scenario::demand;
+use ftic_host_sim::scenario::source::Source;
+use ftic_host_sim::{sumo::efficiency, SimError};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -65,16 +66,18 @@ impl SumoArgs {
         let demand = match routes {
             Some(path) => {
                 let xml = std::fs::read_to_string(&path).map_err(|e| SimError::io(&path, e))?;
-                ftic_host_sim::demand::Demand::from_sumo_routes(&xml, seed).map_err(|source| {
-                    SimError::Sumo(ftic_host_sim::error::SumoError::Xml {
-                        path: path.clone(),
-                        source,
-                    })
-                })?
+                ftic_host_sim::scenario::demand::Demand::from_sumo_routes(&xml, seed).map_err(
+                    |source| {
+                        SimError::Sumo(ftic_host_sim::error::SumoError::Xml {
+                            path: path.clone(),
+                            source,
+                        })
+                    },
+                )?
             }
-            None => ftic_host_sim::demand::Demand::poisson(rate, duration, seed),
+            None => ftic_host_sim::scenario::demand::Demand::poisson(rate, duration, seed),
         };
-        let opts = ftic_host_sim::cosim::CosimOptions {
+        let opts = ftic_host_sim::sumo::cosim::CosimOptions {
             demand,
             radio,
             gui,
@@ -82,7 +85,7 @@ impl SumoArgs {
             dir: out,
             humans,
         };
-        let report = ftic_host_sim::cosim::run(&opts)?;
+        let report = ftic_host_sim::sumo::cosim::run(&opts)?;
         if json {
             say!("{}", serde_json::to_string(&report)?);
         } else {
@@ -101,7 +104,7 @@ pub struct EfficiencyArgs {
     #[arg(long, default_value_t = 3)]
     seeds: u64,
     /// Seconds of demand.
-    #[arg(long, default_value_t = efficiency::DURATION_S)]
+    #[arg(long, default_value_t = demand::DURATION_S)]
     duration: f64,
     /// ftic in the paper's model (every departure of ours off).
     #[arg(long)]

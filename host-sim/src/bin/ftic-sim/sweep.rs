@@ -4,7 +4,8 @@ use crate::args::MixArgs;
 use crate::progress::Bar;
 use crate::{exit, say};
 use clap::Args;
-use ftic_host_sim::{sweep, Scenario, SimError};
+use ftic_host_sim::scenario::seeded;
+use ftic_host_sim::{report::sweep, Scenario, SimError};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -32,12 +33,12 @@ pub struct SweepArgs {
     /// With --demand: the channel (perfect, harsh: the paper's correlated xi = 0.9, silent: no
     /// radio).
     #[arg(long, default_value = "perfect", requires = "demand")]
-    radio: ftic_host_sim::efficiency::Radio,
+    radio: ftic_host_sim::air::radio::Radio,
     #[command(flatten)]
     mix: MixArgs,
     /// Run only shard K of N (1-based), e.g. for a Slurm array job: --shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT.
     #[arg(long)]
-    shard: Option<ftic_host_sim::sweep::Shard>,
+    shard: Option<ftic_host_sim::report::sweep::Shard>,
     /// CSV output.
     #[arg(long, default_value = "sweep.csv")]
     out: PathBuf,
@@ -70,7 +71,7 @@ impl SweepArgs {
         let (unconnected, faults) = mix.parse()?;
         if queues {
             let bar = Bar::new(quiet, "{bar:40} {pos}/{len} runs  {per_sec}  eta {eta}");
-            let kind = sweep::Kind::Queues(unconnected);
+            let kind = seeded::Kind::Queues(unconnected);
             let rows = sweep::sweep(kind, faults, first_seed, runs, shard, &bar);
             shrink_first_failure(kind, faults, &rows, &out)?;
             let header = shard.map(|k| sweep::ShardHeader::new(kind, faults, first_seed, runs, k));
@@ -85,11 +86,11 @@ impl SweepArgs {
             (Some(rate), _, false) if !(rate.is_finite() && rate > 0.0) => {
                 return Err(SimError::Usage("--demand must be a positive rate".into()))
             }
-            (Some(rate), _, false) => sweep::Kind::Demand { rate, radio },
-            (None, None, false) => sweep::Kind::Rounds,
-            (None, None, true) => sweep::Kind::MixedRounds(unconnected),
-            (None, Some(rate), false) => sweep::Kind::Traffic(rate),
-            (None, Some(rate), true) => sweep::Kind::MixedTraffic { rate, unconnected },
+            (Some(rate), _, false) => seeded::Kind::Demand { rate, radio },
+            (None, None, false) => seeded::Kind::Rounds,
+            (None, None, true) => seeded::Kind::MixedRounds(unconnected),
+            (None, Some(rate), false) => seeded::Kind::Traffic(rate),
+            (None, Some(rate), true) => seeded::Kind::MixedTraffic { rate, unconnected },
         };
         let bar = Bar::new(quiet, "{bar:40} {pos}/{len} runs  {per_sec}  eta {eta}");
         let rows = sweep::sweep(kind, faults, first_seed, runs, shard, &bar);
@@ -117,20 +118,20 @@ impl MergeArgs {
     }
 }
 
-/// Shrinks the first unsafe run of `rows` ([`ftic_host_sim::queues::shrink`]) and writes it as
+/// Shrinks the first unsafe run of `rows` ([`ftic_host_sim::scenario::queues::shrink`]) and writes it as
 /// `OUT.failing.toml`.
 fn shrink_first_failure(
-    kind: sweep::Kind,
-    faults: sweep::Faults,
+    kind: seeded::Kind,
+    faults: seeded::Faults,
     rows: &[sweep::Row],
     out: &Path,
 ) -> Result<(), SimError> {
     let Some(row) = rows.iter().find(|r| !r.is_safe()) else {
         return Ok(());
     };
-    let s = sweep::scenario_with(kind, faults, row.seed);
+    let s = seeded::scenario_with(kind, faults, row.seed);
     let fails = |t: &Scenario| ftic_host_sim::run(t, false).is_ok_and(|(r, _)| !r.is_safe());
-    let small = ftic_host_sim::queues::shrink(&s, &fails, 400);
+    let small = ftic_host_sim::scenario::queues::shrink(&s, &fails, 400);
     let path = PathBuf::from(format!("{}.failing.toml", out.display()));
     let text = small
         .to_toml()

@@ -1,0 +1,380 @@
+//! A radio adversary without keys (`docs/SECURITY.md`): it hears every frame and may put any
+//! bytes on the air, ahead of the genuine frames. What it can forge, per receiver and slot:
+//!
+//! * **replay** — a genuine frame sent earlier (the last slot's, or the sender's first frame of
+//!   its round), unchanged: it carries its old slot and is dropped as stale;
+//! * **conflicting** — a fresh `MSGENTER` with a real car's UID and lane and another `τ_MTI`
+//!   (5 s earlier or later), which is what the "forged first" attack of issue 11 sends;
+//! * **Sybil** — a fresh `MSGENTER` of an identity that does not exist, on a real car's lane or
+//!   on an empty lane.
+//!
+//! * **forged `MSGACK`** — a fresh `MSGACK` with a real car's UID certifying exactly what the
+//!   receiver certified in its own last frame (which the adversary heard);
+//! * **restamped** — a genuine frame sent earlier with the current slot written over its own,
+//!   signatures and all: fresh-looking, so only a signature over the slot can tell.
+//!
+//! With signed frames every forgery carries the best seal the adversary has: the genuine
+//! signature of the frame it altered (valid for the original bytes only). It has no key.
+//!
+//! The exhaustive checker ([`crate::check`]) explores every choice of this menu on top of every
+//! loss pattern; the simulator ([`crate::world`]) draws from it at random (`--attacks`). Without
+//! authenticated frames nothing distinguishes a forged `MSGACK` from a genuine one, so that class
+//! is not in [`AttackClass::ALL`] (the classes the unsigned protocol withstands): it is what
+//! signed frames are for (`docs/SECURITY.md`).
+
+use ftic_core::geometry::Turn;
+use ftic_core::message::{Sealed, Signature};
+use ftic_core::{Arm, Frame, MsgAck, MsgEnter, Route};
+use rand::{Rng, RngCore};
+use serde::{Deserialize, Serialize};
+
+/// Offset of a conflicting `MSGENTER`'s `τ_MTI` from the genuine one, seconds: larger than
+/// `τ_TH`, so that it moves the forged car across the receiver in the crossing order.
+pub const TAU_SHIFT_S: f32 = 5.0;
+
+/// UID of a Sybil identity on car `j`'s lane (`SYBIL_UID + j`), or on an empty lane
+/// (`SYBIL_UID + 100`).
+pub const SYBIL_UID: u32 = 9000;
+
+/// A class of injected frames.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AttackClass {
+    /// A genuine frame of an earlier slot, unchanged.
+    Replay,
+    /// A fresh `MSGENTER` with a real UID and lane and another `τ_MTI`.
+    Conflicting,
+    /// A fresh `MSGENTER` of an identity that does not exist.
+    Sybil,
+    /// A fresh `MSGACK` of a real car certifying what the receiver certified.
+    ForgedAck,
+    /// A genuine earlier frame with the current slot written over its own.
+    Restamp,
+}
+
+impl AttackClass {
+    /// The classes unsigned frames withstand (all but [`AttackClass::ForgedAck`] and
+    /// [`AttackClass::Restamp`], which only signatures can stop).
+    pub const ALL: [AttackClass; 3] = [
+        AttackClass::Replay,
+        AttackClass::Conflicting,
+        AttackClass::Sybil,
+    ];
+
+    /// Every class: what signed frames withstand.
+    pub const SIGNED: [AttackClass; 5] = [
+        AttackClass::Replay,
+        AttackClass::Conflicting,
+        AttackClass::Sybil,
+        AttackClass::ForgedAck,
+        AttackClass::Restamp,
+    ];
+
+    /// Its name in reports, on the command line and in files (`replay`, `conflicting`, `sybil`,
+    /// `forged-ack`, `restamp`).
+    pub fn name(self) -> &'static str {
+        match self {
+            AttackClass::Replay => "replay",
+            AttackClass::Conflicting => "conflicting",
+            AttackClass::Sybil => "sybil",
+            AttackClass::ForgedAck => "forged-ack",
+            AttackClass::Restamp => "restamp",
+        }
+    }
+
+    /// The classes a protocol with (`signed`) or without signatures must withstand.
+    pub fn withstood(signed: bool) -> &'static [AttackClass] {
+        if signed {
+            &AttackClass::SIGNED
+        } else {
+            &AttackClass::ALL
+        }
+    }
+}
+
+/// What the adversary heard, for the frames it forges in slot `slot` (read in `slot + 1`).
+#[derive(Clone, Copy, Debug)]
+pub struct Heard<'a> {
+    /// The slot the forged frames claim.
+    pub slot: u32,
+    /// Per car, the frame it sent in `slot`.
+    pub now: &'a [Option<Vec<u8>>],
+    /// Per car, the frame it sent in the slot before.
+    pub before: &'a [Option<Vec<u8>>],
+    /// Per car, the first `MSGENTER` it sent (its round's), as bytes.
+    pub first: &'a [Option<Vec<u8>>],
+}
+
+/// What an adversary remembers from earlier slots: per car, the frame it sent in the last slot
+/// and the first frame with an `MSGENTER` it ever sent (what it can replay).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Overheard {
+    before: Vec<Option<Vec<u8>>>,
+    first: Vec<Option<Vec<u8>>>,
+}
+
+impl Overheard {
+    /// Nothing heard yet from `cars` cars.
+    pub fn new(cars: usize) -> Overheard {
+        Overheard {
+            before: vec![None; cars],
+            first: vec![None; cars],
+        }
+    }
+
+    /// What the adversary knows when it forges for slot `slot`, having heard `now` in it.
+    pub fn heard<'a>(&'a self, slot: u32, now: &'a [Option<Vec<u8>>]) -> Heard<'a> {
+        Heard {
+            slot,
+            now,
+            before: &self.before,
+            first: &self.first,
+        }
+    }
+
+    /// Remembers slot's frames `now` (call after forging for that slot).
+    pub fn remember(&mut self, now: &[Option<Vec<u8>>]) {
+        for (f, b) in self.first.iter_mut().zip(now) {
+            if f.is_none() && enter_of(b).is_some() {
+                f.clone_from(b);
+            }
+        }
+        self.before = now.to_vec();
+    }
+
+    /// Feeds what is remembered into `h` (the checker's state key).
+    pub fn write_digest<H: std::hash::Hasher>(&self, h: &mut H) {
+        for b in self.before.iter().chain(&self.first) {
+            let b = b.as_deref().unwrap_or(&[]);
+            h.write_usize(b.len());
+            h.write(b);
+        }
+    }
+}
+
+fn sealed_of(bytes: &Option<Vec<u8>>) -> Option<Sealed> {
+    Sealed::decode(bytes.as_deref()?).ok()
+}
+
+fn frame_of(bytes: &Option<Vec<u8>>) -> Option<Frame> {
+    sealed_of(bytes).map(|s| s.frame)
+}
+
+fn enter_of(bytes: &Option<Vec<u8>>) -> Option<MsgEnter> {
+    frame_of(bytes)?.enter
+}
+
+fn encode_frame(f: Sealed) -> Option<Vec<u8>> {
+    f.encode_vec().ok().map(|b| b.to_vec())
+}
+
+/// An `MSGENTER` frame of `uid`, with `seal` (copied from a genuine frame).
+fn encode(uid: u32, slot: u32, e: MsgEnter, seal: Option<Signature>) -> Option<Vec<u8>> {
+    encode_frame(Frame::new(uid, slot, Some(e), None).with_seal(seal))
+}
+
+/// Every frame of `class` the adversary can inject into receiver `r`'s inbox, distinct.
+pub fn forgeries(heard: &Heard<'_>, r: usize, class: AttackClass) -> Vec<Vec<u8>> {
+    let n = heard.now.len();
+    let others = (0..n).filter(|&j| j != r);
+    let mut out: Vec<Vec<u8>> = Vec::new();
+    let mut push = |b: Option<Vec<u8>>| {
+        if let Some(b) = b.filter(|b| !out.contains(b)) {
+            out.push(b);
+        }
+    };
+    // car j's MSGENTER and the frame it came in (whose seal the adversary can copy)
+    let known_frame = |j: usize| {
+        [&heard.now[j], &heard.first[j], &heard.before[j]]
+            .into_iter()
+            .filter_map(sealed_of)
+            .find(|f| f.frame.enter.is_some())
+    };
+    let known = |j: usize| known_frame(j).and_then(|f| f.frame.enter);
+    match class {
+        AttackClass::Replay => {
+            for j in others {
+                push(heard.before[j].clone());
+                push(heard.first[j].clone().filter(|_| heard.slot > 1));
+            }
+        }
+        AttackClass::Conflicting => {
+            for j in others {
+                let Some(f) = known_frame(j) else { continue };
+                let Some(e) = f.frame.enter else { continue };
+                for tau in [e.tau_mti + TAU_SHIFT_S, (e.tau_mti - TAU_SHIFT_S).max(0.0)] {
+                    let forged = MsgEnter { tau_mti: tau, ..e };
+                    push(encode(e.uid, heard.slot, forged, f.seal));
+                }
+            }
+        }
+        AttackClass::Sybil => {
+            let used: Vec<Arm> = (0..n).filter_map(|j| known(j).map(|e| e.clane)).collect();
+            for j in others {
+                let Some(f) = known_frame(j) else { continue };
+                let Some(e) = f.frame.enter else { continue };
+                let uid = SYBIL_UID + j as u32;
+                let sybil = MsgEnter {
+                    uid,
+                    tau_mti: 0.0,
+                    ..e
+                };
+                push(encode(uid, heard.slot, sybil, f.seal));
+            }
+            if let Some(&arm) = Arm::ALL.iter().find(|a| !used.contains(a)) {
+                let uid = SYBIL_UID + 100;
+                let e = MsgEnter::new(uid, Route::with_turn(arm, Turn::Straight), 0.0).ok();
+                push(e.and_then(|e| encode(uid, heard.slot, e, None)));
+            }
+        }
+        AttackClass::ForgedAck => {
+            let Some(own) = sealed_of(&heard.now[r]) else {
+                return out;
+            };
+            let Some(mine) = own.frame.ack else {
+                return out;
+            };
+            // the receiver's own signature: the only one over this set and slot
+            let seal = own.seal;
+            for j in others {
+                let Some(e) = known(j) else { continue };
+                let ack = MsgAck::new(e.uid, mine.held, mine.digest);
+                push(encode_frame(
+                    Frame::new(e.uid, heard.slot, None, Some(ack)).with_seal(seal),
+                ));
+            }
+        }
+        AttackClass::Restamp => {
+            for j in others {
+                for old in [&heard.before[j], &heard.first[j]] {
+                    let Some(f) = sealed_of(old).filter(|f| f.frame.slot != heard.slot) else {
+                        continue;
+                    };
+                    let restamped = Frame {
+                        slot: heard.slot,
+                        ..f.frame
+                    };
+                    push(encode_frame(restamped.with_seal(f.seal)));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// A random adversary in the simulator: in every slot, each receiver gets one forged frame with
+/// probability `rate` (ahead of the genuine ones), until `budget` frames are spent.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AdversaryConfig {
+    /// The classes it draws from (uniformly).
+    pub classes: Vec<AttackClass>,
+    /// Probability per receiver and slot of an injection.
+    pub rate: f64,
+    /// Most frames injected in the run.
+    pub budget: u32,
+}
+
+/// The running adversary of one simulation.
+#[derive(Clone, Debug)]
+pub struct Adversary {
+    config: AdversaryConfig,
+    overheard: Overheard,
+    /// Frames injected so far.
+    pub injected: u32,
+}
+
+impl Adversary {
+    /// An adversary for `cars` cars.
+    pub fn new(config: AdversaryConfig, cars: usize) -> Adversary {
+        Adversary {
+            config,
+            overheard: Overheard::new(cars),
+            injected: 0,
+        }
+    }
+
+    /// Hears slot `slot`'s frames (`now`, per car of the world) and returns, per car, the frames
+    /// to put ahead of its genuine inbox for the next slot.
+    pub fn act(
+        &mut self,
+        slot: u32,
+        now: &[Option<Vec<u8>>],
+        rng: &mut impl RngCore,
+    ) -> Vec<Vec<Vec<u8>>> {
+        let heard = self.overheard.heard(slot, now);
+        let mut inject = vec![Vec::new(); now.len()];
+        for (r, inbox) in inject.iter_mut().enumerate() {
+            if self.config.classes.is_empty() || self.injected >= self.config.budget {
+                break;
+            }
+            if !rng.random_bool(self.config.rate.clamp(0.0, 1.0)) {
+                continue;
+            }
+            let class = self.config.classes[rng.random_range(0..self.config.classes.len())];
+            let menu = forgeries(&heard, r, class);
+            if menu.is_empty() {
+                continue;
+            }
+            inbox.push(menu[rng.random_range(0..menu.len())].clone());
+            self.injected += 1;
+        }
+        self.overheard.remember(now);
+        inject
+    }
+}
+
+impl std::str::FromStr for AttackClass {
+    type Err = crate::error::SimError;
+    /// One of [`AttackClass::name`]'s names.
+    fn from_str(s: &str) -> Result<AttackClass, Self::Err> {
+        AttackClass::SIGNED
+            .into_iter()
+            .find(|c| c.name() == s)
+            .ok_or_else(|| crate::error::SimError::Usage(format!("unknown attack class `{s}`")))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frame(uid: u32, arm: Arm, slot: u32) -> Option<Vec<u8>> {
+        let e = MsgEnter::new(uid, Route::with_turn(arm, Turn::Left), 4.0).unwrap();
+        encode(uid, slot, e, None)
+    }
+
+    #[test]
+    fn the_menu_forges_what_it_says() {
+        let now = [frame(1, Arm::A1, 3), frame(2, Arm::A2, 3)];
+        let before = [frame(1, Arm::A1, 2), frame(2, Arm::A2, 2)];
+        let first = [frame(1, Arm::A1, 1), frame(2, Arm::A2, 1)];
+        let heard = Heard {
+            slot: 3,
+            now: &now,
+            before: &before,
+            first: &first,
+        };
+        let decode = |b: &Vec<u8>| Frame::decode(b).unwrap();
+        let replays = forgeries(&heard, 0, AttackClass::Replay);
+        assert_eq!(replays.len(), 2);
+        assert!(replays
+            .iter()
+            .all(|b| decode(b).sender == 2 && decode(b).slot < 3));
+        let conflicting = forgeries(&heard, 0, AttackClass::Conflicting);
+        assert_eq!(conflicting.len(), 2);
+        for b in &conflicting {
+            let f = decode(b);
+            let e = f.enter.unwrap();
+            assert_eq!((f.sender, f.slot, e.clane), (2, 3, Arm::A2));
+            assert!((e.tau_mti - 4.0).abs() >= 4.0);
+        }
+        let sybils = forgeries(&heard, 0, AttackClass::Sybil);
+        let lanes: Vec<Arm> = sybils
+            .iter()
+            .map(|b| decode(b).enter.unwrap().clane)
+            .collect();
+        assert_eq!(lanes, vec![Arm::A2, Arm::A3]);
+        assert!(sybils.iter().all(|b| decode(b).sender >= SYBIL_UID));
+    }
+}

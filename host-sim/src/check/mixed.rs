@@ -1,0 +1,176 @@
+//! The mixed-traffic part of `ftic-sim check` (`ftic_core::mixed`, `docs/PROTOCOL.md` §10): one
+//! connected car and one car without V2V at every relative timing. For every route of the
+//! connected car, every other arm and turn of the unconnected one, every human model
+//! ([`crate::car::human`]), two speeds and arrival offsets from −40 m to +40 m in 4 m steps, one run of
+//! the full simulator (noisy sensors, perfect channel). Every run must end with no collision, no
+//! rear-end contact and both cars across.
+
+use crate::car::human::Driver;
+use crate::check::grid::Grid;
+use crate::scenario::{CarConfig, Scenario};
+use ftic_core::geometry::{Arm, Turn};
+use ftic_core::{Params, Route};
+
+/// What the grid covers, as `ftic-sim check` prints it.
+pub const DESCRIPTION: &str = "mixed: 1 connected car and 1 without V2V (constant, stop-go, gap), every route pair, 2 speeds, offsets -40..=40 m";
+
+/// The scenarios of the grid, with `params` as overrides.
+pub fn grid(params: &Params) -> Vec<Scenario> {
+    let mut out = Vec::new();
+    let turns = [Turn::Right, Turn::Straight, Turn::Left];
+    for own_arm in Arm::ALL {
+        for own_turn in turns {
+            for other_arm in Arm::ALL.into_iter().filter(|a| *a != own_arm) {
+                for other_turn in turns {
+                    for driver in Driver::HUMANS {
+                        for speed in [12.0, 8.0] {
+                            for k in 0..=20 {
+                                let offset = -40.0 + 4.0 * f64::from(k);
+                                let own = Route::with_turn(own_arm, own_turn);
+                                let other = Route::with_turn(other_arm, other_turn);
+                                out.push(scenario(
+                                    params,
+                                    own,
+                                    other,
+                                    driver,
+                                    speed,
+                                    offset,
+                                    out.len() as u64,
+                                ));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+fn scenario(
+    params: &Params,
+    own: Route,
+    other: Route,
+    driver: Driver,
+    speed: f64,
+    offset: f64,
+    seed: u64,
+) -> Scenario {
+    let car = |uid, r: Route, distance_m, driver| CarConfig {
+        driver,
+        ..CarConfig::on_route(uid, r, distance_m, speed)
+    };
+    Scenario {
+        name: format!("mixed-{seed}"),
+        description: format!(
+            "{own} connected, {other} {} at {speed} m/s, offset {offset} m",
+            driver.name()
+        ),
+        seed,
+        max_slots: 1500,
+        params: crate::check::parts::overrides(params),
+        sensors: Default::default(),
+        channel: Default::default(),
+        adversary: None,
+        cars: vec![
+            car(1, own, 140.0, Driver::V2v),
+            car(2, other, 140.0 + offset, driver),
+        ],
+    }
+}
+
+/// The grid of [`DESCRIPTION`]: its scenarios are [`grid`]'s.
+pub struct Mixed;
+
+impl Grid for Mixed {
+    fn description(&self) -> &'static str {
+        DESCRIPTION
+    }
+
+    fn scenarios(&self, params: &Params) -> Vec<Scenario> {
+        grid(params)
+    }
+}
+
+/// What the standing-humans grid covers, as `ftic-sim check` prints it.
+pub const STANDING_DESCRIPTION: &str = "mixed, standing: a stop-go human at rest at its line, 1 connected car on every other route 10..=90 m out at 10 m/s, alone or with a constant-speed human queued behind it";
+
+/// The standing-humans grid (`docs/ROBUSTNESS.md`): a stop-and-go human at rest 1 m before its
+/// line on every route; a connected car on every route of another arm, 10 to 90 m out in 4 m
+/// steps at 10 m/s; alone, or with a human at a constant 10 m/s 20 m behind it on its route
+/// (the deadlock: the connected car waits for the standing human, who must not wait for
+/// the queued one). Every car must cross.
+pub fn standing_grid(params: &Params) -> Vec<Scenario> {
+    let turns = [Turn::Right, Turn::Straight, Turn::Left];
+    let routes = || {
+        Arm::ALL
+            .into_iter()
+            .flat_map(move |a| turns.map(|t| Route::with_turn(a, t)))
+    };
+    let mut out = Vec::new();
+    for human in routes() {
+        for own in routes().filter(|r| r.clane() != human.clane()) {
+            for queued in [false, true] {
+                for k in 0..=20 {
+                    let d = 10.0 + 4.0 * f64::from(k);
+                    let n = out.len();
+                    let mut cars = vec![
+                        CarConfig::on_route(1, own, d, 10.0),
+                        CarConfig {
+                            driver: Driver::StopGo,
+                            ..CarConfig::on_route(2, human, 1.0, 0.0)
+                        },
+                    ];
+                    if queued {
+                        cars.push(CarConfig {
+                            driver: Driver::Constant,
+                            ..CarConfig::on_route(3, own, d + 20.0, 10.0)
+                        });
+                    }
+                    let what = format!(
+                        "{human} stop-go at rest at its line, {own} connected {d} m out{}",
+                        if queued {
+                            ", a constant human behind it"
+                        } else {
+                            ""
+                        }
+                    );
+                    out.push(crate::check::parts::channel_run(
+                        "standing", n, what, false, params, cars,
+                    ));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The grid of [`STANDING_DESCRIPTION`]: its scenarios are [`standing_grid`]'s.
+pub struct Standing;
+
+impl Grid for Standing {
+    fn description(&self) -> &'static str {
+        STANDING_DESCRIPTION
+    }
+
+    fn scenarios(&self, params: &Params) -> Vec<Scenario> {
+        standing_grid(params)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::check::grid::GridReport;
+
+    /// Every car crosses next to a standing human (a slice of the grid; `ftic-sim check` runs
+    /// all of it), and the deadlock case is in the grid.
+    #[test]
+    fn cars_cross_next_to_a_standing_human() {
+        let g = standing_grid(&Params::unsigned());
+        assert!(g.iter().any(|s| s.cars.len() == 3));
+        let slice: Vec<Scenario> = g.into_iter().step_by(17).collect();
+        let report = GridReport::run(&slice);
+        assert_eq!(report.violations(), 0, "{report}");
+    }
+}

@@ -1,0 +1,390 @@
+//! Traffic demand for the efficiency benchmark ([`crate::sumo::efficiency`]): Poisson arrivals per
+//! lane, random routes, one desired speed, as one list of trips that becomes both an ftic
+//! [`Scenario`] and a SUMO route file, so that both simulators drive **the same arrivals,
+//! routes and speeds**. A pure function of its seed.
+
+use crate::air::radio::ChannelConfig;
+use crate::error::XmlError;
+use crate::scenario::{CarConfig, ParamsOverride, Scenario};
+use ftic_core::Params;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::fmt::Write as _;
+
+/// Seconds of demand of the benchmark's default plan (`ftic-sim efficiency --duration`).
+pub const DURATION_S: f64 = 300.0;
+
+/// Slot length of both simulators, seconds (`T` of the paper, SUMO's `--step-length`).
+pub const STEP_S: f64 = 0.1;
+
+/// Smallest gap between two arrivals on one lane, seconds: a later Poisson arrival is pushed
+/// back to keep it (the stopping distance at 12 m/s plus a gap is about 2 s of driving).
+pub const MIN_HEADWAY_S: f64 = 3.0;
+
+/// Distance of the entry point from the stop line, metres (both simulators' arms are 200 m).
+pub const ARM_M: f64 = 200.0;
+
+/// Every car's entry speed, m/s: its desired speed, the default `cruise_speed` (a test holds
+/// them equal).
+pub const DESIRED_SPEED: f64 = 12.0;
+
+/// Poisson arrivals on one lane, slot by slot: exponential gaps at `rate` cars per second until
+/// `duration_s`, each arrival at least [`MIN_HEADWAY_S`] after the previous one and not before
+/// `first_slot` (a later one is pushed back). Draws from the caller's generator, so the caller
+/// may draw a car's other properties between two arrivals (the sweep's load generator,
+/// [`crate::scenario::traffic::poisson_traffic`], and [`Demand::poisson`] both do).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LaneArrivals {
+    rate: f64,
+    duration_s: f64,
+    t: f64,
+    earliest: u32,
+}
+
+impl LaneArrivals {
+    /// A lane with no arrival yet.
+    pub fn new(rate: f64, duration_s: f64, first_slot: u32) -> LaneArrivals {
+        LaneArrivals {
+            rate: rate.max(1e-9),
+            duration_s,
+            t: 0.0,
+            earliest: first_slot,
+        }
+    }
+
+    /// The slot of the next arrival, or `None` once past the duration.
+    pub fn next_slot<R: Rng>(&mut self, rng: &mut R) -> Option<u32> {
+        let u: f64 = rng.random_range(f64::MIN_POSITIVE..1.0);
+        self.t += -u.ln() / self.rate;
+        if self.t > self.duration_s {
+            return None;
+        }
+        let slot = ((self.t / STEP_S) as u32 + 1).max(self.earliest);
+        self.earliest = slot + (MIN_HEADWAY_S / STEP_S).round() as u32;
+        Some(slot)
+    }
+}
+
+/// One car: when it is due at its entry point, and where it goes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Trip {
+    /// Its UID in ftic and its id (`v{id}`) in SUMO.
+    pub id: u32,
+    /// Slot in which it appears (slot 1 starts at time 0).
+    pub slot: u32,
+    /// Incoming arm, 1..=4 counter-clockwise from the south.
+    pub clane: u8,
+    /// Outgoing arm, 1..=4, not `clane`.
+    pub nlane: u8,
+}
+
+impl Trip {
+    /// The time it is due at its entry point, seconds.
+    pub fn depart_s(&self) -> f64 {
+        f64::from(self.slot - 1) * STEP_S
+    }
+}
+
+/// A demand: the trips of all four lanes, sorted by departure.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Demand {
+    /// Cars per second per lane asked for.
+    pub rate_per_lane: f64,
+    /// Seconds over which cars arrive.
+    pub duration_s: f64,
+    /// The seed it was drawn from.
+    pub seed: u64,
+    /// The trips.
+    pub trips: Vec<Trip>,
+}
+
+impl Demand {
+    /// Poisson arrivals with `rate_per_lane` cars per second on each of the four lanes over
+    /// `duration_s`, at least [`MIN_HEADWAY_S`] apart per lane, uniformly random turns.
+    pub fn poisson(rate_per_lane: f64, duration_s: f64, seed: u64) -> Demand {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xd3ad_0f10_75a1_0000);
+        let mut trips = Vec::new();
+        for clane in 1..=4u8 {
+            let mut lane = LaneArrivals::new(rate_per_lane, duration_s, 1);
+            while let Some(slot) = lane.next_slot(&mut rng) {
+                let turn = rng.random_range(1..=3u8);
+                trips.push(Trip {
+                    id: 0,
+                    slot,
+                    clane,
+                    nlane: (clane - 1 + turn) % 4 + 1,
+                });
+            }
+        }
+        trips.sort_by_key(|t| (t.slot, t.clane));
+        for (i, t) in trips.iter_mut().enumerate() {
+            t.id = i as u32 + 1;
+        }
+        Demand {
+            rate_per_lane,
+            duration_s,
+            seed,
+            trips,
+        }
+    }
+
+    /// The demand of a SUMO route file on the four-arm network: every `<vehicle>` (its route
+    /// inline or named) and every `<trip from= to=>` that drives `in{k}` then `out{m}`, due at
+    /// its `depart` time; UIDs 1.. in departure order. Anything else — another edge, a route
+    /// through more edges, a U-turn, a `depart` that is not a time — is an error naming the
+    /// vehicle. `seed` seeds the ftic side (sensor noise, radio).
+    pub fn from_sumo_routes(xml: &str, seed: u64) -> Result<Demand, XmlError> {
+        let doc = roxmltree::Document::parse(xml).map_err(XmlError::Syntax)?;
+        let named: std::collections::HashMap<&str, &str> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name("route"))
+            .filter_map(|n| Some((n.attribute("id")?, n.attribute("edges")?)))
+            .collect();
+        let arm = |edge: &str, prefix: &str| -> Option<u8> {
+            edge.strip_prefix(prefix)?
+                .parse()
+                .ok()
+                .filter(|k| (1..=4).contains(k))
+        };
+        let mut trips = Vec::new();
+        for v in doc
+            .descendants()
+            .filter(|n| n.has_tag_name("vehicle") || n.has_tag_name("trip"))
+        {
+            let id = v.attribute("id").unwrap_or("?");
+            let edges = if v.has_tag_name("trip") {
+                format!(
+                    "{} {}",
+                    v.attribute("from").unwrap_or(""),
+                    v.attribute("to").unwrap_or("")
+                )
+            } else if let Some(r) = v.attribute("route") {
+                named
+                    .get(r)
+                    .ok_or_else(|| XmlError::NoRoute {
+                        vehicle: id.to_string(),
+                        route: Some(r.to_string()),
+                    })?
+                    .to_string()
+            } else {
+                v.children()
+                    .find(|c| c.has_tag_name("route"))
+                    .and_then(|c| c.attribute("edges"))
+                    .ok_or_else(|| XmlError::NoRoute {
+                        vehicle: id.to_string(),
+                        route: None,
+                    })?
+                    .to_string()
+            };
+            let e: Vec<&str> = edges.split_whitespace().collect();
+            let (clane, nlane) = match e.as_slice() {
+                [a, b] => (arm(a, "in"), arm(b, "out")),
+                _ => (None, None),
+            };
+            let (Some(clane), Some(nlane)) = (clane, nlane) else {
+                return Err(XmlError::NotAnArmRoute {
+                    vehicle: id.to_string(),
+                    edges,
+                });
+            };
+            if clane == nlane {
+                return Err(XmlError::UTurn {
+                    vehicle: id.to_string(),
+                    edges,
+                });
+            }
+            let depart: f64 = v
+                .attribute("depart")
+                .and_then(|d| d.parse().ok())
+                .filter(|d: &f64| d.is_finite() && *d >= 0.0)
+                .ok_or_else(|| XmlError::BadDepart {
+                    vehicle: id.to_string(),
+                })?;
+            trips.push(Trip {
+                id: 0,
+                slot: (depart / STEP_S).round() as u32 + 1,
+                clane,
+                nlane,
+            });
+        }
+        if trips.is_empty() {
+            return Err(XmlError::NoVehicles);
+        }
+        trips.sort_by_key(|t| (t.slot, t.clane));
+        for (i, t) in trips.iter_mut().enumerate() {
+            t.id = i as u32 + 1;
+        }
+        let duration_s = trips
+            .iter()
+            .map(|t| t.depart_s())
+            .fold(0.0, f64::max)
+            .max(STEP_S);
+        Ok(Demand {
+            rate_per_lane: trips.len() as f64 / 4.0 / duration_s,
+            duration_s,
+            seed,
+            trips,
+        })
+    }
+
+    /// The ftic scenario of this demand over `channel`, with `params` (every car 200 m out at
+    /// [`DESIRED_SPEED`]); it runs until every car has left, or an hour after the last arrival.
+    pub fn scenario(&self, channel: ChannelConfig, params: ParamsOverride) -> Scenario {
+        let cars = self
+            .trips
+            .iter()
+            .map(|t| CarConfig {
+                uid: t.id,
+                clane: t.clane,
+                nlane: t.nlane,
+                distance_m: ARM_M,
+                speed: DESIRED_SPEED,
+                arrival_slot: t.slot,
+                driver: Default::default(),
+                clock: Default::default(),
+                sensor_fault: Default::default(),
+                certificate: Default::default(),
+            })
+            .collect();
+        let last = self.trips.iter().map(|t| t.slot).max().unwrap_or(1);
+        Scenario {
+            name: format!("demand-{}-{}", self.rate_per_lane, self.seed),
+            description: format!(
+                "Poisson demand, {} cars/s per lane for {} s",
+                self.rate_per_lane, self.duration_s
+            ),
+            seed: self.seed,
+            max_slots: last + (3600.0 / STEP_S) as u32,
+            params,
+            sensors: Default::default(),
+            channel,
+            adversary: None,
+            cars,
+        }
+    }
+
+    /// SUMO's route file for this demand: one vehicle type with ftic's car (length, limits and
+    /// desired speed of [`Params::default`], a 1 s headway and 2 m gap as ftic's follow law, no
+    /// driver imperfection),
+    /// one vehicle per trip on `in{clane} out{nlane}`, entering at full speed.
+    pub fn sumo_routes(&self) -> String {
+        let p = Params::default();
+        let mut s = String::from("<routes>\n");
+        let _ = writeln!(
+            s,
+            r#"  <vType id="car" length="{}" minGap="2.0" accel="{}" decel="{}" emergencyDecel="9.0" maxSpeed="{}" speedFactor="1" speedDev="0" sigma="0" tau="1.0"/>"#,
+            p.car_length_m, p.accel_max, p.brake_max, p.cruise_speed
+        );
+        for t in &self.trips {
+            let _ = writeln!(
+                s,
+                r#"  <vehicle id="v{}" type="car" depart="{:.1}" departSpeed="max" departLane="first"><route edges="in{} out{}"/></vehicle>"#,
+                t.id,
+                t.depart_s(),
+                t.clane,
+                t.nlane
+            );
+        }
+        s.push_str("</routes>\n");
+        s
+    }
+
+    /// Cars that arrive, per hour, over the whole intersection.
+    pub fn cars_per_hour(&self) -> f64 {
+        self.trips.len() as f64 * 3600.0 / self.duration_s.max(1e-9)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn demand_is_deterministic_and_keeps_the_headway() {
+        let d = Demand::poisson(0.15, 300.0, 7);
+        assert_eq!(d, Demand::poisson(0.15, 300.0, 7));
+        assert_ne!(d, Demand::poisson(0.15, 300.0, 8));
+        // about 0.15 × 300 × 4 = 180 cars
+        assert!((120..=240).contains(&d.trips.len()), "{}", d.trips.len());
+        for lane in 1..=4u8 {
+            let slots: Vec<u32> = d
+                .trips
+                .iter()
+                .filter(|t| t.clane == lane)
+                .map(|t| t.slot)
+                .collect();
+            assert!(slots.windows(2).all(|w| w[1] >= w[0] + 30), "lane {lane}");
+        }
+        assert!(d.trips.iter().all(|t| t.clane != t.nlane));
+        let s = d.scenario(ChannelConfig::Perfect, Default::default());
+        s.validate().unwrap();
+        assert_eq!(s.cars.len(), d.trips.len());
+    }
+
+    #[test]
+    fn the_constants_are_the_simulators_own() {
+        let p = Params::default();
+        assert_eq!(DESIRED_SPEED, f64::from(p.cruise_speed));
+        assert_eq!(STEP_S as f32, p.slot_s);
+        assert!(Demand::poisson(0.1, 60.0, 1)
+            .sumo_routes()
+            .contains(r#"length="4.5" minGap="2.0" accel="2" decel="6""#));
+    }
+
+    #[test]
+    fn sumo_routes_carry_every_trip_at_its_time() {
+        let d = Demand::poisson(0.05, 60.0, 1);
+        let xml = d.sumo_routes();
+        assert_eq!(xml.matches("<vehicle ").count(), d.trips.len());
+        let t = d.trips[0];
+        assert!(xml.contains(&format!(
+            r#"id="v{}" type="car" depart="{:.1}""#,
+            t.id,
+            t.depart_s()
+        )));
+        assert!(xml.contains(&format!(r#"edges="in{} out{}""#, t.clane, t.nlane)));
+    }
+}
+
+#[cfg(test)]
+mod route_file_tests {
+    use super::*;
+
+    #[test]
+    fn a_route_file_gives_back_the_demand_it_was_written_from() {
+        let d = Demand::poisson(0.1, 120.0, 4);
+        let back = Demand::from_sumo_routes(&d.sumo_routes(), 4).unwrap();
+        assert_eq!(back.trips, d.trips);
+        let named = r#"<routes><route id="a" edges="in3 out1"/>
+            <vehicle id="x" depart="2.5" route="a"/><trip id="y" depart="0" from="in2" to="out4"/></routes>"#;
+        let t = Demand::from_sumo_routes(named, 1).unwrap().trips;
+        assert_eq!((t[0].clane, t[0].nlane, t[0].slot), (2, 4, 1));
+        assert_eq!((t[1].clane, t[1].nlane, t[1].slot), (3, 1, 26));
+    }
+
+    #[test]
+    fn routes_off_the_four_arm_network_are_refused_by_vehicle() {
+        for (xml, what) in [
+            (
+                r#"<routes><vehicle id="v9" depart="1"><route edges="in1 mid out3"/></vehicle></routes>"#,
+                "v9",
+            ),
+            (
+                r#"<routes><trip id="t" depart="1" from="in1" to="out1"/></routes>"#,
+                "U-turn",
+            ),
+            (
+                r#"<routes><trip id="t" depart="soon" from="in1" to="out2"/></routes>"#,
+                "depart",
+            ),
+            (
+                r#"<routes><trip id="t" depart="1" from="in5" to="out2"/></routes>"#,
+                "in<k> out<m>",
+            ),
+            ("<routes/>", "no vehicles"),
+        ] {
+            let err = Demand::from_sumo_routes(xml, 1).unwrap_err().to_string();
+            assert!(err.contains(what), "{err}");
+        }
+    }
+}

@@ -1,0 +1,622 @@
+//! Scenario files (TOML): parameters, seed, channel model, sensors and cars, validated with
+//! errors that name the offending field; and the built-in scenarios of the paper's Fig. 6.
+
+pub mod demand;
+pub mod fault_injection;
+pub mod queues;
+pub mod seeded;
+pub mod source;
+pub mod traffic;
+
+use crate::air::radio::{Burst, ChannelConfig};
+use crate::car::clock::ClockFault;
+use crate::car::human::Driver;
+pub use crate::error::ScenarioError;
+use crate::security::keys::CertStatus;
+use crate::senses::sensor_faults::SensorFault;
+use crate::senses::sensors::SensorConfig;
+use ftic_core::{Params, Route};
+use serde::{Deserialize, Serialize};
+
+/// Largest start distance of a car, metres: far beyond any sensing or radio range, and exact in
+/// the core's `f32` to well under a millimetre.
+pub const MAX_DISTANCE_M: f64 = 10_000.0;
+/// Largest start speed of a car, m/s (360 km/h; the core's cruise speed is at most 100 m/s).
+pub const MAX_SPEED: f64 = 100.0;
+
+/// One car of a scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CarConfig {
+    /// V2V UID.
+    pub uid: u32,
+    /// Incoming lane number `k` of `H_kR` (1..=4).
+    pub clane: u8,
+    /// Outgoing lane number `l` of `H_lL` (1..=4, `l ≠ k`).
+    pub nlane: u8,
+    /// Distance of the car's front to its stop line when it appears, metres (> 0).
+    pub distance_m: f64,
+    /// Speed when it appears, m/s (≥ 0).
+    pub speed: f64,
+    /// Slot in which it appears (≥ 1).
+    #[serde(default = "one")]
+    pub arrival_slot: u32,
+    /// Who drives it: `"v2v"` (an `ftic-core` controller, the default) or a human model
+    /// without V2V, `"constant"`, `"stop-go"` or `"gap"` ([`crate::car::human`]).
+    #[serde(default, skip_serializing_if = "Driver::is_v2v")]
+    pub driver: Driver,
+    /// A fault of its slot clock ([`crate::car::clock`]); none by default. A table such as
+    /// `clock = { kind = "step-back", at = 60, by = 10 }`.
+    #[serde(default, skip_serializing_if = "ClockFault::is_none")]
+    pub clock: ClockFault,
+    /// A fault of its sensors for other cars ([`crate::senses::sensor_faults`]); none by default. A
+    /// table such as `sensor_fault = { kind = "miss", p = 0.2 }`.
+    #[serde(default, skip_serializing_if = "SensorFault::is_none")]
+    pub sensor_fault: SensorFault,
+    /// Its certificate, with signed frames ([`crate::security::keys::CertStatus`]); valid by default. A
+    /// table such as `certificate = { status = "expires", at_s = 20 }` or `{ status = "revoked" }`.
+    #[serde(default, skip_serializing_if = "CertStatus::is_valid")]
+    pub certificate: CertStatus,
+}
+
+impl CarConfig {
+    /// [`CarConfig::new`] for the car driving `route`.
+    pub fn on_route(uid: u32, route: Route, distance_m: f64, speed: f64) -> CarConfig {
+        let (clane, nlane) = (route.clane().index() + 1, route.nlane().index() + 1);
+        CarConfig::new(uid, clane, nlane, distance_m, speed)
+    }
+
+    /// A connected car with a perfect clock, appearing in slot 1.
+    pub fn new(uid: u32, clane: u8, nlane: u8, distance_m: f64, speed: f64) -> CarConfig {
+        CarConfig {
+            uid,
+            clane,
+            nlane,
+            distance_m,
+            speed,
+            arrival_slot: 1,
+            driver: Driver::V2v,
+            clock: ClockFault::None,
+            sensor_fault: SensorFault::None,
+            certificate: CertStatus::Valid,
+        }
+    }
+}
+
+fn one() -> u32 {
+    1
+}
+
+fn default_name() -> String {
+    "scenario".into()
+}
+
+fn default_seed() -> u64 {
+    1
+}
+
+fn default_max_slots() -> u32 {
+    1200
+}
+
+/// Overrides of the core [`Params`]; every field optional.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ParamsOverride {
+    /// `T`, seconds.
+    pub slot_s: Option<f32>,
+    /// `F`.
+    pub max_failures: Option<u16>,
+    /// `ε`.
+    pub epsilon: Option<f32>,
+    /// `τ_TH`, seconds.
+    pub tau_th_s: Option<f32>,
+    /// `D`, metres.
+    pub slow_down_m: Option<f32>,
+    /// `R`, metres.
+    pub range_m: Option<f32>,
+    /// Acceleration limit.
+    pub accel_max: Option<f32>,
+    /// Braking limit.
+    pub brake_max: Option<f32>,
+    /// Cruise speed.
+    pub cruise_speed: Option<f32>,
+    /// Lane width.
+    pub lane_width_m: Option<f32>,
+    /// Car length.
+    pub car_length_m: Option<f32>,
+    /// Margin for other cars' sensed positions.
+    pub sense_margin_m: Option<f32>,
+    /// EXIT wait margin in slots.
+    pub exit_margin_slots: Option<u16>,
+    /// The ACK linger after MAINCTRL (`false`: Alg. 2a as the paper writes it).
+    pub ack_linger: Option<bool>,
+    /// Mixed-traffic rules (`false`: the paper's model, every car connected).
+    pub mixed_traffic: Option<bool>,
+    /// Sensor cross-checks (`false`: the paper's model, sensors that see every car).
+    pub sensor_checks: Option<bool>,
+    /// Content-bound ACKs (`false`: the paper's model, every frame genuine).
+    pub content_acks: Option<bool>,
+    /// Signed frames (`true`: every connected car gets P-256 keys, [`crate::security::pki`]).
+    pub signed_frames: Option<bool>,
+    /// Route-aware SD (`false`: the paper's model, SD treats the intersection as one critical
+    /// section).
+    pub route_aware_sd: Option<bool>,
+    /// The SD-only light (`false`: the paper's model).
+    pub sd_only_light: Option<bool>,
+    /// The `τ_MTI` plausibility check (`false`: the paper's model, every car honest).
+    pub plausible_mti: Option<bool>,
+    /// Timed clearance (`false`: the paper's model, a car waits until a conflicting car's rear
+    /// has left their collision area).
+    pub timed_clearance: Option<bool>,
+    /// Yield to SD (`false`: the paper's model, a car without priority waits for an exit).
+    pub yield_to_sd: Option<bool>,
+    /// Car following along the whole path (`false`: the paper's model, COND2 follows the car
+    /// ahead on the own lane only).
+    pub path_following: Option<bool>,
+    /// The paper's model exactly: every departure of ours off ([`Params::paper`]) before the
+    /// other overrides apply.
+    pub paper_mode: Option<bool>,
+}
+
+impl ParamsOverride {
+    /// True in the paper mode ([`ParamsOverride::paper_mode`]).
+    pub fn is_paper_mode(&self) -> bool {
+        self.paper_mode == Some(true)
+    }
+
+    /// The core parameters with these overrides (sensor noise comes from `sensors`).
+    pub fn apply(&self, sensors: &SensorConfig) -> Params {
+        let mut p = if self.is_paper_mode() {
+            Params::paper()
+        } else {
+            Params::default()
+        };
+        macro_rules! set {
+            ($($f:ident),*) => { $( if let Some(v) = self.$f { p.$f = v; } )* };
+        }
+        set!(
+            slot_s,
+            max_failures,
+            epsilon,
+            tau_th_s,
+            slow_down_m,
+            range_m,
+            accel_max,
+            brake_max,
+            cruise_speed,
+            lane_width_m,
+            car_length_m,
+            sense_margin_m,
+            exit_margin_slots,
+            ack_linger,
+            mixed_traffic,
+            sensor_checks,
+            content_acks,
+            signed_frames,
+            route_aware_sd,
+            sd_only_light,
+            plausible_mti,
+            timed_clearance,
+            yield_to_sd,
+            path_following
+        );
+        p.sigma_pos_m = sensors.sigma_pos_m.max(1e-3) as f32;
+        p.sigma_vel = sensors.sigma_vel.max(1e-3) as f32;
+        p.sigma_acc = sensors.sigma_acc.max(1e-3) as f32;
+        p
+    }
+}
+
+/// A whole scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name used in reports (`scenario` if the file gives none).
+    #[serde(default = "default_name")]
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// Seed of every random draw of the run.
+    #[serde(default = "default_seed")]
+    pub seed: u64,
+    /// Slots to simulate; a car that has not left the intersection by then violates liveness.
+    #[serde(default = "default_max_slots")]
+    pub max_slots: u32,
+    /// Core parameter overrides.
+    #[serde(default)]
+    pub params: ParamsOverride,
+    /// Sensor noise and range.
+    #[serde(default)]
+    pub sensors: SensorConfig,
+    /// Radio channel model.
+    #[serde(default)]
+    pub channel: ChannelConfig,
+    /// The cars.
+    pub cars: Vec<CarConfig>,
+    /// A radio adversary injecting forged frames ([`crate::air::adversary`]), if any.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub adversary: Option<crate::air::adversary::AdversaryConfig>,
+}
+
+fn err(field: impl Into<String>, message: impl Into<String>) -> ScenarioError {
+    ScenarioError {
+        field: field.into(),
+        message: message.into(),
+    }
+}
+
+fn finite_nonneg(field: String, v: f64) -> Result<(), ScenarioError> {
+    if !v.is_finite() {
+        return Err(err(field, "must be a finite number"));
+    }
+    if v < 0.0 {
+        return Err(err(field, "must not be negative"));
+    }
+    Ok(())
+}
+
+impl Scenario {
+    /// Parses and validates TOML text. A field that does not parse is named by its path
+    /// (`cars[0].certificate.at_s`; a missing or unknown field by its table's path and its
+    /// name), a value that parses but cannot work by [`Scenario::validate`].
+    pub fn from_toml(text: &str) -> Result<Scenario, ScenarioError> {
+        let de = toml::Deserializer::new(text);
+        let s: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
+            let msg = e.inner().message().to_string();
+            let path = e.path().to_string();
+            let named = ["missing field `", "unknown field `", "field `"]
+                .iter()
+                .find_map(|p| msg.strip_prefix(p).and_then(|r| r.split('`').next()));
+            let field = match (path.as_str(), named) {
+                (".", Some(name)) => name.to_string(),
+                (".", None) => "toml".to_string(),
+                (table, Some(name)) if !table.ends_with(name) => format!("{table}.{name}"),
+                (table, _) => table.to_string(),
+            };
+            err(field, msg)
+        })?;
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Serializes to TOML; fails for what TOML cannot hold (a seed above `i64::MAX`).
+    pub fn to_toml(&self) -> Result<String, ScenarioError> {
+        toml::to_string(self).map_err(|e| err("toml", e.to_string()))
+    }
+
+    /// Checks every field; the first problem is returned.
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        if self.cars.is_empty() {
+            return Err(err("cars", "at least one car is needed"));
+        }
+        if self.max_slots == 0 || self.max_slots > 10_000_000 {
+            return Err(err("max_slots", "must be in 1..=10000000"));
+        }
+        let mut uids = std::collections::BTreeSet::new();
+        for (i, c) in self.cars.iter().enumerate() {
+            let f = |name: &str| format!("cars[{i}].{name}");
+            if !uids.insert(c.uid) {
+                return Err(err(f("uid"), format!("duplicate uid {}", c.uid)));
+            }
+            if !(1..=4).contains(&c.clane) {
+                return Err(err(
+                    f("clane"),
+                    format!("unknown lane {} (lanes are 1..=4)", c.clane),
+                ));
+            }
+            if !(1..=4).contains(&c.nlane) {
+                return Err(err(
+                    f("nlane"),
+                    format!("unknown lane {} (lanes are 1..=4)", c.nlane),
+                ));
+            }
+            Route::from_lane_numbers(c.clane, c.nlane)
+                .map_err(|e| err(f("nlane"), e.to_string()))?;
+            finite_nonneg(f("distance_m"), c.distance_m)?;
+            if c.distance_m <= 0.0 {
+                return Err(err(
+                    f("distance_m"),
+                    "must be positive (cars start before the stop line)",
+                ));
+            }
+            if c.distance_m > MAX_DISTANCE_M {
+                return Err(err(
+                    f("distance_m"),
+                    format!("must be at most {MAX_DISTANCE_M} m (the core computes in f32)"),
+                ));
+            }
+            finite_nonneg(f("speed"), c.speed)?;
+            if c.speed > MAX_SPEED {
+                return Err(err(f("speed"), format!("must be at most {MAX_SPEED} m/s")));
+            }
+            if c.arrival_slot == 0 {
+                return Err(err(f("arrival_slot"), "slots start at 1"));
+            }
+            if c.arrival_slot > self.max_slots {
+                return Err(err(
+                    f("arrival_slot"),
+                    format!(
+                        "slot {} is after the run's last slot (max_slots = {})",
+                        c.arrival_slot, self.max_slots
+                    ),
+                ));
+            }
+            c.clock
+                .validate()
+                .map_err(|e| err(f("clock"), e.to_string()))?;
+            c.sensor_fault
+                .validate()
+                .map_err(|e| err(f("sensor_fault"), e.to_string()))?;
+            if !c.driver.is_connected() && c.clock != ClockFault::None {
+                return Err(err(f("clock"), "a car without V2V has no slot clock"));
+            }
+        }
+        self.sensors.validate()?;
+        self.channel.validate(&uids)?;
+        self.params().validate().map_err(|e| {
+            let name = match e {
+                ftic_core::ParamsError::NonFinite(n) | ftic_core::ParamsError::OutOfRange(n) => n,
+            };
+            err(format!("params.{name}"), e.to_string())
+        })?;
+        self.validate_sight()
+    }
+
+    /// The sensors against the dynamics: the horizon must reach every car a rule must act on —
+    /// a car at the fastest speed of the run (the cars' start speeds and
+    /// [`ftic_core::mixed::UNCONNECTED_SPEED_FACTOR`] × the cruise speed) within its claim
+    /// distance ([`ftic_core::sd::claim_distance`], set by `brake_max`), and as far out as it
+    /// gets while a car crosses on the longest path from rest plus the arrival gap (the
+    /// mixed-traffic rule's reach, [`ftic_core::mixed`]); the front range must cover the safe gap
+    /// behind a standing car at that speed ([`ftic_core::own_path::safe_gap_m`]).
+    fn validate_sight(&self) -> Result<(), ScenarioError> {
+        use ftic_core::geometry::{Arm, Turn};
+        use ftic_core::mixed;
+        let p = self.params();
+        let cruise = mixed::UNCONNECTED_SPEED_FACTOR * p.cruise_speed;
+        let fastest = self
+            .cars
+            .iter()
+            .map(|c| c.speed as f32)
+            .fold(cruise, f32::max);
+        let longest = Route::with_turn(Arm::A1, Turn::Left);
+        let crossing = mixed::clear_time(longest, -p.car_length_m, 0.0, &p);
+        let claim = ftic_core::sd::claim_distance(fastest, &p);
+        let need = f64::from(claim.max(fastest * (crossing + mixed::UNCONNECTED_GAP_S)));
+        if self.sensors.horizon_m < need {
+            return Err(err(
+                "sensors.horizon_m",
+                format!(
+                    "{} m is too short: cars at up to {fastest:.1} m/s (params.cruise_speed {} × {}, or a car's speed) must be seen {need:.0} m out (their claim distance at params.brake_max {}, and how far they get while a car crosses): raise the horizon, lower the cruise speed or raise brake_max",
+                    self.sensors.horizon_m, p.cruise_speed, mixed::UNCONNECTED_SPEED_FACTOR, p.brake_max
+                ),
+            ));
+        }
+        let gap = f64::from(ftic_core::own_path::safe_gap_m(fastest, 0.0, &p));
+        if self.sensors.front_range_m < gap {
+            return Err(err(
+                "sensors.front_range_m",
+                format!(
+                    "{} m is too short: a car at {fastest:.1} m/s must see a standing car {gap:.0} m ahead to stop behind it",
+                    self.sensors.front_range_m
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The core parameters of this scenario.
+    pub fn params(&self) -> Params {
+        self.params.apply(&self.sensors)
+    }
+
+    /// The two-car case of the paper's Fig. 6b–6d: crossing straight routes (`H1R→H3L`,
+    /// `H2R→H4L`), 140 m and 150 m out at 12 m/s, both switching to V2V in slot 1, the given
+    /// receive-omission bursts, `F = max_failures`.
+    pub fn two_cars(name: &str, bursts: Vec<Burst>, max_failures: u16) -> Scenario {
+        let car =
+            |uid, clane, nlane, distance_m| CarConfig::new(uid, clane, nlane, distance_m, 12.0);
+        Scenario {
+            name: name.into(),
+            description: String::new(),
+            seed: 1,
+            max_slots: 600,
+            params: ParamsOverride {
+                max_failures: Some(max_failures),
+                ..Default::default()
+            },
+            sensors: SensorConfig::default(),
+            channel: ChannelConfig::Bursts { bursts },
+            adversary: None,
+            cars: vec![car(1, 1, 3, 140.0), car(2, 2, 4, 150.0)],
+        }
+    }
+
+    /// Names of the built-in scenarios.
+    pub const BUILTINS: [&'static str; 6] = [
+        "fig6a",
+        "fig6b",
+        "fig6c",
+        "fig6d",
+        "fig6-fallback",
+        "crossroads",
+    ];
+
+    /// A built-in scenario by name.
+    pub fn builtin(name: &str) -> Option<Scenario> {
+        let car = |uid, clane, nlane, distance_m, arrival_slot| CarConfig {
+            arrival_slot,
+            ..CarConfig::new(uid, clane, nlane, distance_m, 12.0)
+        };
+        let two = |name: &str, desc: &str, bursts: Vec<Burst>| Scenario {
+            description: desc.into(),
+            ..Scenario::two_cars(name, bursts, 10)
+        };
+        let burst = |car, first_slot, len| Burst {
+            car,
+            first_slot,
+            len,
+            from: None,
+        };
+        Some(match name {
+            "fig6a" => Scenario {
+                name: "fig6a".into(),
+                description: "Paper Fig. 6a: 3 cars, no failures; C3 arrives while C1 and C2 compete, waits (COND3) and competes with C2 after C1 exits".into(),
+                seed: 1,
+                max_slots: 600,
+                params: ParamsOverride { max_failures: Some(10), ..Default::default() },
+                sensors: SensorConfig::default(),
+                channel: ChannelConfig::Perfect,
+                adversary: None,
+                cars: vec![car(1, 1, 3, 140.0, 1), car(2, 2, 4, 150.0, 1), car(3, 3, 1, 150.0, 10)],
+            },
+            "fig6b" => two("fig6b", "Paper Fig. 6b: 2 cars, (f1, f2) = (0, 1)", vec![burst(2, 1, 1)]),
+            "fig6c" => two("fig6c", "Paper Fig. 6c: 2 cars, (f1, f2) = (0, 3)", vec![burst(2, 1, 3)]),
+            "fig6d" => two("fig6d", "Paper Fig. 6d: 2 cars, (f1, f2) = (2, 2)", vec![burst(1, 1, 2), burst(2, 1, 2)]),
+            "fig6-fallback" => two("fig6-fallback", "2 cars, (f1, f2) = (0, F + 2) with F = 10: both fall back to SD and cross safely", vec![burst(2, 1, 12)]),
+            "crossroads" => Scenario {
+                name: "crossroads".into(),
+                description: "4 cars, one per arm, left, straight, right and straight, perfect channel".into(),
+                seed: 1,
+                max_slots: 1200,
+                params: ParamsOverride::default(),
+                sensors: SensorConfig::default(),
+                channel: ChannelConfig::Perfect,
+                adversary: None,
+                cars: vec![car(1, 1, 4, 140.0, 1), car(2, 2, 4, 150.0, 1), car(3, 3, 4, 145.0, 1), car(4, 4, 2, 155.0, 1)],
+            },
+            _ => return None,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GOOD: &str = r#"
+name = "t"
+seed = 7
+[params]
+max_failures = 5
+[channel]
+model = "bursts"
+bursts = [{ car = 2, first_slot = 1, len = 3 }]
+[[cars]]
+uid = 1
+clane = 1
+nlane = 3
+distance_m = 140.0
+speed = 12.0
+[[cars]]
+uid = 2
+clane = 2
+nlane = 4
+distance_m = 150.0
+speed = 12.0
+"#;
+
+    #[test]
+    fn parses_a_good_file_and_round_trips() {
+        let s = Scenario::from_toml(GOOD).unwrap();
+        assert_eq!(s.cars.len(), 2);
+        assert_eq!(s.params().max_failures, 5);
+        let again = Scenario::from_toml(&s.to_toml().unwrap()).unwrap();
+        assert_eq!(again, s);
+        for b in Scenario::BUILTINS {
+            Scenario::builtin(b).unwrap().validate().unwrap();
+        }
+    }
+
+    fn field_of(text: &str) -> String {
+        Scenario::from_toml(text).unwrap_err().field
+    }
+
+    #[test]
+    fn each_bad_field_is_named() {
+        assert_eq!(
+            field_of(&GOOD.replace("seed = 7", "seed = 7\ncolour = 3")),
+            "colour"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("uid = 2\n", "uid = 2\nwheels = 4\n")),
+            "cars[1].wheels"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("clane = 2", "clane = 9")),
+            "cars[1].clane"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("nlane = 4", "nlane = 2")),
+            "cars[1].nlane"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("speed = 12.0\n[[cars]]", "speed = nan\n[[cars]]")),
+            "cars[0].speed"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("speed = 12.0\n[[cars]]", "speed = -3.0\n[[cars]]")),
+            "cars[0].speed"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("distance_m = 140.0", "distance_m = inf")),
+            "cars[0].distance_m"
+        );
+        assert_eq!(field_of(&GOOD.replace("uid = 2", "uid = 1")), "cars[1].uid");
+        // finite in f64 but not representable for the core, or absurd
+        assert_eq!(
+            field_of(&GOOD.replace("distance_m = 140.0", "distance_m = 1e39")),
+            "cars[0].distance_m"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("speed = 12.0\n[[cars]]", "speed = 1e39\n[[cars]]")),
+            "cars[0].speed"
+        );
+        // a seed TOML cannot hold is an error, not an empty export
+        let mut big = Scenario::from_toml(GOOD).unwrap();
+        big.seed = u64::MAX;
+        assert_eq!(big.to_toml().unwrap_err().field, "toml");
+        assert_eq!(
+            field_of(&GOOD.replace("max_failures = 5", "max_failures = 5\nepsilon = 0.0")),
+            "params.epsilon"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("car = 2,", "car = 9,")),
+            "channel.bursts[0].car"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("[channel]", "[sensors]\nchannels = 3\n[channel]")),
+            "sensors.channels"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("model = \"bursts\"", "model = \"telepathy\"")),
+            "channel.model"
+        );
+        // fields that do not parse are named by their path
+        let cert = |at: &str| {
+            GOOD.replace(
+                "uid = 2\n",
+                &format!("uid = 2\ncertificate = {{ status = \"expires\", at_s = {at} }}\n"),
+            )
+        };
+        assert_eq!(field_of(&cert("-3")), "cars[1].certificate.at_s");
+        assert_eq!(field_of(&cert("nan")), "cars[1].certificate.at_s");
+        let adversary = format!("{GOOD}[adversary]\nclasses = [\"replay\"]\nrate = 0.1\n");
+        assert_eq!(field_of(&adversary), "adversary.budget");
+        // values that parse but cannot work
+        assert_eq!(
+            field_of(&GOOD.replace("uid = 2\n", "uid = 2\narrival_slot = 99999\n")),
+            "cars[1].arrival_slot"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("max_failures = 5", "max_failures = 5\ncruise_speed = 50.0")),
+            "sensors.horizon_m"
+        );
+        assert_eq!(
+            field_of(&GOOD.replace("max_failures = 5", "max_failures = 5\nbrake_max = 0.05")),
+            "params.brake_max"
+        );
+    }
+}

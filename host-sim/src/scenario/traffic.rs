@@ -1,0 +1,259 @@
+//! Random scenarios: the sweep's round generator (2–4 cars, random routes, random loss) and a
+//! load generator with Poisson arrivals per lane. Both are pure functions of their seed.
+
+use crate::air::radio::{Burst, ChannelConfig, Env};
+use crate::car::human::Driver;
+use crate::scenario::demand::LaneArrivals;
+use crate::scenario::{CarConfig, ParamsOverride, Scenario};
+use rand::seq::SliceRandom;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn random_nlane<R: Rng>(clane: u8, rng: &mut R) -> u8 {
+    let turn = rng.random_range(1..=3u8);
+    (clane - 1 + turn) % 4 + 1
+}
+
+/// A random channel: perfect, bursts shorter and longer than `F`, independent or correlated
+/// loss at a random distance scale, or Gilbert–Elliott.
+pub fn random_channel<R: Rng>(uids: &[u32], max_failures: u16, rng: &mut R) -> ChannelConfig {
+    let f = u32::from(max_failures);
+    match rng.random_range(0..6u8) {
+        0 => ChannelConfig::Perfect,
+        1 | 2 => {
+            let n = rng.random_range(1..=uids.len());
+            let bursts = (0..n)
+                .map(|_| Burst {
+                    car: uids[rng.random_range(0..uids.len())],
+                    first_slot: rng.random_range(1..=30),
+                    len: rng.random_range(0..=2 * f + 3),
+                    from: if rng.random_bool(0.3) {
+                        Some(uids[rng.random_range(0..uids.len())])
+                    } else {
+                        None
+                    },
+                })
+                .filter(|b| b.from != Some(b.car))
+                .collect();
+            ChannelConfig::Bursts { bursts }
+        }
+        3 => ChannelConfig::Independent {
+            env: Some(if rng.random_bool(0.5) {
+                Env::Open
+            } else {
+                Env::Harsh
+            }),
+            lambda: None,
+            bursts: vec![],
+        },
+        4 => ChannelConfig::Correlated {
+            env: Some(if rng.random_bool(0.5) {
+                Env::Open
+            } else {
+                Env::Harsh
+            }),
+            lambda: Some(rng.random_range(0.0005..0.02)),
+            xi: [0.5, 0.7, 0.9][rng.random_range(0..3)],
+        },
+        _ => ChannelConfig::GilbertElliott {
+            p_good_to_bad: rng.random_range(0.01..0.3),
+            p_bad_to_good: rng.random_range(0.05..0.5),
+            loss_good: rng.random_range(0.0..0.1),
+            loss_bad: rng.random_range(0.5..1.0),
+        },
+    }
+}
+
+/// One random round: 2–4 cars on distinct arms with random routes, distances, speeds and
+/// arrival slots, `F` from {3, 10, 30}, and a [`random_channel`].
+pub fn random_round(seed: u64) -> Scenario {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_f71c);
+    let n = rng.random_range(2..=4usize);
+    let mut arms = [1u8, 2, 3, 4];
+    arms.shuffle(&mut rng);
+    let max_failures = [3u16, 10, 30][rng.random_range(0..3)];
+    let cars: Vec<CarConfig> = arms
+        .iter()
+        .take(n)
+        .enumerate()
+        .map(|(i, &clane)| CarConfig {
+            uid: (i as u32 + 1) * 7 + rng.random_range(0..5),
+            clane,
+            nlane: random_nlane(clane, &mut rng),
+            distance_m: rng.random_range(60.0..190.0),
+            speed: rng.random_range(6.0..14.0),
+            arrival_slot: if rng.random_bool(0.5) {
+                1
+            } else {
+                rng.random_range(1..=40)
+            },
+            driver: Default::default(),
+            clock: Default::default(),
+            sensor_fault: Default::default(),
+            certificate: Default::default(),
+        })
+        .collect();
+    let uids: Vec<u32> = cars.iter().map(|c| c.uid).collect();
+    let channel = random_channel(&uids, max_failures, &mut rng);
+    Scenario {
+        name: format!("random-{seed}"),
+        description: "random round".into(),
+        seed,
+        max_slots: 3000,
+        params: ParamsOverride {
+            max_failures: Some(max_failures),
+            ..Default::default()
+        },
+        sensors: Default::default(),
+        channel,
+        adversary: None,
+        cars,
+    }
+}
+
+/// Makes a share of `s`'s cars human drivers without V2V ([`crate::car::human`]), drawn from
+/// `seed`: each car independently with probability `share`, and at least one when `share > 0`.
+/// Models are drawn uniformly from the three; at most one constant-speed driver per scenario
+/// (two of them on conflicting arms collide whatever the connected cars do), and none when
+/// `constant` is false.
+pub fn with_unconnected(mut s: Scenario, share: f64, constant: bool, seed: u64) -> Scenario {
+    if share <= 0.0 || s.cars.is_empty() {
+        return s;
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x6d1e_d7a1);
+    let n = s.cars.len();
+    let forced = rng.random_range(0..n);
+    let mut constant_left = constant;
+    for (i, c) in s.cars.iter_mut().enumerate() {
+        if i != forced && !rng.random_bool(share.min(1.0)) {
+            continue;
+        }
+        let models: &[Driver] = if constant_left {
+            &Driver::HUMANS
+        } else {
+            &Driver::HUMANS[1..]
+        };
+        c.driver = models[rng.random_range(0..models.len())];
+        constant_left &= c.driver != Driver::Constant;
+    }
+    s.name = format!("{}-mixed", s.name);
+    s.description = format!("{}, {:.0} % without V2V", s.description, 100.0 * share);
+    s
+}
+
+/// Calls `draw` on every connected car of `s` with probability `share`, and on one of them
+/// chosen at random in any case, drawing from `rng` car by car; then marks the scenario's name
+/// (`-{tag}`) and description (`{share} % of connected cars with {what}`). Does nothing if
+/// `share <= 0` or no car is connected. The fault injectors of the sweeps use it
+/// ([`crate::scenario::fault_injection`]).
+pub fn draw_for_connected(
+    s: &mut Scenario,
+    share: f64,
+    rng: &mut ChaCha8Rng,
+    (tag, what): (&str, &str),
+    mut draw: impl FnMut(&mut CarConfig, &mut ChaCha8Rng),
+) {
+    let connected: Vec<usize> = (0..s.cars.len())
+        .filter(|&i| s.cars[i].driver.is_connected())
+        .collect();
+    if share <= 0.0 || connected.is_empty() {
+        return;
+    }
+    let forced = connected[rng.random_range(0..connected.len())];
+    for &i in &connected {
+        if i == forced || rng.random_bool(share.min(1.0)) {
+            draw(&mut s.cars[i], rng);
+        }
+    }
+    s.name = format!("{}-{tag}", s.name);
+    s.description = format!(
+        "{}, {:.0} % of connected cars with {what}",
+        s.description,
+        100.0 * share
+    );
+}
+
+/// Load: Poisson arrivals with `rate_per_lane` cars per second on each of the four lanes over
+/// `duration_s`, random routes, 200 m out at 8–14 m/s (a new car waits until its lane's entry is
+/// free), and a [`random_channel`].
+pub fn poisson_traffic(
+    seed: u64,
+    rate_per_lane: f64,
+    duration_s: f64,
+    max_failures: u16,
+) -> Scenario {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x7aff_1c00);
+    let mut cars = Vec::new();
+    let mut uid = 1u32;
+    for clane in 1..=4u8 {
+        // the first car of a lane no earlier than slot 30, as the generator always drew it
+        let mut lane = LaneArrivals::new(rate_per_lane, duration_s, 30);
+        while let Some(slot) = lane.next_slot(&mut rng) {
+            cars.push(CarConfig {
+                uid,
+                clane,
+                nlane: random_nlane(clane, &mut rng),
+                distance_m: 200.0,
+                speed: rng.random_range(8.0..14.0),
+                arrival_slot: slot,
+                driver: Default::default(),
+                clock: Default::default(),
+                sensor_fault: Default::default(),
+                certificate: Default::default(),
+            });
+            uid += 1;
+        }
+    }
+    if cars.is_empty() {
+        cars.push(CarConfig {
+            uid: 1,
+            clane: 1,
+            nlane: 3,
+            distance_m: 200.0,
+            speed: 12.0,
+            arrival_slot: 1,
+            driver: Default::default(),
+            clock: Default::default(),
+            sensor_fault: Default::default(),
+            certificate: Default::default(),
+        });
+    }
+    let uids: Vec<u32> = cars.iter().map(|c| c.uid).collect();
+    let channel = random_channel(&uids, max_failures, &mut rng);
+    let last = cars.iter().map(|c| c.arrival_slot).max().unwrap_or(1);
+    Scenario {
+        name: format!("traffic-{seed}"),
+        description: format!(
+            "Poisson arrivals, {rate_per_lane} cars/s per lane for {duration_s} s"
+        ),
+        seed,
+        max_slots: last + 6000,
+        params: ParamsOverride {
+            max_failures: Some(max_failures),
+            ..Default::default()
+        },
+        sensors: Default::default(),
+        channel,
+        adversary: None,
+        cars,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn generators_are_valid_and_deterministic() {
+        for seed in 0..200 {
+            let a = random_round(seed);
+            a.validate().unwrap();
+            assert_eq!(a, random_round(seed));
+            assert!((2..=4).contains(&a.cars.len()));
+        }
+        let t = poisson_traffic(3, 0.05, 60.0, 10);
+        t.validate().unwrap();
+        assert_eq!(t, poisson_traffic(3, 0.05, 60.0, 10));
+        assert!(t.cars.len() > 4);
+    }
+}

@@ -1,0 +1,701 @@
+//! `ftic-sim efficiency`: how well the intersection flows, side by side with SUMO's own junction
+//! controls on **the same arrivals, routes and speeds** ([`Demand`]), with **the same metric**:
+//!
+//! - **time loss** of a car = the time from when it was due at its entry point (200 m before
+//!   the line) to when it reached the end of its route (200 m down its outgoing arm), minus the
+//!   time that path takes at its desired speed, each simulator over its own path geometry (a
+//!   lone car loses 0 in both, except at SUMO's all-way stop, where it must stop);
+//! - **throughput** = cars per hour whose trip ended by `duration + free-flow trip time` (cars
+//!   that were due during the demand and lost no more than what was left of it, i.e. were
+//!   served during it): it equals the demand while queues stay bounded and the junction's
+//!   capacity once they do not.
+//!
+//! Rows: ftic over a perfect channel, over the paper's harsh correlated channel (ξ = 0.9) and
+//! with no radio (every frame lost: SD only), and SUMO `allway_stop`, `traffic_light` and
+//! `priority`. `docs/EFFICIENCY.md` holds the figures with their command.
+
+use crate::air::radio::Radio;
+use crate::error::SimError;
+use crate::judge::monitor::RunReport;
+use crate::scenario::demand::{Demand, ARM_M, DESIRED_SPEED, STEP_S};
+use crate::scenario::ParamsOverride;
+use crate::sumo::{JunctionControl, Sumo, SumoRun};
+use crate::world::RETIRE_AFTER_M;
+use ftic_core::{Arm, Params, Route};
+use plotters::prelude::*;
+use rayon::prelude::*;
+use serde::Serialize;
+use std::path::Path;
+
+/// Who runs the intersection.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Control {
+    /// ftic's cars over this radio.
+    Ftic(Radio),
+    /// SUMO's cars under this junction control.
+    Sumo(JunctionControl),
+}
+
+impl Control {
+    /// The six rows, in table order.
+    pub const ALL: [Control; 6] = [
+        Control::Ftic(Radio::Perfect),
+        Control::Ftic(Radio::Harsh),
+        Control::Ftic(Radio::Silent),
+        Control::Sumo(JunctionControl::AllwayStop),
+        Control::Sumo(JunctionControl::TrafficLight),
+        Control::Sumo(JunctionControl::Priority),
+    ];
+
+    /// Its name in tables, CSV and plots.
+    pub fn name(self) -> &'static str {
+        match self {
+            Control::Ftic(Radio::Perfect) => "ftic perfect",
+            Control::Ftic(Radio::Harsh) => "ftic harsh xi=0.9",
+            Control::Ftic(Radio::Silent) => "ftic no radio",
+            Control::Sumo(JunctionControl::AllwayStop) => "sumo allway_stop",
+            Control::Sumo(JunctionControl::TrafficLight) => "sumo traffic_light",
+            Control::Sumo(JunctionControl::Priority) => "sumo priority",
+        }
+    }
+}
+
+/// What one car's trip gave, in either simulator.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CarTrip {
+    /// When it was due at its entry point, seconds.
+    pub due_s: f64,
+    /// Time loss against free flow, seconds.
+    pub loss_s: f64,
+}
+
+/// One run of one demand under one control.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Outcome {
+    /// Cars in the demand.
+    pub cars: usize,
+    /// Every car that finished its trip.
+    pub trips: Vec<CarTrip>,
+    /// Collisions (ftic's monitor, or SUMO's own check).
+    pub collisions: usize,
+    /// Rear-end contacts (ftic's monitor; SUMO counts them among its collisions).
+    pub rear_end: usize,
+    /// Cars whose crossing was decided in V2V (ftic only).
+    pub v2v: Option<usize>,
+}
+
+impl Outcome {
+    /// Cars that did not finish.
+    pub fn unfinished(&self) -> usize {
+        self.cars.saturating_sub(self.trips.len())
+    }
+
+    /// Cars served during the demand of `duration_s` (see the module doc).
+    pub fn served(&self, duration_s: f64) -> usize {
+        self.trips
+            .iter()
+            .filter(|t| t.due_s + t.loss_s <= duration_s)
+            .count()
+    }
+}
+
+/// ftic's free-flow time from the entry point to where a car retires, seconds: 200 m, its
+/// path through the intersection, its length and 200 m out, at its desired (cruise) speed.
+fn ftic_free_flow_s(route: Route, p: &Params) -> f64 {
+    let path = f64::from(route.path_length(p.lane_width_m) + p.car_length_m);
+    (ARM_M + path + RETIRE_AFTER_M) / f64::from(p.cruise_speed)
+}
+
+/// The ftic outcome of a run's report (its cars in demand order).
+pub fn ftic_outcome(demand: &Demand, report: &RunReport, p: &Params) -> Outcome {
+    let mut trips = Vec::new();
+    for (t, c) in demand.trips.iter().zip(&report.cars) {
+        let (Some(r), Some(route)) = (c.retired_slot, route_of(t.clane, t.nlane)) else {
+            continue;
+        };
+        let ff = ftic_free_flow_s(route, p);
+        let took = f64::from(r.saturating_sub(t.slot) + 1) * STEP_S;
+        trips.push(CarTrip {
+            due_s: t.depart_s(),
+            loss_s: took - ff,
+        });
+    }
+    Outcome {
+        cars: demand.trips.len(),
+        trips,
+        collisions: report.collisions,
+        rear_end: report.rear_end,
+        v2v: Some(
+            report
+                .cars
+                .iter()
+                .filter(|c| c.mode.as_deref() == Some("v2v"))
+                .count(),
+        ),
+    }
+}
+
+fn route_of(clane: u8, nlane: u8) -> Option<Route> {
+    let arm = |k: u8| Arm::from_index(k.checked_sub(1)?);
+    Route::new(arm(clane)?, arm(nlane)?).ok()
+}
+
+/// Runs `demand` with ftic's cars over `radio`, in paper mode if `paper`.
+pub fn run_ftic(demand: &Demand, radio: Radio, paper: bool) -> Result<Outcome, SimError> {
+    let params = ParamsOverride {
+        paper_mode: Some(paper),
+        ..Default::default()
+    };
+    let scenario = demand.scenario(radio.channel(), params);
+    let p = scenario.params();
+    let report = crate::world::World::new(&scenario, false)?.run_to_retirement();
+    Ok(ftic_outcome(demand, &report, &p))
+}
+
+/// The SUMO outcome of a run.
+pub fn sumo_outcome(demand: &Demand, run: &SumoRun) -> Outcome {
+    let trips = run
+        .trips
+        .iter()
+        .map(|t| {
+            let ff = t.route_length_m / DESIRED_SPEED;
+            CarTrip {
+                due_s: t.due_s,
+                loss_s: t.arrival_s - t.due_s - ff,
+            }
+        })
+        .collect();
+    Outcome {
+        cars: demand.trips.len(),
+        trips,
+        collisions: run.collisions as usize,
+        rear_end: 0,
+        v2v: None,
+    }
+}
+
+/// Runs `demand` in SUMO under `control`, in a fresh directory under `work`.
+pub fn run_sumo(
+    sumo: &Sumo,
+    demand: &Demand,
+    control: JunctionControl,
+    work: &Path,
+) -> Result<Outcome, SimError> {
+    let dir = work.join(format!(
+        "{}-{}-{}",
+        control.node_type(),
+        demand.rate_per_lane,
+        demand.seed
+    ));
+    std::fs::create_dir_all(&dir).map_err(|e| SimError::io(&dir, e))?;
+    let net = sumo.network(&dir, control)?;
+    let run = sumo.run(&net, demand, &dir)?;
+    Ok(sumo_outcome(demand, &run))
+}
+
+/// What to run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// Cars per second per lane.
+    pub rates: Vec<f64>,
+    /// Seeds per rate (0..seeds).
+    pub seeds: u64,
+    /// Seconds of demand.
+    pub duration_s: f64,
+    /// ftic in the paper's model ([`Params::paper`]) instead of the defaults.
+    pub paper: bool,
+}
+
+impl Plan {
+    /// Rejects a plan with a rate that is not positive and finite, no seeds, or no demand.
+    pub fn validate(&self) -> Result<(), SimError> {
+        let rate_ok = |r: &f64| r.is_finite() && *r > 0.0;
+        if self.rates.is_empty() || !self.rates.iter().all(rate_ok) {
+            return Err(SimError::Usage("--rates must be positive".into()));
+        }
+        if self.seeds == 0 || !self.duration_s.is_finite() || self.duration_s <= 0.0 {
+            return Err(SimError::Usage(
+                "--seeds and --duration must be above 0".into(),
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// One control at one rate, over every seed (cars pooled).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Cell {
+    /// Cars per second per lane.
+    pub rate: f64,
+    /// Who ran it (written as [`Control::name`]).
+    #[serde(serialize_with = "control_name")]
+    pub control: Control,
+    /// Seeds run.
+    pub seeds: u64,
+    /// Cars in the demands.
+    pub cars: usize,
+    /// Demand, cars per hour over the intersection (mean over seeds).
+    pub demand_per_h: f64,
+    /// Mean time loss per finished car, seconds.
+    pub mean_loss_s: f64,
+    /// 95th percentile of the time loss, seconds.
+    pub p95_loss_s: f64,
+    /// Largest time loss, seconds.
+    pub max_loss_s: f64,
+    /// Throughput, cars per hour (mean over seeds).
+    pub throughput_per_h: f64,
+    /// Cars that did not finish.
+    pub unfinished: usize,
+    /// Collisions.
+    pub collisions: usize,
+    /// Rear-end contacts (ftic).
+    pub rear_end: usize,
+    /// Share of cars decided in V2V, percent (ftic).
+    pub v2v_pct: Option<f64>,
+}
+
+fn percentile(sorted: &[f64], q: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let rank = ((q * sorted.len() as f64).ceil() as usize).clamp(1, sorted.len());
+    sorted[rank - 1]
+}
+
+fn round3(x: f64) -> f64 {
+    (x * 1000.0).round() / 1000.0
+}
+
+/// Pools the outcomes of one control at one rate.
+pub fn cell(rate: f64, control: Control, demands: &[Demand], outcomes: &[Outcome]) -> Cell {
+    let mut losses: Vec<f64> = outcomes
+        .iter()
+        .flat_map(|o| o.trips.iter().map(|t| t.loss_s))
+        .collect();
+    losses.sort_by(f64::total_cmp);
+    let n = outcomes.len().max(1) as f64;
+    let mean = losses.iter().sum::<f64>() / losses.len().max(1) as f64;
+    let throughput = demands
+        .iter()
+        .zip(outcomes)
+        .map(|(d, o)| o.served(d.duration_s) as f64 * 3600.0 / d.duration_s)
+        .sum::<f64>()
+        / n;
+    let cars: usize = outcomes.iter().map(|o| o.cars).sum();
+    let v2v = outcomes
+        .iter()
+        .map(|o| o.v2v)
+        .sum::<Option<usize>>()
+        .map(|v| round3(100.0 * v as f64 / cars.max(1) as f64));
+    Cell {
+        rate,
+        control,
+        seeds: outcomes.len() as u64,
+        cars,
+        demand_per_h: round3(demands.iter().map(Demand::cars_per_hour).sum::<f64>() / n),
+        mean_loss_s: round3(mean),
+        p95_loss_s: round3(percentile(&losses, 0.95)),
+        max_loss_s: round3(losses.last().copied().unwrap_or(f64::NAN)),
+        throughput_per_h: round3(throughput),
+        unfinished: outcomes.iter().map(Outcome::unfinished).sum(),
+        collisions: outcomes.iter().map(|o| o.collisions).sum(),
+        rear_end: outcomes.iter().map(|o| o.rear_end).sum(),
+        v2v_pct: v2v,
+    }
+}
+
+/// Runs the whole plan: every rate, seed and control; SUMO's files go under `work`.
+pub fn run(plan: &Plan, sumo: &Sumo, work: &Path) -> Result<Vec<Cell>, SimError> {
+    let mut cells = Vec::new();
+    for &rate in &plan.rates {
+        let demands: Vec<Demand> = (0..plan.seeds)
+            .map(|s| Demand::poisson(rate, plan.duration_s, s))
+            .collect();
+        let jobs: Vec<(Control, usize)> = Control::ALL
+            .iter()
+            .flat_map(|&c| (0..demands.len()).map(move |i| (c, i)))
+            .collect();
+        let outcomes: Vec<Outcome> = jobs
+            .par_iter()
+            .map(|&(c, i)| match c {
+                Control::Ftic(radio) => run_ftic(&demands[i], radio, plan.paper),
+                Control::Sumo(j) => run_sumo(sumo, &demands[i], j, work),
+            })
+            .collect::<Result<_, _>>()?;
+        for &c in &Control::ALL {
+            let of: Vec<Outcome> = jobs
+                .iter()
+                .zip(&outcomes)
+                .filter(|((jc, _), _)| *jc == c)
+                .map(|(_, o)| o.clone())
+                .collect();
+            cells.push(cell(rate, c, &demands, &of));
+        }
+    }
+    Ok(cells)
+}
+
+/// The cells as CSV.
+pub fn write_csv(path: &Path, cells: &[Cell]) -> Result<(), SimError> {
+    let mut w = csv::Writer::from_path(path).map_err(|e| SimError::csv(path, e))?;
+    for c in cells {
+        w.serialize(c).map_err(|e| SimError::csv(path, e))?;
+    }
+    w.flush().map_err(|e| SimError::io(path, e))
+}
+
+fn find(cells: &[Cell], rate: f64, c: Control) -> Option<&Cell> {
+    cells.iter().find(|x| x.rate == rate && x.control == c)
+}
+
+/// The table of mean time loss per car (rows: rates; columns: controls), as Markdown.
+pub fn loss_table(cells: &[Cell]) -> String {
+    let mut s = String::from("| cars/s per lane | cars/h |");
+    for c in Control::ALL {
+        s.push_str(&format!(" {} |", c.name()));
+    }
+    s.push_str("\n|---|---|");
+    s.push_str(&"---|".repeat(Control::ALL.len()));
+    s.push('\n');
+    for rate in rates(cells) {
+        let demand = find(cells, rate, Control::ALL[0]).map_or(0.0, |c| c.demand_per_h);
+        s.push_str(&format!("| {rate} | {demand:.0} |"));
+        for c in Control::ALL {
+            match find(cells, rate, c) {
+                Some(x) => s.push_str(&format!(" {:.1} |", x.mean_loss_s)),
+                None => s.push_str(" – |"),
+            }
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// Every cell in full (loss mean/p95/max, throughput, safety), as Markdown.
+pub fn detail_table(cells: &[Cell]) -> String {
+    let mut s = String::from(
+        "| rate | control | cars | mean loss [s] | p95 [s] | max [s] | throughput [cars/h] | unfinished | collisions | rear-end | V2V [%] |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for c in cells {
+        s.push_str(&format!(
+            "| {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.0} | {} | {} | {} | {} |\n",
+            c.rate,
+            c.control.name(),
+            c.cars,
+            c.mean_loss_s,
+            c.p95_loss_s,
+            c.max_loss_s,
+            c.throughput_per_h,
+            c.unfinished,
+            c.collisions,
+            c.rear_end,
+            c.v2v_pct.map_or("–".into(), |v| format!("{v:.0}"))
+        ));
+    }
+    s
+}
+
+fn rates(cells: &[Cell]) -> Vec<f64> {
+    let mut r: Vec<f64> = cells.iter().map(|c| c.rate).collect();
+    r.sort_by(f64::total_cmp);
+    r.dedup();
+    r
+}
+
+/// One of the targets, judged on the cells.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Verdict {
+    /// What is asked.
+    pub target: String,
+    /// Goal or floor.
+    pub level: &'static str,
+    /// Met at every rate it applies to.
+    pub met: bool,
+    /// The figures it was judged on.
+    pub detail: String,
+}
+
+fn ratio_target(
+    cells: &[Cell],
+    (level, who, peer, factor, max_rate): (&'static str, Control, Control, f64, f64),
+) -> Verdict {
+    let mut met = true;
+    let mut detail = Vec::new();
+    for rate in rates(cells).into_iter().filter(|&r| r <= max_rate + 1e-9) {
+        if let (Some(a), Some(b)) = (find(cells, rate, who), find(cells, rate, peer)) {
+            let ok = a.mean_loss_s <= factor * b.mean_loss_s;
+            met &= ok;
+            detail.push(format!(
+                "{rate}: {:.1} vs {:.1} ({})",
+                a.mean_loss_s,
+                factor * b.mean_loss_s,
+                if ok { "met" } else { "not met" }
+            ));
+        }
+    }
+    Verdict {
+        target: format!(
+            "{} mean loss ≤ {factor} × {} up to {max_rate} cars/s per lane",
+            who.name(),
+            peer.name()
+        ),
+        level,
+        met,
+        detail: detail.join("; "),
+    }
+}
+
+/// The goals and floors, each met or not.
+pub fn verdicts(cells: &[Cell]) -> Vec<Verdict> {
+    use Control::{Ftic, Sumo};
+    use JunctionControl::{AllwayStop, TrafficLight};
+    let mut v: Vec<Verdict> = [
+        ("goal", Ftic(Radio::Perfect), Sumo(AllwayStop), 0.5, 0.15),
+        ("goal", Ftic(Radio::Perfect), Sumo(TrafficLight), 0.5, 0.15),
+        ("goal", Ftic(Radio::Harsh), Sumo(AllwayStop), 1.0, 0.15),
+        ("goal", Ftic(Radio::Silent), Sumo(AllwayStop), 1.25, 0.15),
+        ("floor", Ftic(Radio::Perfect), Sumo(AllwayStop), 1.0, 0.15),
+        ("floor", Ftic(Radio::Silent), Sumo(AllwayStop), 2.0, 0.15),
+    ]
+    .into_iter()
+    .map(|t| ratio_target(cells, t))
+    .collect();
+    if let Some(c) = find(cells, 0.2, Ftic(Radio::Perfect)) {
+        let ok = c.throughput_per_h >= 2400.0 && c.unfinished == 0;
+        v.push(Verdict {
+            target: "ftic perfect throughput ≥ 2 400 cars/h at 0.2 cars/s per lane, queue bounded"
+                .into(),
+            level: "goal",
+            met: ok,
+            detail: format!(
+                "{:.0} cars/h of {:.0} demanded, {} unfinished",
+                c.throughput_per_h, c.demand_per_h, c.unfinished
+            ),
+        });
+    }
+    let unsafe_cells = unsafe_ftic_cells(cells);
+    v.push(Verdict {
+        target: "ftic: 0 collisions, 0 rear-end contacts".into(),
+        level: "floor",
+        met: unsafe_cells.is_empty(),
+        detail: if unsafe_cells.is_empty() {
+            "every cell".into()
+        } else {
+            unsafe_cells.join(", ")
+        },
+    });
+    v
+}
+
+/// The verdicts as a Markdown list.
+pub fn verdict_list(v: &[Verdict]) -> String {
+    v.iter()
+        .map(|x| {
+            format!(
+                "- **{}** ({}): {} — {}\n",
+                if x.met { "met" } else { "not met" },
+                x.level,
+                x.target,
+                x.detail
+            )
+        })
+        .collect()
+}
+
+/// The report `ftic-sim efficiency` prints: the mean-loss table, every cell, the verdicts.
+pub fn report(plan: &Plan, sumo: &Sumo, cells: &[Cell]) -> String {
+    format!(
+        "Mean time loss per car [s] ({} seeds × {} s of demand per rate, ftic {}, {}):\n\n{}\n{}\nTargets:\n{}",
+        plan.seeds,
+        plan.duration_s,
+        if plan.paper { "in paper mode" } else { "with its defaults" },
+        sumo.version,
+        loss_table(cells),
+        detail_table(cells),
+        verdict_list(&verdicts(cells))
+    )
+}
+
+/// Runs `plan` and writes `efficiency.csv` and `efficiency.svg` to `out` (SUMO's own files
+/// under `out/sumo`, removed unless `keep_sumo`); returns the cells.
+pub fn write_all(
+    plan: &Plan,
+    sumo: &Sumo,
+    out: &Path,
+    keep_sumo: bool,
+) -> Result<Vec<Cell>, SimError> {
+    std::fs::create_dir_all(out).map_err(|e| SimError::io(out, e))?;
+    let work = out.join("sumo");
+    let cells = run(plan, sumo, &work);
+    if !keep_sumo {
+        let _ = std::fs::remove_dir_all(&work);
+    }
+    let cells = cells?;
+    write_csv(&out.join("efficiency.csv"), &cells)?;
+    plot(&out.join("efficiency.svg"), &cells)?;
+    Ok(cells)
+}
+
+/// The ftic cells with a collision or a rear-end contact, as `control at rate`.
+fn unsafe_ftic_cells(cells: &[Cell]) -> Vec<String> {
+    cells
+        .iter()
+        .filter(|c| matches!(c.control, Control::Ftic(_)) && (c.collisions > 0 || c.rear_end > 0))
+        .map(|c| format!("{} at {}", c.control.name(), c.rate))
+        .collect()
+}
+
+/// True if no ftic cell had a collision or a rear-end contact.
+pub fn ftic_is_safe(cells: &[Cell]) -> bool {
+    unsafe_ftic_cells(cells).is_empty()
+}
+
+fn control_name<S: serde::Serializer>(c: &Control, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(c.name())
+}
+
+fn color(c: Control) -> RGBColor {
+    match c {
+        Control::Ftic(Radio::Perfect) => RGBColor(31, 119, 180),
+        Control::Ftic(Radio::Harsh) => RGBColor(255, 127, 14),
+        Control::Ftic(Radio::Silent) => RGBColor(214, 39, 40),
+        Control::Sumo(JunctionControl::AllwayStop) => RGBColor(44, 160, 44),
+        Control::Sumo(JunctionControl::TrafficLight) => RGBColor(148, 103, 189),
+        Control::Sumo(JunctionControl::Priority) => RGBColor(127, 127, 127),
+    }
+}
+
+fn plot_err<T: std::fmt::Display>(x: T) -> SimError {
+    SimError::Plot(x.to_string())
+}
+
+/// Mean time loss per car against demand, one line per control (ftic solid, SUMO dashed).
+pub fn plot(path: &Path, cells: &[Cell]) -> Result<(), SimError> {
+    let root = SVGBackend::new(path, (900, 560)).into_drawing_area();
+    root.fill(&WHITE).map_err(plot_err)?;
+    let xs = rates(cells);
+    let xmax = xs.last().copied().unwrap_or(0.2) * 1.05;
+    let ymax = cells
+        .iter()
+        .map(|c| c.mean_loss_s)
+        .filter(|v| v.is_finite())
+        .fold(10.0f64, f64::max)
+        * 1.05;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "Mean time loss per car against demand (same arrivals in ftic and SUMO)",
+            ("sans-serif", 18),
+        )
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(55)
+        .build_cartesian_2d(0f64..xmax, 0f64..ymax)
+        .map_err(plot_err)?;
+    chart
+        .configure_mesh()
+        .x_desc("demand [cars/s per lane]")
+        .y_desc("mean time loss [s]")
+        .draw()
+        .map_err(plot_err)?;
+    for c in Control::ALL {
+        let col = color(c);
+        let pts: Vec<(f64, f64)> = xs
+            .iter()
+            .filter_map(|&r| find(cells, r, c).map(|x| (r, x.mean_loss_s)))
+            .collect();
+        let style = col.stroke_width(2);
+        let series = chart
+            .draw_series(LineSeries::new(pts.clone(), style))
+            .map_err(plot_err)?;
+        series
+            .label(c.name())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+        let marker = |(x, y)| -> DynElement<'static, SVGBackend<'_>, (f64, f64)> {
+            if matches!(c, Control::Ftic(_)) {
+                Circle::new((x, y), 4, col.filled()).into_dyn()
+            } else {
+                TriangleMarker::new((x, y), 5, col.filled()).into_dyn()
+            }
+        };
+        chart
+            .draw_series(pts.into_iter().map(marker))
+            .map_err(plot_err)?;
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()
+        .map_err(plot_err)?;
+    root.present().map_err(plot_err)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_lone_ftic_car_loses_nothing_and_a_queue_loses_time() {
+        let lone = Demand {
+            rate_per_lane: 0.0,
+            duration_s: 60.0,
+            seed: 0,
+            trips: vec![crate::scenario::demand::Trip {
+                id: 1,
+                slot: 1,
+                clane: 1,
+                nlane: 4,
+            }],
+        };
+        let o = run_ftic(&lone, Radio::Perfect, false).unwrap();
+        assert_eq!(o.trips.len(), 1);
+        let loss = o.trips[0].loss_s;
+        assert!((0.0..STEP_S + 1e-9).contains(&loss), "{loss}");
+        assert_eq!(o.served(60.0), 1);
+        // a busy demand: someone waits, nobody collides
+        let busy = Demand::poisson(0.1, 120.0, 3);
+        let o = run_ftic(&busy, Radio::Perfect, false).unwrap();
+        assert_eq!(o.unfinished(), 0);
+        assert_eq!((o.collisions, o.rear_end), (0, 0));
+        assert!(o.trips.iter().any(|t| t.loss_s > 1.0));
+    }
+
+    #[test]
+    fn cells_pool_cars_and_judge_targets() {
+        let d = Demand::poisson(0.05, 60.0, 1);
+        let trip = |loss_s| CarTrip { due_s: 0.0, loss_s };
+        let o = |losses: &[f64]| Outcome {
+            cars: losses.len(),
+            trips: losses.iter().map(|&l| trip(l)).collect(),
+            ..Default::default()
+        };
+        let a = cell(
+            0.05,
+            Control::Ftic(Radio::Perfect),
+            std::slice::from_ref(&d),
+            &[o(&[1.0, 3.0])],
+        );
+        assert_eq!(a.mean_loss_s, 2.0);
+        assert_eq!(a.max_loss_s, 3.0);
+        let b = cell(
+            0.05,
+            Control::Sumo(JunctionControl::AllwayStop),
+            &[d],
+            &[o(&[5.0, 5.0])],
+        );
+        let v = verdicts(&[a, b]);
+        let floor = v
+            .iter()
+            .find(|x| x.level == "floor" && x.target.contains("perfect"))
+            .unwrap();
+        assert!(floor.met, "{floor:?}");
+        let half = v
+            .iter()
+            .find(|x| x.target.contains("0.5 × sumo allway_stop"))
+            .unwrap();
+        assert!(half.met);
+        assert!(percentile(&[], 0.5).is_nan());
+        assert_eq!(percentile(&[1.0, 2.0, 3.0, 4.0], 0.95), 4.0);
+    }
+}
