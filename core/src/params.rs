@@ -3,6 +3,7 @@
 //! [`Params::validate`] runs in [`crate::Controller::new`], so a controller never runs with a
 //! NaN, a negative limit or an out-of-range tolerance.
 
+use crate::rules::{Rules, RulesError};
 use core::fmt;
 use serde::{Deserialize, Serialize};
 
@@ -49,65 +50,9 @@ pub struct Params {
     pub stop_gap_m: f32,
     /// Largest look-ahead `t_j` in slots (caps `⌈R/(vT)⌉` for a slow car).
     pub tj_max_slots: u32,
-    /// Keep sending the `MSGACK` for `F + 1` slots after MAINCTRL (ours, docs/PROTOCOL.md §2.2);
-    /// `false` is Alg. 2a exactly as the paper writes it.
-    pub ack_linger: bool,
-    /// Mixed traffic (ours, `crate::mixed`): connected cars show [`crate::Light::Sd`] when not
-    /// competing, treat a car with its light off as one without V2V (no competitor; the
-    /// arrival-gap rule) and any car that cannot stop any more as committed. `false` is the
-    /// paper's model, in which every car is connected.
-    pub mixed_traffic: bool,
-    /// Sensor cross-checks (ours, [`crate::track_memory`], [`crate::crosscheck`]): a track
-    /// missed for up to [`crate::track_memory::MEMORY_SLOTS`] slots (2 s) is filled in by a
-    /// conservative ghost; a lane that V2V says holds
-    /// a car the sensors do not show blocks commits; a frozen view blocks commits. `false` is
-    /// the paper's model, in which the sensors see every car.
-    pub sensor_checks: bool,
-    /// Agreement on contents (ours, [`crate::held_digest`], `docs/PROTOCOL.md` §13): an
-    /// `MSGACK` counts only if it certifies the same `MSGENTER` contents as the receiver's own
-    /// (not only the same lanes), and a second, different `MSGENTER` for a lane of the round
-    /// falls back to SD. `false` is the paper's model, in which every frame is genuine.
-    pub content_acks: bool,
-    /// Signed frames (ours, [`crate::auth`], `docs/PROTOCOL.md` §14): every frame carries its
-    /// sender's ECDSA P-256 signature over sender, slot and contents, and a frame is acted on
-    /// only if that signature verifies. Needs an [`crate::auth::Authenticator`] with this car's
-    /// key ([`crate::Controller::step_with`]); without one ([`crate::Controller::step`]) the car
-    /// stays in SD, the safe side. On by default (`docs/SECURITY.md`: unsigned, a forged `MSGACK`
-    /// can break agreement); `false` is the paper's model, in which every frame is genuine, and
-    /// what a driver without keys must set.
-    pub signed_frames: bool,
-    /// Route-aware SD (ours, `docs/PROTOCOL.md` §15): a connected car's indicator shows its
-    /// turn ([`crate::DetectedCar::indicator`]); the SD rule ignores a car whose signalled route
-    /// does not conflict with the own route, and lets a car past one inside once its rear has
-    /// left their collision area. `false` is the paper's model, in which SD treats the whole
-    /// intersection as one critical section.
-    pub route_aware_sd: bool,
-    /// A light for "out of V2V for good" (ours, `docs/PROTOCOL.md` §15; needs `mixed_traffic`):
-    /// a car that fell back to SD shows [`crate::Light::SdOnly`], and a round that counts it as a
-    /// competitor falls back at once instead of waiting `F + 1` slots for an `MSGENTER` it will
-    /// never send. `false` is the paper's model.
-    pub sd_only_light: bool,
-    /// The plausibility check of a peer's `τ_MTI` (ours, `docs/PROTOCOL.md` §16,
-    /// [`crate::plausibility`]): an `MSGENTER` whose `τ_MTI` the car the sensors see on its lane
-    /// cannot achieve makes the car leave the round (`FallbackReason::Implausible`). `false` is
-    /// the paper's model, in which every car is honest.
-    pub plausible_mti: bool,
-    /// Timed clearance (ours, `docs/PROTOCOL.md` §15.3, [`crate::timed_clearance`]): a car may
-    /// commit while a committed connected car is still in their collision area if that car surely
-    /// leaves it before the own car can reach it. `false` is the paper's model, in which a car
-    /// waits until the other's rear has left.
-    pub timed_clearance: bool,
-    /// Yield to SD (ours, `docs/PROTOCOL.md` §15.4): a car that a round gives no priority falls
-    /// back to SD at once (`FallbackReason::Yielded`) and crosses by the SD rule, instead of
-    /// waiting for an exit (Alg. 2b) and competing in a new round. `false` is the paper's model.
-    pub yield_to_sd: bool,
-    /// Car following along the whole path (ours, `docs/PROTOCOL.md` §17, [`crate::own_path`]):
-    /// a car follows the cars ahead on its own path inside the intersection and out of it too,
-    /// brakes fully below the safe gap, and commits only when every car that may be ahead on
-    /// its path is at least the safe gap ahead (and a car of its own arm ahead before the line
-    /// has committed). `false` is the paper's model, in which COND2 follows the car ahead on the
-    /// own lane only and the own arm's cars inside are left to it.
-    pub path_following: bool,
+    /// The rules of ours, each a departure from the paper ([`Rules`]; all on by default, all
+    /// off in [`Params::paper`]).
+    pub rules: Rules,
 }
 
 impl Default for Params {
@@ -132,29 +77,22 @@ impl Default for Params {
             exit_margin_slots: 30,
             stop_gap_m: 0.5,
             tj_max_slots: 3000,
-            ack_linger: true,
-            mixed_traffic: true,
-            sensor_checks: true,
-            content_acks: true,
-            signed_frames: true,
-            route_aware_sd: true,
-            sd_only_light: true,
-            plausible_mti: true,
-            timed_clearance: true,
-            yield_to_sd: true,
-            path_following: true,
+            rules: Rules::DEFAULT,
         }
     }
 }
 
 impl Params {
-    /// The defaults with unsigned frames ([`Params::signed_frames`] off): what a driver without
+    /// The defaults with unsigned frames ([`Rules::signed_frames`] off): what a driver without
     /// keys must run (the ECU link carries none; [`crate::Controller::step`] signs nothing), and
     /// what a host tool uses where signatures are not what it is about — without an adversary a
     /// signature changes no decision on a genuine frame (`docs/PROTOCOL.md` §14).
     pub fn unsigned() -> Params {
         Params {
-            signed_frames: false,
+            rules: Rules {
+                signed_frames: false,
+                ..Rules::DEFAULT
+            },
             ..Params::default()
         }
     }
@@ -164,34 +102,14 @@ impl Params {
     /// `ftic-sim paper` are reproduced in this mode.
     pub fn paper() -> Params {
         Params {
-            ack_linger: false,
-            mixed_traffic: false,
-            sensor_checks: false,
-            content_acks: false,
-            signed_frames: false,
-            route_aware_sd: false,
-            sd_only_light: false,
-            plausible_mti: false,
-            timed_clearance: false,
-            yield_to_sd: false,
-            path_following: false,
+            rules: Rules::PAPER,
             ..Params::default()
         }
     }
 
     /// True if every departure from the paper is switched off.
     pub fn is_paper(&self) -> bool {
-        !self.ack_linger
-            && !self.mixed_traffic
-            && !self.sensor_checks
-            && !self.content_acks
-            && !self.signed_frames
-            && !self.route_aware_sd
-            && !self.sd_only_light
-            && !self.plausible_mti
-            && !self.timed_clearance
-            && !self.yield_to_sd
-            && !self.path_following
+        self.rules.is_paper()
     }
 }
 
@@ -203,6 +121,8 @@ pub enum ParamsError {
     NonFinite(&'static str),
     /// The field is outside its allowed range.
     OutOfRange(&'static str),
+    /// A rule is on without the rule it needs ([`Rules::validate`]).
+    Rules(RulesError),
 }
 
 impl fmt::Display for ParamsError {
@@ -210,6 +130,7 @@ impl fmt::Display for ParamsError {
         match self {
             ParamsError::NonFinite(n) => write!(f, "parameter `{n}` is not finite"),
             ParamsError::OutOfRange(n) => write!(f, "parameter `{n}` is out of range"),
+            ParamsError::Rules(e) => write!(f, "parameter `rules`: {e}"),
         }
     }
 }
@@ -229,6 +150,7 @@ fn check(name: &'static str, v: f32, lo: f32, hi: f32) -> Result<(), ParamsError
 impl Params {
     /// Checks every field; the ranges are wide but exclude values that break the arithmetic.
     pub fn validate(&self) -> Result<(), ParamsError> {
+        self.rules.validate().map_err(ParamsError::Rules)?;
         check("slot_s", self.slot_s, 1e-3, 10.0)?;
         if self.max_failures > 10_000 {
             return Err(ParamsError::OutOfRange("max_failures"));
@@ -265,6 +187,25 @@ mod tests {
     #[test]
     fn default_is_valid() {
         Params::default().validate().unwrap();
+        Params::paper().validate().unwrap();
+    }
+
+    #[test]
+    fn a_rule_without_the_rule_it_needs_is_rejected() {
+        let p = Params {
+            rules: Rules {
+                mixed_traffic: false,
+                ..Rules::DEFAULT
+            },
+            ..Params::default()
+        };
+        assert_eq!(
+            p.validate(),
+            Err(ParamsError::Rules(RulesError {
+                rule: crate::rules::Rule::SdOnlyLight,
+                needs: crate::rules::Rule::MixedTraffic
+            }))
+        );
     }
 
     #[test]

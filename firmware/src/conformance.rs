@@ -1,7 +1,7 @@
 //! The conformance run (the default image): every golden vector of `replay::VECTORS` through a
 //! fresh controller in the slot loop — a timer at each slot's start → read the sensors →
 //! `Controller::step` → hand the frame to the radio if the slot has not ended
-//! (`ftic_core::slot_clock`; a late step sends nothing and counts as a deadline miss) — every
+//! (`ftic_core::ecu::slot_clock`; a late step sends nothing and counts as a deadline miss) — every
 //! output compared bit for bit with the host's (with `signed`, the signed runs' vectors too, and
 //! after each that altered signatures are rejected); then the memory and cost figures. The exit
 //! code says whether all matched.
@@ -9,9 +9,9 @@
 use crate::io::{Radio, Sensors};
 use crate::{board, replay, stack, time_driver, PEERS};
 use embassy_time::{Duration, Instant, Timer};
-use ftic_core::conformance::VectorHeader;
 use ftic_core::controller::SlotOutput;
-use ftic_core::slot_clock::SlotClock;
+use ftic_core::ecu::conformance::VectorHeader;
+use ftic_core::ecu::slot_clock::SlotClock;
 use ftic_core::{Controller, Route, SensorFrame};
 
 /// What the slots of a vector are stepped with: its keys in the signed image
@@ -20,7 +20,7 @@ use ftic_core::{Controller, Route, SensorFrame};
 type ReplayAuth = crate::crypto::ReplayAuth;
 /// What the slots of a vector are stepped with: no keys in the unsigned image.
 #[cfg(not(feature = "signed"))]
-type ReplayAuth = ftic_core::auth::Unsigned;
+type ReplayAuth = ftic_core::wire::auth::Unsigned;
 
 /// The authenticator for the vector with header `h`; `None` if it cannot be replayed here (a
 /// signed vector in the unsigned image, or keys that are not valid P-256 keys).
@@ -28,7 +28,10 @@ fn replay_auth(h: &VectorHeader<'_>) -> Option<ReplayAuth> {
     #[cfg(feature = "signed")]
     return crate::crypto::ReplayAuth::new(h.keys().transpose().ok()?);
     #[cfg(not(feature = "signed"))]
-    return h.key_bytes.is_none().then_some(ftic_core::auth::Unsigned);
+    return h
+        .key_bytes
+        .is_none()
+        .then_some(ftic_core::wire::auth::Unsigned);
 }
 
 /// Opens vector `name`: its slots, a fresh controller for its car and what it signs and
@@ -64,7 +67,7 @@ const REPLAY_SLOT: Duration = Duration::from_millis(20);
 
 /// One slot of the application: the whole per-slot work of the ECU. The frame goes out only if
 /// `in_time()` still holds when it is ready (a frame sent after its slot would be read as the
-/// next slot's; `ftic_core::slot_clock`); the second value is true on such a deadline miss.
+/// next slot's; `ftic_core::ecu::slot_clock`); the second value is true on such a deadline miss.
 fn slot<B: Sensors + Radio>(
     ctrl: &mut Controller<PEERS>,
     slot: u32,
@@ -73,7 +76,8 @@ fn slot<B: Sensors + Radio>(
     in_time: impl FnOnce() -> bool,
 ) -> Option<(SlotOutput, bool)> {
     let rx = board.received();
-    let mut refs: heapless::Vec<&[u8], { ftic_core::conformance::MAX_RX }> = heapless::Vec::new();
+    let mut refs: heapless::Vec<&[u8], { ftic_core::ecu::conformance::MAX_RX }> =
+        heapless::Vec::new();
     for b in rx.iter() {
         let _ = refs.push(b.as_slice());
     }
@@ -206,7 +210,7 @@ pub async fn run() -> ! {
         core::mem::size_of::<Controller<16>>(),
         core::mem::size_of::<SlotOutput>(),
         ftic_core::MAX_FRAME,
-        core::mem::size_of::<ftic_core::conformance::SlotRecord>()
+        core::mem::size_of::<ftic_core::ecu::conformance::SlotRecord>()
     );
     #[cfg(all(feature = "signed", feature = "cost"))]
     crate::synthetic::report_signed(ns_per_count);

@@ -12,9 +12,9 @@
 //! decompression gives a wrong `y` under QEMU (`VENDORED.md`).
 
 use crypto_bigint::U256;
-use ftic_core::auth::{AuthError, Authenticator};
-use ftic_core::conformance::{VectorKeys, MAX_KEYS};
-use ftic_core::message::Signature;
+use ftic_core::ecu::conformance::{VectorKeys, MAX_KEYS};
+use ftic_core::wire::auth::{AuthError, Authenticator};
+use ftic_core::wire::message::Signature;
 use sha2::{Digest, Sha256};
 
 /// The order `n` of the P-256 group.
@@ -128,7 +128,7 @@ fn verifies(key: &PublicKey, tbs: &[u8], sig: &Signature) -> bool {
 
 /// What a vector's slots are replayed with in the signed image: the vector's keys
 /// ([`VectorKeys`]) for a signed vector, none for an unsigned one (which then signs nothing
-/// and accepts no signature, as `ftic_core::auth::Unsigned`). One type for both, so that the
+/// and accepts no signature, as `ftic_core::wire::auth::Unsigned`). One type for both, so that the
 /// image holds one instance of the controller's step.
 pub struct ReplayAuth(Option<McuAuth<MAX_KEYS>>);
 

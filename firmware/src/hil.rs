@@ -1,6 +1,6 @@
 //! The ECU in the loop (feature `hil`): the image runs one car's controller of a live
 //! simulation. The vehicle side (`ftic-sim run --hil UID`, or a gateway on a bench) sends each
-//! slot's inputs over the board's UART and waits for the outputs, one `ftic_core::ecu_link`
+//! slot's inputs over the board's UART and waits for the outputs, one `ftic_core::ecu::link`
 //! message each way (COBS-framed postcard with a CRC-32C); `ftic_core::ecu::Ecu` does the rest,
 //! the same code the host runs in-process. A chunk that fails the link's checks is counted and
 //! dropped — the car loses that slot — never a panic. `Stop` is answered by the summary (slots,
@@ -8,8 +8,8 @@
 
 use crate::io::SerialPort;
 use crate::{board, stack, time_driver, PEERS};
+use ftic_core::ecu::link::{FromEcu, MAX_FROM_ECU_WIRE};
 use ftic_core::ecu::Ecu;
-use ftic_core::ecu_link::{FromEcu, MAX_FROM_ECU_WIRE};
 
 /// Serves the link until `Stop`, then exits with 0.
 pub fn run() -> ! {

@@ -1,7 +1,7 @@
 //! The interfaces a board implements: sensors and a broadcast radio. The slot loop in
 //! `main.rs` only sees these traits.
 
-use ftic_core::conformance::MAX_RX;
+use ftic_core::ecu::conformance::MAX_RX;
 use ftic_core::{DetectedCar, FrontObstacle, OwnMeasurement, MAX_FRAME};
 
 /// Received frames of one slot.
@@ -40,11 +40,11 @@ pub trait SerialPort {
 }
 
 /// A [`Radio`] over a serial modem: frames are COBS-framed postcard bytes
-/// (`ftic_core::link`); the receiver reassembles partial reads and drops corrupt or oversize
+/// (`ftic_core::wire::link`); the receiver reassembles partial reads and drops corrupt or oversize
 /// input, counting it.
 pub struct ModemRadio<P: SerialPort> {
     port: P,
-    rx: ftic_core::link::LinkRx,
+    rx: ftic_core::wire::link::LinkRx,
     /// Corrupt or oversize chunks dropped so far.
     pub dropped: u32,
 }
@@ -54,7 +54,7 @@ impl<P: SerialPort> ModemRadio<P> {
     pub fn new(port: P) -> Self {
         ModemRadio {
             port,
-            rx: ftic_core::link::LinkRx::new(),
+            rx: ftic_core::wire::link::LinkRx::new(),
             dropped: 0,
         }
     }
@@ -71,7 +71,7 @@ impl<P: SerialPort> Radio for ModemRadio<P> {
             }
             let dropped = &mut self.dropped;
             self.rx.feed(buf.get(..n).unwrap_or(&[]), |e| match e {
-                ftic_core::link::LinkEvent::Frame(bytes) => {
+                ftic_core::wire::link::LinkEvent::Frame(bytes) => {
                     if out.push(bytes).is_err() {
                         *dropped += 1;
                     }
@@ -83,8 +83,8 @@ impl<P: SerialPort> Radio for ModemRadio<P> {
     }
 
     fn transmit(&mut self, frame: &[u8]) {
-        let mut buf = [0u8; ftic_core::link::MAX_WIRE];
-        if let Ok(n) = ftic_core::link::encode_bytes(frame, &mut buf) {
+        let mut buf = [0u8; ftic_core::wire::link::MAX_WIRE];
+        if let Ok(n) = ftic_core::wire::link::encode_bytes(frame, &mut buf) {
             self.port.write(buf.get(..n).unwrap_or(&[]));
         }
     }

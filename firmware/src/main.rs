@@ -5,7 +5,7 @@
 //!   simulator; every slot's outputs are compared bit for bit, and the exit code says whether all
 //!   matched;
 //! - the ECU in the loop (feature `hil`, `hil.rs`): the controller of one car of a live
-//!   simulation, driven over the board's UART by `ftic_core::ecu_link` messages.
+//!   simulation, driven over the board's UART by `ftic_core::ecu::link` messages.
 //!
 //! defmt logs go out over semihosting.
 #![no_std]

@@ -2,8 +2,8 @@
 //! `ftic-sim vector`, and every output of `Controller::step` compared with the host's.
 
 use crate::io::{Radio, Readings, RxFrames, Sensors};
-use ftic_core::conformance::{SlotRecord, VectorHeader, VECTOR_VERSION};
 use ftic_core::controller::SlotOutput;
+use ftic_core::ecu::conformance::{SlotRecord, VectorHeader, VECTOR_VERSION};
 use ftic_core::MAX_FRAME;
 
 /// The vectors of unsigned runs built into every image: scenario name and bytes.
@@ -18,7 +18,7 @@ pub const VECTORS: [(&str, &[u8]); 4] = [
 ];
 
 /// The vectors of signed runs (`ftic-sim vector --signed`), built into the signed image: their
-/// headers carry the keys (`ftic_core::conformance::VectorKeys`).
+/// headers carry the keys (`ftic_core::ecu::conformance::VectorKeys`).
 #[cfg(feature = "signed")]
 pub const SIGNED_VECTORS: [(&str, &[u8]); 2] = [
     (

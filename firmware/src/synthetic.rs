@@ -1,10 +1,10 @@
 //! Synthetic per-step costs for 2 and 8 competitor capacity, on the fixtures of
-//! `ftic_core::fixture` that the host's criterion benchmarks measure too: an SD step, the step
+//! `ftic_core::ecu::fixture` that the host's criterion benchmarks measure too: an SD step, the step
 //! in which all `MSGENTER`s arrive (ENTER), the step in which all `MSGACK`s arrive (ACK →
 //! MAINCTRL), and a step of the EXIT wait.
 
 use crate::time_driver;
-use ftic_core::fixture::{self, Stage};
+use ftic_core::ecu::fixture::{self, Stage};
 
 /// Time counts of the measured step of `stage` at capacity `N` (0 if the fixture cannot be built).
 fn measure<const N: usize>(stage: Stage) -> u64 {
@@ -58,16 +58,16 @@ fn signed_keys() -> Option<SignedKeys> {
     Some((me, peers))
 }
 
-/// `bytes` (an unsigned fixture frame) sealed by `auth` ([`ftic_core::auth::sign_frame`]).
+/// `bytes` (an unsigned fixture frame) sealed by `auth` ([`ftic_core::wire::auth::sign_frame`]).
 #[cfg(feature = "signed")]
 fn sealed(
-    bytes: ftic_core::fixture::Bytes,
+    bytes: ftic_core::ecu::fixture::Bytes,
     auth: &mut crate::crypto::McuAuth<3>,
-) -> ftic_core::fixture::Bytes {
+) -> ftic_core::ecu::fixture::Bytes {
     let Ok(f) = ftic_core::Frame::decode(&bytes) else {
         return bytes;
     };
-    let Ok(sig) = ftic_core::auth::sign_frame(&f, auth) else {
+    let Ok(sig) = ftic_core::wire::auth::sign_frame(&f, auth) else {
         return bytes;
     };
     f.with_seal(Some(sig)).encode_vec().unwrap_or(bytes)
@@ -78,12 +78,15 @@ fn sealed(
 /// `Controller<4>`, and whether MAINCTRL ran.
 #[cfg(feature = "signed")]
 fn signed_steps(keys: &mut SignedKeys) -> Option<(u64, u64, bool)> {
-    use ftic_core::fixture::{ack_frame, arm, enter_frame, others, own, Bytes};
-    use ftic_core::geometry::Turn;
+    use ftic_core::ecu::fixture::{ack_frame, arm, enter_frame, others, own, Bytes};
+    use ftic_core::junction::geometry::Turn;
     use ftic_core::{Arm, ArmSet, Controller, Light, Params, Route, SensorFrame};
     let (me, peers) = keys;
     let params = Params {
-        signed_frames: true,
+        rules: ftic_core::Rules {
+            signed_frames: true,
+            ..ftic_core::Rules::DEFAULT
+        },
         ..Params::default()
     };
     let mut c = Controller::<4>::new(1, Route::with_turn(Arm::A1, Turn::Straight), params).ok()?;
@@ -125,7 +128,7 @@ fn signed_steps(keys: &mut SignedKeys) -> Option<(u64, u64, bool)> {
 /// and one verification alone. The peers' frames are signed beforehand (not measured).
 #[cfg(feature = "signed")]
 pub fn report_signed(ns_per_count: u64) {
-    use ftic_core::auth::Authenticator;
+    use ftic_core::wire::auth::Authenticator;
     let Some(mut keys) = signed_keys() else {
         defmt::error!("signed cost: key setup failed");
         return;

@@ -4,8 +4,11 @@
 #![no_main]
 
 use ftic_core::controller::MAX_EVENTS;
-use ftic_core::geometry::Turn;
-use ftic_core::{Arm, Controller, DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Route, SensorFrame, Zone, MAX_FRAME};
+use ftic_core::junction::geometry::Turn;
+use ftic_core::{
+    Arm, Controller, DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Route, SensorFrame,
+    Zone, MAX_FRAME,
+};
 use libfuzzer_sys::arbitrary::{self, Arbitrary};
 use libfuzzer_sys::fuzz_target;
 
@@ -41,7 +44,9 @@ fuzz_target!(|input: Input| {
     // dropped unread; `properties.rs` feeds a signed controller arbitrary bytes)
     let p = Params::unsigned();
     let route = Route::from_index(usize::from(input.route) % 12).expect("12 routes");
-    let Ok(mut car) = Controller::<4>::new(input.uid, route, p) else { return };
+    let Ok(mut car) = Controller::<4>::new(input.uid, route, p) else {
+        return;
+    };
     let mut slot = 0u32;
     for s in input.slots.iter().take(64) {
         slot = slot.wrapping_add(u32::from(s.advance % 4));
@@ -56,19 +61,38 @@ fuzz_target!(|input: Input| {
                 distance_m: c.distance,
                 speed: c.speed,
                 zone: [Zone::Approaching, Zone::Inside, Zone::Exited][usize::from(c.zone % 3)],
-                light: [Light::Off, Light::Negotiating, Light::Decided, Light::Crossing, Light::Sd, Light::SdOnly]
-                    [usize::from(c.light % 6)],
-                indicator: [None, Some(Turn::Left), Some(Turn::Straight), Some(Turn::Right)][usize::from(c.light / 6 % 4)],
+                light: [
+                    Light::Off,
+                    Light::Negotiating,
+                    Light::Decided,
+                    Light::Crossing,
+                    Light::Sd,
+                    Light::SdOnly,
+                ][usize::from(c.light % 6)],
+                indicator: [
+                    None,
+                    Some(Turn::Left),
+                    Some(Turn::Straight),
+                    Some(Turn::Right),
+                ][usize::from(c.light / 6 % 4)],
             })
             .collect();
         let frame = SensorFrame {
-            own: OwnMeasurement { position: s.position, velocity: s.velocity, acceleration: s.acceleration },
+            own: OwnMeasurement {
+                position: s.position,
+                velocity: s.velocity,
+                acceleration: s.acceleration,
+            },
             front: s.front.map(|(gap_m, speed)| FrontObstacle { gap_m, speed }),
             others: &others,
         };
         let rx: Vec<&[u8]> = s.rx.iter().take(16).map(|b| b.as_slice()).collect();
         let out = car.step(slot, &frame, &rx);
-        assert!(out.accel.is_finite() && out.accel >= -p.brake_max && out.accel <= p.accel_max, "{}", out.accel);
+        assert!(
+            out.accel.is_finite() && out.accel >= -p.brake_max && out.accel <= p.accel_max,
+            "{}",
+            out.accel
+        );
         assert!(out.tx_bytes().is_none_or(|b| b.len() <= MAX_FRAME));
         assert!(out.events.len() <= MAX_EVENTS);
     }

@@ -3,8 +3,10 @@
 //! link-error count never decreases.
 #![no_main]
 
+use ftic_core::ecu::link::{
+    encode, CarSetup, ToEcu, ECU_LINK_VERSION, MAX_FROM_ECU_WIRE, MAX_TO_ECU_WIRE,
+};
 use ftic_core::ecu::Ecu;
-use ftic_core::ecu_link::{encode, CarSetup, ToEcu, ECU_LINK_VERSION, MAX_FROM_ECU_WIRE, MAX_TO_ECU_WIRE};
 use ftic_core::{Arm, Params};
 use libfuzzer_sys::fuzz_target;
 
@@ -15,7 +17,13 @@ fuzz_target!(|line: &[u8]| {
         clock += 1;
         clock
     };
-    let setup = ToEcu::Start(CarSetup { version: ECU_LINK_VERSION, uid: 1, clane: Arm::A1, nlane: Arm::A3, params: Params::unsigned() });
+    let setup = ToEcu::Start(CarSetup {
+        version: ECU_LINK_VERSION,
+        uid: 1,
+        clane: Arm::A1,
+        nlane: Arm::A3,
+        params: Params::unsigned(),
+    });
     let mut start = [0u8; MAX_TO_ECU_WIRE];
     let n = encode(&setup, &mut start).expect("the set-up fits");
     let mut errors = 0;

@@ -1,13 +1,13 @@
 //! criterion benchmarks: `Controller::step` per stage and capacity (the fixtures of
-//! `ftic_core::fixture`, which the firmware measures too), frame encode/decode, P-256 sign and
+//! `ftic_core::ecu::fixture`, which the firmware measures too), frame encode/decode, P-256 sign and
 //! verify of a frame, one estimator update, simulator throughput (car-slots per second) on one core and all cores,
 //! and Monte Carlo ENTER rounds per second. Figures and method: docs/PERFORMANCE.md.
 #![allow(missing_docs)] // criterion_group! generates an undocumented function
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, Throughput};
-use ftic_core::estimator::Kalman;
-use ftic_core::fixture::{self, Stage};
-use ftic_core::message::HeldDigest;
+use ftic_core::alg::estimator::Kalman;
+use ftic_core::ecu::fixture::{self, Stage};
+use ftic_core::wire::message::HeldDigest;
 use ftic_core::{Arm, ArmSet, Frame, MsgAck, Params};
 use ftic_host_sim::report::analysis::Model;
 use ftic_host_sim::report::progress::Silent;
@@ -68,7 +68,7 @@ fn frames(c: &mut Criterion) {
 /// Signed frames: one ECDSA P-256 signature and one verification over a two-message frame
 /// (RustCrypto `p256`, RFC 6979), the costs a signed slot adds to `step` (docs/PERFORMANCE.md).
 fn crypto(c: &mut Criterion) {
-    use ftic_core::auth::{frame_tbs, Authenticator};
+    use ftic_core::wire::auth::{frame_tbs, Authenticator};
     let f = Frame::decode(&fixture::enter_frame(0, 3.0, 1)).unwrap();
     let digest = HeldDigest::of(f.enter.iter());
     let both = Frame::new(

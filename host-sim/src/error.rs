@@ -207,7 +207,7 @@ pub enum HilError {
     /// The ECU did not answer a set-up or stop within the time allowed.
     NoAnswer(&'static str),
     /// The ECU refused the car.
-    Refused(ftic_core::ecu_link::EcuRefusal),
+    Refused(ftic_core::ecu::link::EcuRefusal),
     /// The ECU answered something that does not fit the message sent.
     Protocol(String),
     /// No connected car of the scenario has this UID.

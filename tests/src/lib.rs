@@ -1,8 +1,8 @@
 //! Shared helpers for the workspace tests: drive real `ftic-core` controllers through the
 //! host simulator with scripted receive-omission bursts and collect what each car decided.
 
+use ftic_core::alg::mainctrl::Agreement;
 use ftic_core::controller::{Event, FallbackReason};
-use ftic_core::mainctrl::Agreement;
 use ftic_host_sim::air::radio::Burst;
 use ftic_host_sim::scenario::Scenario;
 use ftic_host_sim::world::lockstep::Lockstep;
@@ -233,17 +233,11 @@ pub fn rule_scenario(
     channel: ftic_host_sim::air::radio::ChannelConfig,
     params: ftic_host_sim::scenario::ParamsOverride,
 ) -> Scenario {
-    Scenario {
-        name: name.into(),
-        description: String::new(),
-        seed,
-        max_slots: 3000,
-        params,
-        sensors: Default::default(),
-        channel,
-        adversary: None,
-        cars,
-    }
+    Scenario::new(name, cars)
+        .with_seed(seed)
+        .with_max_slots(3000)
+        .with_params(params)
+        .with_channel(channel)
 }
 
 /// The mean time loss per car of `demand` over `channel` with `params` (the efficiency

@@ -12,7 +12,10 @@ use ftic_tests::{crossing_case, Harness, CROSSING};
 fn params(content_acks: bool) -> Params {
     Params {
         max_failures: 3,
-        content_acks,
+        rules: ftic_core::Rules {
+            content_acks,
+            ..Params::unsigned().rules
+        },
         ..Params::unsigned()
     }
 }

@@ -2,8 +2,8 @@
 //! every recorded output, bit for bit; a corrupted vector is caught. The firmware runs the same
 //! replay on the emulated MCU (`firmware/`).
 
-use ftic_core::auth::{Authenticator, Unsigned};
-use ftic_core::conformance::{PeerKey, Replay, VectorError, VectorKeys, VECTOR_KEYS_MAX};
+use ftic_core::ecu::conformance::{PeerKey, Replay, VectorError, VectorKeys, VECTOR_KEYS_MAX};
+use ftic_core::wire::auth::{Authenticator, Unsigned};
 use ftic_host_sim::scenario::seeded;
 use ftic_host_sim::security::pki::VectorAuth;
 use ftic_host_sim::{world, Scenario};
@@ -122,8 +122,8 @@ fn the_fuzz_seeds_are_valid_frames() {
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
         let bytes = std::fs::read(&path).unwrap();
-        let f =
-            ftic_core::message::Sealed::decode(&bytes).unwrap_or_else(|e| panic!("{path:?}: {e}"));
+        let f = ftic_core::wire::message::Sealed::decode(&bytes)
+            .unwrap_or_else(|e| panic!("{path:?}: {e}"));
         signed += usize::from(f.seal.is_some());
     }
     assert!(signed > 0);

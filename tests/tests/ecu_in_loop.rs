@@ -3,8 +3,8 @@
 //! code), the bytes encoded, framed and checked as on the UART. `firmware/hil.sh` runs the same
 //! runs with the firmware under QEMU.
 
-use ftic_core::ecu_link::{CarSetup, EcuRefusal, ECU_LINK_VERSION};
-use ftic_core::geometry::Arm;
+use ftic_core::ecu::link::{CarSetup, EcuRefusal, ECU_LINK_VERSION};
+use ftic_core::junction::geometry::Arm;
 use ftic_host_sim::air::radio::ChannelConfig;
 use ftic_host_sim::ecu::hil::{self, EcuHost, HilOptions};
 use ftic_host_sim::ecu::link::{EcuLink, LinkFaults, LoopbackEcu, Pacing};

@@ -5,7 +5,7 @@
 //! the claim against what the own sensors see, does.
 
 use ftic_core::controller::{Event, FallbackReason, Phase};
-use ftic_core::sensor::{DetectedCar, OwnMeasurement, SensorFrame, Zone};
+use ftic_core::perceive::sensor::{DetectedCar, OwnMeasurement, SensorFrame, Zone};
 use ftic_core::{Controller, Params, Route};
 
 const V: f32 = 12.0;
@@ -76,7 +76,10 @@ fn run(params: Params, slots: u32) -> (Controller<4>, Vec<Event>) {
 #[test]
 fn an_implausible_mti_is_caught_and_only_by_the_check() {
     let checked = Params {
-        yield_to_sd: false,
+        rules: ftic_core::Rules {
+            yield_to_sd: false,
+            ..Params::unsigned().rules
+        },
         ..Params::unsigned()
     };
     let (honest, events) = run(checked, 12);
@@ -88,7 +91,10 @@ fn an_implausible_mti_is_caught_and_only_by_the_check() {
     assert_eq!(honest.phase(), Phase::SdOnly);
 
     let off = Params {
-        plausible_mti: false,
+        rules: ftic_core::Rules {
+            plausible_mti: false,
+            ..checked.rules
+        },
         ..checked
     };
     let (trusting, events) = run(off, 12);

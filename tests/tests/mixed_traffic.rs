@@ -1,4 +1,4 @@
-//! Outside the paper's model: cars without V2V next to connected ones (`ftic_core::mixed`,
+//! Outside the paper's model: cars without V2V next to connected ones (`ftic_core::alg::mixed`,
 //! `docs/PROTOCOL.md` §10, `docs/ROBUSTNESS.md` "Outside the model"), a monitor that checks the
 //! continuous motion, and a load generator that does not spawn cars on top of a queue.
 
@@ -20,23 +20,19 @@ fn human_on_the_higher_arm(mixed_traffic: bool) -> (usize, usize, usize) {
     let (mut collisions, mut liveness, mut runs) = (0, 0, 0);
     for seed in 1..=20u64 {
         for offset in [-10.0, -6.0, -2.0, 0.0, 2.0, 6.0, 10.0] {
-            let s = Scenario {
-                name: "mixed".into(),
-                description: String::new(),
-                seed,
-                max_slots: 1500,
-                params: ParamsOverride {
-                    mixed_traffic: Some(mixed_traffic),
-                    ..Default::default()
-                },
-                sensors: Default::default(),
-                channel: Default::default(),
-                adversary: None,
-                cars: vec![
+            let s = Scenario::new(
+                "mixed",
+                vec![
                     car(1, 1, 3, 140.0, Driver::V2v),
                     car(2, 2, 4, 140.0 + offset, Driver::Constant),
                 ],
-            };
+            )
+            .with_seed(seed)
+            .with_max_slots(1500)
+            .with_params(ParamsOverride {
+                mixed_traffic: Some(mixed_traffic),
+                ..Default::default()
+            });
             let (r, _) = run(&s, false).unwrap();
             collisions += r.collisions;
             liveness += r.liveness_violations;
@@ -84,7 +80,7 @@ fn humans_queued_behind_connected_cars_do_not_deadlock() {
 
 /// A human queued behind a connected car that another car counted as held: route-aware SD let
 /// that connected car enter beside a committed car whose route it cannot conflict with, and the
-/// human following it turned across that car (1 collision before `ftic_core::holding`'s release
+/// human following it turned across that car (1 collision before `ftic_core::alg::holding`'s release
 /// and precedence rules, checked by reverting them; shrunk from a random queue with faults).
 #[test]
 fn a_held_human_is_not_released_into_a_committed_car() {

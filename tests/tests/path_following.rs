@@ -4,7 +4,7 @@
 //! constant-speed human queued behind a connected car no longer holds a stop-and-go human at its
 //! line. Each test also runs the case with the rule off and shows that it fails there.
 
-use ftic_core::geometry::{Arm, Turn};
+use ftic_core::junction::geometry::{Arm, Turn};
 use ftic_core::Route;
 use ftic_host_sim::air::radio::ChannelConfig;
 use ftic_host_sim::air::radio::Radio;

@@ -5,7 +5,7 @@
 //! switched off, and that the run stays safe.
 
 use ftic_core::controller::{Event, Mode, Phase};
-use ftic_core::geometry::{Arm, Turn};
+use ftic_core::junction::geometry::{Arm, Turn};
 use ftic_core::Route;
 use ftic_host_sim::air::radio::ChannelConfig;
 use ftic_host_sim::scenario::demand::Demand;
@@ -29,10 +29,10 @@ fn first_in(trace: &[TraceRecord], uid: u32, phase: Phase) -> Option<&TraceRecor
 /// following may stop car 1 inside), none does.
 #[test]
 fn timed_clearance_starts_a_waiting_car_while_the_other_still_leaves() {
-    use ftic_core::sensor::{DetectedCar, Light, Zone};
-    use ftic_core::timed_clearance::Reach;
-    use ftic_core::tracks::TrackMap;
-    use ftic_core::{guard, sd, ArmSet, Params};
+    use ftic_core::alg::timed_clearance::Reach;
+    use ftic_core::perceive::sensor::{DetectedCar, Light, Zone};
+    use ftic_core::perceive::tracks::TrackMap;
+    use ftic_core::{alg::guard, alg::sd, ArmSet, Params};
     let (own, other) = (
         Route::with_turn(Arm::A2, Turn::Straight),
         Route::with_turn(Arm::A1, Turn::Straight),
@@ -72,7 +72,10 @@ fn timed_clearance_starts_a_waiting_car_while_the_other_still_leaves() {
     };
     assert_eq!(clear(&[inside], &p), [true; 3]);
     let off = Params {
-        timed_clearance: false,
+        rules: ftic_core::Rules {
+            timed_clearance: false,
+            ..p.rules
+        },
         ..p
     };
     assert_eq!(clear(&[inside], &off), [false; 3]);

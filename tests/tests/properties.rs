@@ -57,24 +57,9 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                     b.car = (b.car - 1) % cars.len() as u32 + 1;
                 }
             }
-            Scenario {
-                name: "prop".into(),
-                description: String::new(),
-                seed,
-                max_slots: 3000,
-                params: ParamsOverride {
-                    max_failures: Some(f),
-                    ..Default::default()
-                },
-                sensors: SensorConfig {
-                    sigma_pos_m: sp,
-                    sigma_vel: sv,
-                    ..Default::default()
-                },
-                channel,
-                adversary: None,
-                cars: cars
-                    .iter()
+            Scenario::new(
+                "prop",
+                cars.iter()
                     .zip(arms.iter())
                     .enumerate()
                     .map(|(i, (&(turn, d, v, arr), &clane))| CarConfig {
@@ -90,7 +75,19 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                         certificate: Default::default(),
                     })
                     .collect(),
-            }
+            )
+            .with_seed(seed)
+            .with_max_slots(3000)
+            .with_params(ParamsOverride {
+                max_failures: Some(f),
+                ..Default::default()
+            })
+            .with_sensors(SensorConfig {
+                sigma_pos_m: sp,
+                sigma_vel: sv,
+                ..Default::default()
+            })
+            .with_channel(channel)
         })
 }
 
@@ -142,7 +139,7 @@ proptest! {
     ) {
         use ftic_core::{Controller, Params, Route, SensorFrame};
         use ftic_host_sim::security::pki::SymbolicAuth;
-        let p = Params { signed_frames: true, ..Params::default() };
+        let p = Params { rules: ftic_core::Rules { signed_frames: true, ..ftic_core::Rules::DEFAULT }, ..Params::default() };
         let mut car = Controller::<4>::new(1, Route::from_lane_numbers(1, 3).unwrap(), p).unwrap();
         let mut auth = SymbolicAuth { signer: 1, cars: 2 };
         let peer = Controller::<4>::new(2, Route::from_lane_numbers(2, 4).unwrap(), p).unwrap();

@@ -1,9 +1,9 @@
 //! One test per row of `docs/ROBUSTNESS.md`: every bad input gets a typed error or a safe
 //! fallback, never a panic, and nothing already agreed is lost.
 
+use ftic_core::alg::enter::RxOutcome;
 use ftic_core::controller::{Event, FallbackReason, Phase};
-use ftic_core::enter::RxOutcome;
-use ftic_core::message::{ArmSet, HeldDigest, MessageError, PROTOCOL_VERSION};
+use ftic_core::wire::message::{ArmSet, HeldDigest, MessageError, PROTOCOL_VERSION};
 use ftic_core::{
     Controller, DetectedCar, Frame, Light, MsgAck, MsgEnter, OwnMeasurement, Params, Route,
     SensorFrame, Zone,
@@ -346,9 +346,12 @@ fn nan_own_position_and_bad_detections() {
         light: Light::Off,
         indicator: None,
     };
-    assert!(!ftic_core::sd::sd_clear(
-        ftic_core::Route::with_turn(ftic_core::Arm::A1, ftic_core::geometry::Turn::Straight),
-        &ftic_core::timed_clearance::Reach::UNKNOWN,
+    assert!(!ftic_core::alg::sd::sd_clear(
+        ftic_core::Route::with_turn(
+            ftic_core::Arm::A1,
+            ftic_core::junction::geometry::Turn::Straight
+        ),
+        &ftic_core::alg::timed_clearance::Reach::UNKNOWN,
         &[nan],
         &p
     ));

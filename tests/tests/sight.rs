@@ -2,7 +2,7 @@
 //! a lane's nearest cars, every car a rule of the core may act on — cars inside, lit cars, cars
 //! near their line.
 
-use ftic_core::geometry::{Arm, Turn};
+use ftic_core::junction::geometry::{Arm, Turn};
 use ftic_core::{Params, Route};
 use ftic_host_sim::check::sight::SightRun;
 use ftic_host_sim::senses::sensors::SensorConfig;

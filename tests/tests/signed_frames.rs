@@ -1,10 +1,10 @@
-//! Signed frames (`Params::signed_frames`, `docs/PROTOCOL.md` §14, `docs/SECURITY.md`): every
+//! Signed frames (`Rules::signed_frames`, `docs/PROTOCOL.md` §14, `docs/SECURITY.md`): every
 //! attack class of the checker and the simulator, including the forged `MSGACK`s that unsigned
 //! frames cannot withstand, becomes a receive omission.
 
-use ftic_core::auth::AuthError;
 use ftic_core::controller::{Event, Phase};
-use ftic_core::message::{SIGNATURE_LEN, UNSIGNED_FRAME_MAX_ENCODED};
+use ftic_core::wire::auth::AuthError;
+use ftic_core::wire::message::{SIGNATURE_LEN, UNSIGNED_FRAME_MAX_ENCODED};
 use ftic_core::{Frame, MsgEnter, Params, Route};
 use ftic_host_sim::air::adversary::{forgeries, AdversaryConfig, AttackClass, Overheard};
 use ftic_host_sim::check::{self, CheckCase};
@@ -14,7 +14,10 @@ use ftic_tests::{crossing_case, Harness, CROSSING};
 fn params(signed_frames: bool) -> Params {
     Params {
         max_failures: 3,
-        signed_frames,
+        rules: ftic_core::Rules {
+            signed_frames,
+            ..ftic_core::Rules::DEFAULT
+        },
         ..Params::default()
     }
 }

@@ -1,5 +1,5 @@
-//! The authenticate step of receive, with [`crate::Params::signed_frames`] (`docs/PROTOCOL.md`
-//! §14, [`crate::auth`]).
+//! The authenticate step of receive, with [`crate::rules::Rules::signed_frames`] (`docs/PROTOCOL.md`
+//! §14, [`crate::wire::auth`]).
 //!
 //! A received frame is verified only if acting on it could change this car's state: its
 //! `MSGENTER` is not the one the round holds byte for byte (or, outside a round, would mark its
@@ -8,9 +8,9 @@
 //! counts.
 
 use super::output::{Event, SlotOutput};
-use crate::auth::{verify_frame, AuthError, Authenticator};
-use crate::enter::EnterRound;
-use crate::message::{Frame, SIGNATURE_LEN};
+use crate::alg::enter::EnterRound;
+use crate::wire::auth::{verify_frame, AuthError, Authenticator};
+use crate::wire::message::{Frame, SIGNATURE_LEN};
 
 /// True if acting on `f` could change this car's state: for `round` (if negotiating), or for
 /// the blind-lane check (`unseen`: its `MSGENTER` would mark its lane).

@@ -4,15 +4,15 @@
 
 use super::output::Mode;
 use super::state::{Priority, State, Transition};
-use super::tuning::{
+use super::Controller;
+use crate::alg::timed_clearance::Reach;
+use crate::alg::tuning::{
     DECISION_MARGIN_M, FOLLOW_GAP_GAIN, FOLLOW_GAP_M, FOLLOW_MIN_GAP_M, FOLLOW_SPEED_GAIN,
     FOLLOW_TIME_GAP_S, MTI_HORIZON_FACTOR, POSITION_SIGMAS, TAU_CAP_S,
 };
-use super::Controller;
-use crate::geometry::ArmSet;
-use crate::sensor::SensorFrame;
-use crate::timed_clearance::Reach;
-use crate::{guard, holding, kinematics, mixed, own_path, sd};
+use crate::junction::geometry::ArmSet;
+use crate::perceive::sensor::SensorFrame;
+use crate::{alg::guard, alg::holding, alg::mixed, alg::own_path, alg::sd, junction::kinematics};
 
 impl<const N: usize> Controller<N> {
     /// Desired acceleration `a_PR` (eq. (4)): steer towards the cruise speed.
@@ -21,12 +21,13 @@ impl<const N: usize> Controller<N> {
     }
 
     /// Car following (COND2): keep a gap of [`FOLLOW_GAP_M`] + [`FOLLOW_TIME_GAP_S`]·v to the
-    /// front obstacle; with [`crate::Params::path_following`] brake fully below the safe gap
+    /// front obstacle; with [`crate::rules::Rules::path_following`] brake fully below the safe gap
     /// ([`own_path::safe_gap_m`]) and follow the cars ahead on the own path past their line too
     /// ([`own_path::a_path`], `docs/PROTOCOL.md` §17).
     fn a_follow(&self, sense: &SensorFrame<'_>, v: f32) -> Option<f32> {
         let p = &self.params;
         let on_path = p
+            .rules
             .path_following
             .then(|| own_path::a_path(self.route, self.kf.position(), v, sense.others, p))
             .flatten();
@@ -38,7 +39,7 @@ impl<const N: usize> Controller<N> {
         }
         let gap_des = FOLLOW_GAP_M + FOLLOW_TIME_GAP_S * v;
         let too_close = f.gap_m < FOLLOW_MIN_GAP_M
-            || (p.path_following && f.gap_m < own_path::safe_gap_m(v, f.speed, p));
+            || (p.rules.path_following && f.gap_m < own_path::safe_gap_m(v, f.speed, p));
         let a = if too_close {
             -p.brake_max
         } else {
@@ -152,7 +153,9 @@ impl<const N: usize> Controller<N> {
         };
         let (mode, trusted) = match &self.state {
             State::Approach(_) | State::SdOnly => sd_rule(),
-            State::Negotiating(_) | State::Yield(_) if p.yield_to_sd && self.surely_claiming() => {
+            State::Negotiating(_) | State::Yield(_)
+                if p.rules.yield_to_sd && self.surely_claiming() =>
+            {
                 sd_rule()
             }
             State::Proceed(pr) => (
@@ -163,7 +166,7 @@ impl<const N: usize> Controller<N> {
         };
         let mode = mode?;
         let reach = self.reach();
-        if p.path_following
+        if p.rules.path_following
             && !own_path::path_clear(self.route, self.kf.position(), &reach, sense.others, p)
         {
             return None;
@@ -184,7 +187,7 @@ impl<const N: usize> Controller<N> {
 
     /// The acceleration command of this slot, and the commit if the car is at its decision
     /// point with a permission. Without one — or while the sensor cross-checks block commits
-    /// ([`crate::crosscheck`]) — it brakes to stop before the line.
+    /// ([`crate::perceive::crosscheck`]) — it brakes to stop before the line.
     pub(super) fn drive(
         &self,
         sense: &SensorFrame<'_>,
@@ -206,7 +209,7 @@ impl<const N: usize> Controller<N> {
         if !self.at_decision_point(accel) {
             return (accel, None);
         }
-        let blocked = self.params.sensor_checks && self.cross.blocks();
+        let blocked = self.params.rules.sensor_checks && self.cross.blocks();
         match self.permission(sense, shown_lit).filter(|_| !blocked) {
             Some(mode) => (base, Some(Transition::Commit(mode))),
             None => {

@@ -3,9 +3,9 @@
 
 use super::clock::Tick;
 use super::output::{Event, SlotOutput};
-use super::tuning::{INIT_SIGMA_ACC, INIT_SIGMA_VEL};
 use super::Controller;
-use crate::sensor::OwnMeasurement;
+use crate::alg::tuning::{INIT_SIGMA_ACC, INIT_SIGMA_VEL};
+use crate::perceive::sensor::OwnMeasurement;
 
 impl<const N: usize> Controller<N> {
     /// Estimate: Kalman time and measurement updates for the `tick`'s elapsed slots; the first fix
@@ -48,7 +48,7 @@ impl<const N: usize> Controller<N> {
     /// `uncertain` slots wide (the ticks were late, or the clock jumped), and the car may have
     /// applied any acceleration the actuator allows meanwhile: widen the estimate by what that
     /// range can change, so this slot's measurements, not the guess, place the car.
-    fn widen(&mut self, uncertain: u32) -> Result<(), crate::estimator::EstimatorError> {
+    fn widen(&mut self, uncertain: u32) -> Result<(), crate::alg::estimator::EstimatorError> {
         if uncertain == 0 {
             return Ok(());
         }

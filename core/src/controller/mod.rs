@@ -10,7 +10,7 @@
 //!
 //! A slot runs as named stages, in this order ([`Controller::step`]): **clock** (a repeated,
 //! older or far-jumping index is a clock fault: re-synchronise, [`clock`]), **estimate**,
-//! **sense** (ghosts of missed tracks, the frozen-view check, [`crate::track_memory`]), (Kalman, eq. (2)), **receive** (last slot's frames into the round),
+//! **sense** (ghosts of missed tracks, the frozen-view check, [`crate::perceive::track_memory`]), (Kalman, eq. (2)), **receive** (last slot's frames into the round),
 //! **round** (Alg. 2a's end-of-slot transition, MAINCTRL), **wait** (Alg. 2b, the commit
 //! deadline), **switch** (Alg. 1: COND1–COND3, eq. (2), a new round), **drive** (a_PR, a_NOPR,
 //! the decision point and the commit), **position** (overshoot, exit) and **transmit**. Stages
@@ -18,7 +18,7 @@
 //! phase machine and its diagram are in [`state`].
 //!
 //! Whatever the phase, a car never enters the intersection without a permission: an SD commit
-//! ([`crate::sd::sd_clear`]) or a MAINCTRL priority checked by the guards of [`crate::guard`].
+//! ([`crate::alg::sd::sd_clear`]) or a MAINCTRL priority checked by the guards of [`crate::alg::guard`].
 //! Without one, it brakes at its decision point (the last slot in which it can still stop
 //! before the line).
 
@@ -34,23 +34,22 @@ pub mod output;
 mod sense;
 pub mod state;
 pub mod transmit;
-pub mod tuning;
 
+pub use crate::alg::tuning::TAU_CAP_S;
 pub use output::{Event, FallbackReason, Mode, SlotOutput, MAX_EVENTS};
 pub use state::Phase;
-pub use tuning::TAU_CAP_S;
 
-use crate::auth::{Authenticator, Unsigned};
-use crate::crosscheck::CrossCheck;
-use crate::enter::EnterRound;
-use crate::estimator::{self, Kalman};
-use crate::geometry::Route;
-use crate::kinematics;
-use crate::mainctrl::{Agreement, Decision};
+use crate::alg::enter::EnterRound;
+use crate::alg::estimator::{self, Kalman};
+use crate::alg::mainctrl::{Agreement, Decision};
+use crate::alg::sd::{self, Cond3Latch};
+use crate::junction::geometry::Route;
+use crate::junction::kinematics;
 use crate::params::{Params, ParamsError};
-use crate::sd::{self, Cond3Latch};
-use crate::sensor::SensorFrame;
-use crate::track_memory::TrackMemory;
+use crate::perceive::crosscheck::CrossCheck;
+use crate::perceive::sensor::SensorFrame;
+use crate::perceive::track_memory::TrackMemory;
+use crate::wire::auth::{Authenticator, Unsigned};
 use clock::LATE_HOLD_SLOTS;
 use core::fmt;
 use state::{State, Transition};
@@ -84,8 +83,8 @@ impl From<ParamsError> for ControllerError {
 }
 
 /// Bound on the postcard encoding of [`Params`]: 16 `f32` (4 B), two `u16` and one `u32` varint
-/// (≤ 3 and ≤ 5 B) and ten `bool`s; `params_fit_the_digest_buffer` checks it.
-const PARAMS_ENCODED_MAX: usize = 16 * 4 + 2 * 3 + 5 + 11;
+/// (≤ 3 and ≤ 5 B) and one `bool` per rule; `params_fit_the_digest_buffer` checks it.
+const PARAMS_ENCODED_MAX: usize = 16 * 4 + 2 * 3 + 5 + crate::Rule::ALL.len();
 
 /// What a controller reports about its past; never read by the protocol (and so not part of
 /// its [`Controller::write_digest`]).
@@ -203,7 +202,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
     }
 
     /// Feeds every piece of state that can influence the controller's future outputs into `h`
-    /// ([`crate::digest`]): identity and parameters, the estimator, the slot clock, the phase
+    /// ([`crate::wire::digest`]): identity and parameters, the estimator, the slot clock, the phase
     /// with its data (the COND3 latch is `Approach`'s), the ACK linger and the last command. Two
     /// controllers that feed the same bytes return the same outputs for the same inputs from
     /// then on.
@@ -214,10 +213,10 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         let mut buf = [0u8; PARAMS_ENCODED_MAX];
         h.write(postcard::to_slice(&self.params, &mut buf).map_or(&[][..], |b| &*b));
         self.kf.write_digest(h);
-        crate::digest::write_opt_u32(h, self.last_slot);
+        crate::wire::digest::write_opt_u32(h, self.last_slot);
         self.write_state_digest(h);
         self.linger.write_digest(h);
-        crate::digest::write_f32(h, self.last_accel);
+        crate::wire::digest::write_f32(h, self.last_accel);
         self.memory.write_digest(h);
         self.cross.write_digest(h);
     }
@@ -240,7 +239,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             }
             State::Yield(w) => {
                 w.wait.write_digest(h);
-                crate::digest::write_f32(h, w.a_nopr);
+                crate::wire::digest::write_f32(h, w.a_nopr);
             }
             State::Crossing(m) | State::Done(m) => h.write_u8(*m as u8),
         }
@@ -249,7 +248,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
     /// A 64-bit FNV-1a digest of [`Controller::write_digest`].
     pub fn digest(&self) -> u64 {
         use core::hash::Hasher;
-        let mut h = crate::digest::Fnv64::default();
+        let mut h = crate::wire::digest::Fnv64::default();
         self.write_digest(&mut h);
         h.finish()
     }
@@ -265,7 +264,9 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
                         self.history.rounds = self.history.rounds.saturating_add(1);
                         out.push(Event::RoundStarted { peers });
                     }
-                    Err(crate::enter::RoundError::TooManyPeers) => out.push(Event::TooManyPeers),
+                    Err(crate::alg::enter::RoundError::TooManyPeers) => {
+                        out.push(Event::TooManyPeers)
+                    }
                 }
             }
             Transition::Proceed(p) => self.state = State::Proceed(p),
@@ -324,7 +325,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
     }
 
     /// [`Controller::step`] with `auth`, the capability that signs this car's frames and
-    /// verifies others' ([`crate::Params::signed_frames`], [`crate::auth`]); with unsigned
+    /// verifies others' ([`crate::rules::Rules::signed_frames`], [`crate::wire::auth`]); with unsigned
     /// frames it is never called.
     pub fn step_with<A: Authenticator + ?Sized>(
         &mut self,
@@ -382,8 +383,8 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::{Arm, Turn};
-    use crate::sensor::SensorFrame;
+    use crate::junction::geometry::{Arm, Turn};
+    use crate::perceive::sensor::SensorFrame;
 
     /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 800 + 16·N bytes on a 64-bit
     /// host (760 + 16·N measured, of which 392 B are the track memory, 24 B the sensor
@@ -402,7 +403,10 @@ mod tests {
         // one more peer costs one Peer slot
         let per_peer =
             core::mem::size_of::<Controller<16>>() - core::mem::size_of::<Controller<8>>();
-        assert_eq!(per_peer, 8 * core::mem::size_of::<crate::enter::Peer>());
+        assert_eq!(
+            per_peer,
+            8 * core::mem::size_of::<crate::alg::enter::Peer>()
+        );
         assert!(
             core::mem::size_of::<SlotOutput>() <= 240,
             "{}",
@@ -414,7 +418,7 @@ mod tests {
     /// cars that saw different lights last slot do not merge.
     #[test]
     fn digest_covers_the_cond3_latch_in_approach() {
-        use crate::sensor::{DetectedCar, Light, OwnMeasurement, Zone};
+        use crate::perceive::sensor::{DetectedCar, Light, OwnMeasurement, Zone};
         let r = Route::with_turn(Arm::A1, Turn::Straight);
         let own = OwnMeasurement {
             position: -600.0,

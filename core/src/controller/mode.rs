@@ -30,14 +30,14 @@ pub enum FallbackReason {
     Clock,
     /// Two different `MSGENTER`s arrived for one lane of the round: one of them is forged,
     /// stale or from a faulty car, and the round cannot be trusted to agree
-    /// (`docs/PROTOCOL.md` §13; with [`crate::Params::content_acks`]).
+    /// (`docs/PROTOCOL.md` §13; with [`crate::rules::Rules::content_acks`]).
     Conflict,
-    /// A competitor of the round shows that it left V2V for good ([`crate::Light::SdOnly`]):
+    /// A competitor of the round shows that it left V2V for good ([`crate::perceive::sensor::Light::SdOnly`]):
     /// the round can never complete, so leave now rather than after `F + 1` failures
-    /// (`docs/PROTOCOL.md` §15; with [`crate::Params::sd_only_light`]).
+    /// (`docs/PROTOCOL.md` §15; with [`crate::rules::Rules::sd_only_light`]).
     PeerLeft,
     /// A peer's `MSGENTER` claims a `τ_MTI` that the car the sensors see on its lane cannot
     /// achieve: an insider's lie or a sensor fault; the round cannot be trusted
-    /// (`docs/PROTOCOL.md` §16; with [`crate::Params::plausible_mti`]).
+    /// (`docs/PROTOCOL.md` §16; with [`crate::rules::Rules::plausible_mti`]).
     Implausible,
 }

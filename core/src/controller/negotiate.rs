@@ -7,37 +7,38 @@ use super::output::{Event, FallbackReason, SlotOutput};
 use super::state::{Priority, State, Transition, Waiting};
 use super::transmit::Linger;
 use super::Controller;
-use crate::auth::Authenticator;
-use crate::crosscheck::CrossCheck;
-use crate::enter::{EnterRound, Progress, RxOutcome};
-use crate::estimator;
-use crate::exit::{ExitStatus, ExitWait};
-use crate::geometry::Route;
-use crate::geometry::{ArmSet, SubsectionSet};
-use crate::kinematics;
-use crate::mainctrl::{Agreement, Decision, MAX_ROUND};
-use crate::message::{Frame, MsgEnter};
-use crate::plausibility;
-use crate::sensor::{DetectedCar, Light, SensorFrame};
-use crate::tracks::TrackMap;
+use crate::alg::enter::{EnterRound, Progress, RxOutcome};
+use crate::alg::estimator;
+use crate::alg::exit::{ExitStatus, ExitWait};
+use crate::alg::mainctrl::{Agreement, Decision, MAX_ROUND};
+use crate::alg::plausibility;
+use crate::junction::geometry::Route;
+use crate::junction::geometry::{ArmSet, SubsectionSet};
+use crate::junction::kinematics;
+use crate::perceive::crosscheck::CrossCheck;
+use crate::perceive::sensor::{DetectedCar, Light, SensorFrame};
+use crate::perceive::tracks::TrackMap;
+use crate::wire::auth::Authenticator;
+use crate::wire::message::{Frame, MsgEnter};
 
 /// What the radio delivered last slot, and the capability that checks who sent it.
 pub(super) struct Inbox<'a, 'b, A: ?Sized> {
     /// The received frames' bytes.
     pub frames: &'a [&'b [u8]],
-    /// Verifies signatures ([`crate::auth`]).
+    /// Verifies signatures ([`crate::wire::auth`]).
     pub auth: &'a mut A,
 }
 
 /// True if the front-most approaching car of one of `lanes` shows [`Light::SdOnly`]: that
 /// lane's competitor left V2V for good and will send no `MSGENTER` (or ACK) any more, so the
-/// round cannot complete ([`crate::Params::sd_only_light`], `docs/PROTOCOL.md` §15).
+/// round cannot complete ([`crate::rules::Rules::sd_only_light`], `docs/PROTOCOL.md` §15).
 fn left_for_good(lanes: ArmSet, others: &[DetectedCar]) -> bool {
-    crate::geometry::Arm::ALL
+    crate::junction::geometry::Arm::ALL
         .into_iter()
         .filter(|a| lanes.contains(*a))
         .any(|arm| {
-            crate::sensor::front_approaching(arm, others).is_some_and(|c| c.light == Light::SdOnly)
+            crate::perceive::sensor::front_approaching(arm, others)
+                .is_some_and(|c| c.light == Light::SdOnly)
         })
 }
 
@@ -70,7 +71,7 @@ impl<const N: usize> Controller<N> {
             }
             _ => None,
         };
-        let contents = self.params.content_acks;
+        let contents = self.params.rules.content_acks;
         let mut fault = None;
         for bytes in rx {
             match Frame::decode_with_seal(bytes) {
@@ -84,9 +85,9 @@ impl<const N: usize> Controller<N> {
                     let p = &self.params;
                     let unseen = f
                         .enter
-                        .filter(|_| p.sensor_checks)
+                        .filter(|_| p.rules.sensor_checks)
                         .filter(|e| CrossCheck::would_mark(e, own, seen));
-                    if p.signed_frames
+                    if p.rules.signed_frames
                         && matters(&f, round.as_deref(), unseen.is_some(), contents)
                         && authenticate::verify(&f, seal, auth, out).is_err()
                     {
@@ -122,7 +123,7 @@ impl<const N: usize> Controller<N> {
             return None;
         }
         let peers = r.lanes().without(self.route.clane());
-        if self.params.sd_only_light && left_for_good(peers, others) {
+        if self.params.rules.sd_only_light && left_for_good(peers, others) {
             return Some(Transition::FallBack(FallbackReason::PeerLeft));
         }
         match r.end_slot(slot, max_failures) {
@@ -160,7 +161,7 @@ impl<const N: usize> Controller<N> {
         let p = self.params;
         let agreement = Agreement::new(round.members(), p.tau_th_s);
         // keep confirming the agreed set for F + 1 slots (docs/PROTOCOL.md, "ACK linger")
-        self.linger = if p.ack_linger {
+        self.linger = if p.rules.ack_linger {
             Linger::Confirming {
                 ack: round.own_ack(),
                 until: slot.saturating_add(u32::from(p.max_failures) + 1),
@@ -297,7 +298,7 @@ impl<const N: usize> Controller<N> {
         let State::Approach(latch) = &mut self.state else {
             return None;
         };
-        let conds = crate::sd::conditions(self.route.clane(), sense, &self.params, latch);
+        let conds = crate::alg::sd::conditions(self.route.clane(), sense, &self.params, latch);
         if !conds.switch_to_v2v() {
             return None;
         }

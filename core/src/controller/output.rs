@@ -5,12 +5,12 @@ use super::clock_fault::ClockFault;
 use super::late::late_accel;
 pub use super::mode::{FallbackReason, Mode};
 use super::state::Phase;
-use crate::auth::AuthError;
-use crate::enter::RxOutcome;
-use crate::estimator::EstimatorError;
-use crate::geometry::{Arm, ArmSet};
-use crate::message::{MessageError, Signature, ValidFrame, MAX_FRAME};
-use crate::sensor::Light;
+use crate::alg::enter::RxOutcome;
+use crate::alg::estimator::EstimatorError;
+use crate::junction::geometry::{Arm, ArmSet};
+use crate::perceive::sensor::Light;
+use crate::wire::auth::AuthError;
+use crate::wire::message::{MessageError, Signature, ValidFrame, MAX_FRAME};
 use serde::{Deserialize, Serialize};
 
 /// Largest number of events one [`SlotOutput`] holds; more are counted in `events_dropped`.
@@ -71,7 +71,7 @@ pub enum Event {
     /// A received message was not used.
     Ignored(RxOutcome),
     /// A received message that would have changed this car's state failed authentication
-    /// ([`crate::Params::signed_frames`], [`crate::auth`]): dropped unread.
+    /// ([`crate::rules::Rules::signed_frames`], [`crate::wire::auth`]): dropped unread.
     Unauthentic {
         /// The UID the frame claims.
         sender: u32,
@@ -94,12 +94,12 @@ pub enum Event {
     /// No position estimate yet: the car brakes.
     NoEstimate,
     /// A V2V frame came from a lane on which the sensors show no car: the lane blocks commits
-    /// for a while ([`crate::crosscheck`]).
+    /// for a while ([`crate::perceive::crosscheck`]).
     Unseen(Arm),
     /// The sensors repeated a view of moving cars bit for bit: a commit is blocked
-    /// ([`crate::crosscheck`]).
+    /// ([`crate::perceive::crosscheck`]).
     SensorStuck,
-    /// More detections than the merged list holds ([`crate::track_memory::MERGED_MAX`]): this
+    /// More detections than the merged list holds ([`crate::perceive::track_memory::MERGED_MAX`]): this
     /// many of the farthest on their arms were left out.
     DetectionsLeftOut(u16),
 }
@@ -110,7 +110,7 @@ pub struct SlotOutput {
     /// The frame to broadcast in this slot, if any; validated ([`ValidFrame`]), so
     /// [`SlotOutput::tx_bytes`] (the radio's edge) encodes it without checking it again.
     pub tx: Option<ValidFrame>,
-    /// Its signature, with signed frames ([`crate::Params::signed_frames`]): sent after it.
+    /// Its signature, with signed frames ([`crate::rules::Rules::signed_frames`]): sent after it.
     pub seal: Option<Signature>,
     /// The acceleration command, m/s², within `[−brake_max, accel_max]`.
     pub accel: f32,

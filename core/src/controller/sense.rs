@@ -1,12 +1,12 @@
-//! The sense stage of a slot (ours, `Params::sensor_checks`; `docs/PROTOCOL.md` §12): the
+//! The sense stage of a slot (ours, `Rules::sensor_checks`; `docs/PROTOCOL.md` §12): the
 //! frozen-view check on the raw detections, and the detections with ghosts of the tracks the
-//! sensors missed ([`crate::track_memory`]), which every later stage reads instead.
+//! sensors missed ([`crate::perceive::track_memory`]), which every later stage reads instead.
 
 use super::clock::Tick;
 use super::output::{Event, SlotOutput};
 use super::Controller;
-use crate::sensor::DetectedCar;
-use crate::track_memory::Merged;
+use crate::perceive::sensor::DetectedCar;
+use crate::perceive::track_memory::Merged;
 
 impl<const N: usize> Controller<N> {
     /// Sense: `None` keeps the raw detections (checks off).
@@ -16,7 +16,7 @@ impl<const N: usize> Controller<N> {
         tick: Tick,
         out: &mut SlotOutput,
     ) -> Option<Merged> {
-        if !self.params.sensor_checks {
+        if !self.params.rules.sensor_checks {
             return None;
         }
         if self.cross.view(raw) {

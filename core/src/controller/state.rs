@@ -17,13 +17,13 @@
 //! [`Transition`] that a stage of the slot returns.
 
 use super::mode::{FallbackReason, Mode};
-use crate::enter::{EnterRound, RoundState};
-use crate::exit::ExitWait;
-use crate::geometry::{ArmSet, Route};
-use crate::mainctrl::MAX_ROUND;
-use crate::sd::Cond3Latch;
-use crate::sensor::Light;
-use crate::tracks::TrackMap;
+use crate::alg::enter::{EnterRound, RoundState};
+use crate::alg::exit::ExitWait;
+use crate::alg::mainctrl::MAX_ROUND;
+use crate::alg::sd::Cond3Latch;
+use crate::junction::geometry::{ArmSet, Route};
+use crate::perceive::sensor::Light;
+use crate::perceive::tracks::TrackMap;
 use serde::{Deserialize, Serialize};
 
 /// Where the car is in the algorithm (the data-free name of [`State`]).
@@ -60,14 +60,12 @@ impl Phase {
     }
 
     /// The light this phase shows under `p`: with mixed traffic a connected car that does not
-    /// compete shows [`Light::Sd`] instead of [`Light::Off`] ([`crate::mixed`]), and with
-    /// [`crate::Params::sd_only_light`] one that fell back shows [`Light::SdOnly`].
+    /// compete shows [`Light::Sd`] instead of [`Light::Off`] ([`crate::alg::mixed`]), and with
+    /// [`crate::rules::Rules::sd_only_light`] one that fell back shows [`Light::SdOnly`].
     pub fn light_for(self, p: &crate::Params) -> Light {
         match self.light() {
-            Light::Off if self == Phase::SdOnly && p.mixed_traffic && p.sd_only_light => {
-                Light::SdOnly
-            }
-            Light::Off if p.mixed_traffic => Light::Sd,
+            Light::Off if self == Phase::SdOnly && p.rules.sd_only_light => Light::SdOnly,
+            Light::Off if p.rules.mixed_traffic => Light::Sd,
             l => l,
         }
     }
@@ -79,10 +77,10 @@ impl Phase {
 pub struct Priority {
     /// Sensor tracks of the round's members, recorded at MAINCTRL.
     pub tracks: TrackMap,
-    /// Lanes whose crossing MAINCTRL already orders ([`crate::guard::v2v_clear`]).
+    /// Lanes whose crossing MAINCTRL already orders ([`crate::alg::guard::v2v_clear`]).
     pub trusted: ArmSet,
     /// Routes of the conflicting proceeding members ahead in the crossing order, which must
-    /// clear first ([`crate::guard::member_cleared`]); `None` is a member whose route did not
+    /// clear first ([`crate::alg::guard::member_cleared`]); `None` is a member whose route did not
     /// decode, which never clears.
     pub ahead: heapless::Vec<Option<Route>, MAX_ROUND>,
     /// Last slot in which the car may still commit; later it falls back to SD.
@@ -158,7 +156,7 @@ pub enum Transition<const N: usize> {
     /// lanes (the round is built in place, in the state).
     StartRound {
         /// The own `MSGENTER`, fixed for the round.
-        own: crate::message::MsgEnter,
+        own: crate::wire::message::MsgEnter,
         /// Competitor lanes.
         peers: ArmSet,
         /// The round's first slot.

@@ -1,13 +1,13 @@
 //! The transmit stage of a slot: the round's `MSGENTER`/`MSGACK` (Alg. 2a), or, for `F + 1`
 //! slots after MAINCTRL, the ACK linger (ours, `docs/PROTOCOL.md` §2.2), which runs beside the
 //! phases as its own small machine; sealed with the car's signature when frames are signed
-//! ([`crate::auth::sign_frame`]).
+//! ([`crate::wire::auth::sign_frame`]).
 
 use super::output::{Event, SlotOutput};
 use super::state::State;
 use super::Controller;
-use crate::auth::{sign_frame, Authenticator};
-use crate::message::{Frame, MsgAck, MsgEnter, ValidFrame};
+use crate::wire::auth::{sign_frame, Authenticator};
+use crate::wire::message::{Frame, MsgAck, MsgEnter, ValidFrame};
 
 /// The ACK linger: after MAINCTRL a car keeps confirming the agreed set, so that a peer that
 /// lost the last `MSGACK` still completes the round instead of falling back.
@@ -26,7 +26,7 @@ pub enum Linger {
 }
 
 impl Linger {
-    /// Feeds the linger into `h` ([`crate::digest`]).
+    /// Feeds the linger into `h` ([`crate::wire::digest`]).
     pub fn write_digest<H: core::hash::Hasher>(&self, h: &mut H) {
         match self {
             Linger::Idle => h.write_u8(0),
@@ -68,7 +68,7 @@ impl<const N: usize> Controller<N> {
                 return;
             }
         };
-        if !self.params.signed_frames {
+        if !self.params.rules.signed_frames {
             out.tx = Some(frame);
             return;
         }

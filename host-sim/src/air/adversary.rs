@@ -22,8 +22,8 @@
 //! is not in [`AttackClass::ALL`] (the classes the unsigned protocol withstands): it is what
 //! signed frames are for (`docs/SECURITY.md`).
 
-use ftic_core::geometry::Turn;
-use ftic_core::message::{Sealed, Signature};
+use ftic_core::junction::geometry::Turn;
+use ftic_core::wire::message::{Sealed, Signature};
 use ftic_core::{Arm, Frame, MsgAck, MsgEnter, Route};
 use rand::{Rng, RngCore};
 use serde::{Deserialize, Serialize};
@@ -175,88 +175,123 @@ fn encode(uid: u32, slot: u32, e: MsgEnter, seal: Option<Signature>) -> Option<V
 
 /// Every frame of `class` the adversary can inject into receiver `r`'s inbox, distinct.
 pub fn forgeries(heard: &Heard<'_>, r: usize, class: AttackClass) -> Vec<Vec<u8>> {
-    let n = heard.now.len();
-    let others = (0..n).filter(|&j| j != r);
+    let candidates = match class {
+        AttackClass::Replay => replays(heard, r),
+        AttackClass::Conflicting => conflicting(heard, r),
+        AttackClass::Sybil => sybils(heard, r),
+        AttackClass::ForgedAck => forged_acks(heard, r),
+        AttackClass::Restamp => restamps(heard, r),
+    };
     let mut out: Vec<Vec<u8>> = Vec::new();
-    let mut push = |b: Option<Vec<u8>>| {
-        if let Some(b) = b.filter(|b| !out.contains(b)) {
+    for b in candidates.into_iter().flatten() {
+        if !out.contains(&b) {
             out.push(b);
         }
+    }
+    out
+}
+
+/// The cars other than receiver `r`.
+fn others(heard: &Heard<'_>, r: usize) -> impl Iterator<Item = usize> {
+    (0..heard.now.len()).filter(move |&j| j != r)
+}
+
+/// Car `j`'s `MSGENTER` as heard, and the frame it came in (whose seal the adversary can copy).
+fn known_frame(heard: &Heard<'_>, j: usize) -> Option<Sealed> {
+    [&heard.now[j], &heard.first[j], &heard.before[j]]
+        .into_iter()
+        .filter_map(sealed_of)
+        .find(|f| f.frame.enter.is_some())
+}
+
+/// [`AttackClass::Replay`]: the other cars' frames of the last slot and of their first slot.
+fn replays(heard: &Heard<'_>, r: usize) -> Vec<Option<Vec<u8>>> {
+    let mut out = Vec::new();
+    for j in others(heard, r) {
+        out.push(heard.before[j].clone());
+        out.push(heard.first[j].clone().filter(|_| heard.slot > 1));
+    }
+    out
+}
+
+/// [`AttackClass::Conflicting`]: each other car's `MSGENTER` with its `τ_MTI` shifted both ways.
+fn conflicting(heard: &Heard<'_>, r: usize) -> Vec<Option<Vec<u8>>> {
+    let mut out = Vec::new();
+    for j in others(heard, r) {
+        let Some(f) = known_frame(heard, j) else {
+            continue;
+        };
+        let Some(e) = f.frame.enter else { continue };
+        for tau in [e.tau_mti + TAU_SHIFT_S, (e.tau_mti - TAU_SHIFT_S).max(0.0)] {
+            let forged = MsgEnter { tau_mti: tau, ..e };
+            out.push(encode(e.uid, heard.slot, forged, f.seal));
+        }
+    }
+    out
+}
+
+/// [`AttackClass::Sybil`]: identities that do not exist, on the other cars' lanes and on a free
+/// arm.
+fn sybils(heard: &Heard<'_>, r: usize) -> Vec<Option<Vec<u8>>> {
+    let known = |j: usize| known_frame(heard, j).and_then(|f| f.frame.enter);
+    let used: Vec<Arm> = (0..heard.now.len())
+        .filter_map(|j| known(j).map(|e| e.clane))
+        .collect();
+    let mut out = Vec::new();
+    for j in others(heard, r) {
+        let Some(f) = known_frame(heard, j) else {
+            continue;
+        };
+        let Some(e) = f.frame.enter else { continue };
+        let uid = SYBIL_UID + j as u32;
+        let sybil = MsgEnter {
+            uid,
+            tau_mti: 0.0,
+            ..e
+        };
+        out.push(encode(uid, heard.slot, sybil, f.seal));
+    }
+    if let Some(&arm) = Arm::ALL.iter().find(|a| !used.contains(a)) {
+        let uid = SYBIL_UID + 100;
+        let e = MsgEnter::new(uid, Route::with_turn(arm, Turn::Straight), 0.0).ok();
+        out.push(e.and_then(|e| encode(uid, heard.slot, e, None)));
+    }
+    out
+}
+
+/// [`AttackClass::ForgedAck`]: `MSGACK`s of the other cars certifying what receiver `r`
+/// certified, under `r`'s own signature (the only one over this set and slot).
+fn forged_acks(heard: &Heard<'_>, r: usize) -> Vec<Option<Vec<u8>>> {
+    let Some(own) = sealed_of(&heard.now[r]) else {
+        return Vec::new();
     };
-    // car j's MSGENTER and the frame it came in (whose seal the adversary can copy)
-    let known_frame = |j: usize| {
-        [&heard.now[j], &heard.first[j], &heard.before[j]]
-            .into_iter()
-            .filter_map(sealed_of)
-            .find(|f| f.frame.enter.is_some())
+    let Some(mine) = own.frame.ack else {
+        return Vec::new();
     };
-    let known = |j: usize| known_frame(j).and_then(|f| f.frame.enter);
-    match class {
-        AttackClass::Replay => {
-            for j in others {
-                push(heard.before[j].clone());
-                push(heard.first[j].clone().filter(|_| heard.slot > 1));
-            }
-        }
-        AttackClass::Conflicting => {
-            for j in others {
-                let Some(f) = known_frame(j) else { continue };
-                let Some(e) = f.frame.enter else { continue };
-                for tau in [e.tau_mti + TAU_SHIFT_S, (e.tau_mti - TAU_SHIFT_S).max(0.0)] {
-                    let forged = MsgEnter { tau_mti: tau, ..e };
-                    push(encode(e.uid, heard.slot, forged, f.seal));
-                }
-            }
-        }
-        AttackClass::Sybil => {
-            let used: Vec<Arm> = (0..n).filter_map(|j| known(j).map(|e| e.clane)).collect();
-            for j in others {
-                let Some(f) = known_frame(j) else { continue };
-                let Some(e) = f.frame.enter else { continue };
-                let uid = SYBIL_UID + j as u32;
-                let sybil = MsgEnter {
-                    uid,
-                    tau_mti: 0.0,
-                    ..e
-                };
-                push(encode(uid, heard.slot, sybil, f.seal));
-            }
-            if let Some(&arm) = Arm::ALL.iter().find(|a| !used.contains(a)) {
-                let uid = SYBIL_UID + 100;
-                let e = MsgEnter::new(uid, Route::with_turn(arm, Turn::Straight), 0.0).ok();
-                push(e.and_then(|e| encode(uid, heard.slot, e, None)));
-            }
-        }
-        AttackClass::ForgedAck => {
-            let Some(own) = sealed_of(&heard.now[r]) else {
-                return out;
+    let seal = own.seal;
+    others(heard, r)
+        .filter_map(|j| known_frame(heard, j).and_then(|f| f.frame.enter))
+        .map(|e| {
+            let ack = MsgAck::new(e.uid, mine.held, mine.digest);
+            encode_frame(Frame::new(e.uid, heard.slot, None, Some(ack)).with_seal(seal))
+        })
+        .collect()
+}
+
+/// [`AttackClass::Restamp`]: the other cars' earlier frames with the current slot written over
+/// their own.
+fn restamps(heard: &Heard<'_>, r: usize) -> Vec<Option<Vec<u8>>> {
+    let mut out = Vec::new();
+    for j in others(heard, r) {
+        for old in [&heard.before[j], &heard.first[j]] {
+            let Some(f) = sealed_of(old).filter(|f| f.frame.slot != heard.slot) else {
+                continue;
             };
-            let Some(mine) = own.frame.ack else {
-                return out;
+            let restamped = Frame {
+                slot: heard.slot,
+                ..f.frame
             };
-            // the receiver's own signature: the only one over this set and slot
-            let seal = own.seal;
-            for j in others {
-                let Some(e) = known(j) else { continue };
-                let ack = MsgAck::new(e.uid, mine.held, mine.digest);
-                push(encode_frame(
-                    Frame::new(e.uid, heard.slot, None, Some(ack)).with_seal(seal),
-                ));
-            }
-        }
-        AttackClass::Restamp => {
-            for j in others {
-                for old in [&heard.before[j], &heard.first[j]] {
-                    let Some(f) = sealed_of(old).filter(|f| f.frame.slot != heard.slot) else {
-                        continue;
-                    };
-                    let restamped = Frame {
-                        slot: heard.slot,
-                        ..f.frame
-                    };
-                    push(encode_frame(restamped.with_seal(f.seal)));
-                }
-            }
+            out.push(encode_frame(restamped.with_seal(f.seal)));
         }
     }
     out

@@ -20,7 +20,7 @@
 //! bodies touch if any two of their rectangles overlap (the separating-axis test).
 
 use crate::car::motion::SlotMotion;
-use ftic_core::geometry::Turn;
+use ftic_core::junction::geometry::Turn;
 use ftic_core::{Params, Route};
 
 /// The cars' width, metres (a mid-size passenger car).
@@ -173,7 +173,7 @@ pub struct Contact {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ftic_core::geometry::Arm;
+    use ftic_core::junction::geometry::Arm;
 
     fn still(x: f64) -> SlotMotion {
         SlotMotion::still(x, 0.1)

@@ -1,5 +1,5 @@
 //! Cars without V2V: simple human driver models for mixed traffic (outside the paper's model;
-//! the connected cars' side is `ftic_core::mixed`). A human driver sees what the simulated
+//! the connected cars' side is `ftic_core::alg::mixed`). A human driver sees what the simulated
 //! sensors show (the same noisy detections a connected car gets), knows its own state, always
 //! follows the car ahead on its lane, and shows no light ([`Light::Off`]). Three models:
 //!
@@ -19,8 +19,8 @@
 //! arms, which the generators never put into one scenario.
 
 use crate::car::vehicle::Vehicle;
-use ftic_core::kinematics;
-use ftic_core::mixed::STANDING_SPEED;
+use ftic_core::junction::kinematics;
+use ftic_core::perceive::sensor::STANDING_SPEED;
 use ftic_core::{DetectedCar, FrontObstacle, Light, Params, Zone};
 use serde::{Deserialize, Serialize};
 
@@ -202,11 +202,12 @@ impl Human {
 /// A human's car following: the same gap law and constants as a connected car's, with its
 /// full braking below the safe gap (docs/PROTOCOL.md §17).
 fn follow(v: f64, front: Option<FrontObstacle>, p: &Params) -> Option<f32> {
-    use ftic_core::controller::tuning::*;
+    use ftic_core::alg::tuning::*;
     let f = front?;
     let v = v as f32;
     let too_close = f.gap_m < FOLLOW_MIN_GAP_M
-        || (p.path_following && f.gap_m < ftic_core::own_path::safe_gap_m(v, f.speed, p));
+        || (p.rules.path_following
+            && f.gap_m < ftic_core::alg::own_path::safe_gap_m(v, f.speed, p));
     let a = if too_close {
         -p.brake_max
     } else {
@@ -233,7 +234,7 @@ fn intersection_free(others: &[DetectedCar], window: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ftic_core::geometry::{Arm, Turn};
+    use ftic_core::junction::geometry::{Arm, Turn};
     use ftic_core::Route;
 
     fn me(x: f64, v: f64) -> Vehicle {

@@ -1,6 +1,6 @@
 //! The continuous motion of one car within one slot, for the monitor: constant acceleration `a`
 //! from `(x0, v0)` for `dt` seconds, held at rest once the speed reaches 0 (the same law as
-//! [`ftic_core::kinematics::advance`], which moves the simulated cars). Positions are along the
+//! [`ftic_core::junction::kinematics::advance`], which moves the simulated cars). Positions are along the
 //! car's route; the motion never goes backwards, so "when does the front pass `c`" has one answer.
 
 /// One car's motion over one slot.
@@ -158,7 +158,7 @@ mod tests {
     #[test]
     fn matches_the_simulated_law_and_stops() {
         let s = m(-10.0, 12.0, 2.0);
-        let (x, _) = ftic_core::kinematics::advance(-10.0, 12.0, 2.0, 0.1);
+        let (x, _) = ftic_core::junction::kinematics::advance(-10.0, 12.0, 2.0, 0.1);
         assert!((s.end() - f64::from(x)).abs() < 1e-5);
         let b = m(0.0, 0.3, -6.0);
         assert!((b.stop_time() - 0.05).abs() < 1e-12);

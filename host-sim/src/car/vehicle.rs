@@ -7,7 +7,7 @@
 //! arm `k` lies at angle `−90° + 90°·(k−1)` (arm 1 south, counter-clockwise), right-hand traffic.
 
 use crate::car::motion::SlotMotion;
-use ftic_core::kinematics;
+use ftic_core::junction::kinematics;
 use ftic_core::{Light, Params, Route, SubsectionSet, Zone};
 
 /// One simulated car's true state.
@@ -114,7 +114,7 @@ pub fn planar_distance((ax, ay): (f64, f64), (bx, by): (f64, f64)) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ftic_core::geometry::{Arm, Turn};
+    use ftic_core::junction::geometry::{Arm, Turn};
 
     fn car(arm: Arm, turn: Turn, x: f64) -> Vehicle {
         Vehicle {

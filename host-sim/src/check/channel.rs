@@ -83,23 +83,19 @@ fn scenario(
     } else {
         ChannelConfig::Perfect
     };
-    Scenario {
-        name: format!("channels-{n}"),
-        description: format!(
+    Scenario::new(format!("channels-{n}"), vec![own, second])
+        .with_description(format!(
             "{} with {fault:?}, {} {other:?} offset {offset} m, {channels} channels",
             routes[0], routes[1]
-        ),
-        seed: n as u64,
-        max_slots: 1500,
-        params: crate::check::parts::overrides(params),
-        sensors: SensorConfig {
+        ))
+        .with_seed(n as u64)
+        .with_max_slots(1500)
+        .with_params(crate::check::parts::overrides(params))
+        .with_sensors(SensorConfig {
             channels,
             ..SensorConfig::default()
-        },
-        channel,
-        adversary: None,
-        cars: vec![own, second],
-    }
+        })
+        .with_channel(channel)
 }
 
 /// The grid of [`DESCRIPTION`]: its scenarios are [`grid`]'s.

@@ -11,7 +11,7 @@ use crate::car::human::Driver;
 use crate::check::grid::Grid;
 use crate::check::parts::channel_run;
 use crate::scenario::{CarConfig, Scenario};
-use ftic_core::geometry::{Arm, Turn};
+use ftic_core::junction::geometry::{Arm, Turn};
 use ftic_core::{Params, Route};
 
 /// What the grid covers, as `ftic-sim check` prints it.
@@ -126,7 +126,10 @@ mod tests {
         let report = GridReport::run(&slice);
         assert_eq!(report.violations(), 0, "{report}");
         let off = Params {
-            path_following: false,
+            rules: ftic_core::Rules {
+                path_following: false,
+                ..on.rules
+            },
             ..on
         };
         let slice: Vec<Scenario> = grid(&off).into_iter().step_by(7).collect();

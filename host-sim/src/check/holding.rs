@@ -1,4 +1,4 @@
-//! The holding part of `ftic-sim check` (`docs/PROTOCOL.md` §10, `ftic_core::holding`): a
+//! The holding part of `ftic-sim check` (`docs/PROTOCOL.md` §10, `ftic_core::alg::holding`): a
 //! human queued behind a connected car that another car counts as held. On every holder arm,
 //! for every turn of the holder and of its lane's leader: the leader 1 at rest at its line, held
 //! there by a connected car 2 crossing its path from another arm; the holder 4 behind the leader
@@ -13,7 +13,7 @@ use crate::car::human::Driver;
 use crate::check::grid::Grid;
 use crate::check::parts::channel_run;
 use crate::scenario::{CarConfig, Scenario};
-use ftic_core::geometry::{Arm, Turn};
+use ftic_core::junction::geometry::{Arm, Turn};
 use ftic_core::{Params, Route};
 
 /// What the grid covers, as `ftic-sim check` prints it.
@@ -104,7 +104,7 @@ pub fn grid(params: &Params) -> Vec<Scenario> {
 }
 
 /// The random queue in which the release was found (`tests/scenarios/holder-releases-human.toml`,
-/// six cars over a lossy channel; 1 collision without `ftic_core::holding`'s rules).
+/// six cars over a lossy channel; 1 collision without `ftic_core::alg::holding`'s rules).
 pub const FOUND: &str = include_str!("../../../tests/scenarios/holder-releases-human.toml");
 
 /// The grid of [`DESCRIPTION`]: [`grid`]'s scenarios and the found queue.

@@ -1,4 +1,4 @@
-//! The mixed-traffic part of `ftic-sim check` (`ftic_core::mixed`, `docs/PROTOCOL.md` §10): one
+//! The mixed-traffic part of `ftic-sim check` (`ftic_core::alg::mixed`, `docs/PROTOCOL.md` §10): one
 //! connected car and one car without V2V at every relative timing. For every route of the
 //! connected car, every other arm and turn of the unconnected one, every human model
 //! ([`crate::car::human`]), two speeds and arrival offsets from −40 m to +40 m in 4 m steps, one run of
@@ -8,7 +8,7 @@
 use crate::car::human::Driver;
 use crate::check::grid::Grid;
 use crate::scenario::{CarConfig, Scenario};
-use ftic_core::geometry::{Arm, Turn};
+use ftic_core::junction::geometry::{Arm, Turn};
 use ftic_core::{Params, Route};
 
 /// What the grid covers, as `ftic-sim check` prints it.
@@ -60,23 +60,20 @@ fn scenario(
         driver,
         ..CarConfig::on_route(uid, r, distance_m, speed)
     };
-    Scenario {
-        name: format!("mixed-{seed}"),
-        description: format!(
-            "{own} connected, {other} {} at {speed} m/s, offset {offset} m",
-            driver.name()
-        ),
-        seed,
-        max_slots: 1500,
-        params: crate::check::parts::overrides(params),
-        sensors: Default::default(),
-        channel: Default::default(),
-        adversary: None,
-        cars: vec![
+    Scenario::new(
+        format!("mixed-{seed}"),
+        vec![
             car(1, own, 140.0, Driver::V2v),
             car(2, other, 140.0 + offset, driver),
         ],
-    }
+    )
+    .with_description(format!(
+        "{own} connected, {other} {} at {speed} m/s, offset {offset} m",
+        driver.name()
+    ))
+    .with_seed(seed)
+    .with_max_slots(1500)
+    .with_params(crate::check::parts::overrides(params))
 }
 
 /// The grid of [`DESCRIPTION`]: its scenarios are [`grid`]'s.

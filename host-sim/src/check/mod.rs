@@ -38,8 +38,8 @@ pub mod sight;
 use crate::air::adversary::{forgeries, AttackClass, Overheard};
 use crate::check::grid::{Grid, GridReport};
 use crate::world::lockstep::{two_car_round, Lockstep, StateBytes};
+use ftic_core::alg::mainctrl::Agreement;
 use ftic_core::controller::{Event, Phase};
-use ftic_core::mainctrl::Agreement;
 use ftic_core::{Params, Route, SlotOutput};
 use std::collections::HashMap;
 use std::fmt;
@@ -395,7 +395,7 @@ pub fn burst_table(params: Params) -> Vec<(u32, Option<u32>, Option<u32>)> {
 fn lanes(c: u8, n: u8) -> Route {
     Route::from_lane_numbers(c, n).unwrap_or(Route::with_turn(
         ftic_core::Arm::A1,
-        ftic_core::geometry::Turn::Right,
+        ftic_core::junction::geometry::Turn::Right,
     ))
 }
 
@@ -447,13 +447,16 @@ pub fn standard_cases(params: Params, horizon2: u32, horizon3: u32) -> Vec<Check
 /// The adversary cases: two cars on crossing routes with every per-receiver loss pattern of
 /// slots `1..=horizon` and up to two forged frames on every path, and three cars with up to
 /// one; first with unsigned frames against the classes they withstand, then with signed frames
-/// ([`Params::signed_frames`], symbolic signatures) against every class.
+/// ([`ftic_core::Rules::signed_frames`], symbolic signatures) against every class.
 pub fn adversary_cases(params: Params, horizon: u32) -> Vec<CheckCase> {
     let r = lanes;
     let mut cases = Vec::new();
     for signed in [false, true] {
         let params = Params {
-            signed_frames: signed,
+            rules: ftic_core::Rules {
+                signed_frames: signed,
+                ..params.rules
+            },
             ..params
         };
         let case = |name: [&str; 2], routes: Vec<Route>, horizon, budget| CheckCase {
@@ -516,12 +519,10 @@ pub fn physical(horizon: u32, params: Params) -> PhysicalReport {
                 }
             }
         }
-        let mut s = Scenario {
-            seed: pat,
-            max_slots: 1200,
-            ..Scenario::two_cars(&format!("physical-{pat}"), bursts, params.max_failures)
-        };
-        s.params.ack_linger = Some(params.ack_linger);
+        let mut s = Scenario::two_cars(&format!("physical-{pat}"), bursts, params.max_failures)
+            .with_seed(pat)
+            .with_max_slots(1200);
+        s.params.ack_linger = Some(params.rules.ack_linger);
         let Ok((r, _)) = crate::world::run(&s, false) else {
             totals.liveness_violations += 2;
             continue;

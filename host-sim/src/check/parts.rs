@@ -6,26 +6,19 @@ use crate::air::radio::{Burst, ChannelConfig};
 use crate::car::clock::ClockFault;
 use crate::scenario::{CarConfig, ParamsOverride, Scenario};
 use crate::senses::sensor_faults::SensorFault;
-use ftic_core::geometry::{Arm, Turn};
+use ftic_core::junction::geometry::{Arm, Turn};
 use ftic_core::{Params, Route};
 
 /// The overrides a grid's scenarios take from the checked `params`: the switches and `F`.
 pub fn overrides(params: &Params) -> ParamsOverride {
-    ParamsOverride {
-        ack_linger: Some(params.ack_linger),
-        mixed_traffic: Some(params.mixed_traffic),
-        sensor_checks: Some(params.sensor_checks),
-        content_acks: Some(params.content_acks),
-        signed_frames: Some(params.signed_frames),
-        route_aware_sd: Some(params.route_aware_sd),
-        sd_only_light: Some(params.sd_only_light),
-        plausible_mti: Some(params.plausible_mti),
-        timed_clearance: Some(params.timed_clearance),
-        yield_to_sd: Some(params.yield_to_sd),
-        path_following: Some(params.path_following),
+    let mut o = ParamsOverride {
         max_failures: Some(params.max_failures),
         ..Default::default()
+    };
+    for rule in ftic_core::Rule::ALL {
+        o.set_rule(rule, Some(params.rules.get(rule)));
     }
+    o
 }
 
 /// Run `n` of a grid named `prefix`: `cars` over no radio (`silent`, every car decides by SD) or a
@@ -39,28 +32,23 @@ pub fn channel_run(
     params: &Params,
     cars: Vec<CarConfig>,
 ) -> Scenario {
-    Scenario {
-        name: format!("{prefix}-{n}"),
-        description: format!(
+    Scenario::new(format!("{prefix}-{n}"), cars)
+        .with_description(format!(
             "{what}, {}",
             if silent {
                 "no radio"
             } else {
                 "perfect channel"
             }
-        ),
-        seed: n as u64,
-        max_slots: 2000,
-        params: overrides(params),
-        sensors: Default::default(),
-        channel: if silent {
+        ))
+        .with_seed(n as u64)
+        .with_max_slots(2000)
+        .with_params(overrides(params))
+        .with_channel(if silent {
             ChannelConfig::Silent
         } else {
             ChannelConfig::Perfect
-        },
-        adversary: None,
-        cars,
-    }
+        })
 }
 
 /// Every ordered pair of routes from two different arms (108).
@@ -129,24 +117,19 @@ impl TwoCars {
         } else {
             ChannelConfig::Perfect
         };
-        Scenario {
-            name: format!("{prefix}-{n}"),
-            description: format!(
+        Scenario::new(format!("{prefix}-{n}"), cars)
+            .with_description(format!(
                 "{} and {}, car {} with {:?}, offset {} m",
                 self.routes[0],
                 self.routes[1],
                 self.faulted + 1,
                 self.fault,
                 self.offset
-            ),
-            seed: self.seed,
-            max_slots: 1500,
-            params: overrides(params),
-            sensors: Default::default(),
-            channel,
-            adversary: None,
-            cars,
-        }
+            ))
+            .with_seed(self.seed)
+            .with_max_slots(1500)
+            .with_params(overrides(params))
+            .with_channel(channel)
     }
 }
 

@@ -10,7 +10,7 @@
 use crate::check::grid::Grid;
 use crate::check::parts::{channel_run, route_pairs};
 use crate::scenario::{CarConfig, Scenario};
-use ftic_core::geometry::Turn;
+use ftic_core::junction::geometry::Turn;
 use ftic_core::{Params, Route};
 
 /// What the grid covers, as `ftic-sim check` prints it.

@@ -59,7 +59,10 @@ mod tests {
     #[test]
     fn without_the_sensor_checks_the_grid_has_collisions() {
         let p = Params {
-            sensor_checks: false,
+            rules: ftic_core::Rules {
+                sensor_checks: false,
+                ..Params::unsigned().rules
+            },
             ..Params::unsigned()
         };
         let slice: Vec<Scenario> = grid(&p).into_iter().step_by(6).collect();

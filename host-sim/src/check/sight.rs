@@ -13,7 +13,7 @@ use crate::check::grid::Grid;
 use crate::check::parts::route_pairs;
 use crate::scenario::{CarConfig, Scenario};
 use crate::senses::sensors::SensorConfig;
-use ftic_core::geometry::Turn;
+use ftic_core::junction::geometry::Turn;
 use ftic_core::{Params, Route};
 
 /// What the grid covers, as `ftic-sim check` prints it.
@@ -63,9 +63,8 @@ impl SightRun {
     pub fn scenario(&self, n: usize, params: &Params) -> Scenario {
         let mut cars = vec![CarConfig::on_route(1, self.cross, self.distance_m, 6.0)];
         cars.extend(queue(self.lead, self.follow, params));
-        Scenario {
-            name: format!("sight-{n}"),
-            description: format!(
+        Scenario::new(format!("sight-{n}"), cars)
+            .with_description(format!(
                 "a queue of {QUEUE} led by {} (then {:?}), {} at {} m, {} seen per lane, {}",
                 self.lead,
                 self.follow,
@@ -77,22 +76,19 @@ impl SightRun {
                 } else {
                     "perfect channel"
                 }
-            ),
-            seed: n as u64,
-            max_slots: 3000,
-            params: crate::check::parts::overrides(params),
-            sensors: SensorConfig {
+            ))
+            .with_seed(n as u64)
+            .with_max_slots(3000)
+            .with_params(crate::check::parts::overrides(params))
+            .with_sensors(SensorConfig {
                 nearest_per_lane: Some(self.sight),
                 ..SensorConfig::default()
-            },
-            channel: if self.silent {
+            })
+            .with_channel(if self.silent {
                 ChannelConfig::Silent
             } else {
                 ChannelConfig::Perfect
-            },
-            adversary: None,
-            cars,
-        }
+            })
     }
 }
 

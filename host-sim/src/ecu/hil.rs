@@ -8,7 +8,7 @@ use crate::judge::monitor::RunReport;
 use crate::scenario::Scenario;
 use crate::world::trace::TraceRecord;
 use crate::world::{World, SIM_PEERS};
-use ftic_core::ecu_link::EcuSummary;
+use ftic_core::ecu::link::EcuSummary;
 use std::time::Duration;
 
 /// Where the ECU of `ftic-sim run --hil` runs.

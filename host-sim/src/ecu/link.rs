@@ -1,5 +1,5 @@
 //! The ECU in the loop, vehicle side: one car of the simulation is driven by an ECU behind a
-//! byte link ([`ftic_core::ecu_link`]) instead of an in-process controller. Each slot the world
+//! byte link ([`ftic_core::ecu::link`]) instead of an in-process controller. Each slot the world
 //! sends that car's inputs and waits for its outputs (lockstep), or paces the slots at the
 //! protocol's `T` of wall clock and counts every late answer as a lost slot (real time).
 //!
@@ -12,11 +12,11 @@
 
 use crate::error::HilError;
 use crate::world::ecu_car::EcuPort;
-use ftic_core::ecu::Ecu;
-use ftic_core::ecu_link::{
+use ftic_core::ecu::link::{
     encode, CarSetup, EcuSummary, FromEcu, MessageRx, SlotInputs, SlotReport, ToEcu,
     MAX_FROM_ECU_WIRE, MAX_TO_ECU_WIRE,
 };
+use ftic_core::ecu::Ecu;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::time::{Duration, Instant};

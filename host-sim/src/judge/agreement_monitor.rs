@@ -8,7 +8,7 @@
 //! compared with an earlier one; a forged `MSGENTER` at one car is caught, because the other car
 //! holds the genuine own one.
 
-use ftic_core::mainctrl::Agreement;
+use ftic_core::alg::mainctrl::Agreement;
 use ftic_core::MsgEnter;
 
 /// The latest agreement of every car, and the disagreements found so far.
@@ -56,7 +56,7 @@ impl AgreementMonitor {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ftic_core::geometry::Turn;
+    use ftic_core::junction::geometry::Turn;
     use ftic_core::{Arm, Route};
 
     fn m(uid: u32, arm: Arm, tau: f32) -> MsgEnter {

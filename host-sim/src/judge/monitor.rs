@@ -8,9 +8,9 @@ use crate::judge::agreement_monitor::AgreementMonitor;
 pub use crate::judge::pair_checks::Collision;
 use crate::judge::pair_checks::PairChecks;
 pub use crate::judge::slot_view::SlotView;
+use ftic_core::alg::mainctrl::Agreement;
 use ftic_core::controller::Event;
-use ftic_core::kinematics;
-use ftic_core::mainctrl::Agreement;
+use ftic_core::junction::kinematics;
 use ftic_core::{Mode, Params, Zone};
 use serde::{Deserialize, Serialize};
 
@@ -258,7 +258,7 @@ mod tests {
     use super::*;
     use crate::car::motion::SlotMotion;
     use ftic_core::controller::Phase;
-    use ftic_core::geometry::Turn;
+    use ftic_core::junction::geometry::Turn;
     use ftic_core::Arm;
     use ftic_core::{Light, Route};
 

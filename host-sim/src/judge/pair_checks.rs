@@ -375,7 +375,7 @@ impl Extent {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ftic_core::geometry::Turn;
+    use ftic_core::junction::geometry::Turn;
     use ftic_core::{Light, Route};
     use rand::{Rng, SeedableRng};
 

@@ -140,72 +140,12 @@ impl Demand {
             .filter(|n| n.has_tag_name("route"))
             .filter_map(|n| Some((n.attribute("id")?, n.attribute("edges")?)))
             .collect();
-        let arm = |edge: &str, prefix: &str| -> Option<u8> {
-            edge.strip_prefix(prefix)?
-                .parse()
-                .ok()
-                .filter(|k| (1..=4).contains(k))
-        };
         let mut trips = Vec::new();
         for v in doc
             .descendants()
             .filter(|n| n.has_tag_name("vehicle") || n.has_tag_name("trip"))
         {
-            let id = v.attribute("id").unwrap_or("?");
-            let edges = if v.has_tag_name("trip") {
-                format!(
-                    "{} {}",
-                    v.attribute("from").unwrap_or(""),
-                    v.attribute("to").unwrap_or("")
-                )
-            } else if let Some(r) = v.attribute("route") {
-                named
-                    .get(r)
-                    .ok_or_else(|| XmlError::NoRoute {
-                        vehicle: id.to_string(),
-                        route: Some(r.to_string()),
-                    })?
-                    .to_string()
-            } else {
-                v.children()
-                    .find(|c| c.has_tag_name("route"))
-                    .and_then(|c| c.attribute("edges"))
-                    .ok_or_else(|| XmlError::NoRoute {
-                        vehicle: id.to_string(),
-                        route: None,
-                    })?
-                    .to_string()
-            };
-            let e: Vec<&str> = edges.split_whitespace().collect();
-            let (clane, nlane) = match e.as_slice() {
-                [a, b] => (arm(a, "in"), arm(b, "out")),
-                _ => (None, None),
-            };
-            let (Some(clane), Some(nlane)) = (clane, nlane) else {
-                return Err(XmlError::NotAnArmRoute {
-                    vehicle: id.to_string(),
-                    edges,
-                });
-            };
-            if clane == nlane {
-                return Err(XmlError::UTurn {
-                    vehicle: id.to_string(),
-                    edges,
-                });
-            }
-            let depart: f64 = v
-                .attribute("depart")
-                .and_then(|d| d.parse().ok())
-                .filter(|d: &f64| d.is_finite() && *d >= 0.0)
-                .ok_or_else(|| XmlError::BadDepart {
-                    vehicle: id.to_string(),
-                })?;
-            trips.push(Trip {
-                id: 0,
-                slot: (depart / STEP_S).round() as u32 + 1,
-                clane,
-                nlane,
-            });
+            trips.push(vehicle_trip(v, &named)?);
         }
         if trips.is_empty() {
             return Err(XmlError::NoVehicles);
@@ -247,20 +187,15 @@ impl Demand {
             })
             .collect();
         let last = self.trips.iter().map(|t| t.slot).max().unwrap_or(1);
-        Scenario {
-            name: format!("demand-{}-{}", self.rate_per_lane, self.seed),
-            description: format!(
+        Scenario::new(format!("demand-{}-{}", self.rate_per_lane, self.seed), cars)
+            .with_description(format!(
                 "Poisson demand, {} cars/s per lane for {} s",
                 self.rate_per_lane, self.duration_s
-            ),
-            seed: self.seed,
-            max_slots: last + (3600.0 / STEP_S) as u32,
-            params,
-            sensors: Default::default(),
-            channel,
-            adversary: None,
-            cars,
-        }
+            ))
+            .with_seed(self.seed)
+            .with_max_slots(last + (3600.0 / STEP_S) as u32)
+            .with_params(params)
+            .with_channel(channel)
     }
 
     /// SUMO's route file for this demand: one vehicle type with ftic's car (length, limits and
@@ -293,6 +228,75 @@ impl Demand {
     pub fn cars_per_hour(&self) -> f64 {
         self.trips.len() as f64 * 3600.0 / self.duration_s.max(1e-9)
     }
+}
+
+/// The trip of one `<vehicle>` or `<trip>` of a SUMO route file ([`Demand::from_sumo_routes`]),
+/// `id` 0 until the trips are numbered; `named` holds the file's `<route id edges>`.
+fn vehicle_trip(
+    v: roxmltree::Node<'_, '_>,
+    named: &std::collections::HashMap<&str, &str>,
+) -> Result<Trip, XmlError> {
+    let arm = |edge: &str, prefix: &str| -> Option<u8> {
+        edge.strip_prefix(prefix)?
+            .parse()
+            .ok()
+            .filter(|k| (1..=4).contains(k))
+    };
+    let id = v.attribute("id").unwrap_or("?");
+    let edges = if v.has_tag_name("trip") {
+        format!(
+            "{} {}",
+            v.attribute("from").unwrap_or(""),
+            v.attribute("to").unwrap_or("")
+        )
+    } else if let Some(r) = v.attribute("route") {
+        named
+            .get(r)
+            .ok_or_else(|| XmlError::NoRoute {
+                vehicle: id.to_string(),
+                route: Some(r.to_string()),
+            })?
+            .to_string()
+    } else {
+        v.children()
+            .find(|c| c.has_tag_name("route"))
+            .and_then(|c| c.attribute("edges"))
+            .ok_or_else(|| XmlError::NoRoute {
+                vehicle: id.to_string(),
+                route: None,
+            })?
+            .to_string()
+    };
+    let e: Vec<&str> = edges.split_whitespace().collect();
+    let (clane, nlane) = match e.as_slice() {
+        [a, b] => (arm(a, "in"), arm(b, "out")),
+        _ => (None, None),
+    };
+    let (Some(clane), Some(nlane)) = (clane, nlane) else {
+        return Err(XmlError::NotAnArmRoute {
+            vehicle: id.to_string(),
+            edges,
+        });
+    };
+    if clane == nlane {
+        return Err(XmlError::UTurn {
+            vehicle: id.to_string(),
+            edges,
+        });
+    }
+    let depart: f64 = v
+        .attribute("depart")
+        .and_then(|d| d.parse().ok())
+        .filter(|d: &f64| d.is_finite() && *d >= 0.0)
+        .ok_or_else(|| XmlError::BadDepart {
+            vehicle: id.to_string(),
+        })?;
+    Ok(Trip {
+        id: 0,
+        slot: (depart / STEP_S).round() as u32 + 1,
+        clane,
+        nlane,
+    })
 }
 
 #[cfg(test)]

@@ -15,7 +15,7 @@ pub use crate::error::ScenarioError;
 use crate::security::keys::CertStatus;
 use crate::senses::sensor_faults::SensorFault;
 use crate::senses::sensors::SensorConfig;
-use ftic_core::{Params, Route};
+use ftic_core::{Params, Route, Rule};
 use serde::{Deserialize, Serialize};
 
 /// Largest start distance of a car, metres: far beyond any sensing or radio range, and exact in
@@ -99,10 +99,17 @@ fn default_max_slots() -> u32 {
     1200
 }
 
-/// Overrides of the core [`Params`]; every field optional.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct ParamsOverride {
+/// Defines [`ParamsOverride`] from the core's list of rules ([`ftic_core::with_rules!`]): the
+/// numeric fields by hand, one optional switch per rule.
+macro_rules! params_override {
+    ($( $(#[$doc:meta])* $field:ident : $variant:ident $(requires $needs:ident)? ),* $(,)?) => {
+        /// Overrides of the core [`Params`]; every field optional. A rule switched off also
+        /// switches off the rules that need it ([`ftic_core::Rules::without`]) unless the
+        /// override names them; a rule switched on without one it needs is an error
+        /// ([`Scenario::validate`]).
+        #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct ParamsOverride {
     /// `T`, seconds.
     pub slot_s: Option<f32>,
     /// `F`.
@@ -129,35 +136,30 @@ pub struct ParamsOverride {
     pub sense_margin_m: Option<f32>,
     /// EXIT wait margin in slots.
     pub exit_margin_slots: Option<u16>,
-    /// The ACK linger after MAINCTRL (`false`: Alg. 2a as the paper writes it).
-    pub ack_linger: Option<bool>,
-    /// Mixed-traffic rules (`false`: the paper's model, every car connected).
-    pub mixed_traffic: Option<bool>,
-    /// Sensor cross-checks (`false`: the paper's model, sensors that see every car).
-    pub sensor_checks: Option<bool>,
-    /// Content-bound ACKs (`false`: the paper's model, every frame genuine).
-    pub content_acks: Option<bool>,
-    /// Signed frames (`true`: every connected car gets P-256 keys, [`crate::security::pki`]).
-    pub signed_frames: Option<bool>,
-    /// Route-aware SD (`false`: the paper's model, SD treats the intersection as one critical
-    /// section).
-    pub route_aware_sd: Option<bool>,
-    /// The SD-only light (`false`: the paper's model).
-    pub sd_only_light: Option<bool>,
-    /// The `τ_MTI` plausibility check (`false`: the paper's model, every car honest).
-    pub plausible_mti: Option<bool>,
-    /// Timed clearance (`false`: the paper's model, a car waits until a conflicting car's rear
-    /// has left their collision area).
-    pub timed_clearance: Option<bool>,
-    /// Yield to SD (`false`: the paper's model, a car without priority waits for an exit).
-    pub yield_to_sd: Option<bool>,
-    /// Car following along the whole path (`false`: the paper's model, COND2 follows the car
-    /// ahead on the own lane only).
-    pub path_following: Option<bool>,
-    /// The paper's model exactly: every departure of ours off ([`Params::paper`]) before the
-    /// other overrides apply.
-    pub paper_mode: Option<bool>,
+            $(
+                #[doc = concat!("The rule [`ftic_core::Rules::", stringify!($field), "`] on or off.")]
+                pub $field: Option<bool>,
+            )*
+            /// The paper's model exactly: every departure of ours off ([`Params::paper`]) before the
+            /// other overrides apply.
+            pub paper_mode: Option<bool>,
+        }
+
+        impl ParamsOverride {
+            /// The override of `rule`, if any.
+            pub fn rule(&self, rule: Rule) -> Option<bool> {
+                match rule { $( Rule::$variant => self.$field, )* }
+            }
+
+            /// Sets the override of `rule`.
+            pub fn set_rule(&mut self, rule: Rule, on: Option<bool>) {
+                match rule { $( Rule::$variant => self.$field = on, )* }
+            }
+        }
+    };
 }
+
+ftic_core::with_rules!(params_override);
 
 impl ParamsOverride {
     /// True in the paper mode ([`ParamsOverride::paper_mode`]).
@@ -188,19 +190,18 @@ impl ParamsOverride {
             lane_width_m,
             car_length_m,
             sense_margin_m,
-            exit_margin_slots,
-            ack_linger,
-            mixed_traffic,
-            sensor_checks,
-            content_acks,
-            signed_frames,
-            route_aware_sd,
-            sd_only_light,
-            plausible_mti,
-            timed_clearance,
-            yield_to_sd,
-            path_following
+            exit_margin_slots
         );
+        for rule in Rule::ALL {
+            if self.rule(rule) == Some(false) {
+                p.rules = p.rules.without(rule);
+            }
+        }
+        for rule in Rule::ALL {
+            if self.rule(rule) == Some(true) {
+                p.rules.set(rule, true);
+            }
+        }
         p.sigma_pos_m = sensors.sigma_pos_m.max(1e-3) as f32;
         p.sigma_vel = sensors.sigma_vel.max(1e-3) as f32;
         p.sigma_acc = sensors.sigma_acc.max(1e-3) as f32;
@@ -358,6 +359,8 @@ impl Scenario {
         self.params().validate().map_err(|e| {
             let name = match e {
                 ftic_core::ParamsError::NonFinite(n) | ftic_core::ParamsError::OutOfRange(n) => n,
+                // the rule switched on without the one it needs
+                ftic_core::ParamsError::Rules(r) => r.rule.name(),
             };
             err(format!("params.{name}"), e.to_string())
         })?;
@@ -366,14 +369,14 @@ impl Scenario {
 
     /// The sensors against the dynamics: the horizon must reach every car a rule must act on —
     /// a car at the fastest speed of the run (the cars' start speeds and
-    /// [`ftic_core::mixed::UNCONNECTED_SPEED_FACTOR`] × the cruise speed) within its claim
-    /// distance ([`ftic_core::sd::claim_distance`], set by `brake_max`), and as far out as it
+    /// [`ftic_core::alg::mixed::UNCONNECTED_SPEED_FACTOR`] × the cruise speed) within its claim
+    /// distance ([`ftic_core::alg::sd::claim_distance`], set by `brake_max`), and as far out as it
     /// gets while a car crosses on the longest path from rest plus the arrival gap (the
-    /// mixed-traffic rule's reach, [`ftic_core::mixed`]); the front range must cover the safe gap
-    /// behind a standing car at that speed ([`ftic_core::own_path::safe_gap_m`]).
+    /// mixed-traffic rule's reach, [`ftic_core::alg::mixed`]); the front range must cover the safe gap
+    /// behind a standing car at that speed ([`ftic_core::alg::own_path::safe_gap_m`]).
     fn validate_sight(&self) -> Result<(), ScenarioError> {
-        use ftic_core::geometry::{Arm, Turn};
-        use ftic_core::mixed;
+        use ftic_core::alg::mixed;
+        use ftic_core::junction::geometry::{Arm, Turn};
         let p = self.params();
         let cruise = mixed::UNCONNECTED_SPEED_FACTOR * p.cruise_speed;
         let fastest = self
@@ -383,7 +386,7 @@ impl Scenario {
             .fold(cruise, f32::max);
         let longest = Route::with_turn(Arm::A1, Turn::Left);
         let crossing = mixed::clear_time(longest, -p.car_length_m, 0.0, &p);
-        let claim = ftic_core::sd::claim_distance(fastest, &p);
+        let claim = ftic_core::alg::sd::claim_distance(fastest, &p);
         let need = f64::from(claim.max(fastest * (crossing + mixed::UNCONNECTED_GAP_S)));
         if self.sensors.horizon_m < need {
             return Err(err(
@@ -394,7 +397,7 @@ impl Scenario {
                 ),
             ));
         }
-        let gap = f64::from(ftic_core::own_path::safe_gap_m(fastest, 0.0, &p));
+        let gap = f64::from(ftic_core::alg::own_path::safe_gap_m(fastest, 0.0, &p));
         if self.sensors.front_range_m < gap {
             return Err(err(
                 "sensors.front_range_m",
@@ -405,6 +408,56 @@ impl Scenario {
             ));
         }
         Ok(())
+    }
+
+    /// A scenario named `name` of `cars` with a file's defaults (seed 1, 1 200 slots, the default
+    /// parameters, sensors and channel, no adversary): the start of every generated scenario, the
+    /// rest set by the `with_*` methods.
+    pub fn new(name: impl Into<String>, cars: Vec<CarConfig>) -> Scenario {
+        Scenario {
+            name: name.into(),
+            description: String::new(),
+            seed: default_seed(),
+            max_slots: default_max_slots(),
+            params: ParamsOverride::default(),
+            sensors: SensorConfig::default(),
+            channel: ChannelConfig::default(),
+            cars,
+            adversary: None,
+        }
+    }
+
+    /// With this description.
+    pub fn with_description(self, description: impl Into<String>) -> Scenario {
+        Scenario {
+            description: description.into(),
+            ..self
+        }
+    }
+
+    /// With this seed.
+    pub fn with_seed(self, seed: u64) -> Scenario {
+        Scenario { seed, ..self }
+    }
+
+    /// With at most this many slots.
+    pub fn with_max_slots(self, max_slots: u32) -> Scenario {
+        Scenario { max_slots, ..self }
+    }
+
+    /// With these parameter overrides.
+    pub fn with_params(self, params: ParamsOverride) -> Scenario {
+        Scenario { params, ..self }
+    }
+
+    /// With these sensors.
+    pub fn with_sensors(self, sensors: SensorConfig) -> Scenario {
+        Scenario { sensors, ..self }
+    }
+
+    /// Over this channel.
+    pub fn with_channel(self, channel: ChannelConfig) -> Scenario {
+        Scenario { channel, ..self }
     }
 
     /// The core parameters of this scenario.
@@ -418,20 +471,13 @@ impl Scenario {
     pub fn two_cars(name: &str, bursts: Vec<Burst>, max_failures: u16) -> Scenario {
         let car =
             |uid, clane, nlane, distance_m| CarConfig::new(uid, clane, nlane, distance_m, 12.0);
-        Scenario {
-            name: name.into(),
-            description: String::new(),
-            seed: 1,
-            max_slots: 600,
-            params: ParamsOverride {
+        Scenario::new(name, vec![car(1, 1, 3, 140.0), car(2, 2, 4, 150.0)])
+            .with_max_slots(600)
+            .with_params(ParamsOverride {
                 max_failures: Some(max_failures),
                 ..Default::default()
-            },
-            sensors: SensorConfig::default(),
-            channel: ChannelConfig::Bursts { bursts },
-            adversary: None,
-            cars: vec![car(1, 1, 3, 140.0), car(2, 2, 4, 150.0)],
-        }
+            })
+            .with_channel(ChannelConfig::Bursts { bursts })
     }
 
     /// Names of the built-in scenarios.
@@ -450,9 +496,8 @@ impl Scenario {
             arrival_slot,
             ..CarConfig::new(uid, clane, nlane, distance_m, 12.0)
         };
-        let two = |name: &str, desc: &str, bursts: Vec<Burst>| Scenario {
-            description: desc.into(),
-            ..Scenario::two_cars(name, bursts, 10)
+        let two = |name: &str, desc: &str, bursts: Vec<Burst>| {
+            Scenario::two_cars(name, bursts, 10).with_description(desc)
         };
         let burst = |car, first_slot, len| Burst {
             car,
@@ -461,32 +506,18 @@ impl Scenario {
             from: None,
         };
         Some(match name {
-            "fig6a" => Scenario {
-                name: "fig6a".into(),
-                description: "Paper Fig. 6a: 3 cars, no failures; C3 arrives while C1 and C2 compete, waits (COND3) and competes with C2 after C1 exits".into(),
-                seed: 1,
-                max_slots: 600,
-                params: ParamsOverride { max_failures: Some(10), ..Default::default() },
-                sensors: SensorConfig::default(),
-                channel: ChannelConfig::Perfect,
-                adversary: None,
-                cars: vec![car(1, 1, 3, 140.0, 1), car(2, 2, 4, 150.0, 1), car(3, 3, 1, 150.0, 10)],
-            },
+            "fig6a" => Scenario::new("fig6a", vec![car(1, 1, 3, 140.0, 1), car(2, 2, 4, 150.0, 1), car(3, 3, 1, 150.0, 10)])
+                .with_description("Paper Fig. 6a: 3 cars, no failures; C3 arrives while C1 and C2 compete, waits (COND3) and competes with C2 after C1 exits")
+                .with_max_slots(600)
+                .with_params(ParamsOverride { max_failures: Some(10), ..Default::default() })
+                .with_channel(ChannelConfig::Perfect),
             "fig6b" => two("fig6b", "Paper Fig. 6b: 2 cars, (f1, f2) = (0, 1)", vec![burst(2, 1, 1)]),
             "fig6c" => two("fig6c", "Paper Fig. 6c: 2 cars, (f1, f2) = (0, 3)", vec![burst(2, 1, 3)]),
             "fig6d" => two("fig6d", "Paper Fig. 6d: 2 cars, (f1, f2) = (2, 2)", vec![burst(1, 1, 2), burst(2, 1, 2)]),
             "fig6-fallback" => two("fig6-fallback", "2 cars, (f1, f2) = (0, F + 2) with F = 10: both fall back to SD and cross safely", vec![burst(2, 1, 12)]),
-            "crossroads" => Scenario {
-                name: "crossroads".into(),
-                description: "4 cars, one per arm, left, straight, right and straight, perfect channel".into(),
-                seed: 1,
-                max_slots: 1200,
-                params: ParamsOverride::default(),
-                sensors: SensorConfig::default(),
-                channel: ChannelConfig::Perfect,
-                adversary: None,
-                cars: vec![car(1, 1, 4, 140.0, 1), car(2, 2, 4, 150.0, 1), car(3, 3, 4, 145.0, 1), car(4, 4, 2, 155.0, 1)],
-            },
+            "crossroads" => Scenario::new("crossroads", vec![car(1, 1, 4, 140.0, 1), car(2, 2, 4, 150.0, 1), car(3, 3, 4, 145.0, 1), car(4, 4, 2, 155.0, 1)])
+                .with_description("4 cars, one per arm, left, straight, right and straight, perfect channel")
+                .with_channel(ChannelConfig::Perfect),
             _ => return None,
         })
     }
@@ -532,6 +563,39 @@ speed = 12.0
 
     fn field_of(text: &str) -> String {
         Scenario::from_toml(text).unwrap_err().field
+    }
+
+    /// Every rule that needs another: switched off, the prerequisite takes it along; named on
+    /// with its prerequisite off, the scenario is rejected naming the rule.
+    #[test]
+    fn a_rule_needs_the_rule_it_works_on() {
+        let mut dependencies = 0;
+        for rule in Rule::ALL {
+            let Some(needs) = rule.requires() else {
+                continue;
+            };
+            dependencies += 1;
+            let off = format!("[params]\n{} = false\n", needs.name());
+            let s = Scenario::from_toml(&GOOD.replace("[params]\n", &off)).unwrap();
+            assert!(
+                !s.params().rules.get(rule),
+                "{} with {} off",
+                rule.name(),
+                needs.name()
+            );
+            assert!(
+                s.params().rules.get(Rule::AckLinger),
+                "only the dependants go"
+            );
+            let both = format!(
+                "[params]\n{} = false\n{} = true\n",
+                needs.name(),
+                rule.name()
+            );
+            let field = field_of(&GOOD.replace("[params]\n", &both));
+            assert_eq!(field, format!("params.{}", rule.name()));
+        }
+        assert_eq!(dependencies, 2, "sd_only_light and timed_clearance");
     }
 
     #[test]

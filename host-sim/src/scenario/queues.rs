@@ -15,7 +15,7 @@ use crate::air::radio::Radio;
 use crate::car::human::{Driver, HUMAN_BRAKE};
 use crate::scenario::traffic::random_channel;
 use crate::scenario::{CarConfig, ParamsOverride, Scenario};
-use ftic_core::geometry::{Arm, Turn};
+use ftic_core::junction::geometry::{Arm, Turn};
 use ftic_core::Route;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
@@ -79,23 +79,18 @@ pub fn queue_scenario(seed: u64, humans: f64) -> Scenario {
         1 => random_channel(&uids, max_failures, &mut rng),
         _ => Radio::Perfect.channel(),
     };
-    Scenario {
-        name: format!("queues-{seed}"),
-        description: format!(
+    Scenario::new(format!("queues-{seed}"), cars)
+        .with_description(format!(
             "random queues on {n_arms} arms, {:.0} % human drivers",
             100.0 * humans
-        ),
-        seed,
-        max_slots: QUEUE_SLOTS,
-        params: ParamsOverride {
+        ))
+        .with_seed(seed)
+        .with_max_slots(QUEUE_SLOTS)
+        .with_params(ParamsOverride {
             max_failures: Some(max_failures),
             ..Default::default()
-        },
-        sensors: Default::default(),
-        channel,
-        adversary: None,
-        cars,
-    }
+        })
+        .with_channel(channel)
 }
 
 /// The smallest scenario found that still `fails`, starting from `s` (which must): greedily

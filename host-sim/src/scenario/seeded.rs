@@ -49,22 +49,22 @@ pub struct Faults {
     pub sensors: f64,
     /// Only sensor faults of this kind.
     pub sensor_kind: Option<SensorFaultKind>,
-    /// Switch the sensor checks off (`Params::sensor_checks`) to measure what they buy.
+    /// Switch the sensor checks off (`Rules::sensor_checks`) to measure what they buy.
     pub no_sensor_checks: bool,
     /// Probability per receiver and slot that a radio adversary injects a forged frame
     /// ([`crate::air::adversary`]; at most [`ATTACK_BUDGET`] per run).
     pub attacks: f64,
     /// Only forgeries of this class.
     pub attack_class: Option<AttackClass>,
-    /// Switch content-bound ACKs off (`Params::content_acks`) to measure what they buy.
+    /// Switch content-bound ACKs off (`Rules::content_acks`) to measure what they buy.
     pub no_content_acks: bool,
-    /// Switch the `τ_MTI` plausibility check off (`Params::plausible_mti`).
+    /// Switch the `τ_MTI` plausibility check off (`Rules::plausible_mti`).
     pub no_plausibility: bool,
-    /// Switch car following along the path off (`Params::path_following`), to see what it
+    /// Switch car following along the path off (`Rules::path_following`), to see what it
     /// prevents (docs/PROTOCOL.md §17).
     pub no_path_following: bool,
     /// Signed (`Some(true)`: every car with P-256 keys) or unsigned (`Some(false)`) frames in
-    /// every run (`Params::signed_frames`); `None`: as the scenario says. With signed frames the
+    /// every run (`Rules::signed_frames`); `None`: as the scenario says. With signed frames the
     /// adversary draws from every class ([`AttackClass::SIGNED`]).
     pub signed: Option<bool>,
     /// Sensors that see the nearest this many cars per lane, `0` every car
@@ -126,7 +126,7 @@ impl Faults {
             s.sensors.channels = c;
         }
         if self.attacks > 0.0 {
-            let all = AttackClass::withstood(s.params().signed_frames).to_vec();
+            let all = AttackClass::withstood(s.params().rules.signed_frames).to_vec();
             s.adversary = Some(AdversaryConfig {
                 classes: self.attack_class.map_or(all, |c| vec![c]),
                 rate: self.attacks,

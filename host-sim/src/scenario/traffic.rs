@@ -95,20 +95,15 @@ pub fn random_round(seed: u64) -> Scenario {
         .collect();
     let uids: Vec<u32> = cars.iter().map(|c| c.uid).collect();
     let channel = random_channel(&uids, max_failures, &mut rng);
-    Scenario {
-        name: format!("random-{seed}"),
-        description: "random round".into(),
-        seed,
-        max_slots: 3000,
-        params: ParamsOverride {
+    Scenario::new(format!("random-{seed}"), cars)
+        .with_description("random round")
+        .with_seed(seed)
+        .with_max_slots(3000)
+        .with_params(ParamsOverride {
             max_failures: Some(max_failures),
             ..Default::default()
-        },
-        sensors: Default::default(),
-        channel,
-        adversary: None,
-        cars,
-    }
+        })
+        .with_channel(channel)
 }
 
 /// Makes a share of `s`'s cars human drivers without V2V ([`crate::car::human`]), drawn from
@@ -221,22 +216,17 @@ pub fn poisson_traffic(
     let uids: Vec<u32> = cars.iter().map(|c| c.uid).collect();
     let channel = random_channel(&uids, max_failures, &mut rng);
     let last = cars.iter().map(|c| c.arrival_slot).max().unwrap_or(1);
-    Scenario {
-        name: format!("traffic-{seed}"),
-        description: format!(
+    Scenario::new(format!("traffic-{seed}"), cars)
+        .with_description(format!(
             "Poisson arrivals, {rate_per_lane} cars/s per lane for {duration_s} s"
-        ),
-        seed,
-        max_slots: last + 6000,
-        params: ParamsOverride {
+        ))
+        .with_seed(seed)
+        .with_max_slots(last + 6000)
+        .with_params(ParamsOverride {
             max_failures: Some(max_failures),
             ..Default::default()
-        },
-        sensors: Default::default(),
-        channel,
-        adversary: None,
-        cars,
-    }
+        })
+        .with_channel(channel)
 }
 
 #[cfg(test)]

@@ -5,8 +5,8 @@
 
 use crate::security::pki::{CarKeys, Keyring, P256Auth, TrustAnchor, Validity};
 use crate::security::revocation::Crl;
-use ftic_core::auth::AuthError;
-use ftic_core::conformance::{PeerKey, VectorKeys, VECTOR_KEYS_MAX};
+use ftic_core::ecu::conformance::{PeerKey, VectorKeys, VECTOR_KEYS_MAX};
+use ftic_core::wire::auth::AuthError;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 
@@ -145,7 +145,7 @@ impl Pki {
         let mut out = vec![0u8; VECTOR_KEYS_MAX];
         let n = VectorKeys::encode(&own.secret_bytes(), &peers, &mut out).ok_or(format!(
             "more than {} peers' keys",
-            ftic_core::conformance::MAX_KEYS
+            ftic_core::ecu::conformance::MAX_KEYS
         ))?;
         out.truncate(n);
         Ok(out)
@@ -164,7 +164,7 @@ impl Pki {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ftic_core::auth::Authenticator;
+    use ftic_core::wire::auth::Authenticator;
 
     #[test]
     fn p256_signatures_verify_only_for_their_signer_and_bytes() {

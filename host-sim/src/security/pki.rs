@@ -11,8 +11,8 @@
 //! that UID is checked against that key and that period at the time it is read ([`P256Auth`]).
 //! Every key is derived from the run's seed, so runs reproduce.
 
-use ftic_core::auth::{AuthError, Authenticator};
-use ftic_core::message::Signature;
+use ftic_core::wire::auth::{AuthError, Authenticator};
+use ftic_core::wire::message::Signature;
 use p256::ecdsa::signature::{Signer, Verifier};
 use p256::ecdsa::{SigningKey, VerifyingKey};
 use sha2::{Digest, Sha256};
@@ -315,7 +315,7 @@ impl Authenticator for P256Auth<'_> {
     }
 }
 
-/// A conformance vector's keys ([`ftic_core::conformance::VectorKeys`]) as an authenticator:
+/// A conformance vector's keys ([`ftic_core::ecu::conformance::VectorKeys`]) as an authenticator:
 /// what the host's replay of a signed vector signs and verifies with (the firmware's is
 /// `firmware/src/crypto.rs`). The keyring is the vector's: its certificates were checked when
 /// it was recorded.
@@ -328,7 +328,7 @@ pub struct VectorAuth {
 impl VectorAuth {
     /// From a vector's keys; `NoKey` if the secret is not a valid scalar, `BadSignature` if a
     /// peer's key is not a curve point.
-    pub fn new(keys: &ftic_core::conformance::VectorKeys) -> Result<VectorAuth, AuthError> {
+    pub fn new(keys: &ftic_core::ecu::conformance::VectorKeys) -> Result<VectorAuth, AuthError> {
         let signing = SigningKey::from_slice(&keys.secret()).map_err(|_| AuthError::NoKey)?;
         let ring = keys
             .peers()

@@ -9,8 +9,8 @@
 //! hear it relayed) well before an intersection, as it does its peers' certificates.
 
 use crate::security::pki::{HashedId8, Keyring, TrustAnchor};
-use ftic_core::auth::AuthError;
-use ftic_core::message::Signature;
+use ftic_core::wire::auth::AuthError;
+use ftic_core::wire::message::Signature;
 use p256::ecdsa::signature::Verifier;
 
 /// Domain tag of a revocation list's to-be-signed bytes.

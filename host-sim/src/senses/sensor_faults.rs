@@ -1,7 +1,7 @@
 //! Faults of a car's sensors for the other cars (outside the paper's model, which assumes the
 //! sensors see every car within the horizon): channel-like models applied to the detections
 //! after the noise. Own-state sensors and the obstacle-ahead sensor are not affected. The
-//! core's side is `ftic_core::crosscheck` (`docs/PROTOCOL.md` §12).
+//! core's side is `ftic_core::perceive::crosscheck` (`docs/PROTOCOL.md` §12).
 //!
 //! * [`SensorFault::Miss`] — each detection is lost with probability `p` per slot.
 //! * [`SensorFault::False`] — with probability `p` per slot a phantom car appears on a random
@@ -20,7 +20,7 @@
 
 use crate::error::RangeError;
 use crate::senses::sensor_fusion::Fusion;
-use ftic_core::geometry::Turn;
+use ftic_core::junction::geometry::Turn;
 use ftic_core::{Arm, DetectedCar, Light, Zone};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;

@@ -125,6 +125,29 @@ fn noisy<R: Rng>(x: f64, sigma: f64, rng: &mut R) -> f64 {
     }
 }
 
+/// What one car sensed in one slot: its own state, the obstacle ahead, the other cars — the
+/// owned reading a driver hands to the controller as a [`ftic_core::SensorFrame`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Reading {
+    /// Its own position, velocity and acceleration.
+    pub own: OwnMeasurement,
+    /// The obstacle ahead, if any.
+    pub front: Option<FrontObstacle>,
+    /// The other cars it detects.
+    pub others: Vec<DetectedCar>,
+}
+
+impl Reading {
+    /// The reading as the core's sensor frame.
+    pub fn frame(&self) -> ftic_core::SensorFrame<'_> {
+        ftic_core::SensorFrame {
+            own: self.own,
+            front: self.front,
+            others: &self.others,
+        }
+    }
+}
+
 /// Own-state measurement.
 pub fn own<R: Rng>(car: &Vehicle, cfg: &SensorConfig, rng: &mut R) -> OwnMeasurement {
     OwnMeasurement {
@@ -153,7 +176,7 @@ struct Seen {
 }
 
 /// Margins on the true speed and distance (against the sensing noise) within which an
-/// approaching car counts as near its line ([`ftic_core::sd::claim_distance`]).
+/// approaching car counts as near its line ([`ftic_core::alg::sd::claim_distance`]).
 const NEAR_SPEED_MARGIN: f64 = 1.0;
 const NEAR_DISTANCE_MARGIN_M: f64 = 5.0;
 
@@ -166,7 +189,7 @@ fn salient(zone: Zone, light: Light, away: f64, v: f64, p: &Params) -> bool {
         Zone::Inside => true,
         Zone::Exited => false,
         Zone::Approaching => {
-            let claim = ftic_core::sd::claim_distance((v + NEAR_SPEED_MARGIN) as f32, p);
+            let claim = ftic_core::alg::sd::claim_distance((v + NEAR_SPEED_MARGIN) as f32, p);
             light.is_on() || away <= f64::from(claim) + NEAR_DISTANCE_MARGIN_M
         }
     }
@@ -306,7 +329,7 @@ fn push_detections<'a, R: Rng>(
 }
 
 /// The nearest obstacle ahead of `me` on its lane within `front_range_m`. With
-/// [`Params::path_following`] (docs/PROTOCOL.md §17): the nearest car ahead on its own path — a
+/// [`ftic_core::Rules::path_following`] (docs/PROTOCOL.md §17): the nearest car ahead on its own path — a
 /// car of its incoming lane whose rear is still on the part of the path both routes share
 /// (before the line, inside, and on the outgoing lane for the same route), and past the line a
 /// car ahead on its outgoing lane — before the line too if `whole_path` (a car that has committed
@@ -323,7 +346,7 @@ pub fn front(
     cfg: &SensorConfig,
     whole_path: bool,
 ) -> Option<FrontObstacle> {
-    let nearest = if p.path_following {
+    let nearest = if p.rules.path_following {
         let on_path = front_on_path(me, me_index, road, p);
         let out = (me.x > 0.0 || whole_path)
             .then(|| front_on_outgoing(me, me_index, road, p))
@@ -372,7 +395,7 @@ fn front_on_incoming(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> 
 
 /// The car ahead on the own path among the cars of the own incoming lane that are not out of
 /// the intersection: the nearest whose rear is still on the part of the path both share
-/// ([`ftic_core::own_path::shared_m`]), the lowest index among equal gaps.
+/// ([`ftic_core::alg::own_path::shared_m`]), the lowest index among equal gaps.
 fn front_on_path(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Option<(f64, f64)> {
     let l = f64::from(p.car_length_m);
     let lane = &road.lanes[usize::from(me.route.clane().index())];
@@ -384,7 +407,11 @@ fn front_on_path(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Opti
             break;
         }
         let better = best.is_none_or(|(g, k, _)| gap < g || o.index < k);
-        let shared = f64::from(ftic_core::own_path::shared_m(me.route, Some(o.route), p));
+        let shared = f64::from(ftic_core::alg::own_path::shared_m(
+            me.route,
+            Some(o.route),
+            p,
+        ));
         if o.index != me_index && o.x - l < shared && better {
             best = Some((gap, o.index, o.v));
         }
@@ -410,7 +437,7 @@ fn front_on_outgoing(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ftic_core::geometry::{Arm, Turn};
+    use ftic_core::junction::geometry::{Arm, Turn};
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
 

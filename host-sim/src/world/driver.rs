@@ -4,7 +4,7 @@
 
 use crate::car::human::Human;
 use crate::world::SIM_PEERS;
-use ftic_core::mainctrl::Agreement;
+use ftic_core::alg::mainctrl::Agreement;
 use ftic_core::Controller;
 
 /// Who drives one car.

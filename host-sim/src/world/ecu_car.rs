@@ -3,14 +3,14 @@
 //! byte transport and the firmware under QEMU ([`crate::ecu`]) implement it.
 
 use crate::error::HilError;
+use crate::senses::sensors::Reading;
+use ftic_core::alg::mainctrl::Agreement;
 use ftic_core::controller::SlotOutput;
-use ftic_core::ecu_link::{CarSetup, EcuSummary, SlotInputs, SlotReport};
-use ftic_core::mainctrl::Agreement;
-use ftic_core::{DetectedCar, FrontObstacle, OwnMeasurement};
+use ftic_core::ecu::link::{CarSetup, EcuSummary, SlotInputs, SlotReport};
 use std::any::Any;
 
 /// How the world reaches the ECU that drives one of its cars: set the car up, run a slot,
-/// end the run (`ftic_core::ecu_link`'s messages).
+/// end the run (`ftic_core::ecu::link`'s messages).
 pub trait EcuPort: Any {
     /// Sets the car up on the ECU; fails if the ECU refuses it or does not answer.
     fn start(&mut self, setup: CarSetup) -> Result<(), HilError>;
@@ -29,7 +29,7 @@ pub struct EcuCar {
     /// The first link failure (the run goes on with the car's slots lost).
     pub error: Option<HilError>,
     /// Detections or frames left out because a message holds at most
-    /// [`ftic_core::ecu_link::MAX_OTHERS`] and [`ftic_core::ecu_link::MAX_RX`] (0 keeps the run
+    /// [`ftic_core::ecu::link::MAX_OTHERS`] and [`ftic_core::ecu::link::MAX_RX`] (0 keeps the run
     /// identical to the host-only run).
     pub inputs_cut: u32,
 }
@@ -40,7 +40,7 @@ impl EcuCar {
     pub fn step(
         &mut self,
         slot: u32,
-        (own, front, others): (OwnMeasurement, Option<FrontObstacle>, &[DetectedCar]),
+        reading: &Reading,
         rx: &[impl AsRef<[u8]>],
     ) -> Option<(SlotOutput, Option<Agreement>)> {
         if self.error.is_some() {
@@ -48,12 +48,12 @@ impl EcuCar {
         }
         let mut inputs = SlotInputs {
             slot,
-            own,
-            front,
+            own: reading.own,
+            front: reading.front,
             others: heapless::Vec::new(),
             rx: heapless::Vec::new(),
         };
-        for d in others {
+        for d in &reading.others {
             self.inputs_cut += u32::from(inputs.others.push(*d).is_err());
         }
         for f in rx {

@@ -8,7 +8,7 @@
 //! The ideal approach: car `i` (UID `i + 1`) is `140 + 10 i` m from its stop line in slot 0 and
 //! drives 12 m/s whatever it commands, so the protocol runs undisturbed by the physics; every
 //! car senses every other car exactly, with the light it showed at the start of the slot. With
-//! signed frames ([`Params::signed_frames`]) the cars sign symbolically ([`SymbolicAuth`]).
+//! signed frames ([`ftic_core::Rules::signed_frames`]) the cars sign symbolically ([`SymbolicAuth`]).
 
 use crate::security::pki::SymbolicAuth;
 use ftic_core::{

@@ -22,18 +22,19 @@ use crate::car::vehicle::{self, Vehicle};
 use crate::error::HilError;
 use crate::error::{ScenarioError, SimError};
 use crate::judge::monitor::{free_flow_slots, CarReport, Monitor, RunReport, SlotView};
-use crate::scenario::Scenario;
+use crate::scenario::{CarConfig, Scenario};
 use crate::security::keys::Pki;
 use crate::senses::sensor_faults::CarSensors;
-use crate::senses::sensors;
+use crate::senses::sensors::{self, Reading};
 use crate::world::driver::Driver;
 use crate::world::ecu_car::{EcuCar, EcuPort, EcuRun};
 use crate::world::trace::TraceRecord;
+use ftic_core::alg::mainctrl::Agreement;
 use ftic_core::controller::{Event, Mode, Phase, SlotOutput};
-use ftic_core::ecu_link::{CarSetup, ECU_LINK_VERSION};
-use ftic_core::mainctrl::Agreement;
+use ftic_core::ecu::link::{CarSetup, ECU_LINK_VERSION};
 use ftic_core::{
-    conformance, Controller, DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Route, Zone,
+    ecu::conformance, Controller, DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Route,
+    Zone,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -78,9 +79,6 @@ pub struct SimCar {
 /// sender and slot, not one per receiver).
 pub type FrameBytes = std::sync::Arc<[u8]>;
 
-/// One car's sensor readings of a slot: its own state, the obstacle ahead, the other cars.
-type Sensed = (OwnMeasurement, Option<FrontObstacle>, Vec<DetectedCar>);
-
 /// From this many detections in all the cars' sensor frames of a slot (the controllers' work
 /// grows with them) the slot steps the controllers in parallel; below it, waking a second
 /// thread costs more than it saves (measured with `bench/sumo/run.sh` on a 2-core machine).
@@ -113,6 +111,60 @@ impl Hold {
 }
 
 impl SimCar {
+    /// Car `i` of a scenario of seed `seed`, `c`, as it waits to appear, and its report's start.
+    fn new(
+        i: usize,
+        c: &CarConfig,
+        seed: u64,
+        params: &Params,
+    ) -> Result<(SimCar, CarReport), ScenarioError> {
+        let route = Route::from_lane_numbers(c.clane, c.nlane).map_err(|e| ScenarioError {
+            field: format!("cars[{i}].nlane"),
+            message: e.to_string(),
+        })?;
+        let ctrl = Controller::new(c.uid, route, *params).map_err(|e| ScenarioError {
+            field: "params".into(),
+            message: e.to_string(),
+        })?;
+        let human = (!c.driver.is_connected()).then(|| Human::new(c.driver, c.speed));
+        let report = CarReport {
+            uid: c.uid,
+            route: route.to_string(),
+            mode: human.as_ref().map(|_| c.driver.name().to_string()),
+            ..Default::default()
+        };
+        let hold = Hold {
+            accel: 0.0,
+            phase: ctrl.phase(),
+            mode: ctrl.mode(),
+            late: 0,
+        };
+        let light = if human.is_some() {
+            Light::Off
+        } else {
+            Phase::Approach.light_for(params)
+        };
+        let car = SimCar {
+            vehicle: Vehicle {
+                uid: c.uid,
+                route,
+                x: -c.distance_m,
+                v: c.speed,
+                a: 0.0,
+                light,
+            },
+            driver: human.map_or(Driver::Host(Box::new(ctrl)), Driver::Human),
+            arrival_slot: c.arrival_slot,
+            active: false,
+            retired: false,
+            inbox: Vec::new(),
+            clock: CarClock::new(c.clock, seed, c.uid),
+            sensors: CarSensors::new(c.sensor_fault, seed, c.uid),
+            hold,
+        };
+        Ok((car, report))
+    }
+
     /// The controller's mode after its last step (on this host or on an ECU).
     pub fn mode(&self) -> Mode {
         self.hold.mode
@@ -171,7 +223,7 @@ impl CarSlot {
     fn silent(
         index: usize,
         slot: u32,
-        (own, front, others): (OwnMeasurement, Option<FrontObstacle>, Vec<DetectedCar>),
+        Reading { own, front, others }: Reading,
         out: SlotOutput,
         vehicle: Vehicle,
     ) -> CarSlot {
@@ -218,7 +270,7 @@ pub struct World {
     view_cars: Vec<Vehicle>,
     view_phases: Vec<Phase>,
     adversary: Option<(Adversary, ChaCha8Rng)>,
-    /// Every connected car's keys, with signed frames ([`Params::signed_frames`]).
+    /// Every connected car's keys, with signed frames ([`ftic_core::Rules::signed_frames`]).
     pki: Option<Pki>,
     /// The car driven by an ECU in the loop ([`World::attach_ecu`]).
     ecu: Option<EcuCar>,
@@ -244,69 +296,19 @@ impl World {
         let mut free = Vec::new();
         let mut arrival = Vec::new();
         for (i, c) in scenario.cars.iter().enumerate() {
-            let route = Route::from_lane_numbers(c.clane, c.nlane).map_err(|e| ScenarioError {
-                field: format!("cars[{i}].nlane"),
-                message: e.to_string(),
-            })?;
-            let ctrl = Controller::new(c.uid, route, params).map_err(|e| ScenarioError {
-                field: "params".into(),
-                message: e.to_string(),
-            })?;
-            let clear = f64::from(route.path_length(params.lane_width_m) + params.car_length_m);
-            free.push(free_flow_slots(c.distance_m, c.speed, clear, &params));
+            let (car, report) = SimCar::new(i, c, scenario.seed, &params)?;
+            let clear = car.vehicle.route.path_length(params.lane_width_m) + params.car_length_m;
+            free.push(free_flow_slots(
+                c.distance_m,
+                c.speed,
+                f64::from(clear),
+                &params,
+            ));
             arrival.push(c.arrival_slot);
-            let human = (!c.driver.is_connected()).then(|| Human::new(c.driver, c.speed));
-            reports.push(CarReport {
-                uid: c.uid,
-                route: route.to_string(),
-                mode: human.as_ref().map(|_| c.driver.name().to_string()),
-                ..Default::default()
-            });
-            let (ctrl_phase, ctrl_mode) = (ctrl.phase(), ctrl.mode());
-            let light = if human.is_some() {
-                Light::Off
-            } else {
-                Phase::Approach.light_for(&params)
-            };
-            cars.push(SimCar {
-                vehicle: Vehicle {
-                    uid: c.uid,
-                    route,
-                    x: -c.distance_m,
-                    v: c.speed,
-                    a: 0.0,
-                    light,
-                },
-                driver: human.map_or(Driver::Host(Box::new(ctrl)), Driver::Human),
-                arrival_slot: c.arrival_slot,
-                active: false,
-                retired: false,
-                inbox: Vec::new(),
-                clock: CarClock::new(c.clock, scenario.seed, c.uid),
-                sensors: CarSensors::new(c.sensor_fault, scenario.seed, c.uid),
-                hold: Hold {
-                    accel: 0.0,
-                    phase: ctrl_phase,
-                    mode: ctrl_mode,
-                    late: 0,
-                },
-            });
+            reports.push(report);
+            cars.push(car);
         }
-        let pki = if params.signed_frames {
-            let certs = scenario
-                .cars
-                .iter()
-                .filter(|c| c.driver.is_connected())
-                .map(|c| (c.uid, c.certificate));
-            Some(
-                Pki::with_certificates(scenario.seed, certs).map_err(|e| ScenarioError {
-                    field: "params.signed_frames".into(),
-                    message: e.to_string(),
-                })?,
-            )
-        } else {
-            None
-        };
+        let pki = Self::keys(scenario, &params)?;
         let mut pending: Vec<usize> = (0..cars.len()).collect();
         pending.sort_by_key(|&i| (cars[i].arrival_slot, i));
         Ok(World {
@@ -333,6 +335,24 @@ impl World {
             cars,
             slot: 0,
         })
+    }
+
+    /// The keys of a run with signed frames ([`Rules::signed_frames`](ftic_core::Rules)), or none.
+    fn keys(scenario: &Scenario, params: &Params) -> Result<Option<Pki>, ScenarioError> {
+        if !params.rules.signed_frames {
+            return Ok(None);
+        }
+        let certs = scenario
+            .cars
+            .iter()
+            .filter(|c| c.driver.is_connected())
+            .map(|c| (c.uid, c.certificate));
+        Pki::with_certificates(scenario.seed, certs)
+            .map(Some)
+            .map_err(|e| ScenarioError {
+                field: "params.signed_frames".into(),
+                message: e.to_string(),
+            })
     }
 
     /// True once every car has appeared, left the intersection and finished.
@@ -431,7 +451,7 @@ impl World {
         let me = &self.cars[i].vehicle;
         let l = f64::from(p.car_length_m);
         let need = |v: f64| {
-            f64::from(ftic_core::kinematics::stopping_distance(
+            f64::from(ftic_core::junction::kinematics::stopping_distance(
                 v as f32,
                 p.brake_max,
             )) + ENTRY_GAP_M
@@ -451,9 +471,9 @@ impl World {
         })
     }
 
-    /// 1. Every car on the road senses the world as it was at the start of the slot (lights
-    ///    included) and steps its controller with what it received during slot `t − 1`.
-    fn sense_and_decide(&mut self, t: u32) -> Vec<CarSlot> {
+    /// What every car on the road senses in slot `t`, through its sensors' faults (its primary
+    /// channel, fused with the healthy secondary when it has two).
+    fn sense(&mut self, t: u32) -> Vec<(usize, Reading)> {
         let p = self.params;
         let mut road = std::mem::take(&mut self.road);
         road.read(self.on_road.iter().map(|&i| (i, &self.cars[i].vehicle)), &p);
@@ -482,21 +502,29 @@ impl World {
             } else {
                 c.sensors.apply(t, lane, &mut others);
             }
-            sensed.push((i, own, front, others));
+            sensed.push((i, Reading { own, front, others }));
         }
         self.road = road;
+        sensed
+    }
+
+    /// 1. Every car on the road senses the world as it was at the start of the slot (lights
+    ///    included) and steps its controller with what it received during slot `t − 1`.
+    fn sense_and_decide(&mut self, t: u32) -> Vec<CarSlot> {
+        let p = self.params;
+        let sensed = self.sense(t);
         let first = self.first_in_line();
-        let many = sensed.iter().map(|s| s.3.len()).sum::<usize>() >= PARALLEL_DETECTIONS;
+        let many = sensed.iter().map(|s| s.1.others.len()).sum::<usize>() >= PARALLEL_DETECTIONS;
         // the connected cars without an ECU step their controllers, each touching only its own
         // car: in parallel when the slot holds much work (the same results in any order); the
         // others come back for the pass after it
         let ecu_index = self.ecu.as_ref().map(|e| e.index);
         let pki = self.pki.as_ref();
         let now_s = run_second(t, &p);
-        let mut jobs: Vec<(usize, &mut SimCar, Sensed)> = Vec::with_capacity(sensed.len());
+        let mut jobs: Vec<(usize, &mut SimCar, Reading)> = Vec::with_capacity(sensed.len());
         // each car of the list (ascending indices) borrowed on its own
         let (mut rest, mut base): (&mut [SimCar], usize) = (&mut self.cars, 0);
-        for (i, own, front, others) in sensed {
+        for (i, reading) in sensed {
             let Some((car, tail)) = std::mem::take(&mut rest)
                 .split_at_mut(i - base)
                 .1
@@ -504,10 +532,10 @@ impl World {
             else {
                 break;
             };
-            jobs.push((i, car, (own, front, others)));
+            jobs.push((i, car, reading));
             (rest, base) = (tail, i + 1);
         }
-        let connected = |(i, car, input): (usize, &mut SimCar, Sensed)| {
+        let connected = |(i, car, input): (usize, &mut SimCar, Reading)| {
             if !matches!(car.driver, Driver::Host(_)) || ecu_index == Some(i) {
                 return Err((i, input));
             }
@@ -520,7 +548,7 @@ impl World {
                 p.brake_max,
             ))
         };
-        let done: Vec<Result<CarSlot, (usize, Sensed)>> = if many {
+        let done: Vec<Result<CarSlot, (usize, Reading)>> = if many {
             use rayon::prelude::*;
             jobs.into_par_iter().map(connected).collect()
         } else {
@@ -530,8 +558,8 @@ impl World {
         done.into_iter()
             .map(|d| match d {
                 Ok(slot) => slot,
-                Err((i, (own, front, others))) if self.cars[i].driver.is_human() => {
-                    self.human_slot(i, t, own, front, others, first[i])
+                Err((i, reading)) if self.cars[i].driver.is_human() => {
+                    self.human_slot(i, t, reading, first[i])
                 }
                 Err((i, input)) => self.ecu_slot(i, t, input),
             })
@@ -544,47 +572,43 @@ impl World {
         car: &mut SimCar,
         i: usize,
         t: u32,
-        (own, front, others): Sensed,
+        reading: Reading,
         pki: Option<(&Pki, u32)>,
         brake_max: f32,
     ) -> CarSlot {
         let rx = std::mem::take(&mut car.inbox);
         let Some(t_car) = car.clock.read(t) else {
-            return Self::late_slot(car, i, t, own, front, others, brake_max);
+            return Self::late_slot(car, i, t, reading, brake_max);
         };
-        let frame = ftic_core::SensorFrame {
-            own,
-            front,
-            others: &others,
-        };
+        let frame = reading.frame();
         let rx_refs: Vec<&[u8]> = rx.iter().map(|b| &b[..]).collect();
         let Driver::Host(ctrl) = &mut car.driver else {
-            return Self::late_slot(car, i, t, own, front, others, brake_max);
+            return Self::late_slot(car, i, t, reading, brake_max);
         };
         let out = match pki.and_then(|(k, now_s)| k.auth(car.vehicle.uid, now_s)) {
             Some(mut auth) => ctrl.step_with(t_car, &frame, &rx_refs, &mut auth),
             None => ctrl.step(t_car, &frame, &rx_refs),
         };
-        Self::record(car, i, t, (own, front, others), rx, out)
+        Self::record(car, i, t, reading, rx, out)
     }
 
     /// The slot of the car driven by the ECU ([`World::attach_ecu`]).
-    fn ecu_slot(&mut self, i: usize, t: u32, (own, front, others): Sensed) -> CarSlot {
+    fn ecu_slot(&mut self, i: usize, t: u32, reading: Reading) -> CarSlot {
         let brake_max = self.params.brake_max;
         let car = &mut self.cars[i];
         let rx = std::mem::take(&mut car.inbox);
         let Some(t_car) = car.clock.read(t) else {
-            return Self::late_slot(car, i, t, own, front, others, brake_max);
+            return Self::late_slot(car, i, t, reading, brake_max);
         };
         let Some(ecu) = self.ecu.as_mut() else {
-            return Self::late_slot(car, i, t, own, front, others, brake_max);
+            return Self::late_slot(car, i, t, reading, brake_max);
         };
-        match ecu.step(t_car, (own, front, &others), &rx) {
+        match ecu.step(t_car, &reading, &rx) {
             Some((out, agreement)) => {
                 car.driver = Driver::Ecu(agreement);
-                Self::record(car, i, t, (own, front, others), rx, out)
+                Self::record(car, i, t, reading, rx, out)
             }
-            None => Self::late_slot(car, i, t, own, front, others, brake_max),
+            None => Self::late_slot(car, i, t, reading, brake_max),
         }
     }
 
@@ -593,7 +617,7 @@ impl World {
         car: &mut SimCar,
         i: usize,
         t: u32,
-        (own, front, others): Sensed,
+        Reading { own, front, others }: Reading,
         rx: Vec<FrameBytes>,
         out: SlotOutput,
     ) -> CarSlot {
@@ -618,15 +642,7 @@ impl World {
     /// A slot whose tick came too late for car `i` ([`crate::car::clock::ClockFault::Late`]): its
     /// controller is not stepped, it sends nothing, the frames of the last slot are lost and its
     /// actuator applies the late command of the last step's output.
-    fn late_slot(
-        car: &mut SimCar,
-        i: usize,
-        t: u32,
-        own: OwnMeasurement,
-        front: Option<FrontObstacle>,
-        others: Vec<DetectedCar>,
-        brake_max: f32,
-    ) -> CarSlot {
+    fn late_slot(car: &mut SimCar, i: usize, t: u32, reading: Reading, brake_max: f32) -> CarSlot {
         let Hold {
             accel, phase, late, ..
         } = car.hold;
@@ -634,26 +650,18 @@ impl World {
         let accel = ftic_core::controller::clock::late_accel(accel, phase, late + 1, brake_max);
         let mut out = SlotOutput::held(accel, car.mode(), phase);
         out.light = car.vehicle.light;
-        CarSlot::silent(i, t, (own, front, others), out, car.vehicle.clone())
+        CarSlot::silent(i, t, reading, out, car.vehicle.clone())
     }
 
     /// A human driver's slot: it reads the detections and drives; it sends nothing.
-    fn human_slot(
-        &mut self,
-        i: usize,
-        t: u32,
-        own: OwnMeasurement,
-        front: Option<FrontObstacle>,
-        others: Vec<DetectedCar>,
-        first_in_line: bool,
-    ) -> CarSlot {
+    fn human_slot(&mut self, i: usize, t: u32, reading: Reading, first_in_line: bool) -> CarSlot {
         let p = self.params;
         let car = &mut self.cars[i];
         let view = HumanView {
             slot: t,
             me: &car.vehicle,
-            front,
-            others: &others,
+            front: reading.front,
+            others: &reading.others,
             first_in_line,
         };
         let accel = match &mut car.driver {
@@ -673,7 +681,7 @@ impl World {
             events_dropped: 0,
         };
         car.inbox.clear();
-        CarSlot::silent(i, t, (own, front, others), out, car.vehicle.clone())
+        CarSlot::silent(i, t, reading, out, car.vehicle.clone())
     }
 
     /// Per car: true unless it is a human waiting at its line and another human on another arm
@@ -996,7 +1004,7 @@ fn on_its_way(v: &Vehicle, p: &Params) -> bool {
         Zone::Exited => false,
         Zone::Approaching => {
             -v.x <= at_line
-                || (v.v >= f64::from(ftic_core::mixed::STANDING_SPEED)
+                || (v.v >= f64::from(ftic_core::perceive::sensor::STANDING_SPEED)
                     && -v.x <= v.v * v.v / (2.0 * crate::car::human::HUMAN_BRAKE) + at_line)
         }
     }

@@ -41,7 +41,10 @@ impl CheckArgs {
         } = self;
         let params = Params {
             max_failures,
-            ack_linger: !no_linger,
+            rules: ftic_core::Rules {
+                ack_linger: !no_linger,
+                ..Params::unsigned().rules
+            },
             ..Params::unsigned()
         };
         let summary = check::run_all(&check::CheckConfig {

@@ -1,0 +1,259 @@
+//! MAINCTRL (paper Sec. III-C): from the agreed set of `MSGENTER`s, every car derives the same
+//! crossing order and decides whether it proceeds with `a_PR` (eq. (4)) or slows down with
+//! `a_NOPR` (eq. (5)) and waits.
+//!
+//! Order: FCFS by `τ_MTI`; equal MTIs are broken by UID, the higher UID first, as the paper
+//! writes it (`τ_j = min τ_i & UID_j > min UID_i`), and then by lane so the order is total.
+//!
+//! Who proceeds: the paper lets `C_j` proceed if `COL = ∅` or `|τ_j − min_{i≠j} τ_i| > τ_TH`, or if
+//! it is first. With three or more cars that rule is unsafe (a car far behind the first may
+//! proceed while a car between them was slowed down into its path), so we apply it pairwise in
+//! crossing order: `C_j` proceeds iff for every earlier car `C_i` whose route conflicts,
+//! `C_i` proceeds and `|τ_j − τ_i| > τ_TH`. For two cars this is exactly the paper's rule
+//! (`docs/PROTOCOL.md`).
+
+use crate::junction::geometry::Arm;
+use crate::wire::message::{ArmSet, MsgEnter};
+use core::cmp::Ordering;
+
+/// Largest round: one car per arm.
+pub const MAX_ROUND: usize = 4;
+
+/// The agreed outcome of one MAINCTRL, identical at every car that initiates it.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Agreement {
+    /// The `MSGENTER`s in crossing order.
+    pub order: heapless::Vec<MsgEnter, MAX_ROUND>,
+    /// Bit `k` set: the `k`-th car of `order` proceeds.
+    pub proceed: u8,
+}
+
+/// One car's view of an [`Agreement`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct Decision {
+    /// Position of the car in the crossing order (0 = first).
+    pub rank: u8,
+    /// True: proceed with `a_PR`; false: slow down and wait for the proceeding cars to exit.
+    pub proceed: bool,
+    /// Lanes of the cars that proceed (what a waiting car waits for).
+    pub proceeding: ArmSet,
+    /// Lanes of the whole round.
+    pub members: ArmSet,
+    /// Largest `τ_MTI` among the proceeding cars, seconds.
+    pub max_proceeding_tau: f32,
+}
+
+/// The total crossing order: `τ` ascending, then UID descending, then lane.
+pub fn precedes(a: &MsgEnter, b: &MsgEnter) -> Ordering {
+    a.tau_mti
+        .total_cmp(&b.tau_mti)
+        .then_with(|| b.uid.cmp(&a.uid))
+        .then_with(|| a.clane.cmp(&b.clane))
+}
+
+/// True if the two cars' routes conflict (`COL ≠ ∅`); an invalid route conflicts with all.
+fn conflict(a: &MsgEnter, b: &MsgEnter) -> bool {
+    match (a.route(), b.route()) {
+        (Ok(ra), Ok(rb)) => ra.conflicts(rb),
+        _ => true,
+    }
+}
+
+impl Agreement {
+    /// Orders the members and decides who proceeds with threshold `τ_TH = tau_th`. At most
+    /// [`MAX_ROUND`] members are used (one per lane); extra ones are ignored.
+    pub fn new(members: impl Iterator<Item = MsgEnter>, tau_th: f32) -> Agreement {
+        // Sorted insertion: at most MAX_ROUND members, and no sort routine in the image (the
+        // generic `sort_unstable_by` costs ~1 KiB of MCU flash). One member per lane makes
+        // `precedes` a total order, so the result is the order `sort` would give.
+        let mut order: heapless::Vec<MsgEnter, MAX_ROUND> = heapless::Vec::new();
+        for m in members {
+            if order.is_full() {
+                break;
+            }
+            let at = order
+                .iter()
+                .position(|o| precedes(&m, o) == Ordering::Less)
+                .unwrap_or(order.len());
+            // Cannot fail: the vector is not full.
+            let _ = order.insert(at, m);
+        }
+        let mut proceed = 0u8;
+        for (j, cj) in order.iter().enumerate() {
+            let ok = order.iter().take(j).enumerate().all(|(i, ci)| {
+                !conflict(ci, cj)
+                    || (proceed & (1 << i) != 0 && (cj.tau_mti - ci.tau_mti).abs() > tau_th)
+            });
+            if ok {
+                proceed |= 1 << j;
+            }
+        }
+        Agreement { order, proceed }
+    }
+
+    /// The decision of the car with UID `uid`, if it is a member.
+    pub fn decision(&self, uid: u32) -> Option<Decision> {
+        let rank = self.order.iter().position(|m| m.uid == uid)?;
+        let mut proceeding = ArmSet::EMPTY;
+        let mut members = ArmSet::EMPTY;
+        let mut max_tau = 0.0f32;
+        for (k, m) in self.order.iter().enumerate() {
+            members = members.with(m.clane);
+            if self.proceed & (1 << k) != 0 {
+                proceeding = proceeding.with(m.clane);
+                if m.tau_mti > max_tau {
+                    max_tau = m.tau_mti;
+                }
+            }
+        }
+        Some(Decision {
+            rank: rank as u8,
+            proceed: self.proceed & (1 << rank) != 0,
+            proceeding,
+            members,
+            max_proceeding_tau: max_tau,
+        })
+    }
+
+    /// Lane of the `k`-th car in the order.
+    pub fn lane(&self, k: usize) -> Option<Arm> {
+        self.order.get(k).map(|m| m.clane)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::junction::geometry::{Route, Turn};
+
+    fn e(uid: u32, arm: Arm, turn: Turn, tau: f32) -> MsgEnter {
+        MsgEnter::new(uid, Route::with_turn(arm, turn), tau).unwrap()
+    }
+
+    #[test]
+    fn order_is_independent_of_arrival_order() {
+        // Ties on τ_MTI (1 and 2, 3 and 4) exercise the UID tie-break.
+        let m = [
+            e(1, Arm::A1, Turn::Straight, 5.0),
+            e(2, Arm::A2, Turn::Left, 5.0),
+            e(3, Arm::A3, Turn::Right, 2.0),
+            e(4, Arm::A4, Turn::Straight, 2.0),
+        ];
+        let reference = [4u32, 3, 2, 1];
+        let mut idx = [0usize, 1, 2, 3];
+        // All 24 permutations (Heap's algorithm, iterative).
+        let mut c = [0usize; 4];
+        let mut i = 0;
+        let check = |idx: &[usize; 4]| {
+            let a = Agreement::new(idx.iter().map(|&k| m[k]), 2.0);
+            let uids: heapless::Vec<u32, 4> = a.order.iter().map(|o| o.uid).collect();
+            assert_eq!(uids.as_slice(), &reference, "arrival order {idx:?}");
+        };
+        check(&idx);
+        let mut seen = 1;
+        while i < 4 {
+            if c[i] < i {
+                if i % 2 == 0 {
+                    idx.swap(0, i);
+                } else {
+                    idx.swap(c[i], i);
+                }
+                check(&idx);
+                seen += 1;
+                c[i] += 1;
+                i = 0;
+            } else {
+                c[i] = 0;
+                i += 1;
+            }
+        }
+        assert_eq!(seen, 24);
+    }
+
+    #[test]
+    fn fcfs_by_mti_with_uid_tie_break() {
+        let a = Agreement::new(
+            [
+                e(1, Arm::A1, Turn::Straight, 5.0),
+                e(2, Arm::A2, Turn::Straight, 4.0),
+            ]
+            .into_iter(),
+            2.0,
+        );
+        assert_eq!(a.order[0].uid, 2);
+        assert!(a.decision(2).unwrap().proceed);
+        assert!(!a.decision(1).unwrap().proceed);
+        // equal MTI: the higher UID goes first (paper: UID_j > min UID_i)
+        let a = Agreement::new(
+            [
+                e(1, Arm::A1, Turn::Straight, 5.0),
+                e(2, Arm::A2, Turn::Straight, 5.0),
+            ]
+            .into_iter(),
+            2.0,
+        );
+        assert_eq!(a.order[0].uid, 2);
+        assert!(a.decision(2).unwrap().proceed && !a.decision(1).unwrap().proceed);
+    }
+
+    #[test]
+    fn no_conflict_or_far_apart_both_proceed() {
+        // two right turns: COL = ∅
+        let a = Agreement::new(
+            [
+                e(1, Arm::A1, Turn::Right, 5.0),
+                e(2, Arm::A2, Turn::Right, 5.1),
+            ]
+            .into_iter(),
+            2.0,
+        );
+        assert_eq!(a.proceed, 0b11);
+        let a = Agreement::new(
+            [
+                e(1, Arm::A1, Turn::Straight, 1.0),
+                e(2, Arm::A2, Turn::Straight, 5.0),
+            ]
+            .into_iter(),
+            2.0,
+        );
+        assert_eq!(a.proceed, 0b11);
+    }
+
+    /// The three-car case where the paper's `min_{i≠j}` rule would let the last car go although
+    /// the middle one, which it conflicts with, was slowed down.
+    #[test]
+    fn third_car_does_not_pass_a_waiting_conflicting_car() {
+        let first = e(1, Arm::A1, Turn::Straight, 1.0);
+        let middle = e(2, Arm::A2, Turn::Straight, 1.5);
+        let last = e(3, Arm::A3, Turn::Left, 4.0);
+        assert!(last.route().unwrap().conflicts(middle.route().unwrap()));
+        let a = Agreement::new([last, middle, first].into_iter(), 2.0);
+        assert!(a.decision(1).unwrap().proceed);
+        assert!(!a.decision(2).unwrap().proceed);
+        assert!(
+            !a.decision(3).unwrap().proceed,
+            "paper's rule: |4 - 1| > 2 would proceed"
+        );
+        let d = a.decision(3).unwrap();
+        assert_eq!(d.proceeding, ArmSet::single(Arm::A1));
+        assert_eq!(d.members.len(), 3);
+    }
+
+    #[test]
+    fn order_is_independent_of_input_order() {
+        let ms = [
+            e(7, Arm::A1, Turn::Left, 2.0),
+            e(3, Arm::A2, Turn::Right, 2.0),
+            e(5, Arm::A3, Turn::Straight, 1.0),
+            e(9, Arm::A4, Turn::Straight, 3.0),
+        ];
+        let base = Agreement::new(ms.iter().copied(), 1.0);
+        let mut perm = ms;
+        for k in 0..24 {
+            perm.swap(k % 4, (k * 7 + 1) % 4);
+            assert_eq!(Agreement::new(perm.iter().copied(), 1.0), base);
+        }
+    }
+}

@@ -1,0 +1,77 @@
+//! The held-set digest (ours, `docs/PROTOCOL.md` §13): what an `MSGACK` certifies.
+//!
+//! The paper's `MSGACK = {UID, MSGTYPE}` says only "I hold every competitor's `MSGENTER`". Two
+//! cars can then complete a round holding *different* `MSGENTER`s for one lane (a forged or a
+//! stale one arrived first at one of them), each rank itself first and both proceed. An `MSGACK`
+//! therefore carries the digest of the exact set of `MSGENTER`s its sender holds, its own
+//! included; a receiver counts it only if it equals the digest of the set it certified itself
+//! ([`crate::alg::enter::EnterRound::on_ack`]). Two cars complete a round only on byte-identical
+//! `MSGENTER` sets.
+//!
+//! The digest is SHA-256 (FIPS 180-4, the `sha2` crate) over an 8-byte domain tag and the held
+//! `MSGENTER`s' canonical postcard encodings (self-delimiting) in lane order `A1..A4`, truncated
+//! to 128 bits — one 64-byte SHA-256 block for four `MSGENTER`s of UIDs below 2^21: an
+//! insider that could pick two of its own `MSGENTER`s with one digest would need about `2^64`
+//! hash evaluations within one round (a birthday search over a set it only learns during the
+//! round), which no car can do in 100 ms.
+
+use crate::junction::geometry::Arm;
+use crate::wire::message::MsgEnter;
+use crate::wire::message::{HeldDigest, HELD_DIGEST_LEN};
+use sha2::{Digest, Sha256};
+
+/// Domain separation: a held-set digest can never equal a digest of anything else the project
+/// hashes with SHA-256.
+const DOMAIN: &[u8; 8] = b"ftic-hs2";
+
+impl HeldDigest {
+    /// The digest of `members`, in any order; at most one per lane counts (the first found),
+    /// which is what a round holds.
+    pub fn of<'a, I>(members: I) -> HeldDigest
+    where
+        I: Iterator<Item = &'a MsgEnter> + Clone,
+    {
+        let mut h = Sha256::new();
+        h.update(DOMAIN);
+        for arm in Arm::ALL {
+            let Some(m) = members.clone().find(|m| m.clane == arm) else {
+                continue;
+            };
+            let mut buf = [0u8; crate::wire::message::MSG_ENTER_MAX_ENCODED];
+            // a held MSGENTER is validated, and the buffer holds the largest one
+            let bytes = postcard::to_slice(m, &mut buf).map_or(&[][..], |b| &*b);
+            h.update(bytes);
+        }
+        let full = h.finalize();
+        let mut out = [0u8; HELD_DIGEST_LEN];
+        for (o, b) in out.iter_mut().zip(full.iter()) {
+            *o = *b;
+        }
+        HeldDigest(out)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::junction::geometry::{Route, Turn};
+
+    fn enter(uid: u32, arm: Arm, tau: f32) -> MsgEnter {
+        MsgEnter::new(uid, Route::with_turn(arm, Turn::Straight), tau).unwrap()
+    }
+
+    #[test]
+    fn order_does_not_matter_contents_do() {
+        let a = enter(1, Arm::A1, 3.0);
+        let b = enter(2, Arm::A2, 4.0);
+        let ab = HeldDigest::of([a, b].iter());
+        assert_eq!(ab, HeldDigest::of([b, a].iter()));
+        // one bit of one tau changes the digest
+        let b2 = enter(2, Arm::A2, f32::from_bits(4.0f32.to_bits() + 1));
+        assert_ne!(ab, HeldDigest::of([a, b2].iter()));
+        // another UID on the same lane, the same lanes with another member, fewer members
+        assert_ne!(ab, HeldDigest::of([a, enter(3, Arm::A2, 4.0)].iter()));
+        assert_ne!(ab, HeldDigest::of([a].iter()));
+        assert_ne!(HeldDigest::of([a].iter()), HeldDigest::of([].iter()));
+    }
+}
