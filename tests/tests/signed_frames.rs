@@ -8,6 +8,7 @@ use ftic_core::wire::message::{SIGNATURE_LEN, UNSIGNED_FRAME_MAX_ENCODED};
 use ftic_core::{Frame, MsgEnter, Params, Route};
 use ftic_host_sim::air::adversary::{forgeries, AdversaryConfig, AttackClass, Overheard};
 use ftic_host_sim::check::{self, CheckCase};
+use ftic_host_sim::judge::monitor::Decided;
 use ftic_host_sim::Scenario;
 use ftic_tests::{crossing_case, Harness, CROSSING};
 
@@ -254,7 +255,7 @@ fn revoked_and_expired_certificates_make_a_car_that_sends_nothing() {
         assert!(
             r.cars
                 .iter()
-                .all(|c| c.t_en.is_none() && c.mode.as_deref() == Some("sd")),
+                .all(|c| c.t_en.is_none() && c.mode == Some(Decided::Sd)),
             "{status:?}: {r}"
         );
         let dropped = trace

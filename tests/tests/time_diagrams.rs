@@ -2,6 +2,7 @@
 //! `ftic-core` controllers driven slot by slot through the host simulator with scripted
 //! receive-omission bursts (car `i` loses every frame delivered in slots `1..=f_i`).
 
+use ftic_host_sim::judge::monitor::Decided;
 use ftic_host_sim::{run, Scenario};
 use ftic_tests::{agreed, first_round, paper_t_en, two_cars, Outcome};
 
@@ -58,7 +59,7 @@ fn past_f_both_cars_fall_back_to_sd_and_still_cross_safely() {
         let (report, _) = run(&two_cars((0, f + 5), big_f), false).unwrap();
         assert_eq!(report.collisions, 0);
         assert_eq!(report.liveness_violations, 0);
-        assert!(report.cars.iter().all(|c| c.mode.as_deref() == Some("sd")));
+        assert!(report.cars.iter().all(|c| c.mode == Some(Decided::Sd)));
         assert!(report.max_inconsistency_slots <= 2 * u32::from(big_f) + 2);
     }
 }
@@ -154,7 +155,7 @@ fn fig6a_three_cars_with_a_late_third() {
     assert_eq!(c(1).t_en_all, vec![3]);
     assert_eq!(c(2).t_en_all, vec![3, 3]);
     assert_eq!(c(3).t_en_all, vec![3]);
-    assert_eq!(c(1).mode.as_deref(), Some("v2v"));
+    assert_eq!(c(1).mode, Some(Decided::V2v));
     // C1 first; in the second round C3, arriving at speed, precedes C2, which stopped at its line.
     assert!(c(1).crossed_slot < c(3).crossed_slot && c(3).crossed_slot < c(2).crossed_slot);
 }

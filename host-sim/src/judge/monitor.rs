@@ -3,6 +3,7 @@
 //! intersection by the run's deadline), the longest V2V/SD mode inconsistency (paper Sec. IV-B:
 //! at most 2F+2 slots), and per car `t_EN`, crossing delay against free flow and the deciding mode.
 
+use crate::car::human::Driver as HumanDriver;
 use crate::car::vehicle::Vehicle;
 use crate::judge::agreement_monitor::AgreementMonitor;
 pub use crate::judge::pair_checks::Collision;
@@ -13,6 +14,68 @@ use ftic_core::controller::Event;
 use ftic_core::junction::kinematics;
 use ftic_core::{Mode, Params, Zone};
 use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// What decided a car's crossing, as reports name it (`"v2v"`, `"sd"`, or the model of a
+/// human driver: `"constant"`, `"stop-go"`, `"gap"`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(into = "String", try_from = "String")]
+pub enum Decided {
+    /// Its controller's V2V round (MAINCTRL).
+    V2v,
+    /// Its controller's SD rule.
+    Sd,
+    /// Its human driver (a car without V2V), of this model.
+    Human(HumanDriver),
+}
+
+impl Decided {
+    /// Its name in reports and files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Decided::V2v => "v2v",
+            Decided::Sd => "sd",
+            Decided::Human(d) => d.name(),
+        }
+    }
+}
+
+impl From<Mode> for Decided {
+    fn from(m: Mode) -> Decided {
+        match m {
+            Mode::V2v => Decided::V2v,
+            Mode::Sd => Decided::Sd,
+        }
+    }
+}
+
+impl From<Decided> for String {
+    fn from(d: Decided) -> String {
+        d.name().to_string()
+    }
+}
+
+impl TryFrom<String> for Decided {
+    type Error = String;
+    /// One of [`Decided::name`]'s names.
+    fn try_from(s: String) -> Result<Decided, String> {
+        match s.as_str() {
+            "v2v" => Ok(Decided::V2v),
+            "sd" => Ok(Decided::Sd),
+            _ => HumanDriver::HUMANS
+                .into_iter()
+                .find(|d| d.name() == s)
+                .map(Decided::Human)
+                .ok_or_else(|| format!("unknown crossing mode `{s}`")),
+        }
+    }
+}
+
+impl fmt::Display for Decided {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
 
 /// Per-car results.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -25,8 +88,8 @@ pub struct CarReport {
     pub t_en: Option<u32>,
     /// `t_EN` of every completed round.
     pub t_en_all: Vec<u32>,
-    /// Mode that made the crossing decision: `"v2v"` or `"sd"`.
-    pub mode: Option<String>,
+    /// What made the crossing decision (`"v2v"`, `"sd"`, or a human driver's model in files).
+    pub mode: Option<Decided>,
     /// Slot in which the car had fully left the intersection.
     pub crossed_slot: Option<u32>,
     /// Crossing delay against free flow, seconds.
@@ -87,7 +150,7 @@ impl RunReport {
 }
 
 /// The summary `ftic-sim run` prints: the run's safety figures, then one row per car.
-impl std::fmt::Display for RunReport {
+impl fmt::Display for RunReport {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         writeln!(
             f,
@@ -107,7 +170,7 @@ impl std::fmt::Display for RunReport {
                 c.route,
                 opt(c.t_en),
                 c.rounds,
-                c.mode.as_deref().unwrap_or("-"),
+                c.mode.map_or("-", Decided::name),
                 opt(c.crossed_slot),
                 c.delay_s.map_or("-".to_string(), |d| format!("{d:.1}")),
                 c.max_f,
@@ -181,10 +244,7 @@ impl Monitor {
                     c.t_en_all.push(*t_en);
                 }
                 Event::Commit(m) => {
-                    c.mode.get_or_insert_with(|| match m {
-                        Mode::V2v => "v2v".to_string(),
-                        Mode::Sd => "sd".to_string(),
-                    });
+                    c.mode.get_or_insert(Decided::from(*m));
                 }
                 Event::RoundStarted { .. } => c.rounds += 1,
                 Event::Fallback(_) => c.fallbacks += 1,

@@ -4,7 +4,7 @@
 
 use crate::car::clock::ClockFault;
 use crate::error::SimError;
-use crate::judge::monitor::RunReport;
+use crate::judge::monitor::{Decided, RunReport};
 use crate::report::progress::Progress;
 use crate::scenario::seeded::{scenario_with, Faults, Kind};
 use crate::scenario::Scenario;
@@ -97,12 +97,12 @@ fn row(s: &Scenario, r: &RunReport) -> Row {
         v2v_cars: r
             .cars
             .iter()
-            .filter(|c| c.mode.as_deref() == Some("v2v"))
+            .filter(|c| c.mode == Some(Decided::V2v))
             .count(),
         sd_cars: r
             .cars
             .iter()
-            .filter(|c| c.mode.as_deref() == Some("sd"))
+            .filter(|c| c.mode == Some(Decided::Sd))
             .count(),
         unconnected_cars: s.cars.iter().filter(|c| !c.driver.is_connected()).count(),
         clock_fault_cars: s

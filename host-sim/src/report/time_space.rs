@@ -51,7 +51,7 @@ pub fn car_rows(report: &RunReport) -> Vec<CarRow> {
         .map(|c| CarRow {
             uid: c.uid,
             route: c.route.clone(),
-            mode: c.mode.clone().unwrap_or_default(),
+            mode: c.mode.map(|m| m.name().to_string()).unwrap_or_default(),
             t_en: c.t_en,
             rounds: c.rounds,
             fallbacks: c.fallbacks,
@@ -248,7 +248,7 @@ mod tests {
         let v2v = report
             .cars
             .iter()
-            .find(|c| c.mode.as_deref() == Some("v2v"))
+            .find(|c| c.mode == Some(crate::judge::monitor::Decided::V2v))
             .unwrap();
         let arm = s.cars.iter().find(|c| c.uid == v2v.uid).unwrap().clane;
         assert!(panels[usize::from(arm - 1)][&v2v.uid]

@@ -16,7 +16,7 @@
 
 use crate::air::radio::Radio;
 use crate::error::SimError;
-use crate::judge::monitor::RunReport;
+use crate::judge::monitor::{Decided, RunReport};
 use crate::scenario::demand::{Demand, ARM_M, DESIRED_SPEED, STEP_S};
 use crate::scenario::ParamsOverride;
 use crate::sumo::{JunctionControl, Sumo, SumoRun};
@@ -129,7 +129,7 @@ pub fn ftic_outcome(demand: &Demand, report: &RunReport, p: &Params) -> Outcome 
             report
                 .cars
                 .iter()
-                .filter(|c| c.mode.as_deref() == Some("v2v"))
+                .filter(|c| c.mode == Some(Decided::V2v))
                 .count(),
         ),
     }

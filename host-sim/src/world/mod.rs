@@ -21,7 +21,7 @@ use crate::car::motion::SlotMotion;
 use crate::car::vehicle::{self, Vehicle};
 use crate::error::HilError;
 use crate::error::{ScenarioError, SimError};
-use crate::judge::monitor::{free_flow_slots, CarReport, Monitor, RunReport, SlotView};
+use crate::judge::monitor::{free_flow_slots, CarReport, Decided, Monitor, RunReport, SlotView};
 use crate::scenario::{CarConfig, Scenario};
 use crate::security::keys::Pki;
 use crate::senses::sensor_faults::CarSensors;
@@ -130,7 +130,7 @@ impl SimCar {
         let report = CarReport {
             uid: c.uid,
             route: route.to_string(),
-            mode: human.as_ref().map(|_| c.driver.name().to_string()),
+            mode: human.as_ref().map(|_| Decided::Human(c.driver)),
             ..Default::default()
         };
         let hold = Hold {
