@@ -8,7 +8,7 @@
 
 use crate::air::radio::ChannelConfig;
 use crate::car::human::Driver;
-use crate::check::grid::Grid;
+use crate::check::grid::grid;
 use crate::check::parts::{every_frame_lost, route_pairs};
 use crate::scenario::{CarConfig, Scenario};
 use crate::senses::sensor_faults::SensorFault;
@@ -98,18 +98,12 @@ fn scenario(
         .with_channel(channel)
 }
 
-/// The grid of [`DESCRIPTION`]: its scenarios are [`grid`]'s.
-pub struct Channels;
-
-impl Grid for Channels {
-    fn description(&self) -> &'static str {
-        DESCRIPTION
-    }
-
-    fn scenarios(&self, params: &Params) -> Vec<Scenario> {
-        grid(params, SENSOR_CHANNELS)
-    }
-}
+grid!(
+    /// The grid of [`DESCRIPTION`].
+    Channels,
+    DESCRIPTION,
+    |p| grid(p, SENSOR_CHANNELS)
+);
 
 #[cfg(test)]
 mod tests {

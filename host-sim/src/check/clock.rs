@@ -10,7 +10,7 @@
 //! Every run must end with no collision, no rear-end contact and both cars across.
 
 use crate::car::clock::ClockFault;
-use crate::check::grid::Grid;
+use crate::check::grid::grid;
 use crate::check::parts::{two_car_grid, Fault};
 use crate::scenario::Scenario;
 use ftic_core::Params;
@@ -39,18 +39,12 @@ pub fn grid(params: &Params) -> Vec<Scenario> {
     two_car_grid("clock", &cases, params)
 }
 
-/// The grid of [`DESCRIPTION`]: its scenarios are [`grid`]'s.
-pub struct Clocks;
-
-impl Grid for Clocks {
-    fn description(&self) -> &'static str {
-        DESCRIPTION
-    }
-
-    fn scenarios(&self, params: &Params) -> Vec<Scenario> {
-        grid(params)
-    }
-}
+grid!(
+    /// The grid of [`DESCRIPTION`].
+    Clocks,
+    DESCRIPTION,
+    grid
+);
 
 #[cfg(test)]
 mod tests {

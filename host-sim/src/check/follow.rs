@@ -8,7 +8,7 @@
 //! rear-end contact and every car across.
 
 use crate::car::human::Driver;
-use crate::check::grid::Grid;
+use crate::check::grid::grid;
 use crate::check::parts::channel_run;
 use crate::scenario::{CarConfig, Scenario};
 use ftic_core::junction::geometry::{Arm, Turn};
@@ -99,18 +99,12 @@ pub fn grid(params: &Params) -> Vec<Scenario> {
     out
 }
 
-/// The grid of [`DESCRIPTION`]: its scenarios are [`grid`]'s.
-pub struct Follow;
-
-impl Grid for Follow {
-    fn description(&self) -> &'static str {
-        DESCRIPTION
-    }
-
-    fn scenarios(&self, params: &Params) -> Vec<Scenario> {
-        grid(params)
-    }
-}
+grid!(
+    /// The grid of [`DESCRIPTION`].
+    Follow,
+    DESCRIPTION,
+    grid
+);
 
 #[cfg(test)]
 mod tests {

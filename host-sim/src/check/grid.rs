@@ -23,6 +23,25 @@ pub trait Grid: Sync {
     }
 }
 
+/// Declares `$name`, the [`Grid`] of `$description` whose scenarios `$scenarios(params)` builds.
+macro_rules! grid {
+    ($(#[$doc:meta])* $name:ident, $description:expr, $scenarios:expr) => {
+        $(#[$doc])*
+        pub struct $name;
+
+        impl $crate::check::grid::Grid for $name {
+            fn description(&self) -> &'static str {
+                $description
+            }
+
+            fn scenarios(&self, params: &ftic_core::Params) -> Vec<$crate::scenario::Scenario> {
+                ($scenarios)(params)
+            }
+        }
+    };
+}
+pub(crate) use grid;
+
 /// Totals of a grid.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct GridReport {

@@ -10,7 +10,7 @@
 //! every car across.
 
 use crate::car::human::Driver;
-use crate::check::grid::Grid;
+use crate::check::grid::grid;
 use crate::check::parts::channel_run;
 use crate::scenario::{CarConfig, Scenario};
 use ftic_core::junction::geometry::{Arm, Turn};
@@ -107,33 +107,40 @@ pub fn grid(params: &Params) -> Vec<Scenario> {
 /// six cars over a lossy channel; 1 collision without `ftic_core::alg::holding`'s rules).
 pub const FOUND: &str = include_str!("../../../tests/scenarios/holder-releases-human.toml");
 
-/// The grid of [`DESCRIPTION`]: [`grid`]'s scenarios and the found queue.
-pub struct Holding;
-
-impl Grid for Holding {
-    fn description(&self) -> &'static str {
-        DESCRIPTION
+/// [`grid`]'s scenarios and the found queue, with the checked switches.
+fn with_found(params: &Params) -> Vec<Scenario> {
+    let mut runs = grid(params);
+    if let Ok(mut found) = Scenario::from_toml(FOUND) {
+        // the checked switches; the queue's own F and unsigned frames
+        found.params = crate::scenario::ParamsOverride {
+            max_failures: found.params.max_failures,
+            signed_frames: found.params.signed_frames,
+            ..crate::check::parts::overrides(params)
+        };
+        runs.push(found);
     }
-
-    fn scenarios(&self, params: &Params) -> Vec<Scenario> {
-        let mut runs = grid(params);
-        if let Ok(mut found) = Scenario::from_toml(FOUND) {
-            // the checked switches; the queue's own F and unsigned frames
-            found.params = crate::scenario::ParamsOverride {
-                max_failures: found.params.max_failures,
-                signed_frames: found.params.signed_frames,
-                ..crate::check::parts::overrides(params)
-            };
-            runs.push(found);
-        }
-        runs
-    }
+    runs
 }
+
+grid!(
+    /// The grid of [`DESCRIPTION`].
+    Holding,
+    DESCRIPTION,
+    with_found
+);
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::check::grid::GridReport;
+
+    /// The found queue is part of the grid: it must parse (else the grid would run without it).
+    #[test]
+    fn the_found_queue_is_in_the_grid() {
+        let p = Params::default();
+        assert!(Scenario::from_toml(FOUND).is_ok());
+        assert_eq!(with_found(&p).len(), grid(&p).len() + 1);
+    }
 
     /// The grid covers every holder that turns right or goes straight (a left turn leaves only
     /// the next arm's right turn beside it, which no route of its own arm crosses); a slice of

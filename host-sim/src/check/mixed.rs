@@ -6,7 +6,7 @@
 //! rear-end contact and both cars across.
 
 use crate::car::human::Driver;
-use crate::check::grid::Grid;
+use crate::check::grid::grid;
 use crate::scenario::{CarConfig, Scenario};
 use ftic_core::junction::geometry::{Arm, Turn};
 use ftic_core::{Params, Route};
@@ -76,18 +76,12 @@ fn scenario(
     .with_params(crate::check::parts::overrides(params))
 }
 
-/// The grid of [`DESCRIPTION`]: its scenarios are [`grid`]'s.
-pub struct Mixed;
-
-impl Grid for Mixed {
-    fn description(&self) -> &'static str {
-        DESCRIPTION
-    }
-
-    fn scenarios(&self, params: &Params) -> Vec<Scenario> {
-        grid(params)
-    }
-}
+grid!(
+    /// The grid of [`DESCRIPTION`].
+    Mixed,
+    DESCRIPTION,
+    grid
+);
 
 /// What the standing-humans grid covers, as `ftic-sim check` prints it.
 pub const STANDING_DESCRIPTION: &str = "mixed, standing: a stop-go human at rest at its line, 1 connected car on every other route 10..=90 m out at 10 m/s, alone or with a constant-speed human queued behind it";
@@ -142,18 +136,12 @@ pub fn standing_grid(params: &Params) -> Vec<Scenario> {
     out
 }
 
-/// The grid of [`STANDING_DESCRIPTION`]: its scenarios are [`standing_grid`]'s.
-pub struct Standing;
-
-impl Grid for Standing {
-    fn description(&self) -> &'static str {
-        STANDING_DESCRIPTION
-    }
-
-    fn scenarios(&self, params: &Params) -> Vec<Scenario> {
-        standing_grid(params)
-    }
-}
+grid!(
+    /// The grid of [`STANDING_DESCRIPTION`].
+    Standing,
+    STANDING_DESCRIPTION,
+    standing_grid
+);
 
 #[cfg(test)]
 mod tests {

@@ -10,7 +10,7 @@
 //! every car across.
 
 use crate::car::human::Driver;
-use crate::check::grid::Grid;
+use crate::check::grid::grid;
 use crate::check::parts::{channel_run, route_pairs};
 use crate::scenario::{CarConfig, Scenario};
 use ftic_core::junction::geometry::{Arm, Turn};
@@ -119,18 +119,12 @@ pub fn grid(params: &Params) -> Vec<Scenario> {
     out
 }
 
-/// The grid of [`DESCRIPTION`]: its scenarios are [`grid`]'s.
-pub struct Pipeline;
-
-impl Grid for Pipeline {
-    fn description(&self) -> &'static str {
-        DESCRIPTION
-    }
-
-    fn scenarios(&self, params: &Params) -> Vec<Scenario> {
-        grid(params)
-    }
-}
+grid!(
+    /// The grid of [`DESCRIPTION`].
+    Pipeline,
+    DESCRIPTION,
+    grid
+);
 
 #[cfg(test)]
 mod tests {

@@ -7,7 +7,7 @@
 //! one run of the full simulator (noisy sensors, continuous-motion monitor). Every run must end
 //! with no collision, no rear-end contact and every car across.
 
-use crate::check::grid::Grid;
+use crate::check::grid::grid;
 use crate::check::parts::{channel_run, route_pairs};
 use crate::scenario::{CarConfig, Scenario};
 use ftic_core::junction::geometry::Turn;
@@ -55,15 +55,9 @@ pub fn grid(params: &Params) -> Vec<Scenario> {
     out
 }
 
-/// The grid of [`DESCRIPTION`]: its scenarios are [`grid`]'s.
-pub struct Routes;
-
-impl Grid for Routes {
-    fn description(&self) -> &'static str {
-        DESCRIPTION
-    }
-
-    fn scenarios(&self, params: &Params) -> Vec<Scenario> {
-        grid(params)
-    }
-}
+grid!(
+    /// The grid of [`DESCRIPTION`].
+    Routes,
+    DESCRIPTION,
+    grid
+);

@@ -7,7 +7,7 @@
 //! end in a safe stop when detected and are measured by `sweep --sensor-faults
 //! --sensor-channels 1`); a second channel covers them ([`crate::check::channel`]).
 
-use crate::check::grid::Grid;
+use crate::check::grid::grid;
 use crate::check::parts::{two_car_grid, Fault};
 use crate::scenario::Scenario;
 use crate::senses::sensor_faults::SensorFault;
@@ -36,18 +36,12 @@ pub fn grid(params: &Params) -> Vec<Scenario> {
     grid
 }
 
-/// The grid of [`DESCRIPTION`]: its scenarios are [`grid`]'s.
-pub struct Sensors;
-
-impl Grid for Sensors {
-    fn description(&self) -> &'static str {
-        DESCRIPTION
-    }
-
-    fn scenarios(&self, params: &Params) -> Vec<Scenario> {
-        grid(params)
-    }
-}
+grid!(
+    /// The grid of [`DESCRIPTION`].
+    Sensors,
+    DESCRIPTION,
+    grid
+);
 
 #[cfg(test)]
 mod tests {

@@ -9,7 +9,7 @@
 //! collides (`tests/tests/sight.rs`).
 
 use crate::air::radio::ChannelConfig;
-use crate::check::grid::Grid;
+use crate::check::grid::grid;
 use crate::check::parts::route_pairs;
 use crate::scenario::{CarConfig, Scenario};
 use crate::senses::sensors::SensorConfig;
@@ -117,18 +117,12 @@ pub fn grid(params: &Params) -> Vec<Scenario> {
     out
 }
 
-/// The grid of [`DESCRIPTION`]: its scenarios are [`grid`]'s.
-pub struct Sight;
-
-impl Grid for Sight {
-    fn description(&self) -> &'static str {
-        DESCRIPTION
-    }
-
-    fn scenarios(&self, params: &Params) -> Vec<Scenario> {
-        grid(params)
-    }
-}
+grid!(
+    /// The grid of [`DESCRIPTION`].
+    Sight,
+    DESCRIPTION,
+    grid
+);
 
 #[cfg(test)]
 mod tests {

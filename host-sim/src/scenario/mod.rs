@@ -110,32 +110,32 @@ macro_rules! params_override {
         #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
         #[serde(deny_unknown_fields)]
         pub struct ParamsOverride {
-    /// `T`, seconds.
-    pub slot_s: Option<f32>,
-    /// `F`.
-    pub max_failures: Option<u16>,
-    /// `ε`.
-    pub epsilon: Option<f32>,
-    /// `τ_TH`, seconds.
-    pub tau_th_s: Option<f32>,
-    /// `D`, metres.
-    pub slow_down_m: Option<f32>,
-    /// `R`, metres.
-    pub range_m: Option<f32>,
-    /// Acceleration limit.
-    pub accel_max: Option<f32>,
-    /// Braking limit.
-    pub brake_max: Option<f32>,
-    /// Cruise speed.
-    pub cruise_speed: Option<f32>,
-    /// Lane width.
-    pub lane_width_m: Option<f32>,
-    /// Car length.
-    pub car_length_m: Option<f32>,
-    /// Margin for other cars' sensed positions.
-    pub sense_margin_m: Option<f32>,
-    /// EXIT wait margin in slots.
-    pub exit_margin_slots: Option<u16>,
+            /// `T`, seconds.
+            pub slot_s: Option<f32>,
+            /// `F`.
+            pub max_failures: Option<u16>,
+            /// `ε`.
+            pub epsilon: Option<f32>,
+            /// `τ_TH`, seconds.
+            pub tau_th_s: Option<f32>,
+            /// `D`, metres.
+            pub slow_down_m: Option<f32>,
+            /// `R`, metres.
+            pub range_m: Option<f32>,
+            /// Acceleration limit.
+            pub accel_max: Option<f32>,
+            /// Braking limit.
+            pub brake_max: Option<f32>,
+            /// Cruise speed.
+            pub cruise_speed: Option<f32>,
+            /// Lane width.
+            pub lane_width_m: Option<f32>,
+            /// Car length.
+            pub car_length_m: Option<f32>,
+            /// Margin for other cars' sensed positions.
+            pub sense_margin_m: Option<f32>,
+            /// EXIT wait margin in slots.
+            pub exit_margin_slots: Option<u16>,
             $(
                 #[doc = concat!("The rule [`ftic_core::Rules::", stringify!($field), "`] on or off.")]
                 pub $field: Option<bool>,
