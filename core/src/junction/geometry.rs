@@ -171,6 +171,8 @@ pub enum RouteError {
     UTurn,
     /// A lane index outside `1..=4`.
     UnknownLane(u8),
+    /// Not of the form `H1R->H3L` ([`Route`]'s `Display`).
+    Malformed,
 }
 
 impl fmt::Display for RouteError {
@@ -181,6 +183,7 @@ impl fmt::Display for RouteError {
                 "U-turns are not routes (NLANE must differ from CLANE's arm)"
             ),
             RouteError::UnknownLane(i) => write!(f, "unknown lane index {i} (lanes are 1..=4)"),
+            RouteError::Malformed => write!(f, "a route is written `H1R->H3L`"),
         }
     }
 }
@@ -396,6 +399,21 @@ impl fmt::Display for Route {
     }
 }
 
+impl core::str::FromStr for Route {
+    type Err = RouteError;
+    /// The form `Display` writes: `H1R->H3L` (`CLANE = H1R`, `NLANE = H3L`).
+    fn from_str(s: &str) -> Result<Route, RouteError> {
+        let (c, n) = s.split_once("R->").ok_or(RouteError::Malformed)?;
+        let index = |x: Option<&str>| {
+            x.and_then(|x| x.parse::<u8>().ok())
+                .ok_or(RouteError::Malformed)
+        };
+        let clane = index(c.strip_prefix('H'))?;
+        let nlane = index(n.strip_prefix('H').and_then(|n| n.strip_suffix('L')))?;
+        Route::from_lane_numbers(clane, nlane)
+    }
+}
+
 // Evaluated at compile time only: an out-of-range index would be a build error, not a panic.
 #[allow(clippy::indexing_slicing)]
 const fn conflict_table() -> [[bool; ROUTES]; ROUTES] {
@@ -475,6 +493,16 @@ impl ArmSet {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_route_reads_what_it_writes() {
+        for r in (0..ROUTES).filter_map(Route::from_index) {
+            assert_eq!(r.to_string().parse::<Route>(), Ok(r));
+        }
+        for bad in ["", "H1R->H1L", "H5R->H1L", "H1->H2L", "H1R->H2", "1R->H2L"] {
+            assert!(bad.parse::<Route>().is_err(), "{bad}");
+        }
+    }
 
     fn all_routes() -> std::vec::Vec<Route> {
         (0..ROUTES).map(|i| Route::from_index(i).unwrap()).collect()

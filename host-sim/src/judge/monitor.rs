@@ -12,7 +12,7 @@ pub use crate::judge::slot_view::SlotView;
 use ftic_core::alg::mainctrl::Agreement;
 use ftic_core::controller::Event;
 use ftic_core::junction::kinematics;
-use ftic_core::{Mode, Params, Zone};
+use ftic_core::{Mode, Params, Route, Zone};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -78,12 +78,13 @@ impl fmt::Display for Decided {
 }
 
 /// Per-car results.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CarReport {
     /// UID.
     pub uid: u32,
-    /// Route as `H1R->H3L`.
-    pub route: String,
+    /// Route, written `H1R->H3L` in files.
+    #[serde(with = "route_name")]
+    pub route: Route,
     /// `t_EN` of the car's first completed round.
     pub t_en: Option<u32>,
     /// `t_EN` of every completed round.
@@ -106,6 +107,43 @@ pub struct CarReport {
     pub max_f: u16,
     /// Slots in which the car was past the line without a permission.
     pub overshoots: u32,
+}
+
+impl CarReport {
+    /// The report of car `uid` on `route` before its run: nothing decided, counted or crossed.
+    pub fn new(uid: u32, route: Route) -> CarReport {
+        CarReport {
+            uid,
+            route,
+            t_en: None,
+            t_en_all: Vec::new(),
+            mode: None,
+            crossed_slot: None,
+            delay_s: None,
+            retired_slot: None,
+            rounds: 0,
+            fallbacks: 0,
+            max_f: 0,
+            overshoots: 0,
+        }
+    }
+}
+
+/// A [`Route`] in files as its name (`H1R->H3L`).
+mod route_name {
+    use ftic_core::Route;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    /// Writes `route`'s name.
+    pub fn serialize<S: Serializer>(route: &Route, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(route)
+    }
+
+    /// Reads a route's name.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Route, D::Error> {
+        let name = String::deserialize(d)?;
+        name.parse().map_err(serde::de::Error::custom)
+    }
 }
 
 /// The result of one run.
@@ -167,7 +205,7 @@ impl fmt::Display for RunReport {
                 f,
                 "  {:>3}  {:<11}  {:>4}  {:>6}  {:<4}  {:>7}  {:>8}  {:>5}  {:>9}",
                 c.uid,
-                c.route,
+                c.route.to_string(),
                 opt(c.t_en),
                 c.rounds,
                 c.mode.map_or("-", Decided::name),
@@ -343,7 +381,8 @@ mod tests {
     fn run_one(cars: &[(Vehicle, SlotMotion)]) -> RunReport {
         let p = Params::default();
         let n = cars.len();
-        let reports = (0..n).map(|_| CarReport::default()).collect();
+        let route = ftic_core::Route::from_lane_numbers(1, 3).unwrap();
+        let reports = (0..n).map(|i| CarReport::new(i as u32, route)).collect();
         let mut m = Monitor::new("t", 1, reports, vec![1; n], vec![1; n]);
         let vehicles: Vec<Vehicle> = cars.iter().map(|c| c.0.clone()).collect();
         let motion: Vec<SlotMotion> = cars.iter().map(|c| c.1).collect();

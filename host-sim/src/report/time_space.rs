@@ -50,7 +50,7 @@ pub fn car_rows(report: &RunReport) -> Vec<CarRow> {
         .iter()
         .map(|c| CarRow {
             uid: c.uid,
-            route: c.route.clone(),
+            route: c.route.to_string(),
             mode: c.mode.map(|m| m.name().to_string()).unwrap_or_default(),
             t_en: c.t_en,
             rounds: c.rounds,

@@ -128,10 +128,8 @@ impl SimCar {
         })?;
         let human = (!c.driver.is_connected()).then(|| Human::new(c.driver, c.speed));
         let report = CarReport {
-            uid: c.uid,
-            route: route.to_string(),
             mode: human.as_ref().map(|_| Decided::Human(c.driver)),
-            ..Default::default()
+            ..CarReport::new(c.uid, route)
         };
         let hold = Hold {
             accel: 0.0,
