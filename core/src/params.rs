@@ -106,11 +106,6 @@ impl Params {
             ..Params::default()
         }
     }
-
-    /// True if every departure from the paper is switched off.
-    pub fn is_paper(&self) -> bool {
-        self.rules.is_paper()
-    }
 }
 
 /// Why a [`Params`] is rejected; names the field.

@@ -170,11 +170,6 @@ impl Default for Rules {
 }
 
 impl Rules {
-    /// True if every departure from the paper is switched off.
-    pub fn is_paper(&self) -> bool {
-        *self == Rules::PAPER
-    }
-
     /// These rules with `rule` off, and every rule that needs it (directly or not) off too.
     pub fn without(mut self, rule: Rule) -> Rules {
         self.set(rule, false);
@@ -221,7 +216,6 @@ mod tests {
     fn the_defaults_and_the_paper_are_valid() {
         assert_eq!(Rules::DEFAULT.validate(), Ok(()));
         assert_eq!(Rules::PAPER.validate(), Ok(()));
-        assert!(Rules::PAPER.is_paper() && !Rules::DEFAULT.is_paper());
     }
 
     #[test]

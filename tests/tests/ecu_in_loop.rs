@@ -9,6 +9,7 @@ use ftic_host_sim::air::radio::ChannelConfig;
 use ftic_host_sim::ecu::hil::{self, EcuHost, HilOptions};
 use ftic_host_sim::ecu::link::{EcuLink, LinkFaults, LoopbackEcu, Pacing};
 use ftic_host_sim::error::{HilError, SimError};
+use ftic_host_sim::world::ecu_car::EcuPort;
 use ftic_host_sim::world::SIM_PEERS;
 use ftic_host_sim::{scenario::traffic, Scenario, World};
 use std::time::Duration;

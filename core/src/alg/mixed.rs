@@ -111,13 +111,8 @@ pub fn unconnected_clear(
     p: &Params,
     held: impl Fn(&DetectedCar) -> bool,
 ) -> bool {
-    others.iter().all(|c| {
-        c.arm == own
-            || c.zone != Zone::Approaching
-            || !is_unconnected(c, p)
-            || earliest_arrival(c, p) >= t_clear + UNCONNECTED_GAP_S
-            || held(c)
-    })
+    approaching_unconnected(others, p)
+        .all(|c| c.arm == own || earliest_arrival(c, p) >= t_clear + UNCONNECTED_GAP_S || held(c))
 }
 
 #[cfg(test)]

@@ -152,67 +152,6 @@ impl EcuLink {
         }
     }
 
-    /// Sets the car up; fails if the ECU refuses it or does not answer. The set-up is sent
-    /// again every [`SETUP_RETRY`] until the ECU answers: a UART that is not enabled yet (the
-    /// ECU still booting) drops what it receives.
-    pub fn start(&mut self, setup: CarSetup) -> Result<(), HilError> {
-        let give_up = Instant::now() + CONTROL_TIMEOUT;
-        while Instant::now() < give_up {
-            self.send(&ToEcu::Start(setup), false)?;
-            match self.answer(Instant::now() + SETUP_RETRY, false, |_| true)? {
-                Some(FromEcu::Ready { uid, counter_hz }) if uid == setup.uid => {
-                    self.counter_hz = counter_hz;
-                    return Ok(());
-                }
-                Some(FromEcu::Refused(r)) => return Err(HilError::Refused(r)),
-                Some(other) => return Err(HilError::Protocol(format!("{other:?} to a set-up"))),
-                None => {}
-            }
-        }
-        Err(HilError::NoAnswer("set-up"))
-    }
-
-    /// Runs slot `inputs.slot` on the ECU; `None` if the slot is lost (no timely answer).
-    pub fn step(&mut self, inputs: SlotInputs) -> Result<Option<SlotReport>, HilError> {
-        let slot = inputs.slot;
-        let deadline = self.slot_deadline();
-        let sent = Instant::now();
-        self.stats.slots += 1;
-        self.send(&ToEcu::Slot(inputs), true)?;
-        let answer = self.answer(
-            deadline,
-            true,
-            |m| matches!(m, FromEcu::Slot(r) if r.slot == slot),
-        )?;
-        match answer {
-            Some(FromEcu::Slot(report)) => {
-                self.stats.latencies.push(sent.elapsed());
-                Ok(Some(report))
-            }
-            Some(FromEcu::Refused(r)) => Err(HilError::Refused(r)),
-            Some(other) => Err(HilError::Protocol(format!("{other:?} to slot {slot}"))),
-            None => {
-                self.stats.lost += 1;
-                if matches!(self.pacing, Pacing::RealTime { .. }) {
-                    self.stats.deadline_misses += 1;
-                }
-                Ok(None)
-            }
-        }
-    }
-
-    /// Ends the run: the ECU's own summary.
-    pub fn stop(&mut self) -> Result<EcuSummary, HilError> {
-        let deadline = Instant::now() + CONTROL_TIMEOUT;
-        self.send(&ToEcu::Stop, false)?;
-        self.stats.faults_injected = self.faults.as_ref().map_or(0, |f| f.injected);
-        match self.answer(deadline, false, |m| matches!(m, FromEcu::Summary(_)))? {
-            Some(FromEcu::Summary(s)) => Ok(s),
-            Some(other) => Err(HilError::Protocol(format!("{other:?} to a stop"))),
-            None => Err(HilError::NoAnswer("stop")),
-        }
-    }
-
     /// When the answer to the next slot is due: the end of the slot in real time (the first
     /// slot starts now), the lockstep timeout otherwise.
     fn slot_deadline(&mut self) -> Instant {
@@ -323,15 +262,64 @@ impl<const N: usize> EcuTransport for LoopbackEcu<N> {
 }
 
 impl EcuPort for EcuLink {
+    /// Sets the car up; fails if the ECU refuses it or does not answer. The set-up is sent
+    /// again every [`SETUP_RETRY`] until the ECU answers: a UART that is not enabled yet (the
+    /// ECU still booting) drops what it receives.
     fn start(&mut self, setup: CarSetup) -> Result<(), HilError> {
-        EcuLink::start(self, setup)
+        let give_up = Instant::now() + CONTROL_TIMEOUT;
+        while Instant::now() < give_up {
+            self.send(&ToEcu::Start(setup), false)?;
+            match self.answer(Instant::now() + SETUP_RETRY, false, |_| true)? {
+                Some(FromEcu::Ready { uid, counter_hz }) if uid == setup.uid => {
+                    self.counter_hz = counter_hz;
+                    return Ok(());
+                }
+                Some(FromEcu::Refused(r)) => return Err(HilError::Refused(r)),
+                Some(other) => return Err(HilError::Protocol(format!("{other:?} to a set-up"))),
+                None => {}
+            }
+        }
+        Err(HilError::NoAnswer("set-up"))
     }
 
+    /// Runs slot `inputs.slot` on the ECU; `None` if the slot is lost (no timely answer).
     fn step(&mut self, inputs: SlotInputs) -> Result<Option<SlotReport>, HilError> {
-        EcuLink::step(self, inputs)
+        let slot = inputs.slot;
+        let deadline = self.slot_deadline();
+        let sent = Instant::now();
+        self.stats.slots += 1;
+        self.send(&ToEcu::Slot(inputs), true)?;
+        let answer = self.answer(
+            deadline,
+            true,
+            |m| matches!(m, FromEcu::Slot(r) if r.slot == slot),
+        )?;
+        match answer {
+            Some(FromEcu::Slot(report)) => {
+                self.stats.latencies.push(sent.elapsed());
+                Ok(Some(report))
+            }
+            Some(FromEcu::Refused(r)) => Err(HilError::Refused(r)),
+            Some(other) => Err(HilError::Protocol(format!("{other:?} to slot {slot}"))),
+            None => {
+                self.stats.lost += 1;
+                if matches!(self.pacing, Pacing::RealTime { .. }) {
+                    self.stats.deadline_misses += 1;
+                }
+                Ok(None)
+            }
+        }
     }
 
+    /// Ends the run: the ECU's own summary.
     fn stop(&mut self) -> Result<EcuSummary, HilError> {
-        EcuLink::stop(self)
+        let deadline = Instant::now() + CONTROL_TIMEOUT;
+        self.send(&ToEcu::Stop, false)?;
+        self.stats.faults_injected = self.faults.as_ref().map_or(0, |f| f.injected);
+        match self.answer(deadline, false, |m| matches!(m, FromEcu::Summary(_)))? {
+            Some(FromEcu::Summary(s)) => Ok(s),
+            Some(other) => Err(HilError::Protocol(format!("{other:?} to a stop"))),
+            None => Err(HilError::NoAnswer("stop")),
+        }
     }
 }

@@ -59,13 +59,7 @@ pub fn queue_scenario(seed: u64, humans: f64) -> Scenario {
             let mut car = CarConfig::on_route(uid, Route::with_turn(arm, turn), distance, speed);
             car.arrival_slot = arrival;
             if rng.random_bool(humans.clamp(0.0, 1.0)) {
-                let models: &[Driver] = if constant_left {
-                    &Driver::HUMANS
-                } else {
-                    &Driver::HUMANS[1..]
-                };
-                car.driver = models[rng.random_range(0..models.len())];
-                constant_left &= car.driver != Driver::Constant;
+                car.driver = crate::scenario::traffic::human_model(&mut rng, &mut constant_left);
                 // a human's speed of choice is at least 1 m/s
                 car.speed = car.speed.max(1.0);
             }

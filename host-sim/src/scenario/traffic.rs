@@ -106,6 +106,20 @@ pub fn random_round(seed: u64) -> Scenario {
         .with_channel(channel)
 }
 
+/// A human driver's model drawn uniformly from the three, or from the two that yield once
+/// `constant_left` is false (at most one constant-speed driver per scenario: two of them on
+/// conflicting arms collide whatever the connected cars do); drawing the constant one clears it.
+pub fn human_model(rng: &mut impl Rng, constant_left: &mut bool) -> Driver {
+    let models: &[Driver] = if *constant_left {
+        &Driver::HUMANS
+    } else {
+        &Driver::HUMANS[1..]
+    };
+    let d = models[rng.random_range(0..models.len())];
+    *constant_left &= d != Driver::Constant;
+    d
+}
+
 /// Makes a share of `s`'s cars human drivers without V2V ([`crate::car::human`]), drawn from
 /// `seed`: each car independently with probability `share`, and at least one when `share > 0`.
 /// Models are drawn uniformly from the three; at most one constant-speed driver per scenario
@@ -123,13 +137,7 @@ pub fn with_unconnected(mut s: Scenario, share: f64, constant: bool, seed: u64) 
         if i != forced && !rng.random_bool(share.min(1.0)) {
             continue;
         }
-        let models: &[Driver] = if constant_left {
-            &Driver::HUMANS
-        } else {
-            &Driver::HUMANS[1..]
-        };
-        c.driver = models[rng.random_range(0..models.len())];
-        constant_left &= c.driver != Driver::Constant;
+        c.driver = human_model(&mut rng, &mut constant_left);
     }
     s.name = format!("{}-mixed", s.name);
     s.description = format!("{}, {:.0} % without V2V", s.description, 100.0 * share);

@@ -20,10 +20,9 @@ pub trait EcuPort: Any {
     fn stop(&mut self) -> Result<EcuSummary, HilError>;
 }
 
-/// The car of a world that an ECU drives (`World::attach_ecu`).
+/// The link to the ECU that drives a car of the world (`World::attach_ecu`; the car is the one
+/// whose driver is [`crate::world::driver::Driver::Ecu`]).
 pub struct EcuCar {
-    /// Its index in the scenario.
-    pub index: usize,
     /// The link to its ECU.
     pub link: Box<dyn EcuPort>,
     /// The first link failure (the run goes on with the car's slots lost).

@@ -516,7 +516,6 @@ impl World {
         // the connected cars without an ECU step their controllers, each touching only its own
         // car: in parallel when the slot holds much work (the same results in any order); the
         // others come back for the pass after it
-        let ecu_index = self.ecu.as_ref().map(|e| e.index);
         let pki = self.pki.as_ref();
         let now_s = run_second(t, &p);
         let mut jobs: Vec<(usize, &mut SimCar, Reading)> = Vec::with_capacity(sensed.len());
@@ -534,7 +533,7 @@ impl World {
             (rest, base) = (tail, i + 1);
         }
         let connected = |(i, car, input): (usize, &mut SimCar, Reading)| {
-            if !matches!(car.driver, Driver::Host(_)) || ecu_index == Some(i) {
+            if !matches!(car.driver, Driver::Host(_)) {
                 return Err((i, input));
             }
             Ok(Self::connected_slot(
@@ -954,7 +953,6 @@ impl World {
         })?;
         self.cars[index].driver = Driver::Ecu(None);
         self.ecu = Some(EcuCar {
-            index,
             link: Box::new(link),
             error: None,
             inputs_cut: 0,
