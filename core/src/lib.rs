@@ -16,6 +16,9 @@
 //! | config | [`params`] | the protocol constants `T, F, ε, τ_TH, D, R` and the dynamics limits |
 //! | | [`rules`] | ours: the switch of every departure from the paper, from one list |
 //! | [`junction`] | [`junction::geometry`] | Sec. III-A: arms, lanes `H_kR`/`H_kL`, subsections `S1..S4`, routes, `COL` |
+//! | | [`junction::model`] | ours: any junction — lanes, movements and the conflict zones they pass (`COL` generalized) |
+//! | | [`junction::build`] | ours: building and validating a junction, and its digest |
+//! | | [`junction::cross`] | Sec. III-A: the paper's intersection as a junction of the model |
 //! | | [`junction::kinematics`] | eq. (3) MTI, eq. (5) `a_NOPR`, eq. (6) `τ_COL`, the capture area |
 //! | [`wire`] | [`wire::message`] | Sec. III-B: `MSGENTER`, `MSGACK`, the frame on the wire |
 //! | | [`wire::digest`] | protocol-state digests |

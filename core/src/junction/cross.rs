@@ -1,0 +1,157 @@
+//! The paper's intersection as a [`Junction`] (Sec. III-A): four arms counter-clockwise from the
+//! south, one incoming lane `H_kR` and one outgoing lane `H_kL` per arm, the four subsections
+//! `S1..S4` as zones 0..3 of one lane width each, and the twelve routes as movements in the
+//! order of [`Route::index`]: movement `i` is route `i`, zone `k` is subsection `S(k+1)`.
+//!
+//! A route from arm `k` passes `S(k), S(k+1), …` (one per subsection of its turn), the `i`-th
+//! from `i · w` to `(i + 1) · w` past the stop line, and its path is `n · w` long (the paper's
+//! approximation of the turning arcs, `docs/PROTOCOL.md`).
+
+use crate::junction::build::{JunctionBuilder, JunctionError};
+use crate::junction::geometry::{Arm, Route, ROUTES};
+use crate::junction::model::{Junction, LaneId};
+
+/// Lane identifier of the incoming lane `H_kR` of arm `k` (1-based): `k`.
+pub const fn incoming_id(arm: Arm) -> LaneId {
+    LaneId(arm.index() + 1)
+}
+
+/// Lane identifier of the outgoing lane `H_kL` of arm `k` (1-based): `4 + k`.
+pub const fn outgoing_id(arm: Arm) -> LaneId {
+    LaneId(arm.index() + 5)
+}
+
+impl Junction {
+    /// The paper's four-arm, one-lane intersection with lanes `lane_width_m` wide; refused only
+    /// for a width that is not finite and positive.
+    pub fn four_arm_cross(lane_width_m: f32) -> Result<Junction, JunctionError> {
+        let mut b = JunctionBuilder::new();
+        for arm in Arm::ALL {
+            b.incoming(incoming_id(arm), arm.index())?;
+        }
+        for arm in Arm::ALL {
+            b.outgoing(outgoing_id(arm), arm.index())?;
+        }
+        for r in (0..ROUTES).filter_map(Route::from_index) {
+            let n = r.subsection_count();
+            let length = f32::from(n) * lane_width_m;
+            let m = b.movement(
+                incoming_id(r.clane()),
+                outgoing_id(r.nlane()),
+                r.turn(),
+                length,
+            )?;
+            for i in 0..n {
+                if let Some(s) = r.subsection(i) {
+                    let entry = f32::from(i) * lane_width_m;
+                    let exit = f32::from(i + 1) * lane_width_m;
+                    b.zone(m, s.index(), entry, exit)?;
+                }
+            }
+        }
+        b.build()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::junction::geometry::{Subsection, SubsectionSet};
+    use crate::junction::model::{MovementId, Relation, ZoneSet};
+
+    fn zones_of(s: SubsectionSet) -> u64 {
+        u64::from(s.bits())
+    }
+
+    /// Movement `i` is route `i` in everything the rules ask: conflicts, `COL`, the entry and
+    /// exit of every set of subsections, the path length and the occupancy along the path.
+    #[test]
+    fn the_cross_is_the_paper_intersection() {
+        for w in [3.5f32, 3.2, 2.9] {
+            let j = Junction::four_arm_cross(w).unwrap();
+            assert_eq!((j.incoming().len(), j.outgoing().len()), (4, 4));
+            assert_eq!((j.movements().len(), j.zone_count()), (12, 4));
+            for (i, r) in (0..ROUTES).filter_map(Route::from_index).enumerate() {
+                let id = MovementId(i as u8);
+                let m = j.movement(id).unwrap();
+                assert_eq!(m.length_m().to_bits(), r.path_length(w).to_bits());
+                assert_eq!(m.turn(), r.turn());
+                assert_eq!(
+                    j.incoming()[usize::from(m.from().index())].id,
+                    incoming_id(r.clane())
+                );
+                assert_eq!(
+                    j.outgoing()[usize::from(m.to().index())].id,
+                    outgoing_id(r.nlane())
+                );
+                for (k, o) in (0..ROUTES).filter_map(Route::from_index).enumerate() {
+                    let other = MovementId(k as u8);
+                    assert_eq!(j.conflicts(id, other), r.conflicts(o), "{r} {o}");
+                    assert_eq!(j.col(id, other).bits(), zones_of(r.col(o)));
+                }
+                for bits in 0u8..16 {
+                    let set = (0..4)
+                        .filter(|b| bits & (1 << b) != 0)
+                        .map(|b| {
+                            SubsectionSet::single(
+                                [
+                                    Subsection::S1,
+                                    Subsection::S2,
+                                    Subsection::S3,
+                                    Subsection::S4,
+                                ][b],
+                            )
+                        })
+                        .fold(SubsectionSet::EMPTY, SubsectionSet::union);
+                    let zs = ZoneSet(u64::from(bits));
+                    let bits_of = |x: Option<f32>| x.map(f32::to_bits);
+                    assert_eq!(bits_of(m.col_entry(zs)), bits_of(r.col_entry(set, w)));
+                    assert_eq!(bits_of(m.col_exit(zs)), bits_of(r.col_exit(set, w)));
+                }
+                for step in -20..=60 {
+                    let front = step as f32 * 0.25;
+                    assert_eq!(
+                        m.occupied(front, 4.5).bits(),
+                        zones_of(r.occupied(front, 4.5, w))
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn relations_on_the_cross() {
+        let j = Junction::four_arm_cross(3.5).unwrap();
+        let id = |arm: Arm, turn| MovementId(Route::with_turn(arm, turn).index() as u8);
+        use crate::junction::geometry::Turn::*;
+        assert_eq!(
+            j.relation(id(Arm::A1, Right), id(Arm::A1, Left)),
+            Relation::SameIncoming
+        );
+        assert_eq!(
+            j.relation(id(Arm::A1, Right), id(Arm::A4, Straight)),
+            Relation::Merging
+        );
+        assert_eq!(
+            j.relation(id(Arm::A1, Straight), id(Arm::A2, Straight)),
+            Relation::Crossing
+        );
+        assert_eq!(
+            j.relation(id(Arm::A1, Straight), id(Arm::A3, Straight)),
+            Relation::None
+        );
+    }
+
+    #[test]
+    fn the_digest_names_the_width() {
+        let a = Junction::four_arm_cross(3.5).unwrap();
+        assert_eq!(a.digest(), Junction::four_arm_cross(3.5).unwrap().digest());
+        assert_ne!(a.digest(), Junction::four_arm_cross(3.6).unwrap().digest());
+    }
+
+    #[test]
+    fn a_bad_width_is_refused() {
+        assert!(Junction::four_arm_cross(f32::NAN).is_err());
+        assert!(Junction::four_arm_cross(0.0).is_err());
+    }
+}
