@@ -27,6 +27,52 @@ impl fmt::Display for ScenarioError {
 
 impl std::error::Error for ScenarioError {}
 
+/// The field a TOML error is about, and its message: the path of the value that did not parse
+/// (`cars[0].certificate.at_s`), or for a missing or unknown field its table's path and its name.
+pub fn toml_field(e: &serde_path_to_error::Error<toml::de::Error>) -> (String, String) {
+    let msg = e.inner().message().to_string();
+    let path = e.path().to_string();
+    let named = ["missing field `", "unknown field `", "field `"]
+        .iter()
+        .find_map(|p| msg.strip_prefix(p).and_then(|r| r.split('`').next()));
+    let field = match (path.as_str(), named) {
+        (".", Some(name)) => name.to_string(),
+        (".", None) => "toml".to_string(),
+        (table, Some(name)) if !table.ends_with(name) => format!("{table}.{name}"),
+        (table, _) => table.to_string(),
+    };
+    (field, msg)
+}
+
+/// A junction description (a junction file or a SUMO network) that the model cannot hold;
+/// names where and why (`docs/JUNCTIONS.md`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct JunctionFileError {
+    /// Where: a field of a junction file (`movements[2].path`), or an element of a SUMO
+    /// network (`junction c`, `connection ein_1 -> sout_0`).
+    pub field: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl JunctionFileError {
+    /// An error at `field`.
+    pub fn new(field: impl Into<String>, message: impl fmt::Display) -> Self {
+        JunctionFileError {
+            field: field.into(),
+            message: message.to_string(),
+        }
+    }
+}
+
+impl fmt::Display for JunctionFileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "junction: `{}`: {}", self.field, self.message)
+    }
+}
+
+impl std::error::Error for JunctionFileError {}
+
 /// Everything a simulator operation can fail with.
 #[derive(Debug)]
 pub enum SimError {
@@ -38,6 +84,13 @@ pub enum SimError {
         path: PathBuf,
         /// What is wrong, and where.
         source: ScenarioError,
+    },
+    /// A junction file or network that the junction model cannot hold.
+    JunctionFile {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong, and where.
+        source: JunctionFileError,
     },
     /// A file could not be read or written.
     Io {
@@ -95,6 +148,7 @@ impl fmt::Display for SimError {
         match self {
             SimError::Scenario(e) => write!(f, "{e}"),
             SimError::ScenarioFile { path, source } => write!(f, "{}: {source}", path.display()),
+            SimError::JunctionFile { path, source } => write!(f, "{}: {source}", path.display()),
             SimError::Io { path, source } => write!(f, "{}: {source}", path.display()),
             SimError::Csv { path, source } => write!(f, "{}: {source}", path.display()),
             SimError::Json(e) => write!(f, "json: {e}"),
@@ -114,6 +168,7 @@ impl std::error::Error for SimError {
         match self {
             SimError::Scenario(e) => Some(e),
             SimError::ScenarioFile { source, .. } => Some(source),
+            SimError::JunctionFile { source, .. } => Some(source),
             SimError::Io { source, .. } => Some(source),
             SimError::Csv { source, .. } => Some(source),
             SimError::Json(e) => Some(e),

@@ -26,6 +26,7 @@
 //! | [`report`] | sweeps ([`report::sweep`]), Sec. V ([`report::analysis`], [`report::montecarlo`], [`report::paper`]), diagrams ([`report::diagram`], [`report::time_space`]), progress ([`report::progress`]) |
 
 pub mod error;
+pub mod junction;
 
 pub mod car;
 pub mod senses;

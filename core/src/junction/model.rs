@@ -279,6 +279,14 @@ impl Junction {
         self.movements().get(usize::from(id.0))
     }
 
+    /// The id of the movement with dense index `i`, if the junction has that many.
+    pub fn movement_id(&self, i: usize) -> Option<MovementId> {
+        u8::try_from(i)
+            .ok()
+            .filter(|&i| i < self.n_movements)
+            .map(MovementId)
+    }
+
     /// The ids of all movements, in order.
     pub fn movement_ids(&self) -> impl Iterator<Item = MovementId> {
         (0..self.n_movements).map(MovementId)

@@ -265,17 +265,7 @@ impl Scenario {
     pub fn from_toml(text: &str) -> Result<Scenario, ScenarioError> {
         let de = toml::Deserializer::new(text);
         let s: Scenario = serde_path_to_error::deserialize(de).map_err(|e| {
-            let msg = e.inner().message().to_string();
-            let path = e.path().to_string();
-            let named = ["missing field `", "unknown field `", "field `"]
-                .iter()
-                .find_map(|p| msg.strip_prefix(p).and_then(|r| r.split('`').next()));
-            let field = match (path.as_str(), named) {
-                (".", Some(name)) => name.to_string(),
-                (".", None) => "toml".to_string(),
-                (table, Some(name)) if !table.ends_with(name) => format!("{table}.{name}"),
-                (table, _) => table.to_string(),
-            };
+            let (field, msg) = crate::error::toml_field(&e);
             err(field, msg)
         })?;
         s.validate()?;

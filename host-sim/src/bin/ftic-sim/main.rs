@@ -4,6 +4,7 @@
 
 mod args;
 mod check;
+mod junction;
 mod paper;
 mod progress;
 mod run;
@@ -78,6 +79,9 @@ enum Cmd {
     /// loss per car, throughput (docs/EFFICIENCY.md). Needs SUMO (bench/efficiency/run.sh
     /// installs it); exits 2 if an ftic car collided.
     Efficiency(sumo::EfficiencyArgs),
+    /// Read a junction (built-in, junction file or SUMO network) and print its lanes, movements,
+    /// conflict zones and conflict matrix (docs/JUNCTIONS.md); `--svg` draws it.
+    Junction(junction::JunctionArgs),
     /// Print a scenario as TOML (e.g. a sweep's random round, to edit and rerun).
     Export(args::SourceArgs),
     /// List the built-in scenarios.
@@ -125,6 +129,7 @@ fn real_main() -> Result<ExitCode, SimError> {
         Cmd::Vector(a) => a.exec(),
         Cmd::Sumo(a) => a.exec(),
         Cmd::Efficiency(a) => a.exec(),
+        Cmd::Junction(a) => a.exec(),
         Cmd::Export(src) => {
             say_raw!("{}", src.load()?.to_toml()?);
             Ok(ExitCode::SUCCESS)

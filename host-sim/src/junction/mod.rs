@@ -1,0 +1,278 @@
+//! The junction a run is on, as the simulator holds it (`docs/JUNCTIONS.md`): the lanes with
+//! their names, the movements with their paths in the plane, and the core's [`Junction`] built
+//! from them — from a junction file ([`file`]), a SUMO network ([`sumo_net`]) or the paper's
+//! intersection ([`Map::four_arm_cross`]). Zones come from the paths ([`zones`]) or are given.
+
+pub mod file;
+pub mod polyline;
+pub mod report;
+pub mod sumo_net;
+
+pub mod zones;
+
+use crate::error::JunctionFileError;
+use ftic_core::junction::build::JunctionBuilder;
+use ftic_core::junction::cross::{incoming_id, outgoing_id};
+pub use ftic_core::junction::geometry::Turn;
+pub use ftic_core::junction::model::{Junction, LaneId, MovementId};
+use ftic_core::{Arm, Route};
+use polyline::Polyline;
+use zones::ZoneOptions;
+
+/// A lane of the map.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapLane {
+    /// Its identifier in the junction (and on the wire).
+    pub id: LaneId,
+    /// Its name in the description (SUMO's lane id, or the file's name).
+    pub name: String,
+    /// The arm it belongs to, counter-clockwise from 0.
+    pub arm: u8,
+    /// True for an incoming lane, false for an outgoing one.
+    pub incoming: bool,
+}
+
+/// How a movement's zones are known.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MapPath {
+    /// Its path in the plane, from the stop line to the outgoing lane; zones are derived.
+    Shape(Polyline),
+    /// Its path length and zones `(zone, entry, exit)` as the description gives them.
+    Given {
+        /// Path length, metres.
+        length_m: f64,
+        /// The zones along it.
+        zones: zones::Visits,
+    },
+}
+
+impl MapPath {
+    /// The path length, metres.
+    pub fn length(&self) -> f64 {
+        match self {
+            MapPath::Shape(p) => p.length(),
+            MapPath::Given { length_m, .. } => *length_m,
+        }
+    }
+}
+
+/// A movement of the map.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MapMovement {
+    /// The incoming lane.
+    pub from: LaneId,
+    /// The outgoing lane.
+    pub to: LaneId,
+    /// The turn.
+    pub turn: Turn,
+    /// Its path or its given zones.
+    pub path: MapPath,
+}
+
+/// A junction as the simulator holds it: the core's [`Junction`] and where it came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Map {
+    /// The junction's name.
+    pub name: String,
+    /// Every lane, incoming first (in precedence order), then outgoing.
+    pub lanes: Vec<MapLane>,
+    /// The movements, in the core's order ([`MovementId`] = index).
+    pub movements: Vec<MapMovement>,
+    /// What the description said that the model leaves out (U-turns, say).
+    pub notes: Vec<String>,
+    /// The validated junction.
+    pub junction: Junction,
+}
+
+impl Map {
+    /// Builds and validates the junction of `lanes` and `movements`; zones are derived from
+    /// the movements' shapes with `options`, or taken as given (`pairs` lists movement pairs that
+    /// must conflict whatever the shapes say — SUMO's foes).
+    pub fn new(
+        name: &str,
+        lanes: Vec<MapLane>,
+        movements: Vec<MapMovement>,
+        options: &ZoneOptions,
+        pairs: &[(usize, usize)],
+    ) -> Result<Map, JunctionFileError> {
+        let mut b = JunctionBuilder::new();
+        for (k, l) in lanes.iter().enumerate().filter(|(_, l)| l.incoming) {
+            b.incoming(l.id, l.arm)
+                .map_err(|e| JunctionFileError::new(format!("lanes[{k}]"), e))?;
+        }
+        for (k, l) in lanes.iter().enumerate().filter(|(_, l)| !l.incoming) {
+            b.outgoing(l.id, l.arm)
+                .map_err(|e| JunctionFileError::new(format!("lanes[{k}]"), e))?;
+        }
+        let zones = movement_zones(&movements, options, pairs)?;
+        for (k, (m, zs)) in movements.iter().zip(&zones).enumerate() {
+            let field = || format!("movements[{k}]");
+            let length = m.path.length() as f32;
+            let id = b
+                .movement(m.from, m.to, m.turn, length)
+                .map_err(|e| JunctionFileError::new(field(), e))?;
+            for &(z, e, x) in zs {
+                let (e, x) = ((e as f32).min(length), (x as f32).min(length));
+                b.zone(id, z, e, x)
+                    .map_err(|e| JunctionFileError::new(field(), e))?;
+            }
+        }
+        let junction = b
+            .build()
+            .map_err(|e| JunctionFileError::new("junction", e))?;
+        Ok(Map {
+            name: name.to_string(),
+            lanes,
+            movements,
+            notes: Vec::new(),
+            junction,
+        })
+    }
+
+    /// The paper's intersection (Sec. III-A) with lanes `lane_width_m` wide: the core's
+    /// [`Junction::four_arm_cross`], lanes named `H1R..H4R` and `H1L..H4L`.
+    pub fn four_arm_cross(lane_width_m: f32) -> Result<Map, JunctionFileError> {
+        let junction = Junction::four_arm_cross(lane_width_m)
+            .map_err(|e| JunctionFileError::new("lane_width_m", e))?;
+        let lane = |arm: Arm, incoming: bool| MapLane {
+            id: if incoming {
+                incoming_id(arm)
+            } else {
+                outgoing_id(arm)
+            },
+            name: format!("{arm}{}", if incoming { 'R' } else { 'L' }),
+            arm: arm.index(),
+            incoming,
+        };
+        let lanes = [true, false]
+            .into_iter()
+            .flat_map(|inc| Arm::ALL.map(|a| lane(a, inc)))
+            .collect();
+        let movements = junction
+            .movements()
+            .iter()
+            .zip((0..ftic_core::junction::geometry::ROUTES).filter_map(Route::from_index))
+            .map(|(m, r)| MapMovement {
+                from: incoming_id(r.clane()),
+                to: outgoing_id(r.nlane()),
+                turn: m.turn(),
+                path: MapPath::Given {
+                    length_m: f64::from(m.length_m()),
+                    zones: m
+                        .visits()
+                        .iter()
+                        .map(|v| (v.zone.index(), f64::from(v.entry_m), f64::from(v.exit_m)))
+                        .collect(),
+                },
+            })
+            .collect();
+        Ok(Map {
+            name: "the paper's four-arm cross".to_string(),
+            lanes,
+            movements,
+            notes: Vec::new(),
+            junction,
+        })
+    }
+
+    /// The lane with this identifier.
+    pub fn lane(&self, id: LaneId) -> Option<&MapLane> {
+        self.lanes.iter().find(|l| l.id == id)
+    }
+}
+
+/// The zones of every movement: derived from the shapes, or as given (all one or all the other).
+fn movement_zones(
+    movements: &[MapMovement],
+    options: &ZoneOptions,
+    pairs: &[(usize, usize)],
+) -> Result<Vec<zones::Visits>, JunctionFileError> {
+    let shapes: Vec<&Polyline> = movements
+        .iter()
+        .filter_map(|m| match &m.path {
+            MapPath::Shape(p) => Some(p),
+            MapPath::Given { .. } => None,
+        })
+        .collect();
+    if shapes.is_empty() {
+        return Ok(movements
+            .iter()
+            .map(|m| match &m.path {
+                MapPath::Given { zones, .. } => zones.clone(),
+                MapPath::Shape(_) => Vec::new(),
+            })
+            .collect());
+    }
+    if shapes.len() != movements.len() {
+        return Err(JunctionFileError::new(
+            "movements",
+            "either every movement has a path (zones derived) or every one has zones",
+        ));
+    }
+    let owned: Vec<Polyline> = shapes.into_iter().cloned().collect();
+    Ok(zones::derive(&owned, options, pairs))
+}
+
+/// The turn of a path from its headings at both ends: more than 30° counter-clockwise is a left
+/// turn, more than 30° clockwise a right turn; `None` for a U-turn (more than 150°), which is
+/// not a movement of the paper's model (Sec. III-A).
+pub fn turn_of(path: &Polyline) -> Option<Turn> {
+    let start = path.heading_at(0.0);
+    let end = path.heading_at(path.length());
+    let mut d = end - start;
+    while d > std::f64::consts::PI {
+        d -= std::f64::consts::TAU;
+    }
+    while d <= -std::f64::consts::PI {
+        d += std::f64::consts::TAU;
+    }
+    let deg = d.to_degrees();
+    match deg {
+        _ if deg.abs() > 150.0 => None,
+        _ if deg > 30.0 => Some(Turn::Left),
+        _ if deg < -30.0 => Some(Turn::Right),
+        _ => Some(Turn::Straight),
+    }
+}
+
+/// The built-in junctions: `ftic-sim junction NAME`.
+pub const BUILTINS: [(&str, &str); 2] = [
+    (
+        "cross",
+        "the paper's four-arm cross, one lane each way (Sec. III-A)",
+    ),
+    (
+        "t",
+        "a T-junction, one lane each way (host-sim/junctions/t.toml)",
+    ),
+];
+
+/// A built-in junction by name.
+pub fn builtin(name: &str) -> Option<Result<Map, JunctionFileError>> {
+    match name {
+        "cross" => Some(Map::four_arm_cross(
+            ftic_core::Params::default().lane_width_m,
+        )),
+        "t" => Some(file::parse(include_str!("../../junctions/t.toml"))),
+        _ => None,
+    }
+}
+
+/// A junction from a built-in name, a SUMO network (`*.net.xml`, junction `id` or the only one
+/// with more than two arms) or a junction file (TOML).
+pub fn load(spec: &str, id: Option<&str>) -> Result<Map, crate::SimError> {
+    let path = std::path::Path::new(spec);
+    let named = |source| crate::SimError::JunctionFile {
+        path: path.to_path_buf(),
+        source,
+    };
+    if let Some(map) = builtin(spec) {
+        return map.map_err(named);
+    }
+    let text = std::fs::read_to_string(path).map_err(|e| crate::SimError::io(path, e))?;
+    if spec.ends_with(".net.xml") {
+        sumo_net::read(&text, id, &ZoneOptions::default()).map_err(named)
+    } else {
+        file::parse(&text).map_err(named)
+    }
+}
