@@ -13,6 +13,7 @@
 //! | layer | what it holds |
 //! |---|---|
 //! | [`error`] | the typed errors of every layer |
+//! | [`junction`] | the junction a run is on: polylines ([`junction::polyline`]), zones derived from paths ([`junction::zones`]), junction files ([`mod@junction::file`]), one junction of a SUMO network ([`junction::sumo_net`]), its report and drawing ([`junction::report`]) |
 //! | [`car`] | one car's body: kinematics ([`car::vehicle`]), motion in a slot ([`car::motion`]), footprint ([`car::footprint`]), slot clock and its faults ([`car::clock`]), the human driver ([`car::human`]) |
 //! | [`senses`] | what a car senses: [`senses::sensors`], two fused channels ([`senses::sensor_fusion`]), faulty sensors around the true reading ([`senses::sensor_faults`]) |
 //! | [`air`] | the radio channel ([`air::radio`]) and the adversary around it ([`air::adversary`]) |

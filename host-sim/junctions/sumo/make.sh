@@ -7,6 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")"
 source ../../../bench/sumo/install.sh
 out=${1:-.}
+mkdir -p "$out"
 for n in t cross2 five; do
   con=(); [ -f "$n.con.xml" ] && con=(--connection-files "$n.con.xml")
   netconvert --node-files "$n.nod.xml" --edge-files "$n.edg.xml" "${con[@]}" \

@@ -20,6 +20,7 @@
 //! bodies touch if any two of their rectangles overlap (the separating-axis test).
 
 use crate::car::motion::SlotMotion;
+use crate::junction::polyline::Polyline;
 use ftic_core::junction::geometry::Turn;
 use ftic_core::{Params, Route};
 
@@ -33,10 +34,10 @@ pub const SAMPLE_STEP_M: f64 = 0.2;
 const MAX_SAMPLES: usize = 400;
 
 /// A point of the plane, metres.
-type Point = (f64, f64);
+pub type Point = (f64, f64);
 
 /// A rectangle as its four corners, in order around it.
-type Quad = [Point; 4];
+pub type Quad = [Point; 4];
 
 /// The point at path coordinate `s` of `route` (metres past its stop line) in arm 1's frame,
 /// before turning it to the route's arm.
@@ -95,12 +96,33 @@ fn turned(arm: ftic_core::Arm, (x, y): Point) -> Point {
 /// The body of a car on `route` with its front at `x`: [`PIECES`] rectangles of
 /// [`CAR_WIDTH_M`] along its path from `x − car_length` to `x`.
 pub fn body(route: Route, x: f64, p: &Params) -> [Quad; PIECES] {
-    let l = f64::from(p.car_length_m);
+    body_along(|s| point(route, s, p), x, f64::from(p.car_length_m))
+}
+
+/// The point at arc length `s` of a junction path (a movement's polyline), extended straight
+/// before its start along the incoming lane and after its end along the outgoing lane.
+pub fn path_point(path: &Polyline, s: f64) -> Point {
+    let end = path.length();
+    let (at, past) = if s < 0.0 {
+        (0.0, s)
+    } else if s > end {
+        (end, s - end)
+    } else {
+        (s, 0.0)
+    };
+    let [x, y] = path.point_at(at);
+    let h = path.heading_at(at);
+    (x + past * h.cos(), y + past * h.sin())
+}
+
+/// The body of a car of `length` whose front is at path coordinate `x` of the path `point`:
+/// [`PIECES`] rectangles of [`CAR_WIDTH_M`] along the path from `x − length` to `x`.
+pub fn body_along(point: impl Fn(f64) -> Point, x: f64, length: f64) -> [Quad; PIECES] {
     let h = CAR_WIDTH_M / 2.0;
     std::array::from_fn(|k| {
-        let s0 = x - l + l * k as f64 / PIECES as f64;
-        let s1 = x - l + l * (k + 1) as f64 / PIECES as f64;
-        let (a, b) = (point(route, s0, p), point(route, s1, p));
+        let s0 = x - length + length * k as f64 / PIECES as f64;
+        let s1 = x - length + length * (k + 1) as f64 / PIECES as f64;
+        let (a, b) = (point(s0), point(s1));
         let (dx, dy) = (b.0 - a.0, b.1 - a.1);
         let n = dx.hypot(dy).max(1e-9);
         let (nx, ny) = (-dy / n * h, dx / n * h);

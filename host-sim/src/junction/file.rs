@@ -192,6 +192,7 @@ mod tests {
             (j.incoming().len(), j.outgoing().len(), j.movements().len()),
             (3, 3, 6)
         );
+        assert_eq!(j.zone_count(), 9); // docs/JUNCTIONS.md's test set
         let turns: Vec<Turn> = map.movements.iter().map(|m| m.turn).collect();
         use Turn::*;
         assert_eq!(turns, [Right, Left, Straight, Left, Straight, Right]);

@@ -1,6 +1,6 @@
 //! The junction a run is on, as the simulator holds it (`docs/JUNCTIONS.md`): the lanes with
 //! their names, the movements with their paths in the plane, and the core's [`Junction`] built
-//! from them — from a junction file ([`file`]), a SUMO network ([`sumo_net`]) or the paper's
+//! from them — from a junction file ([`mod@file`]), a SUMO network ([`sumo_net`]) or the paper's
 //! intersection ([`Map::four_arm_cross`]). Zones come from the paths ([`zones`]) or are given.
 
 pub mod file;

@@ -1,0 +1,141 @@
+//! Junctions of the model (docs/JUNCTIONS.md): the zones derived from the paths of the built-in
+//! junctions are safe — wherever two cars' bodies can touch inside the junction, both bodies are
+//! in a zone both movements share — and the margin that makes them so is an assumption that a
+//! tight turn breaks (docs/ROBUSTNESS.md, assumption 5).
+
+use ftic_host_sim::car::footprint::{bodies_touch, body_along, path_point};
+use ftic_host_sim::junction::polyline::Polyline;
+use ftic_host_sim::junction::zones::{derive, ZoneOptions};
+use ftic_host_sim::junction::{self, Map, MapPath};
+
+const CAR_LENGTH_M: f64 = 4.5;
+
+fn shapes(map: &Map) -> Vec<&Polyline> {
+    map.movements
+        .iter()
+        .map(|m| match &m.path {
+            MapPath::Shape(p) => p,
+            MapPath::Given { .. } => panic!("{}: no shapes", map.name),
+        })
+        .collect()
+}
+
+/// Every pair of cars from different incoming lanes whose bodies touch while both are inside
+/// the junction (each body overlapping its path): the pair conflicts, and both bodies are in one
+/// of the zones they share.
+fn touching_cars_share_a_zone(map: &Map, step: f64) -> usize {
+    let j = &map.junction;
+    let paths = shapes(map);
+    let mut touching = 0;
+    for a in j.movement_ids() {
+        for b in j.movement_ids().filter(|&b| b > a) {
+            let (ma, mb) = (j.movement(a).unwrap(), j.movement(b).unwrap());
+            if ma.from() == mb.from() {
+                continue; // one lane: the cars follow each other (PROTOCOL §17)
+            }
+            let (pa, pb) = (paths[a.index() as usize], paths[b.index() as usize]);
+            let fronts = |p: &Polyline| {
+                let n = ((p.length() + CAR_LENGTH_M) / step) as usize;
+                (1..n).map(move |k| k as f64 * step)
+            };
+            for xa in fronts(pa) {
+                let body_a = body_along(|s| path_point(pa, s), xa, CAR_LENGTH_M);
+                for xb in fronts(pb) {
+                    let body_b = body_along(|s| path_point(pb, s), xb, CAR_LENGTH_M);
+                    if !bodies_touch(&body_a, &body_b) {
+                        continue;
+                    }
+                    touching += 1;
+                    let col = j.col(a, b);
+                    let shared = ma
+                        .occupied(xa as f32, CAR_LENGTH_M as f32)
+                        .intersection(mb.occupied(xb as f32, CAR_LENGTH_M as f32))
+                        .intersection(col);
+                    assert!(
+                        !shared.is_empty(),
+                        "{}: #{} at {xa:.1} m and #{} at {xb:.1} m touch outside a shared zone",
+                        map.name,
+                        a.index(),
+                        b.index()
+                    );
+                }
+            }
+        }
+    }
+    touching
+}
+
+#[test]
+fn the_zones_of_the_test_set_hold_every_touch() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    for source in ["t", "sumo/t", "sumo/cross2", "sumo/five"] {
+        let map = match source.strip_prefix("sumo/") {
+            Some(n) => junction::load(
+                &format!("{root}/../host-sim/junctions/sumo/{n}.net.xml"),
+                None,
+            ),
+            None => junction::load(source, None),
+        }
+        .unwrap();
+        let touching = touching_cars_share_a_zone(&map, 0.4);
+        assert!(
+            touching > 100,
+            "{}: only {touching} touching placements",
+            map.name
+        );
+    }
+}
+
+/// A rigid car: one rectangle of its length centred on the middle of its body along the path,
+/// turned to the path's heading there — on a curve its ends swing out of the path.
+fn rigid(path: &Polyline, x: f64) -> [ftic_host_sim::car::footprint::Quad; 6] {
+    let mid = x - CAR_LENGTH_M / 2.0;
+    let (c, ahead) = (path_point(path, mid), path_point(path, mid + 0.01));
+    let h = (ahead.1 - c.1).atan2(ahead.0 - c.0);
+    let half = CAR_LENGTH_M / 2.0;
+    let (ex, ey) = (half * h.cos(), half * h.sin());
+    let line = move |s: f64| {
+        let t = (s - (x - CAR_LENGTH_M)) / CAR_LENGTH_M * 2.0 - 1.0;
+        (c.0 + t * ex, c.1 + t * ey)
+    };
+    body_along(line, x, CAR_LENGTH_M)
+}
+
+/// A rigid car turning on a 1.5 m radius swings its ends out of the reach the zones assume (the
+/// width plus a 0.5 m margin, enough from a 5 m radius): it touches a car on a path that the
+/// derivation finds too far away, so the two share no zone. A margin that covers the swing gives
+/// them one.
+#[test]
+fn a_turn_tighter_than_the_margin_allows_breaks_the_zones() {
+    let arc = (0..=12).map(|k| {
+        let t = std::f64::consts::FRAC_PI_2 * f64::from(k) / 12.0;
+        [1.5 * t.sin(), 1.5 - 1.5 * t.cos()]
+    });
+    let mut points = vec![[-8.0, 0.0]];
+    points.extend(arc);
+    points.push([1.5, 8.0]);
+    let tight = Polyline::new(&points).unwrap();
+    // a straight path on the outside of the turn, just beyond the reach of its centreline
+    let straight = Polyline::new(&[[-8.0, -2.5], [8.0, -2.5]]).unwrap();
+    let paths = [tight.clone(), straight.clone()];
+    let zones = derive(&paths, &ZoneOptions::default(), &[]);
+    assert!(zones[0].is_empty() && zones[1].is_empty());
+    let fronts = || (0..160).map(|i| f64::from(i) * 0.1);
+    let touch = |body: &dyn Fn(f64) -> [ftic_host_sim::car::footprint::Quad; 6]| {
+        fronts().any(|xa| fronts().any(|xb| bodies_touch(&body(xa), &rigid(&straight, xb))))
+    };
+    assert!(
+        touch(&|x| rigid(&tight, x)),
+        "the rigid car's swing reaches the other path"
+    );
+    assert!(
+        !touch(&|x| body_along(|s| path_point(&tight, s), x, CAR_LENGTH_M)),
+        "a body that bends with its path stays within the reach"
+    );
+    let wide = ZoneOptions {
+        margin_m: 2.0,
+        ..ZoneOptions::default()
+    };
+    let zones = derive(&paths, &wide, &[]);
+    assert!(!zones[0].is_empty() && !zones[1].is_empty());
+}
