@@ -112,6 +112,14 @@ const NO_MOVEMENT: Movement = Movement {
     zones: ZoneSet::EMPTY,
 };
 
+/// Puts `lane` at index `*n` of `lanes` and counts it; `None` when full.
+fn append(lanes: &mut [Lane], n: &mut u8, lane: Lane) -> Option<u8> {
+    let at = *n;
+    *lanes.get_mut(usize::from(at))? = lane;
+    *n = at + 1;
+    Some(at)
+}
+
 /// Builds a [`Junction`]: declare the lanes, then the movements, then the zones along each
 /// movement; [`JunctionBuilder::build`] validates the whole.
 #[derive(Clone, Debug)]
@@ -153,34 +161,28 @@ impl JunctionBuilder {
     /// Declares an incoming lane on arm `arm`; incoming lanes take precedence in the order they
     /// are declared.
     pub fn incoming(&mut self, id: LaneId, arm: u8) -> Result<InLane, JunctionError> {
-        if self.declared(id) {
-            return Err(JunctionError::DuplicateLane(id));
-        }
-        let n = self.j.n_incoming;
-        let slot = self
-            .j
-            .incoming
-            .get_mut(usize::from(n))
-            .ok_or(JunctionError::TooManyIncoming)?;
-        *slot = Lane { id, arm };
-        self.j.n_incoming = n + 1;
-        Ok(InLane(n))
+        self.fresh(id)?;
+        let j = &mut self.j;
+        append(&mut j.incoming, &mut j.n_incoming, Lane { id, arm })
+            .map(InLane)
+            .ok_or(JunctionError::TooManyIncoming)
     }
 
     /// Declares an outgoing lane on arm `arm`.
     pub fn outgoing(&mut self, id: LaneId, arm: u8) -> Result<OutLane, JunctionError> {
+        self.fresh(id)?;
+        let j = &mut self.j;
+        append(&mut j.outgoing, &mut j.n_outgoing, Lane { id, arm })
+            .map(OutLane)
+            .ok_or(JunctionError::TooManyOutgoing)
+    }
+
+    fn fresh(&self, id: LaneId) -> Result<(), JunctionError> {
         if self.declared(id) {
-            return Err(JunctionError::DuplicateLane(id));
+            Err(JunctionError::DuplicateLane(id))
+        } else {
+            Ok(())
         }
-        let n = self.j.n_outgoing;
-        let slot = self
-            .j
-            .outgoing
-            .get_mut(usize::from(n))
-            .ok_or(JunctionError::TooManyOutgoing)?;
-        *slot = Lane { id, arm };
-        self.j.n_outgoing = n + 1;
-        Ok(OutLane(n))
     }
 
     /// Declares the movement from incoming lane `from` to outgoing lane `to`, with its turn and
@@ -355,7 +357,6 @@ fn digest(j: &Junction) -> [u8; 8] {
 mod tests {
     use super::*;
     use crate::junction::model::Relation;
-    use std::string::ToString;
 
     /// A T-junction, one lane each way: arm 0 (south, the stem), arm 1 (east), arm 2 (west);
     /// zones: 0 where the stem's lanes meet the main road, 1 east half, 2 west half.

@@ -124,22 +124,22 @@ mod tests {
         let j = Junction::four_arm_cross(3.5).unwrap();
         let id = |arm: Arm, turn| MovementId(Route::with_turn(arm, turn).index() as u8);
         use crate::junction::geometry::Turn::*;
-        assert_eq!(
-            j.relation(id(Arm::A1, Right), id(Arm::A1, Left)),
-            Relation::SameIncoming
-        );
-        assert_eq!(
-            j.relation(id(Arm::A1, Right), id(Arm::A4, Straight)),
-            Relation::Merging
-        );
-        assert_eq!(
-            j.relation(id(Arm::A1, Straight), id(Arm::A2, Straight)),
-            Relation::Crossing
-        );
-        assert_eq!(
-            j.relation(id(Arm::A1, Straight), id(Arm::A3, Straight)),
-            Relation::None
-        );
+        for (a, b, relation) in [
+            (
+                id(Arm::A1, Right),
+                id(Arm::A1, Left),
+                Relation::SameIncoming,
+            ),
+            (id(Arm::A1, Right), id(Arm::A4, Straight), Relation::Merging),
+            (
+                id(Arm::A1, Straight),
+                id(Arm::A2, Straight),
+                Relation::Crossing,
+            ),
+            (id(Arm::A1, Straight), id(Arm::A3, Straight), Relation::None),
+        ] {
+            assert_eq!(j.relation(a, b), relation);
+        }
     }
 
     #[test]

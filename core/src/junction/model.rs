@@ -379,3 +379,16 @@ impl Relation {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The junction's fixed size (docs/MEMORY.md): its capacities, not the junction it holds.
+    #[test]
+    fn a_junction_has_a_fixed_size() {
+        assert_eq!(core::mem::size_of::<ZoneVisit>(), 12);
+        assert_eq!(core::mem::size_of::<Movement>(), 160);
+        assert_eq!(core::mem::size_of::<Junction>(), 6_480);
+    }
+}

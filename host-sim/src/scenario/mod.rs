@@ -590,87 +590,76 @@ speed = 12.0
 
     #[test]
     fn each_bad_field_is_named() {
-        assert_eq!(
-            field_of(&GOOD.replace("seed = 7", "seed = 7\ncolour = 3")),
-            "colour"
-        );
-        assert_eq!(
-            field_of(&GOOD.replace("uid = 2\n", "uid = 2\nwheels = 4\n")),
-            "cars[1].wheels"
-        );
-        assert_eq!(
-            field_of(&GOOD.replace("clane = 2", "clane = 9")),
-            "cars[1].clane"
-        );
-        assert_eq!(
-            field_of(&GOOD.replace("nlane = 4", "nlane = 2")),
-            "cars[1].nlane"
-        );
-        assert_eq!(
-            field_of(&GOOD.replace("speed = 12.0\n[[cars]]", "speed = nan\n[[cars]]")),
-            "cars[0].speed"
-        );
-        assert_eq!(
-            field_of(&GOOD.replace("speed = 12.0\n[[cars]]", "speed = -3.0\n[[cars]]")),
-            "cars[0].speed"
-        );
-        assert_eq!(
-            field_of(&GOOD.replace("distance_m = 140.0", "distance_m = inf")),
-            "cars[0].distance_m"
-        );
-        assert_eq!(field_of(&GOOD.replace("uid = 2", "uid = 1")), "cars[1].uid");
-        // finite in f64 but not representable for the core, or absurd
-        assert_eq!(
-            field_of(&GOOD.replace("distance_m = 140.0", "distance_m = 1e39")),
-            "cars[0].distance_m"
-        );
-        assert_eq!(
-            field_of(&GOOD.replace("speed = 12.0\n[[cars]]", "speed = 1e39\n[[cars]]")),
-            "cars[0].speed"
-        );
+        let cert =
+            |at: &str| format!("uid = 2\ncertificate = {{ status = \"expires\", at_s = {at} }}\n");
+        let speed = |v: &str| format!("speed = {v}\n[[cars]]");
+        let param = |p: &str| format!("max_failures = 5\n{p}");
+        // (text replaced, its replacement, the field named)
+        let cases: [(&str, String, &str); 19] = [
+            ("seed = 7", "seed = 7\ncolour = 3".into(), "colour"),
+            (
+                "uid = 2\n",
+                "uid = 2\nwheels = 4\n".into(),
+                "cars[1].wheels",
+            ),
+            ("clane = 2", "clane = 9".into(), "cars[1].clane"),
+            ("nlane = 4", "nlane = 2".into(), "cars[1].nlane"),
+            ("speed = 12.0\n[[cars]]", speed("nan"), "cars[0].speed"),
+            ("speed = 12.0\n[[cars]]", speed("-3.0"), "cars[0].speed"),
+            (
+                "distance_m = 140.0",
+                "distance_m = inf".into(),
+                "cars[0].distance_m",
+            ),
+            ("uid = 2", "uid = 1".into(), "cars[1].uid"),
+            // finite in f64 but not representable for the core, or absurd
+            (
+                "distance_m = 140.0",
+                "distance_m = 1e39".into(),
+                "cars[0].distance_m",
+            ),
+            ("speed = 12.0\n[[cars]]", speed("1e39"), "cars[0].speed"),
+            ("max_failures = 5", param("epsilon = 0.0"), "params.epsilon"),
+            ("car = 2,", "car = 9,".into(), "channel.bursts[0].car"),
+            (
+                "[channel]",
+                "[sensors]\nchannels = 3\n[channel]".into(),
+                "sensors.channels",
+            ),
+            (
+                "model = \"bursts\"",
+                "model = \"telepathy\"".into(),
+                "channel.model",
+            ),
+            // fields that do not parse are named by their path
+            ("uid = 2\n", cert("-3"), "cars[1].certificate.at_s"),
+            ("uid = 2\n", cert("nan"), "cars[1].certificate.at_s"),
+            // values that parse but cannot work
+            (
+                "uid = 2\n",
+                "uid = 2\narrival_slot = 99999\n".into(),
+                "cars[1].arrival_slot",
+            ),
+            (
+                "max_failures = 5",
+                param("cruise_speed = 50.0"),
+                "sensors.horizon_m",
+            ),
+            (
+                "max_failures = 5",
+                param("brake_max = 0.05"),
+                "params.brake_max",
+            ),
+        ];
+        for (from, to, field) in cases {
+            assert!(GOOD.contains(from), "{from}");
+            assert_eq!(field_of(&GOOD.replace(from, &to)), field, "{to}");
+        }
+        let adversary = format!("{GOOD}[adversary]\nclasses = [\"replay\"]\nrate = 0.1\n");
+        assert_eq!(field_of(&adversary), "adversary.budget");
         // a seed TOML cannot hold is an error, not an empty export
         let mut big = Scenario::from_toml(GOOD).unwrap();
         big.seed = u64::MAX;
         assert_eq!(big.to_toml().unwrap_err().field, "toml");
-        assert_eq!(
-            field_of(&GOOD.replace("max_failures = 5", "max_failures = 5\nepsilon = 0.0")),
-            "params.epsilon"
-        );
-        assert_eq!(
-            field_of(&GOOD.replace("car = 2,", "car = 9,")),
-            "channel.bursts[0].car"
-        );
-        assert_eq!(
-            field_of(&GOOD.replace("[channel]", "[sensors]\nchannels = 3\n[channel]")),
-            "sensors.channels"
-        );
-        assert_eq!(
-            field_of(&GOOD.replace("model = \"bursts\"", "model = \"telepathy\"")),
-            "channel.model"
-        );
-        // fields that do not parse are named by their path
-        let cert = |at: &str| {
-            GOOD.replace(
-                "uid = 2\n",
-                &format!("uid = 2\ncertificate = {{ status = \"expires\", at_s = {at} }}\n"),
-            )
-        };
-        assert_eq!(field_of(&cert("-3")), "cars[1].certificate.at_s");
-        assert_eq!(field_of(&cert("nan")), "cars[1].certificate.at_s");
-        let adversary = format!("{GOOD}[adversary]\nclasses = [\"replay\"]\nrate = 0.1\n");
-        assert_eq!(field_of(&adversary), "adversary.budget");
-        // values that parse but cannot work
-        assert_eq!(
-            field_of(&GOOD.replace("uid = 2\n", "uid = 2\narrival_slot = 99999\n")),
-            "cars[1].arrival_slot"
-        );
-        assert_eq!(
-            field_of(&GOOD.replace("max_failures = 5", "max_failures = 5\ncruise_speed = 50.0")),
-            "sensors.horizon_m"
-        );
-        assert_eq!(
-            field_of(&GOOD.replace("max_failures = 5", "max_failures = 5\nbrake_max = 0.05")),
-            "params.brake_max"
-        );
     }
 }
