@@ -67,16 +67,13 @@ fn touching_cars_share_a_zone(map: &Map, step: f64) -> usize {
 
 #[test]
 fn the_zones_of_the_test_set_hold_every_touch() {
-    let root = env!("CARGO_MANIFEST_DIR");
-    for source in ["t", "sumo/t", "sumo/cross2", "sumo/five"] {
-        let map = match source.strip_prefix("sumo/") {
-            Some(n) => junction::load(
-                &format!("{root}/../host-sim/junctions/sumo/{n}.net.xml"),
-                None,
-            ),
-            None => junction::load(source, None),
-        }
-        .unwrap();
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../host-sim/junctions");
+    let (file, cross) = (
+        format!("{root}/t.toml"),
+        format!("{root}/sumo/cross.net.xml"),
+    );
+    for source in [file.as_str(), cross.as_str(), "t", "cross2", "five"] {
+        let map = junction::load(source, None).unwrap();
         let touching = touching_cars_share_a_zone(&map, 0.4);
         assert!(
             touching > 100,

@@ -8,9 +8,11 @@ cd "$(dirname "$0")"
 source ../../../bench/sumo/install.sh
 out=${1:-.}
 mkdir -p "$out"
-for n in t cross2 five; do
-  con=(); [ -f "$n.con.xml" ] && con=(--connection-files "$n.con.xml")
-  netconvert --node-files "$n.nod.xml" --edge-files "$n.edg.xml" "${con[@]}" \
+for n in cross t cross2 five; do
+  extra=(); [ -f "$n.con.xml" ] && extra=(--connection-files "$n.con.xml")
+  # the paper's cross keeps the co-simulation's 3.5 m lanes
+  [ "$n" = cross ] && extra+=(--default.lanewidth 3.5)
+  netconvert --node-files "$n.nod.xml" --edge-files "$n.edg.xml" "${extra[@]}" \
     --no-turnarounds --default.junctions.radius 6 --no-warnings \
     --output-file "$out/$n.net.xml" >/dev/null
   # the header names the date, the machine's paths and options: not part of the network

@@ -235,25 +235,33 @@ pub fn turn_of(path: &Polyline) -> Option<Turn> {
     }
 }
 
-/// The built-in junctions: `ftic-sim junction NAME`.
-pub const BUILTINS: [(&str, &str); 2] = [
+/// The built-in junctions (`ftic-sim junction NAME`, `ftic-sim list`): the test set of
+/// docs/JUNCTIONS.md. Each but `cross` is read from its SUMO network in
+/// `host-sim/junctions/sumo/`, written by `make.sh` there; `cross` is the paper's model itself
+/// (its SUMO network, `cross.net.xml`, is the one the co-simulation builds).
+pub const BUILTINS: [(&str, &str); 4] = [
     (
         "cross",
         "the paper's four-arm cross, one lane each way (Sec. III-A)",
     ),
+    ("t", "a T-junction, one lane each way"),
     (
-        "t",
-        "a T-junction, one lane each way (host-sim/junctions/t.toml)",
+        "cross2",
+        "a four-arm cross, two lanes each way: a left-turn lane and a through-and-right lane",
     ),
+    ("five", "an irregular five-arm junction, one lane each way"),
 ];
 
 /// A built-in junction by name.
 pub fn builtin(name: &str) -> Option<Result<Map, JunctionFileError>> {
+    let net = |xml: &str| sumo_net::read(xml, None, &ZoneOptions::default());
     match name {
         "cross" => Some(Map::four_arm_cross(
             ftic_core::Params::default().lane_width_m,
         )),
-        "t" => Some(file::parse(include_str!("../../junctions/t.toml"))),
+        "t" => Some(net(include_str!("../../junctions/sumo/t.net.xml"))),
+        "cross2" => Some(net(include_str!("../../junctions/sumo/cross2.net.xml"))),
+        "five" => Some(net(include_str!("../../junctions/sumo/five.net.xml"))),
         _ => None,
     }
 }

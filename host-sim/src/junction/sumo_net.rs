@@ -443,6 +443,7 @@ mod tests {
     use super::*;
     use ftic_core::junction::model::Relation;
 
+    const CROSS: &str = include_str!("../../junctions/sumo/cross.net.xml");
     const T: &str = include_str!("../../junctions/sumo/t.net.xml");
     const CROSS2: &str = include_str!("../../junctions/sumo/cross2.net.xml");
     const FIVE: &str = include_str!("../../junctions/sumo/five.net.xml");
@@ -479,7 +480,7 @@ mod tests {
     #[test]
     fn every_close_pair_and_every_foe_shares_a_zone() {
         let o = ZoneOptions::default();
-        for xml in [T, CROSS2, FIVE] {
+        for xml in [CROSS, T, CROSS2, FIVE] {
             let m = map(xml);
             let j = &m.junction;
             let paths: Vec<&Polyline> = m

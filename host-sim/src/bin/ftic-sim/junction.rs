@@ -9,8 +9,8 @@ use std::process::ExitCode;
 
 #[derive(Args)]
 pub struct JunctionArgs {
-    /// A built-in junction (`cross`, `t`), a junction file (TOML, docs/JUNCTIONS.md) or a SUMO
-    /// network (`*.net.xml`).
+    /// A built-in junction (`cross`, `t`, `cross2`, `five`: `ftic-sim list`), a junction file
+    /// (TOML, docs/JUNCTIONS.md) or a SUMO network (`*.net.xml`).
     source: String,
     /// The junction of a SUMO network to read (default: the only one with more than two arms).
     #[arg(long)]

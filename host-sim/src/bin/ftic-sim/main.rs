@@ -84,7 +84,7 @@ enum Cmd {
     Junction(junction::JunctionArgs),
     /// Print a scenario as TOML (e.g. a sweep's random round, to edit and rerun).
     Export(args::SourceArgs),
-    /// List the built-in scenarios.
+    /// List the built-in scenarios and junctions.
     List,
 }
 
@@ -107,12 +107,17 @@ fn demo() -> Result<ExitCode, SimError> {
     Ok(exit(runs.iter().all(|(_, r)| r.is_safe())))
 }
 
-/// Lists the built-in scenarios.
+/// Lists the built-in scenarios and junctions.
 fn list() -> Result<ExitCode, SimError> {
+    say!("scenarios (run --builtin NAME):");
     for name in Scenario::BUILTINS {
         if let Some(s) = Scenario::builtin(name) {
-            say!("{name:<14} {}", s.description);
+            say!("  {name:<14} {}", s.description);
         }
+    }
+    say!("junctions (junction NAME; docs/JUNCTIONS.md):");
+    for (name, what) in ftic_host_sim::junction::BUILTINS {
+        say!("  {name:<14} {what}");
     }
     Ok(ExitCode::SUCCESS)
 }
