@@ -8,8 +8,7 @@
 # - the ECU's work per slot in instructions (-icount shift=0);
 # - real time: 1 000+ slots of T = 100 ms with three other cars, 0 deadline misses;
 # - fig6c on the second board (netduinoplus2, STM32F405 USART1).
-# Installs QEMU, binutils, flip-link and the target if missing. `--build-only` stops after the
-# images and their budgets.
+# Installs QEMU, binutils, flip-link and the target if missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source firmware/install-tools.sh
@@ -27,8 +26,6 @@ echo "--- the hil images and their memory budgets"
 cp "$image" "$out/ftic-firmware-netduinoplus2"
 (cd firmware && cargo build -q --profile release-hil --features hil)
 (cd firmware && NO_VECTORS=1 ELF="target/thumbv7em-none-eabihf/release-hil/ftic-firmware" ./check-size.sh --budget-only)
-# --build-only: the images and their budgets, nothing run (CI builds them beside other work)
-[ "${1:-}" = --build-only ] && exit 0
 
 same() { # name, ftic-sim source args..., then -- and the HIL args
   local name=$1; shift
