@@ -3,7 +3,7 @@
 
 use ftic_host_sim::air::radio::{Burst, ChannelConfig, Env};
 use ftic_host_sim::run;
-use ftic_host_sim::scenario::{CarConfig, ParamsOverride, Scenario};
+use ftic_host_sim::scenario::{CarConfig, Scenario};
 use ftic_host_sim::senses::sensors::SensorConfig;
 use proptest::prelude::*;
 
@@ -78,10 +78,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
             )
             .with_seed(seed)
             .with_max_slots(3000)
-            .with_params(ParamsOverride {
-                max_failures: Some(f),
-                ..Default::default()
-            })
+            .with_max_failures(f)
             .with_sensors(SensorConfig {
                 sigma_pos_m: sp,
                 sigma_vel: sv,

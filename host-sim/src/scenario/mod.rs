@@ -440,6 +440,14 @@ impl Scenario {
         Scenario { params, ..self }
     }
 
+    /// With `F` = `max_failures` and no other override (the generated rounds, traffic and queues).
+    pub fn with_max_failures(self, max_failures: u16) -> Scenario {
+        self.with_params(ParamsOverride {
+            max_failures: Some(max_failures),
+            ..Default::default()
+        })
+    }
+
     /// With these sensors.
     pub fn with_sensors(self, sensors: SensorConfig) -> Scenario {
         Scenario { sensors, ..self }
@@ -463,10 +471,7 @@ impl Scenario {
             |uid, clane, nlane, distance_m| CarConfig::new(uid, clane, nlane, distance_m, 12.0);
         Scenario::new(name, vec![car(1, 1, 3, 140.0), car(2, 2, 4, 150.0)])
             .with_max_slots(600)
-            .with_params(ParamsOverride {
-                max_failures: Some(max_failures),
-                ..Default::default()
-            })
+            .with_max_failures(max_failures)
             .with_channel(ChannelConfig::Bursts { bursts })
     }
 

@@ -14,7 +14,7 @@
 use crate::air::radio::Radio;
 use crate::car::human::{Driver, HUMAN_BRAKE};
 use crate::scenario::traffic::random_channel;
-use crate::scenario::{CarConfig, ParamsOverride, Scenario};
+use crate::scenario::{CarConfig, Scenario};
 use ftic_core::junction::geometry::{Arm, Turn};
 use ftic_core::Route;
 use rand::seq::SliceRandom;
@@ -80,10 +80,7 @@ pub fn queue_scenario(seed: u64, humans: f64) -> Scenario {
         ))
         .with_seed(seed)
         .with_max_slots(QUEUE_SLOTS)
-        .with_params(ParamsOverride {
-            max_failures: Some(max_failures),
-            ..Default::default()
-        })
+        .with_max_failures(max_failures)
         .with_channel(channel)
 }
 

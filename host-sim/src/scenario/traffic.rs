@@ -4,7 +4,7 @@
 use crate::air::radio::{Burst, ChannelConfig, Env};
 use crate::car::human::Driver;
 use crate::scenario::demand::LaneArrivals;
-use crate::scenario::{CarConfig, ParamsOverride, Scenario};
+use crate::scenario::{CarConfig, Scenario};
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -99,10 +99,7 @@ pub fn random_round(seed: u64) -> Scenario {
         .with_description("random round")
         .with_seed(seed)
         .with_max_slots(3000)
-        .with_params(ParamsOverride {
-            max_failures: Some(max_failures),
-            ..Default::default()
-        })
+        .with_max_failures(max_failures)
         .with_channel(channel)
 }
 
@@ -230,10 +227,7 @@ pub fn poisson_traffic(
         ))
         .with_seed(seed)
         .with_max_slots(last + 6000)
-        .with_params(ParamsOverride {
-            max_failures: Some(max_failures),
-            ..Default::default()
-        })
+        .with_max_failures(max_failures)
         .with_channel(channel)
 }
 
