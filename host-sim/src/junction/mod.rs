@@ -268,16 +268,16 @@ pub fn builtin(name: &str) -> Option<Result<Map, JunctionFileError>> {
 
 /// A junction from a built-in name, a SUMO network (`*.net.xml`, junction `id` or the only one
 /// with more than two arms) or a junction file (TOML).
-pub fn load(spec: &str, id: Option<&str>) -> Result<Map, crate::SimError> {
+pub fn load(spec: &str, id: Option<&str>) -> Result<Map, crate::error::SimError> {
     let path = std::path::Path::new(spec);
-    let named = |source| crate::SimError::JunctionFile {
+    let named = |source| crate::error::SimError::JunctionFile {
         path: path.to_path_buf(),
         source,
     };
     if let Some(map) = builtin(spec) {
         return map.map_err(named);
     }
-    let text = std::fs::read_to_string(path).map_err(|e| crate::SimError::io(path, e))?;
+    let text = std::fs::read_to_string(path).map_err(|e| crate::error::SimError::io(path, e))?;
     if spec.ends_with(".net.xml") {
         sumo_net::read(&text, id, &ZoneOptions::default()).map_err(named)
     } else {
