@@ -1,4 +1,4 @@
-<!-- The paper's four-arm cross, one lane each way (as the co-simulation builds it: arm 1 south, counter-clockwise). -->
+<!-- The paper's four-arm cross, one lane each way (the co-simulation's nodes: arm 1 south, counter-clockwise). -->
 <nodes>
   <node id="C" x="0" y="0" type="priority"/>
   <node id="N1" x="0" y="-200" type="priority"/>

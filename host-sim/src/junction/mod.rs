@@ -219,14 +219,8 @@ fn movement_zones(
 pub fn turn_of(path: &Polyline) -> Option<Turn> {
     let start = path.heading_at(0.0);
     let end = path.heading_at(path.length());
-    let mut d = end - start;
-    while d > std::f64::consts::PI {
-        d -= std::f64::consts::TAU;
-    }
-    while d <= -std::f64::consts::PI {
-        d += std::f64::consts::TAU;
-    }
-    let deg = d.to_degrees();
+    use std::f64::consts::{PI, TAU};
+    let deg = ((end - start + PI).rem_euclid(TAU) - PI).to_degrees();
     match deg {
         _ if deg.abs() > 150.0 => None,
         _ if deg > 30.0 => Some(Turn::Left),
@@ -238,7 +232,8 @@ pub fn turn_of(path: &Polyline) -> Option<Turn> {
 /// The built-in junctions (`ftic-sim junction NAME`, `ftic-sim list`): the test set of
 /// docs/JUNCTIONS.md. Each but `cross` is read from its SUMO network in
 /// `host-sim/junctions/sumo/`, written by `make.sh` there; `cross` is the paper's model itself
-/// (its SUMO network, `cross.net.xml`, is the one the co-simulation builds).
+/// (`cross.net.xml` lays it out with the co-simulation's nodes, edges and 3.5 m lanes; the
+/// co-simulation builds its own network, with other turning options, in `sumo::Sumo::network`).
 pub const BUILTINS: [(&str, &str); 4] = [
     (
         "cross",
