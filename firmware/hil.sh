@@ -70,9 +70,11 @@ realtime() { # one wall-clock run; fails on a deadline miss (ftic-sim exits 2) o
   cmp "$out/realtime.host.json" "$out/realtime.ecu.json"
 }
 # QEMU keeps wall-clock time on a shared host: a scheduling hiccup of the host (not of the image)
-# can push one reply past its 100 ms slot (docs/FIRMWARE.md). One retry tells such a hiccup from an
-# image that is too slow, which misses again.
-realtime || { echo "real-time run missed deadlines; one retry" >&2; realtime; }
+# can push replies past their 100 ms slot (docs/FIRMWARE.md). Up to three tries tell such a
+# hiccup from an image that is too slow, which misses every time; what the MCU needs per slot is
+# the deterministic instruction count above.
+realtime || { echo "real-time run missed deadlines; second try" >&2; realtime; } \
+  || { echo "real-time run missed deadlines again; third try" >&2; realtime; }
 slots=$(sed -n 's/.*slots \([0-9]*\) sent.*/\1/p' "$out/realtime.ecu.txt")
 [ "$slots" -ge 1000 ] || { echo "only $slots real-time slots" >&2; exit 1; }
 

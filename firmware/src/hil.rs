@@ -26,6 +26,10 @@ pub fn run() -> ! {
     let mut wire = [0u8; MAX_FROM_ECU_WIRE];
     loop {
         let n = uart.read(&mut chunk);
+        if n == 0 {
+            uart.wait_for_input();
+            continue;
+        }
         for &b in chunk.get(..n).unwrap_or(&[]) {
             let Some(mut reply) = ecu.push(b, &mut cycles) else {
                 continue;

@@ -58,6 +58,14 @@ fn panic(info: &core::panic::PanicInfo) -> ! {
     semihosting::process::exit(101)
 }
 
+/// External interrupts: only the ECU link's receive interrupt is enabled, to wake the core
+/// from its wait for input (`board::on_interrupt` masks the line again).
+#[cfg(feature = "hil")]
+#[cortex_m_rt::exception]
+unsafe fn DefaultHandler(irqn: i16) {
+    board::on_interrupt(irqn)
+}
+
 #[cortex_m_rt::exception]
 unsafe fn HardFault(_frame: &cortex_m_rt::ExceptionFrame) -> ! {
     semihosting::process::exit(102)

@@ -13,7 +13,7 @@ mod cmsdk_uart;
 #[cfg(feature = "hil")]
 mod polled_uart;
 #[cfg(feature = "hil")]
-pub use polled_uart::Uart;
+pub use polled_uart::{on_interrupt, Uart};
 
 #[cfg(all(feature = "board-netduinoplus2", not(feature = "board-mps2-an386")))]
 mod netduinoplus2;
