@@ -41,6 +41,7 @@ use crate::world::lockstep::{two_car_round, Lockstep, StateBytes};
 use ftic_core::alg::mainctrl::Agreement;
 use ftic_core::controller::{Event, Phase};
 use ftic_core::{Params, Route, SlotOutput};
+use rayon::prelude::*;
 use std::collections::HashMap;
 use std::fmt;
 
@@ -655,25 +656,41 @@ pub const GRIDS: [&dyn Grid; 10] = [
     &holding::Holding,
 ];
 
-/// The whole check: the standard cases, the burst table and the physical check.
+/// The whole check: the standard cases, the burst table and the physical check. The cases
+/// and the grids run side by side on rayon's threads (each case is one breadth-first search of
+/// its own); the summary keeps the order of the output.
 pub fn run_all(cfg: &CheckConfig) -> CheckSummary {
-    let cases = standard_cases(cfg.params, cfg.horizon2, cfg.horizon3)
-        .iter()
-        .map(check)
-        .collect();
-    let adversary = adversary_cases(cfg.params, cfg.horizon_adversary)
-        .iter()
-        .map(check)
-        .collect();
+    let explore = |cases: Vec<CheckCase>| cases.par_iter().map(check).collect::<Vec<_>>();
+    let ((cases, adversary), (bursts, (physical, grids))) = rayon::join(
+        || {
+            rayon::join(
+                || explore(standard_cases(cfg.params, cfg.horizon2, cfg.horizon3)),
+                || explore(adversary_cases(cfg.params, cfg.horizon_adversary)),
+            )
+        },
+        || {
+            rayon::join(
+                || burst_table(cfg.params),
+                || {
+                    rayon::join(
+                        || physical(cfg.horizon_physical, cfg.params),
+                        || {
+                            GRIDS
+                                .par_iter()
+                                .map(|g| (g.description(), g.run(&cfg.params)))
+                                .collect()
+                        },
+                    )
+                },
+            )
+        },
+    );
     CheckSummary {
         max_failures: cfg.params.max_failures,
         cases,
         adversary,
-        bursts: burst_table(cfg.params),
-        physical: physical(cfg.horizon_physical, cfg.params),
-        grids: GRIDS
-            .iter()
-            .map(|g| (g.description(), g.run(&cfg.params)))
-            .collect(),
+        bursts,
+        physical,
+        grids,
     }
 }
