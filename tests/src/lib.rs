@@ -131,7 +131,7 @@ pub struct Harness {
 impl Harness {
     /// Cars on the given routes (lane numbers) with `F = max_failures`, unsigned
     /// (`Params::unsigned`: a test may inject any bytes; signed, a hand-made frame is dropped
-    /// unread, `tests/tests/signed_frames.rs`).
+    /// unread, `tests/tests/suite/signed_frames.rs`).
     pub fn new(routes: &[(u8, u8)], max_failures: u16) -> Harness {
         let p = ftic_core::Params {
             max_failures,
@@ -224,7 +224,7 @@ impl Harness {
     }
 }
 
-/// A scenario of the rule tests (`tests/tests/efficiency_rules.rs`, `tests/tests/pipelining.rs`):
+/// A scenario of the rule tests (`tests/tests/suite/efficiency_rules.rs`, `tests/tests/suite/pipelining.rs`):
 /// `cars` over `channel` with `params`, seeded by `seed`, 3 000 slots at most.
 pub fn rule_scenario(
     name: &str,

@@ -6,7 +6,7 @@
 //! may act on), no radio and a perfect channel, the crossing car at 6 m/s from 20 m to 97 m out
 //! in 7 m steps: one run of the full simulator. Every run must end with no collision, no
 //! rear-end contact and every car across. Without the cars a rule may act on, one of these runs
-//! collides (`tests/tests/sight.rs`).
+//! collides (`tests/tests/suite/sight.rs`).
 
 use crate::air::radio::ChannelConfig;
 use crate::check::grid::grid;

@@ -84,7 +84,8 @@ fn humans_queued_behind_connected_cars_do_not_deadlock() {
 /// and precedence rules, checked by reverting them; shrunk from a random queue with faults).
 #[test]
 fn a_held_human_is_not_released_into_a_committed_car() {
-    let s = Scenario::from_toml(include_str!("../scenarios/holder-releases-human.toml")).unwrap();
+    let s =
+        Scenario::from_toml(include_str!("../../scenarios/holder-releases-human.toml")).unwrap();
     let (r, _) = run(&s, false).unwrap();
     assert!(r.is_safe(), "{r}");
     assert!(r.cars.iter().all(|c| c.crossed_slot.is_some()), "{r}");

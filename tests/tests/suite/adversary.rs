@@ -8,7 +8,7 @@ use ftic_host_sim::check::{self, CheckCase};
 use ftic_tests::{crossing_case, Harness, CROSSING};
 
 /// Unsigned frames: what an attacker achieves without signatures (signed:
-/// `tests/tests/signed_frames.rs`).
+/// `tests/tests/suite/signed_frames.rs`).
 fn params(content_acks: bool) -> Params {
     Params {
         max_failures: 3,
