@@ -13,7 +13,7 @@
 //!
 //! | layer | module | paper |
 //! | --- | --- | --- |
-//! | config | [`params`] | the protocol constants `T, F, ε, τ_TH, D, R` and the dynamics limits |
+//! | config | [`params`] | the protocol constants `T, F, ε, τ_TH, D, R`, the vehicle, its sensing and our tuning, from one list ([`with_params!`]) |
 //! | | [`rules`] | ours: the switch of every departure from the paper, from one list |
 //! | [`junction`] | [`junction::geometry`] | Sec. III-A: arms, lanes `H_kR`/`H_kL`, subsections `S1..S4`, routes, `COL` |
 //! | | [`junction::model`] | ours: any junction — lanes, movements and the conflict zones they pass (`COL` generalized) |

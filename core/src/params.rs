@@ -1,86 +1,154 @@
-//! Protocol parameters: `T, F, ε, τ_TH, D, R` of the paper and the car dynamics they depend on.
+//! Protocol parameters: `T, F, ε, τ_TH, D, R` of the paper, the car's dynamics and sensing they
+//! depend on, our tuning, and the rules ([`Rules`]).
 //!
-//! [`Params::validate`] runs in [`crate::Controller::new`], so a controller never runs with a
-//! NaN, a negative limit or an out-of-range tolerance.
+//! The list lives in one place, [`with_params!`](crate::with_params): each field with its
+//! group, type, default and allowed range, and where a scenario sets it. [`Params`], its groups,
+//! [`Params::validate`] and the simulator's scenario overrides are generated from it; adding a
+//! constant is one entry there. [`Params::validate`] runs in [`crate::Controller::new`], so a
+//! controller never runs with a NaN, a negative limit or an out-of-range tolerance.
+//!
+//! The groups are plain structs in the order of the list, so the postcard encoding of
+//! [`Params`] (conformance vectors, the ECU link's `Start`) is that of the fields in a row.
 
 use crate::rules::{Rules, RulesError};
 use core::fmt;
 use serde::{Deserialize, Serialize};
 
-/// Every constant the protocol needs. Defaults follow the paper where it gives a value
-/// (`T = 100 ms`, `ε = 1e-9`, `F = 30` in Sec. V) and ordinary passenger-car dynamics otherwise.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub struct Params {
-    /// `T`: slot length in seconds (Sec. III-A).
-    pub slot_s: f32,
-    /// `F`: failures tolerated before falling back to SD (Sec. III-B); `f > F` falls back.
-    pub max_failures: u16,
-    /// `ε`: tolerance of the send-ENTER condition, eq. (2).
-    pub epsilon: f32,
-    /// `τ_TH`: MTI separation below which two conflicting cars may collide (Sec. III-C), seconds.
-    pub tau_th_s: f32,
-    /// `D`: displacement a car without priority gives up, eq. (5), metres.
-    pub slow_down_m: f32,
-    /// `R`: V2V communication range, metres; sets `t_j = ⌈R/(vT)⌉` and who competes.
-    pub range_m: f32,
-    /// Largest acceleration, m/s² (> 0).
-    pub accel_max: f32,
-    /// Largest braking deceleration (a positive number), m/s²; it sets the capture area.
-    pub brake_max: f32,
-    /// Desired cruise speed, m/s; the desired acceleration `a_PR` steers towards it.
-    pub cruise_speed: f32,
-    /// Width of a lane and side of a subsection, metres.
-    pub lane_width_m: f32,
-    /// Car length, metres (all cars have equal size, Sec. III-A).
-    pub car_length_m: f32,
-    /// Standard deviation of the own-position measurement, metres.
-    pub sigma_pos_m: f32,
-    /// Standard deviation of the own-velocity measurement, m/s.
-    pub sigma_vel: f32,
-    /// Standard deviation of the own-acceleration measurement, m/s².
-    pub sigma_acc: f32,
-    /// Power spectral density of the jerk driving the Kalman process model, m²/s⁵.
-    pub jerk_psd: f32,
-    /// Margin added to sensed positions of other cars (their sensing error), metres.
-    pub sense_margin_m: f32,
-    /// Slots added to the expected exit time before a waiting car gives up (`docs/DESIGN.md` §3.4).
-    pub exit_margin_slots: u16,
-    /// Gap kept to the stop line when stopping, metres.
-    pub stop_gap_m: f32,
-    /// Largest look-ahead `t_j` in slots (caps `⌈R/(vT)⌉` for a slow car).
-    pub tj_max_slots: u32,
-    /// The rules of ours, each a departure from the paper ([`Rules`]; all on by default, all
-    /// off in [`Params::paper`]).
-    pub rules: Rules,
+/// Calls `$callback!` with the list of parameters, by group: for each group its doc comment,
+/// its field in [`Params`] and its type; for each parameter its doc comment, name, type,
+/// default, allowed range (`in [lo, hi]`, both inclusive) and where a scenario takes it from
+/// (`scenario`: its `[params]` table; `sensors`: its `[sensors]` table). The one place to add a
+/// parameter. Tokens after the callback's name are passed on before the list.
+#[macro_export]
+macro_rules! with_params {
+    ($callback:ident $($pass:tt)*) => {
+        $callback! {
+            $($pass)*
+            /// What the paper fixes (Sec. III, and the values of Sec. V where it gives them).
+            paper: Paper {
+                /// `T`: slot length in seconds (Sec. III-A).
+                slot_s: f32 = 0.1, in [1e-3, 10.0], scenario;
+                /// `F`: failures tolerated before falling back to SD (Sec. III-B); `f > F`
+                /// falls back.
+                max_failures: u16 = 30, in [0, 10_000], scenario;
+                /// `ε`: tolerance of the send-ENTER condition, eq. (2).
+                epsilon: f32 = 1e-9, in [1e-30, 0.5], scenario;
+                /// `τ_TH`: MTI separation below which two conflicting cars may collide
+                /// (Sec. III-C), seconds.
+                tau_th_s: f32 = 2.5, in [0.0, 600.0], scenario;
+                /// `D`: displacement a car without priority gives up, eq. (5), metres.
+                slow_down_m: f32 = 10.5, in [0.0, 1000.0], scenario;
+                /// `R`: V2V communication range, metres; sets `t_j = ⌈R/(vT)⌉` and who competes.
+                range_m: f32 = 150.0, in [1.0, 10_000.0], scenario;
+            }
+            /// The car and the lane it drives in: dynamics and size (all cars have equal size,
+            /// Sec. III-A).
+            vehicle: Vehicle {
+                /// Largest acceleration, m/s² (> 0).
+                accel_max: f32 = 2.0, in [0.05, 20.0], scenario;
+                /// Largest braking deceleration (a positive number), m/s²; it sets the capture
+                /// area.
+                brake_max: f32 = 6.0, in [1.0, 20.0], scenario;
+                /// Desired cruise speed, m/s; the desired acceleration `a_PR` steers towards it.
+                cruise_speed: f32 = 12.0, in [0.5, 100.0], scenario;
+                /// Width of a lane and side of a subsection of the paper's cross, metres.
+                lane_width_m: f32 = 3.5, in [0.5, 20.0], scenario;
+                /// Car length, metres.
+                car_length_m: f32 = 4.5, in [0.1, 50.0], scenario;
+            }
+            /// What the car's own sensors and its estimator assume.
+            sensing: Sensing {
+                /// Standard deviation of the own-position measurement, metres.
+                sigma_pos_m: f32 = 0.5, in [1e-4, 100.0], sensors;
+                /// Standard deviation of the own-velocity measurement, m/s.
+                sigma_vel: f32 = 0.1, in [1e-4, 100.0], sensors;
+                /// Standard deviation of the own-acceleration measurement, m/s².
+                sigma_acc: f32 = 0.2, in [1e-4, 100.0], sensors;
+                /// Power spectral density of the jerk driving the Kalman process model, m²/s⁵.
+                jerk_psd: f32 = 0.5, in [1e-6, 1e4], scenario;
+                /// Margin added to sensed positions of other cars (their sensing error), metres.
+                sense_margin_m: f32 = 2.0, in [0.0, 100.0], scenario;
+            }
+            /// Our tuning of what the paper leaves open.
+            tuning: Tuning {
+                /// Slots added to the expected exit time before a waiting car gives up
+                /// (`docs/DESIGN.md` §3.4).
+                exit_margin_slots: u16 = 30, in [0, u16::MAX], scenario;
+                /// Gap kept to the stop line when stopping, metres.
+                stop_gap_m: f32 = 0.5, in [0.0, 20.0], scenario;
+                /// Largest look-ahead `t_j` in slots (caps `⌈R/(vT)⌉` for a slow car).
+                tj_max_slots: u32 = 3000, in [1, u32::MAX], scenario;
+            }
+        }
+    };
 }
 
-impl Default for Params {
-    fn default() -> Self {
-        Params {
-            slot_s: 0.1,
-            max_failures: 30,
-            epsilon: 1e-9,
-            tau_th_s: 2.5,
-            slow_down_m: 10.5,
-            range_m: 150.0,
-            accel_max: 2.0,
-            brake_max: 6.0,
-            cruise_speed: 12.0,
-            lane_width_m: 3.5,
-            car_length_m: 4.5,
-            sigma_pos_m: 0.5,
-            sigma_vel: 0.1,
-            sigma_acc: 0.2,
-            jerk_psd: 0.5,
-            sense_margin_m: 2.0,
-            exit_margin_slots: 30,
-            stop_gap_m: 0.5,
-            tj_max_slots: 3000,
-            rules: Rules::DEFAULT,
+/// Defines the groups, [`Params`], its `Default` and [`Params::validate`] from the list.
+macro_rules! define_params {
+    ($(
+        $(#[$gdoc:meta])*
+        $group:ident : $Group:ident {
+            $(
+                $(#[$doc:meta])*
+                $field:ident : $ty:ty = $default:expr, in [$lo:expr, $hi:expr], $source:ident;
+            )*
         }
-    }
+    )*) => {
+        $(
+            $(#[$gdoc])*
+            #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+            #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+            pub struct $Group {
+                $( $(#[$doc])* pub $field: $ty, )*
+            }
+
+            impl Default for $Group {
+                fn default() -> Self {
+                    $Group { $( $field: $default, )* }
+                }
+            }
+        )*
+
+        /// Every constant the protocol needs, by group. Defaults follow the paper where it
+        /// gives a value (`T = 100 ms`, `ε = 1e-9`, `F = 30` in Sec. V) and ordinary
+        /// passenger-car dynamics otherwise.
+        #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+        #[cfg_attr(feature = "defmt", derive(defmt::Format))]
+        pub struct Params {
+            $( $(#[$gdoc])* pub $group: $Group, )*
+            /// The rules of ours, each a departure from the paper ([`Rules`]; all on by
+            /// default, all off in [`Params::paper`]).
+            pub rules: Rules,
+        }
+
+        impl Default for Params {
+            fn default() -> Self {
+                Params {
+                    $( $group: $Group::default(), )*
+                    rules: Rules::DEFAULT,
+                }
+            }
+        }
+
+        impl Params {
+            /// Bound on the postcard encoding of a [`Params`]: each field's widest encoding
+            /// (an `f32` 4 B, a `u16` varint 3 B, a `u32` varint 5 B) and one `bool` per rule.
+            pub const ENCODED_MAX: usize =
+                0 $( $( + <$ty as Value>::ENCODED_MAX )* )* + crate::rules::Rule::ALL.len();
+
+            /// Checks every field against its range in [`with_params!`](crate::with_params)
+            /// (wide, but excluding values that break the arithmetic), and the rules'
+            /// dependencies; the error names the first bad field.
+            pub fn validate(&self) -> Result<(), ParamsError> {
+                self.rules.validate().map_err(ParamsError::Rules)?;
+                $( $( check(stringify!($field), self.$group.$field, $lo, $hi)?; )* )*
+                Ok(())
+            }
+        }
+    };
 }
+
+with_params!(define_params);
 
 impl Params {
     /// The defaults with unsigned frames ([`Rules::signed_frames`] off): what a driver without
@@ -95,6 +163,12 @@ impl Params {
             },
             ..Params::default()
         }
+    }
+
+    /// These parameters with `F = max_failures`, the constant the checks and sweeps vary.
+    pub fn with_max_failures(mut self, max_failures: u16) -> Params {
+        self.paper.max_failures = max_failures;
+        self
     }
 
     /// The paper's model exactly: the defaults with every departure of ours switched off (the
@@ -132,7 +206,35 @@ impl fmt::Display for ParamsError {
 
 impl core::error::Error for ParamsError {}
 
-fn check(name: &'static str, v: f32, lo: f32, hi: f32) -> Result<(), ParamsError> {
+/// A parameter's value type: ordered, and finite or not.
+trait Value: PartialOrd + Copy {
+    /// The widest postcard encoding of a value.
+    const ENCODED_MAX: usize;
+    fn is_finite(self) -> bool;
+}
+
+impl Value for f32 {
+    const ENCODED_MAX: usize = 4;
+    fn is_finite(self) -> bool {
+        f32::is_finite(self)
+    }
+}
+
+impl Value for u16 {
+    const ENCODED_MAX: usize = 3;
+    fn is_finite(self) -> bool {
+        true
+    }
+}
+
+impl Value for u32 {
+    const ENCODED_MAX: usize = 5;
+    fn is_finite(self) -> bool {
+        true
+    }
+}
+
+fn check<T: Value>(name: &'static str, v: T, lo: T, hi: T) -> Result<(), ParamsError> {
     if !v.is_finite() {
         return Err(ParamsError::NonFinite(name));
     }
@@ -140,39 +242,6 @@ fn check(name: &'static str, v: f32, lo: f32, hi: f32) -> Result<(), ParamsError
         return Err(ParamsError::OutOfRange(name));
     }
     Ok(())
-}
-
-impl Params {
-    /// Checks every field; the ranges are wide but exclude values that break the arithmetic.
-    pub fn validate(&self) -> Result<(), ParamsError> {
-        self.rules.validate().map_err(ParamsError::Rules)?;
-        check("slot_s", self.slot_s, 1e-3, 10.0)?;
-        if self.max_failures > 10_000 {
-            return Err(ParamsError::OutOfRange("max_failures"));
-        }
-        check("epsilon", self.epsilon, 1e-30, 0.5)?;
-        if self.epsilon <= 0.0 {
-            return Err(ParamsError::OutOfRange("epsilon"));
-        }
-        check("tau_th_s", self.tau_th_s, 0.0, 600.0)?;
-        check("slow_down_m", self.slow_down_m, 0.0, 1000.0)?;
-        check("range_m", self.range_m, 1.0, 10_000.0)?;
-        check("accel_max", self.accel_max, 0.05, 20.0)?;
-        check("brake_max", self.brake_max, 1.0, 20.0)?;
-        check("cruise_speed", self.cruise_speed, 0.5, 100.0)?;
-        check("lane_width_m", self.lane_width_m, 0.5, 20.0)?;
-        check("car_length_m", self.car_length_m, 0.1, 50.0)?;
-        check("sigma_pos_m", self.sigma_pos_m, 1e-4, 100.0)?;
-        check("sigma_vel", self.sigma_vel, 1e-4, 100.0)?;
-        check("sigma_acc", self.sigma_acc, 1e-4, 100.0)?;
-        check("jerk_psd", self.jerk_psd, 1e-6, 1e4)?;
-        check("sense_margin_m", self.sense_margin_m, 0.0, 100.0)?;
-        check("stop_gap_m", self.stop_gap_m, 0.0, 20.0)?;
-        if self.tj_max_slots == 0 {
-            return Err(ParamsError::OutOfRange("tj_max_slots"));
-        }
-        Ok(())
-    }
 }
 
 #[cfg(test)]
@@ -207,21 +276,33 @@ mod tests {
     fn each_bad_field_is_named() {
         type Case = (fn(&mut Params), ParamsError);
         let cases: [Case; 8] = [
-            (|p| p.slot_s = f32::NAN, ParamsError::NonFinite("slot_s")),
-            (|p| p.slot_s = 0.0, ParamsError::OutOfRange("slot_s")),
-            (|p| p.epsilon = 0.0, ParamsError::OutOfRange("epsilon")),
-            (|p| p.epsilon = 0.9, ParamsError::OutOfRange("epsilon")),
-            (|p| p.brake_max = -1.0, ParamsError::OutOfRange("brake_max")),
             (
-                |p| p.tau_th_s = f32::INFINITY,
+                |p| p.paper.slot_s = f32::NAN,
+                ParamsError::NonFinite("slot_s"),
+            ),
+            (|p| p.paper.slot_s = 0.0, ParamsError::OutOfRange("slot_s")),
+            (
+                |p| p.paper.epsilon = 0.0,
+                ParamsError::OutOfRange("epsilon"),
+            ),
+            (
+                |p| p.paper.epsilon = 0.9,
+                ParamsError::OutOfRange("epsilon"),
+            ),
+            (
+                |p| p.vehicle.brake_max = -1.0,
+                ParamsError::OutOfRange("brake_max"),
+            ),
+            (
+                |p| p.paper.tau_th_s = f32::INFINITY,
                 ParamsError::NonFinite("tau_th_s"),
             ),
             (
-                |p| p.max_failures = 20_000,
+                |p| p.paper.max_failures = 20_000,
                 ParamsError::OutOfRange("max_failures"),
             ),
             (
-                |p| p.tj_max_slots = 0,
+                |p| p.tuning.tj_max_slots = 0,
                 ParamsError::OutOfRange("tj_max_slots"),
             ),
         ];

@@ -12,11 +12,13 @@ use serde::{Deserialize, Serialize};
 
 /// Calls `$callback!` with the list of rules: for each, its doc comment, its field in
 /// [`Rules`], its [`Rule`] variant and, after `requires`, the variant of the rule it needs.
-/// The one place to add a rule.
+/// The one place to add a rule. Tokens after the callback's name are passed on before the list
+/// (so that a callback can take this list and another).
 #[macro_export]
 macro_rules! with_rules {
-    ($callback:ident) => {
+    ($callback:ident $($pass:tt)*) => {
         $callback! {
+            $($pass)*
             /// Keep sending the `MSGACK` for `F + 1` slots after MAINCTRL (ours,
             /// docs/PROTOCOL.md §2.2); off is Alg. 2a exactly as the paper writes it.
             ack_linger: AckLinger,

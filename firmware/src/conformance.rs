@@ -61,7 +61,7 @@ fn open(
 
 /// The replay runs the slot ticker fast (20 ms, about seven times the worst step seen under QEMU) so that
 /// CI replays hundreds of slots in seconds;
-/// on the road the ticker runs at the protocol's `T` (`Params::slot_s`, 100 ms). A step that
+/// on the road the ticker runs at the protocol's `T` (`Paper::slot_s`, 100 ms). A step that
 /// ends after its slot sends nothing and counts as a deadline miss, which fails the replay.
 const REPLAY_SLOT: Duration = Duration::from_millis(20);
 

@@ -89,7 +89,7 @@ fuzz_target!(|input: Input| {
         let rx: Vec<&[u8]> = s.rx.iter().take(16).map(|b| b.as_slice()).collect();
         let out = car.step(slot, &frame, &rx);
         assert!(
-            out.accel.is_finite() && out.accel >= -p.brake_max && out.accel <= p.accel_max,
+            out.accel.is_finite() && out.accel >= -p.vehicle.brake_max && out.accel <= p.vehicle.accel_max,
             "{}",
             out.accel
         );

@@ -133,10 +133,7 @@ impl Harness {
     /// (`Params::unsigned`: a test may inject any bytes; signed, a hand-made frame is dropped
     /// unread, `tests/tests/suite/signed_frames.rs`).
     pub fn new(routes: &[(u8, u8)], max_failures: u16) -> Harness {
-        let p = ftic_core::Params {
-            max_failures,
-            ..ftic_core::Params::unsigned()
-        };
+        let p = ftic_core::Params::unsigned().with_max_failures(max_failures);
         Harness::with_params(routes, p)
     }
 

@@ -52,7 +52,7 @@ pub fn member_cleared(
     others: &[DetectedCar],
     p: &Params,
 ) -> bool {
-    let exit = member.col_exit(col, p.lane_width_m).unwrap_or(0.0);
+    let exit = member.col_exit(col, p.vehicle.lane_width_m).unwrap_or(0.0);
     others
         .iter()
         .filter(|c| {
@@ -65,7 +65,7 @@ pub fn member_cleared(
             c.is_finite()
                 && c.light == Light::Crossing
                 && c.zone == Zone::Inside
-                && (-c.distance_m - p.car_length_m >= exit + p.sense_margin_m
+                && (-c.distance_m - p.vehicle.car_length_m >= exit + p.sensing.sense_margin_m
                     || timed_clearance::clears_in_time(own, reach, c, others, p))
         })
 }

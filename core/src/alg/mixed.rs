@@ -43,20 +43,20 @@ pub const CLEAR_HORIZON_SLOTS: u32 = 600;
 pub fn cannot_stop(c: &DetectedCar, p: &Params) -> bool {
     c.zone == Zone::Approaching
         && c.speed >= STANDING_SPEED
-        && c.distance_m - p.sense_margin_m < stopping_distance(c.speed, p.brake_max)
+        && c.distance_m - p.sensing.sense_margin_m < stopping_distance(c.speed, p.vehicle.brake_max)
 }
 
 /// The earliest time at which `c`'s front can reach its stop line, seconds: from its sensed
 /// distance less the sensing margin, accelerating at [`UNCONNECTED_ACCEL_MAX`] up to the larger
 /// of its speed and [`UNCONNECTED_SPEED_FACTOR`] × `cruise_speed`, then at that speed.
 pub fn earliest_arrival(c: &DetectedCar, p: &Params) -> f32 {
-    let d = c.distance_m - p.sense_margin_m;
+    let d = c.distance_m - p.sensing.sense_margin_m;
     let v0 = c.speed.max(0.0);
     if !(d.is_finite() && v0.is_finite()) || d <= 0.0 {
         return 0.0;
     }
     let a = UNCONNECTED_ACCEL_MAX;
-    let vcap = v0.max(UNCONNECTED_SPEED_FACTOR * p.cruise_speed);
+    let vcap = v0.max(UNCONNECTED_SPEED_FACTOR * p.vehicle.cruise_speed);
     let t1 = (vcap - v0) / a;
     let d1 = v0 * t1 + 0.5 * a * t1 * t1;
     if d <= d1 {
@@ -70,13 +70,16 @@ pub fn earliest_arrival(c: &DetectedCar, p: &Params) -> f32 {
 /// the cruise law from the worst-case (rearmost) position `x_rear_bound` and speed `v`;
 /// infinite if it does not within [`CLEAR_HORIZON_SLOTS`].
 pub fn clear_time(route: Route, x_rear_bound: f32, v: f32, p: &Params) -> f32 {
-    let d = route.path_length(p.lane_width_m) + p.car_length_m + p.sense_margin_m - x_rear_bound;
+    let d = route.path_length(p.vehicle.lane_width_m)
+        + p.vehicle.car_length_m
+        + p.sensing.sense_margin_m
+        - x_rear_bound;
     kinematics::time_to_cover_cruise(
         d,
         v,
-        p.cruise_speed,
-        p.accel_max,
-        p.slot_s,
+        p.vehicle.cruise_speed,
+        p.vehicle.accel_max,
+        p.paper.slot_s,
         CLEAR_HORIZON_SLOTS,
     )
     .time()

@@ -46,11 +46,11 @@ use crate::perceive::sensor::{DetectedCar, Light, Zone, SPEED_MARGIN};
 /// ahead at `v_ahead` brakes at `brake_max` from now; the own car stops [`FOLLOW_MIN_GAP_M`]
 /// behind where the car ahead stops. Never below [`FOLLOW_MIN_GAP_M`].
 pub fn safe_gap_m(v: f32, v_ahead: f32, p: &Params) -> f32 {
-    let (t, a) = (p.slot_s, p.accel_max);
+    let (t, a) = (p.paper.slot_s, p.vehicle.accel_max);
     let v = v.max(0.0);
     let v_resp = v + a * t;
-    let own = v * t + 0.5 * a * t * t + stopping_distance(v_resp, p.brake_max);
-    let ahead = stopping_distance(v_ahead.max(0.0), p.brake_max);
+    let own = v * t + 0.5 * a * t * t + stopping_distance(v_resp, p.vehicle.brake_max);
+    let ahead = stopping_distance(v_ahead.max(0.0), p.vehicle.brake_max);
     (own - ahead + FOLLOW_MIN_GAP_M).max(FOLLOW_MIN_GAP_M)
 }
 
@@ -76,7 +76,7 @@ pub struct Leader {
 pub fn shared_m(own: Route, other: Option<Route>, p: &Params) -> f32 {
     match other {
         Some(r) if r != own => {
-            f32::from(own.subsection_count().min(r.subsection_count())) * p.lane_width_m
+            f32::from(own.subsection_count().min(r.subsection_count())) * p.vehicle.lane_width_m
         }
         _ => f32::INFINITY,
     }
@@ -85,12 +85,12 @@ pub fn shared_m(own: Route, other: Option<Route>, p: &Params) -> f32 {
 /// The position along the own path of the rear of `c`, if `c` may be ahead on it (see the
 /// module doc); `None` if it cannot be.
 fn rear_on_path(own: Route, c: &DetectedCar, p: &Params) -> Option<f32> {
-    let (w, l) = (p.lane_width_m, p.car_length_m);
+    let (w, l) = (p.vehicle.lane_width_m, p.vehicle.car_length_m);
     let front = -c.distance_m;
     let route = indicator::signalled_route(c, p);
     if c.arm == own.clane() {
         let rear = front - l;
-        return (rear < shared_m(own, route, p) + p.sense_margin_m).then_some(rear);
+        return (rear < shared_m(own, route, p) + p.sensing.sense_margin_m).then_some(rear);
     }
     if c.zone != Zone::Exited {
         return None; // before or inside: the SD rule's and the guards'
@@ -129,7 +129,7 @@ pub fn leader(own: Route, own_front: f32, c: &DetectedCar, p: &Params) -> Option
     }
     let rear = rear_on_path(own, c, p)?;
     Some(Leader {
-        gap_m: rear - own_front - p.sense_margin_m,
+        gap_m: rear - own_front - p.sensing.sense_margin_m,
         speed: c.speed,
         approaching: same_arm && c.zone == Zone::Approaching,
         inside: same_arm && c.zone == Zone::Inside,
@@ -182,12 +182,12 @@ pub fn a_path(
         }
         let v_ahead = l.speed - SPEED_MARGIN;
         let a = if l.gap_m < safe_gap_m(v, v_ahead, p) {
-            -p.brake_max
+            -p.vehicle.brake_max
         } else {
             let gap_des = FOLLOW_GAP_M + FOLLOW_TIME_GAP_S * v;
             FOLLOW_GAP_GAIN * (l.gap_m - gap_des) + FOLLOW_SPEED_GAIN * (v_ahead - v)
         };
-        let a = clamp(a, -p.brake_max, p.accel_max);
+        let a = clamp(a, -p.vehicle.brake_max, p.vehicle.accel_max);
         accel = Some(accel.map_or(a, |b| b.min(a)));
     }
     accel
@@ -258,7 +258,10 @@ mod tests {
             &p
         ));
         // following: full braking at speed, nothing to do far back at a crawl
-        assert_eq!(a_path(OWN, -6.0, 10.0, &[lead], &p), Some(-p.brake_max));
+        assert_eq!(
+            a_path(OWN, -6.0, 10.0, &[lead], &p),
+            Some(-p.vehicle.brake_max)
+        );
         assert!(a_path(OWN, -30.0, 1.0, &[lead], &p).is_some_and(|a| a > 0.0));
     }
 

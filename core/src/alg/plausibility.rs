@@ -15,7 +15,7 @@ use crate::perceive::sensor::{self, DetectedCar};
 use crate::wire::message::MsgEnter;
 
 /// Distance by which the check lets the peer be nearer than sensed, on top of
-/// [`Params::sense_margin_m`]: the peer's own estimation error (metres).
+/// [`Sensing::sense_margin_m`](crate::params::Sensing::sense_margin_m): the peer's own estimation error (metres).
 pub const ESTIMATE_MARGIN_M: f32 = 3.0;
 /// Speed by which the check lets the peer be faster than sensed, m/s.
 pub const SPEED_MARGIN: f32 = 1.0;
@@ -27,14 +27,14 @@ pub const TIME_TOLERANCE_S: f32 = 0.5;
 /// lane width past its line) from the sensed distance less the margins, at the sensed speed
 /// plus [`SPEED_MARGIN`], accelerating at `a_max` up to `max(v, v_des)`.
 pub fn earliest_mti(c: &DetectedCar, p: &Params) -> f32 {
-    let d = c.distance_m + p.lane_width_m - p.sense_margin_m - ESTIMATE_MARGIN_M;
+    let d = c.distance_m + p.vehicle.lane_width_m - p.sensing.sense_margin_m - ESTIMATE_MARGIN_M;
     let v = c.speed + SPEED_MARGIN;
-    let v_cap = if v > p.cruise_speed {
+    let v_cap = if v > p.vehicle.cruise_speed {
         v
     } else {
-        p.cruise_speed
+        p.vehicle.cruise_speed
     };
-    kinematics::fastest_time(d, v, v_cap, p.accel_max)
+    kinematics::fastest_time(d, v, v_cap, p.vehicle.accel_max)
 }
 
 /// True if `e` claims a `τ_MTI` that the car the sensors see on its lane cannot achieve. `false`
@@ -74,11 +74,11 @@ mod tests {
         )];
         // the honest cruise-law MTI at the sensed state
         let honest = kinematics::time_to_cover_cruise(
-            100.0 + p.lane_width_m,
+            100.0 + p.vehicle.lane_width_m,
             12.0,
-            p.cruise_speed,
-            p.accel_max,
-            p.slot_s,
+            p.vehicle.cruise_speed,
+            p.vehicle.accel_max,
+            p.paper.slot_s,
             10_000,
         )
         .time()

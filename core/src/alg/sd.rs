@@ -44,7 +44,7 @@ impl Conditions {
 /// Distance within which a car on another arm competes with us: `R` plus its stopping distance
 /// plus the sensing margin (the same look-ahead as its own send-ENTER condition, eq. (2)).
 pub fn competitor_radius(speed: f32, p: &Params) -> f32 {
-    p.range_m + stopping_distance(speed, p.brake_max) + p.sense_margin_m
+    p.paper.range_m + stopping_distance(speed, p.vehicle.brake_max) + p.sensing.sense_margin_m
 }
 
 /// The competitors of a car on `own`: per other arm, the front-most approaching car that is not
@@ -166,8 +166,11 @@ pub fn conditions(
 /// sensing margin.
 pub fn claim_distance(speed: f32, p: &Params) -> f32 {
     let v = if speed > 0.0 { speed } else { 0.0 };
-    let v2 = v + 2.0 * p.accel_max * p.slot_s;
-    stopping_distance(v2, p.brake_max) + 2.0 * v2 * p.slot_s + p.sense_margin_m + p.stop_gap_m
+    let v2 = v + 2.0 * p.vehicle.accel_max * p.paper.slot_s;
+    stopping_distance(v2, p.vehicle.brake_max)
+        + 2.0 * v2 * p.paper.slot_s
+        + p.sensing.sense_margin_m
+        + p.tuning.stop_gap_m
 }
 
 /// The SD rule's precedence: a car on `arm` whose light `lit` is on, or whose arm is lower, goes

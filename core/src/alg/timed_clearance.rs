@@ -64,10 +64,10 @@ pub fn clears_in_time(
         return false;
     };
     let col = own.col(r);
-    let Some(entry) = own.col_entry(col, p.lane_width_m) else {
+    let Some(entry) = own.col_entry(col, p.vehicle.lane_width_m) else {
         return false;
     };
-    let v_c = (c.speed - SPEED_MARGIN).min(p.cruise_speed);
+    let v_c = (c.speed - SPEED_MARGIN).min(p.vehicle.cruise_speed);
     if v_c.is_nan() || v_c < MIN_SPEED {
         return false;
     }
@@ -101,7 +101,7 @@ fn earliest_arrival(d: f32, v: f32, p: &Params) -> f32 {
         return 0.0;
     }
     let v = v.max(0.0);
-    let a = p.accel_max;
+    let a = p.vehicle.accel_max;
     (libm::sqrtf(v * v + 2.0 * a * d) - v) / a
 }
 
@@ -115,7 +115,7 @@ pub fn free_gap_m(travel: f32, v_max: f32, v_ahead: f32, p: &Params) -> f32 {
     let follow = FOLLOW_GAP_M
         + FOLLOW_TIME_GAP_S * v_max
         + FOLLOW_SPEED_GAIN / FOLLOW_GAP_GAIN * (v_max - v_ahead);
-    travel + follow.max(FOLLOW_MIN_GAP_M) + p.sense_margin_m
+    travel + follow.max(FOLLOW_MIN_GAP_M) + p.sensing.sense_margin_m
 }
 
 /// True if no car the sensors see can be ahead of `c` (on route `r`) on its way closer than
@@ -133,11 +133,12 @@ pub fn free_ahead(
     others: &[DetectedCar],
     p: &Params,
 ) -> bool {
-    let w = p.lane_width_m;
+    let w = p.vehicle.lane_width_m;
     // positions along the outgoing lane: the front's distance past the end of the path
     let s_c = -c.distance_m - r.path_length(w);
     let v_now = c.speed + SPEED_MARGIN;
-    let v_max = v_now.max((v_now + p.accel_max * clearing.seconds).min(p.cruise_speed));
+    let v_max =
+        v_now.max((v_now + p.vehicle.accel_max * clearing.seconds).min(p.vehicle.cruise_speed));
     others.iter().all(|d| {
         if d.zone == Zone::Approaching || core::ptr::eq(d, c) || same_car(d, c) {
             return true;
@@ -145,8 +146,8 @@ pub fn free_ahead(
         if !d.is_finite() {
             return false;
         }
-        let v_ahead = (d.speed - SPEED_MARGIN - p.brake_max * clearing.seconds).max(0.0);
-        let need = free_gap_m(clearing.travel, v_max, v_ahead, p) + p.car_length_m;
+        let v_ahead = (d.speed - SPEED_MARGIN - p.vehicle.brake_max * clearing.seconds).max(0.0);
+        let need = free_gap_m(clearing.travel, v_max, v_ahead, p) + p.vehicle.car_length_m;
         // a car of its own arm ahead on the part of its path they share (PROTOCOL §17)
         let ahead = c.distance_m - d.distance_m;
         if p.rules.path_following && ahead > 0.0 && own_path::on_shared_part(r, d, p) {
@@ -286,7 +287,7 @@ mod tests {
     fn the_free_gap_keeps_the_follow_law_from_braking() {
         let p = Params::default();
         for (travel, v, v_f) in [(17.0, 12.0, 0.0), (8.0, 6.0, 3.0), (3.0, 4.0, 9.0)] {
-            let g0 = free_gap_m(travel, v, v_f, &p) - p.sense_margin_m;
+            let g0 = free_gap_m(travel, v, v_f, &p) - p.sensing.sense_margin_m;
             // the worst the follow law sees: the gap shrunk by `travel`, the car ahead slowest
             let g = g0 - travel;
             assert!(g >= FOLLOW_MIN_GAP_M);

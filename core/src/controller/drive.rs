@@ -17,7 +17,11 @@ use crate::{alg::guard, alg::holding, alg::mixed, alg::own_path, alg::sd, juncti
 impl<const N: usize> Controller<N> {
     /// Desired acceleration `a_PR` (eq. (4)): steer towards the cruise speed.
     pub(super) fn a_pr(&self, v: f32) -> f32 {
-        kinematics::cruise_accel(v, self.params.cruise_speed, self.params.accel_max)
+        kinematics::cruise_accel(
+            v,
+            self.params.vehicle.cruise_speed,
+            self.params.vehicle.accel_max,
+        )
     }
 
     /// Car following (COND2): keep a gap of [`FOLLOW_GAP_M`] + [`FOLLOW_TIME_GAP_S`]·v to the
@@ -35,17 +39,17 @@ impl<const N: usize> Controller<N> {
             return on_path;
         };
         if !(f.gap_m.is_finite() && f.speed.is_finite()) {
-            return Some(-p.brake_max);
+            return Some(-p.vehicle.brake_max);
         }
         let gap_des = FOLLOW_GAP_M + FOLLOW_TIME_GAP_S * v;
         let too_close = f.gap_m < FOLLOW_MIN_GAP_M
             || (p.rules.path_following && f.gap_m < own_path::safe_gap_m(v, f.speed, p));
         let a = if too_close {
-            -p.brake_max
+            -p.vehicle.brake_max
         } else {
             FOLLOW_GAP_GAIN * (f.gap_m - gap_des) + FOLLOW_SPEED_GAIN * (f.speed - v)
         };
-        let a = kinematics::clamp(a, -p.brake_max, p.accel_max);
+        let a = kinematics::clamp(a, -p.vehicle.brake_max, p.vehicle.accel_max);
         Some(on_path.map_or(a, |b| b.min(a)))
     }
 
@@ -56,7 +60,7 @@ impl<const N: usize> Controller<N> {
 
     /// Distance left to the stopping point before the line, from the worst-case position.
     fn distance_left(&self) -> f32 {
-        -self.worst_position() - self.params.stop_gap_m
+        -self.worst_position() - self.params.tuning.stop_gap_m
     }
 
     /// True if, after one more slot at `a`, the car could no longer stop before the line.
@@ -69,8 +73,8 @@ impl<const N: usize> Controller<N> {
         let p = &self.params;
         let v = self.kf.velocity().max(0.0);
         let d = self.distance_left();
-        let (dx, vn) = kinematics::advance(0.0, v, a, p.slot_s * slots as f32);
-        d - dx > kinematics::stopping_distance(vn, p.brake_max) + DECISION_MARGIN_M
+        let (dx, vn) = kinematics::advance(0.0, v, a, p.paper.slot_s * slots as f32);
+        d - dx > kinematics::stopping_distance(vn, p.vehicle.brake_max) + DECISION_MARGIN_M
     }
 
     /// `τ_MTI` for the own `MSGENTER`: eq. (3) for the acceleration the car will really apply,
@@ -80,14 +84,14 @@ impl<const N: usize> Controller<N> {
     /// our simulations (`docs/PROTOCOL.md`).
     pub(super) fn own_mti(&self) -> f32 {
         let p = &self.params;
-        let d = p.lane_width_m - self.kf.position(); // x_S: the centre of S, one lane width past the line
-        let max_steps = p.tj_max_slots.saturating_mul(MTI_HORIZON_FACTOR);
+        let d = p.vehicle.lane_width_m - self.kf.position(); // x_S: the centre of S, one lane width past the line
+        let max_steps = p.tuning.tj_max_slots.saturating_mul(MTI_HORIZON_FACTOR);
         let t = kinematics::time_to_cover_cruise(
             d,
             self.kf.velocity(),
-            p.cruise_speed,
-            p.accel_max,
-            p.slot_s,
+            p.vehicle.cruise_speed,
+            p.vehicle.accel_max,
+            p.paper.slot_s,
             max_steps,
         )
         .time()
@@ -120,7 +124,7 @@ impl<const N: usize> Controller<N> {
         let sigmas = POSITION_SIGMAS;
         let farthest = -(self.kf.position() - sigmas * self.kf.position_std());
         let slowest = self.kf.velocity() - sigmas * self.kf.velocity_std();
-        farthest <= sd::claim_distance(slowest, p) - p.sense_margin_m
+        farthest <= sd::claim_distance(slowest, p) - p.sensing.sense_margin_m
     }
 
     /// Where the car can be at most ([`Reach`]): the worst-case position and
@@ -213,7 +217,7 @@ impl<const N: usize> Controller<N> {
         match self.permission(sense, shown_lit).filter(|_| !blocked) {
             Some(mode) => (base, Some(Transition::Commit(mode))),
             None => {
-                let stop = kinematics::stop_within(self.distance_left(), v, p.brake_max);
+                let stop = kinematics::stop_within(self.distance_left(), v, p.vehicle.brake_max);
                 (accel.min(stop), None)
             }
         }
@@ -229,8 +233,8 @@ impl<const N: usize> Controller<N> {
         let p = &self.params;
         match self.state {
             State::Done(_) => None,
-            State::Crossing(_) => (self.kf.position() - p.car_length_m
-                >= self.route.path_length(p.lane_width_m))
+            State::Crossing(_) => (self.kf.position() - p.vehicle.car_length_m
+                >= self.route.path_length(p.vehicle.lane_width_m))
             .then_some(Transition::Exit),
             _ => (self.kf.position() - POSITION_SIGMAS * self.kf.position_std() > 0.0)
                 .then_some(Transition::Overshoot),

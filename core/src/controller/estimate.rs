@@ -14,27 +14,31 @@ impl<const N: usize> Controller<N> {
         let p = self.params;
         if !self.kf.is_initialized() {
             let (v, sv) = match own.velocity {
-                Some(v) if v.is_finite() => (v, p.sigma_vel),
+                Some(v) if v.is_finite() => (v, p.sensing.sigma_vel),
                 _ => (0.0, INIT_SIGMA_VEL),
             };
             let (a, sa) = match own.acceleration {
-                Some(a) if a.is_finite() => (a, p.sigma_acc),
+                Some(a) if a.is_finite() => (a, p.sensing.sigma_acc),
                 _ => (0.0, INIT_SIGMA_ACC),
             };
-            if let Err(e) = self.kf.init(own.position, v, a, p.sigma_pos_m, sv, sa) {
+            if let Err(e) = self
+                .kf
+                .init(own.position, v, a, p.sensing.sigma_pos_m, sv, sa)
+            {
                 out.push(Event::Estimator(e));
             }
             return;
         }
         let results = [
             self.kf
-                .predict(p.slot_s * tick.elapsed() as f32, p.jerk_psd),
+                .predict(p.paper.slot_s * tick.elapsed() as f32, p.sensing.jerk_psd),
             self.widen(tick.uncertain()),
-            self.kf.update_position(own.position, p.sigma_pos_m),
+            self.kf.update_position(own.position, p.sensing.sigma_pos_m),
             own.velocity
-                .map_or(Ok(()), |v| self.kf.update_velocity(v, p.sigma_vel)),
-            own.acceleration
-                .map_or(Ok(()), |a| self.kf.update_acceleration(a, p.sigma_acc)),
+                .map_or(Ok(()), |v| self.kf.update_velocity(v, p.sensing.sigma_vel)),
+            own.acceleration.map_or(Ok(()), |a| {
+                self.kf.update_acceleration(a, p.sensing.sigma_acc)
+            }),
         ];
         for r in results {
             if let Err(e) = r {
@@ -53,8 +57,8 @@ impl<const N: usize> Controller<N> {
             return Ok(());
         }
         let p = &self.params;
-        let span = p.slot_s * uncertain as f32;
-        let a = p.accel_max.max(p.brake_max);
+        let span = p.paper.slot_s * uncertain as f32;
+        let a = p.vehicle.accel_max.max(p.vehicle.brake_max);
         let v = self.kf.velocity().abs();
         self.kf.widen(v * span + 0.5 * a * span * span, a * span)
     }

@@ -82,9 +82,9 @@ impl From<ParamsError> for ControllerError {
     }
 }
 
-/// Bound on the postcard encoding of [`Params`]: 16 `f32` (4 B), two `u16` and one `u32` varint
-/// (≤ 3 and ≤ 5 B) and one `bool` per rule; `params_fit_the_digest_buffer` checks it.
-const PARAMS_ENCODED_MAX: usize = 16 * 4 + 2 * 3 + 5 + crate::Rule::ALL.len();
+/// Bound on the postcard encoding of [`Params`] ([`Params::ENCODED_MAX`], from the list of
+/// parameters); `params_fit_the_digest_buffer` checks it.
+const PARAMS_ENCODED_MAX: usize = Params::ENCODED_MAX;
 
 /// What a controller reports about its past; never read by the protocol (and so not part of
 /// its [`Controller::write_digest`]).
@@ -131,7 +131,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             uid,
             route,
             params,
-            z_eps: estimator::tail_quantile(params.epsilon),
+            z_eps: estimator::tail_quantile(params.paper.epsilon),
             kf: Kalman::new(),
             last_slot: None,
             state: State::Approach(Cond3Latch::default()),
@@ -304,13 +304,13 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
     /// Clamps the command, remembers it and completes the output with the phase after the step.
     fn finish(&mut self, mut out: SlotOutput, accel: f32) -> SlotOutput {
         let p = &self.params;
-        let a = kinematics::clamp(accel, -p.brake_max, p.accel_max);
+        let a = kinematics::clamp(accel, -p.vehicle.brake_max, p.vehicle.accel_max);
         self.last_accel = a;
         out.accel = a;
         out.hold_accel = if self.state.is_committed() || self.stops_after(a, 1 + LATE_HOLD_SLOTS) {
             a
         } else {
-            -p.brake_max
+            -p.vehicle.brake_max
         };
         out.mode = self.mode();
         out.phase = self.phase();
@@ -349,7 +349,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         };
         if !self.kf.is_initialized() {
             out.push(Event::NoEstimate);
-            let brake = -self.params.brake_max;
+            let brake = -self.params.vehicle.brake_max;
             return self.finish(out, brake);
         }
         if sense.others.iter().any(|c| !c.is_finite()) {
@@ -452,16 +452,14 @@ mod tests {
         assert_eq!(a.digest(), step(Light::Off).digest());
     }
 
-    /// The digest's encoding buffer holds every `Params`, the widest varints included (a field
-    /// added to `Params` must raise [`PARAMS_ENCODED_MAX`]).
+    /// The digest's encoding buffer holds every `Params`, the widest varints included, and
+    /// not one byte more.
     #[test]
     fn params_fit_the_digest_buffer() {
-        let p = Params {
-            max_failures: u16::MAX,
-            exit_margin_slots: u16::MAX,
-            tj_max_slots: u32::MAX,
-            ..Params::default()
-        };
+        let mut p = Params::default();
+        p.paper.max_failures = u16::MAX;
+        p.tuning.exit_margin_slots = u16::MAX;
+        p.tuning.tj_max_slots = u32::MAX;
         let mut buf = [0u8; PARAMS_ENCODED_MAX];
         assert!(postcard::to_slice(&p, &mut buf).is_ok());
         let mut one_less = [0u8; PARAMS_ENCODED_MAX - 1];
@@ -471,10 +469,8 @@ mod tests {
     #[test]
     fn bad_params_and_capacity_are_rejected() {
         let r = Route::with_turn(Arm::A1, Turn::Left);
-        let p = Params {
-            epsilon: f32::NAN,
-            ..Params::default()
-        };
+        let mut p = Params::default();
+        p.paper.epsilon = f32::NAN;
         assert_eq!(
             Controller::<4>::new(1, r, p).err(),
             Some(ControllerError::Params(ParamsError::NonFinite("epsilon")))

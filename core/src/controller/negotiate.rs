@@ -115,7 +115,7 @@ impl<const N: usize> Controller<N> {
         others: &[DetectedCar],
         out: &mut SlotOutput,
     ) -> Option<Transition<N>> {
-        let max_failures = self.params.max_failures;
+        let max_failures = self.params.paper.max_failures;
         let State::Negotiating(r) = &mut self.state else {
             return None;
         };
@@ -159,12 +159,12 @@ impl<const N: usize> Controller<N> {
         out: &mut SlotOutput,
     ) -> Transition<N> {
         let p = self.params;
-        let agreement = Agreement::new(round.members(), p.tau_th_s);
+        let agreement = Agreement::new(round.members(), p.paper.tau_th_s);
         // keep confirming the agreed set for F + 1 slots (docs/PROTOCOL.md, "ACK linger")
         self.linger = if p.rules.ack_linger {
             Linger::Confirming {
                 ack: round.own_ack(),
-                until: slot.saturating_add(u32::from(p.max_failures) + 1),
+                until: slot.saturating_add(u32::from(p.paper.max_failures) + 1),
             }
         } else {
             Linger::Idle
@@ -179,7 +179,9 @@ impl<const N: usize> Controller<N> {
             members: d.members,
         });
         let tracks = TrackMap::from_sensors(d.members, others);
-        let clear = libm::sqrtf(2.0 * (3.0 * p.lane_width_m + p.car_length_m) / p.accel_max);
+        let clear = libm::sqrtf(
+            2.0 * (3.0 * p.vehicle.lane_width_m + p.vehicle.car_length_m) / p.vehicle.accel_max,
+        );
         let next = if d.proceed {
             let latest = agreement
                 .order
@@ -194,8 +196,8 @@ impl<const N: usize> Controller<N> {
                     slot,
                     latest,
                     2.0 * clear,
-                    p.slot_s,
-                    p.exit_margin_slots,
+                    p.paper.slot_s,
+                    p.tuning.exit_margin_slots,
                 ),
             })
         } else {
@@ -203,8 +205,8 @@ impl<const N: usize> Controller<N> {
                 slot,
                 d.max_proceeding_tau,
                 clear,
-                p.slot_s,
-                p.exit_margin_slots,
+                p.paper.slot_s,
+                p.tuning.exit_margin_slots,
             );
             Transition::Yield(Waiting {
                 wait: ExitWait::new(d.proceeding, deadline, tracks),
@@ -231,12 +233,21 @@ impl<const N: usize> Controller<N> {
                 }
             }
         }
-        let x_col = self.route.col_entry(col, p.lane_width_m).unwrap_or(0.0);
+        let x_col = self
+            .route
+            .col_entry(col, p.vehicle.lane_width_m)
+            .unwrap_or(0.0);
         let v = self.kf.velocity().max(0.0);
         let a_pr = self.a_pr(v);
-        let x_max = self.worst_position() + v * p.slot_s;
+        let x_max = self.worst_position() + v * p.paper.slot_s;
         let tau_col = kinematics::tau_col(x_col, x_max, v, a_pr);
-        kinematics::a_nopr(a_pr, p.slow_down_m, tau_col, p.accel_max, p.brake_max)
+        kinematics::a_nopr(
+            a_pr,
+            p.paper.slow_down_m,
+            tau_col,
+            p.vehicle.accel_max,
+            p.vehicle.brake_max,
+        )
     }
 
     /// Lanes the V2V guard trusts MAINCTRL for: proceeding members ahead of this car in the
@@ -305,11 +316,11 @@ impl<const N: usize> Controller<N> {
         let p = &self.params;
         let send = estimator::send_enter_fast(
             &self.kf,
-            p.range_m,
-            p.slot_s,
-            p.brake_max,
+            p.paper.range_m,
+            p.paper.slot_s,
+            p.vehicle.brake_max,
             self.z_eps,
-            p.tj_max_slots,
+            p.tuning.tj_max_slots,
         );
         if !send {
             return None;

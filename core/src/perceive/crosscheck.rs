@@ -8,7 +8,7 @@
 //!   takes over). The mark stays until a car is seen on that arm again (then the sensor only
 //!   missed it for a while). Waiting for the heard car's frames to stop does not work: a car
 //!   that falls back to SD sends nothing and is still there. The check assumes the sensing
-//!   horizon reaches as far as `Params::range_m`, within which cars compete.
+//!   horizon reaches as far as `Paper::range_m`, within which cars compete.
 //! * **A frozen view.** A sensor that reports bit-identical detections in two slots in a row
 //!   while one of them moves is stuck: no commit while the view stays frozen.
 //!

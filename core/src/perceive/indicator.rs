@@ -48,8 +48,10 @@ pub fn cannot_conflict(own: Route, c: &DetectedCar, p: &Params) -> bool {
 /// Metres the rear of `c`, on route `r`, still has to go to be the sensing margin past the far
 /// end of `col` (≤ 0: it has cleared; infinite if `r` does not cross `col`).
 pub fn rear_to_clear(r: Route, col: SubsectionSet, c: &DetectedCar, p: &Params) -> f32 {
-    let exit = r.col_exit(col, p.lane_width_m).unwrap_or(f32::INFINITY);
-    exit + p.sense_margin_m - (-c.distance_m - p.car_length_m)
+    let exit = r
+        .col_exit(col, p.vehicle.lane_width_m)
+        .unwrap_or(f32::INFINITY);
+    exit + p.sensing.sense_margin_m - (-c.distance_m - p.vehicle.car_length_m)
 }
 
 #[cfg(test)]

@@ -163,8 +163,8 @@ impl TrackMemory {
 /// under every approach rule; not moving a car that is inside keeps `member_cleared` from
 /// taking a guess for "cleared".
 fn ghost(d: &DetectedCar, age: u32, p: &Params) -> DetectedCar {
-    let t = p.slot_s * age as f32;
-    let ahead = d.distance_m - (d.speed * t + 0.5 * p.accel_max * t * t);
+    let t = p.paper.slot_s * age as f32;
+    let ahead = d.distance_m - (d.speed * t + 0.5 * p.vehicle.accel_max * t * t);
     let (distance_m, zone) = match d.zone {
         Zone::Approaching if ahead > 0.0 => (ahead, Zone::Approaching),
         Zone::Approaching => (0.0, Zone::Inside),
@@ -174,7 +174,7 @@ fn ghost(d: &DetectedCar, age: u32, p: &Params) -> DetectedCar {
     // clearance (crate::alg::timed_clearance), which must never count a lost track as leaving
     let speed = match zone {
         Zone::Inside => 0.0,
-        _ => d.speed + p.accel_max * t,
+        _ => d.speed + p.vehicle.accel_max * t,
     };
     DetectedCar {
         distance_m,

@@ -78,7 +78,7 @@ fn local_point(turn: Turn, s: f64, w: f64) -> Point {
 pub fn point(route: Route, s: f64, p: &Params) -> Point {
     turned(
         route.clane(),
-        local_point(route.turn(), s, f64::from(p.lane_width_m)),
+        local_point(route.turn(), s, f64::from(p.vehicle.lane_width_m)),
     )
 }
 
@@ -96,7 +96,7 @@ fn turned(arm: ftic_core::Arm, (x, y): Point) -> Point {
 /// The body of a car on `route` with its front at `x`: [`PIECES`] rectangles of
 /// [`CAR_WIDTH_M`] along its path from `x − car_length` to `x`.
 pub fn body(route: Route, x: f64, p: &Params) -> [Quad; PIECES] {
-    body_along(|s| point(route, s, p), x, f64::from(p.car_length_m))
+    body_along(|s| point(route, s, p), x, f64::from(p.vehicle.car_length_m))
 }
 
 /// The point at arc length `s` of a junction path (a movement's polyline), extended straight
@@ -170,7 +170,7 @@ pub fn bodies_touch(a: &[Quad; PIECES], b: &[Quad; PIECES]) -> bool {
 pub fn contact(ra: Route, ma: &SlotMotion, rb: Route, mb: &SlotMotion, p: &Params) -> Contact {
     let travel = (ma.end() - ma.x0).max(mb.end() - mb.x0).max(0.0);
     let n = ((travel / SAMPLE_STEP_M).ceil() as usize).clamp(1, MAX_SAMPLES);
-    let reach = f64::from(p.car_length_m) + CAR_WIDTH_M;
+    let reach = f64::from(p.vehicle.car_length_m) + CAR_WIDTH_M;
     let touch = |t: f64| {
         let (xa, xb) = (ma.position_at(t), mb.position_at(t));
         let (pa, pb) = (point(ra, xa, p), point(rb, xb, p));
@@ -206,9 +206,9 @@ mod tests {
     #[test]
     fn paths_are_continuous_and_end_on_their_outgoing_lane() {
         let p = Params::default();
-        let w = f64::from(p.lane_width_m);
+        let w = f64::from(p.vehicle.lane_width_m);
         for r in (0..12).filter_map(Route::from_index) {
-            let path = f64::from(r.path_length(p.lane_width_m));
+            let path = f64::from(r.path_length(p.vehicle.lane_width_m));
             for s in [0.0, path] {
                 let (a, b) = (point(r, s - 1e-6, &p), point(r, s + 1e-6, &p));
                 assert!((a.0 - b.0).hypot(a.1 - b.1) < 1e-4, "{r:?} at {s}");

@@ -128,15 +128,17 @@ impl Human {
     /// The acceleration command of this slot, m/s².
     pub fn accel(&mut self, view: &HumanView<'_>, p: &Params) -> f64 {
         let me = view.me;
-        let cruise = kinematics::cruise_accel(me.v as f32, self.desired_speed as f32, p.accel_max);
+        let cruise =
+            kinematics::cruise_accel(me.v as f32, self.desired_speed as f32, p.vehicle.accel_max);
         let mut a = f64::from(cruise.min(follow(me.v, view.front, p).unwrap_or(f32::MAX)));
         if me.x > 0.0 || self.model == Driver::Constant {
             self.state = HumanState::Go;
             return a;
         }
-        let to_line = -me.x - f64::from(p.stop_gap_m);
+        let to_line = -me.x - f64::from(p.tuning.stop_gap_m);
         if self.state == HumanState::Approach && self.model == Driver::Gap {
-            let decide_at = me.v * me.v / (2.0 * HUMAN_BRAKE) + me.v * f64::from(p.slot_s) + 2.0;
+            let decide_at =
+                me.v * me.v / (2.0 * HUMAN_BRAKE) + me.v * f64::from(p.paper.slot_s) + 2.0;
             if to_line <= decide_at {
                 let own = self.clear_time(me, p);
                 self.state = if intersection_free(view.others, own + HUMAN_GAP_S) {
@@ -152,12 +154,12 @@ impl Human {
             HumanState::Go => {}
             HumanState::Approach if self.model == Driver::StopGo => {
                 let brake_from =
-                    me.v * me.v / (2.0 * HUMAN_BRAKE) + me.v * f64::from(p.slot_s) + 1.0;
+                    me.v * me.v / (2.0 * HUMAN_BRAKE) + me.v * f64::from(p.paper.slot_s) + 1.0;
                 if to_line <= brake_from {
                     let stop = f64::from(kinematics::stop_within(
                         to_line as f32,
                         me.v as f32,
-                        p.brake_max,
+                        p.vehicle.brake_max,
                     ));
                     a = a.min(stop);
                 }
@@ -167,14 +169,14 @@ impl Human {
             }
             HumanState::Approach => {}
             HumanState::Waiting { since } => {
-                let waited = f64::from(view.slot.saturating_sub(since)) * f64::from(p.slot_s);
+                let waited = f64::from(view.slot.saturating_sub(since)) * f64::from(p.paper.slot_s);
                 if waited >= STOP_WAIT_S
                     && view.first_in_line
                     && intersection_free(view.others, self.clear_time(me, p) + HUMAN_GAP_S)
                 {
                     self.state = HumanState::Go;
                 } else {
-                    a = -f64::from(p.brake_max);
+                    a = -f64::from(p.vehicle.brake_max);
                 }
             }
         }
@@ -186,8 +188,9 @@ impl Human {
     /// Seconds until its rear has left the intersection: from its speed, accelerating at
     /// `accel_max` to its speed of choice (or keeping a higher speed).
     pub fn clear_time(&self, me: &Vehicle, p: &Params) -> f64 {
-        let d = -me.x + f64::from(me.route.path_length(p.lane_width_m) + p.car_length_m);
-        let (v, a) = (me.v.max(0.0), f64::from(p.accel_max));
+        let d = -me.x
+            + f64::from(me.route.path_length(p.vehicle.lane_width_m) + p.vehicle.car_length_m);
+        let (v, a) = (me.v.max(0.0), f64::from(p.vehicle.accel_max));
         let top = self.desired_speed.max(v).max(f64::from(STANDING_SPEED));
         let t_ramp = (top - v) / a;
         let d_ramp = v * t_ramp + 0.5 * a * t_ramp * t_ramp;
@@ -209,12 +212,16 @@ fn follow(v: f64, front: Option<FrontObstacle>, p: &Params) -> Option<f32> {
         || (p.rules.path_following
             && f.gap_m < ftic_core::alg::own_path::safe_gap_m(v, f.speed, p));
     let a = if too_close {
-        -p.brake_max
+        -p.vehicle.brake_max
     } else {
         FOLLOW_GAP_GAIN * (f.gap_m - (FOLLOW_GAP_M + FOLLOW_TIME_GAP_S * v))
             + FOLLOW_SPEED_GAIN * (f.speed - v)
     };
-    Some(kinematics::clamp(a, -p.brake_max, p.accel_max))
+    Some(kinematics::clamp(
+        a,
+        -p.vehicle.brake_max,
+        p.vehicle.accel_max,
+    ))
 }
 
 /// No car inside, none approaching that shows it has committed (light `Crossing`), and none

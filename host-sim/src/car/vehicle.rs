@@ -32,8 +32,8 @@ impl Vehicle {
     pub fn zone(&self, p: &Params) -> Zone {
         if self.x <= 0.0 {
             Zone::Approaching
-        } else if self.x - f64::from(p.car_length_m)
-            < f64::from(self.route.path_length(p.lane_width_m))
+        } else if self.x - f64::from(p.vehicle.car_length_m)
+            < f64::from(self.route.path_length(p.vehicle.lane_width_m))
         {
             Zone::Inside
         } else {
@@ -43,18 +43,24 @@ impl Vehicle {
 
     /// The subsections its body covers.
     pub fn occupied(&self, p: &Params) -> SubsectionSet {
-        self.route
-            .occupied(self.x as f32, p.car_length_m, p.lane_width_m)
+        self.route.occupied(
+            self.x as f32,
+            p.vehicle.car_length_m,
+            p.vehicle.lane_width_m,
+        )
     }
 
     /// Applies acceleration `a` (clamped to the limits) for one slot `dt`; returns the motion
     /// (the monitor checks it between the slot ends).
     pub fn advance(&mut self, a: f64, p: &Params, dt: f64) -> SlotMotion {
-        let a = a.clamp(-f64::from(p.brake_max), f64::from(p.accel_max));
+        let a = a.clamp(
+            -f64::from(p.vehicle.brake_max),
+            f64::from(p.vehicle.accel_max),
+        );
         let a = if a.is_finite() {
             a
         } else {
-            -f64::from(p.brake_max)
+            -f64::from(p.vehicle.brake_max)
         };
         let motion = SlotMotion {
             x0: self.x,
@@ -72,8 +78,8 @@ impl Vehicle {
 
     /// Position in the plane, metres.
     pub fn position_2d(&self, p: &Params) -> (f64, f64) {
-        let w = f64::from(p.lane_width_m);
-        let path = f64::from(self.route.path_length(p.lane_width_m));
+        let w = f64::from(p.vehicle.lane_width_m);
+        let path = f64::from(self.route.path_length(p.vehicle.lane_width_m));
         let entry = arm_point(self.route.clane().index(), w, true, 0.0);
         let exit = arm_point(self.route.nlane().index(), w, false, 0.0);
         if self.x <= 0.0 {

@@ -233,7 +233,7 @@ impl Checks<'_> {
     /// No two conflicting cars both proceed within `τ_TH`; V2V/SD inconsistency bounded.
     fn pairs(&mut self, slot: u32, node: &mut Node, agreed: Option<&Agreement>) {
         let n = node.cars.cars.len();
-        let f = u32::from(self.case.params.max_failures);
+        let f = u32::from(self.case.params.paper.max_failures);
         for x in 0..n {
             for y in (x + 1)..n {
                 let cars = &node.cars.cars;
@@ -244,7 +244,7 @@ impl Checks<'_> {
                     if dx.proceed
                         && dy.proceed
                         && self.case.routes[x].conflicts(self.case.routes[y])
-                        && (tau(dx.rank) - tau(dy.rank)).abs() <= self.case.params.tau_th_s
+                        && (tau(dx.rank) - tau(dy.rank)).abs() <= self.case.params.paper.tau_th_s
                     {
                         self.violate(format!(
                             "slot {slot}: conflicting cars {} and {} both proceed",
@@ -273,7 +273,7 @@ impl Checks<'_> {
 
     /// Every car decides or falls back within `2F + 4` slots of its first `MSGENTER`.
     fn liveness(&mut self, slot: u32, node: &Node) {
-        let f = u32::from(self.case.params.max_failures);
+        let f = u32::from(self.case.params.paper.max_failures);
         for i in 0..node.outcome.len() {
             if node.outcome[i].is_none() && node.start[i] > 0 && slot >= node.start[i] + 2 * f + 4 {
                 self.violate(format!(
@@ -305,7 +305,7 @@ fn record(node: &mut Node, slot: u32, outs: &[SlotOutput], report: &mut CheckRep
 /// Explores one case exhaustively.
 pub fn check(case: &CheckCase) -> CheckReport {
     let n = case.routes.len();
-    let f = u32::from(case.params.max_failures);
+    let f = u32::from(case.params.paper.max_failures);
     let mut report = CheckReport {
         name: case.name.clone(),
         ..Default::default()
@@ -370,7 +370,7 @@ pub fn check(case: &CheckCase) -> CheckReport {
 /// The worst `t_EN` of a single burst of `len` lost slots at one car (the other loses nothing)
 /// starting in slot `start`, two cars on crossing routes; `None` if the cars fall back.
 pub fn single_burst_t_en(start: u32, len: u32, params: Params) -> Option<u32> {
-    let limit = start + len + 4 * u32::from(params.max_failures) + 10;
+    let limit = start + len + 4 * u32::from(params.paper.max_failures) + 10;
     two_car_round::<4>(params, limit, |slot, r| {
         r == 1 && slot >= start && slot < start + len
     })
@@ -379,7 +379,7 @@ pub fn single_burst_t_en(start: u32, len: u32, params: Params) -> Option<u32> {
 /// The burst table of `ftic-sim check`: per burst length `0..=F+2`, the `t_EN` of a burst from
 /// slot 1 and the worst over start slots `1..=8` (`None`: SD).
 pub fn burst_table(params: Params) -> Vec<(u32, Option<u32>, Option<u32>)> {
-    (0..=u32::from(params.max_failures) + 2)
+    (0..=u32::from(params.paper.max_failures) + 2)
         .map(|len| {
             let from1 = single_burst_t_en(1, len, params);
             let worst = (1..=8)
@@ -520,9 +520,13 @@ pub fn physical(horizon: u32, params: Params) -> PhysicalReport {
                 }
             }
         }
-        let mut s = Scenario::two_cars(&format!("physical-{pat}"), bursts, params.max_failures)
-            .with_seed(pat)
-            .with_max_slots(1200);
+        let mut s = Scenario::two_cars(
+            &format!("physical-{pat}"),
+            bursts,
+            params.paper.max_failures,
+        )
+        .with_seed(pat)
+        .with_max_slots(1200);
         s.params.ack_linger = Some(params.rules.ack_linger);
         let Ok((r, _)) = crate::world::run(&s, false) else {
             totals.liveness_violations += 2;
@@ -686,7 +690,7 @@ pub fn run_all(cfg: &CheckConfig) -> CheckSummary {
         },
     );
     CheckSummary {
-        max_failures: cfg.params.max_failures,
+        max_failures: cfg.params.paper.max_failures,
         cases,
         adversary,
         bursts,

@@ -12,7 +12,7 @@ use ftic_core::{Params, Route};
 /// The overrides a grid's scenarios take from the checked `params`: the switches and `F`.
 pub fn overrides(params: &Params) -> ParamsOverride {
     let mut o = ParamsOverride {
-        max_failures: Some(params.max_failures),
+        max_failures: Some(params.paper.max_failures),
         ..Default::default()
     };
     for rule in ftic_core::Rule::ALL {

@@ -28,7 +28,7 @@ pub const SIGHTS: [u32; 2] = [4, 1];
 /// The standing queue on `lead`'s arm: `lead` 1 m before the line, the others 2 m apart behind
 /// it, all turning `follow`.
 pub fn queue(lead: Route, follow: Turn, p: &Params) -> Vec<CarConfig> {
-    let spacing = f64::from(p.car_length_m) + 2.0;
+    let spacing = f64::from(p.vehicle.car_length_m) + 2.0;
     (0..QUEUE)
         .map(|k| {
             let r = if k == 0 {

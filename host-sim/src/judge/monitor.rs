@@ -222,9 +222,9 @@ impl fmt::Display for RunReport {
 /// Slots a car needs in free flow (the cruise law, no stops) to leave the intersection.
 pub fn free_flow_slots(distance_m: f64, speed: f64, clear_m: f64, p: &Params) -> u32 {
     let (mut x, mut v) = (-distance_m as f32, speed as f32);
-    let dt = p.slot_s;
+    let dt = p.paper.slot_s;
     for s in 1..1_000_000u32 {
-        let a = kinematics::cruise_accel(v, p.cruise_speed, p.accel_max);
+        let a = kinematics::cruise_accel(v, p.vehicle.cruise_speed, p.vehicle.accel_max);
         let (nx, nv) = kinematics::advance(x, v, a, dt);
         x = nx;
         v = nv;
@@ -330,7 +330,7 @@ impl Monitor {
             r.crossed_slot = Some(slot);
             let took = slot.saturating_sub(self.arrival.get(i).copied().unwrap_or(1)) + 1;
             let ff = self.free_flow.get(i).copied().unwrap_or(took);
-            r.delay_s = Some(f64::from(took.saturating_sub(ff)) * f64::from(p.slot_s));
+            r.delay_s = Some(f64::from(took.saturating_sub(ff)) * f64::from(p.paper.slot_s));
         }
     }
 

@@ -184,7 +184,7 @@ impl PairChecks {
                 }
             }
         }
-        let reach = f64::from(p.car_length_m) + SPAN_MARGIN_M;
+        let reach = f64::from(p.vehicle.car_length_m) + SPAN_MARGIN_M;
         for (lanes, same_clane_done) in [(&self.by_clane, false), (&self.by_nlane, true)] {
             for g in lanes {
                 for (x, &(_, hi, a)) in g.iter().enumerate() {
@@ -280,7 +280,7 @@ fn shared_during(a: &Extent, b: &Extent) -> u8 {
 /// The two cars' lane coordinates offset and the lanes they share: the same incoming lane (both
 /// fronts at or before the line) or the same outgoing lane (both fronts past their path).
 fn lane_contact_at_end(ci: &Vehicle, cj: &Vehicle, p: &Params) -> bool {
-    let l = f64::from(p.car_length_m);
+    let l = f64::from(p.vehicle.car_length_m);
     let incoming = ci.route.clane() == cj.route.clane() && ci.x <= 0.0 && cj.x <= 0.0;
     let (ui, uj) = (out_coordinate(ci, p), out_coordinate(cj, p));
     let outgoing = ci.route.nlane() == cj.route.nlane() && ui > 0.0 && uj > 0.0;
@@ -289,7 +289,7 @@ fn lane_contact_at_end(ci: &Vehicle, cj: &Vehicle, p: &Params) -> bool {
 
 /// Metres of the front past the end of the car's path through `S`.
 fn out_coordinate(c: &Vehicle, p: &Params) -> f64 {
-    c.x - f64::from(c.route.path_length(p.lane_width_m))
+    c.x - f64::from(c.route.path_length(p.vehicle.lane_width_m))
 }
 
 /// A rear-end contact at any instant of the slot: on the incoming lane while both fronts are
@@ -303,7 +303,7 @@ fn lane_contact_during(
     dt: f64,
     p: &Params,
 ) -> bool {
-    let l = f64::from(p.car_length_m);
+    let l = f64::from(p.vehicle.car_length_m);
     let apart = |offset: f64| {
         let gap = (b.range.0 - (a.range.1 + offset)).max(a.range.0 + offset - b.range.1);
         gap > l + 1e-6
@@ -349,13 +349,16 @@ impl Extent {
     }
 
     fn new(v: &Vehicle, m: &SlotMotion, p: &Params) -> Extent {
-        let (w, l) = (f64::from(p.lane_width_m), f64::from(p.car_length_m));
+        let (w, l) = (
+            f64::from(p.vehicle.lane_width_m),
+            f64::from(p.vehicle.car_length_m),
+        );
         let window = |s: Subsection| {
             let i = (0..v.route.subsection_count()).find(|&i| v.route.subsection(i) == Some(s))?;
-            let start = f64::from(v.route.subsection_entry(i, p.lane_width_m));
+            let start = f64::from(v.route.subsection_entry(i, p.vehicle.lane_width_m));
             m.time_in(start, start + w + l)
         };
-        let path = f64::from(v.route.path_length(p.lane_width_m));
+        let path = f64::from(v.route.path_length(p.vehicle.lane_width_m));
         Extent {
             motion: *m,
             occupied: v.occupied(p),

@@ -252,7 +252,7 @@ pub fn builtin(name: &str) -> Option<Result<Map, JunctionFileError>> {
     let net = |xml: &str| sumo_net::read(xml, None, &ZoneOptions::default());
     match name {
         "cross" => Some(Map::four_arm_cross(
-            ftic_core::Params::default().lane_width_m,
+            ftic_core::Params::default().vehicle.lane_width_m,
         )),
         "t" => Some(net(include_str!("../../junctions/sumo/t.net.xml"))),
         "cross2" => Some(net(include_str!("../../junctions/sumo/cross2.net.xml"))),

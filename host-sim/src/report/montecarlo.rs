@@ -66,7 +66,7 @@ pub fn draw_burst<R: Rng>(pdr: f64, model: Model, cap: u32, rng: &mut R) -> u32 
 /// loses slots `1..=f`. Returns `Some(t_EN)` if both cars initiate MAINCTRL, `None` if the round
 /// falls back to SD.
 pub fn round(f: u32, params: Params) -> Option<u32> {
-    let limit = f + 4 * u32::from(params.max_failures) + 12;
+    let limit = f + 4 * u32::from(params.paper.max_failures) + 12;
     // car 1 receives car 2's frame always; car 2 receives car 1's unless in its burst
     two_car_round::<2>(params, limit, |slot, r| r == 1 && slot <= f)
 }
@@ -75,7 +75,7 @@ pub fn round(f: u32, params: Params) -> Option<u32> {
 pub fn run(pdr: f64, model: Model, params: Params, runs: u64, seed: u64) -> McResult {
     const CHUNK: u64 = 4096;
     let chunks = runs.div_ceil(CHUNK);
-    let cap = u32::from(params.max_failures) + 2;
+    let cap = u32::from(params.paper.max_failures) + 2;
     (0..chunks)
         .into_par_iter()
         .map(|c| {
@@ -101,10 +101,7 @@ mod tests {
     use crate::report::analysis;
 
     fn f_(max_failures: u16) -> Params {
-        Params {
-            max_failures,
-            ..Params::unsigned()
-        }
+        Params::unsigned().with_max_failures(max_failures)
     }
 
     #[test]

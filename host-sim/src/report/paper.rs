@@ -32,10 +32,7 @@ const ENVS: [(Env, &str); 2] = [(Env::Open, "open"), (Env::Harsh, "harsh")];
 /// the Monte Carlo steps its controllers without keys, and a signature changes no decision on
 /// a genuine frame (`docs/PROTOCOL.md` §14).
 fn with_f(max_failures: u16) -> ftic_core::Params {
-    ftic_core::Params {
-        max_failures,
-        ..ftic_core::Params::unsigned()
-    }
+    ftic_core::Params::unsigned().with_max_failures(max_failures)
 }
 
 fn models() -> [Model; 4] {

@@ -88,7 +88,7 @@ fn row(s: &Scenario, r: &RunReport) -> Row {
         seed: s.seed,
         cars: s.cars.len(),
         channel: s.channel.model_name().to_string(),
-        max_failures: s.params().max_failures,
+        max_failures: s.params().paper.max_failures,
         collisions: r.collisions,
         rear_end: r.rear_end,
         liveness_violations: r.liveness_violations,

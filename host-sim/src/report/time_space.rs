@@ -93,7 +93,7 @@ pub struct Track {
 
 /// Per incoming arm (index 0..4), the tracks of its cars by UID, from a run's trace.
 pub fn tracks(s: &Scenario, records: &[TraceRecord]) -> [BTreeMap<u32, Track>; 4] {
-    let slot_s = f64::from(s.params().slot_s);
+    let slot_s = f64::from(s.params().paper.slot_s);
     let arm: BTreeMap<u32, usize> = s
         .cars
         .iter()
@@ -151,7 +151,7 @@ pub fn svg(s: &Scenario, records: &[TraceRecord]) -> Result<String, SimError> {
     let panels = tracks(s, records);
     let t_max = records
         .iter()
-        .map(|r| f64::from(r.slot) * f64::from(s.params().slot_s))
+        .map(|r| f64::from(r.slot) * f64::from(s.params().paper.slot_s))
         .fold(1.0, f64::max);
     let mut out = String::new();
     {

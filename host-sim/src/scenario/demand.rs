@@ -208,7 +208,10 @@ impl Demand {
         let _ = writeln!(
             s,
             r#"  <vType id="car" length="{}" minGap="2.0" accel="{}" decel="{}" emergencyDecel="9.0" maxSpeed="{}" speedFactor="1" speedDev="0" sigma="0" tau="1.0"/>"#,
-            p.car_length_m, p.accel_max, p.brake_max, p.cruise_speed
+            p.vehicle.car_length_m,
+            p.vehicle.accel_max,
+            p.vehicle.brake_max,
+            p.vehicle.cruise_speed
         );
         for t in &self.trips {
             let _ = writeln!(
@@ -328,8 +331,8 @@ mod tests {
     #[test]
     fn the_constants_are_the_simulators_own() {
         let p = Params::default();
-        assert_eq!(DESIRED_SPEED, f64::from(p.cruise_speed));
-        assert_eq!(STEP_S as f32, p.slot_s);
+        assert_eq!(DESIRED_SPEED, f64::from(p.vehicle.cruise_speed));
+        assert_eq!(STEP_S as f32, p.paper.slot_s);
         assert!(Demand::poisson(0.1, 60.0, 1)
             .sumo_routes()
             .contains(r#"length="4.5" minGap="2.0" accel="2" decel="6""#));

@@ -99,67 +99,105 @@ fn default_max_slots() -> u32 {
     1200
 }
 
-/// Defines [`ParamsOverride`] from the core's list of rules ([`ftic_core::with_rules!`]): the
-/// numeric fields by hand, one optional switch per rule.
+/// Defines [`ParamsOverride`] from the core's lists of parameters ([`ftic_core::with_params!`])
+/// and rules ([`ftic_core::with_rules!`]): one optional value per parameter, one optional
+/// switch per rule. Nothing is mirrored by hand.
 macro_rules! params_override {
-    ($( $(#[$doc:meta])* $field:ident : $variant:ident $(requires $needs:ident)? ),* $(,)?) => {
-        /// Overrides of the core [`Params`]; every field optional. A rule switched off also
+    (
+        { $(
+            $(#[$gdoc:meta])*
+            $group:ident : $Group:ident {
+                $(
+                    $(#[$doc:meta])*
+                    $field:ident : $ty:ty = $default:expr, in [$lo:expr, $hi:expr], $source:ident;
+                )*
+            }
+        )* }
+        $( $(#[$rdoc:meta])* $rule:ident : $variant:ident $(requires $needs:ident)? ),* $(,)?
+    ) => {
+        /// Overrides of the core [`Params`] (the `[params]` table); every field optional. The
+        /// own sensors' σ come from `[sensors]` and are refused here. A rule switched off also
         /// switches off the rules that need it ([`ftic_core::Rules::without`]) unless the
         /// override names them; a rule switched on without one it needs is an error
         /// ([`Scenario::validate`]).
         #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
         #[serde(deny_unknown_fields)]
         pub struct ParamsOverride {
-            /// `T`, seconds.
-            pub slot_s: Option<f32>,
-            /// `F`.
-            pub max_failures: Option<u16>,
-            /// `ε`.
-            pub epsilon: Option<f32>,
-            /// `τ_TH`, seconds.
-            pub tau_th_s: Option<f32>,
-            /// `D`, metres.
-            pub slow_down_m: Option<f32>,
-            /// `R`, metres.
-            pub range_m: Option<f32>,
-            /// Acceleration limit.
-            pub accel_max: Option<f32>,
-            /// Braking limit.
-            pub brake_max: Option<f32>,
-            /// Cruise speed.
-            pub cruise_speed: Option<f32>,
-            /// Lane width.
-            pub lane_width_m: Option<f32>,
-            /// Car length.
-            pub car_length_m: Option<f32>,
-            /// Margin for other cars' sensed positions.
-            pub sense_margin_m: Option<f32>,
-            /// EXIT wait margin in slots.
-            pub exit_margin_slots: Option<u16>,
+            $( $(
+                #[doc = concat!("[`ftic_core::params::", stringify!($Group), "::",
+                    stringify!($field), "`]")]
+                pub $field: Option<$ty>,
+            )* )*
             $(
-                #[doc = concat!("The rule [`ftic_core::Rules::", stringify!($field), "`] on or off.")]
-                pub $field: Option<bool>,
+                #[doc = concat!("The rule [`ftic_core::Rules::", stringify!($rule), "`] on or off.")]
+                pub $rule: Option<bool>,
             )*
-            /// The paper's model exactly: every departure of ours off ([`Params::paper`]) before the
-            /// other overrides apply.
+            /// The paper's model exactly: every departure of ours off ([`Params::paper`]) before
+            /// the other overrides apply.
             pub paper_mode: Option<bool>,
         }
 
         impl ParamsOverride {
             /// The override of `rule`, if any.
             pub fn rule(&self, rule: Rule) -> Option<bool> {
-                match rule { $( Rule::$variant => self.$field, )* }
+                match rule { $( Rule::$variant => self.$rule, )* }
             }
 
             /// Sets the override of `rule`.
             pub fn set_rule(&mut self, rule: Rule, on: Option<bool>) {
-                match rule { $( Rule::$variant => self.$field = on, )* }
+                match rule { $( Rule::$variant => self.$rule = on, )* }
+            }
+
+            /// Sets the overridden values on `p`, and the own sensors' σ from `sensors`.
+            fn set_values(&self, p: &mut Params, sensors: &SensorConfig) {
+                $( $(
+                    if let Some(v) = override_source!($source, self, sensors, $field) {
+                        p.$group.$field = v;
+                    }
+                )* )*
+            }
+
+            /// The first parameter set here that a scenario takes from another table.
+            fn misplaced(&self) -> Option<(&'static str, &'static str)> {
+                $( $(
+                    if override_settable!($source).is_none() && self.$field.is_some() {
+                        return Some((stringify!($field), stringify!($source)));
+                    }
+                )* )*
+                None
             }
         }
     };
 }
 
-ftic_core::with_rules!(params_override);
+/// Where a parameter's value comes from: the `[params]` override, or `[sensors]` (σ at least
+/// 1 mm, the core's lower bound with a margin).
+macro_rules! override_source {
+    (scenario, $o:expr, $sensors:expr, $field:ident) => {
+        $o.$field
+    };
+    (sensors, $o:expr, $sensors:expr, $field:ident) => {
+        Some($sensors.$field.max(1e-3) as f32)
+    };
+}
+
+/// `Some(())` if `[params]` may set a parameter of this source.
+macro_rules! override_settable {
+    (scenario) => {
+        Some(())
+    };
+    (sensors) => {
+        None::<()>
+    };
+}
+
+macro_rules! params_override_with_rules {
+    ($($params:tt)*) => {
+        ftic_core::with_rules!(params_override { $($params)* });
+    };
+}
+
+ftic_core::with_params!(params_override_with_rules);
 
 impl ParamsOverride {
     /// True in the paper mode ([`ParamsOverride::paper_mode`]).
@@ -174,24 +212,7 @@ impl ParamsOverride {
         } else {
             Params::default()
         };
-        macro_rules! set {
-            ($($f:ident),*) => { $( if let Some(v) = self.$f { p.$f = v; } )* };
-        }
-        set!(
-            slot_s,
-            max_failures,
-            epsilon,
-            tau_th_s,
-            slow_down_m,
-            range_m,
-            accel_max,
-            brake_max,
-            cruise_speed,
-            lane_width_m,
-            car_length_m,
-            sense_margin_m,
-            exit_margin_slots
-        );
+        self.set_values(&mut p, sensors);
         for rule in Rule::ALL {
             if self.rule(rule) == Some(false) {
                 p.rules = p.rules.without(rule);
@@ -202,10 +223,18 @@ impl ParamsOverride {
                 p.rules.set(rule, true);
             }
         }
-        p.sigma_pos_m = sensors.sigma_pos_m.max(1e-3) as f32;
-        p.sigma_vel = sensors.sigma_vel.max(1e-3) as f32;
-        p.sigma_acc = sensors.sigma_acc.max(1e-3) as f32;
         p
+    }
+
+    /// A parameter that `[params]` must not set, with the table that sets it.
+    pub fn check_tables(&self) -> Result<(), ScenarioError> {
+        match self.misplaced() {
+            Some((field, table)) => Err(err(
+                format!("params.{field}"),
+                format!("set in [{table}] ({table}.{field}), not in [params]"),
+            )),
+            None => Ok(()),
+        }
     }
 }
 
@@ -279,6 +308,7 @@ impl Scenario {
 
     /// Checks every field; the first problem is returned.
     pub fn validate(&self) -> Result<(), ScenarioError> {
+        self.params.check_tables()?;
         if self.cars.is_empty() {
             return Err(err("cars", "at least one car is needed"));
         }
@@ -368,14 +398,14 @@ impl Scenario {
         use ftic_core::alg::mixed;
         use ftic_core::junction::geometry::{Arm, Turn};
         let p = self.params();
-        let cruise = mixed::UNCONNECTED_SPEED_FACTOR * p.cruise_speed;
+        let cruise = mixed::UNCONNECTED_SPEED_FACTOR * p.vehicle.cruise_speed;
         let fastest = self
             .cars
             .iter()
             .map(|c| c.speed as f32)
             .fold(cruise, f32::max);
         let longest = Route::with_turn(Arm::A1, Turn::Left);
-        let crossing = mixed::clear_time(longest, -p.car_length_m, 0.0, &p);
+        let crossing = mixed::clear_time(longest, -p.vehicle.car_length_m, 0.0, &p);
         let claim = ftic_core::alg::sd::claim_distance(fastest, &p);
         let need = f64::from(claim.max(fastest * (crossing + mixed::UNCONNECTED_GAP_S)));
         if self.sensors.horizon_m < need {
@@ -383,7 +413,7 @@ impl Scenario {
                 "sensors.horizon_m",
                 format!(
                     "{} m is too short: cars at up to {fastest:.1} m/s (params.cruise_speed {} × {}, or a car's speed) must be seen {need:.0} m out (their claim distance at params.brake_max {}, and how far they get while a car crosses): raise the horizon, lower the cruise speed or raise brake_max",
-                    self.sensors.horizon_m, p.cruise_speed, mixed::UNCONNECTED_SPEED_FACTOR, p.brake_max
+                    self.sensors.horizon_m, p.vehicle.cruise_speed, mixed::UNCONNECTED_SPEED_FACTOR, p.vehicle.brake_max
                 ),
             ));
         }
@@ -548,7 +578,7 @@ speed = 12.0
     fn parses_a_good_file_and_round_trips() {
         let s = Scenario::from_toml(GOOD).unwrap();
         assert_eq!(s.cars.len(), 2);
-        assert_eq!(s.params().max_failures, 5);
+        assert_eq!(s.params().paper.max_failures, 5);
         let again = Scenario::from_toml(&s.to_toml().unwrap()).unwrap();
         assert_eq!(again, s);
         for b in Scenario::BUILTINS {
@@ -593,6 +623,42 @@ speed = 12.0
         assert_eq!(dependencies, 2, "sd_only_light and timed_clearance");
     }
 
+    /// Every parameter of the core's list that `[params]` takes is set by it (the override is
+    /// generated from the list; none is left out or mirrored by hand).
+    #[test]
+    fn every_parameter_of_the_list_is_overridden() {
+        let text = concat!(
+            "[params]\nslot_s = 0.125\nmax_failures = 7\nepsilon = 1e-6\ntau_th_s = 3.0\n",
+            "slow_down_m = 9.0\nrange_m = 120.0\naccel_max = 2.5\nbrake_max = 5.0\n",
+            "cruise_speed = 10.0\nlane_width_m = 3.25\ncar_length_m = 4.25\njerk_psd = 0.75\n",
+            "sense_margin_m = 2.5\nexit_margin_slots = 40\nstop_gap_m = 0.75\n",
+            "tj_max_slots = 2000\n[sensors]\nsigma_pos_m = 0.25\n",
+        );
+        let s = Scenario::from_toml(&GOOD.replace("[params]\nmax_failures = 5\n", text)).unwrap();
+        let p = s.params();
+        assert_eq!(p.paper.slot_s, 0.125);
+        assert_eq!(p.paper.max_failures, 7);
+        assert_eq!(p.paper.epsilon, 1e-6);
+        assert_eq!(p.paper.tau_th_s, 3.0);
+        assert_eq!(p.paper.slow_down_m, 9.0);
+        assert_eq!(p.paper.range_m, 120.0);
+        assert_eq!(p.vehicle.accel_max, 2.5);
+        assert_eq!(p.vehicle.brake_max, 5.0);
+        assert_eq!(p.vehicle.cruise_speed, 10.0);
+        assert_eq!(p.vehicle.lane_width_m, 3.25);
+        assert_eq!(p.vehicle.car_length_m, 4.25);
+        assert_eq!(p.sensing.jerk_psd, 0.75);
+        assert_eq!(p.sensing.sense_margin_m, 2.5);
+        assert_eq!(p.tuning.exit_margin_slots, 40);
+        assert_eq!(p.tuning.stop_gap_m, 0.75);
+        assert_eq!(p.tuning.tj_max_slots, 2000);
+        assert_eq!(p.sensing.sigma_pos_m, 0.25);
+        assert_eq!(
+            p.sensing.sigma_vel,
+            SensorConfig::default().sigma_vel as f32
+        );
+    }
+
     #[test]
     fn each_bad_field_is_named() {
         let cert =
@@ -600,7 +666,7 @@ speed = 12.0
         let speed = |v: &str| format!("speed = {v}\n[[cars]]");
         let param = |p: &str| format!("max_failures = 5\n{p}");
         // (text replaced, its replacement, the field named)
-        let cases: [(&str, String, &str); 19] = [
+        let cases: [(&str, String, &str); 20] = [
             ("seed = 7", "seed = 7\ncolour = 3".into(), "colour"),
             (
                 "uid = 2\n",
@@ -654,6 +720,12 @@ speed = 12.0
                 "max_failures = 5",
                 param("brake_max = 0.05"),
                 "params.brake_max",
+            ),
+            // the own sensors' σ belong to [sensors]; [params] does not silently lose them
+            (
+                "max_failures = 5",
+                param("sigma_pos_m = 2.0"),
+                "params.sigma_pos_m",
             ),
         ];
         for (from, to, field) in cases {

@@ -226,7 +226,7 @@ impl Road {
     ) {
         self.seen.clear();
         for (j, c) in on_road {
-            let path = f64::from(c.route.path_length(p.lane_width_m));
+            let path = f64::from(c.route.path_length(p.vehicle.lane_width_m));
             let away = if c.x <= 0.0 {
                 -c.x
             } else {
@@ -373,7 +373,10 @@ pub fn front(
 /// the list's prefix ahead of `me`; the gap grows with the position, so the nearest are its last
 /// entries, and among equal gaps the lowest index wins (as a scan of every car finds it, tested).
 fn front_on_incoming(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Option<(f64, f64)> {
-    let (w, l) = (f64::from(p.lane_width_m), f64::from(p.car_length_m));
+    let (w, l) = (
+        f64::from(p.vehicle.lane_width_m),
+        f64::from(p.vehicle.car_length_m),
+    );
     let lane = &road.lanes[usize::from(me.route.clane().index())];
     let ahead = lane.partition_point(|&s| road.seen[s].x > me.x);
     let mut best: Option<(f64, usize, f64)> = None;
@@ -397,7 +400,7 @@ fn front_on_incoming(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> 
 /// the intersection: the nearest whose rear is still on the part of the path both share
 /// ([`ftic_core::alg::own_path::shared_m`]), the lowest index among equal gaps.
 fn front_on_path(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Option<(f64, f64)> {
-    let l = f64::from(p.car_length_m);
+    let l = f64::from(p.vehicle.car_length_m);
     let lane = &road.lanes[usize::from(me.route.clane().index())];
     let ahead = lane.partition_point(|&s| road.seen[s].x > me.x);
     let mut best: Option<(f64, usize, f64)> = None;
@@ -424,8 +427,8 @@ fn front_on_path(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Opti
 /// lane's list and, still inside with their fronts out, on the incoming ones; the nearest, the
 /// lowest index among equals.
 fn front_on_outgoing(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Option<(f64, f64)> {
-    let l = f64::from(p.car_length_m);
-    let out_me = me.x - f64::from(me.route.path_length(p.lane_width_m));
+    let l = f64::from(p.vehicle.car_length_m);
+    let out_me = me.x - f64::from(me.route.path_length(p.vehicle.lane_width_m));
     road.seen
         .iter()
         .filter(|o| o.index != me_index)
@@ -566,7 +569,10 @@ mod tests {
     /// The car ahead before the line by looking at every car (the rule `front_on_incoming`
     /// implements with the lane list).
     fn front_by_scan(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Option<(f64, f64)> {
-        let (w, l) = (f64::from(p.lane_width_m), f64::from(p.car_length_m));
+        let (w, l) = (
+            f64::from(p.vehicle.lane_width_m),
+            f64::from(p.vehicle.car_length_m),
+        );
         road.seen
             .iter()
             .filter(|o| o.index != me_index)

@@ -478,11 +478,11 @@ fn routes() -> String {
     let mut s = String::from("<routes>\n");
     s.push_str(&format!(
         "  <vType id=\"ftic\" length=\"{}\" minGap=\"0\" accel=\"{}\" decel=\"{}\" emergencyDecel=\"{}\" maxSpeed=\"{}\" sigma=\"0\" speedFactor=\"1\" speedDev=\"0\"/>\n",
-        p.car_length_m, p.accel_max, p.brake_max, p.brake_max, 50.0
+        p.vehicle.car_length_m, p.vehicle.accel_max, p.vehicle.brake_max, p.vehicle.brake_max, 50.0
     ));
     s.push_str(&format!(
         "  <vType id=\"{HUMAN_TYPE}\" length=\"{}\" accel=\"2.6\" decel=\"4.5\" sigma=\"0.5\" maxSpeed=\"{}\"/>\n",
-        p.car_length_m, p.cruise_speed
+        p.vehicle.car_length_m, p.vehicle.cruise_speed
     ));
     for k in 1..=4 {
         for m in 1..=4 {
@@ -729,7 +729,7 @@ pub fn run(opts: &CosimOptions) -> Result<CosimReport, SimError> {
     let mut world = World::new(&scenario, false)?;
     let session = start(&net, opts, &files)?;
     let mut mover = Mover {
-        lane_width_m: world.params.lane_width_m,
+        lane_width_m: world.params.vehicle.lane_width_m,
         session,
         lanes,
         added: HashSet::new(),

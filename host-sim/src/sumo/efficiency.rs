@@ -102,8 +102,8 @@ impl Outcome {
 /// ftic's free-flow time from the entry point to where a car retires, seconds: 200 m, its
 /// path through the intersection, its length and 200 m out, at its desired (cruise) speed.
 fn ftic_free_flow_s(route: Route, p: &Params) -> f64 {
-    let path = f64::from(route.path_length(p.lane_width_m) + p.car_length_m);
-    (ARM_M + path + RETIRE_AFTER_M) / f64::from(p.cruise_speed)
+    let path = f64::from(route.path_length(p.vehicle.lane_width_m) + p.vehicle.car_length_m);
+    (ARM_M + path + RETIRE_AFTER_M) / f64::from(p.vehicle.cruise_speed)
 }
 
 /// The ftic outcome of a run's report (its cars in demand order).

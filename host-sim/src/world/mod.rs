@@ -295,7 +295,8 @@ impl World {
         let mut arrival = Vec::new();
         for (i, c) in scenario.cars.iter().enumerate() {
             let (car, report) = SimCar::new(i, c, scenario.seed, &params)?;
-            let clear = car.vehicle.route.path_length(params.lane_width_m) + params.car_length_m;
+            let clear = car.vehicle.route.path_length(params.vehicle.lane_width_m)
+                + params.vehicle.car_length_m;
             free.push(free_flow_slots(
                 c.distance_m,
                 c.speed,
@@ -447,13 +448,13 @@ impl World {
     fn entry_free(&self, i: usize, on_road: &[usize]) -> bool {
         let p = &self.params;
         let me = &self.cars[i].vehicle;
-        let l = f64::from(p.car_length_m);
+        let l = f64::from(p.vehicle.car_length_m);
         let need = |v: f64| {
             f64::from(ftic_core::junction::kinematics::stopping_distance(
                 v as f32,
-                p.brake_max,
+                p.vehicle.brake_max,
             )) + ENTRY_GAP_M
-                + v * f64::from(p.slot_s)
+                + v * f64::from(p.paper.slot_s)
         };
         on_road.iter().all(|&j| {
             let o = &self.cars[j];
@@ -542,7 +543,7 @@ impl World {
                 t,
                 input,
                 pki.map(|k| (k, now_s)),
-                p.brake_max,
+                p.vehicle.brake_max,
             ))
         };
         let done: Vec<Result<CarSlot, (usize, Reading)>> = if many {
@@ -591,7 +592,7 @@ impl World {
 
     /// The slot of the car driven by the ECU ([`World::attach_ecu`]).
     fn ecu_slot(&mut self, i: usize, t: u32, reading: Reading) -> CarSlot {
-        let brake_max = self.params.brake_max;
+        let brake_max = self.params.vehicle.brake_max;
         let car = &mut self.cars[i];
         let rx = std::mem::take(&mut car.inbox);
         let Some(t_car) = car.clock.read(t) else {
@@ -779,7 +780,7 @@ impl World {
     ///    arm leave the simulation.
     fn motion(&mut self, records: &mut [CarSlot]) {
         let p = self.params;
-        let dt = f64::from(p.slot_s);
+        let dt = f64::from(p.paper.slot_s);
         // only the cars on the road move (and only their entries are read)
         if self.motions.len() != self.cars.len() {
             self.motions = self
@@ -791,8 +792,9 @@ impl World {
         for rec in records.iter_mut() {
             let c = &mut self.cars[rec.index];
             self.motions[rec.index] = c.vehicle.advance(f64::from(rec.out.accel), &p, dt);
-            let out = f64::from(c.vehicle.route.path_length(p.lane_width_m) + p.car_length_m)
-                + RETIRE_AFTER_M;
+            let out = f64::from(
+                c.vehicle.route.path_length(p.vehicle.lane_width_m) + p.vehicle.car_length_m,
+            ) + RETIRE_AFTER_M;
             if c.phase(&p) == Phase::Done && c.vehicle.x > out {
                 c.active = false;
                 c.retired = true;
@@ -994,7 +996,7 @@ impl World {
 /// comfortable braking ([`crate::car::human::HUMAN_BRAKE`]): the car a human waiting at an all-way
 /// stop lets through first.
 fn on_its_way(v: &Vehicle, p: &Params) -> bool {
-    let at_line = f64::from(p.stop_gap_m) + crate::car::human::AT_LINE_M;
+    let at_line = f64::from(p.tuning.stop_gap_m) + crate::car::human::AT_LINE_M;
     match v.zone(p) {
         Zone::Inside => true,
         Zone::Exited => false,
@@ -1007,7 +1009,7 @@ fn on_its_way(v: &Vehicle, p: &Params) -> bool {
 }
 
 fn run_second(t: u32, p: &Params) -> u32 {
-    (f64::from(t) * f64::from(p.slot_s)) as u32
+    (f64::from(t) * f64::from(p.paper.slot_s)) as u32
 }
 
 impl VectorRecorder {

@@ -11,13 +11,13 @@ use ftic_tests::{crossing_case, Harness, CROSSING};
 /// `tests/tests/suite/signed_frames.rs`).
 fn params(content_acks: bool) -> Params {
     Params {
-        max_failures: 3,
         rules: ftic_core::Rules {
             content_acks,
             ..Params::unsigned().rules
         },
         ..Params::unsigned()
     }
+    .with_max_failures(3)
 }
 
 #[test]

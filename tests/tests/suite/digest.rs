@@ -18,10 +18,7 @@ fn branches(h: u32) -> Vec<(u64, Lockstep<4>)> {
         Route::from_lane_numbers(1, 3).unwrap(),
         Route::from_lane_numbers(2, 4).unwrap(),
     ];
-    let params = Params {
-        max_failures: 3,
-        ..Params::default()
-    };
+    let params = Params::default().with_max_failures(3);
     let mut out = Vec::new();
     for pat in 0..(1u64 << (2 * h)) {
         let mut l: Lockstep<4> = Lockstep::new(&routes, params).unwrap();

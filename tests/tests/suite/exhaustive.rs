@@ -68,11 +68,11 @@ fn without_the_linger_a_single_lost_final_ack_forces_sd() {
 
 fn params(max_failures: u16, ack_linger: bool) -> ftic_core::Params {
     ftic_core::Params {
-        max_failures,
         rules: ftic_core::Rules {
             ack_linger,
             ..ftic_core::Rules::DEFAULT
         },
         ..ftic_core::Params::default()
     }
+    .with_max_failures(max_failures)
 }

@@ -26,7 +26,7 @@ fn run(params: Params, slots: u32) -> (Controller<4>, Vec<Event>) {
     let mut inbox: Vec<Vec<Vec<u8>>> = vec![Vec::new(), Vec::new()];
     let mut events = Vec::new();
     for slot in 1..=slots {
-        let t = slot as f32 * params.slot_s;
+        let t = slot as f32 * params.paper.slot_s;
         let true_d = [60.0 - V * t, 150.0 - V * t];
         let claimed_d = [true_d[0], 4.0];
         let mut sent = Vec::new();

@@ -39,12 +39,12 @@ fn timed_clearance_starts_a_waiting_car_while_the_other_still_leaves() {
     );
     let p = Params::default();
     let col = own.col(other);
-    let entry = other.col_entry(col, p.lane_width_m).unwrap();
+    let entry = other.col_entry(col, p.vehicle.lane_width_m).unwrap();
     // car 1's front 1 m + one car length past its entry into COL: its rear 1 m in
     let inside = DetectedCar {
         track: 1,
         arm: Arm::A1,
-        distance_m: -(entry + 1.0 + p.car_length_m),
+        distance_m: -(entry + 1.0 + p.vehicle.car_length_m),
         speed: 8.0,
         zone: Zone::Inside,
         light: Light::Crossing,
@@ -53,7 +53,7 @@ fn timed_clearance_starts_a_waiting_car_while_the_other_still_leaves() {
     // a car that went the same way before, standing 3 m past the intersection
     let stalled = DetectedCar {
         track: 2,
-        distance_m: -(other.path_length(p.lane_width_m) + 3.0 + p.car_length_m),
+        distance_m: -(other.path_length(p.vehicle.lane_width_m) + 3.0 + p.vehicle.car_length_m),
         speed: 0.0,
         zone: Zone::Exited,
         ..inside

@@ -96,7 +96,7 @@ proptest! {
         let (r, _) = run(&s, false).unwrap();
         prop_assert_eq!(r.collisions, 0, "{:?}\n{}", r.collision_list, s.to_toml().unwrap_or_default());
         prop_assert_eq!(r.liveness_violations, 0, "{}", s.to_toml().unwrap_or_default());
-        prop_assert!(r.max_inconsistency_slots <= 2 * u32::from(s.params().max_failures) + 2);
+        prop_assert!(r.max_inconsistency_slots <= 2 * u32::from(s.params().paper.max_failures) + 2);
     }
 
     #[test]

@@ -161,18 +161,12 @@ fn conflicting_msgenter_falls_back_and_the_paper_mode_keeps_the_first() {
         assert!(has(&outs[0], |e| *e == Event::Ignored(RxOutcome::Conflicting)));
         (h, outs)
     };
-    let (_, outs) = run(Params {
-        max_failures: 10,
-        ..Params::unsigned()
-    });
+    let (_, outs) = run(Params::unsigned().with_max_failures(10));
     assert!(has(&outs[0], |e| *e
         == Event::Fallback(FallbackReason::Conflict)));
     assert_eq!(outs[0].phase, Phase::SdOnly);
     // the paper's model trusts every frame: the first MSGENTER is kept and the round completes
-    let (mut h, outs) = run(Params {
-        max_failures: 10,
-        ..Params::paper()
-    });
+    let (mut h, outs) = run(Params::paper().with_max_failures(10));
     assert!(!has(&outs[0], |e| matches!(e, Event::Fallback(_))));
     let agreed = h.step_clean();
     assert!(agreed.iter().all(|o| o.phase != Phase::SdOnly));
@@ -309,7 +303,7 @@ fn nan_own_position_and_bad_detections() {
         &[],
     );
     assert!(has(&out, |e| *e == Event::NoEstimate));
-    assert_eq!(out.accel, -p.brake_max);
+    assert_eq!(out.accel, -p.vehicle.brake_max);
     // with an estimate, a NaN measurement is rejected and the estimate kept
     let good = OwnMeasurement {
         position: -100.0,
@@ -412,21 +406,21 @@ fn slot_gaps_count_as_lost_slots_and_clock_faults_resynchronise_in_sd() {
 fn invalid_parameters() {
     let r = Route::from_lane_numbers(1, 3).unwrap();
     for p in [
-        Params {
-            slot_s: f32::NAN,
-            ..Params::default()
+        {
+            let mut p = Params::default();
+            p.paper.slot_s = f32::NAN;
+            p
         },
-        Params {
-            max_failures: 60_000,
-            ..Params::default()
+        Params::default().with_max_failures(60_000),
+        {
+            let mut p = Params::default();
+            p.vehicle.brake_max = 0.0;
+            p
         },
-        Params {
-            brake_max: 0.0,
-            ..Params::default()
-        },
-        Params {
-            epsilon: 1.5,
-            ..Params::default()
+        {
+            let mut p = Params::default();
+            p.paper.epsilon = 1.5;
+            p
         },
     ] {
         assert!(Controller::<4>::new(1, r, p).is_err());

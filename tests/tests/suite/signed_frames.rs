@@ -14,13 +14,13 @@ use ftic_tests::{crossing_case, Harness, CROSSING};
 
 fn params(signed_frames: bool) -> Params {
     Params {
-        max_failures: 3,
         rules: ftic_core::Rules {
             signed_frames,
             ..ftic_core::Rules::DEFAULT
         },
         ..Params::default()
     }
+    .with_max_failures(3)
 }
 
 /// The case in which unsigned frames break agreement

@@ -100,7 +100,7 @@ impl HilArgs {
         };
         let pacing = if self.hil_realtime {
             Pacing::RealTime {
-                slot: std::time::Duration::from_secs_f32(s.params().slot_s),
+                slot: std::time::Duration::from_secs_f32(s.params().paper.slot_s),
             }
         } else {
             Pacing::Lockstep {

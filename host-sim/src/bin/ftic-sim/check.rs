@@ -40,13 +40,13 @@ impl CheckArgs {
             no_linger,
         } = self;
         let params = Params {
-            max_failures,
             rules: ftic_core::Rules {
                 ack_linger: !no_linger,
                 ..Params::unsigned().rules
             },
             ..Params::unsigned()
-        };
+        }
+        .with_max_failures(max_failures);
         let summary = check::run_all(&check::CheckConfig {
             params,
             horizon2,
