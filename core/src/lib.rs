@@ -92,7 +92,7 @@ pub mod controller;
 
 pub mod ecu;
 
-pub use controller::{Controller, ControllerError, Event, Mode, Phase, SlotOutput};
+pub use controller::{Controller, ControllerError, Event, Mode, Phase, SlotOutput, StepDecision};
 pub use junction::geometry::{Arm, ArmSet, Route, RouteError, Subsection, SubsectionSet};
 pub use params::{Params, ParamsError};
 pub use perceive::sensor::{DetectedCar, FrontObstacle, Light, OwnMeasurement, SensorFrame, Zone};

@@ -104,17 +104,17 @@ impl VectorIo {
         self.slots += 1;
         let ok = out.tx_bytes().as_deref() == rec.tx.as_deref()
             && self.sent.as_deref() == rec.tx.as_deref()
-            && out.accel.to_bits() == rec.accel_bits
-            && out.mode == rec.mode
-            && out.phase == rec.phase;
+            && out.decision.accel.to_bits() == rec.accel_bits
+            && out.decision.mode == rec.mode
+            && out.decision.phase == rec.phase;
         if !ok {
             self.mismatches += 1;
             defmt::warn!(
                 "slot {}: mismatch (accel {} vs bits {=u32:x}, phase {} vs {})",
                 rec.slot,
-                out.accel,
+                out.decision.accel,
                 rec.accel_bits,
-                out.phase,
+                out.decision.phase,
                 rec.phase
             );
         }

@@ -89,11 +89,11 @@ fuzz_target!(|input: Input| {
         let rx: Vec<&[u8]> = s.rx.iter().take(16).map(|b| b.as_slice()).collect();
         let out = car.step(slot, &frame, &rx);
         assert!(
-            out.accel.is_finite() && out.accel >= -p.vehicle.brake_max && out.accel <= p.vehicle.accel_max,
+            out.decision.accel.is_finite() && out.decision.accel >= -p.vehicle.brake_max && out.decision.accel <= p.vehicle.accel_max,
             "{}",
-            out.accel
+            out.decision.accel
         );
         assert!(out.tx_bytes().is_none_or(|b| b.len() <= MAX_FRAME));
-        assert!(out.events.len() <= MAX_EVENTS);
+        assert!(out.decision.events.len() <= MAX_EVENTS);
     }
 });

@@ -82,7 +82,7 @@ pub fn first_round(s: &Scenario) -> RoundResult {
             if r.outcomes[i].is_some() {
                 continue;
             }
-            for e in &rec.out.events {
+            for e in &rec.out.decision.events {
                 match e {
                     Event::MainCtrl { t_en, .. } => {
                         r.outcomes[i] = Some(Outcome::TEn(*t_en));

@@ -15,7 +15,7 @@
 //!
 //! A tick that comes too late for its slot is the driver's to handle: the controller is not
 //! stepped for that slot, nothing is sent, and the actuator applies
-//! [`SlotOutput::late_accel`] — the last step's [`SlotOutput::hold_accel`] for up to
+//! [`SlotOutput::late_accel`] — the last step's [`StepDecision::hold_accel`](super::StepDecision::hold_accel) for up to
 //! [`LATE_HOLD_SLOTS`] slots in a row, which keeps the decision point's promise (the car can still
 //! stop before the line), then full braking until a step runs again.
 

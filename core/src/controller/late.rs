@@ -1,15 +1,15 @@
 //! A late tick (`docs/PROTOCOL.md` §11): what the actuator applies in a slot in which the
-//! controller was not stepped — the last step's [`super::SlotOutput::hold_accel`] for a few slots,
+//! controller was not stepped — the last step's [`super::StepDecision::hold_accel`] for a few slots,
 //! then full braking unless the car has committed.
 
 use super::state::Phase;
 
-/// Late slots in a row for which an actuator applies [`super::SlotOutput::hold_accel`]; after
+/// Late slots in a row for which an actuator applies [`super::StepDecision::hold_accel`]; after
 /// them it brakes fully unless the car has committed ([`super::SlotOutput::late_accel`]).
 pub const LATE_HOLD_SLOTS: u32 = 3;
 
 /// The actuator's command in the `late`-th slot in a row (from 1) without a step, after a step
-/// that returned `hold` ([`super::SlotOutput::hold_accel`]) in `phase`: `hold` for up to
+/// that returned `hold` ([`super::StepDecision::hold_accel`]) in `phase`: `hold` for up to
 /// [`LATE_HOLD_SLOTS`] slots or once committed, then `-brake_max`.
 pub fn late_accel(hold: f32, phase: Phase, late: u32, brake_max: f32) -> f32 {
     if matches!(phase, Phase::Crossing | Phase::Done) || late <= LATE_HOLD_SLOTS {

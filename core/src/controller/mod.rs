@@ -36,7 +36,7 @@ pub mod state;
 pub mod transmit;
 
 pub use crate::alg::tuning::TAU_CAP_S;
-pub use output::{Event, FallbackReason, Mode, SlotOutput, MAX_EVENTS};
+pub use output::{Event, FallbackReason, Mode, SlotOutput, StepDecision, MAX_EVENTS};
 pub use state::Phase;
 
 use crate::alg::enter::EnterRound;
@@ -306,15 +306,16 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         let p = &self.params;
         let a = kinematics::clamp(accel, -p.vehicle.brake_max, p.vehicle.accel_max);
         self.last_accel = a;
-        out.accel = a;
-        out.hold_accel = if self.state.is_committed() || self.stops_after(a, 1 + LATE_HOLD_SLOTS) {
-            a
-        } else {
-            -p.vehicle.brake_max
-        };
-        out.mode = self.mode();
-        out.phase = self.phase();
-        out.light = out.phase.light_for(p);
+        out.decision.accel = a;
+        out.decision.hold_accel =
+            if self.state.is_committed() || self.stops_after(a, 1 + LATE_HOLD_SLOTS) {
+                a
+            } else {
+                -p.vehicle.brake_max
+            };
+        out.decision.mode = self.mode();
+        out.decision.phase = self.phase();
+        out.decision.light = out.decision.phase.light_for(p);
         out
     }
 
@@ -335,8 +336,8 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         auth: &mut A,
     ) -> SlotOutput {
         let mut out = SlotOutput::new(self.last_accel, self.mode(), self.phase());
-        out.light = out.phase.light_for(&self.params);
-        let shown_lit = out.light.is_on();
+        out.decision.light = out.decision.phase.light_for(&self.params);
+        let shown_lit = out.decision.light.is_on();
         let tick = self.clock(slot, &mut out);
         self.estimate(&sense.own, tick, &mut out);
         let merged = self.sense(sense.others, tick, &mut out);

@@ -104,7 +104,7 @@ pub enum Event {
     DetectionsLeftOut(u16),
 }
 
-/// What one [`super::Controller::step`] returns.
+/// What one [`super::Controller::step`] returns: the frame to send, and what the step decided.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SlotOutput {
     /// The frame to broadcast in this slot, if any; validated ([`ValidFrame`]), so
@@ -112,6 +112,16 @@ pub struct SlotOutput {
     pub tx: Option<ValidFrame>,
     /// Its signature, with signed frames ([`crate::rules::Rules::signed_frames`]): sent after it.
     pub seal: Option<Signature>,
+    /// What the step decided.
+    pub decision: StepDecision,
+}
+
+/// What a step decided, apart from the frame it sends: the commands, who decides, the phase,
+/// the light and the step's events. The ECU link carries it as it is
+/// ([`crate::ecu::link::SlotReport`]), so a field added here reaches the bench.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct StepDecision {
     /// The acceleration command, m/s², within `[−brake_max, accel_max]`.
     pub accel: f32,
     /// The command the actuator holds if the next slot's command is late (the ECU's tick missed
@@ -132,39 +142,59 @@ pub struct SlotOutput {
     pub events_dropped: u16,
 }
 
+impl StepDecision {
+    /// A decision to apply `accel` (and hold it), with no events.
+    pub fn new(accel: f32, mode: Mode, phase: Phase, light: Light) -> StepDecision {
+        StepDecision {
+            accel,
+            hold_accel: accel,
+            mode,
+            phase,
+            light,
+            events: heapless::Vec::new(),
+            events_dropped: 0,
+        }
+    }
+}
+
 impl SlotOutput {
     /// The output of a slot in which the controller did not run (its tick was late): the
-    /// actuator applies `hold` ([`SlotOutput::hold_accel`] of the last step), nothing is sent.
+    /// actuator applies `hold` ([`StepDecision::hold_accel`] of the last step), nothing is sent.
     pub fn held(hold: f32, mode: Mode, phase: Phase) -> SlotOutput {
         SlotOutput::new(hold, mode, phase)
     }
 
     /// The actuator's command in the `late`-th slot in a row (from 1) without a new step after
-    /// this output: [`SlotOutput::hold_accel`] for up to [`super::late::LATE_HOLD_SLOTS`] slots
+    /// this output: [`StepDecision::hold_accel`] for up to [`super::late::LATE_HOLD_SLOTS`] slots
     /// or once committed, then `-brake_max`.
     pub fn late_accel(&self, late: u32, brake_max: f32) -> f32 {
-        late_accel(self.hold_accel, self.phase, late, brake_max)
+        late_accel(
+            self.decision.hold_accel,
+            self.decision.phase,
+            late,
+            brake_max,
+        )
     }
 
     /// An output that repeats `accel` with nothing sent and no events.
     pub(super) fn new(accel: f32, mode: Mode, phase: Phase) -> SlotOutput {
+        SlotOutput::silent(StepDecision::new(accel, mode, phase, phase.light()))
+    }
+
+    /// An output that sends nothing.
+    pub fn silent(decision: StepDecision) -> SlotOutput {
         SlotOutput {
             tx: None,
             seal: None,
-            accel,
-            hold_accel: accel,
-            mode,
-            phase,
-            light: phase.light(),
-            events: heapless::Vec::new(),
-            events_dropped: 0,
+            decision,
         }
     }
 
     /// Records `e`; counts it in `events_dropped` if the output is full.
     pub(super) fn push(&mut self, e: Event) {
-        if self.events.push(e).is_err() {
-            self.events_dropped = self.events_dropped.saturating_add(1);
+        let d = &mut self.decision;
+        if d.events.push(e).is_err() {
+            d.events_dropped = d.events_dropped.saturating_add(1);
         }
     }
 

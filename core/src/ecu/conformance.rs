@@ -333,9 +333,9 @@ impl<'v, const N: usize> Replay<'v, N> {
         let out = self.controller.step_with(rec.slot, &frame, &rx, auth);
         SlotCheck {
             tx: out.tx_bytes().as_deref() != rec.tx.as_deref(),
-            accel: out.accel.to_bits() != rec.accel_bits,
-            mode: out.mode != rec.mode,
-            phase: out.phase != rec.phase,
+            accel: out.decision.accel.to_bits() != rec.accel_bits,
+            mode: out.decision.mode != rec.mode,
+            phase: out.decision.phase != rec.phase,
         }
     }
 }

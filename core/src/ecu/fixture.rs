@@ -261,6 +261,7 @@ mod tests {
             assert_eq!(c.phase(), Phase::Ack);
             let out = p.step(&mut c);
             assert!(out
+                .decision
                 .events
                 .iter()
                 .any(|e| matches!(e, crate::Event::MainCtrl { .. })));

@@ -14,10 +14,10 @@
 //! slot, never a guess.
 
 use crate::alg::mainctrl::Agreement;
-use crate::controller::{Event, Mode, Phase, SlotOutput, MAX_EVENTS};
+use crate::controller::{SlotOutput, StepDecision};
 use crate::junction::geometry::Arm;
 use crate::params::Params;
-use crate::perceive::sensor::{DetectedCar, FrontObstacle, Light, OwnMeasurement};
+use crate::perceive::sensor::{DetectedCar, FrontObstacle, OwnMeasurement};
 use crate::wire::link::{Chunk, CobsRx};
 use crate::wire::message::{MessageError, ValidFrame, MAX_FRAME};
 use core::fmt;
@@ -96,20 +96,8 @@ pub struct SlotReport {
     pub slot: u32,
     /// The frame to broadcast, as the radio sends it ([`SlotOutput::tx_bytes`]).
     pub tx: Option<heapless::Vec<u8, MAX_FRAME>>,
-    /// [`SlotOutput::accel`].
-    pub accel: f32,
-    /// [`SlotOutput::hold_accel`].
-    pub hold_accel: f32,
-    /// [`SlotOutput::mode`].
-    pub mode: Mode,
-    /// [`SlotOutput::phase`].
-    pub phase: Phase,
-    /// [`SlotOutput::light`].
-    pub light: Light,
-    /// [`SlotOutput::events`].
-    pub events: heapless::Vec<Event, MAX_EVENTS>,
-    /// [`SlotOutput::events_dropped`].
-    pub events_dropped: u16,
+    /// What the step decided ([`SlotOutput::decision`]).
+    pub decision: StepDecision,
     /// The MAINCTRL agreement, in the slot in which one was concluded
     /// ([`crate::Controller::agreement`]): for a monitor of agreement on the bench.
     pub agreement: Option<Agreement>,
@@ -125,13 +113,7 @@ impl SlotReport {
         SlotReport {
             slot,
             tx: out.tx_bytes(),
-            accel: out.accel,
-            hold_accel: out.hold_accel,
-            mode: out.mode,
-            phase: out.phase,
-            light: out.light,
-            events: out.events.clone(),
-            events_dropped: out.events_dropped,
+            decision: out.decision.clone(),
             agreement,
             step_cycles: 0,
             link_errors: 0,
@@ -148,13 +130,7 @@ impl SlotReport {
         Ok(SlotOutput {
             tx,
             seal: None,
-            accel: self.accel,
-            hold_accel: self.hold_accel,
-            mode: self.mode,
-            phase: self.phase,
-            light: self.light,
-            events: self.events.clone(),
-            events_dropped: self.events_dropped,
+            decision: self.decision.clone(),
         })
     }
 }
@@ -336,8 +312,10 @@ impl<T: DeserializeOwned, const CAP: usize> MessageRx<T, CAP> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::controller::{Event, Mode, Phase, MAX_EVENTS};
     use crate::ecu::fixture;
     use crate::junction::geometry::{Route, Turn};
+    use crate::perceive::sensor::Light;
     use crate::wire::message::{ArmSet, Frame, HeldDigest, MsgAck, MsgEnter};
 
     fn full_frame(uid: u32) -> heapless::Vec<u8, MAX_FRAME> {
@@ -411,13 +389,15 @@ mod tests {
         let report = FromEcu::Slot(SlotReport {
             slot: u32::MAX,
             tx: Some(full_frame(u32::MAX)),
-            accel: -1.0e30,
-            hold_accel: -1.0e30,
-            mode: Mode::Sd,
-            phase: Phase::Crossing,
-            light: Light::Sd,
-            events,
-            events_dropped: u16::MAX,
+            decision: StepDecision {
+                accel: -1.0e30,
+                hold_accel: -1.0e30,
+                mode: Mode::Sd,
+                phase: Phase::Crossing,
+                light: Light::Sd,
+                events,
+                events_dropped: u16::MAX,
+            },
             agreement: Some(Agreement {
                 order,
                 proceed: u8::MAX,

@@ -149,6 +149,7 @@ impl<const N: usize> Ecu<N> {
         let out = ctrl.step(inputs.slot, &frame, &rx);
         let cost = u32::try_from(cycles().saturating_sub(c0)).unwrap_or(u32::MAX);
         let concluded = out
+            .decision
             .events
             .iter()
             .any(|e| matches!(e, crate::controller::Event::MainCtrl { .. }));

@@ -11,7 +11,7 @@
 //! * [`ClockFault::Late`] — each slot, with probability `p`, the car's tick comes too late for
 //!   the slot: its controller is not stepped, it sends nothing, the frames it would have read are
 //!   lost, and its actuator applies the hold command of the last step
-//!   (`SlotOutput::hold_accel`). The draws come from the car's own seeded stream, so faults
+//!   (`StepDecision::hold_accel`). The draws come from the car's own seeded stream, so faults
 //!   do not shift the world's random stream.
 
 use crate::error::RangeError;

@@ -288,7 +288,7 @@ impl Checks<'_> {
 /// Records round starts, MAINCTRL outcomes and fallbacks of one step.
 fn record(node: &mut Node, slot: u32, outs: &[SlotOutput], report: &mut CheckReport) {
     for (i, out) in outs.iter().enumerate() {
-        for e in &out.events {
+        for e in &out.decision.events {
             match e {
                 Event::RoundStarted { .. } if node.start[i] == 0 => node.start[i] = slot,
                 Event::MainCtrl { t_en, .. } => {

@@ -362,7 +362,7 @@ impl Mover {
                 continue; // SUMO drives it
             }
             let scale = self.scale.get(&rec.index).copied().unwrap_or(1.0);
-            let target = (car.vehicle.v + f64::from(rec.out.accel) * dt).max(0.0) / scale;
+            let target = (car.vehicle.v + f64::from(rec.out.decision.accel) * dt).max(0.0) / scale;
             if self.seen.contains(&rec.index) {
                 VehicleScope::default()
                     .set_speed(c, &id, target)

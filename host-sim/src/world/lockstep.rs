@@ -163,7 +163,7 @@ pub fn two_car_round<const N: usize>(
     for slot in 1..=limit {
         let outs = cars.step(|_| Vec::new());
         for (i, out) in outs.iter().enumerate() {
-            for e in &out.events {
+            for e in &out.decision.events {
                 match e {
                     ftic_core::Event::MainCtrl { t_en: t, .. } => t_en[i] = Some(*t),
                     ftic_core::Event::Fallback(_) => return None,

@@ -30,7 +30,7 @@ use crate::world::driver::Driver;
 use crate::world::ecu_car::{EcuCar, EcuPort, EcuRun};
 use crate::world::trace::TraceRecord;
 use ftic_core::alg::mainctrl::Agreement;
-use ftic_core::controller::{Event, Mode, Phase, SlotOutput};
+use ftic_core::controller::{Event, Mode, Phase, SlotOutput, StepDecision};
 use ftic_core::ecu::link::{CarSetup, ECU_LINK_VERSION};
 use ftic_core::{
     ecu::conformance, Controller, DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Route,
@@ -88,7 +88,7 @@ const PARALLEL_DETECTIONS: usize = 4000;
 /// step's hold command and phase, and the late slots since.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hold {
-    /// `SlotOutput::hold_accel` of the last step.
+    /// `StepDecision::hold_accel` of the last step.
     pub accel: f32,
     /// The phase after the last step (the controller's phase until its next step).
     pub phase: Phase,
@@ -102,9 +102,9 @@ impl Hold {
     /// After a step that returned `out`.
     pub fn after(out: &SlotOutput) -> Hold {
         Hold {
-            accel: out.hold_accel,
-            phase: out.phase,
-            mode: out.mode,
+            accel: out.decision.hold_accel,
+            phase: out.decision.phase,
+            mode: out.decision.mode,
             late: 0,
         }
     }
@@ -619,7 +619,7 @@ impl World {
         rx: Vec<FrameBytes>,
         out: SlotOutput,
     ) -> CarSlot {
-        car.vehicle.light = out.light;
+        car.vehicle.light = out.decision.light;
         car.hold = Hold::after(&out);
         let tx = out.tx_bytes().map(|b| b.to_vec());
         CarSlot {
@@ -647,7 +647,7 @@ impl World {
         car.hold.late = late.saturating_add(1);
         let accel = ftic_core::controller::clock::late_accel(accel, phase, late + 1, brake_max);
         let mut out = SlotOutput::held(accel, car.mode(), phase);
-        out.light = car.vehicle.light;
+        out.decision.light = car.vehicle.light;
         CarSlot::silent(i, t, reading, out, car.vehicle.clone())
     }
 
@@ -667,17 +667,12 @@ impl World {
             _ => 0.0,
         };
         let phase = car.phase(&p);
-        let out = SlotOutput {
-            tx: None,
-            seal: None,
-            accel: accel as f32,
-            hold_accel: accel as f32,
-            mode: ftic_core::Mode::Sd,
+        let out = SlotOutput::silent(StepDecision::new(
+            accel as f32,
+            ftic_core::Mode::Sd,
             phase,
-            light: Light::Off,
-            events: Default::default(),
-            events_dropped: 0,
-        };
+            Light::Off,
+        ));
         car.inbox.clear();
         CarSlot::silent(i, t, reading, out, car.vehicle.clone())
     }
@@ -791,7 +786,7 @@ impl World {
         }
         for rec in records.iter_mut() {
             let c = &mut self.cars[rec.index];
-            self.motions[rec.index] = c.vehicle.advance(f64::from(rec.out.accel), &p, dt);
+            self.motions[rec.index] = c.vehicle.advance(f64::from(rec.out.decision.accel), &p, dt);
             let out = f64::from(
                 c.vehicle.route.path_length(p.vehicle.lane_width_m) + p.vehicle.car_length_m,
             ) + RETIRE_AFTER_M;
@@ -807,12 +802,13 @@ impl World {
     fn observe(&mut self, t: u32, records: &[CarSlot]) {
         let p = self.params;
         for rec in records {
-            self.monitor.on_events(rec.index, &rec.out.events);
+            self.monitor.on_events(rec.index, &rec.out.decision.events);
             if self.cars[rec.index].retired {
                 self.monitor.on_retired(rec.index, t);
             }
             let concluded = rec
                 .out
+                .decision
                 .events
                 .iter()
                 .any(|e| matches!(e, Event::MainCtrl { .. }));
@@ -1041,9 +1037,9 @@ impl VectorRecorder {
                 .tx
                 .as_deref()
                 .and_then(|b| heapless::Vec::from_slice(b).ok()),
-            accel_bits: rec.out.accel.to_bits(),
-            mode: rec.out.mode,
-            phase: rec.out.phase,
+            accel_bits: rec.out.decision.accel.to_bits(),
+            mode: rec.out.decision.mode,
+            phase: rec.out.decision.phase,
         };
         let mut buf = [0u8; 1024];
         match conformance::encode_into(&record, &mut buf) {
@@ -1086,16 +1082,16 @@ impl From<&CarSlot> for TraceRecord {
             uid: r.vehicle.uid,
             x: (r.vehicle.x * 1000.0).round() / 1000.0,
             v: (r.vehicle.v * 1000.0).round() / 1000.0,
-            accel: r.out.accel,
-            phase: r.out.phase,
-            mode: r.out.mode,
-            light: r.out.light,
+            accel: r.out.decision.accel,
+            phase: r.out.decision.phase,
+            mode: r.out.decision.mode,
+            light: r.out.decision.light,
             sent_enter: frame.is_some_and(|f| f.enter.is_some()),
             sent_ack: frame.is_some_and(|f| f.ack.is_some()),
             tx_bytes: r.tx.as_ref().map_or(0, |b| b.len()),
             rx_from: r.rx_from.clone(),
             lost_from: r.lost_from.clone(),
-            events: r.out.events.to_vec(),
+            events: r.out.decision.events.to_vec(),
         }
     }
 }

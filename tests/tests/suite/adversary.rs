@@ -72,7 +72,7 @@ fn forged_first_msgenter_never_completes_a_round() {
         let mut outs = h.step_adding(0, std::slice::from_ref(&f));
         let mut events = Vec::new();
         for _ in 0..12 {
-            events.extend(outs.iter().map(|o| o.events.clone()));
+            events.extend(outs.iter().map(|o| o.decision.events.clone()));
             outs = h.step_clean();
         }
         let all: Vec<Event> = events.iter().flatten().copied().collect();
@@ -121,6 +121,7 @@ fn stale_replay_is_dropped_and_the_round_completes() {
         clean.step_clean();
         injected += replays.len();
         stale += outs[0]
+            .decision
             .events
             .iter()
             .filter(|e| matches!(e, Event::Stale { .. }))
@@ -152,7 +153,7 @@ fn sybil_identities_cannot_join_or_split_a_round() {
     for s in &sybils {
         let mut h = h.clone();
         let outs = h.step_adding(0, std::slice::from_ref(s));
-        let ev = &outs[0].events;
+        let ev = &outs[0].decision.events;
         if on_lane_2(s) {
             assert!(
                 ev.contains(&Event::Fallback(FallbackReason::Conflict)),
@@ -188,9 +189,10 @@ fn conflicting_msgenters_in_one_slot_fall_back() {
     // is the equivocation itself
     let outs = h.step_replacing(0, &[e(14.0), e(20.0)]);
     assert!(outs[0]
+        .decision
         .events
         .contains(&Event::Fallback(FallbackReason::Conflict)));
-    assert_eq!(outs[0].phase, Phase::SdOnly);
+    assert_eq!(outs[0].decision.phase, Phase::SdOnly);
 }
 
 /// The attacks in the full simulator (kinematics, noisy sensors): two cars on crossing routes
@@ -255,8 +257,9 @@ fn a_stale_msgenter_of_an_earlier_round_is_dropped_not_a_conflict() {
             .to_vec()
     };
     let outs = h.step_adding(0, std::slice::from_ref(&old_round));
-    assert!(outs[0].events.contains(&Event::Stale { sent: 0 }));
+    assert!(outs[0].decision.events.contains(&Event::Stale { sent: 0 }));
     assert!(!outs[0]
+        .decision
         .events
         .iter()
         .any(|e| matches!(e, Event::Fallback(_))));
@@ -278,6 +281,7 @@ fn a_stale_msgenter_of_an_earlier_round_is_dropped_not_a_conflict() {
     h.step_clean();
     let outs = h.step_adding(0, std::slice::from_ref(&fresh));
     assert!(outs[0]
+        .decision
         .events
         .contains(&Event::Fallback(FallbackReason::Conflict)));
 }

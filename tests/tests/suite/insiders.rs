@@ -54,7 +54,7 @@ fn run(params: Params, slots: u32) -> (Controller<4>, Vec<Event>) {
             let rx: Vec<&[u8]> = inbox[i].iter().map(|b| b.as_slice()).collect();
             let out = cars[i].step(slot, &frame, &rx);
             if i == 0 {
-                events.extend(out.events.iter().cloned());
+                events.extend(out.decision.events.iter().cloned());
             }
             sent.push(out.tx_bytes().map(|b| b.to_vec()));
         }

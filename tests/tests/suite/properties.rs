@@ -157,10 +157,10 @@ proptest! {
             let refs: Vec<&[u8]> = rx.iter().chain(&forged).map(|b| b.as_slice()).collect();
             let out = car.step_with(slot, &f, &refs, &mut auth);
             prop_assert!(out.tx.is_none() || out.seal.is_some());
-            prop_assert!(!out.events.iter().any(|e| matches!(
+            prop_assert!(!out.decision.events.iter().any(|e| matches!(
                 e,
                 ftic_core::Event::RoundExtended { .. } | ftic_core::Event::Fallback(_)
-            )), "{:?}", out.events);
+            )), "{:?}", out.decision.events);
         }
         prop_assert!(car.round().is_none_or(|r| r.peers().iter().all(|p| p.enter.is_none())));
     }

@@ -11,7 +11,7 @@ use ftic_core::{
 use ftic_tests::{Harness, CROSSING};
 
 fn has(out: &ftic_core::SlotOutput, pred: impl Fn(&Event) -> bool) -> bool {
-    out.events.iter().any(pred)
+    out.decision.events.iter().any(pred)
 }
 
 /// Feeds `bytes` to car 1 in slot 2 of a normal round and returns its output.
@@ -20,7 +20,7 @@ fn inject(bytes: Vec<u8>) -> ftic_core::SlotOutput {
     h.step_clean();
     let outs = h.step_adding(0, std::slice::from_ref(&bytes));
     // the genuine exchange is unaffected: car 1 still moved to ACK state with car 2's MSGENTER
-    assert_eq!(outs[0].phase, Phase::Ack);
+    assert_eq!(outs[0].decision.phase, Phase::Ack);
     outs[0].clone()
 }
 
@@ -63,11 +63,12 @@ fn garbage_frames() {
             .collect();
         let out = inject(b);
         assert!(
-            out.events
+            out.decision
+                .events
                 .iter()
                 .all(|e| matches!(e, Event::Decode(_) | Event::Ignored(_) | Event::OwnEcho)),
             "{:?}",
-            out.events
+            out.decision.events
         );
     }
 }
@@ -130,7 +131,7 @@ fn duplicated_and_replayed_frames() {
     h.step_clean();
     let dup = h.sent[1].clone().unwrap();
     let outs = h.step_adding(0, &[dup.clone(), dup.clone()]);
-    assert_eq!(outs[0].phase, Phase::Ack);
+    assert_eq!(outs[0].decision.phase, Phase::Ack);
     let outs = h.step_clean();
     assert!(has(&outs[0], |e| matches!(
         e,
@@ -164,12 +165,12 @@ fn conflicting_msgenter_falls_back_and_the_paper_mode_keeps_the_first() {
     let (_, outs) = run(Params::unsigned().with_max_failures(10));
     assert!(has(&outs[0], |e| *e
         == Event::Fallback(FallbackReason::Conflict)));
-    assert_eq!(outs[0].phase, Phase::SdOnly);
+    assert_eq!(outs[0].decision.phase, Phase::SdOnly);
     // the paper's model trusts every frame: the first MSGENTER is kept and the round completes
     let (mut h, outs) = run(Params::paper().with_max_failures(10));
     assert!(!has(&outs[0], |e| matches!(e, Event::Fallback(_))));
     let agreed = h.step_clean();
-    assert!(agreed.iter().all(|o| o.phase != Phase::SdOnly));
+    assert!(agreed.iter().all(|o| o.decision.phase != Phase::SdOnly));
     assert_eq!(h.cars.cars[0].agreement(), h.cars.cars[1].agreement());
 }
 
@@ -221,7 +222,7 @@ fn msgenter_from_the_own_lane_leaves_v2v() {
     let outs = h.step_adding(0, std::slice::from_ref(&b));
     assert!(has(&outs[0], |e| *e
         == Event::Fallback(FallbackReason::SameLane)));
-    assert_eq!(outs[0].phase, Phase::SdOnly);
+    assert_eq!(outs[0].decision.phase, Phase::SdOnly);
 }
 
 #[test]
@@ -257,7 +258,7 @@ fn more_cars_than_capacity_stay_in_sd() {
         &[],
     );
     assert!(has(&out, |e| *e == Event::TooManyPeers));
-    assert_eq!(out.phase, Phase::Approach);
+    assert_eq!(out.decision.phase, Phase::Approach);
     assert!(out.tx.is_none());
 }
 
@@ -303,7 +304,7 @@ fn nan_own_position_and_bad_detections() {
         &[],
     );
     assert!(has(&out, |e| *e == Event::NoEstimate));
-    assert_eq!(out.accel, -p.vehicle.brake_max);
+    assert_eq!(out.decision.accel, -p.vehicle.brake_max);
     // with an estimate, a NaN measurement is rejected and the estimate kept
     let good = OwnMeasurement {
         position: -100.0,
@@ -329,7 +330,7 @@ fn nan_own_position_and_bad_detections() {
         &[],
     );
     assert!(has(&out, |e| matches!(e, Event::Estimator(_))));
-    assert!(c.estimator().position().is_finite() && out.accel.is_finite());
+    assert!(c.estimator().position().is_finite() && out.decision.accel.is_finite());
     // a detected car with NaN fields blocks the SD crossing rule
     let nan = DetectedCar {
         track: 5,
@@ -388,9 +389,9 @@ fn slot_gaps_count_as_lost_slots_and_clock_faults_resynchronise_in_sd() {
     let out = step_at(&mut h, 5, 6);
     assert!(has(&out, |e| *e == Event::Clock(ClockFault::Repeat)));
     assert!(has(&out, |e| *e == Event::Fallback(FallbackReason::Clock)));
-    assert_eq!(out.phase, Phase::SdOnly);
+    assert_eq!(out.decision.phase, Phase::SdOnly);
     // far from the line the actuator may hold the command through late ticks
-    assert_eq!(out.hold_accel, out.accel);
+    assert_eq!(out.decision.hold_accel, out.decision.accel);
     assert_eq!(out.late_accel(LATE_HOLD_SLOTS + 1, 6.0), -6.0);
     let out = step_at(&mut h, 2, 7);
     assert!(has(&out, |e| *e == Event::Clock(ClockFault::Back(3))));
@@ -399,7 +400,7 @@ fn slot_gaps_count_as_lost_slots_and_clock_faults_resynchronise_in_sd() {
     assert!(has(&out, |e| *e
         == Event::Clock(ClockFault::Jump(MAX_SLOT_GAP + 1))));
     let out = step_at(&mut h, 3 + MAX_SLOT_GAP + 2, 9);
-    assert!(out.events.is_empty(), "{:?}", out.events);
+    assert!(out.decision.events.is_empty(), "{:?}", out.decision.events);
 }
 
 #[test]
@@ -432,7 +433,18 @@ fn event_overflow_is_counted_not_lost_silently() {
     let mut h = Harness::new(&CROSSING, 10);
     h.step_clean();
     let outs = h.step_adding(0, &vec![vec![0xEE; 3]; 20]);
-    assert_eq!(outs[0].events.len(), ftic_core::controller::MAX_EVENTS);
-    assert!(outs[0].events_dropped >= 12, "{}", outs[0].events_dropped);
-    assert_eq!(outs[0].phase, Phase::Ack, "the genuine frame still counted");
+    assert_eq!(
+        outs[0].decision.events.len(),
+        ftic_core::controller::MAX_EVENTS
+    );
+    assert!(
+        outs[0].decision.events_dropped >= 12,
+        "{}",
+        outs[0].decision.events_dropped
+    );
+    assert_eq!(
+        outs[0].decision.phase,
+        Phase::Ack,
+        "the genuine frame still counted"
+    );
 }

@@ -70,7 +70,7 @@ fn every_forgery_is_dropped_and_the_round_is_unchanged() {
             let outs = h.step_adding(0, std::slice::from_ref(&f));
             let mut reference = clean.clone();
             let expected = reference.step_clean();
-            let ev = &outs[0].events;
+            let ev = &outs[0].decision.events;
             let dropped = ev
                 .iter()
                 .any(|e| matches!(e, Event::Unauthentic { .. } | Event::Stale { .. }));
@@ -101,7 +101,7 @@ fn an_unsigned_frame_is_refused() {
         .unwrap()
         .to_vec();
     let outs = h.step_replacing(0, std::slice::from_ref(&bare));
-    assert!(outs[0].events.contains(&Event::Unauthentic {
+    assert!(outs[0].decision.events.contains(&Event::Unauthentic {
         sender: 2,
         error: AuthError::Unsigned
     }));
@@ -141,6 +141,7 @@ fn a_car_without_keys_sends_nothing_and_its_round_falls_back() {
         let out = car.step(slot, &f, &[]);
         assert!(out.tx.is_none());
         signfails += out
+            .decision
             .events
             .iter()
             .filter(|e| **e == Event::SignFailed(AuthError::NoKey))
