@@ -34,6 +34,10 @@ echo "--- replay on netduinoplus2 (STM32F405)"
 cargo build --release --no-default-features --features board-netduinoplus2
 FTIC_QEMU_MACHINE=netduinoplus2 FTIC_QEMU_TIMEOUT=120 ./qemu-run.sh target/thumbv7em-none-eabihf/release/ftic-firmware
 
+echo "--- the cost images of docs/PERFORMANCE.md still build (they run under -icount there, not here)"
+cargo check -q --release --features cost
+cargo check -q --profile release-signed --features cost,signed
+
 echo "--- a corrupted vector must fail"
 if FTIC_QEMU_TIMEOUT=120 cargo run --release --features corrupt-vector; then
   echo "the corrupted vector was accepted" >&2

@@ -118,6 +118,7 @@ fn signed_steps(keys: &mut SignedKeys) -> Option<(u64, u64, bool)> {
         .collect();
     let (ack_cost, out) = step(&mut c, 3, &acks);
     let completed = out
+        .decision
         .events
         .iter()
         .any(|e| matches!(e, ftic_core::Event::MainCtrl { .. }));
