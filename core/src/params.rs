@@ -248,6 +248,12 @@ fn check<T: Value>(name: &'static str, v: T, lo: T, hi: T) -> Result<(), ParamsE
 mod tests {
     use super::*;
 
+    /// docs/MEMORY.md: four groups padded each, and the rules.
+    #[test]
+    fn params_have_a_fixed_size() {
+        assert_eq!(core::mem::size_of::<Params>(), 88);
+    }
+
     #[test]
     fn default_is_valid() {
         Params::default().validate().unwrap();
