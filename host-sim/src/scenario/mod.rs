@@ -160,7 +160,7 @@ macro_rules! params_override {
             /// The first parameter set here that a scenario takes from another table.
             fn misplaced(&self) -> Option<(&'static str, &'static str)> {
                 $( $(
-                    if override_settable!($source).is_none() && self.$field.is_some() {
+                    if !override_settable!($source) && self.$field.is_some() {
                         return Some((stringify!($field), stringify!($source)));
                     }
                 )* )*
@@ -181,13 +181,13 @@ macro_rules! override_source {
     };
 }
 
-/// `Some(())` if `[params]` may set a parameter of this source.
+/// Whether `[params]` may set a parameter of this source.
 macro_rules! override_settable {
     (scenario) => {
-        Some(())
+        true
     };
     (sensors) => {
-        None::<()>
+        false
     };
 }
 
