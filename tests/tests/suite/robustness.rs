@@ -406,24 +406,15 @@ fn slot_gaps_count_as_lost_slots_and_clock_faults_resynchronise_in_sd() {
 #[test]
 fn invalid_parameters() {
     let r = Route::from_lane_numbers(1, 3).unwrap();
-    for p in [
-        {
-            let mut p = Params::default();
-            p.paper.slot_s = f32::NAN;
-            p
-        },
-        Params::default().with_max_failures(60_000),
-        {
-            let mut p = Params::default();
-            p.vehicle.brake_max = 0.0;
-            p
-        },
-        {
-            let mut p = Params::default();
-            p.paper.epsilon = 1.5;
-            p
-        },
-    ] {
+    let bad: [fn(&mut Params); 4] = [
+        |p| p.paper.slot_s = f32::NAN,
+        |p| p.paper.max_failures = 60_000,
+        |p| p.vehicle.brake_max = 0.0,
+        |p| p.paper.epsilon = 1.5,
+    ];
+    for set in bad {
+        let mut p = Params::default();
+        set(&mut p);
         assert!(Controller::<4>::new(1, r, p).is_err());
     }
 }
