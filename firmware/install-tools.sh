@@ -8,6 +8,7 @@ if ! command -v qemu-system-arm >/dev/null || ! command -v arm-none-eabi-size >/
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq qemu-system-arm binutils-arm-none-eabi >/dev/null
 fi
-command -v flip-link >/dev/null || cargo install --locked flip-link
-command -v defmt-print >/dev/null || cargo install --locked defmt-print
+# unoptimized: a third less build time, and the tools only link and decode a few kilobytes of log
+command -v flip-link >/dev/null || cargo install --locked --debug flip-link
+command -v defmt-print >/dev/null || cargo install --locked --debug defmt-print
 rustup target add thumbv7em-none-eabihf >/dev/null
