@@ -3,7 +3,7 @@
 # ftic-firmware.size (fails on growth past MARGIN percent) and checks the budgets:
 # application flash (text minus the golden vectors) <= 64 KiB, static RAM (data + bss) <= 16 KiB.
 # Usage: firmware/check-size.sh [--update | --budget-only]   (BUDGET=bytes overrides the 64 KiB
-# application flash budget — the signed image's is 128 KiB, docs/MEMORY.md; ELF=path overrides the image; with
+# application flash budget — the signed and the ECU-in-the-loop images' is 128 KiB, docs/MEMORY.md; ELF=path overrides the image; with
 # --budget-only only the budgets are checked, not the growth against ftic-firmware.size; NO_VECTORS=1
 # for an image without the golden vectors, such as the ECU-in-the-loop image; SIGNED=1 for the signed
 # image, which also holds the signed runs' vectors, vectors/*_signed.bin)

@@ -47,7 +47,11 @@ fn frames(c: &mut Criterion) {
         f.sender,
         1,
         f.enter,
-        Some(MsgAck::new(f.sender, ArmSet::single(Arm::A2), digest)),
+        Some(MsgAck::new(
+            f.sender,
+            ftic_core::junction::cross::lanes_of(ArmSet::single(Arm::A2)),
+            digest,
+        )),
     );
     let bytes = both.encode_vec().unwrap();
     c.bench_function("frame/encode", |b| {
@@ -75,7 +79,11 @@ fn crypto(c: &mut Criterion) {
         f.sender,
         1,
         f.enter,
-        Some(MsgAck::new(f.sender, ArmSet::single(Arm::A2), digest)),
+        Some(MsgAck::new(
+            f.sender,
+            ftic_core::junction::cross::lanes_of(ArmSet::single(Arm::A2)),
+            digest,
+        )),
     );
     let pki = ftic_host_sim::security::keys::Pki::new(1, [f.sender, 99]).unwrap();
     let tbs = frame_tbs(&both);

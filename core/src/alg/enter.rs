@@ -192,7 +192,11 @@ impl<const N: usize> EnterRound<N> {
 
     /// The `MSGACK` certifying what this car holds now.
     pub fn own_ack(&self) -> MsgAck {
-        MsgAck::new(self.own.uid, self.held(), self.held_digest())
+        MsgAck::new(
+            self.own.uid,
+            crate::junction::cross::lanes_of(self.held()),
+            self.held_digest(),
+        )
     }
 
     /// The slot of the round's first `MSGENTER`.
@@ -250,7 +254,7 @@ impl<const N: usize> EnterRound<N> {
         match &self.sent_ack {
             None => h.write_u8(0x80),
             Some(a) => {
-                h.write_u8(a.held.bits());
+                h.write_u16(a.held.bits());
                 h.write(&a.digest.0);
             }
         }
@@ -423,10 +427,17 @@ impl<const N: usize> EnterRound<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::junction::cross::lanes_of;
     use crate::junction::geometry::{Route, Turn};
 
     fn enter(uid: u32, arm: Arm) -> MsgEnter {
-        MsgEnter::new(uid, Route::with_turn(arm, Turn::Straight), uid as f32).unwrap()
+        MsgEnter::new(
+            uid,
+            Route::with_turn(arm, Turn::Straight),
+            crate::junction::cross::default_digest(),
+            uid as f32,
+        )
+        .unwrap()
     }
 
     #[test]
@@ -442,9 +453,12 @@ mod tests {
         assert_eq!(r1.end_slot(2, 10), Progress::Pending { failure: false });
         let (e, a) = r1.transmit();
         assert!(e.is_none());
-        assert_eq!(a.unwrap().held, ArmSet::single(Arm::A1).with(Arm::A2));
+        assert_eq!(
+            a.unwrap().held,
+            lanes_of(ArmSet::single(Arm::A1).with(Arm::A2))
+        );
         r1.begin_slot();
-        let lanes = ArmSet::single(Arm::A1).with(Arm::A2);
+        let lanes = lanes_of(ArmSet::single(Arm::A1).with(Arm::A2));
         // the same lanes with other contents do not count when contents are certified
         let other = MsgAck::new(2, lanes, HeldDigest([1; 16]));
         assert_eq!(r1.on_ack(&other, true), RxOutcome::OtherSet);
@@ -466,7 +480,7 @@ mod tests {
         r.transmit();
         r.begin_slot();
         // peer 2 claims to hold lanes 1,2,3
-        let lanes = ArmSet::single(Arm::A1).with(Arm::A2).with(Arm::A3);
+        let lanes = lanes_of(ArmSet::single(Arm::A1).with(Arm::A2).with(Arm::A3));
         let digest = r.held_digest();
         assert_eq!(
             r.on_ack(&MsgAck::new(2, lanes, digest), false),
@@ -498,7 +512,14 @@ mod tests {
         );
         assert_eq!(r.on_enter(&enter(4, Arm::A3), true), RxOutcome::Full);
         assert_eq!(
-            r.on_ack(&MsgAck::new(77, ArmSet::EMPTY, HeldDigest::default()), true),
+            r.on_ack(
+                &MsgAck::new(
+                    77,
+                    crate::junction::cross::lanes_of(ArmSet::EMPTY),
+                    HeldDigest::default()
+                ),
+                true
+            ),
             RxOutcome::UnknownAck
         );
         let too_many = ArmSet::single(Arm::A2).with(Arm::A3);
@@ -526,7 +547,7 @@ mod tests {
         assert_ne!(now.digest, sent.digest);
         let all = [e1, enter(2, Arm::A2), enter(3, Arm::A3), enter(4, Arm::A4)];
         assert_eq!(now.digest, HeldDigest::of(all.iter()));
-        assert_eq!(now.held, r.held());
+        assert_eq!(now.held, lanes_of(r.held()));
     }
 
     #[test]

@@ -129,7 +129,13 @@ mod tests {
     use crate::junction::geometry::{Route, Turn};
 
     fn e(uid: u32, arm: Arm, turn: Turn, tau: f32) -> MsgEnter {
-        MsgEnter::new(uid, Route::with_turn(arm, turn), tau).unwrap()
+        MsgEnter::new(
+            uid,
+            Route::with_turn(arm, turn),
+            crate::junction::cross::default_digest(),
+            tau,
+        )
+        .unwrap()
     }
 
     #[test]

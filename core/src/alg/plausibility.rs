@@ -59,7 +59,13 @@ mod tests {
     use crate::perceive::sensor::{Light, Zone};
 
     fn claim(arm: Arm, tau: f32) -> MsgEnter {
-        MsgEnter::new(7, Route::with_turn(arm, Turn::Straight), tau).unwrap()
+        MsgEnter::new(
+            7,
+            Route::with_turn(arm, Turn::Straight),
+            crate::junction::cross::default_digest(),
+            tau,
+        )
+        .unwrap()
     }
 
     #[test]

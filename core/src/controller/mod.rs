@@ -45,6 +45,7 @@ use crate::alg::mainctrl::{Agreement, Decision};
 use crate::alg::sd::{self, Cond3Latch};
 use crate::junction::geometry::Route;
 use crate::junction::kinematics;
+use crate::junction::model::JunctionDigest;
 use crate::params::{Params, ParamsError};
 use crate::perceive::crosscheck::CrossCheck;
 use crate::perceive::sensor::SensorFrame;
@@ -108,6 +109,10 @@ pub struct Controller<const MAX_PEERS: usize> {
     uid: u32,
     route: Route,
     params: Params,
+    /// The digest of the junction `params` describe (the paper's cross with its lane width,
+    /// [`crate::junction::cross::digest`]): every `MSGENTER` carries it, and a frame with
+    /// another is ignored ([`Event::OtherJunction`]).
+    junction: JunctionDigest,
     /// The standard-normal quantile of `ε` (eq. (2)), derived from `params` once.
     z_eps: f32,
     kf: Kalman,
@@ -131,6 +136,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             uid,
             route,
             params,
+            junction: crate::junction::cross::digest(params.vehicle.lane_width_m),
             z_eps: estimator::tail_quantile(params.paper.epsilon),
             kf: Kalman::new(),
             last_slot: None,
@@ -387,14 +393,15 @@ mod tests {
     use crate::junction::geometry::{Arm, Turn};
     use crate::perceive::sensor::SensorFrame;
 
-    /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 800 + 16·N bytes on a 64-bit
-    /// host (760 + 16·N measured, of which 392 B are the track memory, 24 B the sensor
-    /// cross-checks and 56 B the held-set digests of the round and the ACK linger); a 1 KiB
-    /// budget holds for N ≤ 14.
+    /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 840 + 24·N bytes on a 64-bit
+    /// host (816 + 24·N measured, of which 392 B are the track memory, 24 B the sensor
+    /// cross-checks and 56 B the held-set digests of the round and the ACK linger; a peer's
+    /// 24 B are mostly its 20-byte `MSGENTER`, the junction digest included); a 1 KiB budget
+    /// holds for N ≤ 8.
     #[test]
     fn size_of_controller_within_budget() {
         fn budget(n: usize) -> usize {
-            800 + 16 * n
+            840 + 24 * n
         }
         assert!(core::mem::size_of::<Controller<2>>() <= budget(2));
         assert!(core::mem::size_of::<Controller<4>>() <= budget(4));
@@ -409,7 +416,7 @@ mod tests {
             8 * core::mem::size_of::<crate::alg::enter::Peer>()
         );
         assert!(
-            core::mem::size_of::<SlotOutput>() <= 240,
+            core::mem::size_of::<SlotOutput>() <= 256,
             "{}",
             core::mem::size_of::<SlotOutput>()
         );

@@ -80,6 +80,9 @@ impl<const N: usize> Controller<N> {
                     out.push(Event::Stale { sent: f.slot })
                 }
                 Ok((f, _)) if f.sender == uid => out.push(Event::OwnEcho),
+                Ok((f, _)) if f.enter.is_some_and(|e| e.junction != self.junction) => {
+                    out.push(Event::OtherJunction { sender: f.sender })
+                }
                 Ok((f, seal)) => {
                     let own = self.route.clane();
                     let p = &self.params;
@@ -325,7 +328,7 @@ impl<const N: usize> Controller<N> {
         if !send {
             return None;
         }
-        let own = match MsgEnter::new(self.uid, self.route, self.own_mti()) {
+        let own = match MsgEnter::new(self.uid, self.route, self.junction, self.own_mti()) {
             Ok(m) => m,
             Err(e) => {
                 out.push(Event::Encode(e));

@@ -102,6 +102,13 @@ pub enum Event {
     /// More detections than the merged list holds ([`crate::perceive::track_memory::MERGED_MAX`]): this
     /// many of the farthest on their arms were left out.
     DetectionsLeftOut(u16),
+    /// A frame whose `MSGENTER` names another junction than this car's (its
+    /// [`crate::junction::model::JunctionDigest`] differs): the two cars hold different maps,
+    /// so the frame is ignored, as if lost, and no round agrees with its sender.
+    OtherJunction {
+        /// The frame's sender.
+        sender: u32,
+    },
 }
 
 /// What one [`super::Controller::step`] returns: the frame to send, and what the step decided.

@@ -25,8 +25,9 @@ use crate::wire::message::MAX_FRAME;
 use core::fmt;
 use serde::{Deserialize, Serialize};
 
-/// Version of the vector format (2: the header carries the keys of a signed run).
-pub const VECTOR_VERSION: u8 = 2;
+/// Version of the vector format (2: the header carries the keys of a signed run; 3: its frames
+/// are of wire version 4, lanes by id and the junction's digest in every `MSGENTER`).
+pub const VECTOR_VERSION: u8 = 3;
 /// Most detected cars one record holds.
 pub const MAX_OTHERS: usize = 8;
 /// Most received frames one record holds.
@@ -253,10 +254,50 @@ pub fn encode_into<T: Serialize>(v: &T, out: &mut [u8]) -> Result<usize, VectorE
         .map_err(|_| VectorError::Malformed)
 }
 
-/// A replay of one vector through a fresh controller with room for `N` competitors.
-pub struct Replay<'v, const N: usize> {
+/// Reads a vector's header and then its records, of any format version whose layout is this
+/// one's (versions 2 and 3 differ only in the frame bytes they hold): what a comparison of two
+/// vectors reads (`ftic-sim vector-diff`); [`Replay`] checks the version.
+pub fn read(bytes: &[u8]) -> Result<(VectorHeader<'_>, Records<'_>), VectorError> {
+    let (header, rest): (VectorHeader<'_>, _) =
+        postcard::take_from_bytes(bytes).map_err(|_| VectorError::Malformed)?;
+    let records = Records {
+        rest,
+        left: header.slots,
+    };
+    Ok((header, records))
+}
+
+/// The records of a vector, in order ([`read`]).
+pub struct Records<'v> {
     rest: &'v [u8],
     left: u32,
+}
+
+impl Iterator for Records<'_> {
+    type Item = Result<SlotRecord, VectorError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.left == 0 {
+            return (!self.rest.is_empty()).then_some(Err(VectorError::Trailing));
+        }
+        match postcard::take_from_bytes(self.rest) {
+            Ok((rec, rest)) => {
+                self.rest = rest;
+                self.left -= 1;
+                Some(Ok(rec))
+            }
+            Err(_) => {
+                self.left = 0;
+                self.rest = &[];
+                Some(Err(VectorError::Truncated))
+            }
+        }
+    }
+}
+
+/// A replay of one vector through a fresh controller with room for `N` competitors.
+pub struct Replay<'v, const N: usize> {
+    records: Records<'v>,
     /// The vector's header.
     pub header: VectorHeader<'v>,
     /// The controller under test.
@@ -266,8 +307,7 @@ pub struct Replay<'v, const N: usize> {
 impl<'v, const N: usize> Replay<'v, N> {
     /// Reads the header and builds the controller.
     pub fn new(bytes: &'v [u8]) -> Result<Self, VectorError> {
-        let (header, rest): (VectorHeader<'v>, _) =
-            postcard::take_from_bytes(bytes).map_err(|_| VectorError::Malformed)?;
+        let (header, records) = read(bytes)?;
         if header.version != VECTOR_VERSION {
             return Err(VectorError::Version(header.version));
         }
@@ -275,8 +315,7 @@ impl<'v, const N: usize> Replay<'v, N> {
         let controller =
             Controller::new(header.uid, route, header.params).map_err(VectorError::Controller)?;
         Ok(Replay {
-            rest,
-            left: header.slots,
+            records,
             header,
             controller,
         })
@@ -294,20 +333,10 @@ impl<'v, const N: usize> Replay<'v, N> {
         &mut self,
         auth: &mut A,
     ) -> Option<Result<(u32, SlotCheck), VectorError>> {
-        if self.left == 0 {
-            return if self.rest.is_empty() {
-                None
-            } else {
-                Some(Err(VectorError::Trailing))
-            };
-        }
-        let (rec, rest): (SlotRecord, _) = match postcard::take_from_bytes(self.rest) {
-            Ok(x) => x,
-            Err(_) => return Some(Err(VectorError::Truncated)),
-        };
-        self.rest = rest;
-        self.left -= 1;
-        Some(Ok((rec.slot, self.check_with(&rec, auth))))
+        Some(match self.records.next()? {
+            Ok(rec) => Ok((rec.slot, self.check_with(&rec, auth))),
+            Err(e) => Err(e),
+        })
     }
 
     /// Steps the controller with `rec`'s inputs, unsigned, and compares with its outputs.

@@ -87,7 +87,7 @@ pub fn enter_frame(k: usize, tau: f32, slot: u32) -> Bytes {
     encode(Frame::new(
         uid,
         slot,
-        MsgEnter::new(uid, route, tau).ok(),
+        MsgEnter::new(uid, route, crate::junction::cross::default_digest(), tau).ok(),
         None,
     ))
 }
@@ -99,7 +99,11 @@ pub fn ack_frame(k: usize, held: ArmSet, digest: HeldDigest, slot: u32) -> Bytes
         uid,
         slot,
         None,
-        Some(MsgAck::new(uid, held, digest)),
+        Some(MsgAck::new(
+            uid,
+            crate::junction::cross::lanes_of(held),
+            digest,
+        )),
     ))
 }
 
@@ -108,7 +112,11 @@ pub fn ack_frame(k: usize, held: ArmSet, digest: HeldDigest, slot: u32) -> Bytes
 /// from an arm that already has a competitor, or from the own lane, which ends V2V.)
 pub fn noise_frame(k: usize, slot: u32) -> Bytes {
     let uid = 100 + k as u32;
-    let ack = MsgAck::new(uid, ArmSet::single(Arm::A1), HeldDigest::default());
+    let ack = MsgAck::new(
+        uid,
+        crate::junction::cross::lanes_of(ArmSet::single(Arm::A1)),
+        HeldDigest::default(),
+    );
     encode(Frame::new(uid, slot, None, Some(ack)))
 }
 

@@ -319,8 +319,18 @@ mod tests {
     use crate::wire::message::{ArmSet, Frame, HeldDigest, MsgAck, MsgEnter};
 
     fn full_frame(uid: u32) -> heapless::Vec<u8, MAX_FRAME> {
-        let enter = MsgEnter::new(uid, Route::with_turn(Arm::A2, Turn::Left), 1.0e9).unwrap();
-        let ack = MsgAck::new(uid, ArmSet::single(Arm::A1), HeldDigest([0xff; 16]));
+        let enter = MsgEnter::new(
+            uid,
+            Route::with_turn(Arm::A2, Turn::Left),
+            crate::junction::cross::default_digest(),
+            1.0e9,
+        )
+        .unwrap();
+        let ack = MsgAck::new(
+            uid,
+            crate::junction::cross::lanes_of(ArmSet::single(Arm::A1)),
+            HeldDigest([0xff; 16]),
+        );
         Frame::new(uid, u32::MAX, Some(enter), Some(ack))
             .encode_vec()
             .unwrap()
@@ -383,7 +393,15 @@ mod tests {
         }
         let mut order = heapless::Vec::new();
         while order
-            .push(MsgEnter::new(u32::MAX, Route::with_turn(Arm::A4, Turn::Left), 1.0e9).unwrap())
+            .push(
+                MsgEnter::new(
+                    u32::MAX,
+                    Route::with_turn(Arm::A4, Turn::Left),
+                    crate::junction::cross::default_digest(),
+                    1.0e9,
+                )
+                .unwrap(),
+            )
             .is_ok()
         {}
         let report = FromEcu::Slot(SlotReport {

@@ -4,8 +4,8 @@
 
 use crate::junction::geometry::Turn;
 use crate::junction::model::{
-    InLane, Junction, Lane, LaneId, Movement, MovementId, OutLane, ZoneId, ZoneSet, ZoneVisit,
-    MAX_INCOMING, MAX_MOVEMENTS, MAX_OUTGOING, MAX_VISITS, MAX_ZONES,
+    InLane, Junction, JunctionDigest, Lane, LaneId, Movement, MovementId, OutLane, ZoneId, ZoneSet,
+    ZoneVisit, MAX_INCOMING, MAX_MOVEMENTS, MAX_OUTGOING, MAX_VISITS, MAX_ZONES,
 };
 use core::fmt;
 use sha2::{Digest, Sha256};
@@ -145,7 +145,7 @@ impl JunctionBuilder {
                 movements: [NO_MOVEMENT; MAX_MOVEMENTS],
                 n_movements: 0,
                 n_zones: 0,
-                digest: [0; 8],
+                digest: JunctionDigest([0; 8]),
             },
         }
     }
@@ -322,35 +322,78 @@ impl JunctionBuilder {
 
 /// SHA-256 of the junction's canonical bytes (lanes, then movements with their zones; lengths
 /// as IEEE-754 bits), truncated to 8 bytes.
-fn digest(j: &Junction) -> [u8; 8] {
-    let mut h = Sha256::new();
-    for (tag, lanes) in [(b'I', j.incoming()), (b'O', j.outgoing())] {
-        h.update([tag, lanes.len() as u8]);
+fn digest(j: &Junction) -> JunctionDigest {
+    let mut h = DescriptionHasher::new();
+    h.lanes(b'I', j.incoming());
+    h.lanes(b'O', j.outgoing());
+    h.movement_count(j.movements().len());
+    for m in j.movements() {
+        h.movement(m.from.0, m.to.0, m.turn, m.length_m, m.visits());
+    }
+    h.finish()
+}
+
+/// The canonical bytes of a junction description fed one part at a time, in the order
+/// [`digest`] feeds them: so that a junction's digest can be computed without building it
+/// ([`crate::junction::cross::digest`], for a controller that holds no junction).
+pub(crate) struct DescriptionHasher(Sha256);
+
+impl DescriptionHasher {
+    pub(crate) fn new() -> Self {
+        DescriptionHasher(Sha256::new())
+    }
+
+    /// Every byte goes through this one call: run once per junction, it need not be inlined
+    /// (on the MCU each inlined SHA-256 update costs flash).
+    #[inline(never)]
+    fn put(&mut self, bytes: &[u8]) {
+        self.0.update(bytes);
+    }
+
+    /// The incoming (`tag = b'I'`) or outgoing (`b'O'`) lanes, in their dense order.
+    pub(crate) fn lanes(&mut self, tag: u8, lanes: &[Lane]) {
+        self.put(&[tag, lanes.len() as u8]);
         for l in lanes {
-            h.update([l.id.0, l.arm]);
+            self.put(&[l.id.0, l.arm]);
         }
     }
-    h.update([b'M', j.movements().len() as u8]);
-    for m in j.movements() {
-        let turn = match m.turn {
+
+    /// How many movements follow.
+    pub(crate) fn movement_count(&mut self, n: usize) {
+        self.put(&[b'M', n as u8]);
+    }
+
+    /// One movement by the dense indices of its lanes, with its zones in driving order.
+    pub(crate) fn movement(
+        &mut self,
+        from: u8,
+        to: u8,
+        turn: Turn,
+        length_m: f32,
+        visits: &[ZoneVisit],
+    ) {
+        let turn = match turn {
             Turn::Right => 0u8,
             Turn::Straight => 1,
             Turn::Left => 2,
         };
-        h.update([m.from.0, m.to.0, turn, m.n_visits]);
-        h.update(m.length_m.to_bits().to_le_bytes());
-        for v in m.visits() {
-            h.update([v.zone.0]);
-            h.update(v.entry_m.to_bits().to_le_bytes());
-            h.update(v.exit_m.to_bits().to_le_bytes());
+        self.put(&[from, to, turn, visits.len() as u8]);
+        self.put(&length_m.to_bits().to_le_bytes());
+        for v in visits {
+            self.put(&[v.zone.0]);
+            self.put(&v.entry_m.to_bits().to_le_bytes());
+            self.put(&v.exit_m.to_bits().to_le_bytes());
         }
     }
-    let full = h.finalize();
-    let mut out = [0; 8];
-    for (o, b) in out.iter_mut().zip(full.iter()) {
-        *o = *b;
+
+    pub(crate) fn finish(self) -> JunctionDigest {
+        let full = self.0.finalize();
+        let mut out = [0; 8];
+        for (o, b) in out.iter_mut().zip(full.iter()) {
+            *o = *b;
+        }
+        JunctionDigest(out)
     }
-    out
 }
 
 #[cfg(test)]

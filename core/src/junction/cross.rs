@@ -7,9 +7,11 @@
 //! from `i · w` to `(i + 1) · w` past the stop line, and its path is `n · w` long (the paper's
 //! approximation of the turning arcs, `docs/PROTOCOL.md`).
 
-use crate::junction::build::{JunctionBuilder, JunctionError};
+use crate::junction::build::{DescriptionHasher, JunctionBuilder, JunctionError};
 use crate::junction::geometry::{Arm, Route, ROUTES};
-use crate::junction::model::{Junction, LaneId};
+use crate::junction::model::{
+    InLane, Junction, JunctionDigest, Lane, LaneId, LaneSet, OutLane, ZoneId, ZoneVisit,
+};
 
 /// Lane identifier of the incoming lane `H_kR` of arm `k` (1-based): `k`.
 pub const fn incoming_id(arm: Arm) -> LaneId {
@@ -19,6 +21,76 @@ pub const fn incoming_id(arm: Arm) -> LaneId {
 /// Lane identifier of the outgoing lane `H_kL` of arm `k` (1-based): `4 + k`.
 pub const fn outgoing_id(arm: Arm) -> LaneId {
     LaneId(arm.index() + 5)
+}
+
+/// The arm whose incoming lane is `id`, if `id` names one (`1..=4`).
+pub const fn incoming_arm(id: LaneId) -> Option<Arm> {
+    match id.0.checked_sub(1) {
+        Some(i) => Arm::from_index(i),
+        None => None,
+    }
+}
+
+/// The arm whose outgoing lane is `id`, if `id` names one (`5..=8`).
+pub const fn outgoing_arm(id: LaneId) -> Option<Arm> {
+    match id.0.checked_sub(5) {
+        Some(i) => Arm::from_index(i),
+        None => None,
+    }
+}
+
+/// The incoming lane of `arm` as a dense index of the cross (arm `k`'s lane is incoming lane
+/// `k - 1`, the junction's precedence order being the arms').
+pub const fn in_lane(arm: Arm) -> InLane {
+    InLane(arm.index())
+}
+
+/// The set of incoming lanes of the arms in `arms` (the same bits: lane `k - 1` is arm `k`'s).
+pub const fn lanes_of(arms: crate::junction::geometry::ArmSet) -> LaneSet {
+    LaneSet(arms.bits() as u16)
+}
+
+/// The digest of [`Junction::four_arm_cross`]`(lane_width_m)` computed without building it (a
+/// controller holds the digest, not the 6 KB junction): the same bytes in the same order.
+pub fn digest(lane_width_m: f32) -> JunctionDigest {
+    let mut h = DescriptionHasher::new();
+    let lanes = |id: fn(Arm) -> LaneId| {
+        Arm::ALL.map(|a| Lane {
+            id: id(a),
+            arm: a.index(),
+        })
+    };
+    h.lanes(b'I', &lanes(incoming_id));
+    h.lanes(b'O', &lanes(outgoing_id));
+    h.movement_count(ROUTES);
+    for r in (0..ROUTES).filter_map(Route::from_index) {
+        let n = r.subsection_count();
+        let mut visits = [ZoneVisit {
+            zone: ZoneId(0),
+            entry_m: 0.0,
+            exit_m: 0.0,
+        }; 3];
+        for (i, v) in (0..n).zip(visits.iter_mut()) {
+            if let Some(s) = r.subsection(i) {
+                *v = ZoneVisit {
+                    zone: ZoneId(s.index()),
+                    entry_m: f32::from(i) * lane_width_m,
+                    exit_m: f32::from(i + 1) * lane_width_m,
+                };
+            }
+        }
+        let length = f32::from(n) * lane_width_m;
+        let visits = visits.get(..usize::from(n)).unwrap_or(&[]);
+        let (from, to) = (in_lane(r.clane()).0, OutLane(r.nlane().index()).0);
+        h.movement(from, to, r.turn(), length, visits);
+    }
+    h.finish()
+}
+
+/// [`digest`] at the default lane width ([`crate::Params::default`]): the junction of a car
+/// with the default parameters.
+pub fn default_digest() -> JunctionDigest {
+    digest(crate::params::Params::default().vehicle.lane_width_m)
 }
 
 impl Junction {
@@ -58,6 +130,27 @@ mod tests {
     use super::*;
     use crate::junction::geometry::{Subsection, SubsectionSet};
     use crate::junction::model::{MovementId, Relation, ZoneSet};
+
+    /// The digest computed without building the junction is the built junction's, for any
+    /// width; the lane ids map back to their arms.
+    #[test]
+    fn the_digest_needs_no_junction_and_the_lane_ids_name_the_arms() {
+        for w in [3.5f32, 3.2, 2.9] {
+            let j = Junction::four_arm_cross(w).unwrap();
+            assert_eq!(digest(w), j.digest());
+        }
+        assert_ne!(digest(3.5), digest(3.2));
+        for arm in Arm::ALL {
+            assert_eq!(incoming_arm(incoming_id(arm)), Some(arm));
+            assert_eq!(outgoing_arm(outgoing_id(arm)), Some(arm));
+            assert_eq!(incoming_arm(outgoing_id(arm)), None);
+            assert_eq!(outgoing_arm(incoming_id(arm)), None);
+        }
+        assert_eq!(
+            (incoming_arm(LaneId(0)), outgoing_arm(LaneId(9))),
+            (None, None)
+        );
+    }
 
     fn zones_of(s: SubsectionSet) -> u64 {
         u64::from(s.bits())

@@ -15,6 +15,7 @@
 
 use crate::junction::geometry::Turn;
 use core::fmt;
+use serde::{Deserialize, Serialize};
 
 /// Largest number of incoming lanes (a lane set is a 16-bit mask).
 pub const MAX_INCOMING: usize = 16;
@@ -29,7 +30,7 @@ pub const MAX_VISITS: usize = 12;
 
 /// A lane's identifier as the junction's description gives it (and as the wire names it, like
 /// J2735 MAP's `laneID`): unique among the junction's lanes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct LaneId(pub u8);
 
@@ -129,6 +130,70 @@ impl ZoneSet {
     /// Number of zones in the set.
     pub const fn len(self) -> u32 {
         self.0.count_ones()
+    }
+}
+
+/// A set of incoming lanes as a 16-bit mask, bit `i` = [`InLane`] `i` (the junction's
+/// precedence order): what an `MSGACK` says its sender holds (`crate::wire::message::MsgAck`).
+/// On the paper's cross incoming lane `i` is arm `i + 1`'s, so its bits are the arms' bits.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct LaneSet(pub u16);
+
+impl LaneSet {
+    /// The empty set.
+    pub const EMPTY: LaneSet = LaneSet(0);
+
+    /// The set holding exactly `lane`.
+    pub const fn single(lane: InLane) -> LaneSet {
+        LaneSet(1 << lane.0)
+    }
+
+    /// This set with `lane` added.
+    pub const fn with(self, lane: InLane) -> LaneSet {
+        LaneSet(self.0 | (1 << lane.0))
+    }
+
+    /// True if `lane` is in the set.
+    pub const fn contains(self, lane: InLane) -> bool {
+        self.0 & (1 << lane.0) != 0
+    }
+
+    /// The raw mask.
+    pub const fn bits(self) -> u16 {
+        self.0
+    }
+
+    /// Number of lanes in the set.
+    pub const fn len(self) -> u32 {
+        self.0.count_ones()
+    }
+
+    /// True if the set is empty.
+    pub const fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// True if every lane of the set is one of the first `incoming` incoming lanes (a junction
+    /// with that many).
+    pub const fn within(self, incoming: u8) -> bool {
+        incoming >= 16 || self.0 >> incoming == 0
+    }
+}
+
+/// A short digest of a junction's description ([`Junction::digest`]): SHA-256 of its canonical
+/// form, truncated to 8 bytes. Every `MSGENTER` carries its sender's; two cars whose digests
+/// differ hold different maps of the junction and never agree.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct JunctionDigest(pub [u8; 8]);
+
+impl fmt::Display for JunctionDigest {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for b in self.0 {
+            write!(f, "{b:02x}")?;
+        }
+        Ok(())
     }
 }
 
@@ -244,7 +309,7 @@ pub struct Junction {
     pub(crate) movements: [Movement; MAX_MOVEMENTS],
     pub(crate) n_movements: u8,
     pub(crate) n_zones: u8,
-    pub(crate) digest: [u8; 8],
+    pub(crate) digest: JunctionDigest,
 }
 
 impl Junction {
@@ -348,7 +413,7 @@ impl Junction {
 
     /// A short digest of the junction's description (SHA-256 of its canonical form, truncated
     /// to 8 bytes): two cars whose digests differ hold different maps of the junction.
-    pub const fn digest(&self) -> [u8; 8] {
+    pub const fn digest(&self) -> JunctionDigest {
         self.digest
     }
 }

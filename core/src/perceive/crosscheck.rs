@@ -138,7 +138,13 @@ mod tests {
     #[test]
     fn a_heard_lane_without_a_sensed_car_is_blind_until_a_car_is_seen_there() {
         let mut c = CrossCheck::new();
-        let e = MsgEnter::new(7, Route::with_turn(Arm::A2, Turn::Straight), 3.0).unwrap();
+        let e = MsgEnter::new(
+            7,
+            Route::with_turn(Arm::A2, Turn::Straight),
+            crate::junction::cross::default_digest(),
+            3.0,
+        )
+        .unwrap();
         assert!(!c.heard(&e, Arm::A1, &[det(Arm::A2, 30.0, 10.0)]));
         assert!(!c.blocks());
         assert!(c.heard(&e, Arm::A1, &[det(Arm::A3, 30.0, 10.0)]));
@@ -147,7 +153,13 @@ mod tests {
         assert!(c.blocks(), "blind until a car is seen there");
         c.view(&[det(Arm::A2, 30.0, 10.0)]);
         assert!(!c.blocks());
-        let own = MsgEnter::new(7, Route::with_turn(Arm::A1, Turn::Left), 3.0).unwrap();
+        let own = MsgEnter::new(
+            7,
+            Route::with_turn(Arm::A1, Turn::Left),
+            crate::junction::cross::default_digest(),
+            3.0,
+        )
+        .unwrap();
         assert!(!CrossCheck::new().heard(&own, Arm::A1, &[]));
     }
 

@@ -144,8 +144,18 @@ mod tests {
 
     #[test]
     fn the_string_binds_slot_sender_messages_and_domain() {
-        let e = MsgEnter::new(300, Route::with_turn(Arm::A1, Turn::Left), 2.5).unwrap();
-        let a = MsgAck::new(300, ArmSet::single(Arm::A1), HeldDigest([9; 16]));
+        let e = MsgEnter::new(
+            300,
+            Route::with_turn(Arm::A1, Turn::Left),
+            crate::junction::cross::default_digest(),
+            2.5,
+        )
+        .unwrap();
+        let a = MsgAck::new(
+            300,
+            crate::junction::cross::lanes_of(ArmSet::single(Arm::A1)),
+            HeldDigest([9; 16]),
+        );
         let f = Frame::new(300, 10, Some(e), Some(a));
         let t = frame_tbs(&f);
         assert_eq!(&t.as_bytes()[..8], FRAME_DOMAIN);
@@ -159,7 +169,11 @@ mod tests {
             u32::MAX,
             u32::MAX,
             Some(MsgEnter { uid: u32::MAX, ..e }),
-            Some(MsgAck { uid: u32::MAX, ..a }),
+            Some(MsgAck {
+                uid: u32::MAX,
+                held: crate::junction::model::LaneSet(u16::MAX),
+                ..a
+            }),
         );
         assert_eq!(frame_tbs(&widest).as_bytes().len(), FRAME_TBS_MAX);
     }

@@ -9,20 +9,39 @@
 //! `MSGENTER` sets.
 //!
 //! The digest is SHA-256 (FIPS 180-4, the `sha2` crate) over an 8-byte domain tag and the held
-//! `MSGENTER`s' canonical postcard encodings (self-delimiting) in lane order `A1..A4`, truncated
+//! `MSGENTER`s' canonical postcard encodings (self-delimiting) without their junction digest
+//! (which they all share with the holder) in lane order `A1..A4`, truncated
 //! to 128 bits — one 64-byte SHA-256 block for four `MSGENTER`s of UIDs below 2^21: an
 //! insider that could pick two of its own `MSGENTER`s with one digest would need about `2^64`
 //! hash evaluations within one round (a birthday search over a set it only learns during the
 //! round), which no car can do in 100 ms.
 
+use crate::junction::cross;
 use crate::junction::geometry::Arm;
-use crate::wire::message::MsgEnter;
+use crate::junction::model::LaneId;
 use crate::wire::message::{HeldDigest, HELD_DIGEST_LEN};
+use crate::wire::message::{MsgEnter, MsgType};
+use serde::Serialize;
 use sha2::{Digest, Sha256};
 
 /// Domain separation: a held-set digest can never equal a digest of anything else the project
 /// hashes with SHA-256.
-const DOMAIN: &[u8; 8] = b"ftic-hs2";
+const DOMAIN: &[u8; 8] = b"ftic-hs3";
+
+/// What of a held `MSGENTER` the digest covers: every field as on the wire but the junction
+/// digest, which every held one shares with the holder (a frame naming another junction is
+/// ignored, [`crate::Event::OtherJunction`]): so four `MSGENTER`s still fit one block.
+#[derive(Serialize)]
+struct Held {
+    uid: u32,
+    msg_type: MsgType,
+    from: LaneId,
+    to: LaneId,
+    tau_mti: f32,
+}
+
+/// The largest postcard encoding of a [`Held`].
+const HELD_MAX_ENCODED: usize = 5 + 1 + 1 + 1 + 4;
 
 impl HeldDigest {
     /// The digest of `members`, in any order; at most one per lane counts (the first found),
@@ -37,9 +56,16 @@ impl HeldDigest {
             let Some(m) = members.clone().find(|m| m.clane == arm) else {
                 continue;
             };
-            let mut buf = [0u8; crate::wire::message::MSG_ENTER_MAX_ENCODED];
-            // a held MSGENTER is validated, and the buffer holds the largest one
-            let bytes = postcard::to_slice(m, &mut buf).map_or(&[][..], |b| &*b);
+            let held = Held {
+                uid: m.uid,
+                msg_type: m.msg_type,
+                from: cross::incoming_id(m.clane),
+                to: cross::outgoing_id(m.nlane),
+                tau_mti: m.tau_mti,
+            };
+            let mut buf = [0u8; HELD_MAX_ENCODED];
+            // the buffer holds the largest one
+            let bytes = postcard::to_slice(&held, &mut buf).map_or(&[][..], |b| &*b);
             h.update(bytes);
         }
         let full = h.finalize();
@@ -57,7 +83,13 @@ mod tests {
     use crate::junction::geometry::{Route, Turn};
 
     fn enter(uid: u32, arm: Arm, tau: f32) -> MsgEnter {
-        MsgEnter::new(uid, Route::with_turn(arm, Turn::Straight), tau).unwrap()
+        MsgEnter::new(
+            uid,
+            Route::with_turn(arm, Turn::Straight),
+            crate::junction::cross::default_digest(),
+            tau,
+        )
+        .unwrap()
     }
 
     #[test]

@@ -158,10 +158,18 @@ mod tests {
         Frame::new(
             uid,
             u32::MAX,
-            Some(MsgEnter::new(uid, Route::with_turn(Arm::A1, Turn::Left), 4.5).unwrap()),
+            Some(
+                MsgEnter::new(
+                    uid,
+                    Route::with_turn(Arm::A1, Turn::Left),
+                    crate::junction::cross::default_digest(),
+                    4.5,
+                )
+                .unwrap(),
+            ),
             Some(MsgAck::new(
                 uid,
-                ArmSet::single(Arm::A1),
+                crate::junction::cross::lanes_of(ArmSet::single(Arm::A1)),
                 HeldDigest([9; 16]),
             )),
         )

@@ -10,16 +10,25 @@
 //! | `sender` (UID) | varint `u32` | 1–5 |
 //! | `slot` (the slot it was sent in) | varint `u32` | 1–5 |
 //! | `enter` tag | `0` none / `1` some | 1 |
-//! | `enter` = [`MsgEnter`] | `uid` varint, `msg_type` varint, `clane` varint, `nlane` varint, `tau_mti` `f32` LE | 8–12 |
+//! | `enter` = [`MsgEnter`] | `uid` varint, `msg_type` varint, `CLANE` and `NLANE` as lane ids (`u8`), the junction digest (8 bytes), `tau_mti` `f32` LE | 16–20 |
 //! | `ack` tag | `0` / `1` | 1 |
-//! | `ack` = [`MsgAck`] | `uid` varint, `msg_type` varint, `held` `u8`, `digest` 16 bytes | 19–23 |
+//! | `ack` = [`MsgAck`] | `uid` varint, `msg_type` varint, `held` varint `u16` (a set of incoming lanes), `digest` 16 bytes | 19–25 |
 //! | seal, signed frames only ([`Sealed`]) | ECDSA P-256 `r ‖ s` over everything before it | 0 or 64 |
 //!
-//! So `MSGENTER` is 8 bytes for a UID below 128 and at most 12 bytes for any UID; `MSGACK` is
-//! 19 bytes for a UID below 128, at most 22 bytes for a UID below 2^28 and 23 for any `u32`.
-//! An unsigned frame is at most 48 bytes, a signed one at most 112 ([`MAX_FRAME`]).
+//! So `MSGENTER` is 16 bytes for a UID below 128 and at most 20 bytes for any UID; `MSGACK` is
+//! 19 bytes for a UID below 128, at most 22 bytes for a UID below 2^28 and 23 for any `u32` on
+//! a junction of at most seven incoming lanes (the paper's cross has four), 25 with sixteen.
+//! An unsigned frame is at most 58 bytes, a signed one at most 122 ([`MAX_FRAME`]).
 //!
-//! Four fields are not in the paper:
+//! Lanes are named by their ids in the junction's description, as J2735 MAP names them by
+//! `laneID` (the cross: incoming `H_kR` = `k`, outgoing `H_kL` = `4 + k`,
+//! [`crate::junction::cross`]); an id the junction does not have is [`MessageError::BadEnum`].
+//!
+//! Five fields are not in the paper:
+//! * `MSGENTER.junction`: the [`JunctionDigest`] of the junction description its sender holds.
+//!   A receiver whose own differs ignores the frame ([`crate::Event::OtherJunction`]): two cars
+//!   with different maps of one junction never agree, and each falls back to SD as if the other's
+//!   frames were lost (`docs/PROTOCOL.md` §3).
 //! * `slot`: the slot the frame was sent in. The paper's model delivers a frame in its own slot
 //!   or not at all; a receiver now checks it and drops a frame of another slot (a delayed, stale
 //!   or replayed one) as [`crate::Event::Stale`] (`docs/PROTOCOL.md` §13).
@@ -33,34 +42,40 @@
 //!
 //! Decoding never panics: every malformed input maps to a [`MessageError`].
 
+use crate::junction::cross;
 pub use crate::junction::geometry::ArmSet;
 use crate::junction::geometry::{Arm, Route, RouteError};
+pub use crate::junction::model::{JunctionDigest, LaneId, LaneSet};
 use core::fmt;
 use serde::{Deserialize, Serialize};
 
 /// Protocol version carried in the first byte of every frame.
-pub const PROTOCOL_VERSION: u8 = 3;
+pub const PROTOCOL_VERSION: u8 = 4;
 
 /// Largest encoded frame in bytes; decoding rejects longer input as [`MessageError::Oversize`].
-pub const MAX_FRAME: usize = 112;
+pub const MAX_FRAME: usize = 122;
 
 /// Largest possible postcard encoding of a [`Frame`] (computed from the layout above).
 pub const FRAME_MAX_ENCODED: usize = UNSIGNED_FRAME_MAX_ENCODED + SIGNATURE_LEN;
 /// Largest unsigned frame (no seal): what the paper's protocol puts on the air.
 pub const UNSIGNED_FRAME_MAX_ENCODED: usize =
     1 + 5 + 5 + 1 + MSG_ENTER_MAX_ENCODED + 1 + MSG_ACK_MAX_ENCODED;
-/// Largest possible encoding of a [`MsgEnter`]: varint UID (5) + 3 one-byte enums + `f32`.
-pub const MSG_ENTER_MAX_ENCODED: usize = 5 + 1 + 1 + 1 + 4;
-/// Largest possible encoding of a [`MsgAck`]: varint UID (5) + enum + mask + digest.
-pub const MSG_ACK_MAX_ENCODED: usize = 5 + 1 + 1 + HELD_DIGEST_LEN;
+/// Largest possible encoding of a [`MsgEnter`]: varint UID (5) + the message type + two lane
+/// ids + the junction digest + `f32`.
+pub const MSG_ENTER_MAX_ENCODED: usize = 5 + 1 + 1 + 1 + JUNCTION_DIGEST_LEN + 4;
+/// Largest possible encoding of a [`MsgAck`]: varint UID (5) + enum + varint `u16` lane set +
+/// digest.
+pub const MSG_ACK_MAX_ENCODED: usize = 5 + 1 + 3 + HELD_DIGEST_LEN;
+/// Bytes of a [`JunctionDigest`] on the wire.
+pub const JUNCTION_DIGEST_LEN: usize = 8;
 
 const _: () = assert!(
     FRAME_MAX_ENCODED <= MAX_FRAME,
     "MAX_FRAME must hold the largest frame"
 );
 const _: () = assert!(
-    MSG_ENTER_MAX_ENCODED <= 12,
-    "MSGENTER must stay within 12 bytes"
+    MSG_ENTER_MAX_ENCODED <= 20,
+    "MSGENTER must stay within 20 bytes"
 );
 
 /// Bytes of a [`HeldDigest`] on the wire.
@@ -119,8 +134,12 @@ pub enum MsgType {
     Ack,
 }
 
-/// `MSGENTER_j = {UID_j, MSGTYPE_j, CLANE_j, NLANE_j, τ_MTI,j}` (paper Sec. III-B).
+/// `MSGENTER_j = {UID_j, MSGTYPE_j, CLANE_j, NLANE_j, τ_MTI,j}` (paper Sec. III-B), plus the
+/// digest of the junction its sender holds. On the wire `CLANE` and `NLANE` are lane ids
+/// ([`cross::incoming_id`], [`cross::outgoing_id`], as J2735 MAP names lanes by `laneID`); a
+/// decoded id that names no lane of the junction is rejected ([`MessageError::BadEnum`]).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(into = "EnterWire", try_from = "EnterWire")]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct MsgEnter {
     /// `UID_j`.
@@ -131,18 +150,70 @@ pub struct MsgEnter {
     pub clane: Arm,
     /// `NLANE_j`: the arm of the outgoing lane.
     pub nlane: Arm,
+    /// The digest of the junction description the sender holds ([`JunctionDigest`]); a
+    /// receiver holding another ignores the frame ([`crate::Event::OtherJunction`]).
+    pub junction: JunctionDigest,
     /// `τ_MTI,j` in seconds (eq. (3)); finite and non-negative.
     pub tau_mti: f32,
 }
 
+/// [`MsgEnter`] as postcard writes it: its lanes by id.
+#[derive(Clone, Copy, Serialize, Deserialize)]
+struct EnterWire {
+    uid: u32,
+    msg_type: MsgType,
+    from: LaneId,
+    to: LaneId,
+    junction: JunctionDigest,
+    tau_mti: f32,
+}
+
+impl From<MsgEnter> for EnterWire {
+    fn from(m: MsgEnter) -> EnterWire {
+        EnterWire {
+            uid: m.uid,
+            msg_type: m.msg_type,
+            from: cross::incoming_id(m.clane),
+            to: cross::outgoing_id(m.nlane),
+            junction: m.junction,
+            tau_mti: m.tau_mti,
+        }
+    }
+}
+
+impl TryFrom<EnterWire> for MsgEnter {
+    type Error = MessageError;
+    fn try_from(w: EnterWire) -> Result<MsgEnter, MessageError> {
+        let (Some(clane), Some(nlane)) = (cross::incoming_arm(w.from), cross::outgoing_arm(w.to))
+        else {
+            return Err(MessageError::BadEnum);
+        };
+        Ok(MsgEnter {
+            uid: w.uid,
+            msg_type: w.msg_type,
+            clane,
+            nlane,
+            junction: w.junction,
+            tau_mti: w.tau_mti,
+        })
+    }
+}
+
 impl MsgEnter {
-    /// A well-formed `MSGENTER` for `uid` on `route` with mean time to intersection `tau_mti`.
-    pub fn new(uid: u32, route: Route, tau_mti: f32) -> Result<MsgEnter, MessageError> {
+    /// A well-formed `MSGENTER` for `uid` on `route` of the junction `junction` with mean time
+    /// to intersection `tau_mti`.
+    pub fn new(
+        uid: u32,
+        route: Route,
+        junction: JunctionDigest,
+        tau_mti: f32,
+    ) -> Result<MsgEnter, MessageError> {
         let m = MsgEnter {
             uid,
             msg_type: MsgType::Enter,
             clane: route.clane(),
             nlane: route.nlane(),
+            junction,
             tau_mti,
         };
         m.validate()?;
@@ -153,8 +224,9 @@ impl MsgEnter {
     pub fn write_digest<H: core::hash::Hasher>(&self, h: &mut H) {
         h.write_u32(self.uid);
         h.write_u8(self.msg_type as u8);
-        h.write_u8(self.clane.index());
-        h.write_u8(self.nlane.index());
+        h.write_u8(cross::incoming_id(self.clane).0);
+        h.write_u8(cross::outgoing_id(self.nlane).0);
+        h.write(&self.junction.0);
         crate::wire::digest::write_f32(h, self.tau_mti);
     }
 
@@ -187,15 +259,15 @@ pub struct MsgAck {
     pub uid: u32,
     /// Always [`MsgType::Ack`]; anything else is rejected on decode.
     pub msg_type: MsgType,
-    /// Lanes (including the sender's own) whose `MSGENTER`s the sender holds.
-    pub held: ArmSet,
+    /// Incoming lanes (including the sender's own) whose `MSGENTER`s the sender holds.
+    pub held: LaneSet,
     /// The digest of the `MSGENTER`s the sender holds, its own included.
     pub digest: HeldDigest,
 }
 
 impl MsgAck {
     /// A well-formed `MSGACK` certifying the lanes `held` with contents `digest`.
-    pub fn new(uid: u32, held: ArmSet, digest: HeldDigest) -> MsgAck {
+    pub fn new(uid: u32, held: LaneSet, digest: HeldDigest) -> MsgAck {
         MsgAck {
             uid,
             msg_type: MsgType::Ack,
@@ -208,7 +280,7 @@ impl MsgAck {
     pub fn write_digest<H: core::hash::Hasher>(&self, h: &mut H) {
         h.write_u32(self.uid);
         h.write_u8(self.msg_type as u8);
-        h.write_u8(self.held.bits());
+        h.write_u16(self.held.bits());
         h.write(&self.digest.0);
     }
 
@@ -320,7 +392,7 @@ pub enum MessageError {
     WrongMsgType,
     /// A message's UID differs from the frame's sender.
     UidMismatch,
-    /// The `held` lane set has bits outside the four arms.
+    /// The `held` lane set names a lane the junction does not have.
     BadLaneSet,
     /// `(CLANE, NLANE)` is not a route.
     BadRoute(RouteError),
@@ -352,7 +424,9 @@ impl fmt::Display for MessageError {
             MessageError::NegativeTau => write!(f, "tau_MTI is negative"),
             MessageError::WrongMsgType => write!(f, "message carries the wrong MSGTYPE"),
             MessageError::UidMismatch => write!(f, "message UID differs from the frame sender"),
-            MessageError::BadLaneSet => write!(f, "lane set has bits outside the four arms"),
+            MessageError::BadLaneSet => {
+                write!(f, "lane set names a lane the junction does not have")
+            }
             MessageError::BadRoute(e) => write!(f, "bad route: {e}"),
             MessageError::Empty => write!(f, "frame carries no message"),
             MessageError::BufferTooSmall => write!(f, "output buffer too small"),
@@ -411,7 +485,7 @@ impl Frame {
             if a.msg_type != MsgType::Ack {
                 return Err(MessageError::WrongMsgType);
             }
-            if ArmSet::from_bits(a.held.bits()).is_none() {
+            if !a.held.within(Arm::ALL.len() as u8) {
                 return Err(MessageError::BadLaneSet);
             }
             if a.uid != self.sender {
@@ -517,7 +591,11 @@ mod tests {
             5,
             9,
             None,
-            Some(MsgAck::new(5, ArmSet::EMPTY, HeldDigest::default())),
+            Some(MsgAck::new(
+                5,
+                crate::junction::cross::lanes_of(ArmSet::EMPTY),
+                HeldDigest::default(),
+            )),
         );
         let good = f.encode_vec().unwrap();
         assert_eq!(Frame::decode(&good), Ok(f));
@@ -539,10 +617,13 @@ mod tests {
         Frame::new(
             uid,
             77,
-            Some(MsgEnter::new(uid, route(), 3.25).unwrap()),
+            Some(
+                MsgEnter::new(uid, route(), crate::junction::cross::default_digest(), 3.25)
+                    .unwrap(),
+            ),
             Some(MsgAck::new(
                 uid,
-                ArmSet::single(Arm::A2).with(Arm::A1),
+                crate::junction::cross::lanes_of(ArmSet::single(Arm::A2).with(Arm::A1)),
                 HeldDigest([0xa5; 16]),
             )),
         )
@@ -555,8 +636,13 @@ mod tests {
     #[test]
     fn round_trips_every_shape() {
         for uid in [0, 1, 127, 128, 300_000, u32::MAX] {
-            let e = MsgEnter::new(uid, route(), 12.5).unwrap();
-            let a = MsgAck::new(uid, ArmSet::single(Arm::A4), HeldDigest([7; 16]));
+            let e = MsgEnter::new(uid, route(), crate::junction::cross::default_digest(), 12.5)
+                .unwrap();
+            let a = MsgAck::new(
+                uid,
+                crate::junction::cross::lanes_of(ArmSet::single(Arm::A4)),
+                HeldDigest([7; 16]),
+            );
             for f in [
                 Frame::new(uid, u32::MAX, Some(e), None),
                 Frame::new(uid, 0, None, Some(a)),
@@ -574,8 +660,13 @@ mod tests {
     fn valid_frames_encode_as_the_checked_encoder_does() {
         let sig = Signature::from_bytes(&[9; SIGNATURE_LEN]);
         for uid in [1, 300_000, u32::MAX] {
-            let e = MsgEnter::new(uid, route(), 12.5).unwrap();
-            let a = MsgAck::new(uid, ArmSet::single(Arm::A4), HeldDigest([7; 16]));
+            let e = MsgEnter::new(uid, route(), crate::junction::cross::default_digest(), 12.5)
+                .unwrap();
+            let a = MsgAck::new(
+                uid,
+                crate::junction::cross::lanes_of(ArmSet::single(Arm::A4)),
+                HeldDigest([7; 16]),
+            );
             for f in [
                 Frame::new(uid, u32::MAX, Some(e), None),
                 Frame::new(uid, 300, Some(e), Some(a)),
@@ -588,7 +679,7 @@ mod tests {
                 assert_eq!(ValidFrame::decode(&enc(&f)), Ok(v));
             }
         }
-        let e = MsgEnter::new(4, route(), 1.0).unwrap();
+        let e = MsgEnter::new(4, route(), crate::junction::cross::default_digest(), 1.0).unwrap();
         let not_its_own = Frame::new(5, 1, Some(e), None);
         assert_eq!(ValidFrame::new(not_its_own), Err(MessageError::UidMismatch));
     }
@@ -596,13 +687,24 @@ mod tests {
     #[test]
     fn wire_sizes() {
         let mut buf = [0u8; 64];
-        let small = MsgEnter::new(7, route(), 1.0).unwrap();
-        assert_eq!(postcard::to_slice(&small, &mut buf).unwrap().len(), 8);
-        let big = MsgEnter::new(u32::MAX, route(), 1.0).unwrap();
-        assert_eq!(postcard::to_slice(&big, &mut buf).unwrap().len(), 12);
+        let small =
+            MsgEnter::new(7, route(), crate::junction::cross::default_digest(), 1.0).unwrap();
+        assert_eq!(postcard::to_slice(&small, &mut buf).unwrap().len(), 16);
+        let big = MsgEnter::new(
+            u32::MAX,
+            route(),
+            crate::junction::cross::default_digest(),
+            1.0,
+        )
+        .unwrap();
+        assert_eq!(postcard::to_slice(&big, &mut buf).unwrap().len(), 20);
         assert_eq!(
             postcard::to_slice(
-                &MsgAck::new(7, ArmSet::EMPTY, HeldDigest::default()),
+                &MsgAck::new(
+                    7,
+                    crate::junction::cross::lanes_of(ArmSet::EMPTY),
+                    HeldDigest::default()
+                ),
                 &mut buf
             )
             .unwrap()
@@ -611,7 +713,11 @@ mod tests {
         );
         assert_eq!(
             postcard::to_slice(
-                &MsgAck::new((1 << 28) - 1, ArmSet::EMPTY, HeldDigest::default()),
+                &MsgAck::new(
+                    (1 << 28) - 1,
+                    crate::junction::cross::lanes_of(ArmSet::EMPTY),
+                    HeldDigest::default()
+                ),
                 &mut buf
             )
             .unwrap()
@@ -620,7 +726,11 @@ mod tests {
         );
         assert_eq!(
             postcard::to_slice(
-                &MsgAck::new(u32::MAX, ArmSet::EMPTY, HeldDigest::default()),
+                &MsgAck::new(
+                    u32::MAX,
+                    crate::junction::cross::lanes_of(ArmSet::EMPTY),
+                    HeldDigest::default()
+                ),
                 &mut buf
             )
             .unwrap()
@@ -628,20 +738,33 @@ mod tests {
             23
         );
         // version, sender, slot 77, tag, MSGENTER, tag, MSGACK
-        assert_eq!(enc(&full(7)).len(), 1 + 1 + 1 + 1 + 8 + 1 + 19);
-        let widest = Frame {
+        assert_eq!(enc(&full(7)).len(), 1 + 1 + 1 + 1 + 16 + 1 + 19);
+        // the widest: every varint at its longest, the lane set of sixteen lanes (a bound for
+        // any junction; the cross's four fit one byte)
+        let mut widest = Frame {
             slot: u32::MAX,
             ..full(u32::MAX)
         };
-        assert_eq!(enc(&widest).len(), UNSIGNED_FRAME_MAX_ENCODED);
+        if let Some(a) = widest.ack.as_mut() {
+            a.held = LaneSet(u16::MAX);
+        }
+        let mut wide = [0u8; 2 * MAX_FRAME];
+        assert_eq!(
+            postcard::to_slice(&widest, &mut wide).unwrap().len(),
+            UNSIGNED_FRAME_MAX_ENCODED
+        );
         let sig = Signature {
             r: [1; 32],
             s: [2; 32],
         };
         let sealed = |f: Frame| f.with_seal(Some(sig)).encode_vec().unwrap();
-        assert_eq!(sealed(widest).len(), FRAME_MAX_ENCODED);
-        // a signed two-car frame: 32 bytes of messages and 64 of signature
-        assert_eq!(sealed(full(7)).len(), 32 + 64);
+        // on the cross the lane set fits one byte: its widest signed frame is two bytes short
+        if let Some(a) = widest.ack.as_mut() {
+            a.held = LaneSet(0x0f);
+        }
+        assert_eq!(sealed(widest).len(), FRAME_MAX_ENCODED - 2);
+        // a signed two-car frame: 40 bytes of messages and 64 of signature
+        assert_eq!(sealed(full(7)).len(), 40 + 64);
         let back = Sealed::decode(&sealed(full(7))).unwrap();
         assert_eq!(back, full(7).with_seal(Some(sig)));
         // the seal is not part of the frame; 1..63 or 65 bytes after it are not a seal
@@ -681,13 +804,17 @@ mod tests {
         let mut bytes = enc(&full(5));
         bytes[0] = 9;
         assert_eq!(Frame::decode(&bytes), Err(MessageError::BadVersion(9)));
-        // [ver, sender, slot, tag, uid, msg_type, clane, nlane, tau x4, tag, uid, msg_type, held, digest x16]
+        // [ver, sender, slot, tag, uid, msg_type, from, to, junction x8, tau x4, tag, uid,
+        //  msg_type, held, digest x16]
         let good = enc(&full(5));
         let mut b = good.clone();
         b[5] = 7; // msg_type discriminant
         assert_eq!(Frame::decode(&b), Err(MessageError::BadEnum));
         let mut b = good.clone();
-        b[6] = 4; // clane out of range
+        b[6] = 9; // CLANE: no incoming lane has id 9 (the cross's are 1..=4)
+        assert_eq!(Frame::decode(&b), Err(MessageError::BadEnum));
+        let mut b = good.clone();
+        b[7] = 1; // NLANE: id 1 is an incoming lane, not an outgoing one
         assert_eq!(Frame::decode(&b), Err(MessageError::BadEnum));
         let mut b = good.clone();
         b[3] = 2; // option tag
@@ -727,7 +854,7 @@ mod tests {
         f.enter.as_mut().unwrap().uid = 6;
         assert_eq!(Frame::decode(&raw(&f)), Err(MessageError::UidMismatch));
         let mut f = full(5);
-        f.ack.as_mut().unwrap().held = ArmSet(0x10);
+        f.ack.as_mut().unwrap().held = LaneSet(0x10);
         assert_eq!(Frame::decode(&raw(&f)), Err(MessageError::BadLaneSet));
         let mut f = full(5);
         f.enter.as_mut().unwrap().nlane = Arm::A2; // clane is A2: a U-turn

@@ -253,7 +253,11 @@ fn sybils(heard: &Heard<'_>, r: usize) -> Vec<Option<Vec<u8>>> {
     }
     if let Some(&arm) = Arm::ALL.iter().find(|a| !used.contains(a)) {
         let uid = SYBIL_UID + 100;
-        let e = MsgEnter::new(uid, Route::with_turn(arm, Turn::Straight), 0.0).ok();
+        // the map is public: the Sybil names the junction the cars it heard name
+        let junction = (0..heard.now.len())
+            .find_map(known)
+            .map_or_else(ftic_core::junction::cross::default_digest, |e| e.junction);
+        let e = MsgEnter::new(uid, Route::with_turn(arm, Turn::Straight), junction, 0.0).ok();
         out.push(e.and_then(|e| encode(uid, heard.slot, e, None)));
     }
     out
@@ -375,7 +379,13 @@ mod tests {
     use super::*;
 
     fn frame(uid: u32, arm: Arm, slot: u32) -> Option<Vec<u8>> {
-        let e = MsgEnter::new(uid, Route::with_turn(arm, Turn::Left), 4.0).unwrap();
+        let e = MsgEnter::new(
+            uid,
+            Route::with_turn(arm, Turn::Left),
+            ftic_core::junction::cross::default_digest(),
+            4.0,
+        )
+        .unwrap();
         encode(uid, slot, e, None)
     }
 

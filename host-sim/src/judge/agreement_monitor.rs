@@ -60,7 +60,13 @@ mod tests {
     use ftic_core::{Arm, Route};
 
     fn m(uid: u32, arm: Arm, tau: f32) -> MsgEnter {
-        MsgEnter::new(uid, Route::with_turn(arm, Turn::Straight), tau).unwrap()
+        MsgEnter::new(
+            uid,
+            Route::with_turn(arm, Turn::Straight),
+            ftic_core::junction::cross::default_digest(),
+            tau,
+        )
+        .unwrap()
     }
 
     #[test]

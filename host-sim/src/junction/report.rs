@@ -18,7 +18,7 @@ fn lane_name(map: &Map, j: &Junction, incoming: bool, index: u8) -> String {
 pub fn describe(map: &Map) -> String {
     let j = &map.junction;
     let mut s = String::new();
-    let hex: String = j.digest().iter().map(|b| format!("{b:02x}")).collect();
+    let hex = j.digest().to_string();
     let _ = writeln!(
         s,
         "junction {} (digest {hex}): {} incoming lanes, {} outgoing, {} movements, {} zones",

@@ -8,3 +8,4 @@ pub mod paper;
 pub mod progress;
 pub mod sweep;
 pub mod time_space;
+pub mod vector_diff;

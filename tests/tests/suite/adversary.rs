@@ -179,7 +179,13 @@ fn conflicting_msgenters_in_one_slot_fall_back() {
     let mut h = Harness::with_params(&CROSSING, params(true));
     h.step_clean();
     let e = |tau| {
-        let m = MsgEnter::new(2, Route::from_lane_numbers(2, 4).unwrap(), tau).unwrap();
+        let m = MsgEnter::new(
+            2,
+            Route::from_lane_numbers(2, 4).unwrap(),
+            ftic_core::junction::cross::default_digest(),
+            tau,
+        )
+        .unwrap();
         Frame::new(2, 1, Some(m), None)
             .encode_vec()
             .unwrap()
@@ -250,7 +256,13 @@ fn a_stale_msgenter_of_an_earlier_round_is_dropped_not_a_conflict() {
     let mut h = Harness::with_params(&CROSSING, params(true));
     h.step_clean();
     let old_round = {
-        let m = MsgEnter::new(2, Route::from_lane_numbers(2, 4).unwrap(), 30.0).unwrap();
+        let m = MsgEnter::new(
+            2,
+            Route::from_lane_numbers(2, 4).unwrap(),
+            ftic_core::junction::cross::default_digest(),
+            30.0,
+        )
+        .unwrap();
         Frame::new(2, 0, Some(m), None)
             .encode_vec()
             .unwrap()
@@ -272,7 +284,13 @@ fn a_stale_msgenter_of_an_earlier_round_is_dropped_not_a_conflict() {
     let mut h = Harness::with_params(&CROSSING, params(true));
     h.step_clean();
     let fresh = {
-        let m = MsgEnter::new(2, Route::from_lane_numbers(2, 4).unwrap(), 30.0).unwrap();
+        let m = MsgEnter::new(
+            2,
+            Route::from_lane_numbers(2, 4).unwrap(),
+            ftic_core::junction::cross::default_digest(),
+            30.0,
+        )
+        .unwrap();
         Frame::new(2, 2, Some(m), None)
             .encode_vec()
             .unwrap()

@@ -31,7 +31,13 @@ fn valid_frame(uid: u32) -> Vec<u8> {
 }
 
 fn valid_frame_at(uid: u32, slot: u32) -> Vec<u8> {
-    let e = MsgEnter::new(uid, Route::from_lane_numbers(2, 4).unwrap(), 12.0).unwrap();
+    let e = MsgEnter::new(
+        uid,
+        Route::from_lane_numbers(2, 4).unwrap(),
+        ftic_core::junction::cross::default_digest(),
+        12.0,
+    )
+    .unwrap();
     Frame::new(uid, slot, Some(e), None)
         .encode_vec()
         .unwrap()
@@ -88,7 +94,13 @@ fn nan_inf_negative_tau() {
         (f32::INFINITY, MessageError::NonFiniteTau),
         (-3.0, MessageError::NegativeTau),
     ] {
-        let mut e = MsgEnter::new(2, Route::from_lane_numbers(2, 4).unwrap(), 1.0).unwrap();
+        let mut e = MsgEnter::new(
+            2,
+            Route::from_lane_numbers(2, 4).unwrap(),
+            ftic_core::junction::cross::default_digest(),
+            1.0,
+        )
+        .unwrap();
         e.tau_mti = tau;
         let raw: heapless::Vec<u8, 64> =
             postcard::heapless_v0_9::to_vec(&Frame::new(2, 1, Some(e), None)).unwrap();
@@ -98,12 +110,16 @@ fn nan_inf_negative_tau() {
 
 #[test]
 fn unknown_lane_and_u_turn() {
-    // [version, sender, slot, tag, uid, msg_type, clane, nlane, tau x4]
+    // [version, sender, slot, tag, uid, msg_type, clane, nlane, junction x8, tau x4]; lanes by
+    // id: incoming 1..=4, outgoing 5..=8 on the cross
     let mut b = valid_frame(2);
-    b[6] = 9; // CLANE discriminant out of range
+    b[6] = 9; // CLANE names no incoming lane
     assert!(has(&inject(b), |e| *e == Event::Decode(MessageError::BadEnum)));
     let mut b = valid_frame(2);
-    b[7] = b[6]; // NLANE = CLANE
+    b[7] = b[6]; // NLANE names an incoming lane
+    assert!(has(&inject(b), |e| *e == Event::Decode(MessageError::BadEnum)));
+    let mut b = valid_frame(2);
+    b[7] = b[6] + 4; // NLANE = CLANE's arm: a U-turn
     assert!(has(&inject(b), |e| matches!(
         e,
         Event::Decode(MessageError::BadRoute(_))
@@ -176,7 +192,13 @@ fn conflicting_msgenter_falls_back_and_the_paper_mode_keeps_the_first() {
 
 #[test]
 fn frame_from_a_non_competing_car() {
-    let e = MsgEnter::new(9, Route::from_lane_numbers(3, 1).unwrap(), 2.0).unwrap();
+    let e = MsgEnter::new(
+        9,
+        Route::from_lane_numbers(3, 1).unwrap(),
+        ftic_core::junction::cross::default_digest(),
+        2.0,
+    )
+    .unwrap();
     let b = Frame::new(9, 1, Some(e), None)
         .encode_vec()
         .unwrap()
@@ -193,10 +215,14 @@ fn ack_for_another_set_does_not_count() {
     // car 2's genuine ACK is lost; a forged ACK from car 2 arrives instead, claiming lanes
     // {1, 2, 3}, or the right lanes {1, 2} with other contents
     let genuine = h.cars.cars[0].round().unwrap().own_ack();
-    let lanes = ArmSet::single(ftic_core::Arm::A1).with(ftic_core::Arm::A2);
+    let arms = ArmSet::single(ftic_core::Arm::A1).with(ftic_core::Arm::A2);
+    let lanes = ftic_core::junction::cross::lanes_of(arms);
     assert_eq!(genuine.held, lanes);
     for (held, digest) in [
-        (lanes.with(ftic_core::Arm::A3), genuine.digest),
+        (
+            ftic_core::junction::cross::lanes_of(arms.with(ftic_core::Arm::A3)),
+            genuine.digest,
+        ),
         (lanes, HeldDigest([0x5a; 16])),
     ] {
         let mut h = h.clone();
@@ -212,7 +238,13 @@ fn ack_for_another_set_does_not_count() {
 
 #[test]
 fn msgenter_from_the_own_lane_leaves_v2v() {
-    let e = MsgEnter::new(9, Route::from_lane_numbers(1, 2).unwrap(), 2.0).unwrap();
+    let e = MsgEnter::new(
+        9,
+        Route::from_lane_numbers(1, 2).unwrap(),
+        ftic_core::junction::cross::default_digest(),
+        2.0,
+    )
+    .unwrap();
     let b = Frame::new(9, 1, Some(e), None)
         .encode_vec()
         .unwrap()
@@ -438,4 +470,46 @@ fn event_overflow_is_counted_not_lost_silently() {
         Phase::Ack,
         "the genuine frame still counted"
     );
+}
+
+/// Two cars holding different maps of one junction (here: one believes the lanes are 3.2 m
+/// wide, so its junction digest differs) never agree: each ignores the other's frames with
+/// [`Event::OtherJunction`], as if they were lost, and the round falls back to SD. With the same
+/// map the same two cars agree. In the paper's mode (`MSGACK`s compare the held lanes, not the
+/// contents) nothing else would keep them apart.
+#[test]
+fn cars_with_different_maps_never_agree() {
+    let run = |base: Params, width: f32| {
+        let mut h = Harness::with_params(&CROSSING, base);
+        let mut p = base;
+        p.vehicle.lane_width_m = width;
+        let route = h.car(1).route();
+        h.cars.cars[1] = Controller::new(2, route, p).unwrap();
+        let mut other = [false; 2];
+        let mut fell_back = [false; 2];
+        for _ in 0..12 {
+            for (i, o) in h.step_clean().iter().enumerate() {
+                other[i] |= has(o, |e| matches!(e, Event::OtherJunction { .. }));
+                fell_back[i] |= has(o, |e| matches!(e, Event::Fallback(_)));
+            }
+        }
+        let agreed = (0..2)
+            .map(|i| h.car(i).agreement().is_some())
+            .collect::<Vec<_>>();
+        (other, fell_back, agreed)
+    };
+    let same = Params::default().vehicle.lane_width_m;
+    for base in [
+        Params::unsigned().with_max_failures(2),
+        Params::paper().with_max_failures(2),
+    ] {
+        assert_eq!(
+            run(base, 3.2),
+            ([true, true], [true, true], vec![false, false])
+        );
+        assert_eq!(
+            run(base, same),
+            ([false, false], [false, false], vec![true, true])
+        );
+    }
 }

@@ -95,7 +95,13 @@ fn every_forgery_is_dropped_and_the_round_is_unchanged() {
 fn an_unsigned_frame_is_refused() {
     let mut h = Harness::with_params(&CROSSING, params(true));
     h.step_clean();
-    let m = MsgEnter::new(2, Route::from_lane_numbers(2, 4).unwrap(), 30.0).unwrap();
+    let m = MsgEnter::new(
+        2,
+        Route::from_lane_numbers(2, 4).unwrap(),
+        ftic_core::junction::cross::default_digest(),
+        30.0,
+    )
+    .unwrap();
     let bare = Frame::new(2, 1, Some(m), None)
         .encode_vec()
         .unwrap()

@@ -70,6 +70,10 @@ enum Cmd {
     /// Export one car's conformance vector (every slot's inputs and expected outputs) for the
     /// firmware replay.
     Vector(paper::VectorArgs),
+    /// Compare two conformance vectors of one run in every field but the frame bytes (sensor
+    /// inputs, frames received and sent, acceleration bits, mode, phase): shows that a new wire
+    /// format changed no decision. Exits 2 at the first field that differs.
+    VectorDiff(paper::VectorDiffArgs),
     /// Co-simulate with SUMO over TraCI (docs/SUMO.md): ftic's controllers decide, SUMO moves the
     /// cars on an unregulated junction and is the independent safety oracle (collisions, SSM
     /// time-to-collision and post-encroachment time), next to ftic's own monitor. Needs SUMO;
@@ -132,6 +136,7 @@ fn real_main() -> Result<ExitCode, SimError> {
         Cmd::Check(a) => a.exec(),
         Cmd::Paper(a) => a.exec(),
         Cmd::Vector(a) => a.exec(),
+        Cmd::VectorDiff(a) => a.exec(),
         Cmd::Sumo(a) => a.exec(),
         Cmd::Efficiency(a) => a.exec(),
         Cmd::Junction(a) => a.exec(),

@@ -91,3 +91,29 @@ impl VectorArgs {
         Ok(ExitCode::SUCCESS)
     }
 }
+
+#[derive(Args)]
+pub struct VectorDiffArgs {
+    /// The vector before (e.g. `git show REV:firmware/vectors/fig6b_car2.bin > old.bin`).
+    old: PathBuf,
+    /// The vector after.
+    new: PathBuf,
+}
+
+impl VectorDiffArgs {
+    /// Runs the subcommand.
+    pub fn exec(self) -> Result<ExitCode, SimError> {
+        let read = |p: &PathBuf| std::fs::read(p).map_err(|e| SimError::io(p, e));
+        let (old, new) = (read(&self.old)?, read(&self.new)?);
+        match ftic_host_sim::report::vector_diff::compare(&old, &new) {
+            Ok(a) => {
+                say!("{}: {a}", self.new.display());
+                Ok(ExitCode::SUCCESS)
+            }
+            Err(e) => {
+                say!("{}: {e}", self.new.display());
+                Ok(ExitCode::from(2))
+            }
+        }
+    }
+}
