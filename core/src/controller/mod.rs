@@ -159,6 +159,21 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         self.route
     }
 
+    /// The digest of the junction description this car holds ([`JunctionDigest`]): every
+    /// `MSGENTER` it sends carries it, and it ignores a frame that names another.
+    pub fn junction_digest(&self) -> JunctionDigest {
+        self.junction
+    }
+
+    /// This controller holding the junction description of digest `junction` instead of the
+    /// one its parameters describe: a car with another map of the junction (an old or a
+    /// differently surveyed one), whose frames and the others' are ignored by each other
+    /// ([`Event::OtherJunction`]).
+    pub fn with_junction_digest(mut self, junction: JunctionDigest) -> Self {
+        self.junction = junction;
+        self
+    }
+
     /// The parameters.
     pub fn params(&self) -> &Params {
         &self.params

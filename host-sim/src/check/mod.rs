@@ -28,6 +28,7 @@ pub mod clock;
 pub mod follow;
 pub mod grid;
 pub mod holding;
+pub mod map;
 pub mod mixed;
 pub mod parts;
 pub mod pipeline;
@@ -647,7 +648,7 @@ impl fmt::Display for CheckSummary {
 
 /// The grids of `ftic-sim check`, in the order of its output. A new grid is one module of
 /// this folder implementing [`Grid`] and one entry here.
-pub const GRIDS: [&dyn Grid; 10] = [
+pub const GRIDS: [&dyn Grid; 11] = [
     &mixed::Mixed,
     &clock::Clocks,
     &sensor::Sensors,
@@ -658,6 +659,7 @@ pub const GRIDS: [&dyn Grid; 10] = [
     &follow::Follow,
     &mixed::Standing,
     &holding::Holding,
+    &map::Maps,
 ];
 
 /// The whole check: the standard cases, the burst table and the physical check. The cases

@@ -74,6 +74,8 @@ pub enum Fault {
     Clock(ClockFault),
     /// A sensor fault.
     Sensor(SensorFault),
+    /// Another map of the junction (another description digest, the same geometry).
+    OtherMap,
 }
 
 /// One run of a two-car grid: two connected cars 100 m out at 10 m/s (the second `offset` m
@@ -108,6 +110,7 @@ impl TwoCars {
                     _ if i != self.faulted => {}
                     Fault::Clock(f) => c.clock = f,
                     Fault::Sensor(f) => c.sensor_fault = f,
+                    Fault::OtherMap => c.other_map = true,
                 }
                 c
             })

@@ -184,6 +184,7 @@ impl Demand {
                 clock: Default::default(),
                 sensor_fault: Default::default(),
                 certificate: Default::default(),
+                other_map: false,
             })
             .collect();
         let last = self.trips.iter().map(|t| t.slot).max().unwrap_or(1);

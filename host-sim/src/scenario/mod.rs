@@ -57,6 +57,16 @@ pub struct CarConfig {
     /// table such as `certificate = { status = "expires", at_s = 20 }` or `{ status = "revoked" }`.
     #[serde(default, skip_serializing_if = "CertStatus::is_valid")]
     pub certificate: CertStatus,
+    /// It holds another map of the junction than the others: the same geometry, another
+    /// description digest (a map not updated). Its frames and the others' are ignored by each
+    /// other (`Event::OtherJunction`), so it never agrees with them and they all decide by SD;
+    /// `false` by default.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub other_map: bool,
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 impl CarConfig {
@@ -78,6 +88,7 @@ impl CarConfig {
             driver: Driver::V2v,
             clock: ClockFault::None,
             sensor_fault: SensorFault::None,
+            other_map: false,
             certificate: CertStatus::Valid,
         }
     }

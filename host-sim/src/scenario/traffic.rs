@@ -91,6 +91,7 @@ pub fn random_round(seed: u64) -> Scenario {
             clock: Default::default(),
             sensor_fault: Default::default(),
             certificate: Default::default(),
+            other_map: false,
         })
         .collect();
     let uids: Vec<u32> = cars.iter().map(|c| c.uid).collect();
@@ -200,6 +201,7 @@ pub fn poisson_traffic(
                 clock: Default::default(),
                 sensor_fault: Default::default(),
                 certificate: Default::default(),
+                other_map: false,
             });
             uid += 1;
         }
@@ -216,6 +218,7 @@ pub fn poisson_traffic(
             clock: Default::default(),
             sensor_fault: Default::default(),
             certificate: Default::default(),
+            other_map: false,
         });
     }
     let uids: Vec<u32> = cars.iter().map(|c| c.uid).collect();

@@ -32,6 +32,7 @@ use crate::world::trace::TraceRecord;
 use ftic_core::alg::mainctrl::Agreement;
 use ftic_core::controller::{Event, Mode, Phase, SlotOutput, StepDecision};
 use ftic_core::ecu::link::{CarSetup, ECU_LINK_VERSION};
+use ftic_core::junction::model::JunctionDigest;
 use ftic_core::{
     ecu::conformance, Controller, DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Route,
     Zone,
@@ -122,10 +123,14 @@ impl SimCar {
             field: format!("cars[{i}].nlane"),
             message: e.to_string(),
         })?;
-        let ctrl = Controller::new(c.uid, route, *params).map_err(|e| ScenarioError {
+        let mut ctrl = Controller::new(c.uid, route, *params).map_err(|e| ScenarioError {
             field: "params".into(),
             message: e.to_string(),
         })?;
+        if c.other_map {
+            let d = ctrl.junction_digest();
+            ctrl = ctrl.with_junction_digest(JunctionDigest(d.0.map(|b| !b)));
+        }
         let human = (!c.driver.is_connected()).then(|| Human::new(c.driver, c.speed));
         let report = CarReport {
             mode: human.as_ref().map(|_| Decided::Human(c.driver)),
@@ -941,6 +946,14 @@ impl World {
             .iter()
             .position(|c| c.vehicle.uid == uid && !c.driver.is_human())
             .ok_or(HilError::NoSuchCar(uid))?;
+        if let Driver::Host(ctrl) = &self.cars[index].driver {
+            let own = ftic_core::junction::cross::digest(self.params.vehicle.lane_width_m);
+            if ctrl.junction_digest() != own {
+                return Err(HilError::Unsupported(
+                    "a car with another map (`other_map`): the ECU holds the map its parameters describe",
+                ));
+            }
+        }
         let route = self.cars[index].vehicle.route;
         link.start(CarSetup {
             version: ECU_LINK_VERSION,

@@ -73,6 +73,7 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                         clock: Default::default(),
                         sensor_fault: Default::default(),
                         certificate: Default::default(),
+                        other_map: false,
                     })
                     .collect(),
             )
