@@ -633,16 +633,17 @@ mod tests {
         f.encode_vec().unwrap()
     }
 
+    /// An `MSGENTER` and an `MSGACK` of `uid` on the cross.
+    fn messages(uid: u32) -> (MsgEnter, MsgAck) {
+        let e = MsgEnter::new(uid, route(), crate::junction::cross::default_digest(), 12.5);
+        let held = crate::junction::cross::lanes_of(ArmSet::single(Arm::A4));
+        (e.unwrap(), MsgAck::new(uid, held, HeldDigest([7; 16])))
+    }
+
     #[test]
     fn round_trips_every_shape() {
         for uid in [0, 1, 127, 128, 300_000, u32::MAX] {
-            let e = MsgEnter::new(uid, route(), crate::junction::cross::default_digest(), 12.5)
-                .unwrap();
-            let a = MsgAck::new(
-                uid,
-                crate::junction::cross::lanes_of(ArmSet::single(Arm::A4)),
-                HeldDigest([7; 16]),
-            );
+            let (e, a) = messages(uid);
             for f in [
                 Frame::new(uid, u32::MAX, Some(e), None),
                 Frame::new(uid, 0, None, Some(a)),
@@ -660,13 +661,7 @@ mod tests {
     fn valid_frames_encode_as_the_checked_encoder_does() {
         let sig = Signature::from_bytes(&[9; SIGNATURE_LEN]);
         for uid in [1, 300_000, u32::MAX] {
-            let e = MsgEnter::new(uid, route(), crate::junction::cross::default_digest(), 12.5)
-                .unwrap();
-            let a = MsgAck::new(
-                uid,
-                crate::junction::cross::lanes_of(ArmSet::single(Arm::A4)),
-                HeldDigest([7; 16]),
-            );
+            let (e, a) = messages(uid);
             for f in [
                 Frame::new(uid, u32::MAX, Some(e), None),
                 Frame::new(uid, 300, Some(e), Some(a)),
