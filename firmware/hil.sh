@@ -8,8 +8,11 @@
 # - the ECU's work per slot in instructions (-icount shift=0);
 # - real time: 1 000+ slots of T = 100 ms with three other cars, 0 deadline misses;
 # - fig6c on the second board (netduinoplus2, STM32F405 USART1).
-# Installs QEMU, binutils, flip-link and the target if missing.
+# Installs QEMU, binutils, flip-link and the target if missing. HIL_REALTIME=only runs the
+# real-time part alone (with the mps2-an386 image it builds), HIL_REALTIME=skip everything but
+# it: CI runs the wall-clock part beside its sweeps, which run at a lower priority (.ci/run).
 set -euo pipefail
+parts="${HIL_REALTIME:-all}"
 cd "$(dirname "$0")/.."
 source firmware/install-tools.sh
 
@@ -18,6 +21,32 @@ mkdir -p "$out"
 cargo build --release -q -p ftic-host-sim --bin ftic-sim
 sim=target/release/ftic-sim
 image=firmware/target/thumbv7em-none-eabihf/release-hil/ftic-firmware
+
+realtime_run() {
+  echo "--- real time: T = 100 ms of wall clock, 1 000+ slots, three other cars"
+  "$sim" run firmware/hil/long-approach.toml --unsigned --json > "$out/realtime.host.json"
+  realtime() { # one wall-clock run; fails on a deadline miss (ftic-sim exits 2) or another outcome
+    "$sim" run firmware/hil/long-approach.toml --unsigned --json --hil 2 --hil-image "$image" --hil-realtime \
+      > "$out/realtime.ecu.json" 2> "$out/realtime.ecu.txt" || { cat "$out/realtime.ecu.txt"; return 1; }
+    cat "$out/realtime.ecu.txt"
+    cmp "$out/realtime.host.json" "$out/realtime.ecu.json"
+  }
+  # QEMU keeps wall-clock time on a shared host: a scheduling hiccup of the host (not of the image)
+  # can push replies past their 100 ms slot (docs/FIRMWARE.md). Up to three tries tell such a
+  # hiccup from an image that is too slow, which misses every time; what the MCU needs per slot is
+  # the deterministic instruction count of the lockstep part.
+  realtime || { echo "real-time run missed deadlines; second try" >&2; realtime; } \
+    || { echo "real-time run missed deadlines again; third try" >&2; realtime; }
+  slots=$(sed -n 's/.*slots \([0-9]*\) sent.*/\1/p' "$out/realtime.ecu.txt")
+  [ "$slots" -ge 1000 ] || { echo "only $slots real-time slots" >&2; exit 1; }
+}
+
+if [ "$parts" = only ]; then
+  (cd firmware && cargo build -q --profile release-hil --features hil)
+  realtime_run
+  echo "ECU in the loop in real time OK"
+  exit 0
+fi
 
 echo "--- the hil images and their memory budgets"
 # the STM32 image first, copied aside, then the mps2-an386 one at the default path: one target
@@ -62,22 +91,7 @@ errors=$(sed -n 's/.*link errors: \([0-9]*\) counted by the ECU.*/\1/p' "$out/fa
 echo "--- the ECU's work per slot in instructions (QEMU -icount shift=0)"
 "$sim" run --random 15831 --unsigned --hil 32 --hil-image "$image" --hil-icount --json 2>&1 >/dev/null | grep -E 'instructions|stack'
 
-echo "--- real time: T = 100 ms of wall clock, 1 000+ slots, three other cars"
-"$sim" run firmware/hil/long-approach.toml --unsigned --json > "$out/realtime.host.json"
-realtime() { # one wall-clock run; fails on a deadline miss (ftic-sim exits 2) or another outcome
-  "$sim" run firmware/hil/long-approach.toml --unsigned --json --hil 2 --hil-image "$image" --hil-realtime \
-    > "$out/realtime.ecu.json" 2> "$out/realtime.ecu.txt" || { cat "$out/realtime.ecu.txt"; return 1; }
-  cat "$out/realtime.ecu.txt"
-  cmp "$out/realtime.host.json" "$out/realtime.ecu.json"
-}
-# QEMU keeps wall-clock time on a shared host: a scheduling hiccup of the host (not of the image)
-# can push replies past their 100 ms slot (docs/FIRMWARE.md). Up to three tries tell such a
-# hiccup from an image that is too slow, which misses every time; what the MCU needs per slot is
-# the deterministic instruction count above.
-realtime || { echo "real-time run missed deadlines; second try" >&2; realtime; } \
-  || { echo "real-time run missed deadlines again; third try" >&2; realtime; }
-slots=$(sed -n 's/.*slots \([0-9]*\) sent.*/\1/p' "$out/realtime.ecu.txt")
-[ "$slots" -ge 1000 ] || { echo "only $slots real-time slots" >&2; exit 1; }
+[ "$parts" = skip ] || realtime_run
 
 echo "--- the second board: netduinoplus2 (STM32F405, USART1)"
 same fig6c-netduinoplus2 --builtin fig6c --unsigned -- --hil 2 --hil-machine netduinoplus2 \
