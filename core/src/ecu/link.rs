@@ -27,8 +27,10 @@ use serde::{Deserialize, Serialize};
 
 pub use crate::ecu::conformance::{MAX_OTHERS, MAX_RX};
 
-/// Version of the ECU link's messages; a [`CarSetup`] of another version is refused.
-pub const ECU_LINK_VERSION: u8 = 1;
+/// Version of the ECU link's messages; a [`CarSetup`] of another version is refused (2: the
+/// frames it carries are of wire version 4, up to [`crate::wire::message::MAX_FRAME`] = 122 B, and a
+/// step's events include `OtherJunction`).
+pub const ECU_LINK_VERSION: u8 = 2;
 /// Largest [`ToEcu`] on the wire, CRC, COBS overhead and terminator included.
 pub const MAX_TO_ECU_WIRE: usize = 768;
 /// Largest [`FromEcu`] on the wire, CRC, COBS overhead and terminator included.
