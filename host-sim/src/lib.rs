@@ -24,7 +24,7 @@
 //! | [`ecu`] | the ECU in the loop: the link ([`ecu::link`]), QEMU as the ECU ([`ecu::qemu`]), `run --hil` ([`ecu::hil`]) |
 //! | [`sumo`] | SUMO as a peer ([`sumo`]), the co-simulation ([`sumo::cosim`]), the efficiency benchmark ([`sumo::efficiency`]) |
 //! | [`check`] | `ftic-sim check`: the exhaustive loss check ([`check`]), the grid toolkit ([`check::grid`]) and its grids |
-//! | [`report`] | sweeps ([`report::sweep`]), Sec. V ([`report::analysis`], [`report::montecarlo`], [`report::paper`]), diagrams ([`report::diagram`], [`report::time_space`]), progress ([`report::progress`]) |
+//! | [`report`] | sweeps ([`report::sweep`]), Sec. V ([`report::analysis`], [`report::montecarlo`], [`report::paper`]), diagrams ([`report::diagram`], [`report::time_space`]), progress ([`report::progress`]), conformance vectors compared but for their frame bytes ([`report::vector_diff`]) |
 
 pub mod error;
 pub mod junction;
