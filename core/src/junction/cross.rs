@@ -50,6 +50,27 @@ pub const fn lanes_of(arms: crate::junction::geometry::ArmSet) -> LaneSet {
     LaneSet(arms.bits() as u16)
 }
 
+/// The cross's zone visits of route `r` with lanes `w` wide: subsection `S(k)` of its `i`-th
+/// step from `i·w` to `(i+1)·w` past the stop line; the first `r.subsection_count()` are set.
+/// What both [`Junction::four_arm_cross`] and [`digest`] describe.
+fn visits(r: Route, w: f32) -> [ZoneVisit; 3] {
+    let mut out = [ZoneVisit {
+        zone: ZoneId(0),
+        entry_m: 0.0,
+        exit_m: 0.0,
+    }; 3];
+    for (i, v) in (0..r.subsection_count()).zip(out.iter_mut()) {
+        if let Some(s) = r.subsection(i) {
+            *v = ZoneVisit {
+                zone: ZoneId(s.index()),
+                entry_m: f32::from(i) * w,
+                exit_m: f32::from(i + 1) * w,
+            };
+        }
+    }
+    out
+}
+
 /// The digest of [`Junction::four_arm_cross`]`(lane_width_m)` computed without building it (a
 /// controller holds the digest, not the 6 KB junction): the same bytes in the same order.
 pub fn digest(lane_width_m: f32) -> JunctionDigest {
@@ -64,25 +85,10 @@ pub fn digest(lane_width_m: f32) -> JunctionDigest {
     h.lanes(b'O', &lanes(outgoing_id));
     h.movement_count(ROUTES);
     for r in (0..ROUTES).filter_map(Route::from_index) {
-        let n = r.subsection_count();
-        let mut visits = [ZoneVisit {
-            zone: ZoneId(0),
-            entry_m: 0.0,
-            exit_m: 0.0,
-        }; 3];
-        for (i, v) in (0..n).zip(visits.iter_mut()) {
-            if let Some(s) = r.subsection(i) {
-                *v = ZoneVisit {
-                    zone: ZoneId(s.index()),
-                    entry_m: f32::from(i) * lane_width_m,
-                    exit_m: f32::from(i + 1) * lane_width_m,
-                };
-            }
-        }
-        let length = f32::from(n) * lane_width_m;
-        let visits = visits.get(..usize::from(n)).unwrap_or(&[]);
+        let all = visits(r, lane_width_m);
+        let visits = all.get(..usize::from(r.subsection_count())).unwrap_or(&[]);
         let (from, to) = (in_lane(r.clane()).0, OutLane(r.nlane().index()).0);
-        h.movement(from, to, r.turn(), length, visits);
+        h.movement(from, to, r.turn(), r.path_length(lane_width_m), visits);
     }
     h.finish()
 }
@@ -105,20 +111,16 @@ impl Junction {
             b.outgoing(outgoing_id(arm), arm.index())?;
         }
         for r in (0..ROUTES).filter_map(Route::from_index) {
-            let n = r.subsection_count();
-            let length = f32::from(n) * lane_width_m;
+            let length = r.path_length(lane_width_m);
             let m = b.movement(
                 incoming_id(r.clane()),
                 outgoing_id(r.nlane()),
                 r.turn(),
                 length,
             )?;
-            for i in 0..n {
-                if let Some(s) = r.subsection(i) {
-                    let entry = f32::from(i) * lane_width_m;
-                    let exit = f32::from(i + 1) * lane_width_m;
-                    b.zone(m, s.index(), entry, exit)?;
-                }
+            let all = visits(r, lane_width_m);
+            for v in all.iter().take(usize::from(r.subsection_count())) {
+                b.zone(m, v.zone.index(), v.entry_m, v.exit_m)?;
             }
         }
         b.build()

@@ -141,37 +141,9 @@ impl ZoneSet {
 pub struct LaneSet(pub u16);
 
 impl LaneSet {
-    /// The empty set.
-    pub const EMPTY: LaneSet = LaneSet(0);
-
-    /// The set holding exactly `lane`.
-    pub const fn single(lane: InLane) -> LaneSet {
-        LaneSet(1 << lane.0)
-    }
-
-    /// This set with `lane` added.
-    pub const fn with(self, lane: InLane) -> LaneSet {
-        LaneSet(self.0 | (1 << lane.0))
-    }
-
-    /// True if `lane` is in the set.
-    pub const fn contains(self, lane: InLane) -> bool {
-        self.0 & (1 << lane.0) != 0
-    }
-
     /// The raw mask.
     pub const fn bits(self) -> u16 {
         self.0
-    }
-
-    /// Number of lanes in the set.
-    pub const fn len(self) -> u32 {
-        self.0.count_ones()
-    }
-
-    /// True if the set is empty.
-    pub const fn is_empty(self) -> bool {
-        self.0 == 0
     }
 
     /// True if every lane of the set is one of the first `incoming` incoming lanes (a junction
