@@ -19,6 +19,7 @@
 //! | | [`junction::model`] | ours: any junction — lanes, movements and the conflict zones they pass (`COL` generalized) |
 //! | | [`junction::build`] | ours: building and validating a junction, and its digest |
 //! | | [`junction::cross`] | Sec. III-A: the paper's intersection as a junction of the model |
+//! | | [`junction::view`] | ours: one car's view of the junction, what every rule reads (COL, `x_COL`, `x_S`, path lengths) |
 //! | | [`junction::kinematics`] | eq. (3) MTI, eq. (5) `a_NOPR`, eq. (6) `τ_COL`, the capture area |
 //! | [`wire`] | [`wire::message`] | Sec. III-B: `MSGENTER`, `MSGACK`, the frame on the wire |
 //! | | [`wire::digest`] | protocol-state digests |

@@ -5,7 +5,10 @@
 
 use crate::alg::sd::blocks_as_committed;
 use crate::alg::timed_clearance::{self, Reach};
-use crate::junction::geometry::{ArmSet, Route, SubsectionSet};
+use crate::junction::cross;
+use crate::junction::geometry::ArmSet;
+use crate::junction::model::MovementId;
+use crate::junction::view::JunctionView;
 use crate::params::Params;
 use crate::perceive::indicator;
 use crate::perceive::sensor::{DetectedCar, Light, Zone};
@@ -21,7 +24,7 @@ use crate::perceive::tracks::TrackMap;
 /// leaves the collision area before the own car, at most at `reach`, can get there
 /// ([`timed_clearance::clears_in_time`]).
 pub fn v2v_clear(
-    own: Route,
+    own: &JunctionView,
     reach: &Reach,
     trusted: ArmSet,
     tracks: &TrackMap,
@@ -29,7 +32,7 @@ pub fn v2v_clear(
     p: &Params,
 ) -> bool {
     others.iter().all(|c| {
-        c.arm == own.clane()
+        cross::in_lane(c.arm) == own.own_lane()
             || (trusted.contains(c.arm) && tracks.is_member(c))
             || !blocks_as_committed(c, p)
             || indicator::cannot_conflict(own, c, p)
@@ -44,19 +47,19 @@ pub fn v2v_clear(
 /// clearance a committed member that surely leaves `col` before the own car on `own`, at most
 /// at `reach`, can get there counts as cleared ([`timed_clearance::clears_in_time`]).
 pub fn member_cleared(
-    own: Route,
+    own: &JunctionView,
     reach: &Reach,
-    member: Route,
-    col: SubsectionSet,
+    member: MovementId,
     tracks: &TrackMap,
     others: &[DetectedCar],
     p: &Params,
 ) -> bool {
-    let exit = member.col_exit(col, p.vehicle.lane_width_m).unwrap_or(0.0);
+    let exit = own.col_exit_of(member).unwrap_or(0.0);
+    let lane = own.from(member);
     others
         .iter()
         .filter(|c| {
-            c.arm == member.clane()
+            Some(cross::in_lane(c.arm)) == lane
                 && tracks.may_be_member(c)
                 && c.zone != Zone::Exited
                 && c.light.is_on()
@@ -74,17 +77,22 @@ pub fn member_cleared(
 mod tests {
     use super::*;
     use crate::alg::sd::tests::car;
-    use crate::junction::geometry::{Arm, Turn};
+    use crate::junction::geometry::{Arm, Route, Turn};
 
     /// The own route of the tests: A2 straight (crosses A1 straight in S2).
     const OWN: Route = Route::with_turn(Arm::A2, Turn::Straight);
+
+    /// The own car's view of the cross.
+    fn own() -> JunctionView {
+        JunctionView::cross(OWN, 3.5)
+    }
 
     #[test]
     fn v2v_guard_ignores_members() {
         let inside = car(Arm::A3, -2.0, 5.0, Zone::Inside, Light::Crossing);
         let tracks = TrackMap::from_sensors(ArmSet::single(Arm::A3), &[inside]);
         assert!(v2v_clear(
-            OWN,
+            &own(),
             &Reach::UNKNOWN,
             ArmSet::single(Arm::A3),
             &tracks,
@@ -92,7 +100,7 @@ mod tests {
             &Params::default()
         ));
         assert!(!v2v_clear(
-            OWN,
+            &own(),
             &Reach::UNKNOWN,
             ArmSet::single(Arm::A2),
             &tracks,
@@ -107,7 +115,7 @@ mod tests {
             ..inside
         };
         assert!(!v2v_clear(
-            OWN,
+            &own(),
             &Reach::UNKNOWN,
             ArmSet::single(Arm::A3),
             &tracks,
@@ -132,7 +140,7 @@ mod tests {
             .is_empty());
         let t = TrackMap::default();
         let clear = |c: DetectedCar, p: &Params| {
-            v2v_clear(OWN, &Reach::UNKNOWN, ArmSet::EMPTY, &t, &[c], p)
+            v2v_clear(&own(), &Reach::UNKNOWN, ArmSet::EMPTY, &t, &[c], p)
         };
         assert!(clear(opposite, &p));
         assert!(!clear(opposite, &Params::paper()));
@@ -146,56 +154,51 @@ mod tests {
     #[test]
     fn member_cleared_waits_for_commit_and_for_the_rear_to_leave_col() {
         let p = Params::default();
-        let m = Route::with_turn(Arm::A1, Turn::Straight);
-        let col = m.col(Route::with_turn(Arm::A2, Turn::Straight)); // S2: 3.5..7 m along m
+        // COL with the own route: S2, 3.5..7 m along m
+        let m = cross::movement(Route::with_turn(Arm::A1, Turn::Straight));
         let at = |d: f32, zone, light| [car(Arm::A1, d, 10.0, zone, light)];
         let t = TrackMap::default();
         assert!(!member_cleared(
-            OWN,
+            &own(),
             &Reach::UNKNOWN,
             m,
-            col,
             &t,
             &at(20.0, Zone::Approaching, Light::Decided),
             &p
         ));
         assert!(!member_cleared(
-            OWN,
+            &own(),
             &Reach::UNKNOWN,
             m,
-            col,
             &t,
             &at(5.0, Zone::Approaching, Light::Crossing),
             &p
         ));
         assert!(!member_cleared(
-            OWN,
+            &own(),
             &Reach::UNKNOWN,
             m,
-            col,
             &t,
             &at(-8.0, Zone::Inside, Light::Crossing),
             &p
         ));
         // rear at 13.5 - 4.5 = 9 m >= 7 + 2 m margin
         assert!(member_cleared(
-            OWN,
+            &own(),
             &Reach::UNKNOWN,
             m,
-            col,
             &t,
             &at(-13.5, Zone::Inside, Light::Crossing),
             &p
         ));
         assert!(member_cleared(
-            OWN,
+            &own(),
             &Reach::UNKNOWN,
             m,
-            col,
             &t,
             &at(-20.0, Zone::Exited, Light::Off),
             &p
         ));
-        assert!(member_cleared(OWN, &Reach::UNKNOWN, m, col, &t, &[], &p));
+        assert!(member_cleared(&own(), &Reach::UNKNOWN, m, &t, &[], &p));
     }
 }

@@ -23,6 +23,7 @@
 
 use crate::alg::mixed::{self, cannot_stop};
 use crate::alg::sd;
+use crate::junction::cross;
 use crate::junction::geometry::{Arm, ArmSet};
 use crate::params::Params;
 use crate::perceive::sensor::{DetectedCar, Light, Zone};
@@ -49,7 +50,11 @@ pub fn holds(h: &DetectedCar, own: &OwnClaim, p: &Params) -> bool {
         && matches!(h.light, Light::Sd | Light::SdOnly)
         && !cannot_stop(h, p)
         && !own.trusted.contains(h.arm)
-        && sd::precedes(own.shown_lit, own.arm, h.arm)
+        && sd::precedes(
+            own.shown_lit,
+            cross::in_lane(own.arm),
+            cross::in_lane(h.arm),
+        )
 }
 
 /// True if the unconnected car `c` is held: a connected car ahead of it on its lane holds it

@@ -12,7 +12,9 @@
 //! `C_i` proceeds and `|τ_j − τ_i| > τ_TH`. For two cars this is exactly the paper's rule
 //! (`docs/PROTOCOL.md`).
 
+use crate::junction::cross;
 use crate::junction::geometry::Arm;
+use crate::junction::view::JunctionView;
 use crate::wire::message::{ArmSet, MsgEnter};
 use core::cmp::Ordering;
 
@@ -53,18 +55,24 @@ pub fn precedes(a: &MsgEnter, b: &MsgEnter) -> Ordering {
         .then_with(|| a.clane.cmp(&b.clane))
 }
 
-/// True if the two cars' routes conflict (`COL ≠ ∅`); an invalid route conflicts with all.
-fn conflict(a: &MsgEnter, b: &MsgEnter) -> bool {
+/// True if the two cars' movements of junction `j` conflict (`COL ≠ ∅`); an invalid route
+/// conflicts with all.
+fn conflict(j: &JunctionView, a: &MsgEnter, b: &MsgEnter) -> bool {
     match (a.route(), b.route()) {
-        (Ok(ra), Ok(rb)) => ra.conflicts(rb),
+        (Ok(ra), Ok(rb)) => j.conflicts(cross::movement(ra), cross::movement(rb)),
         _ => true,
     }
 }
 
 impl Agreement {
-    /// Orders the members and decides who proceeds with threshold `τ_TH = tau_th`. At most
-    /// [`MAX_ROUND`] members are used (one per lane); extra ones are ignored.
-    pub fn new(members: impl Iterator<Item = MsgEnter>, tau_th: f32) -> Agreement {
+    /// Orders the members and decides who proceeds with threshold `τ_TH = tau_th`, their
+    /// conflicts read from junction `j` (any member's view: every view holds every pair). At
+    /// most [`MAX_ROUND`] members are used (one per lane); extra ones are ignored.
+    pub fn new(
+        j: &JunctionView,
+        members: impl Iterator<Item = MsgEnter>,
+        tau_th: f32,
+    ) -> Agreement {
         // Sorted insertion: at most MAX_ROUND members, and no sort routine in the image (the
         // generic `sort_unstable_by` costs ~1 KiB of MCU flash). One member per lane makes
         // `precedes` a total order, so the result is the order `sort` would give.
@@ -81,13 +89,13 @@ impl Agreement {
             let _ = order.insert(at, m);
         }
         let mut proceed = 0u8;
-        for (j, cj) in order.iter().enumerate() {
-            let ok = order.iter().take(j).enumerate().all(|(i, ci)| {
-                !conflict(ci, cj)
-                    || (proceed & (1 << i) != 0 && (cj.tau_mti - ci.tau_mti).abs() > tau_th)
+        for (k, ck) in order.iter().enumerate() {
+            let ok = order.iter().take(k).enumerate().all(|(i, ci)| {
+                !conflict(j, ci, ck)
+                    || (proceed & (1 << i) != 0 && (ck.tau_mti - ci.tau_mti).abs() > tau_th)
             });
             if ok {
-                proceed |= 1 << j;
+                proceed |= 1 << k;
             }
         }
         Agreement { order, proceed }
@@ -128,6 +136,11 @@ mod tests {
     use super::*;
     use crate::junction::geometry::{Route, Turn};
 
+    /// A view of the paper's cross (every view holds every pair's conflict).
+    fn cross_view() -> JunctionView {
+        JunctionView::cross(Route::with_turn(Arm::A1, Turn::Straight), 3.5)
+    }
+
     fn e(uid: u32, arm: Arm, turn: Turn, tau: f32) -> MsgEnter {
         MsgEnter::new(
             uid,
@@ -153,7 +166,7 @@ mod tests {
         let mut c = [0usize; 4];
         let mut i = 0;
         let check = |idx: &[usize; 4]| {
-            let a = Agreement::new(idx.iter().map(|&k| m[k]), 2.0);
+            let a = Agreement::new(&cross_view(), idx.iter().map(|&k| m[k]), 2.0);
             let uids: heapless::Vec<u32, 4> = a.order.iter().map(|o| o.uid).collect();
             assert_eq!(uids.as_slice(), &reference, "arrival order {idx:?}");
         };
@@ -181,6 +194,7 @@ mod tests {
     #[test]
     fn fcfs_by_mti_with_uid_tie_break() {
         let a = Agreement::new(
+            &cross_view(),
             [
                 e(1, Arm::A1, Turn::Straight, 5.0),
                 e(2, Arm::A2, Turn::Straight, 4.0),
@@ -193,6 +207,7 @@ mod tests {
         assert!(!a.decision(1).unwrap().proceed);
         // equal MTI: the higher UID goes first (paper: UID_j > min UID_i)
         let a = Agreement::new(
+            &cross_view(),
             [
                 e(1, Arm::A1, Turn::Straight, 5.0),
                 e(2, Arm::A2, Turn::Straight, 5.0),
@@ -208,6 +223,7 @@ mod tests {
     fn no_conflict_or_far_apart_both_proceed() {
         // two right turns: COL = ∅
         let a = Agreement::new(
+            &cross_view(),
             [
                 e(1, Arm::A1, Turn::Right, 5.0),
                 e(2, Arm::A2, Turn::Right, 5.1),
@@ -217,6 +233,7 @@ mod tests {
         );
         assert_eq!(a.proceed, 0b11);
         let a = Agreement::new(
+            &cross_view(),
             [
                 e(1, Arm::A1, Turn::Straight, 1.0),
                 e(2, Arm::A2, Turn::Straight, 5.0),
@@ -235,7 +252,7 @@ mod tests {
         let middle = e(2, Arm::A2, Turn::Straight, 1.5);
         let last = e(3, Arm::A3, Turn::Left, 4.0);
         assert!(last.route().unwrap().conflicts(middle.route().unwrap()));
-        let a = Agreement::new([last, middle, first].into_iter(), 2.0);
+        let a = Agreement::new(&cross_view(), [last, middle, first].into_iter(), 2.0);
         assert!(a.decision(1).unwrap().proceed);
         assert!(!a.decision(2).unwrap().proceed);
         assert!(
@@ -255,11 +272,14 @@ mod tests {
             e(5, Arm::A3, Turn::Straight, 1.0),
             e(9, Arm::A4, Turn::Straight, 3.0),
         ];
-        let base = Agreement::new(ms.iter().copied(), 1.0);
+        let base = Agreement::new(&cross_view(), ms.iter().copied(), 1.0);
         let mut perm = ms;
         for k in 0..24 {
             perm.swap(k % 4, (k * 7 + 1) % 4);
-            assert_eq!(Agreement::new(perm.iter().copied(), 1.0), base);
+            assert_eq!(
+                Agreement::new(&cross_view(), perm.iter().copied(), 1.0),
+                base
+            );
         }
     }
 }

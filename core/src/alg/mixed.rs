@@ -21,7 +21,7 @@
 //! The guarantee holds for any unconnected driver who keeps within those bounds and follows the
 //! car ahead on its own lane; it does not hold for one who accelerates harder or overtakes.
 
-use crate::junction::geometry::{Arm, Route};
+use crate::junction::geometry::Arm;
 use crate::junction::kinematics::{self, stopping_distance};
 use crate::params::Params;
 use crate::perceive::sensor::{is_unconnected, DetectedCar, Zone, STANDING_SPEED};
@@ -66,14 +66,11 @@ pub fn earliest_arrival(c: &DetectedCar, p: &Params) -> f32 {
     }
 }
 
-/// The time the own car needs until its rear has left the whole intersection, seconds, under
-/// the cruise law from the worst-case (rearmost) position `x_rear_bound` and speed `v`;
-/// infinite if it does not within [`CLEAR_HORIZON_SLOTS`].
-pub fn clear_time(route: Route, x_rear_bound: f32, v: f32, p: &Params) -> f32 {
-    let d = route.path_length(p.vehicle.lane_width_m)
-        + p.vehicle.car_length_m
-        + p.sensing.sense_margin_m
-        - x_rear_bound;
+/// The time the own car, on a path `path_m` long, needs until its rear has left the whole
+/// junction, seconds, under the cruise law from the worst-case (rearmost) position
+/// `x_rear_bound` and speed `v`; infinite if it does not within [`CLEAR_HORIZON_SLOTS`].
+pub fn clear_time(path_m: f32, x_rear_bound: f32, v: f32, p: &Params) -> f32 {
+    let d = path_m + p.vehicle.car_length_m + p.sensing.sense_margin_m - x_rear_bound;
     kinematics::time_to_cover_cruise(
         d,
         v,
@@ -122,7 +119,7 @@ pub fn unconnected_clear(
 mod tests {
     use super::*;
     use crate::alg::sd::tests::car;
-    use crate::junction::geometry::Turn;
+    use crate::junction::geometry::{Route, Turn};
     use crate::perceive::sensor::Light;
 
     #[test]
@@ -145,7 +142,7 @@ mod tests {
     fn the_gap_rule_only_reads_unconnected_cars_on_other_arms() {
         let p = Params::default();
         let r = Route::with_turn(Arm::A1, Turn::Straight);
-        let t = clear_time(r, -1.0, 0.0, &p);
+        let t = clear_time(r.path_length(p.vehicle.lane_width_m), -1.0, 0.0, &p);
         assert!(t > 3.0 && t < 5.0, "{t}");
         let clear = |others: &[DetectedCar], p: &Params| {
             unconnected_clear(Arm::A1, t, others, p, |_| false)

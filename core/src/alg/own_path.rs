@@ -35,8 +35,10 @@
 use crate::alg::tuning::{
     FOLLOW_GAP_GAIN, FOLLOW_GAP_M, FOLLOW_MIN_GAP_M, FOLLOW_SPEED_GAIN, FOLLOW_TIME_GAP_S,
 };
-use crate::junction::geometry::Route;
+use crate::junction::cross;
 use crate::junction::kinematics::{clamp, stopping_distance, Reach};
+use crate::junction::model::MovementId;
+use crate::junction::view::JunctionView;
 use crate::params::Params;
 use crate::perceive::indicator;
 use crate::perceive::sensor::{DetectedCar, Light, Zone, SPEED_MARGIN};
@@ -70,51 +72,40 @@ pub struct Leader {
     pub committed: bool,
 }
 
-/// Metres of the own path (from the stop line) that a car of the own arm on route `other` shares
-/// with it: the subsections both cross (every route of an arm begins with the same ones), all of
-/// it and the outgoing lane on the same route or if `other` is not known.
-pub fn shared_m(own: Route, other: Option<Route>, p: &Params) -> f32 {
-    match other {
-        Some(r) if r != own => {
-            f32::from(own.subsection_count().min(r.subsection_count())) * p.vehicle.lane_width_m
-        }
-        _ => f32::INFINITY,
-    }
-}
-
-/// The position along the own path of the rear of `c`, if `c` may be ahead on it (see the
-/// module doc); `None` if it cannot be.
-fn rear_on_path(own: Route, c: &DetectedCar, p: &Params) -> Option<f32> {
-    let (w, l) = (p.vehicle.lane_width_m, p.vehicle.car_length_m);
+/// The position along the path of movement `m` of the rear of `c`, if `c` may be ahead on it
+/// (see the module doc); `None` if it cannot be.
+fn rear_on_path(j: &JunctionView, m: MovementId, c: &DetectedCar, p: &Params) -> Option<f32> {
+    let l = p.vehicle.car_length_m;
     let front = -c.distance_m;
-    let route = indicator::signalled_route(c, p);
-    if c.arm == own.clane() {
+    let route = indicator::signalled_movement(j, c, p);
+    if Some(cross::in_lane(c.arm)) == j.from(m) {
         let rear = front - l;
-        return (rear < shared_m(own, route, p) + p.sensing.sense_margin_m).then_some(rear);
+        return (rear < j.shared_m(m, route) + p.sensing.sense_margin_m).then_some(rear);
     }
     if c.zone != Zone::Exited {
         return None; // before or inside: the SD rule's and the guards'
     }
     // its front's distance past its path's end, the nearest it may be
     let out = match route {
-        Some(r) if r.nlane() != own.nlane() => return None,
-        Some(r) => front - r.path_length(w),
-        None => (front - 3.0 * w).max(0.0),
+        Some(r) if j.to(r) != j.to(m) => return None,
+        Some(r) => front - j.length_m(r)?,
+        None => (front - j.longest_m()).max(0.0),
     };
-    Some(own.path_length(w) + out - l)
+    Some(j.length_m(m)? + out - l)
 }
 
-/// True if `c`, a car of the own arm, has its rear on the part of the own path (on route `own`)
-/// that the two routes share (see the module doc); whether it is ahead is the caller's.
-pub fn on_shared_part(own: Route, c: &DetectedCar, p: &Params) -> bool {
-    c.arm == own.clane() && rear_on_path(own, c, p).is_some()
+/// True if `c`, a car of the incoming lane of movement `m`, has its rear on the part of the
+/// path of `m` that their movements share (see the module doc); whether it is ahead is the
+/// caller's.
+pub fn on_shared_part(j: &JunctionView, m: MovementId, c: &DetectedCar, p: &Params) -> bool {
+    Some(cross::in_lane(c.arm)) == j.from(m) && rear_on_path(j, m, c, p).is_some()
 }
 
 /// The car `c` of `others` as a leader of a car on `own` whose front is at `own_front` (metres
 /// past its stop line), if it may be ahead on its path (the module doc); a car of the own arm
 /// whose fields are not finite is at the own front (no gap), the safe side.
-pub fn leader(own: Route, own_front: f32, c: &DetectedCar, p: &Params) -> Option<Leader> {
-    let same_arm = c.arm == own.clane();
+pub fn leader(own: &JunctionView, own_front: f32, c: &DetectedCar, p: &Params) -> Option<Leader> {
+    let same_arm = cross::in_lane(c.arm) == own.own_lane();
     if !c.is_finite() {
         return same_arm.then_some(Leader {
             gap_m: 0.0,
@@ -127,7 +118,7 @@ pub fn leader(own: Route, own_front: f32, c: &DetectedCar, p: &Params) -> Option
     if same_arm && -c.distance_m <= own_front {
         return None; // behind, or the own car itself
     }
-    let rear = rear_on_path(own, c, p)?;
+    let rear = rear_on_path(own, own.own(), c, p)?;
     Some(Leader {
         gap_m: rear - own_front - p.sensing.sense_margin_m,
         speed: c.speed,
@@ -142,7 +133,7 @@ pub fn leader(own: Route, own_front: f32, c: &DetectedCar, p: &Params) -> Option
 /// sensing margin), and every car of the own arm ahead that is still before its line has
 /// committed. `own_front` tells which cars of the own arm are ahead (the estimated front).
 pub fn path_clear(
-    own: Route,
+    own: &JunctionView,
     own_front: f32,
     reach: &Reach,
     others: &[DetectedCar],
@@ -169,7 +160,7 @@ pub fn path_clear(
 /// is a leader for [`path_clear`], the safe side of a commit, but following it would slow a car
 /// down for a car that is most likely elsewhere.
 pub fn a_path(
-    own: Route,
+    own: &JunctionView,
     own_front: f32,
     v: f32,
     others: &[DetectedCar],
@@ -197,9 +188,14 @@ pub fn a_path(
 mod tests {
     use super::*;
     use crate::alg::sd::tests::car;
-    use crate::junction::geometry::{Arm, Turn};
+    use crate::junction::geometry::{Arm, Route, Turn};
 
     const OWN: Route = Route::with_turn(Arm::A1, Turn::Left);
+
+    /// The own car's view of the cross.
+    fn own() -> JunctionView {
+        JunctionView::cross(OWN, 3.5)
+    }
 
     fn reach(front_m: f32, speed: f32) -> Reach {
         Reach { front_m, speed }
@@ -232,10 +228,10 @@ mod tests {
             indicator: Some(Turn::Left),
             ..car(Arm::A1, -9.0, 1.0, Zone::Inside, Light::Off)
         };
-        assert!(!path_clear(OWN, -6.0, &reach(-6.0, 10.0), &[lead], &p));
-        assert!(path_clear(OWN, -6.0, &reach(-6.0, 1.0), &[lead], &p));
+        assert!(!path_clear(&own(), -6.0, &reach(-6.0, 10.0), &[lead], &p));
+        assert!(path_clear(&own(), -6.0, &reach(-6.0, 1.0), &[lead], &p));
         // 9 m back it can still stop behind it at 10 m/s: the safe gap holds
-        assert!(path_clear(OWN, -9.0, &reach(-9.0, 10.0), &[lead], &p));
+        assert!(path_clear(&own(), -9.0, &reach(-9.0, 10.0), &[lead], &p));
         // once its rear has left the own path (a right turn from the own arm, S1 and the
         // sensing margin behind it) it is no leader; a connected car is trusted, one without V2V
         // is not
@@ -245,13 +241,13 @@ mod tests {
             distance_m: -11.0,
             ..lead
         };
-        assert!(path_clear(OWN, -6.0, &reach(-6.0, 10.0), &[right], &p));
+        assert!(path_clear(&own(), -6.0, &reach(-6.0, 10.0), &[right], &p));
         let human_right = DetectedCar {
             light: Light::Off,
             ..right
         };
         assert!(!path_clear(
-            OWN,
+            &own(),
             -6.0,
             &reach(-6.0, 10.0),
             &[human_right],
@@ -259,10 +255,10 @@ mod tests {
         ));
         // following: full braking at speed, nothing to do far back at a crawl
         assert_eq!(
-            a_path(OWN, -6.0, 10.0, &[lead], &p),
+            a_path(&own(), -6.0, 10.0, &[lead], &p),
             Some(-p.vehicle.brake_max)
         );
-        assert!(a_path(OWN, -30.0, 1.0, &[lead], &p).is_some_and(|a| a > 0.0));
+        assert!(a_path(&own(), -30.0, 1.0, &[lead], &p).is_some_and(|a| a > 0.0));
     }
 
     /// A car of the own arm still before its line ahead of the own car blocks a commit unless it
@@ -272,16 +268,16 @@ mod tests {
         let p = Params::default();
         let ahead = car(Arm::A1, 2.0, 10.0, Zone::Approaching, Light::Sd);
         let r = reach(-25.0, 10.0);
-        assert!(!path_clear(OWN, -25.0, &r, &[ahead], &p));
+        assert!(!path_clear(&own(), -25.0, &r, &[ahead], &p));
         let committed = DetectedCar {
             light: Light::Crossing,
             ..ahead
         };
-        assert!(path_clear(OWN, -25.0, &r, &[committed], &p));
+        assert!(path_clear(&own(), -25.0, &r, &[committed], &p));
         let behind = car(Arm::A1, 40.0, 10.0, Zone::Approaching, Light::Sd);
-        assert!(path_clear(OWN, -25.0, &r, &[behind], &p));
+        assert!(path_clear(&own(), -25.0, &r, &[behind], &p));
         // the front sensor follows a car before its line, not this module
-        assert_eq!(a_path(OWN, -25.0, 10.0, &[ahead], &p), None);
+        assert_eq!(a_path(&own(), -25.0, 10.0, &[ahead], &p), None);
     }
 
     /// A car of another arm on the own outgoing lane (arm 4's, for a left turn from arm 1) just
@@ -296,22 +292,22 @@ mod tests {
             ..car(Arm::A3, -9.5, 1.0, Zone::Exited, Light::Sd)
         };
         let r = reach(-2.0, 12.0);
-        assert!(!path_clear(OWN, -2.0, &r, &[out], &p));
+        assert!(!path_clear(&own(), -2.0, &r, &[out], &p));
         let elsewhere = DetectedCar {
             indicator: Some(Turn::Straight),
             ..out
         };
-        assert!(path_clear(OWN, -2.0, &r, &[elsewhere], &p));
+        assert!(path_clear(&own(), -2.0, &r, &[elsewhere], &p));
         let unknown = DetectedCar {
             indicator: None,
             ..elsewhere
         };
-        assert!(!path_clear(OWN, -2.0, &r, &[unknown], &p));
+        assert!(!path_clear(&own(), -2.0, &r, &[unknown], &p));
         // far down the lane it is no obstacle
         let far = DetectedCar {
             distance_m: -80.0,
             ..out
         };
-        assert!(path_clear(OWN, -2.0, &r, &[far], &p));
+        assert!(path_clear(&own(), -2.0, &r, &[far], &p));
     }
 }

@@ -9,7 +9,9 @@
 //! sensing and estimation errors this module allows for. A claim below that is evidence of a
 //! lie (or of a sensor fault); the round cannot be trusted, and the car leaves V2V.
 
+use crate::junction::cross;
 use crate::junction::kinematics;
+use crate::junction::view::JunctionView;
 use crate::params::Params;
 use crate::perceive::sensor::{self, DetectedCar};
 use crate::wire::message::MsgEnter;
@@ -23,11 +25,13 @@ pub const SPEED_MARGIN: f32 = 1.0;
 /// rounding), seconds.
 pub const TIME_TOLERANCE_S: f32 = 0.5;
 
-/// The least `τ_MTI` an honest car sensed as `c` can claim: the fastest time to `x_S` (one
-/// lane width past its line) from the sensed distance less the margins, at the sensed speed
-/// plus [`SPEED_MARGIN`], accelerating at `a_max` up to `max(v, v_des)`.
-pub fn earliest_mti(c: &DetectedCar, p: &Params) -> f32 {
-    let d = c.distance_m + p.vehicle.lane_width_m - p.sensing.sense_margin_m - ESTIMATE_MARGIN_M;
+/// The least `τ_MTI` an honest car sensed as `c` can claim: the fastest time to `x_S` of its
+/// lane ([`JunctionView::centre_m`]; on the paper's cross one lane width past its line) from the
+/// sensed distance less the margins, at the sensed speed plus [`SPEED_MARGIN`], accelerating at
+/// `a_max` up to `max(v, v_des)`.
+pub fn earliest_mti(j: &JunctionView, c: &DetectedCar, p: &Params) -> f32 {
+    let x_s = j.centre_m(cross::in_lane(c.arm)).unwrap_or(0.0);
+    let d = c.distance_m + x_s - p.sensing.sense_margin_m - ESTIMATE_MARGIN_M;
     let v = c.speed + SPEED_MARGIN;
     let v_cap = if v > p.vehicle.cruise_speed {
         v
@@ -40,7 +44,7 @@ pub fn earliest_mti(c: &DetectedCar, p: &Params) -> f32 {
 /// True if `e` claims a `τ_MTI` that the car the sensors see on its lane cannot achieve. `false`
 /// when nobody approaching is seen there (the blind-lane check of `docs/PROTOCOL.md` §12 judges
 /// that case) or when the rule is off.
-pub fn is_implausible(e: &MsgEnter, seen: &[DetectedCar], p: &Params) -> bool {
+pub fn is_implausible(j: &JunctionView, e: &MsgEnter, seen: &[DetectedCar], p: &Params) -> bool {
     if !p.rules.plausible_mti {
         return false;
     }
@@ -48,7 +52,7 @@ pub fn is_implausible(e: &MsgEnter, seen: &[DetectedCar], p: &Params) -> bool {
         return true;
     }
     sensor::front_approaching(e.clane, seen)
-        .is_some_and(|c| e.tau_mti + TIME_TOLERANCE_S < earliest_mti(c, p))
+        .is_some_and(|c| e.tau_mti + TIME_TOLERANCE_S < earliest_mti(j, c, p))
 }
 
 #[cfg(test)]
@@ -71,6 +75,7 @@ mod tests {
     #[test]
     fn an_honest_claim_passes_and_an_impossible_one_does_not() {
         let p = Params::default();
+        let j = JunctionView::cross(Route::with_turn(Arm::A1, Turn::Straight), 3.5);
         let seen = [car(
             Arm::A2,
             100.0,
@@ -89,17 +94,23 @@ mod tests {
         )
         .time()
         .unwrap();
-        assert!(!is_implausible(&claim(Arm::A2, honest), &seen, &p));
+        assert!(!is_implausible(&j, &claim(Arm::A2, honest), &seen, &p));
         // a claim made earlier (larger) is plausible too
-        assert!(!is_implausible(&claim(Arm::A2, honest + 3.0), &seen, &p));
+        assert!(!is_implausible(
+            &j,
+            &claim(Arm::A2, honest + 3.0),
+            &seen,
+            &p
+        ));
         // "I am there in 2 s" from 100 m at 12 m/s is not
-        assert!(is_implausible(&claim(Arm::A2, 2.0), &seen, &p));
+        assert!(is_implausible(&j, &claim(Arm::A2, 2.0), &seen, &p));
         // the bound allows for the margins: a few metres nearer, a little faster
-        assert!(earliest_mti(&seen[0], &p) < honest - 0.3);
+        assert!(earliest_mti(&j, &seen[0], &p) < honest - 0.3);
         // nobody seen on the lane: not judged here (the blind-lane check is)
-        assert!(!is_implausible(&claim(Arm::A3, 0.0), &seen, &p));
+        assert!(!is_implausible(&j, &claim(Arm::A3, 0.0), &seen, &p));
         // off in the paper's model
         assert!(!is_implausible(
+            &j,
             &claim(Arm::A2, 2.0),
             &seen,
             &Params::paper()
@@ -109,6 +120,7 @@ mod tests {
     #[test]
     fn a_car_at_its_line_may_claim_little() {
         let p = Params::default();
+        let j = JunctionView::cross(Route::with_turn(Arm::A2, Turn::Straight), 3.5);
         let seen = [car(
             Arm::A1,
             1.0,
@@ -116,6 +128,6 @@ mod tests {
             Zone::Approaching,
             Light::Negotiating,
         )];
-        assert!(!is_implausible(&claim(Arm::A1, 1.0), &seen, &p));
+        assert!(!is_implausible(&j, &claim(Arm::A1, 1.0), &seen, &p));
     }
 }

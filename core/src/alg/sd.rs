@@ -15,8 +15,11 @@
 
 use crate::alg::mixed;
 use crate::alg::timed_clearance::{self, Reach};
-use crate::junction::geometry::{Arm, Route};
+use crate::junction::cross;
+use crate::junction::geometry::Arm;
 use crate::junction::kinematics::stopping_distance;
+use crate::junction::model::InLane;
+use crate::junction::view::JunctionView;
 use crate::params::Params;
 use crate::perceive::indicator;
 use crate::perceive::sensor::{DetectedCar, Light, SensorFrame, Zone};
@@ -173,11 +176,12 @@ pub fn claim_distance(speed: f32, p: &Params) -> f32 {
         + p.tuning.stop_gap_m
 }
 
-/// The SD rule's precedence: a car on `arm` whose light `lit` is on, or whose arm is lower, goes
-/// before a car on `other` (`docs/PROTOCOL.md` §7); [`crate::alg::holding::holds`] relies on the
-/// same order.
-pub fn precedes(lit: bool, arm: Arm, other: Arm) -> bool {
-    lit || arm.index() < other.index()
+/// The SD rule's precedence: a car on incoming lane `lane` whose light `lit` is on, or whose
+/// lane comes first in the junction's precedence order (the order its incoming lanes are
+/// declared in; on the paper's cross the arms'), goes before a car on `other`
+/// (`docs/PROTOCOL.md` §7); [`crate::alg::holding::holds`] relies on the same order.
+pub fn precedes(lit: bool, lane: InLane, other: InLane) -> bool {
+    lit || lane.index() < other.index()
 }
 
 /// True if `c` must be treated as committed: inside, or lit `Crossing` while approaching, or
@@ -202,9 +206,10 @@ pub(crate) fn blocks_as_committed(c: &DetectedCar, p: &Params) -> bool {
 /// §15) a car that signals a route that cannot conflict with `own` any more blocks nothing, and
 /// with timed clearance ([`crate::alg::timed_clearance`]) neither does a committed car that surely
 /// leaves the collision area before the own car, at most at `reach`, can get there.
-pub fn sd_clear(own: Route, reach: &Reach, others: &[DetectedCar], p: &Params) -> bool {
+pub fn sd_clear(own: &JunctionView, reach: &Reach, others: &[DetectedCar], p: &Params) -> bool {
     for c in others {
-        if c.arm == own.clane()
+        let lane = cross::in_lane(c.arm);
+        if lane == own.own_lane()
             || indicator::cannot_conflict(own, c, p)
             || timed_clearance::clears_in_time(own, reach, c, others, p)
         {
@@ -217,7 +222,7 @@ pub fn sd_clear(own: Route, reach: &Reach, others: &[DetectedCar], p: &Params) -
             continue;
         }
         let near = c.distance_m <= claim_distance(c.speed, p);
-        if near && precedes(c.light.is_on(), c.arm, own.clane()) {
+        if near && precedes(c.light.is_on(), lane, own.own_lane()) {
             return false;
         }
     }
@@ -227,7 +232,7 @@ pub fn sd_clear(own: Route, reach: &Reach, others: &[DetectedCar], p: &Params) -
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
-    use crate::junction::geometry::Turn;
+    use crate::junction::geometry::{Route, Turn};
 
     /// A detected car on `arm` whose track is the arm's index (shared with the guard tests).
     pub(crate) fn car(arm: Arm, d: f32, v: f32, zone: Zone, light: Light) -> DetectedCar {
@@ -273,14 +278,14 @@ pub(crate) mod tests {
         let p = Params::default();
         let far = car(Arm::A1, 80.0, 12.0, Zone::Approaching, Light::Off);
         assert!(sd_clear(
-            Route::with_turn(Arm::A2, Turn::Straight),
+            &JunctionView::cross(Route::with_turn(Arm::A2, Turn::Straight), 3.5),
             &Reach::UNKNOWN,
             &[far],
             &p
         ));
         let near_low = car(Arm::A1, 2.0, 0.0, Zone::Approaching, Light::Off);
         assert!(!sd_clear(
-            Route::with_turn(Arm::A2, Turn::Straight),
+            &JunctionView::cross(Route::with_turn(Arm::A2, Turn::Straight), 3.5),
             &Reach::UNKNOWN,
             &[near_low],
             &p
@@ -288,42 +293,42 @@ pub(crate) mod tests {
         // the lower arm does not yield to the higher one
         let near_high = car(Arm::A2, 2.0, 0.0, Zone::Approaching, Light::Off);
         assert!(sd_clear(
-            Route::with_turn(Arm::A1, Turn::Straight),
+            &JunctionView::cross(Route::with_turn(Arm::A1, Turn::Straight), 3.5),
             &Reach::UNKNOWN,
             &[near_high],
             &p
         ));
         let lit = car(Arm::A3, 2.0, 0.0, Zone::Approaching, Light::Decided);
         assert!(!sd_clear(
-            Route::with_turn(Arm::A1, Turn::Straight),
+            &JunctionView::cross(Route::with_turn(Arm::A1, Turn::Straight), 3.5),
             &Reach::UNKNOWN,
             &[lit],
             &p
         ));
         let inside = car(Arm::A4, -2.0, 5.0, Zone::Inside, Light::Off);
         assert!(!sd_clear(
-            Route::with_turn(Arm::A1, Turn::Straight),
+            &JunctionView::cross(Route::with_turn(Arm::A1, Turn::Straight), 3.5),
             &Reach::UNKNOWN,
             &[inside],
             &p
         ));
         let committed = car(Arm::A4, 30.0, 12.0, Zone::Approaching, Light::Crossing);
         assert!(!sd_clear(
-            Route::with_turn(Arm::A1, Turn::Straight),
+            &JunctionView::cross(Route::with_turn(Arm::A1, Turn::Straight), 3.5),
             &Reach::UNKNOWN,
             &[committed],
             &p
         ));
         let nan = car(Arm::A4, f32::NAN, 12.0, Zone::Approaching, Light::Off);
         assert!(!sd_clear(
-            Route::with_turn(Arm::A1, Turn::Straight),
+            &JunctionView::cross(Route::with_turn(Arm::A1, Turn::Straight), 3.5),
             &Reach::UNKNOWN,
             &[nan],
             &p
         ));
         let exited = car(Arm::A4, -20.0, 12.0, Zone::Exited, Light::Off);
         assert!(sd_clear(
-            Route::with_turn(Arm::A1, Turn::Straight),
+            &JunctionView::cross(Route::with_turn(Arm::A1, Turn::Straight), 3.5),
             &Reach::UNKNOWN,
             &[exited],
             &p

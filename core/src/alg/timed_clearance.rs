@@ -30,7 +30,8 @@ use crate::alg::own_path;
 use crate::alg::tuning::{
     FOLLOW_GAP_GAIN, FOLLOW_GAP_M, FOLLOW_MIN_GAP_M, FOLLOW_SPEED_GAIN, FOLLOW_TIME_GAP_S,
 };
-use crate::junction::geometry::Route;
+use crate::junction::model::MovementId;
+use crate::junction::view::JunctionView;
 use crate::params::Params;
 use crate::perceive::indicator;
 use crate::perceive::sensor::{DetectedCar, Light, Zone};
@@ -46,7 +47,7 @@ pub const MIN_SPEED: f32 = 1.0;
 /// car with `reach` can get there (the module doc), with `others` the cars the sensors see
 /// (`c` among them or not). Always `false` with [`crate::rules::Rules::timed_clearance`] off.
 pub fn clears_in_time(
-    own: Route,
+    own: &JunctionView,
     reach: &Reach,
     c: &DetectedCar,
     others: &[DetectedCar],
@@ -60,21 +61,21 @@ pub fn clears_in_time(
     {
         return false;
     }
-    let Some(r) = indicator::signalled_route(c, p) else {
+    let Some(r) = indicator::signalled_movement(own, c, p) else {
         return false;
     };
-    let col = own.col(r);
-    let Some(entry) = own.col_entry(col, p.vehicle.lane_width_m) else {
+    let Some(entry) = own.path().col_entry(own.col(r)) else {
         return false;
     };
     let v_c = (c.speed - SPEED_MARGIN).min(p.vehicle.cruise_speed);
     if v_c.is_nan() || v_c < MIN_SPEED {
         return false;
     }
-    let to_clear = indicator::rear_to_clear(r, col, c, p).max(0.0);
+    let to_clear = indicator::rear_to_clear(own, r, c, p).max(0.0);
     let t_c = to_clear / v_c;
     t_c + CLEARANCE_MARGIN_S <= earliest_arrival(entry - reach.front_m, reach.speed, p)
         && free_ahead(
+            own,
             c,
             r,
             Clearing {
@@ -127,15 +128,18 @@ pub fn free_gap_m(travel: f32, v_max: f32, v_ahead: f32, p: &Params) -> f32 {
 /// `accel_max` adds (or the cruise speed, if higher), and a car ahead stays above its sensed
 /// speed less the margin less what braking at `brake_max` takes off.
 pub fn free_ahead(
+    j: &JunctionView,
     c: &DetectedCar,
-    r: Route,
+    r: MovementId,
     clearing: Clearing,
     others: &[DetectedCar],
     p: &Params,
 ) -> bool {
-    let w = p.vehicle.lane_width_m;
+    let Some(length) = j.length_m(r) else {
+        return false;
+    };
     // positions along the outgoing lane: the front's distance past the end of the path
-    let s_c = -c.distance_m - r.path_length(w);
+    let s_c = -c.distance_m - length;
     let v_now = c.speed + SPEED_MARGIN;
     let v_max =
         v_now.max((v_now + p.vehicle.accel_max * clearing.seconds).min(p.vehicle.cruise_speed));
@@ -150,17 +154,21 @@ pub fn free_ahead(
         let need = free_gap_m(clearing.travel, v_max, v_ahead, p) + p.vehicle.car_length_m;
         // a car of its own arm ahead on the part of its path they share (PROTOCOL §17)
         let ahead = c.distance_m - d.distance_m;
-        if p.rules.path_following && ahead > 0.0 && own_path::on_shared_part(r, d, p) {
+        if p.rules.path_following && ahead > 0.0 && own_path::on_shared_part(j, r, d, p) {
             return ahead >= need;
         }
-        let (nearest, farthest) = match indicator::signalled_route(d, p) {
-            Some(rd) if rd.nlane() != r.nlane() => return true,
-            Some(rd) => {
-                let s = -d.distance_m - rd.path_length(w);
+        let route = indicator::signalled_movement(j, d, p);
+        let (nearest, farthest) = match route.map(|rd| (rd, j.length_m(rd))) {
+            Some((rd, _)) if j.to(rd) != j.to(r) => return true,
+            Some((_, Some(l))) => {
+                let s = -d.distance_m - l;
                 (s, s)
             }
-            // a path of one to three subsections
-            None => (-d.distance_m - 3.0 * w, -d.distance_m - w),
+            // a path from the shortest to the longest of the junction
+            _ => (
+                -d.distance_m - j.longest_m(),
+                -d.distance_m - j.shortest_m(),
+            ),
         };
         farthest <= s_c || nearest - s_c >= need
     })
@@ -175,7 +183,8 @@ fn same_car(d: &DetectedCar, c: &DetectedCar) -> bool {
 mod tests {
     use super::*;
     use crate::alg::sd::tests::car;
-    use crate::junction::geometry::{Arm, Turn};
+    use crate::junction::cross;
+    use crate::junction::geometry::{Arm, Route, Turn};
 
     fn crossing(arm: Arm, turn: Turn, d: f32, v: f32) -> DetectedCar {
         DetectedCar {
@@ -193,11 +202,11 @@ mod tests {
     #[test]
     fn a_car_leaving_fast_clears_in_time_and_a_slow_or_unknown_one_does_not() {
         let p = Params::default();
-        let own = Route::with_turn(Arm::A1, Turn::Straight);
+        let own = &JunctionView::cross(Route::with_turn(Arm::A1, Turn::Straight), 3.5);
         // A2 straight crosses A1 straight; its front 6 m past its line at 10 m/s
         let fast = crossing(Arm::A2, Turn::Straight, -6.0, 10.0);
         assert!(!own
-            .col(Route::with_turn(Arm::A2, Turn::Straight))
+            .col(cross::movement(Route::with_turn(Arm::A2, Turn::Straight)))
             .is_empty());
         assert!(clears_in_time(own, &AT_LINE, &fast, &[fast], &p));
         // too slow to leave first
@@ -239,7 +248,7 @@ mod tests {
     #[test]
     fn a_car_ahead_on_its_way_or_of_unknown_route_keeps_the_rule_off() {
         let p = Params::default();
-        let own = Route::with_turn(Arm::A1, Turn::Straight);
+        let own = &JunctionView::cross(Route::with_turn(Arm::A1, Turn::Straight), 3.5);
         let fast = crossing(Arm::A2, Turn::Straight, -6.0, 10.0);
         let r = Route::with_turn(Arm::A2, Turn::Straight);
         // a car gone down the same outgoing lane, 15 m ahead: car following may slow `fast`

@@ -33,7 +33,7 @@ impl<const N: usize> Controller<N> {
         let on_path = p
             .rules
             .path_following
-            .then(|| own_path::a_path(self.route, self.kf.position(), v, sense.others, p))
+            .then(|| own_path::a_path(&self.view, self.kf.position(), v, sense.others, p))
             .flatten();
         let Some(f) = sense.front else {
             return on_path;
@@ -84,7 +84,7 @@ impl<const N: usize> Controller<N> {
     /// our simulations (`docs/PROTOCOL.md`).
     pub(super) fn own_mti(&self) -> f32 {
         let p = &self.params;
-        let d = p.vehicle.lane_width_m - self.kf.position(); // x_S: the centre of S, one lane width past the line
+        let d = self.view.own_centre_m() - self.kf.position(); // x_S: the junction's centre
         let max_steps = p.tuning.tj_max_slots.saturating_mul(MTI_HORIZON_FACTOR);
         let t = kinematics::time_to_cover_cruise(
             d,
@@ -102,14 +102,11 @@ impl<const N: usize> Controller<N> {
     /// The V2V permission of a car with priority: [`guard::v2v_clear`] for unordered cars and
     /// [`guard::member_cleared`] for every conflicting proceeding car ahead in the order.
     fn v2v_permitted(&self, pr: &Priority, sense: &SensorFrame<'_>, p: &crate::Params) -> bool {
-        let (own, reach) = (self.route, self.reach());
+        let (own, reach) = (&self.view, self.reach());
         guard::v2v_clear(own, &reach, pr.trusted, &pr.tracks, sense.others, p)
             && pr.ahead.iter().all(|m| match m {
                 None => false,
-                Some(r) => {
-                    let col = own.col(*r);
-                    guard::member_cleared(own, &reach, *r, col, &pr.tracks, sense.others, p)
-                }
+                Some(r) => guard::member_cleared(own, &reach, *r, &pr.tracks, sense.others, p),
             })
     }
 
@@ -152,7 +149,7 @@ impl<const N: usize> Controller<N> {
             &self.params
         };
         let sd_rule = || {
-            let clear = sd::sd_clear(self.route, &self.reach(), sense.others, p);
+            let clear = sd::sd_clear(&self.view, &self.reach(), sense.others, p);
             (clear.then_some(Mode::Sd), ArmSet::EMPTY)
         };
         let (mode, trusted) = match &self.state {
@@ -171,7 +168,7 @@ impl<const N: usize> Controller<N> {
         let mode = mode?;
         let reach = self.reach();
         if p.rules.path_following
-            && !own_path::path_clear(self.route, self.kf.position(), &reach, sense.others, p)
+            && !own_path::path_clear(&self.view, self.kf.position(), &reach, sense.others, p)
         {
             return None;
         }
@@ -179,7 +176,8 @@ impl<const N: usize> Controller<N> {
             return Some(mode);
         }
         let rear_bound = self.kf.position() - POSITION_SIGMAS * self.kf.position_std();
-        let t_clear = mixed::clear_time(self.route, rear_bound, self.kf.velocity().max(0.0), p);
+        let length = self.view.path().length_m();
+        let t_clear = mixed::clear_time(length, rear_bound, self.kf.velocity().max(0.0), p);
         let claim = holding::OwnClaim {
             arm: own,
             trusted,
@@ -234,7 +232,7 @@ impl<const N: usize> Controller<N> {
         match self.state {
             State::Done(_) => None,
             State::Crossing(_) => (self.kf.position() - p.vehicle.car_length_m
-                >= self.route.path_length(p.vehicle.lane_width_m))
+                >= self.view.path().length_m())
             .then_some(Transition::Exit),
             _ => (self.kf.position() - POSITION_SIGMAS * self.kf.position_std() > 0.0)
                 .then_some(Transition::Overshoot),

@@ -46,6 +46,7 @@ use crate::alg::sd::{self, Cond3Latch};
 use crate::junction::geometry::Route;
 use crate::junction::kinematics;
 use crate::junction::model::JunctionDigest;
+use crate::junction::view::JunctionView;
 use crate::params::{Params, ParamsError};
 use crate::perceive::crosscheck::CrossCheck;
 use crate::perceive::sensor::SensorFrame;
@@ -105,6 +106,7 @@ struct Concluded {
 
 /// The protocol state of one car, with room for `MAX_PEERS` competitors per round.
 #[derive(Clone, Debug, PartialEq)]
+#[repr(C)]
 pub struct Controller<const MAX_PEERS: usize> {
     uid: u32,
     route: Route,
@@ -123,6 +125,12 @@ pub struct Controller<const MAX_PEERS: usize> {
     memory: TrackMemory,
     cross: CrossCheck,
     history: History,
+    /// The junction as this car's rules read it: its own movement's path and what they ask of
+    /// every other movement (built once, from the cross of `params`' lane width).
+    // Last, and the struct laid out in declaration order: the 1.2 KB table after the fields the
+    // step reads most keeps their offsets small (short load encodings on an MCU: 1.7 KB less
+    // code on a Cortex-M4 than with the table first, where the compiler put it).
+    view: JunctionView,
 }
 
 impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
@@ -137,6 +145,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             route,
             params,
             junction: crate::junction::cross::digest(params.vehicle.lane_width_m),
+            view: JunctionView::cross(route, params.vehicle.lane_width_m),
             z_eps: estimator::tail_quantile(params.paper.epsilon),
             kf: Kalman::new(),
             last_slot: None,
@@ -251,8 +260,10 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             State::Proceed(pr) => {
                 pr.tracks.write_digest(h);
                 h.write_u8(pr.trusted.bits());
-                for r in &pr.ahead {
-                    h.write_u16(r.map_or(u16::MAX, |r| {
+                for m in &pr.ahead {
+                    // on the cross, a movement as its route's lanes
+                    let route = m.and_then(crate::junction::cross::route);
+                    h.write_u16(route.map_or(u16::MAX, |r| {
                         u16::from(r.clane().index()) << 8 | u16::from(r.nlane().index())
                     }));
                 }
@@ -408,21 +419,21 @@ mod tests {
     use crate::junction::geometry::{Arm, Turn};
     use crate::perceive::sensor::SensorFrame;
 
-    /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 840 + 24·N bytes on a 64-bit
-    /// host (816 + 24·N measured, of which 392 B are the track memory, 24 B the sensor
-    /// cross-checks and 56 B the held-set digests of the round and the ACK linger; a peer's
-    /// 24 B are mostly its 20-byte `MSGENTER`, the junction digest included); a 1 KiB budget
-    /// holds for N ≤ 8.
+    /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 2 040 + 24·N bytes on a 64-bit
+    /// host (2 016 + 24·N measured, of which 1 200 B are the junction view, 392 B the track
+    /// memory, 24 B the sensor cross-checks and 56 B the held-set digests of the round and the
+    /// ACK linger; a peer's 24 B are mostly its 20-byte `MSGENTER`, the junction digest
+    /// included); a 2¼ KiB budget holds for N ≤ 8.
     #[test]
     fn size_of_controller_within_budget() {
         fn budget(n: usize) -> usize {
-            840 + 24 * n
+            2_040 + 24 * n
         }
         assert!(core::mem::size_of::<Controller<2>>() <= budget(2));
         assert!(core::mem::size_of::<Controller<4>>() <= budget(4));
         assert!(core::mem::size_of::<Controller<8>>() <= budget(8));
         assert!(core::mem::size_of::<Controller<16>>() <= budget(16));
-        assert!(core::mem::size_of::<Controller<8>>() <= 1024);
+        assert!(core::mem::size_of::<Controller<8>>() <= 2_304);
         // one more peer costs one Peer slot
         let per_peer =
             core::mem::size_of::<Controller<16>>() - core::mem::size_of::<Controller<8>>();

@@ -12,9 +12,10 @@ use crate::alg::estimator;
 use crate::alg::exit::{ExitStatus, ExitWait};
 use crate::alg::mainctrl::{Agreement, Decision, MAX_ROUND};
 use crate::alg::plausibility;
-use crate::junction::geometry::Route;
-use crate::junction::geometry::{ArmSet, SubsectionSet};
+use crate::junction::cross;
+use crate::junction::geometry::ArmSet;
 use crate::junction::kinematics;
+use crate::junction::model::{MovementId, ZoneSet};
 use crate::perceive::crosscheck::CrossCheck;
 use crate::perceive::sensor::{DetectedCar, Light, SensorFrame};
 use crate::perceive::tracks::TrackMap;
@@ -101,7 +102,9 @@ impl<const N: usize> Controller<N> {
                         out.push(Event::Unseen(e.clane));
                     }
                     if let Some(r) = round.as_deref_mut() {
-                        let implausible = |e: &MsgEnter| plausibility::is_implausible(e, seen, p);
+                        let view = &self.view;
+                        let implausible =
+                            |e: &MsgEnter| plausibility::is_implausible(view, e, seen, p);
                         fault = fault.or(feed(r, &f, competitors, contents, implausible, out));
                     }
                 }
@@ -162,7 +165,7 @@ impl<const N: usize> Controller<N> {
         out: &mut SlotOutput,
     ) -> Transition<N> {
         let p = self.params;
-        let agreement = Agreement::new(round.members(), p.paper.tau_th_s);
+        let agreement = Agreement::new(&self.view, round.members(), p.paper.tau_th_s);
         // keep confirming the agreed set for F + 1 slots (docs/PROTOCOL.md, "ACK linger")
         self.linger = if p.rules.ack_linger {
             Linger::Confirming {
@@ -182,8 +185,9 @@ impl<const N: usize> Controller<N> {
             members: d.members,
         });
         let tracks = TrackMap::from_sensors(d.members, others);
+        // the time from rest through the junction's longest path, car length included
         let clear = libm::sqrtf(
-            2.0 * (3.0 * p.vehicle.lane_width_m + p.vehicle.car_length_m) / p.vehicle.accel_max,
+            2.0 * (self.view.longest_m() + p.vehicle.car_length_m) / p.vehicle.accel_max,
         );
         let next = if d.proceed {
             let latest = agreement
@@ -228,18 +232,15 @@ impl<const N: usize> Controller<N> {
     /// proceeding cars of `agreement`.
     fn a_nopr(&self, agreement: &Agreement) -> f32 {
         let p = &self.params;
-        let mut col = SubsectionSet::EMPTY;
+        let mut col = ZoneSet::EMPTY;
         for (k, m) in agreement.order.iter().enumerate() {
             if agreement.proceed & (1 << k) != 0 {
                 if let Ok(r) = m.route() {
-                    col = col.union(self.route.col(r));
+                    col = col.union(self.view.col(cross::movement(r)));
                 }
             }
         }
-        let x_col = self
-            .route
-            .col_entry(col, p.vehicle.lane_width_m)
-            .unwrap_or(0.0);
+        let x_col = self.view.path().col_entry(col).unwrap_or(0.0);
         let v = self.kf.velocity().max(0.0);
         let a_pr = self.a_pr(v);
         let x_max = self.worst_position() + v * p.paper.slot_s;
@@ -258,7 +259,9 @@ impl<const N: usize> Controller<N> {
     fn trusted_lanes(&self, a: &Agreement, d: &Decision) -> ArmSet {
         let mut trusted = ArmSet::EMPTY;
         for (k, m) in a.order.iter().enumerate() {
-            let conflicts = m.route().map_or(true, |r| self.route.conflicts(r));
+            let conflicts = m.route().map_or(true, |r| {
+                self.view.conflicts(self.view.own(), cross::movement(r))
+            });
             if a.proceed & (1 << k) != 0
                 && m.uid != self.uid
                 && (k < usize::from(d.rank) || !conflicts)
@@ -271,12 +274,12 @@ impl<const N: usize> Controller<N> {
 
     /// The members ahead in the order that must clear before this car commits: conflicting
     /// proceeding ones, and any whose route does not decode (`None`, never clear).
-    fn ahead(&self, a: &Agreement, d: &Decision) -> heapless::Vec<Option<Route>, MAX_ROUND> {
+    fn ahead(&self, a: &Agreement, d: &Decision) -> heapless::Vec<Option<MovementId>, MAX_ROUND> {
         let mut ahead = heapless::Vec::new();
         for (k, m) in a.order.iter().enumerate().take(usize::from(d.rank)) {
-            let entry = match m.route() {
+            let entry = match m.route().map(cross::movement) {
                 Err(_) => None,
-                Ok(r) if a.proceed & (1 << k) != 0 && !self.route.col(r).is_empty() => Some(r),
+                Ok(r) if a.proceed & (1 << k) != 0 && !self.view.col(r).is_empty() => Some(r),
                 Ok(_) => continue,
             };
             // at most MAX_ROUND members, so this always fits

@@ -21,7 +21,8 @@ use crate::alg::enter::{EnterRound, RoundState};
 use crate::alg::exit::ExitWait;
 use crate::alg::mainctrl::MAX_ROUND;
 use crate::alg::sd::Cond3Latch;
-use crate::junction::geometry::{ArmSet, Route};
+use crate::junction::geometry::ArmSet;
+use crate::junction::model::MovementId;
 use crate::perceive::sensor::Light;
 use crate::perceive::tracks::TrackMap;
 use serde::{Deserialize, Serialize};
@@ -79,10 +80,10 @@ pub struct Priority {
     pub tracks: TrackMap,
     /// Lanes whose crossing MAINCTRL already orders ([`crate::alg::guard::v2v_clear`]).
     pub trusted: ArmSet,
-    /// Routes of the conflicting proceeding members ahead in the crossing order, which must
+    /// Movements of the conflicting proceeding members ahead in the crossing order, which must
     /// clear first ([`crate::alg::guard::member_cleared`]); `None` is a member whose route did not
     /// decode, which never clears.
-    pub ahead: heapless::Vec<Option<Route>, MAX_ROUND>,
+    pub ahead: heapless::Vec<Option<MovementId>, MAX_ROUND>,
     /// Last slot in which the car may still commit; later it falls back to SD.
     pub deadline: u32,
 }

@@ -97,12 +97,12 @@ const NO_LANE: Lane = Lane {
     id: LaneId(0),
     arm: 0,
 };
-const NO_VISIT: ZoneVisit = ZoneVisit {
+pub(crate) const NO_VISIT: ZoneVisit = ZoneVisit {
     zone: ZoneId(0),
     entry_m: 0.0,
     exit_m: 0.0,
 };
-const NO_MOVEMENT: Movement = Movement {
+pub(crate) const NO_MOVEMENT: Movement = Movement {
     from: InLane(0),
     to: OutLane(0),
     turn: Turn::Straight,
@@ -397,13 +397,13 @@ impl DescriptionHasher {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::junction::model::Relation;
 
     /// A T-junction, one lane each way: arm 0 (south, the stem), arm 1 (east), arm 2 (west);
     /// zones: 0 where the stem's lanes meet the main road, 1 east half, 2 west half.
-    fn t_junction() -> JunctionBuilder {
+    pub(crate) fn t_junction() -> JunctionBuilder {
         let mut b = JunctionBuilder::new();
         for (id, arm) in [(1, 0), (2, 1), (3, 2)] {
             b.incoming(LaneId(id), arm).unwrap();

@@ -10,7 +10,7 @@
 use crate::junction::build::{DescriptionHasher, JunctionBuilder, JunctionError};
 use crate::junction::geometry::{Arm, Route, ROUTES};
 use crate::junction::model::{
-    InLane, Junction, JunctionDigest, Lane, LaneId, LaneSet, OutLane, ZoneId, ZoneVisit,
+    InLane, Junction, JunctionDigest, Lane, LaneId, LaneSet, MovementId, OutLane, ZoneId, ZoneVisit,
 };
 
 /// Lane identifier of the incoming lane `H_kR` of arm `k` (1-based): `k`.
@@ -45,6 +45,16 @@ pub const fn in_lane(arm: Arm) -> InLane {
     InLane(arm.index())
 }
 
+/// The movement of the cross that is route `r`: movement `i` is route `i` ([`Route::index`]).
+pub const fn movement(r: Route) -> MovementId {
+    MovementId(r.index() as u8)
+}
+
+/// The route that movement `m` of the cross is, if it is one of its twelve.
+pub const fn route(m: MovementId) -> Option<Route> {
+    Route::from_index(m.0 as usize)
+}
+
 /// The set of incoming lanes of the arms in `arms` (the same bits: lane `k - 1` is arm `k`'s).
 pub const fn lanes_of(arms: crate::junction::geometry::ArmSet) -> LaneSet {
     LaneSet(arms.bits() as u16)
@@ -53,7 +63,7 @@ pub const fn lanes_of(arms: crate::junction::geometry::ArmSet) -> LaneSet {
 /// The cross's zone visits of route `r` with lanes `w` wide: subsection `S(k)` of its `i`-th
 /// step from `i·w` to `(i+1)·w` past the stop line; the first `r.subsection_count()` are set.
 /// What both [`Junction::four_arm_cross`] and [`digest`] describe.
-fn visits(r: Route, w: f32) -> [ZoneVisit; 3] {
+pub(crate) fn visits(r: Route, w: f32) -> [ZoneVisit; 3] {
     let mut out = [ZoneVisit {
         zone: ZoneId(0),
         entry_m: 0.0,

@@ -12,45 +12,42 @@
 //! * routes with an empty collision area (`COL = ∅`, Sec. III-C) never share a subsection;
 //! * a car whose rear has left `COL` (by the sensing margin) never enters it again.
 
-use crate::junction::geometry::{Route, SubsectionSet};
+use crate::junction::cross;
+use crate::junction::model::MovementId;
+use crate::junction::view::JunctionView;
 use crate::params::Params;
 use crate::perceive::sensor::{DetectedCar, Zone};
 
-/// The route `c` signals, if route-aware SD is on, its indicator is seen and it is trusted
-/// (a connected car).
-pub fn signalled_route(c: &DetectedCar, p: &Params) -> Option<Route> {
+/// The movement of junction `j` that `c` signals, if route-aware SD is on, its indicator is
+/// seen and it is trusted (a connected car).
+#[inline(never)] // read by most rules: one copy in an MCU image
+pub fn signalled_movement(j: &JunctionView, c: &DetectedCar, p: &Params) -> Option<MovementId> {
     if !p.rules.route_aware_sd || crate::perceive::sensor::is_unconnected(c, p) || !c.is_finite() {
         return None;
     }
-    Some(Route::with_turn(c.arm, c.indicator?))
+    j.with_turn(cross::in_lane(c.arm), c.indicator?)
 }
 
-/// The collision area of `own` with the route `c` signals: `Some(∅)` if they cannot conflict,
-/// `None` if the route is not known (every subsection may conflict).
-fn col_with(own: Route, c: &DetectedCar, p: &Params) -> Option<(Route, SubsectionSet)> {
-    let r = signalled_route(c, p)?;
-    Some((r, own.col(r)))
-}
-
-/// True if `c` can never share a subsection with a car on `own` from now on: its signalled
-/// route does not conflict with `own`, or it is inside and its rear has left their collision
-/// area by the sensing margin. `false` whenever its route is not known.
-pub fn cannot_conflict(own: Route, c: &DetectedCar, p: &Params) -> bool {
-    let Some((r, col)) = col_with(own, c, p) else {
+/// True if `c` can never share a zone with the own car (the view `j`'s own movement) from now
+/// on: its signalled movement does not conflict with the own one, or it is inside and its rear
+/// has left their collision area by the sensing margin. `false` whenever its movement is not
+/// known.
+#[inline(never)] // called by every rule that reads indicators: one copy in an MCU image
+pub fn cannot_conflict(j: &JunctionView, c: &DetectedCar, p: &Params) -> bool {
+    let Some(r) = signalled_movement(j, c, p) else {
         return false;
     };
-    if col.is_empty() {
+    if j.col(r).is_empty() {
         return true;
     }
-    c.zone == Zone::Inside && rear_to_clear(r, col, c, p) <= 0.0
+    c.zone == Zone::Inside && rear_to_clear(j, r, c, p) <= 0.0
 }
 
-/// Metres the rear of `c`, on route `r`, still has to go to be the sensing margin past the far
-/// end of `col` (≤ 0: it has cleared; infinite if `r` does not cross `col`).
-pub fn rear_to_clear(r: Route, col: SubsectionSet, c: &DetectedCar, p: &Params) -> f32 {
-    let exit = r
-        .col_exit(col, p.vehicle.lane_width_m)
-        .unwrap_or(f32::INFINITY);
+/// Metres the rear of `c`, on movement `r`, still has to go to be the sensing margin past the
+/// far end of its collision area with the own movement (≤ 0: it has cleared; infinite if they
+/// share no zone).
+pub fn rear_to_clear(j: &JunctionView, r: MovementId, c: &DetectedCar, p: &Params) -> f32 {
+    let exit = j.col_exit_of(r).unwrap_or(f32::INFINITY);
     exit + p.sensing.sense_margin_m - (-c.distance_m - p.vehicle.car_length_m)
 }
 
@@ -58,7 +55,7 @@ pub fn rear_to_clear(r: Route, col: SubsectionSet, c: &DetectedCar, p: &Params) 
 mod tests {
     use super::*;
     use crate::alg::sd::tests::car;
-    use crate::junction::geometry::{Arm, Turn};
+    use crate::junction::geometry::{Arm, Route, Turn};
     use crate::perceive::sensor::Light;
 
     fn signalling(mut c: DetectedCar, t: Turn) -> DetectedCar {
@@ -69,8 +66,8 @@ mod tests {
     #[test]
     fn only_a_trusted_indicator_of_a_non_conflicting_or_cleared_car_counts() {
         let p = Params::default();
-        let own = Route::with_turn(Arm::A1, Turn::Straight); // S1, S2
-                                                             // the opposite straight route uses S3, S4: no conflict, even inside
+        let own = &JunctionView::cross(Route::with_turn(Arm::A1, Turn::Straight), 3.5); // S1, S2
+                                                                                        // the opposite straight route uses S3, S4: no conflict, even inside
         let opposite = signalling(
             car(Arm::A3, -2.0, 5.0, Zone::Inside, Light::Crossing),
             Turn::Straight,
@@ -112,5 +109,35 @@ mod tests {
             Turn::Straight,
         );
         assert!(!cannot_conflict(own, &coming, &p));
+    }
+
+    /// The rule reads the junction, not the cross: where lane 2's straight path passes none of
+    /// the own path's zones, a car on it cannot conflict; on the cross it does (S2).
+    #[test]
+    fn the_rule_reads_the_junction() {
+        use crate::junction::build::JunctionBuilder;
+        use crate::junction::model::LaneId;
+        let p = Params::default();
+        let mut b = JunctionBuilder::new();
+        b.incoming(LaneId(1), 0).unwrap();
+        b.incoming(LaneId(2), 1).unwrap();
+        b.outgoing(LaneId(5), 2).unwrap();
+        b.outgoing(LaneId(6), 3).unwrap();
+        let m0 = b
+            .movement(LaneId(1), LaneId(5), Turn::Straight, 7.0)
+            .unwrap();
+        b.zone(m0, 0, 0.0, 7.0).unwrap();
+        let m1 = b
+            .movement(LaneId(2), LaneId(6), Turn::Straight, 7.0)
+            .unwrap();
+        b.zone(m1, 1, 0.0, 7.0).unwrap();
+        let parallel = JunctionView::new(&b.build().unwrap(), m0).unwrap();
+        let other = signalling(
+            car(Arm::A2, -2.0, 5.0, Zone::Inside, Light::Crossing),
+            Turn::Straight,
+        );
+        assert!(cannot_conflict(&parallel, &other, &p));
+        let cross = JunctionView::cross(Route::with_turn(Arm::A1, Turn::Straight), 3.5);
+        assert!(!cannot_conflict(&cross, &other, &p));
     }
 }

@@ -57,6 +57,7 @@ impl AgreementMonitor {
 mod tests {
     use super::*;
     use ftic_core::junction::geometry::Turn;
+    use ftic_core::junction::view::JunctionView;
     use ftic_core::{Arm, Route};
 
     fn m(uid: u32, arm: Arm, tau: f32) -> MsgEnter {
@@ -71,9 +72,10 @@ mod tests {
 
     #[test]
     fn one_round_on_two_contents_is_a_disagreement_and_later_rounds_are_not() {
+        let view = &JunctionView::cross(Route::with_turn(Arm::A1, Turn::Straight), 3.5);
         let (x, y) = (m(1, Arm::A1, 3.0), m(2, Arm::A2, 4.0));
-        let genuine = Agreement::new([x, y].into_iter(), 2.5);
-        let forged = Agreement::new([x, m(2, Arm::A2, 9.0)].into_iter(), 2.5);
+        let genuine = Agreement::new(view, [x, y].into_iter(), 2.5);
+        let forged = Agreement::new(view, [x, m(2, Arm::A2, 9.0)].into_iter(), 2.5);
         let mut mon = AgreementMonitor::new(2);
         mon.on_agreement(1, 2, &genuine);
         mon.on_agreement(0, 1, &genuine);
@@ -84,7 +86,11 @@ mod tests {
         // a later round of both, with new estimates, is not compared with the old one
         let mut mon = AgreementMonitor::new(2);
         mon.on_agreement(1, 2, &genuine);
-        let later = Agreement::new([m(1, Arm::A1, 1.0), m(2, Arm::A2, 1.5)].into_iter(), 2.5);
+        let later = Agreement::new(
+            view,
+            [m(1, Arm::A1, 1.0), m(2, Arm::A2, 1.5)].into_iter(),
+            2.5,
+        );
         mon.on_agreement(0, 1, &later);
         assert_eq!(mon.disagreements, 0);
     }

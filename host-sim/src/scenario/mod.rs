@@ -416,7 +416,8 @@ impl Scenario {
             .map(|c| c.speed as f32)
             .fold(cruise, f32::max);
         let longest = Route::with_turn(Arm::A1, Turn::Left);
-        let crossing = mixed::clear_time(longest, -p.vehicle.car_length_m, 0.0, &p);
+        let length = longest.path_length(p.vehicle.lane_width_m);
+        let crossing = mixed::clear_time(length, -p.vehicle.car_length_m, 0.0, &p);
         let claim = ftic_core::alg::sd::claim_distance(fastest, &p);
         let need = f64::from(claim.max(fastest * (crossing + mixed::UNCONNECTED_GAP_S)));
         if self.sensors.horizon_m < need {

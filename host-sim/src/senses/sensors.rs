@@ -398,7 +398,8 @@ fn front_on_incoming(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> 
 
 /// The car ahead on the own path among the cars of the own incoming lane that are not out of
 /// the intersection: the nearest whose rear is still on the part of the path both share
-/// ([`ftic_core::alg::own_path::shared_m`]), the lowest index among equal gaps.
+/// (the cross's [`ftic_core::junction::view::JunctionView::shared_m`]: the shorter path, all of
+/// it on one route), the lowest index among equal gaps.
 fn front_on_path(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Option<(f64, f64)> {
     let l = f64::from(p.vehicle.car_length_m);
     let lane = &road.lanes[usize::from(me.route.clane().index())];
@@ -410,11 +411,12 @@ fn front_on_path(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Opti
             break;
         }
         let better = best.is_none_or(|(g, k, _)| gap < g || o.index < k);
-        let shared = f64::from(ftic_core::alg::own_path::shared_m(
-            me.route,
-            Some(o.route),
-            p,
-        ));
+        let w = p.vehicle.lane_width_m;
+        let shared = if o.route == me.route {
+            f64::INFINITY
+        } else {
+            f64::from(me.route.path_length(w).min(o.route.path_length(w)))
+        };
         if o.index != me_index && o.x - l < shared && better {
             best = Some((gap, o.index, o.v));
         }

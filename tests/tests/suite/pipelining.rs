@@ -6,6 +6,7 @@
 
 use ftic_core::controller::{Event, Mode, Phase};
 use ftic_core::junction::geometry::{Arm, Turn};
+use ftic_core::junction::view::JunctionView;
 use ftic_core::Route;
 use ftic_host_sim::air::radio::ChannelConfig;
 use ftic_host_sim::scenario::demand::Demand;
@@ -63,11 +64,13 @@ fn timed_clearance_starts_a_waiting_car_while_the_other_still_leaves() {
         speed: 0.1,
     };
     let tracks = TrackMap::default();
+    let view = &JunctionView::cross(own, p.vehicle.lane_width_m);
+    let member = ftic_core::junction::cross::movement(other);
     let clear = |others: &[DetectedCar], p: &Params| {
         [
-            sd::sd_clear(own, &at_line, others, p),
-            guard::v2v_clear(own, &at_line, ArmSet::EMPTY, &tracks, others, p),
-            guard::member_cleared(own, &at_line, other, col, &tracks, others, p),
+            sd::sd_clear(view, &at_line, others, p),
+            guard::v2v_clear(view, &at_line, ArmSet::EMPTY, &tracks, others, p),
+            guard::member_cleared(view, &at_line, member, &tracks, others, p),
         ]
     };
     assert_eq!(clear(&[inside], &p), [true; 3]);

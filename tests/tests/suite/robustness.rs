@@ -374,9 +374,12 @@ fn nan_own_position_and_bad_detections() {
         indicator: None,
     };
     assert!(!ftic_core::alg::sd::sd_clear(
-        ftic_core::Route::with_turn(
-            ftic_core::Arm::A1,
-            ftic_core::junction::geometry::Turn::Straight
+        &ftic_core::junction::view::JunctionView::cross(
+            ftic_core::Route::with_turn(
+                ftic_core::Arm::A1,
+                ftic_core::junction::geometry::Turn::Straight
+            ),
+            p.vehicle.lane_width_m
         ),
         &ftic_core::alg::timed_clearance::Reach::UNKNOWN,
         &[nan],
