@@ -5,7 +5,6 @@
 
 use crate::alg::sd::blocks_as_committed;
 use crate::alg::timed_clearance::{self, Reach};
-use crate::junction::cross;
 use crate::junction::geometry::ArmSet;
 use crate::junction::model::MovementId;
 use crate::junction::view::JunctionView;
@@ -32,7 +31,7 @@ pub fn v2v_clear(
     p: &Params,
 ) -> bool {
     others.iter().all(|c| {
-        cross::in_lane(c.arm) == own.own_lane()
+        c.lane() == own.own_lane()
             || (trusted.contains(c.arm) && tracks.is_member(c))
             || !blocks_as_committed(c, p)
             || indicator::cannot_conflict(own, c, p)
@@ -59,7 +58,7 @@ pub fn member_cleared(
     others
         .iter()
         .filter(|c| {
-            Some(cross::in_lane(c.arm)) == lane
+            Some(c.lane()) == lane
                 && tracks.may_be_member(c)
                 && c.zone != Zone::Exited
                 && c.light.is_on()
@@ -77,6 +76,7 @@ pub fn member_cleared(
 mod tests {
     use super::*;
     use crate::alg::sd::tests::car;
+    use crate::junction::cross;
     use crate::junction::geometry::{Arm, Route, Turn};
 
     /// The own route of the tests: A2 straight (crosses A1 straight in S2).

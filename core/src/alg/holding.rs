@@ -50,11 +50,7 @@ pub fn holds(h: &DetectedCar, own: &OwnClaim, p: &Params) -> bool {
         && matches!(h.light, Light::Sd | Light::SdOnly)
         && !cannot_stop(h, p)
         && !own.trusted.contains(h.arm)
-        && sd::precedes(
-            own.shown_lit,
-            cross::in_lane(own.arm),
-            cross::in_lane(h.arm),
-        )
+        && sd::precedes(own.shown_lit, cross::in_lane(own.arm), h.lane())
 }
 
 /// True if the unconnected car `c` is held: a connected car ahead of it on its lane holds it

@@ -9,7 +9,6 @@
 //! sensing and estimation errors this module allows for. A claim below that is evidence of a
 //! lie (or of a sensor fault); the round cannot be trusted, and the car leaves V2V.
 
-use crate::junction::cross;
 use crate::junction::kinematics;
 use crate::junction::view::JunctionView;
 use crate::params::Params;
@@ -30,7 +29,7 @@ pub const TIME_TOLERANCE_S: f32 = 0.5;
 /// sensed distance less the margins, at the sensed speed plus [`SPEED_MARGIN`], accelerating at
 /// `a_max` up to `max(v, v_des)`.
 pub fn earliest_mti(j: &JunctionView, c: &DetectedCar, p: &Params) -> f32 {
-    let x_s = j.centre_m(cross::in_lane(c.arm)).unwrap_or(0.0);
+    let x_s = j.centre_m(c.lane()).unwrap_or(0.0);
     let d = c.distance_m + x_s - p.sensing.sense_margin_m - ESTIMATE_MARGIN_M;
     let v = c.speed + SPEED_MARGIN;
     let v_cap = if v > p.vehicle.cruise_speed {

@@ -15,7 +15,6 @@
 
 use crate::alg::mixed;
 use crate::alg::timed_clearance::{self, Reach};
-use crate::junction::cross;
 use crate::junction::geometry::Arm;
 use crate::junction::kinematics::stopping_distance;
 use crate::junction::model::InLane;
@@ -208,7 +207,7 @@ pub(crate) fn blocks_as_committed(c: &DetectedCar, p: &Params) -> bool {
 /// leaves the collision area before the own car, at most at `reach`, can get there.
 pub fn sd_clear(own: &JunctionView, reach: &Reach, others: &[DetectedCar], p: &Params) -> bool {
     for c in others {
-        let lane = cross::in_lane(c.arm);
+        let lane = c.lane();
         if lane == own.own_lane()
             || indicator::cannot_conflict(own, c, p)
             || timed_clearance::clears_in_time(own, reach, c, others, p)

@@ -128,8 +128,8 @@ pub struct Controller<const MAX_PEERS: usize> {
     /// The junction as this car's rules read it: its own movement's path and what they ask of
     /// every other movement (built once, from the cross of `params`' lane width).
     // Last, and the struct laid out in declaration order: the 1.2 KB table after the fields the
-    // step reads most keeps their offsets small (short load encodings on an MCU: 1.7 KB less
-    // code on a Cortex-M4 than with the table first, where the compiler put it).
+    // step reads most keeps their offsets small (short load encodings on an MCU, less code than
+    // with the table first, where the compiler put it; the image's size is in docs/MEMORY.md).
     view: JunctionView,
 }
 

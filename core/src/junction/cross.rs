@@ -7,10 +7,11 @@
 //! from `i · w` to `(i + 1) · w` past the stop line, and its path is `n · w` long (the paper's
 //! approximation of the turning arcs, `docs/PROTOCOL.md`).
 
-use crate::junction::build::{DescriptionHasher, JunctionBuilder, JunctionError};
+use crate::junction::build::{DescriptionHasher, JunctionBuilder, JunctionError, NO_MOVEMENT};
 use crate::junction::geometry::{Arm, Route, ROUTES};
 use crate::junction::model::{
-    InLane, Junction, JunctionDigest, Lane, LaneId, LaneSet, MovementId, OutLane, ZoneId, ZoneVisit,
+    InLane, Junction, JunctionDigest, Lane, LaneId, LaneSet, Movement, MovementId, OutLane, ZoneId,
+    ZoneSet, ZoneVisit,
 };
 
 /// Lane identifier of the incoming lane `H_kR` of arm `k` (1-based): `k`.
@@ -81,6 +82,32 @@ pub(crate) fn visits(r: Route, w: f32) -> [ZoneVisit; 3] {
     out
 }
 
+/// Route `r` of the cross with lanes `w` wide as the movement [`Junction::four_arm_cross`]
+/// holds ([`visits`] in driving order, their zones, the path length), built without the
+/// junction: what [`digest`] hashes and [`crate::junction::view::JunctionView::cross`] reads.
+/// Out of line: one copy in an MCU image, not one per route unrolled.
+#[inline(never)]
+pub(crate) fn movement_of(r: Route, w: f32) -> Movement {
+    let mut m = Movement {
+        from: in_lane(r.clane()),
+        to: OutLane(r.nlane().index()),
+        turn: r.turn(),
+        length_m: r.path_length(w),
+        ..NO_MOVEMENT
+    };
+    for (slot, v) in m
+        .visits
+        .iter_mut()
+        .zip(visits(r, w))
+        .take(usize::from(r.subsection_count()))
+    {
+        *slot = v;
+        m.n_visits += 1;
+        m.zones = m.zones.union(ZoneSet::single(v.zone));
+    }
+    m
+}
+
 /// The digest of [`Junction::four_arm_cross`]`(lane_width_m)` computed without building it (a
 /// controller holds the digest, not the 6 KB junction): the same bytes in the same order.
 pub fn digest(lane_width_m: f32) -> JunctionDigest {
@@ -95,10 +122,8 @@ pub fn digest(lane_width_m: f32) -> JunctionDigest {
     h.lanes(b'O', &lanes(outgoing_id));
     h.movement_count(ROUTES);
     for r in (0..ROUTES).filter_map(Route::from_index) {
-        let all = visits(r, lane_width_m);
-        let visits = all.get(..usize::from(r.subsection_count())).unwrap_or(&[]);
-        let (from, to) = (in_lane(r.clane()).0, OutLane(r.nlane().index()).0);
-        h.movement(from, to, r.turn(), r.path_length(lane_width_m), visits);
+        let m = movement_of(r, lane_width_m);
+        h.movement(m.from.0, m.to.0, m.turn, m.length_m, m.visits());
     }
     h.finish()
 }

@@ -14,7 +14,6 @@
 //! building the 6 KB [`Junction`] on an MCU's stack), and its tests hold it equal to
 //! `JunctionView::new(&Junction::four_arm_cross(w), …)` bit for bit.
 
-use crate::junction::build::NO_MOVEMENT;
 use crate::junction::cross;
 use crate::junction::geometry::{Route, Turn, ROUTES};
 use crate::junction::model::{
@@ -97,11 +96,11 @@ impl JunctionView {
     #[inline(never)] // one copy in an MCU image, not one per place a controller is built
     pub fn cross(own: Route, lane_width_m: f32) -> JunctionView {
         let w = lane_width_m;
-        let path = cross_movement(own, w);
+        let path = cross::movement_of(own, w);
         let mut view = JunctionView::empty(cross::movement(own), path);
         for (i, row) in view.rows.iter_mut().enumerate().take(ROUTES) {
             if let Some(r) = Route::from_index(i) {
-                *row = row_of(&cross_movement(r, w), &path);
+                *row = row_of(&cross::movement_of(r, w), &path);
             }
         }
         view.n_movements = ROUTES as u8;
@@ -263,32 +262,6 @@ fn row_of(m: &Movement, own: &Movement) -> Row {
         to: m.to(),
         turn: m.turn(),
     }
-}
-
-/// Route `r` of the cross with lanes `w` wide as the movement [`Junction::four_arm_cross`]
-/// holds: subsection `S(k)` of its `i`-th step from `i·w` to `(i+1)·w` past the stop line.
-#[inline(never)]
-fn cross_movement(r: Route, w: f32) -> Movement {
-    let mut m = Movement {
-        from: cross::in_lane(r.clane()),
-        to: OutLane(r.nlane().index()),
-        turn: r.turn(),
-        length_m: r.path_length(w),
-        zones: zones_of(r),
-        ..NO_MOVEMENT
-    };
-    for (slot, v) in m.visits.iter_mut().zip(cross::visits(r, w)) {
-        if m.n_visits < r.subsection_count() {
-            *slot = v;
-            m.n_visits += 1;
-        }
-    }
-    m
-}
-
-/// The subsections of route `r` as the cross's zones (zone `k` is subsection `S(k+1)`).
-fn zones_of(r: Route) -> ZoneSet {
-    ZoneSet(u64::from(r.subsections().bits()))
 }
 
 #[cfg(test)]

@@ -12,7 +12,6 @@
 //! * routes with an empty collision area (`COL = ∅`, Sec. III-C) never share a subsection;
 //! * a car whose rear has left `COL` (by the sensing margin) never enters it again.
 
-use crate::junction::cross;
 use crate::junction::model::MovementId;
 use crate::junction::view::JunctionView;
 use crate::params::Params;
@@ -25,7 +24,7 @@ pub fn signalled_movement(j: &JunctionView, c: &DetectedCar, p: &Params) -> Opti
     if !p.rules.route_aware_sd || crate::perceive::sensor::is_unconnected(c, p) || !c.is_finite() {
         return None;
     }
-    j.with_turn(cross::in_lane(c.arm), c.indicator?)
+    j.with_turn(c.lane(), c.indicator?)
 }
 
 /// True if `c` can never share a zone with the own car (the view `j`'s own movement) from now

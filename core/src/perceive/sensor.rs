@@ -3,7 +3,9 @@
 //! The core does not model sensors; the driver (simulator or ECU) fills a [`SensorFrame`] every
 //! slot. The detected cars are a borrowed slice, so the frame costs no fixed capacity.
 
+use crate::junction::cross;
 use crate::junction::geometry::{Arm, Turn};
+use crate::junction::model::InLane;
 use serde::{Deserialize, Serialize};
 
 /// Taken off a sensed speed of another car where a rule needs its slowest possible speed (the
@@ -92,6 +94,13 @@ pub struct DetectedCar {
 }
 
 impl DetectedCar {
+    /// The incoming lane the car is on: the sensors name arms of the paper's cross, whose
+    /// incoming lane `k - 1` is arm `k`'s ([`cross::in_lane`]) — the one place a rule maps a
+    /// sensed arm to the junction's lanes.
+    pub const fn lane(&self) -> InLane {
+        cross::in_lane(self.arm)
+    }
+
     /// True if every numeric field is finite.
     pub fn is_finite(&self) -> bool {
         self.distance_m.is_finite() && self.speed.is_finite()
