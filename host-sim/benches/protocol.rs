@@ -160,7 +160,7 @@ fn monte_carlo(c: &mut Criterion) {
     g.sample_size(10);
     g.bench_function("ENTER rounds, harsh 400 m, xi 0.9, F 30", |b| {
         b.iter(|| {
-            black_box(montecarlo::run(
+            black_box(montecarlo::run_every_round(
                 ftic_host_sim::air::radio::pdr(0.0013, 400.0),
                 Model::Correlated(0.9),
                 // unsigned, as `ftic-sim paper` runs its Monte Carlo

@@ -498,7 +498,8 @@ pub fn adversary_cases(params: Params, horizon: u32) -> Vec<CheckCase> {
 /// every per-receiver loss pattern of slots `1..=horizon` (`4^horizon` runs of the full
 /// simulator with noisy sensors), then a perfect channel. Every run must end with no two cars in
 /// one subsection and both cars across (liveness once the loss stops), whatever mix of V2V and
-/// SD decided.
+/// SD decided. Frames as `params` says (unsigned in `ftic-sim check`: without an adversary a
+/// signature changes no decision, and P-256 would take a third of the check's time).
 pub fn physical(horizon: u32, params: Params) -> PhysicalReport {
     use crate::air::radio::Burst;
     use crate::scenario::Scenario;
@@ -529,6 +530,7 @@ pub fn physical(horizon: u32, params: Params) -> PhysicalReport {
         .with_seed(pat)
         .with_max_slots(1200);
         s.params.ack_linger = Some(params.rules.ack_linger);
+        s.params.signed_frames = Some(params.rules.signed_frames);
         let Ok((r, _)) = crate::world::run(&s, false) else {
             totals.liveness_violations += 2;
             continue;

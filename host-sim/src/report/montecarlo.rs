@@ -72,10 +72,43 @@ pub fn round(f: u32, params: Params) -> Option<u32> {
 }
 
 /// `runs` rounds at delivery ratio `pdr` under `model`, seeded by `seed`, over all cores.
+///
+/// A round is a function of its burst length alone ([`round`]: exact sensors, a fixed loss
+/// pattern, controllers without randomness), and a drawn burst is at most `F + 2` slots long; so
+/// the `F + 3` possible rounds are run once, through the real controllers, and each draw takes
+/// its burst's outcome: the figures of [`run_every_round`], in a fraction of its time.
 pub fn run(pdr: f64, model: Model, params: Params, runs: u64, seed: u64) -> McResult {
+    let cap = u32::from(params.paper.max_failures) + 2;
+    let outcomes: Vec<Option<u32>> = (0..=cap)
+        .into_par_iter()
+        .map(|f| round(f, params))
+        .collect();
+    draw(pdr, model, cap, runs, seed, |f| {
+        match outcomes.get(f as usize) {
+            Some(o) => *o,
+            None => round(f, params),
+        }
+    })
+}
+
+/// [`run`] with every drawn round run through the controllers (what the benchmark of ENTER
+/// rounds per second measures).
+pub fn run_every_round(pdr: f64, model: Model, params: Params, runs: u64, seed: u64) -> McResult {
+    let cap = u32::from(params.paper.max_failures) + 2;
+    draw(pdr, model, cap, runs, seed, |f| round(f, params))
+}
+
+/// `runs` bursts drawn in fixed seeded chunks over all cores, each taking `outcome(f)`.
+fn draw(
+    pdr: f64,
+    model: Model,
+    cap: u32,
+    runs: u64,
+    seed: u64,
+    outcome: impl Fn(u32) -> Option<u32> + Sync,
+) -> McResult {
     const CHUNK: u64 = 4096;
     let chunks = runs.div_ceil(CHUNK);
-    let cap = u32::from(params.paper.max_failures) + 2;
     (0..chunks)
         .into_par_iter()
         .map(|c| {
@@ -85,7 +118,7 @@ pub fn run(pdr: f64, model: Model, params: Params, runs: u64, seed: u64) -> McRe
             for _ in 0..n {
                 let f = draw_burst(pdr, model, cap, &mut rng);
                 r.runs += 1;
-                if let Some(t) = round(f, params) {
+                if let Some(t) = outcome(f) {
                     r.v2v += 1;
                     r.t_en_sum += u64::from(t);
                 }
@@ -102,6 +135,19 @@ mod tests {
 
     fn f_(max_failures: u16) -> Params {
         Params::unsigned().with_max_failures(max_failures)
+    }
+
+    /// The table of rounds by burst length gives what running every drawn round gives.
+    #[test]
+    fn the_table_of_rounds_is_every_round() {
+        for (pdr, model, f) in [
+            (0.6, Model::Independent, 4u16),
+            (0.5, Model::Correlated(0.9), 6),
+        ] {
+            let every = run_every_round(pdr, model, f_(f), 5_000, 3);
+            assert_eq!(run(pdr, model, f_(f), 5_000, 3), every);
+            assert!(every.v2v > 0 && every.v2v < every.runs, "{every:?}");
+        }
     }
 
     #[test]
