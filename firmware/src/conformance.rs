@@ -34,13 +34,16 @@ fn replay_auth(h: &VectorHeader<'_>) -> Option<ReplayAuth> {
         .then_some(ftic_core::wire::auth::Unsigned);
 }
 
-/// Opens vector `name`: its slots, a fresh controller for its car and what it signs and
-/// verifies with; `None` (logged) if the vector cannot be replayed.
+/// Opens vector `name`: its slots and what it signs and verifies with, and sets `ctrl` to a
+/// fresh controller for its car — the one controller of the replay restarted in place
+/// ([`Controller::restart`]: no second 2 KB controller on the stack); `None` (logged) if the
+/// vector cannot be replayed.
 #[inline(never)]
 fn open(
     name: &str,
     bytes: &'static [u8],
-) -> Option<(Controller<PEERS>, replay::VectorIo, ReplayAuth)> {
+    ctrl: &mut Option<Controller<PEERS>>,
+) -> Option<(replay::VectorIo, ReplayAuth)> {
     let Some((h, io)) = replay::VectorIo::open(bytes) else {
         defmt::error!("{}: bad vector header", name);
         return None;
@@ -50,8 +53,14 @@ fn open(
         return None;
     };
     let route = Route::new(h.clane, h.nlane).ok()?;
-    match Controller::new(h.uid, route, h.params) {
-        Ok(c) => Some((c, io, auth)),
+    let started = match ctrl {
+        Some(c) => c.restart(h.uid, route, h.params),
+        None => Controller::new(h.uid, route, h.params).map(|c| {
+            *ctrl = Some(c);
+        }),
+    };
+    match started {
+        Ok(()) => Some((io, auth)),
         Err(e) => {
             defmt::error!("{}: {}", name, e);
             None
@@ -141,8 +150,10 @@ pub async fn run() -> ! {
         semihosting::process::exit(3)
     };
     let (mut k, mut misses) = (0u32, 0u32);
+    let mut car: Option<Controller<PEERS>> = None;
     for (name, bytes) in replay::VECTORS.into_iter().chain(replay::SIGNED_VECTORS) {
-        let Some((mut ctrl, mut io, mut auth)) = open(name, bytes) else {
+        let (Some((mut io, mut auth)), Some(ctrl)) = (open(name, bytes, &mut car), car.as_mut())
+        else {
             mismatches += 1;
             continue;
         };
@@ -151,7 +162,7 @@ pub async fn run() -> ! {
             Timer::at(epoch + REPLAY_SLOT * k).await;
             k = k.saturating_add(1);
             let c0 = time_driver::counts();
-            let out = slot(&mut ctrl, t, &mut io, &mut auth, || {
+            let out = slot(ctrl, t, &mut io, &mut auth, || {
                 clock.in_time(k, Instant::now().as_micros())
             });
             let cost = time_driver::counts() - c0;

@@ -158,6 +158,35 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         })
     }
 
+    /// This controller made what [`Controller::new`]`(uid, route, params)` builds, in place: an
+    /// ECU keeps one controller and restarts it for its next car instead of building a new one
+    /// on its stack (2 KB, more than once on the way into its place). On an error it is left as
+    /// it was.
+    #[inline(never)]
+    pub fn restart(
+        &mut self,
+        uid: u32,
+        route: Route,
+        params: Params,
+    ) -> Result<(), ControllerError> {
+        params.validate()?;
+        self.uid = uid;
+        self.route = route;
+        self.params = params;
+        self.junction = crate::junction::cross::digest(params.vehicle.lane_width_m);
+        self.view.become_cross(route, params.vehicle.lane_width_m);
+        self.z_eps = estimator::tail_quantile(params.paper.epsilon);
+        self.kf = Kalman::new();
+        self.last_slot = None;
+        self.state = State::Approach(Cond3Latch::default());
+        self.linger = Linger::Idle;
+        self.last_accel = 0.0;
+        self.memory = TrackMemory::new();
+        self.cross = CrossCheck::new();
+        self.history = History::default();
+        Ok(())
+    }
+
     /// The car's UID.
     pub fn uid(&self) -> u32 {
         self.uid
@@ -446,6 +475,40 @@ mod tests {
             "{}",
             core::mem::size_of::<SlotOutput>()
         );
+    }
+
+    /// A restarted controller is the one `new` builds, whatever it did before; a restart with
+    /// bad parameters changes nothing.
+    #[test]
+    fn a_restart_is_a_new_controller() {
+        use crate::perceive::sensor::OwnMeasurement;
+        let p = Params::unsigned();
+        let mut c: Controller<4> =
+            Controller::new(1, Route::with_turn(Arm::A1, Turn::Left), p).unwrap();
+        for t in 1..=40 {
+            let own = OwnMeasurement {
+                position: -100.0 + 10.0 * t as f32,
+                velocity: Some(10.0),
+                acceleration: None,
+            };
+            let frame = SensorFrame {
+                own,
+                front: None,
+                others: &[],
+            };
+            c.step(t, &frame, &[]);
+        }
+        let q = Params::default().with_max_failures(5);
+        let route = Route::with_turn(Arm::A3, Turn::Right);
+        let fresh: Controller<4> = Controller::new(9, route, q).unwrap();
+        assert_ne!(c, fresh);
+        let before = c.clone();
+        let mut bad = q;
+        bad.paper.epsilon = f32::NAN;
+        assert!(c.restart(9, route, bad).is_err());
+        assert_eq!(c, before);
+        assert_eq!(c.restart(9, route, q), Ok(()));
+        assert_eq!(c, fresh);
     }
 
     /// The COND3 latch is part of the digest while it can still matter (in `Approach`): two

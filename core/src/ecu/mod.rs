@@ -123,10 +123,14 @@ impl<const N: usize> Ecu<N> {
             return Err(EcuRefusal::Signed);
         }
         let route = Route::new(setup.clane, setup.nlane).map_err(|_| EcuRefusal::Route)?;
-        let ctrl =
-            Controller::new(setup.uid, route, setup.params).map_err(|_| EcuRefusal::Params)?;
-        self.ctrl = Some(ctrl);
-        Ok(())
+        match self.ctrl.as_mut() {
+            // the one controller restarted in place: no second one on the ECU's stack
+            Some(ctrl) => ctrl.restart(setup.uid, route, setup.params),
+            None => Controller::new(setup.uid, route, setup.params).map(|c| {
+                self.ctrl = Some(c);
+            }),
+        }
+        .map_err(|_| EcuRefusal::Params)
     }
 
     /// Steps the controller with `inputs`; `None` before a start.

@@ -14,6 +14,7 @@
 //! building the 6 KB [`Junction`] on an MCU's stack), and its tests hold it equal to
 //! `JunctionView::new(&Junction::four_arm_cross(w), …)` bit for bit.
 
+use crate::junction::build::NO_MOVEMENT;
 use crate::junction::cross;
 use crate::junction::geometry::{Route, Turn, ROUTES};
 use crate::junction::model::{
@@ -93,25 +94,32 @@ impl JunctionView {
     /// from route `own`: movement `i` is route `i`, zone `k` subsection `S(k+1)`, and `x_S` one
     /// lane width past every stop line, computed from the routes as the cross's junction holds
     /// them.
-    #[inline(never)] // one copy in an MCU image, not one per place a controller is built
     pub fn cross(own: Route, lane_width_m: f32) -> JunctionView {
+        let mut view = JunctionView::empty(cross::movement(own), NO_MOVEMENT);
+        view.become_cross(own, lane_width_m);
+        view
+    }
+
+    /// This view made [`JunctionView::cross`]`(own, lane_width_m)` in place (no 1.2 KB
+    /// temporary on an MCU's stack, [`crate::Controller::restart`]).
+    #[inline(never)] // one copy in an MCU image, not one per place a controller is built
+    pub fn become_cross(&mut self, own: Route, lane_width_m: f32) {
         let w = lane_width_m;
         let path = cross::movement_of(own, w);
-        let mut view = JunctionView::empty(cross::movement(own), path);
-        for (i, row) in view.rows.iter_mut().enumerate().take(ROUTES) {
-            if let Some(r) = Route::from_index(i) {
-                *row = row_of(&cross::movement_of(r, w), &path);
-            }
+        self.own = cross::movement(own);
+        self.path = path;
+        for (i, row) in self.rows.iter_mut().enumerate() {
+            *row =
+                Route::from_index(i).map_or(NO_ROW, |r| row_of(&cross::movement_of(r, w), &path));
         }
-        view.n_movements = ROUTES as u8;
-        view.n_incoming = 4;
-        view.measure();
+        self.n_movements = ROUTES as u8;
+        self.n_incoming = 4;
+        self.measure();
         // every arm's straight path is two lane widths: x_S is one past the line
         let centre = 0.5 * Route::with_turn(own.clane(), Turn::Straight).path_length(w);
-        for c in view.centres.iter_mut().take(4) {
-            *c = centre;
+        for (i, c) in self.centres.iter_mut().enumerate() {
+            *c = if i < 4 { centre } else { 0.0 };
         }
-        view
     }
 
     /// Sets the longest and the shortest path from the rows.
