@@ -20,7 +20,10 @@ out=target/hil
 mkdir -p "$out"
 cargo build --release -q -p ftic-host-sim --bin ftic-sim
 sim=target/release/ftic-sim
-image=firmware/target/thumbv7em-none-eabihf/release-hil/ftic-firmware
+# what cargo builds, and the copy of the mps2-an386 image the runs use: the STM32 build writes
+# the same path, and a copy outlives it (the lockstep part then needs no second mps2 build)
+built=firmware/target/thumbv7em-none-eabihf/release-hil/ftic-firmware
+image="$out/ftic-firmware-mps2-an386"
 
 realtime_run() {
   echo "--- real time: T = 100 ms of wall clock, 1 000+ slots, three other cars"
@@ -43,19 +46,22 @@ realtime_run() {
 
 if [ "$parts" = only ]; then
   (cd firmware && cargo build -q --profile release-hil --features hil)
+  cp "$built" "$image"
   realtime_run
   echo "ECU in the loop in real time OK"
   exit 0
 fi
 
 echo "--- the hil images and their memory budgets"
-# the STM32 image first, copied aside, then the mps2-an386 one at the default path: one target
-# directory, so the second build reuses the first one's dependencies
-(cd firmware && cargo build -q --profile release-hil --no-default-features --features board-netduinoplus2,hil)
-cp "$image" "$out/ftic-firmware-netduinoplus2"
+# each image copied aside after its build: one target directory, so the second build reuses the
+# first one's dependencies (and the mps2-an386 one is fresh after a real-time run built it)
 (cd firmware && cargo build -q --profile release-hil --features hil)
+cp "$built" "$image"
+(cd firmware && cargo build -q --profile release-hil --no-default-features --features board-netduinoplus2,hil)
+cp "$built" "$out/ftic-firmware-netduinoplus2"
 # budget: 128 KiB, as for the signed image (docs/MEMORY.md; the goal, 64 KiB, is not met)
-(cd firmware && NO_VECTORS=1 BUDGET=131072 ELF="target/thumbv7em-none-eabihf/release-hil/ftic-firmware" ./check-size.sh --budget-only)
+elf="$PWD/$image"
+(cd firmware && NO_VECTORS=1 BUDGET=131072 ELF="$elf" ./check-size.sh --budget-only)
 
 same() { # name, ftic-sim source args..., then -- and the HIL args
   local name=$1; shift
