@@ -8,7 +8,7 @@ use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criteri
 use ftic_core::alg::estimator::Kalman;
 use ftic_core::ecu::fixture::{self, Stage};
 use ftic_core::wire::message::HeldDigest;
-use ftic_core::{Arm, ArmSet, Frame, MsgAck, Params};
+use ftic_core::{Arm, Frame, MsgAck, Params};
 use ftic_host_sim::report::analysis::Model;
 use ftic_host_sim::report::progress::Silent;
 use ftic_host_sim::scenario::seeded;
@@ -49,7 +49,7 @@ fn frames(c: &mut Criterion) {
         f.enter,
         Some(MsgAck::new(
             f.sender,
-            ftic_core::junction::cross::lanes_of(ArmSet::single(Arm::A2)),
+            ftic_core::junction::cross::lanes_of(&[Arm::A2]),
             digest,
         )),
     );
@@ -81,7 +81,7 @@ fn crypto(c: &mut Criterion) {
         f.enter,
         Some(MsgAck::new(
             f.sender,
-            ftic_core::junction::cross::lanes_of(ArmSet::single(Arm::A2)),
+            ftic_core::junction::cross::lanes_of(&[Arm::A2]),
             digest,
         )),
     );

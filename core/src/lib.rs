@@ -94,7 +94,8 @@ pub mod controller;
 pub mod ecu;
 
 pub use controller::{Controller, ControllerError, Event, Mode, Phase, SlotOutput, StepDecision};
-pub use junction::geometry::{Arm, ArmSet, Route, RouteError, Subsection, SubsectionSet};
+pub use junction::geometry::{Arm, Route, RouteError, Subsection, SubsectionSet};
+pub use junction::model::LaneSet;
 pub use params::{Params, ParamsError};
 pub use perceive::sensor::{DetectedCar, FrontObstacle, Light, OwnMeasurement, SensorFrame, Zone};
 pub use rules::{Rule, Rules, RulesError};

@@ -79,8 +79,9 @@ fn sealed(
 #[cfg(feature = "signed")]
 fn signed_steps(keys: &mut SignedKeys) -> Option<(u64, u64, bool)> {
     use ftic_core::ecu::fixture::{ack_frame, arm, enter_frame, others, own, Bytes};
+    use ftic_core::junction::cross::{in_lane, lanes_of};
     use ftic_core::junction::geometry::Turn;
-    use ftic_core::{Arm, ArmSet, Controller, Light, Params, Route, SensorFrame};
+    use ftic_core::{Arm, Controller, Light, Params, Route, SensorFrame};
     let (me, peers) = keys;
     let params = Params {
         rules: ftic_core::Rules {
@@ -109,7 +110,7 @@ fn signed_steps(keys: &mut SignedKeys) -> Option<(u64, u64, bool)> {
         .map(|(k, p)| sealed(enter_frame(k, 20.0 + k as f32, 1), p))
         .collect();
     let (enter_cost, _) = step(&mut c, 2, &enters);
-    let held = (0..3).fold(ArmSet::single(Arm::A1), |s, k| s.with(arm(k)));
+    let held = (0..3).fold(lanes_of(&[Arm::A1]), |s, k| s.with(in_lane(arm(k))));
     let digest = c.round().map(|r| r.held_digest()).unwrap_or_default();
     let acks: heapless::Vec<Bytes, 3> = peers
         .iter_mut()

@@ -20,8 +20,10 @@
 //! lanes and the [`HeldDigest`] of its contents) is carried in `MSGACK`, so cars that complete
 //! always hold the same set, byte for byte (`docs/PROTOCOL.md` §2.1, §13).
 
+use crate::junction::cross::in_lane;
 use crate::junction::geometry::Arm;
-use crate::wire::message::{ArmSet, Frame, HeldDigest, MsgAck, MsgEnter};
+use crate::junction::model::LaneSet;
+use crate::wire::message::{Frame, HeldDigest, MsgAck, MsgEnter};
 use core::fmt;
 
 /// The two states of Alg. 2a.
@@ -130,7 +132,8 @@ pub struct EnterRound<const N: usize> {
 
 impl<const N: usize> EnterRound<N> {
     /// Starts a round in `slot` with the car's own (fixed) `MSGENTER` and the competitor lanes.
-    pub fn new(own: MsgEnter, competitors: ArmSet, slot: u32) -> Result<Self, RoundError> {
+    #[inline(always)] // built in its place in the state, not returned through the stack (an MCU's RAM)
+    pub fn new(own: MsgEnter, competitors: LaneSet, slot: u32) -> Result<Self, RoundError> {
         let mut r = EnterRound {
             own,
             peers: heapless::Vec::new(),
@@ -142,7 +145,7 @@ impl<const N: usize> EnterRound<N> {
             fresh: false,
         };
         for arm in Arm::ALL {
-            if arm != own.clane && competitors.contains(arm) {
+            if arm != own.clane && competitors.contains(in_lane(arm)) {
                 r.peers
                     .push(Peer {
                         arm,
@@ -192,11 +195,7 @@ impl<const N: usize> EnterRound<N> {
 
     /// The `MSGACK` certifying what this car holds now.
     pub fn own_ack(&self) -> MsgAck {
-        MsgAck::new(
-            self.own.uid,
-            crate::junction::cross::lanes_of(self.held()),
-            self.held_digest(),
-        )
+        MsgAck::new(self.own.uid, self.held(), self.held_digest())
     }
 
     /// The slot of the round's first `MSGENTER`.
@@ -205,18 +204,22 @@ impl<const N: usize> EnterRound<N> {
     }
 
     /// Lanes whose `MSGENTER`s are held, the own included.
-    pub fn held(&self) -> ArmSet {
+    pub fn held(&self) -> LaneSet {
         self.peers
             .iter()
             .filter(|p| p.enter.is_some())
-            .fold(ArmSet::single(self.own.clane), |s, p| s.with(p.arm))
+            .fold(LaneSet::single(in_lane(self.own.clane)), |s, p| {
+                s.with(in_lane(p.arm))
+            })
     }
 
     /// Lanes of the round, the own included.
-    pub fn lanes(&self) -> ArmSet {
+    pub fn lanes(&self) -> LaneSet {
         self.peers
             .iter()
-            .fold(ArmSet::single(self.own.clane), |s, p| s.with(p.arm))
+            .fold(LaneSet::single(in_lane(self.own.clane)), |s, p| {
+                s.with(in_lane(p.arm))
+            })
     }
 
     /// True if every competitor's `MSGENTER` is held.
@@ -444,7 +447,7 @@ mod tests {
     fn two_cars_no_failures_complete_in_three_slots() {
         let e1 = enter(1, Arm::A1);
         let e2 = enter(2, Arm::A2);
-        let mut r1: EnterRound<3> = EnterRound::new(e1, ArmSet::single(Arm::A2), 1).unwrap();
+        let mut r1: EnterRound<3> = EnterRound::new(e1, lanes_of(&[Arm::A2]), 1).unwrap();
         // slot 1: r1 sends E only
         assert_eq!(r1.transmit(), (Some(e1), None));
         r1.begin_slot();
@@ -453,12 +456,9 @@ mod tests {
         assert_eq!(r1.end_slot(2, 10), Progress::Pending { failure: false });
         let (e, a) = r1.transmit();
         assert!(e.is_none());
-        assert_eq!(
-            a.unwrap().held,
-            lanes_of(ArmSet::single(Arm::A1).with(Arm::A2))
-        );
+        assert_eq!(a.unwrap().held, lanes_of(&[Arm::A1, Arm::A2]));
         r1.begin_slot();
-        let lanes = lanes_of(ArmSet::single(Arm::A1).with(Arm::A2));
+        let lanes = lanes_of(&[Arm::A1, Arm::A2]);
         // the same lanes with other contents do not count when contents are certified
         let other = MsgAck::new(2, lanes, HeldDigest([1; 16]));
         assert_eq!(r1.on_ack(&other, true), RxOutcome::OtherSet);
@@ -472,7 +472,7 @@ mod tests {
     #[test]
     fn ack_with_another_held_set_does_not_count() {
         let e1 = enter(1, Arm::A1);
-        let mut r: EnterRound<3> = EnterRound::new(e1, ArmSet::single(Arm::A2), 1).unwrap();
+        let mut r: EnterRound<3> = EnterRound::new(e1, lanes_of(&[Arm::A2]), 1).unwrap();
         r.transmit();
         r.begin_slot();
         r.on_enter(&enter(2, Arm::A2), false);
@@ -480,7 +480,7 @@ mod tests {
         r.transmit();
         r.begin_slot();
         // peer 2 claims to hold lanes 1,2,3
-        let lanes = lanes_of(ArmSet::single(Arm::A1).with(Arm::A2).with(Arm::A3));
+        let lanes = lanes_of(&[Arm::A1, Arm::A2, Arm::A3]);
         let digest = r.held_digest();
         assert_eq!(
             r.on_ack(&MsgAck::new(2, lanes, digest), false),
@@ -493,7 +493,7 @@ mod tests {
     #[test]
     fn rejects_own_lane_conflicts_and_strangers() {
         let mut r: EnterRound<1> =
-            EnterRound::new(enter(1, Arm::A1), ArmSet::single(Arm::A2), 1).unwrap();
+            EnterRound::new(enter(1, Arm::A1), lanes_of(&[Arm::A2]), 1).unwrap();
         assert_eq!(r.on_enter(&enter(9, Arm::A1), true), RxOutcome::OwnLane);
         let before = r.held_digest();
         assert_eq!(r.on_enter(&enter(2, Arm::A2), false), RxOutcome::Stored);
@@ -513,16 +513,12 @@ mod tests {
         assert_eq!(r.on_enter(&enter(4, Arm::A3), true), RxOutcome::Full);
         assert_eq!(
             r.on_ack(
-                &MsgAck::new(
-                    77,
-                    crate::junction::cross::lanes_of(ArmSet::EMPTY),
-                    HeldDigest::default()
-                ),
+                &MsgAck::new(77, LaneSet::EMPTY, HeldDigest::default()),
                 true
             ),
             RxOutcome::UnknownAck
         );
-        let too_many = ArmSet::single(Arm::A2).with(Arm::A3);
+        let too_many = lanes_of(&[Arm::A2, Arm::A3]);
         assert_eq!(
             EnterRound::<1>::new(enter(1, Arm::A1), too_many, 1),
             Err(RoundError::TooManyPeers)
@@ -534,7 +530,7 @@ mod tests {
     #[test]
     fn own_ack_follows_the_held_set_between_transmits() {
         let e1 = enter(1, Arm::A1);
-        let lanes = ArmSet::single(Arm::A2).with(Arm::A3);
+        let lanes = lanes_of(&[Arm::A2, Arm::A3]);
         let mut r: EnterRound<3> = EnterRound::new(e1, lanes, 1).unwrap();
         r.on_enter(&enter(2, Arm::A2), false);
         let (_, sent) = r.transmit();
@@ -547,13 +543,13 @@ mod tests {
         assert_ne!(now.digest, sent.digest);
         let all = [e1, enter(2, Arm::A2), enter(3, Arm::A3), enter(4, Arm::A4)];
         assert_eq!(now.digest, HeldDigest::of(all.iter()));
-        assert_eq!(now.held, lanes_of(r.held()));
+        assert_eq!(now.held, r.held());
     }
 
     #[test]
     fn silence_falls_back_after_f_plus_one_failures() {
         let mut r: EnterRound<2> =
-            EnterRound::new(enter(1, Arm::A1), ArmSet::single(Arm::A3), 1).unwrap();
+            EnterRound::new(enter(1, Arm::A1), lanes_of(&[Arm::A3]), 1).unwrap();
         r.transmit();
         for s in 2..=4 {
             r.begin_slot();

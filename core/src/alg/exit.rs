@@ -5,9 +5,9 @@
 //! with the remaining cars (a new ENTER round). The wait is bounded (`docs/DESIGN.md` §3.4): if the
 //! sensors do not show every proceeding car gone by the deadline, the car returns to SD.
 
+use crate::junction::model::LaneSet;
 use crate::perceive::sensor::{DetectedCar, Zone};
 use crate::perceive::tracks::TrackMap;
-use crate::wire::message::ArmSet;
 
 /// What the waiting car should do this slot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -26,7 +26,7 @@ pub enum ExitStatus {
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct ExitWait {
     /// Lanes of the proceeding cars.
-    pub wait_for: ArmSet,
+    pub wait_for: LaneSet,
     /// Last slot to wait in.
     pub deadline_slot: u32,
     /// The sensor tracks of the proceeding cars.
@@ -35,7 +35,7 @@ pub struct ExitWait {
 
 impl ExitWait {
     /// Waits for the cars on `wait_for` until `deadline_slot`.
-    pub fn new(wait_for: ArmSet, deadline_slot: u32, tracks: TrackMap) -> ExitWait {
+    pub fn new(wait_for: LaneSet, deadline_slot: u32, tracks: TrackMap) -> ExitWait {
         ExitWait {
             wait_for,
             deadline_slot,
@@ -74,7 +74,7 @@ impl ExitWait {
     /// `S`; any light counts, since the sensors may still show last slot's `Negotiating`.
     pub fn all_exited(&self, others: &[DetectedCar]) -> bool {
         !others.iter().any(|c| {
-            self.wait_for.contains(c.arm)
+            self.wait_for.contains(c.lane())
                 && self.tracks.may_be_member(c)
                 && c.zone != Zone::Exited
                 && c.light.is_on()
@@ -83,7 +83,7 @@ impl ExitWait {
 
     /// Feeds the wait into `h` ([`crate::wire::digest`]).
     pub fn write_digest<H: core::hash::Hasher>(&self, h: &mut H) {
-        h.write_u8(self.wait_for.bits());
+        self.wait_for.write_digest(h);
         h.write_u32(self.deadline_slot);
         self.tracks.write_digest(h);
     }
@@ -109,7 +109,7 @@ mod tests {
     #[test]
     fn released_when_the_priority_car_exits_and_bounded_otherwise() {
         let w = ExitWait::new(
-            ArmSet::single(Arm::A2),
+            crate::junction::cross::lanes_of(&[Arm::A2]),
             ExitWait::deadline(10, 2.0, 3.0, 0.1, 5),
             TrackMap::default(),
         );

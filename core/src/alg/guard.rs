@@ -5,8 +5,7 @@
 
 use crate::alg::sd::blocks_as_committed;
 use crate::alg::timed_clearance::{self, Reach};
-use crate::junction::geometry::ArmSet;
-use crate::junction::model::MovementId;
+use crate::junction::model::{LaneSet, MovementId};
 use crate::junction::view::JunctionView;
 use crate::params::Params;
 use crate::perceive::indicator;
@@ -25,14 +24,14 @@ use crate::perceive::tracks::TrackMap;
 pub fn v2v_clear(
     own: &JunctionView,
     reach: &Reach,
-    trusted: ArmSet,
+    trusted: LaneSet,
     tracks: &TrackMap,
     others: &[DetectedCar],
     p: &Params,
 ) -> bool {
     others.iter().all(|c| {
         c.lane() == own.own_lane()
-            || (trusted.contains(c.arm) && tracks.is_member(c))
+            || (trusted.contains(c.lane()) && tracks.is_member(c))
             || !blocks_as_committed(c, p)
             || indicator::cannot_conflict(own, c, p)
             || timed_clearance::clears_in_time(own, reach, c, others, p)
@@ -76,7 +75,7 @@ pub fn member_cleared(
 mod tests {
     use super::*;
     use crate::alg::sd::tests::car;
-    use crate::junction::cross;
+    use crate::junction::cross::{self, lanes_of};
     use crate::junction::geometry::{Arm, Route, Turn};
 
     /// The own route of the tests: A2 straight (crosses A1 straight in S2).
@@ -90,11 +89,11 @@ mod tests {
     #[test]
     fn v2v_guard_ignores_members() {
         let inside = car(Arm::A3, -2.0, 5.0, Zone::Inside, Light::Crossing);
-        let tracks = TrackMap::from_sensors(ArmSet::single(Arm::A3), &[inside]);
+        let tracks = TrackMap::from_sensors(lanes_of(&[Arm::A3]), &[inside]);
         assert!(v2v_clear(
             &own(),
             &Reach::UNKNOWN,
-            ArmSet::single(Arm::A3),
+            lanes_of(&[Arm::A3]),
             &tracks,
             &[inside],
             &Params::default()
@@ -102,7 +101,7 @@ mod tests {
         assert!(!v2v_clear(
             &own(),
             &Reach::UNKNOWN,
-            ArmSet::single(Arm::A2),
+            lanes_of(&[Arm::A2]),
             &tracks,
             &[inside],
             &Params::default()
@@ -117,7 +116,7 @@ mod tests {
         assert!(!v2v_clear(
             &own(),
             &Reach::UNKNOWN,
-            ArmSet::single(Arm::A3),
+            lanes_of(&[Arm::A3]),
             &tracks,
             &[inside, follower],
             &Params::default()
@@ -140,7 +139,7 @@ mod tests {
             .is_empty());
         let t = TrackMap::default();
         let clear = |c: DetectedCar, p: &Params| {
-            v2v_clear(&own(), &Reach::UNKNOWN, ArmSet::EMPTY, &t, &[c], p)
+            v2v_clear(&own(), &Reach::UNKNOWN, LaneSet::EMPTY, &t, &[c], p)
         };
         assert!(clear(opposite, &p));
         assert!(!clear(opposite, &Params::paper()));

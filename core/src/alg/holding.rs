@@ -24,7 +24,8 @@
 use crate::alg::mixed::{self, cannot_stop};
 use crate::alg::sd;
 use crate::junction::cross;
-use crate::junction::geometry::{Arm, ArmSet};
+use crate::junction::geometry::Arm;
+use crate::junction::model::LaneSet;
 use crate::params::Params;
 use crate::perceive::sensor::{DetectedCar, Light, Zone};
 
@@ -35,7 +36,7 @@ pub struct OwnClaim {
     /// The own arm.
     pub arm: Arm,
     /// The lanes of round members that MAINCTRL lets cross at the same time as the own car.
-    pub trusted: ArmSet,
+    pub trusted: LaneSet,
     /// The own light was on (negotiating, decided, crossing) when the others sensed it, at the
     /// start of this slot.
     pub shown_lit: bool,
@@ -49,7 +50,7 @@ pub fn holds(h: &DetectedCar, own: &OwnClaim, p: &Params) -> bool {
         && h.is_finite()
         && matches!(h.light, Light::Sd | Light::SdOnly)
         && !cannot_stop(h, p)
-        && !own.trusted.contains(h.arm)
+        && !own.trusted.contains(h.lane())
         && sd::precedes(own.shown_lit, cross::in_lane(own.arm), h.lane())
 }
 
@@ -86,7 +87,7 @@ mod tests {
     fn claim(arm: Arm, shown_lit: bool) -> OwnClaim {
         OwnClaim {
             arm,
-            trusted: ArmSet::EMPTY,
+            trusted: LaneSet::EMPTY,
             shown_lit,
         }
     }
@@ -110,7 +111,7 @@ mod tests {
             assert!(!holds(&lit, &claim(Arm::A1, true), &p), "{light:?}");
         }
         let trusted = OwnClaim {
-            trusted: ArmSet::single(Arm::A2),
+            trusted: cross::lanes_of(&[Arm::A2]),
             ..claim(Arm::A1, true)
         };
         assert!(!holds(&h, &trusted, &p));
@@ -133,7 +134,7 @@ mod tests {
         };
         assert!(!held(&queued, &own, &[gone, queued], &p));
         let trusted = OwnClaim {
-            trusted: ArmSet::single(Arm::A2),
+            trusted: cross::lanes_of(&[Arm::A2]),
             ..own
         };
         assert!(!held(&queued, &trusted, &[leader, queued], &p));

@@ -14,8 +14,9 @@
 
 use crate::junction::cross;
 use crate::junction::geometry::Arm;
+use crate::junction::model::LaneSet;
 use crate::junction::view::JunctionView;
-use crate::wire::message::{ArmSet, MsgEnter};
+use crate::wire::message::MsgEnter;
 use core::cmp::Ordering;
 
 /// Largest round: one car per arm.
@@ -40,9 +41,9 @@ pub struct Decision {
     /// True: proceed with `a_PR`; false: slow down and wait for the proceeding cars to exit.
     pub proceed: bool,
     /// Lanes of the cars that proceed (what a waiting car waits for).
-    pub proceeding: ArmSet,
+    pub proceeding: LaneSet,
     /// Lanes of the whole round.
-    pub members: ArmSet,
+    pub members: LaneSet,
     /// Largest `τ_MTI` among the proceeding cars, seconds.
     pub max_proceeding_tau: f32,
 }
@@ -104,13 +105,13 @@ impl Agreement {
     /// The decision of the car with UID `uid`, if it is a member.
     pub fn decision(&self, uid: u32) -> Option<Decision> {
         let rank = self.order.iter().position(|m| m.uid == uid)?;
-        let mut proceeding = ArmSet::EMPTY;
-        let mut members = ArmSet::EMPTY;
+        let mut proceeding = LaneSet::EMPTY;
+        let mut members = LaneSet::EMPTY;
         let mut max_tau = 0.0f32;
         for (k, m) in self.order.iter().enumerate() {
-            members = members.with(m.clane);
+            members = members.with(cross::in_lane(m.clane));
             if self.proceed & (1 << k) != 0 {
-                proceeding = proceeding.with(m.clane);
+                proceeding = proceeding.with(cross::in_lane(m.clane));
                 if m.tau_mti > max_tau {
                     max_tau = m.tau_mti;
                 }
@@ -260,7 +261,7 @@ mod tests {
             "paper's rule: |4 - 1| > 2 would proceed"
         );
         let d = a.decision(3).unwrap();
-        assert_eq!(d.proceeding, ArmSet::single(Arm::A1));
+        assert_eq!(d.proceeding, cross::lanes_of(&[Arm::A1]));
         assert_eq!(d.members.len(), 3);
     }
 

@@ -15,14 +15,14 @@
 
 use crate::alg::mixed;
 use crate::alg::timed_clearance::{self, Reach};
+use crate::junction::cross;
 use crate::junction::geometry::Arm;
 use crate::junction::kinematics::stopping_distance;
-use crate::junction::model::InLane;
+use crate::junction::model::{InLane, LaneSet, MAX_INCOMING};
 use crate::junction::view::JunctionView;
 use crate::params::Params;
 use crate::perceive::indicator;
 use crate::perceive::sensor::{DetectedCar, Light, SensorFrame, Zone};
-use crate::wire::message::ArmSet;
 
 /// COND1–COND3 evaluated on one sensor frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -54,9 +54,9 @@ pub fn competitor_radius(speed: f32, p: &Params) -> f32 {
 /// A car that shows [`Light::SdOnly`] stays a competitor: leaving it out of some rounds but not
 /// others broke agreement in the checker (`docs/PROTOCOL.md` §15); a round that has it ends at
 /// once instead (`FallbackReason::PeerLeft`).
-pub fn competitors(own: Arm, others: &[DetectedCar], p: &Params) -> ArmSet {
-    // per arm, the first of the nearest candidates (one pass)
-    let mut front: [Option<&DetectedCar>; 4] = [None; 4];
+pub fn competitors(own: Arm, others: &[DetectedCar], p: &Params) -> LaneSet {
+    // per lane, the first of the nearest candidates (one pass)
+    let mut front: [Option<&DetectedCar>; MAX_INCOMING] = [None; MAX_INCOMING];
     for c in others {
         if c.arm == own
             || !c.is_finite()
@@ -66,28 +66,28 @@ pub fn competitors(own: Arm, others: &[DetectedCar], p: &Params) -> ArmSet {
         {
             continue;
         }
-        if let Some(best) = front.get_mut(usize::from(c.arm.index())) {
+        if let Some(best) = front.get_mut(usize::from(c.lane().index())) {
             if best.is_none_or(|b| c.distance_m.total_cmp(&b.distance_m).is_lt()) {
                 *best = Some(c);
             }
         }
     }
-    let mut set = ArmSet::EMPTY;
+    let mut set = LaneSet::EMPTY;
     for c in front.into_iter().flatten() {
         if c.distance_m <= competitor_radius(c.speed, p) {
-            set = set.with(c.arm);
+            set = set.with(c.lane());
         }
     }
     set
 }
 
-/// Arms (any, including the own) with a lit car that has decided or is crossing and has not
+/// Lanes (any, including the own) with a lit car that has decided or is crossing and has not
 /// exited: the cars COND3 waits for.
-pub fn decided_arms(others: &[DetectedCar]) -> ArmSet {
-    let mut set = ArmSet::EMPTY;
+pub fn decided_lanes(others: &[DetectedCar]) -> LaneSet {
+    let mut set = LaneSet::EMPTY;
     for c in others {
         if c.zone != Zone::Exited && matches!(c.light, Light::Decided | Light::Crossing) {
-            set = set.with(c.arm);
+            set = set.with(c.lane());
         }
     }
     set
@@ -99,7 +99,7 @@ pub fn decided_arms(others: &[DetectedCar]) -> ArmSet {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Cond3Latch {
-    prev_lit: ArmSet,
+    prev_lit: LaneSet,
     latched: bool,
     released: bool,
 }
@@ -107,13 +107,13 @@ pub struct Cond3Latch {
 impl Cond3Latch {
     /// Updates with this slot's sensing; returns COND3.
     pub fn update(&mut self, own: Arm, others: &[DetectedCar]) -> bool {
-        let lit = decided_arms(others);
-        let exit_seen = self.prev_lit.bits() & !lit.bits() != 0;
+        let lit = decided_lanes(others);
+        let exit_seen = !self.prev_lit.minus(lit).is_empty();
         self.prev_lit = lit;
         if self.released {
             return false;
         }
-        let competing_other = lit.bits() & !ArmSet::single(own).bits() != 0;
+        let competing_other = !lit.without(cross::in_lane(own)).is_empty();
         if exit_seen && (self.latched || competing_other) {
             self.released = true;
             self.latched = false;
@@ -128,7 +128,7 @@ impl Cond3Latch {
     /// A latch already released for good (a car that took part in a round and re-competes).
     pub const fn released() -> Cond3Latch {
         Cond3Latch {
-            prev_lit: ArmSet::EMPTY,
+            prev_lit: LaneSet::EMPTY,
             latched: false,
             released: true,
         }
@@ -143,7 +143,7 @@ impl Cond3Latch {
 impl Cond3Latch {
     /// Feeds the latch into `h` ([`crate::wire::digest`]).
     pub fn write_digest<H: core::hash::Hasher>(&self, h: &mut H) {
-        h.write_u8(self.prev_lit.bits());
+        self.prev_lit.write_digest(h);
         h.write_u8(u8::from(self.latched) | (u8::from(self.released) << 1));
     }
 }
@@ -231,6 +231,7 @@ pub fn sd_clear(own: &JunctionView, reach: &Reach, others: &[DetectedCar], p: &P
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;
+    use crate::junction::cross::lanes_of;
     use crate::junction::geometry::{Route, Turn};
 
     /// A detected car on `arm` whose track is the arm's index (shared with the guard tests).
@@ -257,7 +258,7 @@ pub(crate) mod tests {
             car(Arm::A1, 10.0, 3.0, Zone::Approaching, Light::Sd), // own arm
         ];
         let s = competitors(Arm::A1, &others, &p);
-        assert_eq!(s, ArmSet::single(Arm::A2));
+        assert_eq!(s, lanes_of(&[Arm::A2]));
         // a car with its light off has no V2V: no competitor, unless every car is connected
         for c in &mut others {
             if c.light == Light::Sd {
@@ -266,10 +267,7 @@ pub(crate) mod tests {
         }
         assert!(competitors(Arm::A1, &others, &p).is_empty());
         let paper = Params::paper();
-        assert_eq!(
-            competitors(Arm::A1, &others, &paper),
-            ArmSet::single(Arm::A2)
-        );
+        assert_eq!(competitors(Arm::A1, &others, &paper), lanes_of(&[Arm::A2]));
     }
 
     #[test]

@@ -10,7 +10,7 @@ use crate::alg::tuning::{
     DECISION_MARGIN_M, FOLLOW_GAP_GAIN, FOLLOW_GAP_M, FOLLOW_MIN_GAP_M, FOLLOW_SPEED_GAIN,
     FOLLOW_TIME_GAP_S, MTI_HORIZON_FACTOR, POSITION_SIGMAS, TAU_CAP_S,
 };
-use crate::junction::geometry::ArmSet;
+use crate::junction::model::LaneSet;
 use crate::perceive::sensor::SensorFrame;
 use crate::{alg::guard, alg::holding, alg::mixed, alg::own_path, alg::sd, junction::kinematics};
 
@@ -150,7 +150,7 @@ impl<const N: usize> Controller<N> {
         };
         let sd_rule = || {
             let clear = sd::sd_clear(&self.view, &self.reach(), sense.others, p);
-            (clear.then_some(Mode::Sd), ArmSet::EMPTY)
+            (clear.then_some(Mode::Sd), LaneSet::EMPTY)
         };
         let (mode, trusted) = match &self.state {
             State::Approach(_) | State::SdOnly => sd_rule(),
@@ -163,7 +163,7 @@ impl<const N: usize> Controller<N> {
                 self.v2v_permitted(pr, sense, p).then_some(Mode::V2v),
                 pr.trusted,
             ),
-            _ => (None, ArmSet::EMPTY),
+            _ => (None, LaneSet::EMPTY),
         };
         let mode = mode?;
         let reach = self.reach();

@@ -288,7 +288,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             State::Negotiating(r) => r.write_digest(h),
             State::Proceed(pr) => {
                 pr.tracks.write_digest(h);
-                h.write_u8(pr.trusted.bits());
+                pr.trusted.write_digest(h);
                 for m in &pr.ahead {
                     // on the cross, a movement as its route's lanes
                     let route = m.and_then(crate::junction::cross::route);

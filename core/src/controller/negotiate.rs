@@ -13,9 +13,8 @@ use crate::alg::exit::{ExitStatus, ExitWait};
 use crate::alg::mainctrl::{Agreement, Decision, MAX_ROUND};
 use crate::alg::plausibility;
 use crate::junction::cross;
-use crate::junction::geometry::ArmSet;
 use crate::junction::kinematics;
-use crate::junction::model::{MovementId, ZoneSet};
+use crate::junction::model::{LaneSet, MovementId, ZoneSet};
 use crate::perceive::crosscheck::CrossCheck;
 use crate::perceive::sensor::{DetectedCar, Light, SensorFrame};
 use crate::perceive::tracks::TrackMap;
@@ -33,10 +32,10 @@ pub(super) struct Inbox<'a, 'b, A: ?Sized> {
 /// True if the front-most approaching car of one of `lanes` shows [`Light::SdOnly`]: that
 /// lane's competitor left V2V for good and will send no `MSGENTER` (or ACK) any more, so the
 /// round cannot complete ([`crate::rules::Rules::sd_only_light`], `docs/PROTOCOL.md` §15).
-fn left_for_good(lanes: ArmSet, others: &[DetectedCar]) -> bool {
+fn left_for_good(lanes: LaneSet, others: &[DetectedCar]) -> bool {
     crate::junction::geometry::Arm::ALL
         .into_iter()
-        .filter(|a| lanes.contains(*a))
+        .filter(|a| lanes.contains(cross::in_lane(*a)))
         .any(|arm| {
             crate::perceive::sensor::front_approaching(arm, others)
                 .is_some_and(|c| c.light == Light::SdOnly)
@@ -55,7 +54,7 @@ impl<const N: usize> Controller<N> {
         &mut self,
         slot: u32,
         gap: u32,
-        competitors: ArmSet,
+        competitors: LaneSet,
         inbox: Inbox<'_, '_, A>,
         seen: &[DetectedCar],
         out: &mut SlotOutput,
@@ -128,7 +127,7 @@ impl<const N: usize> Controller<N> {
         if r.start_slot() == slot {
             return None;
         }
-        let peers = r.lanes().without(self.route.clane());
+        let peers = r.lanes().without(cross::in_lane(self.route.clane()));
         if self.params.rules.sd_only_light && left_for_good(peers, others) {
             return Some(Transition::FallBack(FallbackReason::PeerLeft));
         }
@@ -256,8 +255,8 @@ impl<const N: usize> Controller<N> {
 
     /// Lanes the V2V guard trusts MAINCTRL for: proceeding members ahead of this car in the
     /// order, and proceeding members whose routes do not conflict with this car's.
-    fn trusted_lanes(&self, a: &Agreement, d: &Decision) -> ArmSet {
-        let mut trusted = ArmSet::EMPTY;
+    fn trusted_lanes(&self, a: &Agreement, d: &Decision) -> LaneSet {
+        let mut trusted = LaneSet::EMPTY;
         for (k, m) in a.order.iter().enumerate() {
             let conflicts = m.route().map_or(true, |r| {
                 self.view.conflicts(self.view.own(), cross::movement(r))
@@ -266,7 +265,7 @@ impl<const N: usize> Controller<N> {
                 && m.uid != self.uid
                 && (k < usize::from(d.rank) || !conflicts)
             {
-                trusted = trusted.with(m.clane);
+                trusted = trusted.with(cross::in_lane(m.clane));
             }
         }
         trusted
@@ -309,7 +308,7 @@ impl<const N: usize> Controller<N> {
         &mut self,
         slot: u32,
         sense: &SensorFrame<'_>,
-        competitors: ArmSet,
+        competitors: LaneSet,
         out: &mut SlotOutput,
     ) -> Option<Transition<N>> {
         let State::Approach(latch) = &mut self.state else {
@@ -355,12 +354,14 @@ impl<const N: usize> Controller<N> {
 fn feed<const N: usize>(
     r: &mut EnterRound<N>,
     f: &Frame,
-    competitors: ArmSet,
+    competitors: LaneSet,
     contents: bool,
     implausible: impl Fn(&MsgEnter) -> bool,
     out: &mut SlotOutput,
 ) -> Option<FallbackReason> {
-    let may_extend = f.enter.is_some_and(|e| competitors.contains(e.clane));
+    let may_extend = f
+        .enter
+        .is_some_and(|e| competitors.contains(cross::in_lane(e.clane)));
     let (e, a) = r.on_frame(f, may_extend, contents);
     let mut fault = None;
     for o in [e, a].into_iter().flatten() {

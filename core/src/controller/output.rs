@@ -7,7 +7,8 @@ pub use super::mode::{FallbackReason, Mode};
 use super::state::Phase;
 use crate::alg::enter::RxOutcome;
 use crate::alg::estimator::EstimatorError;
-use crate::junction::geometry::{Arm, ArmSet};
+use crate::junction::geometry::Arm;
+use crate::junction::model::LaneSet;
 use crate::perceive::sensor::Light;
 use crate::wire::auth::AuthError;
 use crate::wire::message::{MessageError, Signature, ValidFrame, MAX_FRAME};
@@ -23,12 +24,12 @@ pub enum Event {
     /// A V2V round started with these competitor lanes.
     RoundStarted {
         /// Competitor lanes.
-        peers: ArmSet,
+        peers: LaneSet,
     },
     /// The round was extended by a lane whose `MSGENTER` arrived.
     RoundExtended {
         /// The round's lanes now.
-        lanes: ArmSet,
+        lanes: LaneSet,
     },
     /// A failure was counted; `f` is the counter after it.
     Failure {
@@ -44,7 +45,7 @@ pub enum Event {
         /// Whether the car proceeds.
         proceed: bool,
         /// Lanes of the round.
-        members: ArmSet,
+        members: LaneSet,
     },
     /// Fell back to SD.
     Fallback(FallbackReason),

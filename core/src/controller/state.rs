@@ -21,8 +21,7 @@ use crate::alg::enter::{EnterRound, RoundState};
 use crate::alg::exit::ExitWait;
 use crate::alg::mainctrl::MAX_ROUND;
 use crate::alg::sd::Cond3Latch;
-use crate::junction::geometry::ArmSet;
-use crate::junction::model::MovementId;
+use crate::junction::model::{LaneSet, MovementId};
 use crate::perceive::sensor::Light;
 use crate::perceive::tracks::TrackMap;
 use serde::{Deserialize, Serialize};
@@ -79,7 +78,7 @@ pub struct Priority {
     /// Sensor tracks of the round's members, recorded at MAINCTRL.
     pub tracks: TrackMap,
     /// Lanes whose crossing MAINCTRL already orders ([`crate::alg::guard::v2v_clear`]).
-    pub trusted: ArmSet,
+    pub trusted: LaneSet,
     /// Movements of the conflicting proceeding members ahead in the crossing order, which must
     /// clear first ([`crate::alg::guard::member_cleared`]); `None` is a member whose route did not
     /// decode, which never clears.
@@ -159,7 +158,7 @@ pub enum Transition<const N: usize> {
         /// The own `MSGENTER`, fixed for the round.
         own: crate::wire::message::MsgEnter,
         /// Competitor lanes.
-        peers: ArmSet,
+        peers: LaneSet,
         /// The round's first slot.
         slot: u32,
     },

@@ -6,7 +6,9 @@
 //! geometry allows), and, for a capacity above three, frames of non-members (ignored `MSGACK`s)
 //! to fill the receive path up to the capacity.
 
-use crate::junction::geometry::{Arm, ArmSet, Route, Turn};
+use crate::junction::cross::{in_lane, lanes_of};
+use crate::junction::geometry::{Arm, Route, Turn};
+use crate::junction::model::LaneSet;
 use crate::perceive::sensor::{DetectedCar, Light, OwnMeasurement, SensorFrame, Zone};
 use crate::wire::message::{Frame, HeldDigest, MsgAck, MsgEnter, MAX_FRAME};
 use crate::{Controller, Params, SlotOutput};
@@ -93,17 +95,13 @@ pub fn enter_frame(k: usize, tau: f32, slot: u32) -> Bytes {
 }
 
 /// Competitor `k`'s `MSGACK` certifying the lanes `held` with contents `digest`, sent in `slot`.
-pub fn ack_frame(k: usize, held: ArmSet, digest: HeldDigest, slot: u32) -> Bytes {
+pub fn ack_frame(k: usize, held: LaneSet, digest: HeldDigest, slot: u32) -> Bytes {
     let uid = 10 + k as u32;
     encode(Frame::new(
         uid,
         slot,
         None,
-        Some(MsgAck::new(
-            uid,
-            crate::junction::cross::lanes_of(held),
-            digest,
-        )),
+        Some(MsgAck::new(uid, held, digest)),
     ))
 }
 
@@ -112,11 +110,7 @@ pub fn ack_frame(k: usize, held: ArmSet, digest: HeldDigest, slot: u32) -> Bytes
 /// from an arm that already has a competitor, or from the own lane, which ends V2V.)
 pub fn noise_frame(k: usize, slot: u32) -> Bytes {
     let uid = 100 + k as u32;
-    let ack = MsgAck::new(
-        uid,
-        crate::junction::cross::lanes_of(ArmSet::single(Arm::A1)),
-        HeldDigest::default(),
-    );
+    let ack = MsgAck::new(uid, lanes_of(&[Arm::A1]), HeldDigest::default());
     encode(Frame::new(uid, slot, None, Some(ack)))
 }
 
@@ -179,7 +173,7 @@ pub fn prepare<const N: usize>(stage: Stage) -> Option<Prepared<N>> {
     let route = Route::with_turn(Arm::A1, Turn::Straight);
     let mut c: Controller<N> = Controller::new(1, route, fixture_params()).ok()?;
     let comp = N.min(3);
-    let held = (0..comp).fold(ArmSet::single(Arm::A1), |s, k| s.with(arm(k)));
+    let held = (0..comp).fold(lanes_of(&[Arm::A1]), |s, k| s.with(in_lane(arm(k))));
     let mut rx: heapless::Vec<Bytes, MAX_INPUTS> = heapless::Vec::new();
     let noise = |rx: &mut heapless::Vec<Bytes, MAX_INPUTS>, slot: u32| {
         for k in 0..N.saturating_sub(3) {

@@ -316,9 +316,10 @@ mod tests {
     use super::*;
     use crate::controller::{Event, Mode, Phase, MAX_EVENTS};
     use crate::ecu::fixture;
+    use crate::junction::cross::lanes_of;
     use crate::junction::geometry::{Route, Turn};
     use crate::perceive::sensor::Light;
-    use crate::wire::message::{ArmSet, Frame, HeldDigest, MsgAck, MsgEnter};
+    use crate::wire::message::{Frame, HeldDigest, MsgAck, MsgEnter};
 
     fn full_frame(uid: u32) -> heapless::Vec<u8, MAX_FRAME> {
         let enter = MsgEnter::new(
@@ -330,7 +331,7 @@ mod tests {
         .unwrap();
         let ack = MsgAck::new(
             uid,
-            crate::junction::cross::lanes_of(ArmSet::single(Arm::A1)),
+            crate::junction::cross::lanes_of(&[Arm::A1]),
             HeldDigest([0xff; 16]),
         );
         Frame::new(uid, u32::MAX, Some(enter), Some(ack))
@@ -389,7 +390,7 @@ mod tests {
                     t_en: u32::MAX,
                     rank: u8::MAX,
                     proceed: true,
-                    members: ArmSet::single(Arm::A4),
+                    members: lanes_of(&[Arm::A4]),
                 })
                 .unwrap();
         }

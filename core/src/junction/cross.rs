@@ -56,9 +56,15 @@ pub const fn route(m: MovementId) -> Option<Route> {
     Route::from_index(m.0 as usize)
 }
 
-/// The set of incoming lanes of the arms in `arms` (the same bits: lane `k - 1` is arm `k`'s).
-pub const fn lanes_of(arms: crate::junction::geometry::ArmSet) -> LaneSet {
-    LaneSet(arms.bits() as u16)
+/// The set of the incoming lanes of `arms` (lane `k - 1` is arm `k`'s).
+pub const fn lanes_of(arms: &[Arm]) -> LaneSet {
+    let mut set = LaneSet::EMPTY;
+    let mut rest = arms;
+    while let [arm, tail @ ..] = rest {
+        set = set.with(in_lane(*arm));
+        rest = tail;
+    }
+    set
 }
 
 /// The cross's zone visits of route `r` with lanes `w` wide: subsection `S(k)` of its `i`-th

@@ -436,60 +436,6 @@ const fn conflict_table() -> [[bool; ROUTES]; ROUTES] {
 /// `b` share a subsection (`COL ≠ ∅`). Computed at compile time from the subsection lists.
 pub const CONFLICTS: [[bool; ROUTES]; ROUTES] = conflict_table();
 
-/// A set of arms (lanes) as a 4-bit mask; bit `k` is arm `k`. Used for competitor sets, rounds and [`crate::wire::message::MsgAck::held`]; the wire carries its mask.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub struct ArmSet(pub(crate) u8);
-
-impl ArmSet {
-    /// The empty set.
-    pub const EMPTY: ArmSet = ArmSet(0);
-
-    /// The set holding exactly `arm`.
-    pub const fn single(arm: Arm) -> ArmSet {
-        ArmSet(1 << arm.index())
-    }
-
-    /// This set with `arm` added.
-    pub const fn with(self, arm: Arm) -> ArmSet {
-        ArmSet(self.0 | (1 << arm.index()))
-    }
-
-    /// This set without `arm`.
-    pub const fn without(self, arm: Arm) -> ArmSet {
-        ArmSet(self.0 & !(1 << arm.index()))
-    }
-
-    /// True if `arm` is in the set.
-    pub const fn contains(self, arm: Arm) -> bool {
-        self.0 & (1 << arm.index()) != 0
-    }
-
-    /// The raw mask.
-    pub const fn bits(self) -> u8 {
-        self.0
-    }
-
-    /// A set from a raw mask; `None` if bits above the four arms are set.
-    pub const fn from_bits(bits: u8) -> Option<ArmSet> {
-        if bits & !0b1111 != 0 {
-            None
-        } else {
-            Some(ArmSet(bits))
-        }
-    }
-
-    /// Number of arms in the set.
-    pub const fn len(self) -> u32 {
-        self.0.count_ones()
-    }
-
-    /// True if the set is empty.
-    pub const fn is_empty(self) -> bool {
-        self.0 == 0
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -134,16 +134,76 @@ impl ZoneSet {
 }
 
 /// A set of incoming lanes as a 16-bit mask, bit `i` = [`InLane`] `i` (the junction's
-/// precedence order): what an `MSGACK` says its sender holds (`crate::wire::message::MsgAck`).
-/// On the paper's cross incoming lane `i` is arm `i + 1`'s, so its bits are the arms' bits.
+/// precedence order): competitor sets, a round's lanes, the lanes a car trusts or waits for,
+/// and what an `MSGACK` says its sender holds (`crate::wire::message::MsgAck`). On the paper's
+/// cross incoming lane `i` is arm `i + 1`'s, so its bits are the arms' bits.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct LaneSet(pub u16);
 
 impl LaneSet {
+    /// The empty set.
+    pub const EMPTY: LaneSet = LaneSet(0);
+
+    /// The bit of `lane`; none for an index past the mask (no junction has one: at most
+    /// [`MAX_INCOMING`] incoming lanes).
+    const fn bit(lane: InLane) -> u16 {
+        match 1u16.checked_shl(lane.0 as u32) {
+            Some(b) => b,
+            None => 0,
+        }
+    }
+
+    /// The set holding exactly `lane`.
+    pub const fn single(lane: InLane) -> LaneSet {
+        LaneSet(Self::bit(lane))
+    }
+
+    /// This set with `lane` added.
+    pub const fn with(self, lane: InLane) -> LaneSet {
+        LaneSet(self.0 | Self::bit(lane))
+    }
+
+    /// This set without `lane`.
+    pub const fn without(self, lane: InLane) -> LaneSet {
+        LaneSet(self.0 & !Self::bit(lane))
+    }
+
+    /// True if `lane` is in the set.
+    pub const fn contains(self, lane: InLane) -> bool {
+        self.0 & Self::bit(lane) != 0
+    }
+
+    /// The lanes of this set that are not in `other`.
+    pub const fn minus(self, other: LaneSet) -> LaneSet {
+        LaneSet(self.0 & !other.0)
+    }
+
+    /// Number of lanes in the set.
+    pub const fn len(self) -> u32 {
+        self.0.count_ones()
+    }
+
+    /// True if the set is empty.
+    pub const fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
     /// The raw mask.
     pub const fn bits(self) -> u16 {
         self.0
+    }
+
+    /// Feeds the set to a state digest as a LEB128 varint (prefix-free, so the digest stays
+    /// unambiguous): one byte, the mask itself, while no lane past the seventh is in it — always
+    /// on the cross.
+    pub fn write_digest<H: core::hash::Hasher>(self, h: &mut H) {
+        let mut v = self.0;
+        while v >= 0x80 {
+            h.write_u8((v as u8 & 0x7f) | 0x80);
+            v >>= 7;
+        }
+        h.write_u8(v as u8);
     }
 
     /// True if every lane of the set is one of the first `incoming` incoming lanes (a junction
@@ -420,6 +480,51 @@ impl Relation {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Bytes a digest is fed.
+    #[derive(Default)]
+    struct Bytes(std::vec::Vec<u8>);
+
+    impl core::hash::Hasher for Bytes {
+        fn finish(&self) -> u64 {
+            0
+        }
+        fn write(&mut self, bytes: &[u8]) {
+            self.0.extend_from_slice(bytes);
+        }
+    }
+
+    fn digest_of(s: LaneSet) -> std::vec::Vec<u8> {
+        let mut h = Bytes::default();
+        s.write_digest(&mut h);
+        h.0
+    }
+
+    /// A lane set holds lanes by their index; a lane past the mask is never in it; its digest
+    /// is the mask itself while it is below 128 (the bytes the cross's four-bit sets gave) and
+    /// prefix-free above.
+    #[test]
+    fn a_lane_set_holds_lanes_and_digests_without_ambiguity() {
+        let (l0, l3, l15) = (InLane(0), InLane(3), InLane(15));
+        let s = LaneSet::single(l0).with(l3).with(l15);
+        assert!(s.contains(l0) && s.contains(l3) && s.contains(l15));
+        assert!(!s.contains(InLane(1)));
+        assert_eq!(s.len(), 3);
+        assert_eq!(s.without(l3).without(l3), LaneSet::single(l0).with(l15));
+        assert_eq!(s.minus(LaneSet::single(l15)), LaneSet::single(l0).with(l3));
+        assert!(LaneSet::EMPTY.is_empty() && !s.is_empty());
+        let past = LaneSet::single(InLane(16)).with(InLane(200));
+        assert!(past.is_empty() && !past.contains(InLane(16)));
+        for bits in 0..128u16 {
+            assert_eq!(digest_of(LaneSet(bits)), [bits as u8]);
+        }
+        let mut seen = std::collections::HashSet::new();
+        for bits in 0..=u16::MAX {
+            let d = digest_of(LaneSet(bits));
+            assert!(d.len() <= 3);
+            assert!(seen.insert(d), "{bits}");
+        }
+    }
 
     /// The junction's fixed size (docs/MEMORY.md): its capacities, not the junction it holds.
     #[test]

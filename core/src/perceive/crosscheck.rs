@@ -16,7 +16,9 @@
 //! from inside the car — a blind sensor for a car that sends nothing, a frozen view of an empty
 //! or standing road — is not covered.
 
-use crate::junction::geometry::{Arm, ArmSet};
+use crate::junction::cross::in_lane;
+use crate::junction::geometry::Arm;
+use crate::junction::model::LaneSet;
 use crate::perceive::sensor::STANDING_SPEED;
 use crate::perceive::sensor::{DetectedCar, Zone};
 use crate::wire::message::MsgEnter;
@@ -24,8 +26,8 @@ use crate::wire::message::MsgEnter;
 /// The cross-check state of one car.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct CrossCheck {
-    /// Arms heard but not seen: blind for the rest of the intersection.
-    blind: ArmSet,
+    /// Lanes heard but not seen: blind for the rest of the intersection.
+    blind: LaneSet,
     /// Digest of the last slot's raw detections, if any moved.
     last_view: Option<u64>,
     /// This slot's view repeated the last one.
@@ -36,7 +38,7 @@ impl CrossCheck {
     /// Nothing heard, nothing seen.
     pub const fn new() -> CrossCheck {
         CrossCheck {
-            blind: ArmSet::EMPTY,
+            blind: LaneSet::EMPTY,
             last_view: None,
             stuck: false,
         }
@@ -47,7 +49,7 @@ impl CrossCheck {
     /// while, [`crate::perceive::track_memory`]'s ghosts covered that).
     pub fn view(&mut self, raw: &[DetectedCar]) -> bool {
         for d in raw.iter().filter(|d| d.zone != Zone::Exited) {
-            self.blind = self.blind.without(d.arm);
+            self.blind = self.blind.without(d.lane());
         }
         let moving = raw.iter().any(|d| d.speed > STANDING_SPEED);
         let digest = moving.then(|| view_digest(raw));
@@ -67,7 +69,7 @@ impl CrossCheck {
 
     /// Marks `lane` blind (an `MSGENTER` from it was heard, [`CrossCheck::would_mark`]).
     pub fn mark(&mut self, lane: Arm) {
-        self.blind = self.blind.with(lane);
+        self.blind = self.blind.with(in_lane(lane));
     }
 
     /// True if hearing `e` would mark its lane blind: not the own lane, and no car in `seen`
@@ -82,14 +84,14 @@ impl CrossCheck {
         self.stuck || !self.blind.is_empty()
     }
 
-    /// The arms heard but not seen.
-    pub fn blind(&self) -> ArmSet {
+    /// The lanes heard but not seen.
+    pub fn blind(&self) -> LaneSet {
         self.blind
     }
 
     /// Feeds the state into `h` ([`crate::wire::digest`]).
     pub fn write_digest<H: core::hash::Hasher>(&self, h: &mut H) {
-        h.write_u8(self.blind.bits());
+        self.blind.write_digest(h);
         h.write_u64(self.last_view.unwrap_or(0));
         h.write_u8(u8::from(self.stuck));
     }
@@ -148,7 +150,7 @@ mod tests {
         assert!(!c.heard(&e, Arm::A1, &[det(Arm::A2, 30.0, 10.0)]));
         assert!(!c.blocks());
         assert!(c.heard(&e, Arm::A1, &[det(Arm::A3, 30.0, 10.0)]));
-        assert!(c.blocks() && c.blind().contains(Arm::A2));
+        assert!(c.blocks() && c.blind().contains(in_lane(Arm::A2)));
         assert!(!c.heard(&e, Arm::A1, &[det(Arm::A2, 30.0, 10.0)]));
         assert!(c.blocks(), "blind until a car is seen there");
         c.view(&[det(Arm::A2, 30.0, 10.0)]);

@@ -2,52 +2,58 @@
 //! recorded when MAINCTRL starts, so that the V2V guards ([`crate::alg::guard`]) and the EXIT wait
 //! ([`crate::alg::exit`]) follow that car and not a follower on its lane.
 
-use crate::junction::geometry::{Arm, ArmSet};
+use crate::junction::model::{InLane, LaneSet};
 use crate::perceive::sensor::{DetectedCar, Light, Zone};
 
 /// Which sensor track is the round member of each lane, recorded when MAINCTRL starts, so
 /// that the guards and the EXIT wait follow that car and not a follower on its lane.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
-pub struct TrackMap([Option<u16>; 4]);
+pub struct TrackMap([Option<u16>; TRACKED_LANES]);
+
+/// The lanes a [`TrackMap`] records members for: `InLane` 0 to 3, the paper's cross's four. A
+/// lane past them has no recorded member (`is_member` false, `may_be_member` true: the
+/// conservative readings).
+pub const TRACKED_LANES: usize = 4;
 
 impl TrackMap {
     /// For each lane in `lanes`, the car on it that has not exited and is most likely its
     /// member ([`member_rank`]).
-    pub fn from_sensors(lanes: ArmSet, others: &[DetectedCar]) -> TrackMap {
+    pub fn from_sensors(lanes: LaneSet, others: &[DetectedCar]) -> TrackMap {
         let mut m = TrackMap::default();
-        for arm in Arm::ALL {
-            if !lanes.contains(arm) {
+        for (i, slot) in m.0.iter_mut().enumerate() {
+            let lane = InLane(i as u8);
+            if !lanes.contains(lane) {
                 continue;
             }
             let best = others
                 .iter()
-                .filter(|c| c.arm == arm && c.zone != Zone::Exited && c.is_finite())
+                .filter(|c| c.lane() == lane && c.zone != Zone::Exited && c.is_finite())
                 .min_by(|a, b| {
                     let (ka, kb) = (member_rank(a), member_rank(b));
                     ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
                 });
-            if let (Some(slot), Some(c)) = (m.0.get_mut(usize::from(arm.index())), best) {
+            if let Some(c) = best {
                 *slot = Some(c.track);
             }
         }
         m
     }
 
-    /// The member track of `arm`, if known.
-    pub fn get(&self, arm: Arm) -> Option<u16> {
-        self.0.get(usize::from(arm.index())).copied().flatten()
+    /// The member track of `lane`, if known.
+    pub fn get(&self, lane: InLane) -> Option<u16> {
+        self.0.get(usize::from(lane.index())).copied().flatten()
     }
 
     /// True only if `c` is the recorded member of its lane.
     pub fn is_member(&self, c: &DetectedCar) -> bool {
-        self.get(c.arm) == Some(c.track)
+        self.get(c.lane()) == Some(c.track)
     }
 
     /// True if `c` is the recorded member of its lane, or no member was recorded for the lane
     /// (the conservative reading for waits).
     pub fn may_be_member(&self, c: &DetectedCar) -> bool {
-        self.get(c.arm).is_none_or(|t| t == c.track)
+        self.get(c.lane()).is_none_or(|t| t == c.track)
     }
 }
 
@@ -80,6 +86,8 @@ impl TrackMap {
 mod tests {
     use super::*;
     use crate::alg::sd::tests::car;
+    use crate::junction::cross::in_lane;
+    use crate::junction::geometry::Arm;
 
     #[test]
     fn the_member_is_not_a_car_that_crossed_before_it() {
@@ -95,18 +103,18 @@ mod tests {
             track: 9,
             ..car(Arm::A4, 8.0, 0.0, Zone::Approaching, Light::Sd)
         };
-        let lanes = ArmSet::single(Arm::A4);
+        let lanes = LaneSet::single(in_lane(Arm::A4));
         let m = TrackMap::from_sensors(lanes, &[gone_in, member, follower]);
-        assert_eq!(m.get(Arm::A4), Some(8));
+        assert_eq!(m.get(in_lane(Arm::A4)), Some(8));
         // the member committed too: the rear-most committed car is it
         let committed = DetectedCar {
             light: Light::Crossing,
             ..member
         };
         let m = TrackMap::from_sensors(lanes, &[gone_in, committed, follower]);
-        assert_eq!(m.get(Arm::A4), Some(8));
+        assert_eq!(m.get(in_lane(Arm::A4)), Some(8));
         // no lit car: the front-most
         let m = TrackMap::from_sensors(lanes, &[follower]);
-        assert_eq!(m.get(Arm::A4), Some(9));
+        assert_eq!(m.get(in_lane(Arm::A4)), Some(9));
     }
 }

@@ -139,7 +139,7 @@ pub fn verify_frame<A: Authenticator + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::junction::geometry::{Arm, ArmSet, Route, Turn};
+    use crate::junction::geometry::{Arm, Route, Turn};
     use crate::wire::message::{HeldDigest, MsgAck, MsgEnter};
 
     #[test]
@@ -153,7 +153,7 @@ mod tests {
         .unwrap();
         let a = MsgAck::new(
             300,
-            crate::junction::cross::lanes_of(ArmSet::single(Arm::A1)),
+            crate::junction::cross::lanes_of(&[Arm::A1]),
             HeldDigest([9; 16]),
         );
         let f = Frame::new(300, 10, Some(e), Some(a));

@@ -152,7 +152,7 @@ fn frame_event(bytes: &[u8]) -> LinkEvent {
 mod tests {
     use super::*;
     use crate::junction::geometry::{Arm, Route, Turn};
-    use crate::wire::message::{ArmSet, HeldDigest, MsgAck, MsgEnter};
+    use crate::wire::message::{HeldDigest, MsgAck, MsgEnter};
 
     fn frame(uid: u32) -> Frame {
         Frame::new(
@@ -169,7 +169,7 @@ mod tests {
             ),
             Some(MsgAck::new(
                 uid,
-                crate::junction::cross::lanes_of(ArmSet::single(Arm::A1)),
+                crate::junction::cross::lanes_of(&[Arm::A1]),
                 HeldDigest([9; 16]),
             )),
         )

@@ -43,7 +43,6 @@
 //! Decoding never panics: every malformed input maps to a [`MessageError`].
 
 use crate::junction::cross;
-pub use crate::junction::geometry::ArmSet;
 use crate::junction::geometry::{Arm, Route, RouteError};
 pub use crate::junction::model::{JunctionDigest, LaneId, LaneSet};
 use core::fmt;
@@ -591,11 +590,7 @@ mod tests {
             5,
             9,
             None,
-            Some(MsgAck::new(
-                5,
-                crate::junction::cross::lanes_of(ArmSet::EMPTY),
-                HeldDigest::default(),
-            )),
+            Some(MsgAck::new(5, LaneSet::EMPTY, HeldDigest::default())),
         );
         let good = f.encode_vec().unwrap();
         assert_eq!(Frame::decode(&good), Ok(f));
@@ -623,7 +618,7 @@ mod tests {
             ),
             Some(MsgAck::new(
                 uid,
-                crate::junction::cross::lanes_of(ArmSet::single(Arm::A2).with(Arm::A1)),
+                crate::junction::cross::lanes_of(&[Arm::A2, Arm::A1]),
                 HeldDigest([0xa5; 16]),
             )),
         )
@@ -636,7 +631,7 @@ mod tests {
     /// An `MSGENTER` and an `MSGACK` of `uid` on the cross.
     fn messages(uid: u32) -> (MsgEnter, MsgAck) {
         let e = MsgEnter::new(uid, route(), crate::junction::cross::default_digest(), 12.5);
-        let held = crate::junction::cross::lanes_of(ArmSet::single(Arm::A4));
+        let held = crate::junction::cross::lanes_of(&[Arm::A4]);
         (e.unwrap(), MsgAck::new(uid, held, HeldDigest([7; 16])))
     }
 
@@ -695,11 +690,7 @@ mod tests {
         assert_eq!(postcard::to_slice(&big, &mut buf).unwrap().len(), 20);
         assert_eq!(
             postcard::to_slice(
-                &MsgAck::new(
-                    7,
-                    crate::junction::cross::lanes_of(ArmSet::EMPTY),
-                    HeldDigest::default()
-                ),
+                &MsgAck::new(7, LaneSet::EMPTY, HeldDigest::default()),
                 &mut buf
             )
             .unwrap()
@@ -708,11 +699,7 @@ mod tests {
         );
         assert_eq!(
             postcard::to_slice(
-                &MsgAck::new(
-                    (1 << 28) - 1,
-                    crate::junction::cross::lanes_of(ArmSet::EMPTY),
-                    HeldDigest::default()
-                ),
+                &MsgAck::new((1 << 28) - 1, LaneSet::EMPTY, HeldDigest::default()),
                 &mut buf
             )
             .unwrap()
@@ -721,11 +708,7 @@ mod tests {
         );
         assert_eq!(
             postcard::to_slice(
-                &MsgAck::new(
-                    u32::MAX,
-                    crate::junction::cross::lanes_of(ArmSet::EMPTY),
-                    HeldDigest::default()
-                ),
+                &MsgAck::new(u32::MAX, LaneSet::EMPTY, HeldDigest::default()),
                 &mut buf
             )
             .unwrap()

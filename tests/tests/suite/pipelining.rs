@@ -33,7 +33,7 @@ fn timed_clearance_starts_a_waiting_car_while_the_other_still_leaves() {
     use ftic_core::alg::timed_clearance::Reach;
     use ftic_core::perceive::sensor::{DetectedCar, Light, Zone};
     use ftic_core::perceive::tracks::TrackMap;
-    use ftic_core::{alg::guard, alg::sd, ArmSet, Params};
+    use ftic_core::{alg::guard, alg::sd, LaneSet, Params};
     let (own, other) = (
         Route::with_turn(Arm::A2, Turn::Straight),
         Route::with_turn(Arm::A1, Turn::Straight),
@@ -69,7 +69,7 @@ fn timed_clearance_starts_a_waiting_car_while_the_other_still_leaves() {
     let clear = |others: &[DetectedCar], p: &Params| {
         [
             sd::sd_clear(view, &at_line, others, p),
-            guard::v2v_clear(view, &at_line, ArmSet::EMPTY, &tracks, others, p),
+            guard::v2v_clear(view, &at_line, LaneSet::EMPTY, &tracks, others, p),
             guard::member_cleared(view, &at_line, member, &tracks, others, p),
         ]
     };

@@ -3,7 +3,7 @@
 
 use ftic_core::alg::enter::RxOutcome;
 use ftic_core::controller::{Event, FallbackReason, Phase};
-use ftic_core::wire::message::{ArmSet, HeldDigest, MessageError, PROTOCOL_VERSION};
+use ftic_core::wire::message::{HeldDigest, MessageError, PROTOCOL_VERSION};
 use ftic_core::{
     Controller, DetectedCar, Frame, Light, MsgAck, MsgEnter, OwnMeasurement, Params, Route,
     SensorFrame, Zone,
@@ -215,14 +215,11 @@ fn ack_for_another_set_does_not_count() {
     // car 2's genuine ACK is lost; a forged ACK from car 2 arrives instead, claiming lanes
     // {1, 2, 3}, or the right lanes {1, 2} with other contents
     let genuine = h.cars.cars[0].round().unwrap().own_ack();
-    let arms = ArmSet::single(ftic_core::Arm::A1).with(ftic_core::Arm::A2);
-    let lanes = ftic_core::junction::cross::lanes_of(arms);
+    use ftic_core::junction::cross::{in_lane, lanes_of};
+    let lanes = lanes_of(&[ftic_core::Arm::A1, ftic_core::Arm::A2]);
     assert_eq!(genuine.held, lanes);
     for (held, digest) in [
-        (
-            ftic_core::junction::cross::lanes_of(arms.with(ftic_core::Arm::A3)),
-            genuine.digest,
-        ),
+        (lanes.with(in_lane(ftic_core::Arm::A3)), genuine.digest),
         (lanes, HeldDigest([0x5a; 16])),
     ] {
         let mut h = h.clone();
