@@ -382,6 +382,9 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
 
     /// Runs slot `slot`: `sense` is this slot's sensor frame, `rx` the frames the radio received
     /// during the previous slot (postcard bytes, in any order, possibly malformed).
+    // Out of line: a frame of its own instead of one merged into the caller's (an MCU's stack:
+    // the replay's high-water 1 KB lower, docs/MEMORY.md).
+    #[inline(never)]
     pub fn step(&mut self, slot: u32, sense: &SensorFrame<'_>, rx: &[&[u8]]) -> SlotOutput {
         self.step_with(slot, sense, rx, &mut Unsigned)
     }
