@@ -39,20 +39,23 @@ fn step(c: &mut Criterion) {
     g.finish();
 }
 
-fn frames(c: &mut Criterion) {
+/// Competitor 0's `MSGENTER` frame, and that frame with its `MSGACK` (held: its own
+/// `MSGENTER`) added: the two-message frame the frame and signature benchmarks use.
+fn enter_and_ack() -> (Frame, Frame) {
     let f = Frame::decode(&fixture::enter_frame(0, 3.0, 1)).unwrap();
-    let held = f.enter.iter().copied().collect::<Vec<_>>();
-    let digest = HeldDigest::of(held.iter());
+    let digest = HeldDigest::of(f.enter.iter());
+    let held = ftic_core::junction::cross::lanes_of(&[Arm::A2]);
     let both = Frame::new(
         f.sender,
         1,
         f.enter,
-        Some(MsgAck::new(
-            f.sender,
-            ftic_core::junction::cross::lanes_of(&[Arm::A2]),
-            digest,
-        )),
+        Some(MsgAck::new(f.sender, held, digest)),
     );
+    (f, both)
+}
+
+fn frames(c: &mut Criterion) {
+    let (f, both) = enter_and_ack();
     let bytes = both.encode_vec().unwrap();
     c.bench_function("frame/encode", |b| {
         b.iter(|| black_box(black_box(&both).encode_vec()))
@@ -73,18 +76,7 @@ fn frames(c: &mut Criterion) {
 /// (RustCrypto `p256`, RFC 6979), the costs a signed slot adds to `step` (docs/PERFORMANCE.md).
 fn crypto(c: &mut Criterion) {
     use ftic_core::wire::auth::{frame_tbs, Authenticator};
-    let f = Frame::decode(&fixture::enter_frame(0, 3.0, 1)).unwrap();
-    let digest = HeldDigest::of(f.enter.iter());
-    let both = Frame::new(
-        f.sender,
-        1,
-        f.enter,
-        Some(MsgAck::new(
-            f.sender,
-            ftic_core::junction::cross::lanes_of(&[Arm::A2]),
-            digest,
-        )),
-    );
+    let (f, both) = enter_and_ack();
     let pki = ftic_host_sim::security::keys::Pki::new(1, [f.sender, 99]).unwrap();
     let tbs = frame_tbs(&both);
     let sig = pki.auth(f.sender, 0).unwrap().sign(tbs.as_bytes()).unwrap();

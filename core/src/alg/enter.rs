@@ -208,7 +208,7 @@ impl<const N: usize> EnterRound<N> {
         self.peers
             .iter()
             .filter(|p| p.enter.is_some())
-            .fold(LaneSet::single(in_lane(self.own.clane)), |s, p| {
+            .fold(LaneSet::single(self.own.lane()), |s, p| {
                 s.with(in_lane(p.arm))
             })
     }
@@ -217,7 +217,7 @@ impl<const N: usize> EnterRound<N> {
     pub fn lanes(&self) -> LaneSet {
         self.peers
             .iter()
-            .fold(LaneSet::single(in_lane(self.own.clane)), |s, p| {
+            .fold(LaneSet::single(self.own.lane()), |s, p| {
                 s.with(in_lane(p.arm))
             })
     }

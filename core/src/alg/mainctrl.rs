@@ -109,9 +109,9 @@ impl Agreement {
         let mut members = LaneSet::EMPTY;
         let mut max_tau = 0.0f32;
         for (k, m) in self.order.iter().enumerate() {
-            members = members.with(cross::in_lane(m.clane));
+            members = members.with(m.lane());
             if self.proceed & (1 << k) != 0 {
-                proceeding = proceeding.with(cross::in_lane(m.clane));
+                proceeding = proceeding.with(m.lane());
                 if m.tau_mti > max_tau {
                     max_tau = m.tau_mti;
                 }

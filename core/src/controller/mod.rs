@@ -480,8 +480,9 @@ mod tests {
         );
     }
 
-    /// A restarted controller is the one `new` builds, whatever it did before; a restart with
-    /// bad parameters changes nothing.
+    /// A restarted controller is the one `new` builds, whatever it did before — with another
+    /// UID, route, lane width (its junction digest and view) and `ε` (its quantile) too; a
+    /// restart with bad parameters changes nothing.
     #[test]
     fn a_restart_is_a_new_controller() {
         use crate::perceive::sensor::OwnMeasurement;
@@ -501,7 +502,9 @@ mod tests {
             };
             c.step(t, &frame, &[]);
         }
-        let q = Params::default().with_max_failures(5);
+        let mut q = Params::default().with_max_failures(5);
+        q.vehicle.lane_width_m = 3.2;
+        q.paper.epsilon *= 0.5;
         let route = Route::with_turn(Arm::A3, Turn::Right);
         let fresh: Controller<4> = Controller::new(9, route, q).unwrap();
         assert_ne!(c, fresh);

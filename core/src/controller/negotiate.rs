@@ -127,7 +127,7 @@ impl<const N: usize> Controller<N> {
         if r.start_slot() == slot {
             return None;
         }
-        let peers = r.lanes().without(cross::in_lane(self.route.clane()));
+        let peers = r.lanes().without(self.view.own_lane());
         if self.params.rules.sd_only_light && left_for_good(peers, others) {
             return Some(Transition::FallBack(FallbackReason::PeerLeft));
         }
@@ -265,7 +265,7 @@ impl<const N: usize> Controller<N> {
                 && m.uid != self.uid
                 && (k < usize::from(d.rank) || !conflicts)
             {
-                trusted = trusted.with(cross::in_lane(m.clane));
+                trusted = trusted.with(m.lane());
             }
         }
         trusted
@@ -359,9 +359,7 @@ fn feed<const N: usize>(
     implausible: impl Fn(&MsgEnter) -> bool,
     out: &mut SlotOutput,
 ) -> Option<FallbackReason> {
-    let may_extend = f
-        .enter
-        .is_some_and(|e| competitors.contains(cross::in_lane(e.clane)));
+    let may_extend = f.enter.is_some_and(|e| competitors.contains(e.lane()));
     let (e, a) = r.on_frame(f, may_extend, contents);
     let mut fault = None;
     for o in [e, a].into_iter().flatten() {

@@ -199,6 +199,13 @@ impl TryFrom<EnterWire> for MsgEnter {
 }
 
 impl MsgEnter {
+    /// The incoming lane the sender is on: in memory the message names the cross's arms, whose
+    /// incoming lane `k - 1` is arm `k`'s ([`cross::in_lane`]) — the one place a rule maps a
+    /// heard arm to the junction's lanes (as [`crate::DetectedCar::lane`] does a sensed one).
+    pub const fn lane(&self) -> crate::junction::model::InLane {
+        cross::in_lane(self.clane)
+    }
+
     /// A well-formed `MSGENTER` for `uid` on `route` of the junction `junction` with mean time
     /// to intersection `tau_mti`.
     pub fn new(
