@@ -5,6 +5,7 @@
 
 use ftic_core::controller::MAX_EVENTS;
 use ftic_core::junction::geometry::Turn;
+use ftic_core::junction::model::InLane;
 use ftic_core::{
     Arm, Controller, DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Route, SensorFrame,
     Zone, MAX_FRAME,
@@ -14,7 +15,7 @@ use libfuzzer_sys::fuzz_target;
 
 #[derive(Arbitrary, Debug)]
 struct Car {
-    arm: u8,
+    lane: u8,
     distance: f32,
     speed: f32,
     zone: u8,
@@ -57,7 +58,8 @@ fuzz_target!(|input: Input| {
             .enumerate()
             .map(|(k, c)| DetectedCar {
                 track: k as u16,
-                arm: Arm::from_index(c.arm % 4).unwrap_or(Arm::A1),
+                // every lane index a decoder accepts, the cross's four and twelve it lacks
+                lane: InLane::new(c.lane % 16).unwrap_or(Arm::A1.in_lane()),
                 distance_m: c.distance,
                 speed: c.speed,
                 zone: [Zone::Approaching, Zone::Inside, Zone::Exited][usize::from(c.zone % 3)],

@@ -74,7 +74,7 @@ impl ExitWait {
     /// `S`; any light counts, since the sensors may still show last slot's `Negotiating`.
     pub fn all_exited(&self, others: &[DetectedCar]) -> bool {
         !others.iter().any(|c| {
-            self.wait_for.contains(c.lane())
+            self.wait_for.contains(c.lane)
                 && self.tracks.may_be_member(c)
                 && c.zone != Zone::Exited
                 && c.light.is_on()
@@ -116,7 +116,7 @@ mod tests {
         assert_eq!(w.deadline_slot, 65);
         let mut c = DetectedCar {
             track: 1,
-            arm: Arm::A2,
+            lane: Arm::A2.in_lane(),
             distance_m: 5.0,
             speed: 8.0,
             zone: Zone::Approaching,
@@ -143,7 +143,7 @@ mod tests {
         assert_eq!(w.poll(40, &[c]), ExitStatus::Released);
         // a car on another lane does not hold the wait
         let other = DetectedCar {
-            arm: Arm::A3,
+            lane: Arm::A3.in_lane(),
             zone: Zone::Inside,
             ..c
         };

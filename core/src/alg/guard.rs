@@ -30,11 +30,12 @@ pub fn v2v_clear(
     p: &Params,
 ) -> bool {
     others.iter().all(|c| {
-        c.lane() == own.own_lane()
-            || (trusted.contains(c.lane()) && tracks.is_member(c))
-            || !blocks_as_committed(c, p)
-            || indicator::cannot_conflict(own, c, p)
-            || timed_clearance::clears_in_time(own, reach, c, others, p)
+        own.has_lane(c.lane)
+            && (c.lane == own.own_lane()
+                || (trusted.contains(c.lane) && tracks.is_member(c))
+                || !blocks_as_committed(c, p)
+                || indicator::cannot_conflict(own, c, p)
+                || timed_clearance::clears_in_time(own, reach, c, others, p))
     })
 }
 
@@ -57,7 +58,7 @@ pub fn member_cleared(
     others
         .iter()
         .filter(|c| {
-            Some(c.lane()) == lane
+            Some(c.lane) == lane
                 && tracks.may_be_member(c)
                 && c.zone != Zone::Exited
                 && c.light.is_on()
@@ -144,10 +145,18 @@ mod tests {
         assert!(clear(opposite, &p));
         assert!(!clear(opposite, &Params::paper()));
         let crossing = DetectedCar {
-            arm: Arm::A1,
+            lane: Arm::A1.in_lane(),
             ..opposite
         };
         assert!(!clear(crossing, &p));
+        // a lane the cross does not have: unknown state, blocks even approaching far and unlit
+        let far = car(Arm::A3, 80.0, 12.0, Zone::Approaching, Light::Off);
+        assert!(clear(far, &p));
+        let nowhere = DetectedCar {
+            lane: crate::junction::model::InLane::new(9).unwrap(),
+            ..far
+        };
+        assert!(!clear(nowhere, &p));
     }
 
     #[test]

@@ -23,9 +23,7 @@
 
 use crate::alg::mixed::{self, cannot_stop};
 use crate::alg::sd;
-use crate::junction::cross;
-use crate::junction::geometry::Arm;
-use crate::junction::model::LaneSet;
+use crate::junction::model::{InLane, LaneSet};
 use crate::params::Params;
 use crate::perceive::sensor::{DetectedCar, Light, Zone};
 
@@ -33,8 +31,8 @@ use crate::perceive::sensor::{DetectedCar, Light, Zone};
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct OwnClaim {
-    /// The own arm.
-    pub arm: Arm,
+    /// The own incoming lane.
+    pub lane: InLane,
     /// The lanes of round members that MAINCTRL lets cross at the same time as the own car.
     pub trusted: LaneSet,
     /// The own light was on (negotiating, decided, crossing) when the others sensed it, at the
@@ -50,8 +48,8 @@ pub fn holds(h: &DetectedCar, own: &OwnClaim, p: &Params) -> bool {
         && h.is_finite()
         && matches!(h.light, Light::Sd | Light::SdOnly)
         && !cannot_stop(h, p)
-        && !own.trusted.contains(h.lane())
-        && sd::precedes(own.shown_lit, cross::in_lane(own.arm), h.lane())
+        && !own.trusted.contains(h.lane)
+        && sd::precedes(own.shown_lit, own.lane, h.lane)
 }
 
 /// True if the unconnected car `c` is held: a connected car ahead of it on its lane holds it
@@ -60,13 +58,13 @@ pub fn holds(h: &DetectedCar, own: &OwnClaim, p: &Params) -> bool {
 pub fn held(c: &DetectedCar, own: &OwnClaim, others: &[DetectedCar], p: &Params) -> bool {
     others
         .iter()
-        .any(|h| h.arm == c.arm && h.distance_m < c.distance_m && holds(h, own, p))
+        .any(|h| h.lane == c.lane && h.distance_m < c.distance_m && holds(h, own, p))
 }
 
 /// True if an unconnected car approaches on the own arm: another car may count it as held by
 /// the own car, which must then decide without the efficiency exemptions (release).
-pub fn has_unconnected_follower(own: Arm, others: &[DetectedCar], p: &Params) -> bool {
-    mixed::approaching_unconnected(others, p).any(|c| c.arm == own)
+pub fn has_unconnected_follower(own: InLane, others: &[DetectedCar], p: &Params) -> bool {
+    mixed::approaching_unconnected(others, p).any(|c| c.lane == own)
 }
 
 /// The rules a car that holds an unconnected follower decides by: `p` without route-aware SD
@@ -83,10 +81,14 @@ pub fn release_params(p: &Params) -> Params {
 mod tests {
     use super::*;
     use crate::alg::sd::tests::car;
+    #[allow(unused_imports)]
+    use crate::junction::cross::{self, in_lane};
+    #[allow(unused_imports)]
+    use crate::junction::geometry::Arm;
 
     fn claim(arm: Arm, shown_lit: bool) -> OwnClaim {
         OwnClaim {
-            arm,
+            lane: arm.in_lane(),
             trusted: LaneSet::EMPTY,
             shown_lit,
         }
@@ -156,13 +158,17 @@ mod tests {
     fn a_car_with_a_human_behind_decides_without_the_exemptions() {
         let p = Params::default();
         let human = car(Arm::A2, 20.0, 5.0, Zone::Approaching, Light::Off);
-        assert!(has_unconnected_follower(Arm::A2, &[human], &p));
-        assert!(!has_unconnected_follower(Arm::A1, &[human], &p));
+        assert!(has_unconnected_follower(Arm::A2.in_lane(), &[human], &p));
+        assert!(!has_unconnected_follower(Arm::A1.in_lane(), &[human], &p));
         let connected = DetectedCar {
             light: Light::Sd,
             ..human
         };
-        assert!(!has_unconnected_follower(Arm::A2, &[connected], &p));
+        assert!(!has_unconnected_follower(
+            Arm::A2.in_lane(),
+            &[connected],
+            &p
+        ));
         let r = release_params(&p);
         assert!(!r.rules.route_aware_sd && !r.rules.timed_clearance);
         assert_eq!(

@@ -21,8 +21,8 @@
 //! The guarantee holds for any unconnected driver who keeps within those bounds and follows the
 //! car ahead on its own lane; it does not hold for one who accelerates harder or overtakes.
 
-use crate::junction::geometry::Arm;
 use crate::junction::kinematics::{self, stopping_distance};
+use crate::junction::model::InLane;
 use crate::params::Params;
 use crate::perceive::sensor::{is_unconnected, DetectedCar, Zone, STANDING_SPEED};
 
@@ -85,8 +85,8 @@ pub fn clear_time(path_m: f32, x_rear_bound: f32, v: f32, p: &Params) -> f32 {
 
 /// True if any unconnected car approaches on another arm than `own` (the arrival-gap rule has
 /// something to check).
-pub fn any_unconnected(own: Arm, others: &[DetectedCar], p: &Params) -> bool {
-    approaching_unconnected(others, p).any(|c| c.arm != own)
+pub fn any_unconnected(own: InLane, others: &[DetectedCar], p: &Params) -> bool {
+    approaching_unconnected(others, p).any(|c| c.lane != own)
 }
 
 /// The unconnected cars of `others` that approach their line, on any arm.
@@ -105,20 +105,24 @@ pub fn approaching_unconnected<'a>(
 /// unable to stop are the committed-car rule's ([`crate::alg::sd::sd_clear`],
 /// [`crate::alg::guard::v2v_clear`]).
 pub fn unconnected_clear(
-    own: Arm,
+    own: InLane,
     t_clear: f32,
     others: &[DetectedCar],
     p: &Params,
     held: impl Fn(&DetectedCar) -> bool,
 ) -> bool {
     approaching_unconnected(others, p)
-        .all(|c| c.arm == own || earliest_arrival(c, p) >= t_clear + UNCONNECTED_GAP_S || held(c))
+        .all(|c| c.lane == own || earliest_arrival(c, p) >= t_clear + UNCONNECTED_GAP_S || held(c))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::alg::sd::tests::car;
+    #[allow(unused_imports)]
+    use crate::junction::cross::{self, in_lane};
+    #[allow(unused_imports)]
+    use crate::junction::geometry::Arm;
     use crate::junction::geometry::{Route, Turn};
     use crate::perceive::sensor::Light;
 
@@ -145,7 +149,7 @@ mod tests {
         let t = clear_time(r.path_length(p.vehicle.lane_width_m), -1.0, 0.0, &p);
         assert!(t > 3.0 && t < 5.0, "{t}");
         let clear = |others: &[DetectedCar], p: &Params| {
-            unconnected_clear(Arm::A1, t, others, p, |_| false)
+            unconnected_clear(Arm::A1.in_lane(), t, others, p, |_| false)
         };
         let near = car(Arm::A2, 40.0, 12.0, Zone::Approaching, Light::Off);
         assert!(!clear(&[near], &p));
@@ -166,7 +170,9 @@ mod tests {
         };
         assert!(clear(&[near], &paper));
         // a held car is not waited for
-        assert!(unconnected_clear(Arm::A1, t, &[near], &p, |_| true));
+        assert!(unconnected_clear(Arm::A1.in_lane(), t, &[near], &p, |_| {
+            true
+        }));
     }
 
     #[test]

@@ -77,7 +77,7 @@ fn rear_on_path(j: &JunctionView, m: MovementId, c: &DetectedCar, p: &Params) ->
     let l = p.vehicle.car_length_m;
     let front = -c.distance_m;
     let route = indicator::signalled_movement(j, c, p);
-    if Some(c.lane()) == j.from(m) {
+    if Some(c.lane) == j.from(m) {
         let rear = front - l;
         return (rear < j.shared_m(m, route) + p.sensing.sense_margin_m).then_some(rear);
     }
@@ -97,14 +97,14 @@ fn rear_on_path(j: &JunctionView, m: MovementId, c: &DetectedCar, p: &Params) ->
 /// path of `m` that their movements share (see the module doc); whether it is ahead is the
 /// caller's.
 pub fn on_shared_part(j: &JunctionView, m: MovementId, c: &DetectedCar, p: &Params) -> bool {
-    Some(c.lane()) == j.from(m) && rear_on_path(j, m, c, p).is_some()
+    Some(c.lane) == j.from(m) && rear_on_path(j, m, c, p).is_some()
 }
 
 /// The car `c` of `others` as a leader of a car on `own` whose front is at `own_front` (metres
 /// past its stop line), if it may be ahead on its path (the module doc); a car of the own arm
 /// whose fields are not finite is at the own front (no gap), the safe side.
 pub fn leader(own: &JunctionView, own_front: f32, c: &DetectedCar, p: &Params) -> Option<Leader> {
-    let same_arm = c.lane() == own.own_lane();
+    let same_arm = c.lane == own.own_lane();
     if !c.is_finite() {
         return same_arm.then_some(Leader {
             gap_m: 0.0,

@@ -29,7 +29,7 @@ pub const TIME_TOLERANCE_S: f32 = 0.5;
 /// sensed distance less the margins, at the sensed speed plus [`SPEED_MARGIN`], accelerating at
 /// `a_max` up to `max(v, v_des)`.
 pub fn earliest_mti(j: &JunctionView, c: &DetectedCar, p: &Params) -> f32 {
-    let x_s = j.centre_m(c.lane()).unwrap_or(0.0);
+    let x_s = j.centre_m(c.lane).unwrap_or(0.0);
     let d = c.distance_m + x_s - p.sensing.sense_margin_m - ESTIMATE_MARGIN_M;
     let v = c.speed + SPEED_MARGIN;
     let v_cap = if v > p.vehicle.cruise_speed {
@@ -50,7 +50,7 @@ pub fn is_implausible(j: &JunctionView, e: &MsgEnter, seen: &[DetectedCar], p: &
     if !e.tau_mti.is_finite() {
         return true;
     }
-    sensor::front_approaching(e.clane, seen)
+    sensor::front_approaching(e.lane(), seen)
         .is_some_and(|c| e.tau_mti + TIME_TOLERANCE_S < earliest_mti(j, c, p))
 }
 

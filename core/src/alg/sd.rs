@@ -15,8 +15,6 @@
 
 use crate::alg::mixed;
 use crate::alg::timed_clearance::{self, Reach};
-use crate::junction::cross;
-use crate::junction::geometry::Arm;
 use crate::junction::kinematics::stopping_distance;
 use crate::junction::model::{InLane, LaneSet, MAX_INCOMING};
 use crate::junction::view::JunctionView;
@@ -54,11 +52,11 @@ pub fn competitor_radius(speed: f32, p: &Params) -> f32 {
 /// A car that shows [`Light::SdOnly`] stays a competitor: leaving it out of some rounds but not
 /// others broke agreement in the checker (`docs/PROTOCOL.md` §15); a round that has it ends at
 /// once instead (`FallbackReason::PeerLeft`).
-pub fn competitors(own: Arm, others: &[DetectedCar], p: &Params) -> LaneSet {
+pub fn competitors(own: InLane, others: &[DetectedCar], p: &Params) -> LaneSet {
     // per lane, the first of the nearest candidates (one pass)
     let mut front: [Option<&DetectedCar>; MAX_INCOMING] = [None; MAX_INCOMING];
     for c in others {
-        if c.arm == own
+        if c.lane == own
             || !c.is_finite()
             || c.zone != Zone::Approaching
             || c.light == Light::Crossing
@@ -66,7 +64,7 @@ pub fn competitors(own: Arm, others: &[DetectedCar], p: &Params) -> LaneSet {
         {
             continue;
         }
-        if let Some(best) = front.get_mut(usize::from(c.lane().index())) {
+        if let Some(best) = front.get_mut(usize::from(c.lane.index())) {
             if best.is_none_or(|b| c.distance_m.total_cmp(&b.distance_m).is_lt()) {
                 *best = Some(c);
             }
@@ -75,7 +73,7 @@ pub fn competitors(own: Arm, others: &[DetectedCar], p: &Params) -> LaneSet {
     let mut set = LaneSet::EMPTY;
     for c in front.into_iter().flatten() {
         if c.distance_m <= competitor_radius(c.speed, p) {
-            set = set.with(c.lane());
+            set = set.with(c.lane);
         }
     }
     set
@@ -87,7 +85,7 @@ pub fn decided_lanes(others: &[DetectedCar]) -> LaneSet {
     let mut set = LaneSet::EMPTY;
     for c in others {
         if c.zone != Zone::Exited && matches!(c.light, Light::Decided | Light::Crossing) {
-            set = set.with(c.lane());
+            set = set.with(c.lane);
         }
     }
     set
@@ -106,14 +104,14 @@ pub struct Cond3Latch {
 
 impl Cond3Latch {
     /// Updates with this slot's sensing; returns COND3.
-    pub fn update(&mut self, own: Arm, others: &[DetectedCar]) -> bool {
+    pub fn update(&mut self, own: InLane, others: &[DetectedCar]) -> bool {
         let lit = decided_lanes(others);
         let exit_seen = !self.prev_lit.minus(lit).is_empty();
         self.prev_lit = lit;
         if self.released {
             return false;
         }
-        let competing_other = !lit.without(cross::in_lane(own)).is_empty();
+        let competing_other = !lit.without(own).is_empty();
         if exit_seen && (self.latched || competing_other) {
             self.released = true;
             self.latched = false;
@@ -150,7 +148,7 @@ impl Cond3Latch {
 
 /// Evaluates COND1–COND3 (COND3 through `latch`).
 pub fn conditions(
-    own: Arm,
+    own: InLane,
     frame: &SensorFrame<'_>,
     p: &Params,
     latch: &mut Cond3Latch,
@@ -207,7 +205,10 @@ pub(crate) fn blocks_as_committed(c: &DetectedCar, p: &Params) -> bool {
 /// leaves the collision area before the own car, at most at `reach`, can get there.
 pub fn sd_clear(own: &JunctionView, reach: &Reach, others: &[DetectedCar], p: &Params) -> bool {
     for c in others {
-        let lane = c.lane();
+        let lane = c.lane;
+        if !own.has_lane(lane) {
+            return false; // a lane the junction does not have: unknown state, assume the worst
+        }
         if lane == own.own_lane()
             || indicator::cannot_conflict(own, c, p)
             || timed_clearance::clears_in_time(own, reach, c, others, p)
@@ -232,13 +233,17 @@ pub fn sd_clear(own: &JunctionView, reach: &Reach, others: &[DetectedCar], p: &P
 pub(crate) mod tests {
     use super::*;
     use crate::junction::cross::lanes_of;
+    #[allow(unused_imports)]
+    use crate::junction::cross::{self, in_lane};
+    #[allow(unused_imports)]
+    use crate::junction::geometry::Arm;
     use crate::junction::geometry::{Route, Turn};
 
     /// A detected car on `arm` whose track is the arm's index (shared with the guard tests).
     pub(crate) fn car(arm: Arm, d: f32, v: f32, zone: Zone, light: Light) -> DetectedCar {
         DetectedCar {
             track: arm.index() as u16,
-            arm,
+            lane: arm.in_lane(),
             distance_m: d,
             speed: v,
             zone,
@@ -257,7 +262,7 @@ pub(crate) mod tests {
             car(Arm::A4, 5.0, 3.0, Zone::Approaching, Light::Crossing),
             car(Arm::A1, 10.0, 3.0, Zone::Approaching, Light::Sd), // own arm
         ];
-        let s = competitors(Arm::A1, &others, &p);
+        let s = competitors(Arm::A1.in_lane(), &others, &p);
         assert_eq!(s, lanes_of(&[Arm::A2]));
         // a car with its light off has no V2V: no competitor, unless every car is connected
         for c in &mut others {
@@ -265,9 +270,12 @@ pub(crate) mod tests {
                 c.light = Light::Off;
             }
         }
-        assert!(competitors(Arm::A1, &others, &p).is_empty());
+        assert!(competitors(Arm::A1.in_lane(), &others, &p).is_empty());
         let paper = Params::paper();
-        assert_eq!(competitors(Arm::A1, &others, &paper), lanes_of(&[Arm::A2]));
+        assert_eq!(
+            competitors(Arm::A1.in_lane(), &others, &paper),
+            lanes_of(&[Arm::A2])
+        );
     }
 
     #[test]
@@ -333,22 +341,36 @@ pub(crate) mod tests {
     }
 
     #[test]
+    fn a_car_on_a_lane_the_junction_lacks_blocks_the_sd_rule() {
+        let p = Params::default();
+        let own = JunctionView::cross(Route::with_turn(Arm::A1, Turn::Straight), 3.5);
+        let far = car(Arm::A2, 80.0, 12.0, Zone::Approaching, Light::Off);
+        assert!(sd_clear(&own, &Reach::UNKNOWN, &[far], &p));
+        // the cross has incoming lanes 0..=3: lane 4 is an unknown state, even far and unlit
+        let nowhere = DetectedCar {
+            lane: InLane::new(4).unwrap(),
+            ..far
+        };
+        assert!(!sd_clear(&own, &Reach::UNKNOWN, &[nowhere], &p));
+    }
+
+    #[test]
     fn cond3_latches_until_a_lit_car_exits() {
         let mut l = Cond3Latch::default();
         let decided = [
             car(Arm::A2, 10.0, 5.0, Zone::Approaching, Light::Decided),
             car(Arm::A3, 12.0, 5.0, Zone::Approaching, Light::Decided),
         ];
-        assert!(!l.update(Arm::A1, &[]));
-        assert!(l.update(Arm::A1, &decided));
-        assert!(l.update(Arm::A1, &decided));
+        assert!(!l.update(Arm::A1.in_lane(), &[]));
+        assert!(l.update(Arm::A1.in_lane(), &decided));
+        assert!(l.update(Arm::A1.in_lane(), &decided));
         // A2 exits, A3 still decided: released anyway (waited for at least one exit)
         let after = [
             car(Arm::A2, -20.0, 5.0, Zone::Exited, Light::Off),
             decided[1],
         ];
-        assert!(!l.update(Arm::A1, &after));
+        assert!(!l.update(Arm::A1.in_lane(), &after));
         assert!(l.is_released());
-        assert!(!l.update(Arm::A1, &decided));
+        assert!(!l.update(Arm::A1.in_lane(), &decided));
     }
 }

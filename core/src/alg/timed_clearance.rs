@@ -176,7 +176,7 @@ pub fn free_ahead(
 
 /// True if `d` is the detection `c` (same track and arm: the sensors' identity of a car).
 fn same_car(d: &DetectedCar, c: &DetectedCar) -> bool {
-    d.track == c.track && d.arm == c.arm
+    d.track == c.track && d.lane == c.lane
 }
 
 #[cfg(test)]
@@ -264,7 +264,7 @@ mod tests {
         };
         assert!(clears_in_time(own, &AT_LINE, &fast, &[fast, far], &p));
         let other_lane = DetectedCar {
-            arm: Arm::A3,
+            lane: Arm::A3.in_lane(),
             indicator: Some(Turn::Straight),
             ..ahead
         };

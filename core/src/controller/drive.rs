@@ -140,7 +140,7 @@ impl<const N: usize> Controller<N> {
     /// ([`holding::release_params`]). `shown_lit`: the own light was on when the others sensed
     /// it.
     fn permission(&self, sense: &SensorFrame<'_>, shown_lit: bool) -> Option<Mode> {
-        let own = self.route.clane();
+        let own = self.view.own_lane();
         let release;
         let p = if holding::has_unconnected_follower(own, sense.others, &self.params) {
             release = holding::release_params(&self.params);
@@ -179,7 +179,7 @@ impl<const N: usize> Controller<N> {
         let length = self.view.path().length_m();
         let t_clear = mixed::clear_time(length, rear_bound, self.kf.velocity().max(0.0), p);
         let claim = holding::OwnClaim {
-            arm: own,
+            lane: own,
             trusted,
             shown_lit,
         };

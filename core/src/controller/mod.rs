@@ -417,10 +417,10 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             let brake = -self.params.vehicle.brake_max;
             return self.finish(out, brake);
         }
-        if sense.others.iter().any(|c| !c.is_finite()) {
+        if (sense.others.iter()).any(|c| !c.is_finite() || !self.view.has_lane(c.lane)) {
             out.push(Event::BadDetection);
         }
-        let competitors = sd::competitors(self.route.clane(), sense.others, &self.params);
+        let competitors = sd::competitors(self.view.own_lane(), sense.others, &self.params);
         let inbox = negotiate::Inbox {
             frames: rx,
             auth: &mut *auth,
@@ -530,7 +530,7 @@ mod tests {
         };
         let car = |light| DetectedCar {
             track: 1,
-            arm: Arm::A2,
+            lane: Arm::A2.in_lane(),
             distance_m: 500.0,
             speed: 12.0,
             zone: Zone::Approaching,

@@ -33,13 +33,10 @@ pub(super) struct Inbox<'a, 'b, A: ?Sized> {
 /// lane's competitor left V2V for good and will send no `MSGENTER` (or ACK) any more, so the
 /// round cannot complete ([`crate::rules::Rules::sd_only_light`], `docs/PROTOCOL.md` §15).
 fn left_for_good(lanes: LaneSet, others: &[DetectedCar]) -> bool {
-    crate::junction::geometry::Arm::ALL
-        .into_iter()
-        .filter(|a| lanes.contains(cross::in_lane(*a)))
-        .any(|arm| {
-            crate::perceive::sensor::front_approaching(arm, others)
-                .is_some_and(|c| c.light == Light::SdOnly)
-        })
+    lanes.iter().any(|lane| {
+        crate::perceive::sensor::front_approaching(lane, others)
+            .is_some_and(|c| c.light == Light::SdOnly)
+    })
 }
 
 impl<const N: usize> Controller<N> {
@@ -84,7 +81,7 @@ impl<const N: usize> Controller<N> {
                     out.push(Event::OtherJunction { sender: f.sender })
                 }
                 Ok((f, seal)) => {
-                    let own = self.route.clane();
+                    let own = self.view.own_lane();
                     let p = &self.params;
                     let unseen = f
                         .enter
@@ -97,7 +94,7 @@ impl<const N: usize> Controller<N> {
                         continue;
                     }
                     if let Some(e) = unseen {
-                        self.cross.mark(e.clane);
+                        self.cross.mark(e.lane());
                         out.push(Event::Unseen(e.clane));
                     }
                     if let Some(r) = round.as_deref_mut() {
@@ -314,7 +311,7 @@ impl<const N: usize> Controller<N> {
         let State::Approach(latch) = &mut self.state else {
             return None;
         };
-        let conds = crate::alg::sd::conditions(self.route.clane(), sense, &self.params, latch);
+        let conds = crate::alg::sd::conditions(self.view.own_lane(), sense, &self.params, latch);
         if !conds.switch_to_v2v() {
             return None;
         }

@@ -83,7 +83,8 @@ pub enum Event {
     SignFailed(AuthError),
     /// An estimator input was rejected.
     Estimator(EstimatorError),
-    /// A detected car had non-finite fields (treated as blocking).
+    /// A detected car had non-finite fields or a lane the junction does not have (treated as
+    /// blocking).
     BadDetection,
     /// More competitors than the capacity: the car stays in SD (`docs/DESIGN.md` §3.2).
     TooManyPeers,

@@ -68,7 +68,7 @@ pub fn others(n: usize, light: Light) -> heapless::Vec<DetectedCar, MAX_INPUTS> 
     (0..n.min(MAX_INPUTS))
         .map(|k| DetectedCar {
             track: k as u16,
-            arm: arm(k),
+            lane: in_lane(arm(k)),
             distance_m: 150.0 + k as f32,
             speed: 12.0,
             zone: Zone::Approaching,

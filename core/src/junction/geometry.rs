@@ -30,6 +30,12 @@ pub enum Arm {
 }
 
 impl Arm {
+    /// Its incoming lane on the paper's cross ([`crate::junction::cross::in_lane`]: arm `k`'s is
+    /// lane `k - 1`).
+    pub const fn in_lane(self) -> crate::junction::model::InLane {
+        crate::junction::cross::in_lane(self)
+    }
+
     /// All arms in counter-clockwise order.
     pub const ALL: [Arm; 4] = [Arm::A1, Arm::A2, Arm::A3, Arm::A4];
 

@@ -41,7 +41,11 @@ impl fmt::Display for LaneId {
 }
 
 /// An incoming lane by its dense index `0..incoming().len()`, in the junction's precedence order.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+///
+/// On the wire of the ECU link (postcard) it is one byte, the index; decoding refuses an index
+/// of [`MAX_INCOMING`] or more ([`LaneIndexError`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(try_from = "u8", into = "u8")]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct InLane(pub(crate) u8);
 
@@ -49,6 +53,45 @@ impl InLane {
     /// The dense index.
     pub const fn index(self) -> u8 {
         self.0
+    }
+
+    /// Incoming lane `index`; `None` at [`MAX_INCOMING`] or more (no junction has it).
+    pub const fn new(index: u8) -> Option<InLane> {
+        if (index as usize) < MAX_INCOMING {
+            Some(InLane(index))
+        } else {
+            None
+        }
+    }
+}
+
+/// An incoming lane's index of [`MAX_INCOMING`] or more, refused on decode.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[cfg_attr(feature = "defmt", derive(defmt::Format))]
+pub struct LaneIndexError(pub u8);
+
+impl fmt::Display for LaneIndexError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "incoming lane index {} is past the largest junction's {MAX_INCOMING} lanes",
+            self.0
+        )
+    }
+}
+
+impl core::error::Error for LaneIndexError {}
+
+impl TryFrom<u8> for InLane {
+    type Error = LaneIndexError;
+    fn try_from(index: u8) -> Result<InLane, LaneIndexError> {
+        InLane::new(index).ok_or(LaneIndexError(index))
+    }
+}
+
+impl From<InLane> for u8 {
+    fn from(lane: InLane) -> u8 {
+        lane.0
     }
 }
 
@@ -177,6 +220,13 @@ impl LaneSet {
     /// The lanes of this set that are not in `other`.
     pub const fn minus(self, other: LaneSet) -> LaneSet {
         LaneSet(self.0 & !other.0)
+    }
+
+    /// Its lanes in index order (the junction's precedence order).
+    pub fn iter(self) -> impl Iterator<Item = InLane> {
+        (0..16u8)
+            .filter(move |&i| self.0 & (1 << i) != 0)
+            .map(InLane)
     }
 
     /// Number of lanes in the set.

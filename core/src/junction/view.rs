@@ -235,6 +235,13 @@ impl JunctionView {
         self.path.from()
     }
 
+    /// True if `lane` is one of the junction's incoming lanes. A sensed car on any other is an
+    /// unknown state: the SD rule and the V2V guards treat it as committed
+    /// ([`crate::alg::sd::sd_clear`], [`crate::alg::guard::v2v_clear`]).
+    pub const fn has_lane(&self, lane: InLane) -> bool {
+        lane.index() < self.n_incoming
+    }
+
     /// `x_S` of incoming lane `lane`: the distance from its stop line to the junction's centre,
     /// which `τ_MTI` (eq. (3)) is the time to; `None` for a lane the junction does not have.
     pub fn centre_m(&self, lane: InLane) -> Option<f32> {

@@ -41,13 +41,13 @@ fn fill_sorted<const M: usize>(
     out: &mut heapless::Vec<DetectedCar, M>,
 ) -> usize {
     let n = now.len().min(RANKED);
-    // one key per detection, sorted as integers: the cars that left last, then arm, then NaN
+    // one key per detection, sorted as integers: the cars that left last, then lane (< 16), then NaN
     // before every number, then the distance in `total_cmp` order, then the index (< 256)
     let mut keys = [0u64; RANKED];
     let keys = keys.get_mut(..n).unwrap_or_default();
     for ((key, d), k) in keys.iter_mut().zip(now).zip(0u64..) {
-        *key = u64::from(d.zone == Zone::Exited) << 43
-            | u64::from(d.arm.index()) << 41
+        *key = u64::from(d.zone == Zone::Exited) << 45
+            | u64::from(d.lane.index() & 0xf) << 41
             | u64::from(!d.distance_m.is_nan()) << 40
             | u64::from(total_order_bits(d.distance_m)) << 8
             | k;
@@ -56,14 +56,14 @@ fn fill_sorted<const M: usize>(
     // every detection's rank, by index
     let mut ranks = [0u16; RANKED];
     // on the current arm: the numbers before this one, the last one and its rank
-    let mut run: Option<(crate::junction::geometry::Arm, u16, f32, u16)> = None;
+    let mut run: Option<(crate::junction::model::InLane, u16, f32, u16)> = None;
     for key in keys.iter() {
         let k = usize::try_from(*key & 0xff).unwrap_or(usize::MAX);
         let (Some(d), Some(slot)) = (now.get(k), ranks.get_mut(k)) else {
             continue;
         };
         let (before, last, last_rank) = match run {
-            Some((arm, before, last, r)) if arm == d.arm => (before, last, r),
+            Some((lane, before, last, r)) if lane == d.lane => (before, last, r),
             _ => (0, f32::NAN, 0),
         };
         let rank = if d.zone == Zone::Exited {
@@ -77,7 +77,7 @@ fn fill_sorted<const M: usize>(
             before
         };
         if !d.distance_m.is_nan() {
-            run = Some((d.arm, before + 1, d.distance_m, rank));
+            run = Some((d.lane, before + 1, d.distance_m, rank));
         }
         *slot = rank;
     }
@@ -126,7 +126,7 @@ pub fn fill_by_arm_plain<const M: usize>(
     let rank = |d: &DetectedCar| {
         now.iter()
             .filter(here)
-            .filter(|o| o.arm == d.arm && o.distance_m < d.distance_m)
+            .filter(|o| o.lane == d.lane && o.distance_m < d.distance_m)
             .count()
     };
     let mut left = now.len();
@@ -198,7 +198,7 @@ mod tests {
     fn det(track: u16, arm: Arm, distance_m: f32, zone: Zone) -> DetectedCar {
         DetectedCar {
             track,
-            arm,
+            lane: arm.in_lane(),
             distance_m,
             speed: 10.0,
             zone,

@@ -16,9 +16,7 @@
 //! from inside the car — a blind sensor for a car that sends nothing, a frozen view of an empty
 //! or standing road — is not covered.
 
-use crate::junction::cross::in_lane;
-use crate::junction::geometry::Arm;
-use crate::junction::model::LaneSet;
+use crate::junction::model::{InLane, LaneSet};
 use crate::perceive::sensor::STANDING_SPEED;
 use crate::perceive::sensor::{DetectedCar, Zone};
 use crate::wire::message::MsgEnter;
@@ -49,7 +47,7 @@ impl CrossCheck {
     /// while, [`crate::perceive::track_memory`]'s ghosts covered that).
     pub fn view(&mut self, raw: &[DetectedCar]) -> bool {
         for d in raw.iter().filter(|d| d.zone != Zone::Exited) {
-            self.blind = self.blind.without(d.lane());
+            self.blind = self.blind.without(d.lane);
         }
         let moving = raw.iter().any(|d| d.speed > STANDING_SPEED);
         let digest = moving.then(|| view_digest(raw));
@@ -59,24 +57,27 @@ impl CrossCheck {
     }
 
     /// An `MSGENTER` heard; true if its lane shows no car in `seen` (the arm is then blind).
-    pub fn heard(&mut self, e: &MsgEnter, own: Arm, seen: &[DetectedCar]) -> bool {
+    pub fn heard(&mut self, e: &MsgEnter, own: InLane, seen: &[DetectedCar]) -> bool {
         let unseen = CrossCheck::would_mark(e, own, seen);
         if unseen {
-            self.mark(e.clane);
+            self.mark(e.lane());
         }
         unseen
     }
 
     /// Marks `lane` blind (an `MSGENTER` from it was heard, [`CrossCheck::would_mark`]).
-    pub fn mark(&mut self, lane: Arm) {
-        self.blind = self.blind.with(in_lane(lane));
+    pub fn mark(&mut self, lane: InLane) {
+        self.blind = self.blind.with(lane);
     }
 
     /// True if hearing `e` would mark its lane blind: not the own lane, and no car in `seen`
     /// on it.
-    pub fn would_mark(e: &MsgEnter, own: Arm, seen: &[DetectedCar]) -> bool {
-        let lane = e.clane;
-        lane != own && !seen.iter().any(|d| d.arm == lane && d.zone != Zone::Exited)
+    pub fn would_mark(e: &MsgEnter, own: InLane, seen: &[DetectedCar]) -> bool {
+        let lane = e.lane();
+        lane != own
+            && !seen
+                .iter()
+                .any(|d| d.lane == lane && d.zone != Zone::Exited)
     }
 
     /// True if a commit is blocked: a blind arm, or a frozen view.
@@ -122,13 +123,17 @@ fn mix(mut x: u64) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    #[allow(unused_imports)]
+    use crate::junction::cross::{self, in_lane};
+    #[allow(unused_imports)]
+    use crate::junction::geometry::Arm;
     use crate::junction::geometry::{Route, Turn};
     use crate::perceive::sensor::Light;
 
     fn det(arm: Arm, distance_m: f32, speed: f32) -> DetectedCar {
         DetectedCar {
             track: 1,
-            arm,
+            lane: arm.in_lane(),
             distance_m,
             speed,
             zone: Zone::Approaching,
@@ -147,11 +152,11 @@ mod tests {
             3.0,
         )
         .unwrap();
-        assert!(!c.heard(&e, Arm::A1, &[det(Arm::A2, 30.0, 10.0)]));
+        assert!(!c.heard(&e, Arm::A1.in_lane(), &[det(Arm::A2, 30.0, 10.0)]));
         assert!(!c.blocks());
-        assert!(c.heard(&e, Arm::A1, &[det(Arm::A3, 30.0, 10.0)]));
+        assert!(c.heard(&e, Arm::A1.in_lane(), &[det(Arm::A3, 30.0, 10.0)]));
         assert!(c.blocks() && c.blind().contains(in_lane(Arm::A2)));
-        assert!(!c.heard(&e, Arm::A1, &[det(Arm::A2, 30.0, 10.0)]));
+        assert!(!c.heard(&e, Arm::A1.in_lane(), &[det(Arm::A2, 30.0, 10.0)]));
         assert!(c.blocks(), "blind until a car is seen there");
         c.view(&[det(Arm::A2, 30.0, 10.0)]);
         assert!(!c.blocks());
@@ -162,7 +167,7 @@ mod tests {
             3.0,
         )
         .unwrap();
-        assert!(!CrossCheck::new().heard(&own, Arm::A1, &[]));
+        assert!(!CrossCheck::new().heard(&own, Arm::A1.in_lane(), &[]));
     }
 
     #[test]

@@ -24,7 +24,7 @@ pub fn signalled_movement(j: &JunctionView, c: &DetectedCar, p: &Params) -> Opti
     if !p.rules.route_aware_sd || crate::perceive::sensor::is_unconnected(c, p) || !c.is_finite() {
         return None;
     }
-    j.with_turn(c.lane(), c.indicator?)
+    j.with_turn(c.lane, c.indicator?)
 }
 
 /// True if `c` can never share a zone with the own car (the view `j`'s own movement) from now

@@ -3,8 +3,9 @@
 //! The core does not model sensors; the driver (simulator or ECU) fills a [`SensorFrame`] every
 //! slot. The detected cars are a borrowed slice, so the frame costs no fixed capacity.
 
+#[cfg(doc)]
 use crate::junction::cross;
-use crate::junction::geometry::{Arm, Turn};
+use crate::junction::geometry::Turn;
 use crate::junction::model::InLane;
 use serde::{Deserialize, Serialize};
 
@@ -74,8 +75,10 @@ impl Light {
 pub struct DetectedCar {
     /// Sensor track id: stable while the car is tracked; not the V2V UID.
     pub track: u16,
-    /// The arm whose incoming lane the car is (or was) on.
-    pub arm: Arm,
+    /// The junction's incoming lane the car is (or was) on (on the paper's cross arm `k`'s is
+    /// lane `k - 1`, [`cross::in_lane`]). A lane the junction does not have is an unknown
+    /// state, treated as the worst ([`crate::junction::view::JunctionView::knows`]).
+    pub lane: InLane,
     /// Distance of its front to its stop line, metres (negative once past the line).
     pub distance_m: f32,
     /// Its speed, m/s.
@@ -94,24 +97,17 @@ pub struct DetectedCar {
 }
 
 impl DetectedCar {
-    /// The incoming lane the car is on: the sensors name arms of the paper's cross, whose
-    /// incoming lane `k - 1` is arm `k`'s ([`cross::in_lane`]) — the one place a rule maps a
-    /// sensed arm to the junction's lanes.
-    pub const fn lane(&self) -> InLane {
-        cross::in_lane(self.arm)
-    }
-
     /// True if every numeric field is finite.
     pub fn is_finite(&self) -> bool {
         self.distance_m.is_finite() && self.speed.is_finite()
     }
 }
 
-/// The front-most approaching car among `seen` on `arm` (finite detections only): the car whose
-/// `MSGENTER` a round expects from that lane.
-pub fn front_approaching(arm: Arm, seen: &[DetectedCar]) -> Option<&DetectedCar> {
+/// The front-most approaching car among `seen` on `lane` (finite detections only): the car
+/// whose `MSGENTER` a round expects from that lane.
+pub fn front_approaching(lane: InLane, seen: &[DetectedCar]) -> Option<&DetectedCar> {
     seen.iter()
-        .filter(|c| c.arm == arm && c.zone == Zone::Approaching && c.is_finite())
+        .filter(|c| c.lane == lane && c.zone == Zone::Approaching && c.is_finite())
         .min_by(|a, b| a.distance_m.total_cmp(&b.distance_m))
 }
 

@@ -108,7 +108,7 @@ impl TrackMemory {
         h.write_u8(self.entries.len() as u8);
         for e in &self.entries {
             h.write_u16(e.det.track);
-            h.write_u8(e.det.arm.index());
+            h.write_u8(e.det.lane.index());
             crate::wire::digest::write_f32(h, e.det.distance_m);
             crate::wire::digest::write_f32(h, e.det.speed);
             h.write_u8(e.det.zone as u8);
@@ -196,7 +196,7 @@ mod tests {
     fn det(track: u16, distance_m: f32) -> DetectedCar {
         DetectedCar {
             track,
-            arm: Arm::A2,
+            lane: Arm::A2.in_lane(),
             distance_m,
             speed: 10.0,
             zone: Zone::Approaching,
@@ -283,7 +283,7 @@ mod tests {
         let mut flood: heapless::Vec<DetectedCar, 60> =
             (0..58).map(|i| det(100 + i, 50.0 + f32::from(i))).collect();
         let mut lone = det(300, 120.0);
-        lone.arm = Arm::A3;
+        lone.lane = Arm::A3.in_lane();
         flood.push(lone).unwrap();
         let (merged, left) = m.merge(&flood, 1, 0, &p);
         assert_eq!(merged.len(), MERGED_MAX);

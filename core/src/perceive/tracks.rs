@@ -28,7 +28,7 @@ impl TrackMap {
             }
             let best = others
                 .iter()
-                .filter(|c| c.lane() == lane && c.zone != Zone::Exited && c.is_finite())
+                .filter(|c| c.lane == lane && c.zone != Zone::Exited && c.is_finite())
                 .min_by(|a, b| {
                     let (ka, kb) = (member_rank(a), member_rank(b));
                     ka.0.cmp(&kb.0).then(ka.1.total_cmp(&kb.1))
@@ -47,13 +47,13 @@ impl TrackMap {
 
     /// True only if `c` is the recorded member of its lane.
     pub fn is_member(&self, c: &DetectedCar) -> bool {
-        self.get(c.lane()) == Some(c.track)
+        self.get(c.lane) == Some(c.track)
     }
 
     /// True if `c` is the recorded member of its lane, or no member was recorded for the lane
     /// (the conservative reading for waits).
     pub fn may_be_member(&self, c: &DetectedCar) -> bool {
-        self.get(c.lane()).is_none_or(|t| t == c.track)
+        self.get(c.lane).is_none_or(|t| t == c.track)
     }
 }
 

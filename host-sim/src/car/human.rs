@@ -286,7 +286,7 @@ mod tests {
         assert!(h.accel(&view(13, &at, &[], false), &p) < 0.0);
         let inside = DetectedCar {
             track: 1,
-            arm: Arm::A1,
+            lane: Arm::A1.in_lane(),
             distance_m: -3.0,
             speed: 5.0,
             zone: Zone::Inside,

@@ -150,7 +150,7 @@ impl CarSensors {
                     return;
                 }
             }
-            SensorFault::Blind { arm } => dets.retain(|d| d.arm.index() + 1 != arm),
+            SensorFault::Blind { arm } => dets.retain(|d| d.lane.index() + 1 != arm),
             SensorFault::Turn { p } => {
                 for d in dets.iter_mut() {
                     if self.misreads(d.track, p) {
@@ -179,7 +179,7 @@ impl CarSensors {
         let arm = others[self.rng.random_range(0..others.len())];
         DetectedCar {
             track: PHANTOM_TRACK + self.rng.random_range(0..1000),
-            arm,
+            lane: arm.in_lane(),
             distance_m: self.rng.random_range(5.0..150.0),
             speed: self.rng.random_range(5.0..14.0),
             zone: Zone::Approaching,
@@ -292,7 +292,7 @@ mod tests {
     fn det(track: u16, arm: Arm) -> DetectedCar {
         DetectedCar {
             track,
-            arm,
+            lane: arm.in_lane(),
             distance_m: 50.0,
             speed: 10.0,
             zone: Zone::Approaching,
@@ -325,12 +325,14 @@ mod tests {
         assert!(phantoms
             .iter()
             .all(|d| d.len() == 3 && d[2].track >= PHANTOM_TRACK));
-        assert!(phantoms.iter().all(|d| d[2].arm != Arm::A1));
+        assert!(phantoms.iter().all(|d| d[2].lane != Arm::A1.in_lane()));
         let stuck = run(SensorFault::Stuck { at: 3 }, 5);
         assert_eq!(stuck[2], stuck[1]);
         assert_eq!(stuck[4], stuck[1]);
         let blind = run(SensorFault::Blind { arm: 2 }, 2);
-        assert!(blind.iter().all(|d| d.len() == 1 && d[0].arm == Arm::A3));
+        assert!(blind
+            .iter()
+            .all(|d| d.len() == 1 && d[0].lane == Arm::A3.in_lane()));
     }
 
     #[test]

@@ -115,7 +115,7 @@ mod tests {
     fn det(track: u16, distance_m: f32, speed: f32) -> DetectedCar {
         DetectedCar {
             track,
-            arm: Arm::A2,
+            lane: Arm::A2.in_lane(),
             distance_m,
             speed,
             zone: Zone::Approaching,

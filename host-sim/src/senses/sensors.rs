@@ -317,7 +317,7 @@ fn push_detections<'a, R: Rng>(
     {
         out.push(DetectedCar {
             track: c.index as u16,
-            arm: c.route.clane(),
+            lane: c.route.clane().in_lane(),
             distance_m: noisy(-c.x, cfg.sigma_other_m, rng) as f32,
             speed: noisy(c.v, cfg.sigma_other_speed, rng).max(0.0) as f32,
             zone: c.zone,

@@ -47,7 +47,7 @@ pub fn exact_sensors<const N: usize>(
         .filter(|(j, _)| *j != i)
         .map(|(j, c)| DetectedCar {
             track: j as u16,
-            arm: c.route().clane(),
+            lane: c.route().clane().in_lane(),
             distance_m: -position(j, slot),
             speed: APPROACH_SPEED,
             zone: Zone::Approaching,

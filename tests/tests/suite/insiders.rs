@@ -35,7 +35,7 @@ fn run(params: Params, slots: u32) -> (Controller<4>, Vec<Event>) {
             let lights = cars[j].phase().light_for(cars[j].params());
             let other = DetectedCar {
                 track: j as u16,
-                arm: routes[j].clane(),
+                lane: routes[j].clane().in_lane(),
                 distance_m: true_d[j],
                 speed: V,
                 zone: Zone::Approaching,

@@ -44,7 +44,7 @@ fn timed_clearance_starts_a_waiting_car_while_the_other_still_leaves() {
     // car 1's front 1 m + one car length past its entry into COL: its rear 1 m in
     let inside = DetectedCar {
         track: 1,
-        arm: Arm::A1,
+        lane: Arm::A1.in_lane(),
         distance_m: -(entry + 1.0 + p.vehicle.car_length_m),
         speed: 8.0,
         zone: Zone::Inside,

@@ -264,7 +264,7 @@ fn more_cars_than_capacity_stay_in_sd() {
         .enumerate()
         .map(|(k, &arm)| DetectedCar {
             track: k as u16,
-            arm,
+            lane: arm.in_lane(),
             distance_m: 150.0,
             speed: 12.0,
             zone: Zone::Approaching,
@@ -363,7 +363,7 @@ fn nan_own_position_and_bad_detections() {
     // a detected car with NaN fields blocks the SD crossing rule
     let nan = DetectedCar {
         track: 5,
-        arm: ftic_core::Arm::A2,
+        lane: ftic_core::Arm::A2.in_lane(),
         distance_m: f32::NAN,
         speed: 1.0,
         zone: Zone::Approaching,
