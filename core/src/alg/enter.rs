@@ -20,9 +20,7 @@
 //! lanes and the [`HeldDigest`] of its contents) is carried in `MSGACK`, so cars that complete
 //! always hold the same set, byte for byte (`docs/PROTOCOL.md` §2.1, §13).
 
-use crate::junction::cross::in_lane;
-use crate::junction::geometry::Arm;
-use crate::junction::model::LaneSet;
+use crate::junction::model::{InLane, LaneSet};
 use crate::wire::message::{Frame, HeldDigest, MsgAck, MsgEnter};
 use core::fmt;
 
@@ -40,8 +38,8 @@ pub enum RoundState {
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct Peer {
-    /// Its lane.
-    pub arm: Arm,
+    /// Its incoming lane.
+    pub lane: InLane,
     /// Its `MSGENTER`, once received.
     pub enter: Option<MsgEnter>,
     /// Its `MSGACK` of the slot being read certified exactly what this car's own `MSGACK` of
@@ -119,6 +117,7 @@ impl core::error::Error for RoundError {}
 #[derive(Clone, Debug, PartialEq)]
 pub struct EnterRound<const N: usize> {
     own: MsgEnter,
+    own_lane: InLane,
     peers: heapless::Vec<Peer, N>,
     state: RoundState,
     failures: u16,
@@ -131,11 +130,18 @@ pub struct EnterRound<const N: usize> {
 }
 
 impl<const N: usize> EnterRound<N> {
-    /// Starts a round in `slot` with the car's own (fixed) `MSGENTER` and the competitor lanes.
+    /// Starts a round in `slot` with the car's own (fixed) `MSGENTER`, its incoming lane and the
+    /// competitor lanes.
     #[inline(always)] // built in its place in the state, not returned through the stack (an MCU's RAM)
-    pub fn new(own: MsgEnter, competitors: LaneSet, slot: u32) -> Result<Self, RoundError> {
+    pub fn new(
+        own: MsgEnter,
+        own_lane: InLane,
+        competitors: LaneSet,
+        slot: u32,
+    ) -> Result<Self, RoundError> {
         let mut r = EnterRound {
             own,
+            own_lane,
             peers: heapless::Vec::new(),
             state: RoundState::Enter,
             failures: 0,
@@ -144,16 +150,14 @@ impl<const N: usize> EnterRound<N> {
             digest: HeldDigest::default(),
             fresh: false,
         };
-        for arm in Arm::ALL {
-            if arm != own.clane && competitors.contains(in_lane(arm)) {
-                r.peers
-                    .push(Peer {
-                        arm,
-                        enter: None,
-                        acked: false,
-                    })
-                    .map_err(|_| RoundError::TooManyPeers)?;
-            }
+        for lane in competitors.without(own_lane).iter() {
+            r.peers
+                .push(Peer {
+                    lane,
+                    enter: None,
+                    acked: false,
+                })
+                .map_err(|_| RoundError::TooManyPeers)?;
         }
         Ok(r)
     }
@@ -208,18 +212,14 @@ impl<const N: usize> EnterRound<N> {
         self.peers
             .iter()
             .filter(|p| p.enter.is_some())
-            .fold(LaneSet::single(self.own.lane()), |s, p| {
-                s.with(in_lane(p.arm))
-            })
+            .fold(LaneSet::single(self.own_lane), |s, p| s.with(p.lane))
     }
 
     /// Lanes of the round, the own included.
     pub fn lanes(&self) -> LaneSet {
         self.peers
             .iter()
-            .fold(LaneSet::single(self.own.lane()), |s, p| {
-                s.with(in_lane(p.arm))
-            })
+            .fold(LaneSet::single(self.own_lane), |s, p| s.with(p.lane))
     }
 
     /// True if every competitor's `MSGENTER` is held.
@@ -240,7 +240,7 @@ impl<const N: usize> EnterRound<N> {
         self.own.write_digest(h);
         h.write_usize(self.peers.len());
         for p in &self.peers {
-            h.write_u8(p.arm.index());
+            h.write_u8(p.lane.index());
             match &p.enter {
                 None => h.write_u8(0),
                 Some(e) => {
@@ -271,13 +271,14 @@ impl<const N: usize> EnterRound<N> {
         }
     }
 
-    /// Feeds one received `MSGENTER`. `may_extend` says whether its lane, if not yet in the
-    /// round, shows a competitor on the sensors.
-    pub fn on_enter(&mut self, e: &MsgEnter, may_extend: bool) -> RxOutcome {
-        if e.clane == self.own.clane {
+    /// Feeds one received `MSGENTER` from incoming lane `lane` (its `CLANE`, resolved by the
+    /// receiver's junction). `may_extend` says whether its lane, if not yet in the round, shows
+    /// a competitor on the sensors.
+    pub fn on_enter(&mut self, e: &MsgEnter, lane: InLane, may_extend: bool) -> RxOutcome {
+        if lane == self.own_lane {
             return RxOutcome::OwnLane;
         }
-        if let Some(p) = self.peers.iter_mut().find(|p| p.arm == e.clane) {
+        if let Some(p) = self.peers.iter_mut().find(|p| p.lane == lane) {
             let outcome = match &p.enter {
                 None => {
                     p.enter = Some(*e);
@@ -295,7 +296,7 @@ impl<const N: usize> EnterRound<N> {
             return RxOutcome::NotCompeting;
         }
         match self.peers.push(Peer {
-            arm: e.clane,
+            lane,
             enter: Some(*e),
             acked: false,
         }) {
@@ -326,12 +327,11 @@ impl<const N: usize> EnterRound<N> {
         }
     }
 
-    /// True if `e` is exactly the `MSGENTER` held for its lane: feeding it again changes
-    /// nothing ([`RxOutcome::Duplicate`]), so it needs no signature check ([`crate::wire::auth`]).
+    /// True if `e` is exactly the `MSGENTER` held for its lane (a held one is kept under its
+    /// own lane): feeding it again changes nothing ([`RxOutcome::Duplicate`]), so it needs no
+    /// signature check ([`crate::wire::auth`]).
     pub fn holds(&self, e: &MsgEnter) -> bool {
-        self.peers
-            .iter()
-            .any(|p| p.arm == e.clane && p.enter.as_ref() == Some(e))
+        self.peers.iter().any(|p| p.enter.as_ref() == Some(e))
     }
 
     /// True if `a` would count for this slot ([`RxOutcome::Acked`] by a peer not yet counted):
@@ -352,14 +352,16 @@ impl<const N: usize> EnterRound<N> {
             .is_some_and(|s| s.certifies_same(a, contents))
     }
 
-    /// Feeds a whole frame (`MSGENTER` first, so an `MSGACK` in the same frame can count).
+    /// Feeds a whole frame (`MSGENTER` first, so an `MSGACK` in the same frame can count);
+    /// `lane` is its `MSGENTER`'s incoming lane.
     pub fn on_frame(
         &mut self,
         f: &Frame,
+        lane: Option<InLane>,
         may_extend: bool,
         contents: bool,
     ) -> (Option<RxOutcome>, Option<RxOutcome>) {
-        let e = f.enter.as_ref().map(|e| self.on_enter(e, may_extend));
+        let e = (f.enter.as_ref().zip(lane)).map(|(e, l)| self.on_enter(e, l, may_extend));
         let a = f.ack.as_ref().map(|a| self.on_ack(a, contents));
         (e, a)
     }
@@ -430,13 +432,19 @@ impl<const N: usize> EnterRound<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::junction::cross::lanes_of;
+    use crate::junction::cross::{self, lanes_of};
+    use crate::junction::geometry::Arm;
     use crate::junction::geometry::{Route, Turn};
+
+    /// The incoming lane of a cross `MSGENTER`.
+    fn lane(e: &MsgEnter) -> InLane {
+        cross::incoming_arm(e.from).unwrap().in_lane()
+    }
 
     fn enter(uid: u32, arm: Arm) -> MsgEnter {
         MsgEnter::new(
             uid,
-            Route::with_turn(arm, Turn::Straight),
+            crate::junction::cross::ids(Route::with_turn(arm, Turn::Straight)),
             crate::junction::cross::default_digest(),
             uid as f32,
         )
@@ -447,11 +455,12 @@ mod tests {
     fn two_cars_no_failures_complete_in_three_slots() {
         let e1 = enter(1, Arm::A1);
         let e2 = enter(2, Arm::A2);
-        let mut r1: EnterRound<3> = EnterRound::new(e1, lanes_of(&[Arm::A2]), 1).unwrap();
+        let mut r1: EnterRound<3> =
+            EnterRound::new(e1, lane(&e1), lanes_of(&[Arm::A2]), 1).unwrap();
         // slot 1: r1 sends E only
         assert_eq!(r1.transmit(), (Some(e1), None));
         r1.begin_slot();
-        assert_eq!(r1.on_enter(&e2, false), RxOutcome::Stored);
+        assert_eq!(r1.on_enter(&e2, lane(&e2), false), RxOutcome::Stored);
         // slot 2: to ACK state, sends A only
         assert_eq!(r1.end_slot(2, 10), Progress::Pending { failure: false });
         let (e, a) = r1.transmit();
@@ -472,10 +481,10 @@ mod tests {
     #[test]
     fn ack_with_another_held_set_does_not_count() {
         let e1 = enter(1, Arm::A1);
-        let mut r: EnterRound<3> = EnterRound::new(e1, lanes_of(&[Arm::A2]), 1).unwrap();
+        let mut r: EnterRound<3> = EnterRound::new(e1, lane(&e1), lanes_of(&[Arm::A2]), 1).unwrap();
         r.transmit();
         r.begin_slot();
-        r.on_enter(&enter(2, Arm::A2), false);
+        r.on_enter(&enter(2, Arm::A2), lane(&enter(2, Arm::A2)), false);
         r.end_slot(2, 10);
         r.transmit();
         r.begin_slot();
@@ -492,25 +501,42 @@ mod tests {
 
     #[test]
     fn rejects_own_lane_conflicts_and_strangers() {
-        let mut r: EnterRound<1> =
-            EnterRound::new(enter(1, Arm::A1), lanes_of(&[Arm::A2]), 1).unwrap();
-        assert_eq!(r.on_enter(&enter(9, Arm::A1), true), RxOutcome::OwnLane);
+        let mut r: EnterRound<1> = EnterRound::new(
+            enter(1, Arm::A1),
+            lane(&enter(1, Arm::A1)),
+            lanes_of(&[Arm::A2]),
+            1,
+        )
+        .unwrap();
+        assert_eq!(
+            r.on_enter(&enter(9, Arm::A1), lane(&enter(9, Arm::A1)), true),
+            RxOutcome::OwnLane
+        );
         let before = r.held_digest();
-        assert_eq!(r.on_enter(&enter(2, Arm::A2), false), RxOutcome::Stored);
+        assert_eq!(
+            r.on_enter(&enter(2, Arm::A2), lane(&enter(2, Arm::A2)), false),
+            RxOutcome::Stored
+        );
         let stored = r.held_digest();
         assert_ne!(before, stored);
-        assert_eq!(r.on_enter(&enter(2, Arm::A2), false), RxOutcome::Duplicate);
         assert_eq!(
-            r.on_enter(&enter(3, Arm::A2), false),
+            r.on_enter(&enter(2, Arm::A2), lane(&enter(2, Arm::A2)), false),
+            RxOutcome::Duplicate
+        );
+        assert_eq!(
+            r.on_enter(&enter(3, Arm::A2), lane(&enter(3, Arm::A2)), false),
             RxOutcome::Conflicting
         );
         // the first MSGENTER stays: the digest does not follow the conflicting one
         assert_eq!(r.held_digest(), stored);
         assert_eq!(
-            r.on_enter(&enter(4, Arm::A3), false),
+            r.on_enter(&enter(4, Arm::A3), lane(&enter(4, Arm::A3)), false),
             RxOutcome::NotCompeting
         );
-        assert_eq!(r.on_enter(&enter(4, Arm::A3), true), RxOutcome::Full);
+        assert_eq!(
+            r.on_enter(&enter(4, Arm::A3), lane(&enter(4, Arm::A3)), true),
+            RxOutcome::Full
+        );
         assert_eq!(
             r.on_ack(
                 &MsgAck::new(77, LaneSet::EMPTY, HeldDigest::default()),
@@ -520,7 +546,7 @@ mod tests {
         );
         let too_many = lanes_of(&[Arm::A2, Arm::A3]);
         assert_eq!(
-            EnterRound::<1>::new(enter(1, Arm::A1), too_many, 1),
+            EnterRound::<1>::new(enter(1, Arm::A1), lane(&enter(1, Arm::A1)), too_many, 1),
             Err(RoundError::TooManyPeers)
         );
     }
@@ -531,14 +557,14 @@ mod tests {
     fn own_ack_follows_the_held_set_between_transmits() {
         let e1 = enter(1, Arm::A1);
         let lanes = lanes_of(&[Arm::A2, Arm::A3]);
-        let mut r: EnterRound<3> = EnterRound::new(e1, lanes, 1).unwrap();
-        r.on_enter(&enter(2, Arm::A2), false);
+        let mut r: EnterRound<3> = EnterRound::new(e1, lane(&e1), lanes, 1).unwrap();
+        r.on_enter(&enter(2, Arm::A2), lane(&enter(2, Arm::A2)), false);
         let (_, sent) = r.transmit();
         assert_eq!(sent, None, "not all MSGENTERs held yet");
-        r.on_enter(&enter(3, Arm::A3), false);
+        r.on_enter(&enter(3, Arm::A3), lane(&enter(3, Arm::A3)), false);
         let (_, sent) = r.transmit();
         let sent = sent.unwrap();
-        r.on_enter(&enter(4, Arm::A4), true);
+        r.on_enter(&enter(4, Arm::A4), lane(&enter(4, Arm::A4)), true);
         let now = r.own_ack();
         assert_ne!(now.digest, sent.digest);
         let all = [e1, enter(2, Arm::A2), enter(3, Arm::A3), enter(4, Arm::A4)];
@@ -548,8 +574,13 @@ mod tests {
 
     #[test]
     fn silence_falls_back_after_f_plus_one_failures() {
-        let mut r: EnterRound<2> =
-            EnterRound::new(enter(1, Arm::A1), lanes_of(&[Arm::A3]), 1).unwrap();
+        let mut r: EnterRound<2> = EnterRound::new(
+            enter(1, Arm::A1),
+            lane(&enter(1, Arm::A1)),
+            lanes_of(&[Arm::A3]),
+            1,
+        )
+        .unwrap();
         r.transmit();
         for s in 2..=4 {
             r.begin_slot();

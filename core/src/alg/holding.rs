@@ -81,9 +81,7 @@ pub fn release_params(p: &Params) -> Params {
 mod tests {
     use super::*;
     use crate::alg::sd::tests::car;
-    #[allow(unused_imports)]
-    use crate::junction::cross::{self, in_lane};
-    #[allow(unused_imports)]
+    use crate::junction::cross;
     use crate::junction::geometry::Arm;
 
     fn claim(arm: Arm, shown_lit: bool) -> OwnClaim {

@@ -12,9 +12,7 @@
 //! `C_i` proceeds and `|τ_j − τ_i| > τ_TH`. For two cars this is exactly the paper's rule
 //! (`docs/PROTOCOL.md`).
 
-use crate::junction::cross;
-use crate::junction::geometry::Arm;
-use crate::junction::model::LaneSet;
+use crate::junction::model::{LaneId, LaneSet};
 use crate::junction::view::JunctionView;
 use crate::wire::message::MsgEnter;
 use core::cmp::Ordering;
@@ -48,19 +46,22 @@ pub struct Decision {
     pub max_proceeding_tau: f32,
 }
 
-/// The total crossing order: `τ` ascending, then UID descending, then lane.
+/// The total crossing order: `τ` ascending, then UID descending, then incoming lane id.
 pub fn precedes(a: &MsgEnter, b: &MsgEnter) -> Ordering {
     a.tau_mti
         .total_cmp(&b.tau_mti)
         .then_with(|| b.uid.cmp(&a.uid))
-        .then_with(|| a.clane.cmp(&b.clane))
+        .then_with(|| a.from.cmp(&b.from))
 }
 
-/// True if the two cars' movements of junction `j` conflict (`COL ≠ ∅`); an invalid route
-/// conflicts with all.
+/// True if the two cars' movements of junction `j` conflict (`COL ≠ ∅`); a movement `j` does
+/// not have conflicts with all.
 fn conflict(j: &JunctionView, a: &MsgEnter, b: &MsgEnter) -> bool {
-    match (a.route(), b.route()) {
-        (Ok(ra), Ok(rb)) => j.conflicts(cross::movement(ra), cross::movement(rb)),
+    match (
+        j.movement_by_ids(a.from, a.to),
+        j.movement_by_ids(b.from, b.to),
+    ) {
+        (Some(ma), Some(mb)) => j.conflicts(ma, mb),
         _ => true,
     }
 }
@@ -102,16 +103,20 @@ impl Agreement {
         Agreement { order, proceed }
     }
 
-    /// The decision of the car with UID `uid`, if it is a member.
-    pub fn decision(&self, uid: u32) -> Option<Decision> {
+    /// The decision of the car with UID `uid`, if it is a member; lanes as junction `j` names
+    /// them (a member whose lane `j` lacks is in no set: none is, after [`crate::Frame::fits`]).
+    pub fn decision(&self, j: &JunctionView, uid: u32) -> Option<Decision> {
         let rank = self.order.iter().position(|m| m.uid == uid)?;
         let mut proceeding = LaneSet::EMPTY;
         let mut members = LaneSet::EMPTY;
         let mut max_tau = 0.0f32;
         for (k, m) in self.order.iter().enumerate() {
-            members = members.with(m.lane());
+            let Some(lane) = j.lane_of(m.from) else {
+                continue;
+            };
+            members = members.with(lane);
             if self.proceed & (1 << k) != 0 {
-                proceeding = proceeding.with(m.lane());
+                proceeding = proceeding.with(lane);
                 if m.tau_mti > max_tau {
                     max_tau = m.tau_mti;
                 }
@@ -126,15 +131,17 @@ impl Agreement {
         })
     }
 
-    /// Lane of the `k`-th car in the order.
-    pub fn lane(&self, k: usize) -> Option<Arm> {
-        self.order.get(k).map(|m| m.clane)
+    /// The incoming lane id of the `k`-th car in the order.
+    pub fn lane(&self, k: usize) -> Option<LaneId> {
+        self.order.get(k).map(|m| m.from)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::junction::cross;
+    use crate::junction::geometry::Arm;
     use crate::junction::geometry::{Route, Turn};
 
     /// A view of the paper's cross (every view holds every pair's conflict).
@@ -145,7 +152,7 @@ mod tests {
     fn e(uid: u32, arm: Arm, turn: Turn, tau: f32) -> MsgEnter {
         MsgEnter::new(
             uid,
-            Route::with_turn(arm, turn),
+            crate::junction::cross::ids(Route::with_turn(arm, turn)),
             crate::junction::cross::default_digest(),
             tau,
         )
@@ -204,8 +211,8 @@ mod tests {
             2.0,
         );
         assert_eq!(a.order[0].uid, 2);
-        assert!(a.decision(2).unwrap().proceed);
-        assert!(!a.decision(1).unwrap().proceed);
+        assert!(a.decision(&cross_view(), 2).unwrap().proceed);
+        assert!(!a.decision(&cross_view(), 1).unwrap().proceed);
         // equal MTI: the higher UID goes first (paper: UID_j > min UID_i)
         let a = Agreement::new(
             &cross_view(),
@@ -217,7 +224,10 @@ mod tests {
             2.0,
         );
         assert_eq!(a.order[0].uid, 2);
-        assert!(a.decision(2).unwrap().proceed && !a.decision(1).unwrap().proceed);
+        assert!(
+            a.decision(&cross_view(), 2).unwrap().proceed
+                && !a.decision(&cross_view(), 1).unwrap().proceed
+        );
     }
 
     #[test]
@@ -252,15 +262,18 @@ mod tests {
         let first = e(1, Arm::A1, Turn::Straight, 1.0);
         let middle = e(2, Arm::A2, Turn::Straight, 1.5);
         let last = e(3, Arm::A3, Turn::Left, 4.0);
-        assert!(last.route().unwrap().conflicts(middle.route().unwrap()));
+        assert!(last
+            .cross_route()
+            .unwrap()
+            .conflicts(middle.cross_route().unwrap()));
         let a = Agreement::new(&cross_view(), [last, middle, first].into_iter(), 2.0);
-        assert!(a.decision(1).unwrap().proceed);
-        assert!(!a.decision(2).unwrap().proceed);
+        assert!(a.decision(&cross_view(), 1).unwrap().proceed);
+        assert!(!a.decision(&cross_view(), 2).unwrap().proceed);
         assert!(
-            !a.decision(3).unwrap().proceed,
+            !a.decision(&cross_view(), 3).unwrap().proceed,
             "paper's rule: |4 - 1| > 2 would proceed"
         );
-        let d = a.decision(3).unwrap();
+        let d = a.decision(&cross_view(), 3).unwrap();
         assert_eq!(d.proceeding, cross::lanes_of(&[Arm::A1]));
         assert_eq!(d.members.len(), 3);
     }

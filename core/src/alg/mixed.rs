@@ -119,9 +119,6 @@ pub fn unconnected_clear(
 mod tests {
     use super::*;
     use crate::alg::sd::tests::car;
-    #[allow(unused_imports)]
-    use crate::junction::cross::{self, in_lane};
-    #[allow(unused_imports)]
     use crate::junction::geometry::Arm;
     use crate::junction::geometry::{Route, Turn};
     use crate::perceive::sensor::Light;

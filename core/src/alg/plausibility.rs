@@ -50,7 +50,8 @@ pub fn is_implausible(j: &JunctionView, e: &MsgEnter, seen: &[DetectedCar], p: &
     if !e.tau_mti.is_finite() {
         return true;
     }
-    sensor::front_approaching(e.lane(), seen)
+    j.lane_of(e.from)
+        .and_then(|lane| sensor::front_approaching(lane, seen))
         .is_some_and(|c| e.tau_mti + TIME_TOLERANCE_S < earliest_mti(j, c, p))
 }
 
@@ -64,7 +65,7 @@ mod tests {
     fn claim(arm: Arm, tau: f32) -> MsgEnter {
         MsgEnter::new(
             7,
-            Route::with_turn(arm, Turn::Straight),
+            crate::junction::cross::ids(Route::with_turn(arm, Turn::Straight)),
             crate::junction::cross::default_digest(),
             tau,
         )

@@ -233,9 +233,6 @@ pub fn sd_clear(own: &JunctionView, reach: &Reach, others: &[DetectedCar], p: &P
 pub(crate) mod tests {
     use super::*;
     use crate::junction::cross::lanes_of;
-    #[allow(unused_imports)]
-    use crate::junction::cross::{self, in_lane};
-    #[allow(unused_imports)]
     use crate::junction::geometry::Arm;
     use crate::junction::geometry::{Route, Turn};
 

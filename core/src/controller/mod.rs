@@ -45,7 +45,7 @@ use crate::alg::mainctrl::{Agreement, Decision};
 use crate::alg::sd::{self, Cond3Latch};
 use crate::junction::geometry::Route;
 use crate::junction::kinematics;
-use crate::junction::model::JunctionDigest;
+use crate::junction::model::{Junction, JunctionDigest, MovementId};
 use crate::junction::view::JunctionView;
 use crate::params::{Params, ParamsError};
 use crate::perceive::crosscheck::CrossCheck;
@@ -65,6 +65,8 @@ pub enum ControllerError {
     Params(ParamsError),
     /// `MAX_PEERS` must be in `1..=31`.
     Capacity,
+    /// The movement is not one of the junction's ([`Controller::on_junction`]).
+    Movement(MovementId),
 }
 
 impl fmt::Display for ControllerError {
@@ -72,6 +74,9 @@ impl fmt::Display for ControllerError {
         match self {
             ControllerError::Params(e) => write!(f, "{e}"),
             ControllerError::Capacity => write!(f, "MAX_PEERS must be in 1..=31"),
+            ControllerError::Movement(m) => {
+                write!(f, "movement {} is not one of the junction's", m.index())
+            }
         }
     }
 }
@@ -109,11 +114,12 @@ struct Concluded {
 #[repr(C)]
 pub struct Controller<const MAX_PEERS: usize> {
     uid: u32,
-    route: Route,
+    /// The route, when the junction is the paper's cross ([`Controller::route`]).
+    route: Option<Route>,
     params: Params,
-    /// The digest of the junction `params` describe (the paper's cross with its lane width,
-    /// [`crate::junction::cross::digest`]): every `MSGENTER` carries it, and a frame with
-    /// another is ignored ([`Event::OtherJunction`]).
+    /// The digest of the junction's description ([`Junction::digest`]; on the paper's cross
+    /// with the lane width of `params`, [`crate::junction::cross::digest`]): every `MSGENTER`
+    /// carries it, and a frame with another is ignored ([`Event::OtherJunction`]).
     junction: JunctionDigest,
     /// The standard-normal quantile of `ε` (eq. (2)), derived from `params` once.
     z_eps: f32,
@@ -126,7 +132,7 @@ pub struct Controller<const MAX_PEERS: usize> {
     cross: CrossCheck,
     history: History,
     /// The junction as this car's rules read it: its own movement's path and what they ask of
-    /// every other movement (built once, from the cross of `params`' lane width).
+    /// every other movement (built once, for its movement of the junction).
     // Last, and the struct laid out in declaration order: the 1.2 KB table after the fields the
     // step reads most keeps their offsets small (short load encodings on an MCU, less code than
     // with the table first, where the compiler put it; the image's size is in docs/MEMORY.md).
@@ -134,8 +140,51 @@ pub struct Controller<const MAX_PEERS: usize> {
 }
 
 impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
-    /// A controller for the car `uid` on `route`; validates `params`.
+    /// A controller for the car `uid` on `route` of the paper's cross with the lane width of
+    /// `params` ([`Junction::four_arm_cross`], whose view it builds from the routes without
+    /// the junction); validates `params`.
     pub fn new(uid: u32, route: Route, params: Params) -> Result<Self, ControllerError> {
+        let w = params.vehicle.lane_width_m;
+        let digest = crate::junction::cross::digest(w);
+        Self::with_view(
+            uid,
+            Some(route),
+            params,
+            JunctionView::cross(route, w),
+            digest,
+        )
+    }
+
+    /// A controller for the car `uid` on `movement` of junction `junction` (any junction of the
+    /// model, `docs/JUNCTIONS.md`); validates `params` and the movement. Its `MSGENTER`s name
+    /// the movement by its lanes' ids and carry `junction`'s digest. On the paper's cross
+    /// ([`Junction::four_arm_cross`] with the lane width of `params`) it is the controller
+    /// [`Controller::new`] builds for the movement's route.
+    pub fn on_junction(
+        uid: u32,
+        junction: &Junction,
+        movement: MovementId,
+        params: Params,
+    ) -> Result<Self, ControllerError> {
+        let view =
+            JunctionView::new(junction, movement).ok_or(ControllerError::Movement(movement))?;
+        let digest = junction.digest();
+        let cross = crate::junction::cross::digest(params.vehicle.lane_width_m);
+        let route = (digest == cross)
+            .then(|| crate::junction::cross::route(movement))
+            .flatten();
+        Self::with_view(uid, route, params, view, digest)
+    }
+
+    /// Built in its place (an MCU's stack holds one controller, not a copy on the way).
+    #[inline(always)]
+    fn with_view(
+        uid: u32,
+        route: Option<Route>,
+        params: Params,
+        view: JunctionView,
+        junction: JunctionDigest,
+    ) -> Result<Self, ControllerError> {
         if MAX_PEERS == 0 || MAX_PEERS > 31 {
             return Err(ControllerError::Capacity);
         }
@@ -144,8 +193,8 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
             uid,
             route,
             params,
-            junction: crate::junction::cross::digest(params.vehicle.lane_width_m),
-            view: JunctionView::cross(route, params.vehicle.lane_width_m),
+            junction,
+            view,
             z_eps: estimator::tail_quantile(params.paper.epsilon),
             kf: Kalman::new(),
             last_slot: None,
@@ -171,7 +220,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
     ) -> Result<(), ControllerError> {
         params.validate()?;
         self.uid = uid;
-        self.route = route;
+        self.route = Some(route);
         self.params = params;
         self.junction = crate::junction::cross::digest(params.vehicle.lane_width_m);
         self.view.become_cross(route, params.vehicle.lane_width_m);
@@ -192,9 +241,19 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
         self.uid
     }
 
-    /// The car's route.
-    pub fn route(&self) -> Route {
+    /// The car's route of the paper's cross; `None` on another junction.
+    pub fn route(&self) -> Option<Route> {
         self.route
+    }
+
+    /// The car's movement of its junction.
+    pub fn movement(&self) -> MovementId {
+        self.view.own()
+    }
+
+    /// The junction as this car's rules read it ([`JunctionView`]).
+    pub fn view(&self) -> &JunctionView {
+        &self.view
     }
 
     /// The digest of the junction description this car holds ([`JunctionDigest`]): every
@@ -267,8 +326,9 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
     /// then on.
     pub fn write_digest<H: core::hash::Hasher>(&self, h: &mut H) {
         h.write_u32(self.uid);
-        h.write_u8(self.route.clane().index());
-        h.write_u8(self.route.nlane().index());
+        // the own movement's lanes (on the cross the arms' indices)
+        h.write_u8(self.view.own_lane().index());
+        h.write_u8(self.view.path().to().index());
         let mut buf = [0u8; PARAMS_ENCODED_MAX];
         h.write(postcard::to_slice(&self.params, &mut buf).map_or(&[][..], |b| &*b));
         self.kf.write_digest(h);
@@ -319,7 +379,7 @@ impl<const MAX_PEERS: usize> Controller<MAX_PEERS> {
     fn apply(&mut self, t: Transition<MAX_PEERS>, out: &mut output::SlotOutput) {
         match t {
             Transition::StartRound { own, peers, slot } => {
-                match EnterRound::new(own, peers, slot) {
+                match EnterRound::new(own, self.view.own_lane(), peers, slot) {
                     Ok(r) => {
                         self.state = State::Negotiating(r);
                         self.history.rounds = self.history.rounds.saturating_add(1);
@@ -451,15 +511,15 @@ mod tests {
     use crate::junction::geometry::{Arm, Turn};
     use crate::perceive::sensor::SensorFrame;
 
-    /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 2 040 + 24·N bytes on a 64-bit
-    /// host (2 016 + 24·N measured, of which 1 200 B are the junction view, 392 B the track
+    /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 2 072 + 24·N bytes on a 64-bit
+    /// host (2 048 + 24·N measured, of which 1 232 B are the junction view, 392 B the track
     /// memory, 24 B the sensor cross-checks and 56 B the held-set digests of the round and the
     /// ACK linger; a peer's 24 B are mostly its 20-byte `MSGENTER`, the junction digest
     /// included); a 2¼ KiB budget holds for N ≤ 8.
     #[test]
     fn size_of_controller_within_budget() {
         fn budget(n: usize) -> usize {
-            2_040 + 24 * n
+            2_072 + 24 * n
         }
         assert!(core::mem::size_of::<Controller<2>>() <= budget(2));
         assert!(core::mem::size_of::<Controller<4>>() <= budget(4));
@@ -515,6 +575,29 @@ mod tests {
         assert_eq!(c, before);
         assert_eq!(c.restart(9, route, q), Ok(()));
         assert_eq!(c, fresh);
+    }
+
+    /// A controller for a movement of the paper's cross built as a junction of the model is the
+    /// one `new` builds for its route; a movement the junction lacks is refused.
+    #[test]
+    fn a_controller_on_the_cross_junction_is_the_cross_controller() {
+        let p = Params::default();
+        let j = Junction::four_arm_cross(p.vehicle.lane_width_m).unwrap();
+        for r in (0..12).filter_map(Route::from_index) {
+            let m = crate::junction::cross::movement(r);
+            let on: Controller<4> = Controller::on_junction(3, &j, m, p).unwrap();
+            assert_eq!(on, Controller::new(3, r, p).unwrap());
+            assert_eq!((on.route(), on.movement()), (Some(r), m));
+        }
+        let other = Junction::four_arm_cross(3.0).unwrap();
+        let m = crate::junction::cross::movement(Route::with_turn(Arm::A2, Turn::Left));
+        let on: Controller<4> = Controller::on_junction(3, &other, m, p).unwrap();
+        assert_eq!((on.route(), on.junction_digest()), (None, other.digest()));
+        let past = MovementId(12);
+        assert_eq!(
+            Controller::<4>::on_junction(3, &j, past, p).err(),
+            Some(ControllerError::Movement(past))
+        );
     }
 
     /// The COND3 latch is part of the digest while it can still matter (in `Approach`): two

@@ -12,9 +12,9 @@ use crate::alg::estimator;
 use crate::alg::exit::{ExitStatus, ExitWait};
 use crate::alg::mainctrl::{Agreement, Decision, MAX_ROUND};
 use crate::alg::plausibility;
-use crate::junction::cross;
+
 use crate::junction::kinematics;
-use crate::junction::model::{LaneSet, MovementId, ZoneSet};
+use crate::junction::model::{InLane, LaneSet, MovementId, ZoneSet};
 use crate::perceive::crosscheck::CrossCheck;
 use crate::perceive::sensor::{DetectedCar, Light, SensorFrame};
 use crate::perceive::tracks::TrackMap;
@@ -81,27 +81,33 @@ impl<const N: usize> Controller<N> {
                     out.push(Event::OtherJunction { sender: f.sender })
                 }
                 Ok((f, seal)) => {
+                    if let Err(e) = f.fits(&self.view) {
+                        out.push(Event::Decode(e));
+                        continue;
+                    }
                     let own = self.view.own_lane();
                     let p = &self.params;
-                    let unseen = f
-                        .enter
+                    // the MSGENTER's incoming lane (it fits the junction: always known)
+                    let lane = f.enter.and_then(|e| self.view.lane_of(e.from));
+                    let unseen = lane
                         .filter(|_| p.rules.sensor_checks)
-                        .filter(|e| CrossCheck::would_mark(e, own, seen));
+                        .filter(|&l| CrossCheck::would_mark(l, own, seen));
                     if p.rules.signed_frames
                         && matters(&f, round.as_deref(), unseen.is_some(), contents)
                         && authenticate::verify(&f, seal, auth, out).is_err()
                     {
                         continue;
                     }
-                    if let Some(e) = unseen {
-                        self.cross.mark(e.lane());
-                        out.push(Event::Unseen(e.clane));
+                    if let (Some(l), Some(e)) = (unseen, f.enter) {
+                        self.cross.mark(l);
+                        out.push(Event::Unseen(e.from));
                     }
                     if let Some(r) = round.as_deref_mut() {
                         let view = &self.view;
                         let implausible =
                             |e: &MsgEnter| plausibility::is_implausible(view, e, seen, p);
-                        fault = fault.or(feed(r, &f, competitors, contents, implausible, out));
+                        let heard = Heard { frame: &f, lane };
+                        fault = fault.or(feed(r, heard, competitors, contents, implausible, out));
                     }
                 }
             }
@@ -171,7 +177,7 @@ impl<const N: usize> Controller<N> {
         } else {
             Linger::Idle
         };
-        let Some(d) = agreement.decision(self.uid) else {
+        let Some(d) = agreement.decision(&self.view, self.uid) else {
             return Transition::FallBack(FallbackReason::Failures);
         };
         out.push(Event::MainCtrl {
@@ -231,8 +237,8 @@ impl<const N: usize> Controller<N> {
         let mut col = ZoneSet::EMPTY;
         for (k, m) in agreement.order.iter().enumerate() {
             if agreement.proceed & (1 << k) != 0 {
-                if let Ok(r) = m.route() {
-                    col = col.union(self.view.col(cross::movement(r)));
+                if let Some(mv) = self.view.movement_by_ids(m.from, m.to) {
+                    col = col.union(self.view.col(mv));
                 }
             }
         }
@@ -255,14 +261,16 @@ impl<const N: usize> Controller<N> {
     fn trusted_lanes(&self, a: &Agreement, d: &Decision) -> LaneSet {
         let mut trusted = LaneSet::EMPTY;
         for (k, m) in a.order.iter().enumerate() {
-            let conflicts = m.route().map_or(true, |r| {
-                self.view.conflicts(self.view.own(), cross::movement(r))
-            });
+            let conflicts = (self.view.movement_by_ids(m.from, m.to))
+                .is_none_or(|mv| self.view.conflicts(self.view.own(), mv));
+            let lane = self.view.lane_of(m.from);
             if a.proceed & (1 << k) != 0
                 && m.uid != self.uid
                 && (k < usize::from(d.rank) || !conflicts)
             {
-                trusted = trusted.with(m.lane());
+                if let Some(lane) = lane {
+                    trusted = trusted.with(lane);
+                }
             }
         }
         trusted
@@ -273,10 +281,10 @@ impl<const N: usize> Controller<N> {
     fn ahead(&self, a: &Agreement, d: &Decision) -> heapless::Vec<Option<MovementId>, MAX_ROUND> {
         let mut ahead = heapless::Vec::new();
         for (k, m) in a.order.iter().enumerate().take(usize::from(d.rank)) {
-            let entry = match m.route().map(cross::movement) {
-                Err(_) => None,
-                Ok(r) if a.proceed & (1 << k) != 0 && !self.view.col(r).is_empty() => Some(r),
-                Ok(_) => continue,
+            let entry = match self.view.movement_by_ids(m.from, m.to) {
+                None => None,
+                Some(r) if a.proceed & (1 << k) != 0 && !self.view.col(r).is_empty() => Some(r),
+                Some(_) => continue,
             };
             // at most MAX_ROUND members, so this always fits
             let _ = ahead.push(entry);
@@ -327,7 +335,8 @@ impl<const N: usize> Controller<N> {
         if !send {
             return None;
         }
-        let own = match MsgEnter::new(self.uid, self.route, self.junction, self.own_mti()) {
+        let ids = self.view.own_ids();
+        let own = match MsgEnter::new(self.uid, ids, self.junction, self.own_mti()) {
             Ok(m) => m,
             Err(e) => {
                 out.push(Event::Encode(e));
@@ -342,6 +351,13 @@ impl<const N: usize> Controller<N> {
     }
 }
 
+/// A decoded frame that fits the junction, with its `MSGENTER`'s incoming lane.
+#[derive(Clone, Copy)]
+struct Heard<'a> {
+    frame: &'a Frame,
+    lane: Option<InLane>,
+}
+
 /// Feeds one decoded frame of a peer to the round; returns why the round must be left, if the
 /// frame shows that it cannot agree: an `MSGENTER` from the own lane, (with content-bound ACKs)
 /// one that conflicts with the `MSGENTER` held for its lane, or one newly held that
@@ -350,14 +366,15 @@ impl<const N: usize> Controller<N> {
 /// was verified ([`super::authenticate`]), so an unverified frame stays inert.
 fn feed<const N: usize>(
     r: &mut EnterRound<N>,
-    f: &Frame,
+    heard: Heard<'_>,
     competitors: LaneSet,
     contents: bool,
     implausible: impl Fn(&MsgEnter) -> bool,
     out: &mut SlotOutput,
 ) -> Option<FallbackReason> {
-    let may_extend = f.enter.is_some_and(|e| competitors.contains(e.lane()));
-    let (e, a) = r.on_frame(f, may_extend, contents);
+    let Heard { frame: f, lane } = heard;
+    let may_extend = lane.is_some_and(|l| competitors.contains(l));
+    let (e, a) = r.on_frame(f, lane, may_extend, contents);
     let mut fault = None;
     for o in [e, a].into_iter().flatten() {
         let newly_held = matches!(o, RxOutcome::Stored | RxOutcome::Extended);

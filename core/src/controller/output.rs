@@ -7,8 +7,7 @@ pub use super::mode::{FallbackReason, Mode};
 use super::state::Phase;
 use crate::alg::enter::RxOutcome;
 use crate::alg::estimator::EstimatorError;
-use crate::junction::geometry::Arm;
-use crate::junction::model::LaneSet;
+use crate::junction::model::{LaneId, LaneSet};
 use crate::perceive::sensor::Light;
 use crate::wire::auth::AuthError;
 use crate::wire::message::{MessageError, Signature, ValidFrame, MAX_FRAME};
@@ -95,9 +94,9 @@ pub enum Event {
     Clock(ClockFault),
     /// No position estimate yet: the car brakes.
     NoEstimate,
-    /// A V2V frame came from a lane on which the sensors show no car: the lane blocks commits
-    /// for a while ([`crate::perceive::crosscheck`]).
-    Unseen(Arm),
+    /// A V2V frame came from a lane (its id) on which the sensors show no car: the lane blocks
+    /// commits for a while ([`crate::perceive::crosscheck`]).
+    Unseen(LaneId),
     /// The sensors repeated a view of moving cars bit for bit: a commit is blocked
     /// ([`crate::perceive::crosscheck`]).
     SensorStuck,

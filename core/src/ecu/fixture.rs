@@ -89,7 +89,13 @@ pub fn enter_frame(k: usize, tau: f32, slot: u32) -> Bytes {
     encode(Frame::new(
         uid,
         slot,
-        MsgEnter::new(uid, route, crate::junction::cross::default_digest(), tau).ok(),
+        MsgEnter::new(
+            uid,
+            crate::junction::cross::ids(route),
+            crate::junction::cross::default_digest(),
+            tau,
+        )
+        .ok(),
         None,
     ))
 }

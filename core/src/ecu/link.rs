@@ -324,7 +324,7 @@ mod tests {
     fn full_frame(uid: u32) -> heapless::Vec<u8, MAX_FRAME> {
         let enter = MsgEnter::new(
             uid,
-            Route::with_turn(Arm::A2, Turn::Left),
+            crate::junction::cross::ids(Route::with_turn(Arm::A2, Turn::Left)),
             crate::junction::cross::default_digest(),
             1.0e9,
         )
@@ -399,7 +399,7 @@ mod tests {
             .push(
                 MsgEnter::new(
                     u32::MAX,
-                    Route::with_turn(Arm::A4, Turn::Left),
+                    crate::junction::cross::ids(Route::with_turn(Arm::A4, Turn::Left)),
                     crate::junction::cross::default_digest(),
                     1.0e9,
                 )

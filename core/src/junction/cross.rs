@@ -46,6 +46,11 @@ pub const fn in_lane(arm: Arm) -> InLane {
     InLane(arm.index())
 }
 
+/// The lane ids of route `r` (what its `MSGENTER` names): incoming `H_kR`, outgoing `H_lL`.
+pub const fn ids(r: Route) -> (LaneId, LaneId) {
+    (incoming_id(r.clane()), outgoing_id(r.nlane()))
+}
+
 /// The movement of the cross that is route `r`: movement `i` is route `i` ([`Route::index`]).
 pub const fn movement(r: Route) -> MovementId {
     MovementId(r.index() as u8)

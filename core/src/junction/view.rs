@@ -18,7 +18,8 @@ use crate::junction::build::NO_MOVEMENT;
 use crate::junction::cross;
 use crate::junction::geometry::{Route, Turn, ROUTES};
 use crate::junction::model::{
-    InLane, Junction, Movement, MovementId, OutLane, ZoneSet, MAX_INCOMING, MAX_MOVEMENTS,
+    InLane, Junction, LaneId, LaneSet, Movement, MovementId, OutLane, ZoneSet, MAX_INCOMING,
+    MAX_MOVEMENTS, MAX_OUTGOING,
 };
 
 /// What the rules ask of one movement of the junction, seen from the own movement.
@@ -58,6 +59,11 @@ pub struct JunctionView {
     n_movements: u8,
     centres: [f32; MAX_INCOMING],
     n_incoming: u8,
+    /// The incoming lanes' ids in the description (what the wire names them by), by index.
+    in_ids: [LaneId; MAX_INCOMING],
+    /// The outgoing lanes' ids, by index.
+    out_ids: [LaneId; MAX_OUTGOING],
+    n_outgoing: u8,
     longest_m: f32,
     shortest_m: f32,
 }
@@ -77,6 +83,13 @@ impl JunctionView {
         }
         view.n_movements = u8::try_from(j.movements().len()).ok()?;
         view.n_incoming = u8::try_from(j.incoming().len()).ok()?;
+        view.n_outgoing = u8::try_from(j.outgoing().len()).ok()?;
+        for (id, lane) in view.in_ids.iter_mut().zip(j.incoming()) {
+            *id = lane.id;
+        }
+        for (id, lane) in view.out_ids.iter_mut().zip(j.outgoing()) {
+            *id = lane.id;
+        }
         view.measure();
         for (i, centre) in (0..view.n_incoming).zip(view.centres.iter_mut()) {
             let of_lane = || j.movements().iter().filter(move |m| m.from() == InLane(i));
@@ -114,6 +127,14 @@ impl JunctionView {
         }
         self.n_movements = ROUTES as u8;
         self.n_incoming = 4;
+        self.n_outgoing = 4;
+        // the arms' lane ids, and none past them (a view restarted from another junction)
+        let arms = crate::junction::geometry::Arm::ALL;
+        for (k, (i, o)) in self.in_ids.iter_mut().zip(&mut self.out_ids).enumerate() {
+            let arm = arms.get(k);
+            *i = arm.map_or(LaneId(0), |&a| cross::incoming_id(a));
+            *o = arm.map_or(LaneId(0), |&a| cross::outgoing_id(a));
+        }
         self.measure();
         // every arm's straight path is two lane widths: x_S is one past the line
         let centre = 0.5 * Route::with_turn(own.clane(), Turn::Straight).path_length(w);
@@ -144,6 +165,9 @@ impl JunctionView {
             n_movements: 0,
             centres: [0.0; MAX_INCOMING],
             n_incoming: 0,
+            in_ids: [LaneId(0); MAX_INCOMING],
+            out_ids: [LaneId(0); MAX_OUTGOING],
+            n_outgoing: 0,
             longest_m: 0.0,
             shortest_m: 0.0,
         }
@@ -230,6 +254,11 @@ impl JunctionView {
         self.row(m).map(|r| r.to)
     }
 
+    /// The turn of movement `m` (what a car on it signals).
+    pub fn turn(&self, m: MovementId) -> Option<Turn> {
+        self.row(m).map(|r| r.turn)
+    }
+
     /// The own incoming lane.
     pub const fn own_lane(&self) -> InLane {
         self.path.from()
@@ -240,6 +269,52 @@ impl JunctionView {
     /// ([`crate::alg::sd::sd_clear`], [`crate::alg::guard::v2v_clear`]).
     pub const fn has_lane(&self, lane: InLane) -> bool {
         lane.index() < self.n_incoming
+    }
+
+    /// Every incoming lane of the junction.
+    pub fn lanes(&self) -> LaneSet {
+        (0..self.n_incoming).fold(LaneSet::EMPTY, |s, i| s.with(InLane(i)))
+    }
+
+    /// The incoming lane whose id in the description is `id` (as an `MSGENTER` names it).
+    pub fn lane_of(&self, id: LaneId) -> Option<InLane> {
+        let ids = self.in_ids.get(..usize::from(self.n_incoming))?;
+        let i = ids.iter().position(|&l| l == id)?;
+        u8::try_from(i).ok().map(InLane)
+    }
+
+    /// The id of incoming lane `lane` in the description.
+    pub fn lane_id(&self, lane: InLane) -> Option<LaneId> {
+        let ids = self.in_ids.get(..usize::from(self.n_incoming))?;
+        ids.get(usize::from(lane.index())).copied()
+    }
+
+    /// The outgoing lane whose id in the description is `id`.
+    pub fn out_lane_of(&self, id: LaneId) -> Option<OutLane> {
+        let ids = self.out_ids.get(..usize::from(self.n_outgoing))?;
+        let i = ids.iter().position(|&l| l == id)?;
+        u8::try_from(i).ok().map(OutLane)
+    }
+
+    /// The id of outgoing lane `lane` in the description.
+    pub fn out_id(&self, lane: OutLane) -> Option<LaneId> {
+        let ids = self.out_ids.get(..usize::from(self.n_outgoing))?;
+        ids.get(usize::from(lane.index())).copied()
+    }
+
+    /// The movement from the incoming lane with id `from` to the outgoing lane with id `to`
+    /// (how an `MSGENTER` names it), if the junction has it.
+    pub fn movement_by_ids(&self, from: LaneId, to: LaneId) -> Option<MovementId> {
+        let (from, to) = (self.lane_of(from)?, self.out_lane_of(to)?);
+        let rows = self.rows.get(..usize::from(self.n_movements))?;
+        let i = rows.iter().position(|r| r.from == from && r.to == to)?;
+        u8::try_from(i).ok().map(MovementId)
+    }
+
+    /// The ids of the own movement's incoming and outgoing lane (what its `MSGENTER` carries).
+    pub fn own_ids(&self) -> (LaneId, LaneId) {
+        let from = self.lane_id(self.path.from()).unwrap_or(LaneId(0));
+        (from, self.out_id(self.path.to()).unwrap_or(LaneId(0)))
     }
 
     /// `x_S` of incoming lane `lane`: the distance from its stop line to the junction's centre,
@@ -365,6 +440,6 @@ mod tests {
     /// The view is a fixed-size table (docs/MEMORY.md).
     #[test]
     fn a_view_has_a_fixed_size() {
-        assert_eq!(core::mem::size_of::<JunctionView>(), 1_200);
+        assert_eq!(core::mem::size_of::<JunctionView>(), 1_232);
     }
 }

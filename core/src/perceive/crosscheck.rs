@@ -19,7 +19,6 @@
 use crate::junction::model::{InLane, LaneSet};
 use crate::perceive::sensor::STANDING_SPEED;
 use crate::perceive::sensor::{DetectedCar, Zone};
-use crate::wire::message::MsgEnter;
 
 /// The cross-check state of one car.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -56,11 +55,12 @@ impl CrossCheck {
         self.stuck
     }
 
-    /// An `MSGENTER` heard; true if its lane shows no car in `seen` (the arm is then blind).
-    pub fn heard(&mut self, e: &MsgEnter, own: InLane, seen: &[DetectedCar]) -> bool {
-        let unseen = CrossCheck::would_mark(e, own, seen);
+    /// An `MSGENTER` heard from incoming lane `lane`; true if that lane shows no car in `seen`
+    /// (it is then blind).
+    pub fn heard(&mut self, lane: InLane, own: InLane, seen: &[DetectedCar]) -> bool {
+        let unseen = CrossCheck::would_mark(lane, own, seen);
         if unseen {
-            self.mark(e.lane());
+            self.mark(lane);
         }
         unseen
     }
@@ -70,10 +70,9 @@ impl CrossCheck {
         self.blind = self.blind.with(lane);
     }
 
-    /// True if hearing `e` would mark its lane blind: not the own lane, and no car in `seen`
-    /// on it.
-    pub fn would_mark(e: &MsgEnter, own: InLane, seen: &[DetectedCar]) -> bool {
-        let lane = e.lane();
+    /// True if hearing an `MSGENTER` from `lane` would mark it blind: not the own lane, and no
+    /// car in `seen` on it.
+    pub fn would_mark(lane: InLane, own: InLane, seen: &[DetectedCar]) -> bool {
         lane != own
             && !seen
                 .iter()
@@ -123,11 +122,8 @@ fn mix(mut x: u64) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    #[allow(unused_imports)]
-    use crate::junction::cross::{self, in_lane};
-    #[allow(unused_imports)]
+    use crate::junction::cross::in_lane;
     use crate::junction::geometry::Arm;
-    use crate::junction::geometry::{Route, Turn};
     use crate::perceive::sensor::Light;
 
     fn det(arm: Arm, distance_m: f32, speed: f32) -> DetectedCar {
@@ -145,29 +141,17 @@ mod tests {
     #[test]
     fn a_heard_lane_without_a_sensed_car_is_blind_until_a_car_is_seen_there() {
         let mut c = CrossCheck::new();
-        let e = MsgEnter::new(
-            7,
-            Route::with_turn(Arm::A2, Turn::Straight),
-            crate::junction::cross::default_digest(),
-            3.0,
-        )
-        .unwrap();
-        assert!(!c.heard(&e, Arm::A1.in_lane(), &[det(Arm::A2, 30.0, 10.0)]));
+        let e = Arm::A2.in_lane();
+        assert!(!c.heard(e, Arm::A1.in_lane(), &[det(Arm::A2, 30.0, 10.0)]));
         assert!(!c.blocks());
-        assert!(c.heard(&e, Arm::A1.in_lane(), &[det(Arm::A3, 30.0, 10.0)]));
+        assert!(c.heard(e, Arm::A1.in_lane(), &[det(Arm::A3, 30.0, 10.0)]));
         assert!(c.blocks() && c.blind().contains(in_lane(Arm::A2)));
-        assert!(!c.heard(&e, Arm::A1.in_lane(), &[det(Arm::A2, 30.0, 10.0)]));
+        assert!(!c.heard(e, Arm::A1.in_lane(), &[det(Arm::A2, 30.0, 10.0)]));
         assert!(c.blocks(), "blind until a car is seen there");
         c.view(&[det(Arm::A2, 30.0, 10.0)]);
         assert!(!c.blocks());
-        let own = MsgEnter::new(
-            7,
-            Route::with_turn(Arm::A1, Turn::Left),
-            crate::junction::cross::default_digest(),
-            3.0,
-        )
-        .unwrap();
-        assert!(!CrossCheck::new().heard(&own, Arm::A1.in_lane(), &[]));
+        let own = Arm::A1.in_lane();
+        assert!(!CrossCheck::new().heard(own, Arm::A1.in_lane(), &[]));
     }
 
     #[test]

@@ -77,7 +77,7 @@ pub struct DetectedCar {
     pub track: u16,
     /// The junction's incoming lane the car is (or was) on (on the paper's cross arm `k`'s is
     /// lane `k - 1`, [`cross::in_lane`]). A lane the junction does not have is an unknown
-    /// state, treated as the worst ([`crate::junction::view::JunctionView::knows`]).
+    /// state, treated as the worst ([`crate::junction::view::JunctionView::has_lane`]).
     pub lane: InLane,
     /// Distance of its front to its stop line, metres (negative once past the line).
     pub distance_m: f32,

@@ -146,7 +146,7 @@ mod tests {
     fn the_string_binds_slot_sender_messages_and_domain() {
         let e = MsgEnter::new(
             300,
-            Route::with_turn(Arm::A1, Turn::Left),
+            crate::junction::cross::ids(Route::with_turn(Arm::A1, Turn::Left)),
             crate::junction::cross::default_digest(),
             2.5,
         )

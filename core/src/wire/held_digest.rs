@@ -10,14 +10,13 @@
 //!
 //! The digest is SHA-256 (FIPS 180-4, the `sha2` crate) over an 8-byte domain tag and the held
 //! `MSGENTER`s' canonical postcard encodings (self-delimiting) without their junction digest
-//! (which they all share with the holder) in lane order `A1..A4`, truncated
+//! (which they all share with the holder) in the order of their incoming lanes' ids (on the
+//! cross `A1..A4`), truncated
 //! to 128 bits — one 64-byte SHA-256 block for four `MSGENTER`s of UIDs below 2^21: an
 //! insider that could pick two of its own `MSGENTER`s with one digest would need about `2^64`
 //! hash evaluations within one round (a birthday search over a set it only learns during the
 //! round), which no car can do in 100 ms.
 
-use crate::junction::cross;
-use crate::junction::geometry::Arm;
 use crate::junction::model::LaneId;
 use crate::wire::message::{HeldDigest, HELD_DIGEST_LEN};
 use crate::wire::message::{MsgEnter, MsgType};
@@ -52,15 +51,15 @@ impl HeldDigest {
     {
         let mut h = Sha256::new();
         h.update(DOMAIN);
-        for arm in Arm::ALL {
-            let Some(m) = members.clone().find(|m| m.clane == arm) else {
-                continue;
-            };
+        // by incoming lane id, ascending: the next lane after `last`, its first member
+        let mut last: Option<LaneId> = None;
+        while let Some(m) = next_lane(members.clone(), last) {
+            last = Some(m.from);
             let held = Held {
                 uid: m.uid,
                 msg_type: m.msg_type,
-                from: cross::incoming_id(m.clane),
-                to: cross::outgoing_id(m.nlane),
+                from: m.from,
+                to: m.to,
                 tau_mti: m.tau_mti,
             };
             let mut buf = [0u8; HELD_MAX_ENCODED];
@@ -77,15 +76,29 @@ impl HeldDigest {
     }
 }
 
+/// The first member of the lowest incoming lane id above `last` (any, if `None`).
+fn next_lane<'a>(
+    members: impl Iterator<Item = &'a MsgEnter>,
+    last: Option<LaneId>,
+) -> Option<&'a MsgEnter> {
+    members
+        .filter(|m| last.is_none_or(|l| m.from > l))
+        .fold(None, |best: Option<&MsgEnter>, m| match best {
+            Some(b) if b.from <= m.from => Some(b),
+            _ => Some(m),
+        })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::junction::geometry::Arm;
     use crate::junction::geometry::{Route, Turn};
 
     fn enter(uid: u32, arm: Arm, tau: f32) -> MsgEnter {
         MsgEnter::new(
             uid,
-            Route::with_turn(arm, Turn::Straight),
+            crate::junction::cross::ids(Route::with_turn(arm, Turn::Straight)),
             crate::junction::cross::default_digest(),
             tau,
         )

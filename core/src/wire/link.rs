@@ -161,7 +161,7 @@ mod tests {
             Some(
                 MsgEnter::new(
                     uid,
-                    Route::with_turn(Arm::A1, Turn::Left),
+                    crate::junction::cross::ids(Route::with_turn(Arm::A1, Turn::Left)),
                     crate::junction::cross::default_digest(),
                     4.5,
                 )

@@ -22,7 +22,10 @@
 //!
 //! Lanes are named by their ids in the junction's description, as J2735 MAP names them by
 //! `laneID` (the cross: incoming `H_kR` = `k`, outgoing `H_kL` = `4 + k`,
-//! [`crate::junction::cross`]); an id the junction does not have is [`MessageError::BadEnum`].
+//! [`crate::junction::cross`]). Decoding does not know the junction: a receiver checks a decoded
+//! frame against its own ([`Frame::fits`]: an id it does not have is
+//! [`MessageError::UnknownLane`], two lanes without a movement between them
+//! [`MessageError::NoMovement`], a held set with a lane it lacks [`MessageError::BadLaneSet`]).
 //!
 //! Five fields are not in the paper:
 //! * `MSGENTER.junction`: the [`JunctionDigest`] of the junction description its sender holds.
@@ -43,8 +46,9 @@
 //! Decoding never panics: every malformed input maps to a [`MessageError`].
 
 use crate::junction::cross;
-use crate::junction::geometry::{Arm, Route, RouteError};
+use crate::junction::geometry::Route;
 pub use crate::junction::model::{JunctionDigest, LaneId, LaneSet};
+use crate::junction::view::JunctionView;
 use core::fmt;
 use serde::{Deserialize, Serialize};
 
@@ -134,21 +138,21 @@ pub enum MsgType {
 }
 
 /// `MSGENTER_j = {UID_j, MSGTYPE_j, CLANE_j, NLANE_j, τ_MTI,j}` (paper Sec. III-B), plus the
-/// digest of the junction its sender holds. On the wire `CLANE` and `NLANE` are lane ids
-/// ([`cross::incoming_id`], [`cross::outgoing_id`], as J2735 MAP names lanes by `laneID`); a
-/// decoded id that names no lane of the junction is rejected ([`MessageError::BadEnum`]).
+/// digest of the junction its sender holds. `CLANE` and `NLANE` are lane ids in the junction's
+/// description (on the cross [`cross::incoming_id`], [`cross::outgoing_id`]), as J2735 MAP names
+/// lanes by `laneID` / `connectsTo`: the movement is the one between them. Decoding does not
+/// know the junction; a receiver checks the movement against its own ([`Frame::fits`]).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(into = "EnterWire", try_from = "EnterWire")]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
 pub struct MsgEnter {
     /// `UID_j`.
     pub uid: u32,
     /// Always [`MsgType::Enter`]; anything else is rejected on decode.
     pub msg_type: MsgType,
-    /// `CLANE_j`: the arm of the incoming lane.
-    pub clane: Arm,
-    /// `NLANE_j`: the arm of the outgoing lane.
-    pub nlane: Arm,
+    /// `CLANE_j`: the id of the sender's incoming lane.
+    pub from: LaneId,
+    /// `NLANE_j`: the id of its outgoing lane.
+    pub to: LaneId,
     /// The digest of the junction description the sender holds ([`JunctionDigest`]); a
     /// receiver holding another ignores the frame ([`crate::Event::OtherJunction`]).
     pub junction: JunctionDigest,
@@ -156,69 +160,20 @@ pub struct MsgEnter {
     pub tau_mti: f32,
 }
 
-/// [`MsgEnter`] as postcard writes it: its lanes by id.
-#[derive(Clone, Copy, Serialize, Deserialize)]
-struct EnterWire {
-    uid: u32,
-    msg_type: MsgType,
-    from: LaneId,
-    to: LaneId,
-    junction: JunctionDigest,
-    tau_mti: f32,
-}
-
-impl From<MsgEnter> for EnterWire {
-    fn from(m: MsgEnter) -> EnterWire {
-        EnterWire {
-            uid: m.uid,
-            msg_type: m.msg_type,
-            from: cross::incoming_id(m.clane),
-            to: cross::outgoing_id(m.nlane),
-            junction: m.junction,
-            tau_mti: m.tau_mti,
-        }
-    }
-}
-
-impl TryFrom<EnterWire> for MsgEnter {
-    type Error = MessageError;
-    fn try_from(w: EnterWire) -> Result<MsgEnter, MessageError> {
-        let (Some(clane), Some(nlane)) = (cross::incoming_arm(w.from), cross::outgoing_arm(w.to))
-        else {
-            return Err(MessageError::BadEnum);
-        };
-        Ok(MsgEnter {
-            uid: w.uid,
-            msg_type: w.msg_type,
-            clane,
-            nlane,
-            junction: w.junction,
-            tau_mti: w.tau_mti,
-        })
-    }
-}
-
 impl MsgEnter {
-    /// The incoming lane the sender is on: in memory the message names the cross's arms, whose
-    /// incoming lane `k - 1` is arm `k`'s ([`cross::in_lane`]) — the one place a rule maps a
-    /// heard arm to the junction's lanes (as [`crate::DetectedCar::lane`] does a sensed one).
-    pub const fn lane(&self) -> crate::junction::model::InLane {
-        cross::in_lane(self.clane)
-    }
-
-    /// A well-formed `MSGENTER` for `uid` on `route` of the junction `junction` with mean time
-    /// to intersection `tau_mti`.
+    /// A well-formed `MSGENTER` for `uid` on the movement from lane `from` to lane `to` (ids) of
+    /// the junction `junction` with mean time to intersection `tau_mti`.
     pub fn new(
         uid: u32,
-        route: Route,
+        (from, to): (LaneId, LaneId),
         junction: JunctionDigest,
         tau_mti: f32,
     ) -> Result<MsgEnter, MessageError> {
         let m = MsgEnter {
             uid,
             msg_type: MsgType::Enter,
-            clane: route.clane(),
-            nlane: route.nlane(),
+            from,
+            to,
             junction,
             tau_mti,
         };
@@ -230,15 +185,19 @@ impl MsgEnter {
     pub fn write_digest<H: core::hash::Hasher>(&self, h: &mut H) {
         h.write_u32(self.uid);
         h.write_u8(self.msg_type as u8);
-        h.write_u8(cross::incoming_id(self.clane).0);
-        h.write_u8(cross::outgoing_id(self.nlane).0);
+        h.write_u8(self.from.0);
+        h.write_u8(self.to.0);
         h.write(&self.junction.0);
         crate::wire::digest::write_f32(h, self.tau_mti);
     }
 
-    /// The route `(CLANE, NLANE)`.
-    pub fn route(&self) -> Result<Route, MessageError> {
-        Route::new(self.clane, self.nlane).map_err(MessageError::BadRoute)
+    /// The route of the paper's cross that the message names, if it names one.
+    pub fn cross_route(&self) -> Option<Route> {
+        let (from, to) = (
+            cross::incoming_arm(self.from)?,
+            cross::outgoing_arm(self.to)?,
+        );
+        Route::new(from, to).ok()
     }
 
     /// Checks the invariants a decoded message must satisfy.
@@ -252,7 +211,7 @@ impl MsgEnter {
         if self.tau_mti < 0.0 {
             return Err(MessageError::NegativeTau);
         }
-        self.route().map(|_| ())
+        Ok(())
     }
 }
 
@@ -382,7 +341,7 @@ pub enum MessageError {
     Oversize,
     /// The first byte is not [`PROTOCOL_VERSION`] (the byte found).
     BadVersion(u8),
-    /// An enum discriminant (message type or lane) out of range.
+    /// An enum discriminant (the message type) out of range.
     BadEnum,
     /// An `Option` tag other than 0 or 1.
     BadOption,
@@ -398,10 +357,19 @@ pub enum MessageError {
     WrongMsgType,
     /// A message's UID differs from the frame's sender.
     UidMismatch,
-    /// The `held` lane set names a lane the junction does not have.
+    /// The `held` lane set names a lane the receiver's junction does not have ([`Frame::fits`]).
     BadLaneSet,
-    /// `(CLANE, NLANE)` is not a route.
-    BadRoute(RouteError),
+    /// `CLANE` or `NLANE` is an id no incoming (respectively outgoing) lane of the receiver's
+    /// junction has ([`Frame::fits`]).
+    UnknownLane(LaneId),
+    /// `CLANE` and `NLANE` are lanes of the receiver's junction with no movement between them
+    /// (a U-turn on the paper's cross, [`Frame::fits`]).
+    NoMovement {
+        /// `CLANE`.
+        from: LaneId,
+        /// `NLANE`.
+        to: LaneId,
+    },
     /// A frame with neither message.
     Empty,
 
@@ -433,7 +401,10 @@ impl fmt::Display for MessageError {
             MessageError::BadLaneSet => {
                 write!(f, "lane set names a lane the junction does not have")
             }
-            MessageError::BadRoute(e) => write!(f, "bad route: {e}"),
+            MessageError::UnknownLane(id) => write!(f, "the junction has no such {id}"),
+            MessageError::NoMovement { from, to } => {
+                write!(f, "no movement from {from} to {to} at the junction")
+            }
             MessageError::Empty => write!(f, "frame carries no message"),
             MessageError::BufferTooSmall => write!(f, "output buffer too small"),
             MessageError::NonCanonical => write!(f, "frame not in its canonical encoding"),
@@ -491,14 +462,36 @@ impl Frame {
             if a.msg_type != MsgType::Ack {
                 return Err(MessageError::WrongMsgType);
             }
-            if !a.held.within(Arm::ALL.len() as u8) {
-                return Err(MessageError::BadLaneSet);
-            }
             if a.uid != self.sender {
                 return Err(MessageError::UidMismatch);
             }
         }
         Ok(())
+    }
+
+    /// Checks a decoded frame against the receiver's junction `j` (decoding does not know it):
+    /// an `MSGENTER` names a movement of `j` by its lane ids, an `MSGACK`'s held set only lanes
+    /// of `j`. A frame that does not fit is dropped like one that does not decode. The junction
+    /// digest is checked before, by the receiver ([`crate::Event::OtherJunction`]).
+    pub fn fits(&self, j: &JunctionView) -> Result<(), MessageError> {
+        if let Some(e) = &self.enter {
+            if j.lane_of(e.from).is_none() {
+                return Err(MessageError::UnknownLane(e.from));
+            }
+            if j.out_lane_of(e.to).is_none() {
+                return Err(MessageError::UnknownLane(e.to));
+            }
+            if j.movement_by_ids(e.from, e.to).is_none() {
+                return Err(MessageError::NoMovement {
+                    from: e.from,
+                    to: e.to,
+                });
+            }
+        }
+        match &self.ack {
+            Some(a) if !a.held.minus(j.lanes()).is_empty() => Err(MessageError::BadLaneSet),
+            _ => Ok(()),
+        }
     }
 
     /// Encodes into `buf`, returning the used prefix. Validates first, so a frame that would be
@@ -589,6 +582,7 @@ impl Sealed {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::junction::geometry::Arm;
     use crate::junction::geometry::Turn;
 
     #[test]
@@ -620,8 +614,13 @@ mod tests {
             uid,
             77,
             Some(
-                MsgEnter::new(uid, route(), crate::junction::cross::default_digest(), 3.25)
-                    .unwrap(),
+                MsgEnter::new(
+                    uid,
+                    crate::junction::cross::ids(route()),
+                    crate::junction::cross::default_digest(),
+                    3.25,
+                )
+                .unwrap(),
             ),
             Some(MsgAck::new(
                 uid,
@@ -637,7 +636,12 @@ mod tests {
 
     /// An `MSGENTER` and an `MSGACK` of `uid` on the cross.
     fn messages(uid: u32) -> (MsgEnter, MsgAck) {
-        let e = MsgEnter::new(uid, route(), crate::junction::cross::default_digest(), 12.5);
+        let e = MsgEnter::new(
+            uid,
+            crate::junction::cross::ids(route()),
+            crate::junction::cross::default_digest(),
+            12.5,
+        );
         let held = crate::junction::cross::lanes_of(&[Arm::A4]);
         (e.unwrap(), MsgAck::new(uid, held, HeldDigest([7; 16])))
     }
@@ -676,7 +680,13 @@ mod tests {
                 assert_eq!(ValidFrame::decode(&enc(&f)), Ok(v));
             }
         }
-        let e = MsgEnter::new(4, route(), crate::junction::cross::default_digest(), 1.0).unwrap();
+        let e = MsgEnter::new(
+            4,
+            crate::junction::cross::ids(route()),
+            crate::junction::cross::default_digest(),
+            1.0,
+        )
+        .unwrap();
         let not_its_own = Frame::new(5, 1, Some(e), None);
         assert_eq!(ValidFrame::new(not_its_own), Err(MessageError::UidMismatch));
     }
@@ -684,12 +694,17 @@ mod tests {
     #[test]
     fn wire_sizes() {
         let mut buf = [0u8; 64];
-        let small =
-            MsgEnter::new(7, route(), crate::junction::cross::default_digest(), 1.0).unwrap();
+        let small = MsgEnter::new(
+            7,
+            crate::junction::cross::ids(route()),
+            crate::junction::cross::default_digest(),
+            1.0,
+        )
+        .unwrap();
         assert_eq!(postcard::to_slice(&small, &mut buf).unwrap().len(), 16);
         let big = MsgEnter::new(
             u32::MAX,
-            route(),
+            crate::junction::cross::ids(route()),
             crate::junction::cross::default_digest(),
             1.0,
         )
@@ -795,12 +810,11 @@ mod tests {
         let mut b = good.clone();
         b[5] = 7; // msg_type discriminant
         assert_eq!(Frame::decode(&b), Err(MessageError::BadEnum));
+        // lane ids decode whatever they are: the receiver's junction judges them
+        // (`a_frame_fits_the_junction_or_names_what_does_not`)
         let mut b = good.clone();
-        b[6] = 9; // CLANE: no incoming lane has id 9 (the cross's are 1..=4)
-        assert_eq!(Frame::decode(&b), Err(MessageError::BadEnum));
-        let mut b = good.clone();
-        b[7] = 1; // NLANE: id 1 is an incoming lane, not an outgoing one
-        assert_eq!(Frame::decode(&b), Err(MessageError::BadEnum));
+        b[6] = 9;
+        assert!(Frame::decode(&b).is_ok());
         let mut b = good.clone();
         b[3] = 2; // option tag
         assert_eq!(Frame::decode(&b), Err(MessageError::BadOption));
@@ -838,21 +852,48 @@ mod tests {
         let mut f = full(5);
         f.enter.as_mut().unwrap().uid = 6;
         assert_eq!(Frame::decode(&raw(&f)), Err(MessageError::UidMismatch));
-        let mut f = full(5);
-        f.ack.as_mut().unwrap().held = LaneSet(0x10);
-        assert_eq!(Frame::decode(&raw(&f)), Err(MessageError::BadLaneSet));
-        let mut f = full(5);
-        f.enter.as_mut().unwrap().nlane = Arm::A2; // clane is A2: a U-turn
-        assert_eq!(
-            Frame::decode(&raw(&f)),
-            Err(MessageError::BadRoute(RouteError::UTurn))
-        );
         let f = Frame::new(5, 1, None, None);
         assert_eq!(Frame::decode(&raw(&f)), Err(MessageError::Empty));
         let mut small = [0u8; 4];
         assert_eq!(
             full(5).encode(&mut small),
             Err(MessageError::BufferTooSmall)
+        );
+    }
+
+    /// Decoding does not know the junction; the receiver's check does: lane ids it lacks, two
+    /// lanes without a movement, a held lane it lacks.
+    #[test]
+    fn a_frame_fits_the_junction_or_names_what_does_not() {
+        let cross = JunctionView::cross(route(), 3.5);
+        assert_eq!(full(5).fits(&cross), Ok(()));
+        let with = |change: fn(&mut Frame)| {
+            let mut f = full(5);
+            change(&mut f);
+            // every one still decodes: the wire does not know the junction
+            assert_eq!(Frame::decode(&enc(&f)), Ok(f));
+            f.fits(&cross)
+        };
+        assert_eq!(
+            with(|f| f.ack.as_mut().unwrap().held = LaneSet(0x10)),
+            Err(MessageError::BadLaneSet)
+        );
+        assert_eq!(
+            with(|f| f.enter.as_mut().unwrap().from = LaneId(9)),
+            Err(MessageError::UnknownLane(LaneId(9)))
+        );
+        // an incoming lane's id as NLANE
+        assert_eq!(
+            with(|f| f.enter.as_mut().unwrap().to = LaneId(1)),
+            Err(MessageError::UnknownLane(LaneId(1)))
+        );
+        // from A2's lane (2) back onto A2's outgoing lane (6): a U-turn
+        assert_eq!(
+            with(|f| f.enter.as_mut().unwrap().to = LaneId(6)),
+            Err(MessageError::NoMovement {
+                from: LaneId(2),
+                to: LaneId(6)
+            })
         );
     }
 

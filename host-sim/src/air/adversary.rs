@@ -235,7 +235,7 @@ fn conflicting(heard: &Heard<'_>, r: usize) -> Vec<Option<Vec<u8>>> {
 fn sybils(heard: &Heard<'_>, r: usize) -> Vec<Option<Vec<u8>>> {
     let known = |j: usize| known_frame(heard, j).and_then(|f| f.frame.enter);
     let used: Vec<Arm> = (0..heard.now.len())
-        .filter_map(|j| known(j).map(|e| e.clane))
+        .filter_map(|j| known(j).and_then(|e| e.cross_route()).map(|r| r.clane()))
         .collect();
     let mut out = Vec::new();
     for j in others(heard, r) {
@@ -257,7 +257,8 @@ fn sybils(heard: &Heard<'_>, r: usize) -> Vec<Option<Vec<u8>>> {
         let junction = (0..heard.now.len())
             .find_map(known)
             .map_or_else(ftic_core::junction::cross::default_digest, |e| e.junction);
-        let e = MsgEnter::new(uid, Route::with_turn(arm, Turn::Straight), junction, 0.0).ok();
+        let ids = ftic_core::junction::cross::ids(Route::with_turn(arm, Turn::Straight));
+        let e = MsgEnter::new(uid, ids, junction, 0.0).ok();
         out.push(e.and_then(|e| encode(uid, heard.slot, e, None)));
     }
     out
@@ -381,7 +382,7 @@ mod tests {
     fn frame(uid: u32, arm: Arm, slot: u32) -> Option<Vec<u8>> {
         let e = MsgEnter::new(
             uid,
-            Route::with_turn(arm, Turn::Left),
+            ftic_core::junction::cross::ids(Route::with_turn(arm, Turn::Left)),
             ftic_core::junction::cross::default_digest(),
             4.0,
         )
@@ -411,13 +412,16 @@ mod tests {
         for b in &conflicting {
             let f = decode(b);
             let e = f.enter.unwrap();
-            assert_eq!((f.sender, f.slot, e.clane), (2, 3, Arm::A2));
+            assert_eq!(
+                (f.sender, f.slot, e.cross_route().unwrap().clane()),
+                (2, 3, Arm::A2)
+            );
             assert!((e.tau_mti - 4.0).abs() >= 4.0);
         }
         let sybils = forgeries(&heard, 0, AttackClass::Sybil);
         let lanes: Vec<Arm> = sybils
             .iter()
-            .map(|b| decode(b).enter.unwrap().clane)
+            .map(|b| decode(b).enter.unwrap().cross_route().unwrap().clane())
             .collect();
         assert_eq!(lanes, vec![Arm::A2, Arm::A3]);
         assert!(sybils.iter().all(|b| decode(b).sender >= SYBIL_UID));

@@ -63,7 +63,7 @@ mod tests {
     fn m(uid: u32, arm: Arm, tau: f32) -> MsgEnter {
         MsgEnter::new(
             uid,
-            Route::with_turn(arm, Turn::Straight),
+            ftic_core::junction::cross::ids(Route::with_turn(arm, Turn::Straight)),
             ftic_core::junction::cross::default_digest(),
             tau,
         )

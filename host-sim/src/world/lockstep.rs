@@ -11,6 +11,7 @@
 //! signed frames ([`ftic_core::Rules::signed_frames`]) the cars sign symbolically ([`SymbolicAuth`]).
 
 use crate::security::pki::SymbolicAuth;
+use ftic_core::junction::model::{Junction, MovementId};
 use ftic_core::{
     Controller, ControllerError, DetectedCar, OwnMeasurement, Params, Route, SensorFrame,
     SlotOutput, Zone,
@@ -47,12 +48,12 @@ pub fn exact_sensors<const N: usize>(
         .filter(|(j, _)| *j != i)
         .map(|(j, c)| DetectedCar {
             track: j as u16,
-            lane: c.route().clane().in_lane(),
+            lane: c.view().own_lane(),
             distance_m: -position(j, slot),
             speed: APPROACH_SPEED,
             zone: Zone::Approaching,
             light: c.phase().light_for(c.params()),
-            indicator: Some(c.route().turn()),
+            indicator: c.view().turn(c.movement()),
         })
         .collect();
     (own, others)
@@ -76,6 +77,23 @@ impl<const N: usize> Lockstep<N> {
             .iter()
             .enumerate()
             .map(|(i, r)| Controller::new(i as u32 + 1, *r, params))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(Lockstep {
+            inbox: vec![Vec::new(); cars.len()],
+            cars,
+            slot: 0,
+        })
+    }
+
+    /// Cars on `movements` of `junction` with UIDs `1..=n`, all with `params`
+    /// ([`Controller::on_junction`]).
+    pub fn on_junction(
+        junction: &Junction,
+        movements: &[MovementId],
+        params: Params,
+    ) -> Result<Self, ControllerError> {
+        let cars = (movements.iter().enumerate())
+            .map(|(i, &m)| Controller::on_junction(i as u32 + 1, junction, m, params))
             .collect::<Result<Vec<_>, _>>()?;
         Ok(Lockstep {
             inbox: vec![Vec::new(); cars.len()],

@@ -2,6 +2,7 @@
 //! with an adversary on top of every loss pattern, and the attacks of issue 11 one by one.
 
 use ftic_core::controller::{Event, FallbackReason, Phase};
+use ftic_core::junction::model::LaneId;
 use ftic_core::{Frame, MsgEnter, Params, Route};
 use ftic_host_sim::air::adversary::{forgeries, AttackClass, Heard, Overheard};
 use ftic_host_sim::check::{self, CheckCase};
@@ -149,7 +150,7 @@ fn sybil_identities_cannot_join_or_split_a_round() {
     let sybils = forged(&h, &first, 0, AttackClass::Sybil);
     assert_eq!(sybils.len(), 2);
     let on_lane_2 =
-        |b: &Vec<u8>| Frame::decode(b).unwrap().enter.map(|e| e.clane) == Some(ftic_core::Arm::A2);
+        |b: &Vec<u8>| Frame::decode(b).unwrap().enter.map(|e| e.from) == Some(LaneId(2));
     for s in &sybils {
         let mut h = h.clone();
         let outs = h.step_adding(0, std::slice::from_ref(s));
@@ -181,7 +182,7 @@ fn conflicting_msgenters_in_one_slot_fall_back() {
     let e = |tau| {
         let m = MsgEnter::new(
             2,
-            Route::from_lane_numbers(2, 4).unwrap(),
+            ftic_core::junction::cross::ids(Route::from_lane_numbers(2, 4).unwrap()),
             ftic_core::junction::cross::default_digest(),
             tau,
         )
@@ -258,7 +259,7 @@ fn a_stale_msgenter_of_an_earlier_round_is_dropped_not_a_conflict() {
     let old_round = {
         let m = MsgEnter::new(
             2,
-            Route::from_lane_numbers(2, 4).unwrap(),
+            ftic_core::junction::cross::ids(Route::from_lane_numbers(2, 4).unwrap()),
             ftic_core::junction::cross::default_digest(),
             30.0,
         )
@@ -286,7 +287,7 @@ fn a_stale_msgenter_of_an_earlier_round_is_dropped_not_a_conflict() {
     let fresh = {
         let m = MsgEnter::new(
             2,
-            Route::from_lane_numbers(2, 4).unwrap(),
+            ftic_core::junction::cross::ids(Route::from_lane_numbers(2, 4).unwrap()),
             ftic_core::junction::cross::default_digest(),
             30.0,
         )

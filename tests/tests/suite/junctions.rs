@@ -136,3 +136,64 @@ fn a_turn_tighter_than_the_margin_allows_breaks_the_zones() {
     let zones = derive(&paths, &wide, &[]);
     assert!(!zones[0].is_empty() && !zones[1].is_empty());
 }
+
+/// Two controllers built for movements of a junction of the test set (`Controller::on_junction`)
+/// agree on every pair of movements from different incoming lanes: their `MSGENTER`s name the
+/// movement by the junction's lane ids and carry its digest, both complete the round on the same
+/// agreement, and MAINCTRL lets both proceed exactly when the junction says the movements do
+/// not conflict or their `τ_MTI`s are more than `τ_TH` apart.
+#[test]
+fn two_cars_agree_on_every_pair_of_movements_of_every_junction() {
+    use ftic_core::controller::Event;
+    use ftic_core::{Frame, Params};
+    use ftic_host_sim::world::lockstep::Lockstep;
+    let p = Params::unsigned();
+    for name in ["cross", "t", "cross2", "five"] {
+        let map = junction::builtin(name).unwrap().unwrap();
+        let j = &map.junction;
+        let mut pairs = 0;
+        for a in j.movement_ids() {
+            for b in j.movement_ids() {
+                let (ma, mb) = (j.movement(a).unwrap(), j.movement(b).unwrap());
+                if ma.from() >= mb.from() {
+                    continue; // one car per lane; each pair once
+                }
+                pairs += 1;
+                let mut cars: Lockstep<4> = Lockstep::on_junction(j, &[a, b], p).unwrap();
+                let mut done = [false; 2];
+                for _ in 0..60 {
+                    let outs = cars.step(|_| Vec::new());
+                    for (i, out) in outs.iter().enumerate() {
+                        if let Some(bytes) = out.tx_bytes() {
+                            let e = Frame::decode(&bytes).unwrap().enter;
+                            if let Some(e) = e {
+                                let m = j.movement([a, b][i]).unwrap();
+                                assert_eq!(e.from, j.incoming()[m.from().index() as usize].id);
+                                assert_eq!(e.to, j.outgoing()[m.to().index() as usize].id);
+                                assert_eq!(e.junction, j.digest());
+                            }
+                        }
+                        let ev = &out.decision.events;
+                        assert!(
+                            !ev.iter().any(|e| matches!(e, Event::Fallback(_))),
+                            "{name} {a:?} {b:?}: {ev:?}"
+                        );
+                        done[i] |= ev.iter().any(|e| matches!(e, Event::MainCtrl { .. }));
+                    }
+                    cars.deliver(&outs, |_, _| false);
+                    if done == [true; 2] {
+                        break;
+                    }
+                }
+                assert_eq!(done, [true; 2], "{name}: {a:?} and {b:?} did not agree");
+                let agreed = cars.cars[0].agreement().unwrap();
+                assert_eq!(Some(agreed), cars.cars[1].agreement());
+                let taus: Vec<f32> = agreed.order.iter().map(|m| m.tau_mti).collect();
+                let apart = (taus[1] - taus[0]).abs() > p.paper.tau_th_s;
+                let both = cars.cars.iter().all(|c| c.decision().unwrap().proceed);
+                assert_eq!(both, !j.conflicts(a, b) || apart, "{name}: {a:?} {b:?}");
+            }
+        }
+        assert!(pairs >= 12, "{name}: {pairs} pairs");
+    }
+}

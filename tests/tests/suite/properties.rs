@@ -142,7 +142,7 @@ proptest! {
         let mut auth = SymbolicAuth { signer: 1, cars: 2 };
         let peer = Controller::<4>::new(2, Route::from_lane_numbers(2, 4).unwrap(), p).unwrap();
         // genuine-looking frames of car 2 with arbitrary 64-byte seals
-        let e = ftic_core::MsgEnter::new(2, Route::from_lane_numbers(2, 4).unwrap(), ftic_core::junction::cross::default_digest(), 9.0).unwrap();
+        let e = ftic_core::MsgEnter::new(2, ftic_core::junction::cross::ids(Route::from_lane_numbers(2, 4).unwrap()), ftic_core::junction::cross::default_digest(), 9.0).unwrap();
         let forged: Vec<Vec<u8>> = seals
             .iter()
             .map(|s| {

@@ -3,7 +3,7 @@
 
 use ftic_core::alg::enter::RxOutcome;
 use ftic_core::controller::{Event, FallbackReason, Phase};
-use ftic_core::wire::message::{HeldDigest, MessageError, PROTOCOL_VERSION};
+use ftic_core::wire::message::{HeldDigest, LaneId, MessageError, PROTOCOL_VERSION};
 use ftic_core::{
     Controller, DetectedCar, Frame, Light, MsgAck, MsgEnter, OwnMeasurement, Params, Route,
     SensorFrame, Zone,
@@ -33,7 +33,7 @@ fn valid_frame(uid: u32) -> Vec<u8> {
 fn valid_frame_at(uid: u32, slot: u32) -> Vec<u8> {
     let e = MsgEnter::new(
         uid,
-        Route::from_lane_numbers(2, 4).unwrap(),
+        ftic_core::junction::cross::ids(Route::from_lane_numbers(2, 4).unwrap()),
         ftic_core::junction::cross::default_digest(),
         12.0,
     )
@@ -96,7 +96,7 @@ fn nan_inf_negative_tau() {
     ] {
         let mut e = MsgEnter::new(
             2,
-            Route::from_lane_numbers(2, 4).unwrap(),
+            ftic_core::junction::cross::ids(Route::from_lane_numbers(2, 4).unwrap()),
             ftic_core::junction::cross::default_digest(),
             1.0,
         )
@@ -112,18 +112,21 @@ fn nan_inf_negative_tau() {
 fn unknown_lane_and_u_turn() {
     // [version, sender, slot, tag, uid, msg_type, clane, nlane, junction x8, tau x4]; lanes by
     // id: incoming 1..=4, outgoing 5..=8 on the cross
+    // (the frame decodes: the receiver's junction refuses it, `Frame::fits`)
     let mut b = valid_frame(2);
     b[6] = 9; // CLANE names no incoming lane
-    assert!(has(&inject(b), |e| *e == Event::Decode(MessageError::BadEnum)));
+    assert!(has(&inject(b), |e| *e
+        == Event::Decode(MessageError::UnknownLane(LaneId(9)))));
     let mut b = valid_frame(2);
     b[7] = b[6]; // NLANE names an incoming lane
-    assert!(has(&inject(b), |e| *e == Event::Decode(MessageError::BadEnum)));
+    let id = LaneId(b[6]);
+    assert!(has(&inject(b), |e| *e
+        == Event::Decode(MessageError::UnknownLane(id))));
     let mut b = valid_frame(2);
     b[7] = b[6] + 4; // NLANE = CLANE's arm: a U-turn
-    assert!(has(&inject(b), |e| matches!(
-        e,
-        Event::Decode(MessageError::BadRoute(_))
-    )));
+    let (from, to) = (LaneId(b[6]), LaneId(b[7]));
+    assert!(has(&inject(b), |e| *e
+        == Event::Decode(MessageError::NoMovement { from, to })));
     assert!(Route::from_lane_numbers(0, 2).is_err() && Route::from_lane_numbers(3, 3).is_err());
 }
 
@@ -194,7 +197,7 @@ fn conflicting_msgenter_falls_back_and_the_paper_mode_keeps_the_first() {
 fn frame_from_a_non_competing_car() {
     let e = MsgEnter::new(
         9,
-        Route::from_lane_numbers(3, 1).unwrap(),
+        ftic_core::junction::cross::ids(Route::from_lane_numbers(3, 1).unwrap()),
         ftic_core::junction::cross::default_digest(),
         2.0,
     )
@@ -237,7 +240,7 @@ fn ack_for_another_set_does_not_count() {
 fn msgenter_from_the_own_lane_leaves_v2v() {
     let e = MsgEnter::new(
         9,
-        Route::from_lane_numbers(1, 2).unwrap(),
+        ftic_core::junction::cross::ids(Route::from_lane_numbers(1, 2).unwrap()),
         ftic_core::junction::cross::default_digest(),
         2.0,
     )
@@ -483,7 +486,7 @@ fn cars_with_different_maps_never_agree() {
         let mut h = Harness::with_params(&CROSSING, base);
         let mut p = base;
         p.vehicle.lane_width_m = width;
-        let route = h.car(1).route();
+        let route = h.car(1).route().unwrap();
         h.cars.cars[1] = Controller::new(2, route, p).unwrap();
         let mut other = [false; 2];
         let mut fell_back = [false; 2];

@@ -97,7 +97,7 @@ fn an_unsigned_frame_is_refused() {
     h.step_clean();
     let m = MsgEnter::new(
         2,
-        Route::from_lane_numbers(2, 4).unwrap(),
+        ftic_core::junction::cross::ids(Route::from_lane_numbers(2, 4).unwrap()),
         ftic_core::junction::cross::default_digest(),
         30.0,
     )
