@@ -12,7 +12,7 @@
 //! `C_i` proceeds and `|τ_j − τ_i| > τ_TH`. For two cars this is exactly the paper's rule
 //! (`docs/PROTOCOL.md`).
 
-use crate::junction::model::{LaneId, LaneSet};
+use crate::junction::model::{LaneId, LaneSet, MovementId};
 use crate::junction::view::JunctionView;
 use crate::wire::message::MsgEnter;
 use core::cmp::Ordering;
@@ -55,15 +55,21 @@ pub fn precedes(a: &MsgEnter, b: &MsgEnter) -> Ordering {
 }
 
 /// True if the two cars' movements of junction `j` conflict (`COL ≠ ∅`); a movement `j` does
-/// not have conflicts with all.
-fn conflict(j: &JunctionView, a: &MsgEnter, b: &MsgEnter) -> bool {
-    match (
-        j.movement_by_ids(a.from, a.to),
-        j.movement_by_ids(b.from, b.to),
-    ) {
+/// not have (`None`) conflicts with all.
+fn conflict(j: &JunctionView, a: Option<MovementId>, b: Option<MovementId>) -> bool {
+    match (a, b) {
         (Some(ma), Some(mb)) => j.conflicts(ma, mb),
         _ => true,
     }
+}
+
+/// The movement of junction `j` of each member of `order` (`None`: one `j` does not have).
+fn movements(j: &JunctionView, order: &[MsgEnter]) -> [Option<MovementId>; MAX_ROUND] {
+    let mut moves = [None; MAX_ROUND];
+    for (m, e) in moves.iter_mut().zip(order) {
+        *m = j.movement_by_ids(e.from, e.to);
+    }
+    moves
 }
 
 impl Agreement {
@@ -75,6 +81,16 @@ impl Agreement {
         members: impl Iterator<Item = MsgEnter>,
         tau_th: f32,
     ) -> Agreement {
+        Agreement::with_movements(j, members, tau_th).0
+    }
+
+    /// [`Agreement::new`], and the members' movements in its order ([`Agreement::movements`]),
+    /// looked up once.
+    pub fn with_movements(
+        j: &JunctionView,
+        members: impl Iterator<Item = MsgEnter>,
+        tau_th: f32,
+    ) -> (Agreement, [Option<MovementId>; MAX_ROUND]) {
         // Sorted insertion: at most MAX_ROUND members, and no sort routine in the image (the
         // generic `sort_unstable_by` costs ~1 KiB of MCU flash). One member per lane makes
         // `precedes` a total order, so the result is the order `sort` would give.
@@ -90,17 +106,19 @@ impl Agreement {
             // Cannot fail: the vector is not full.
             let _ = order.insert(at, m);
         }
+        let moves = movements(j, &order);
         let mut proceed = 0u8;
         for (k, ck) in order.iter().enumerate() {
+            let mk = moves.get(k).copied().flatten();
             let ok = order.iter().take(k).enumerate().all(|(i, ci)| {
-                !conflict(j, ci, ck)
+                !conflict(j, moves.get(i).copied().flatten(), mk)
                     || (proceed & (1 << i) != 0 && (ck.tau_mti - ci.tau_mti).abs() > tau_th)
             });
             if ok {
                 proceed |= 1 << k;
             }
         }
-        Agreement { order, proceed }
+        (Agreement { order, proceed }, moves)
     }
 
     /// The decision of the car with UID `uid`, if it is a member; lanes as junction `j` names
@@ -129,6 +147,12 @@ impl Agreement {
             members,
             max_proceeding_tau: max_tau,
         })
+    }
+
+    /// The movement of junction `j` of each car in the order (`None` past the order, or for
+    /// a movement `j` does not have): looked up once for the rules that read them.
+    pub fn movements(&self, j: &JunctionView) -> [Option<MovementId>; MAX_ROUND] {
+        movements(j, &self.order)
     }
 
     /// The incoming lane id of the `k`-th car in the order.

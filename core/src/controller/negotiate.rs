@@ -81,14 +81,17 @@ impl<const N: usize> Controller<N> {
                     out.push(Event::OtherJunction { sender: f.sender })
                 }
                 Ok((f, seal)) => {
-                    if let Err(e) = f.fits(&self.view) {
-                        out.push(Event::Decode(e));
-                        continue;
-                    }
+                    let movement = match f.fits(&self.view) {
+                        Ok(m) => m,
+                        Err(e) => {
+                            out.push(Event::Decode(e));
+                            continue;
+                        }
+                    };
                     let own = self.view.own_lane();
                     let p = &self.params;
-                    // the MSGENTER's incoming lane (it fits the junction: always known)
-                    let lane = f.enter.and_then(|e| self.view.lane_of(e.from));
+                    // the MSGENTER's incoming lane
+                    let lane = movement.and_then(|m| self.view.from(m));
                     let unseen = lane
                         .filter(|_| p.rules.sensor_checks)
                         .filter(|&l| CrossCheck::would_mark(l, own, seen));
@@ -167,7 +170,8 @@ impl<const N: usize> Controller<N> {
         out: &mut SlotOutput,
     ) -> Transition<N> {
         let p = self.params;
-        let agreement = Agreement::new(&self.view, round.members(), p.paper.tau_th_s);
+        let (agreement, moves) =
+            Agreement::with_movements(&self.view, round.members(), p.paper.tau_th_s);
         // keep confirming the agreed set for F + 1 slots (docs/PROTOCOL.md, "ACK linger")
         self.linger = if p.rules.ack_linger {
             Linger::Confirming {
@@ -199,8 +203,8 @@ impl<const N: usize> Controller<N> {
                 .fold(0.0f32, f32::max);
             Transition::Proceed(Priority {
                 tracks,
-                trusted: self.trusted_lanes(&agreement, &d),
-                ahead: self.ahead(&agreement, &d),
+                trusted: self.trusted_lanes(&agreement, &moves, &d),
+                ahead: self.ahead(&agreement, &moves, &d),
                 deadline: ExitWait::deadline(
                     slot,
                     latest,
@@ -219,7 +223,7 @@ impl<const N: usize> Controller<N> {
             );
             Transition::Yield(Waiting {
                 wait: ExitWait::new(d.proceeding, deadline, tracks),
-                a_nopr: self.a_nopr(&agreement),
+                a_nopr: self.a_nopr(&agreement, &moves),
             })
         };
         self.history.last_round = Some(super::Concluded {
@@ -231,13 +235,13 @@ impl<const N: usize> Controller<N> {
     }
 
     /// eq. (5)/(6): the slow-down that gives up `D` before the collision area with the
-    /// proceeding cars of `agreement`.
-    fn a_nopr(&self, agreement: &Agreement) -> f32 {
+    /// proceeding cars of `agreement`, whose movements are `moves`.
+    fn a_nopr(&self, agreement: &Agreement, moves: &Moves) -> f32 {
         let p = &self.params;
         let mut col = ZoneSet::EMPTY;
-        for (k, m) in agreement.order.iter().enumerate() {
+        for (k, mv) in moves.iter().enumerate().take(agreement.order.len()) {
             if agreement.proceed & (1 << k) != 0 {
-                if let Some(mv) = self.view.movement_by_ids(m.from, m.to) {
+                if let Some(mv) = *mv {
                     col = col.union(self.view.col(mv));
                 }
             }
@@ -258,12 +262,11 @@ impl<const N: usize> Controller<N> {
 
     /// Lanes the V2V guard trusts MAINCTRL for: proceeding members ahead of this car in the
     /// order, and proceeding members whose routes do not conflict with this car's.
-    fn trusted_lanes(&self, a: &Agreement, d: &Decision) -> LaneSet {
+    fn trusted_lanes(&self, a: &Agreement, moves: &Moves, d: &Decision) -> LaneSet {
         let mut trusted = LaneSet::EMPTY;
-        for (k, m) in a.order.iter().enumerate() {
-            let conflicts = (self.view.movement_by_ids(m.from, m.to))
-                .is_none_or(|mv| self.view.conflicts(self.view.own(), mv));
-            let lane = self.view.lane_of(m.from);
+        for ((k, m), mv) in a.order.iter().enumerate().zip(moves) {
+            let conflicts = mv.is_none_or(|mv| self.view.conflicts(self.view.own(), mv));
+            let lane = mv.and_then(|mv| self.view.from(mv));
             if a.proceed & (1 << k) != 0
                 && m.uid != self.uid
                 && (k < usize::from(d.rank) || !conflicts)
@@ -278,10 +281,16 @@ impl<const N: usize> Controller<N> {
 
     /// The members ahead in the order that must clear before this car commits: conflicting
     /// proceeding ones, and any whose route does not decode (`None`, never clear).
-    fn ahead(&self, a: &Agreement, d: &Decision) -> heapless::Vec<Option<MovementId>, MAX_ROUND> {
+    fn ahead(
+        &self,
+        a: &Agreement,
+        moves: &Moves,
+        d: &Decision,
+    ) -> heapless::Vec<Option<MovementId>, MAX_ROUND> {
         let mut ahead = heapless::Vec::new();
-        for (k, m) in a.order.iter().enumerate().take(usize::from(d.rank)) {
-            let entry = match self.view.movement_by_ids(m.from, m.to) {
+        let rank = usize::from(d.rank).min(a.order.len());
+        for (k, mv) in moves.iter().enumerate().take(rank) {
+            let entry = match *mv {
                 None => None,
                 Some(r) if a.proceed & (1 << k) != 0 && !self.view.col(r).is_empty() => Some(r),
                 Some(_) => continue,
@@ -350,6 +359,9 @@ impl<const N: usize> Controller<N> {
         })
     }
 }
+
+/// The members' movements of an agreement, in its order ([`Agreement::movements`]).
+type Moves = [Option<MovementId>; MAX_ROUND];
 
 /// A decoded frame that fits the junction, with its `MSGENTER`'s incoming lane.
 #[derive(Clone, Copy)]

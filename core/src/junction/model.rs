@@ -224,9 +224,13 @@ impl LaneSet {
 
     /// Its lanes in index order (the junction's precedence order).
     pub fn iter(self) -> impl Iterator<Item = InLane> {
-        (0..16u8)
-            .filter(move |&i| self.0 & (1 << i) != 0)
-            .map(InLane)
+        let mut rest = self.0;
+        core::iter::from_fn(move || {
+            // the lowest lane left (16 once none is), then cleared
+            let i = rest.trailing_zeros();
+            rest &= rest.wrapping_sub(1);
+            u8::try_from(i).ok().filter(|&i| i < 16).map(InLane)
+        })
     }
 
     /// Number of lanes in the set.
@@ -565,6 +569,12 @@ mod tests {
         assert!(LaneSet::EMPTY.is_empty() && !s.is_empty());
         let past = LaneSet::single(InLane(16)).with(InLane(200));
         assert!(past.is_empty() && !past.contains(InLane(16)));
+        // every set iterates its lanes once each, in index order
+        for bits in 0..=u16::MAX {
+            let lanes: std::vec::Vec<u8> = LaneSet(bits).iter().map(InLane::index).collect();
+            let want: std::vec::Vec<u8> = (0..16).filter(|i| bits & (1 << i) != 0).collect();
+            assert_eq!(lanes, want, "{bits:#x}");
+        }
         for bits in 0..128u16 {
             assert_eq!(digest_of(LaneSet(bits)), [bits as u8]);
         }

@@ -49,6 +49,17 @@ const NO_ROW: Row = Row {
     turn: Turn::Straight,
 };
 
+/// The index of `id` in `ids`: first where ids counted up from the first one would put it (the
+/// cross's and most descriptions' ids are consecutive), else by a scan.
+fn index_of(ids: &[LaneId], id: LaneId) -> Option<u8> {
+    let guess = id.0.wrapping_sub(ids.first()?.0);
+    if ids.get(usize::from(guess)) == Some(&id) {
+        return Some(guess);
+    }
+    let i = ids.iter().position(|&l| l == id)?;
+    u8::try_from(i).ok()
+}
+
 /// One car's view of the junction (see the module doc).
 #[derive(Clone, Debug, PartialEq)]
 #[cfg_attr(feature = "defmt", derive(defmt::Format))]
@@ -64,6 +75,8 @@ pub struct JunctionView {
     /// The outgoing lanes' ids, by index.
     out_ids: [LaneId; MAX_OUTGOING],
     n_outgoing: u8,
+    /// Per incoming lane, its first movement's row: where [`JunctionView::movement_of`] starts.
+    first_row: [u8; MAX_INCOMING],
     longest_m: f32,
     shortest_m: f32,
 }
@@ -143,13 +156,17 @@ impl JunctionView {
         }
     }
 
-    /// Sets the longest and the shortest path from the rows.
+    /// Sets the longest and the shortest path and each lane's first row from the rows.
     #[inline(never)]
     fn measure(&mut self) {
         let rows = self
             .rows
             .get(..usize::from(self.n_movements))
             .unwrap_or(&[]);
+        for (i, first) in (0u8..).zip(self.first_row.iter_mut()) {
+            let at = rows.iter().position(|r| r.from == InLane(i));
+            *first = at.map_or(self.n_movements, |k| k as u8);
+        }
         self.longest_m = rows.iter().map(|r| r.length_m).fold(0.0, f32::max);
         self.shortest_m = rows
             .iter()
@@ -168,6 +185,7 @@ impl JunctionView {
             in_ids: [LaneId(0); MAX_INCOMING],
             out_ids: [LaneId(0); MAX_OUTGOING],
             n_outgoing: 0,
+            first_row: [0; MAX_INCOMING],
             longest_m: 0.0,
             shortest_m: 0.0,
         }
@@ -276,11 +294,15 @@ impl JunctionView {
         (0..self.n_incoming).fold(LaneSet::EMPTY, |s, i| s.with(InLane(i)))
     }
 
+    /// The number of incoming lanes.
+    pub const fn lane_count(&self) -> u8 {
+        self.n_incoming
+    }
+
     /// The incoming lane whose id in the description is `id` (as an `MSGENTER` names it).
     pub fn lane_of(&self, id: LaneId) -> Option<InLane> {
         let ids = self.in_ids.get(..usize::from(self.n_incoming))?;
-        let i = ids.iter().position(|&l| l == id)?;
-        u8::try_from(i).ok().map(InLane)
+        index_of(ids, id).map(InLane)
     }
 
     /// The id of incoming lane `lane` in the description.
@@ -292,8 +314,7 @@ impl JunctionView {
     /// The outgoing lane whose id in the description is `id`.
     pub fn out_lane_of(&self, id: LaneId) -> Option<OutLane> {
         let ids = self.out_ids.get(..usize::from(self.n_outgoing))?;
-        let i = ids.iter().position(|&l| l == id)?;
-        u8::try_from(i).ok().map(OutLane)
+        index_of(ids, id).map(OutLane)
     }
 
     /// The id of outgoing lane `lane` in the description.
@@ -306,9 +327,19 @@ impl JunctionView {
     /// (how an `MSGENTER` names it), if the junction has it.
     pub fn movement_by_ids(&self, from: LaneId, to: LaneId) -> Option<MovementId> {
         let (from, to) = (self.lane_of(from)?, self.out_lane_of(to)?);
-        let rows = self.rows.get(..usize::from(self.n_movements))?;
+        self.movement_of(from, to)
+    }
+
+    /// The movement from incoming lane `from` to outgoing lane `to`, if the junction has it.
+    pub fn movement_of(&self, from: InLane, to: OutLane) -> Option<MovementId> {
+        // from the lane's first row on (a junction lists a lane's movements together, as the
+        // cross and SUMO's connections do, so this is a few rows; any order stays correct)
+        let first = *self.first_row.get(usize::from(from.index()))?;
+        let rows = self
+            .rows
+            .get(usize::from(first)..usize::from(self.n_movements))?;
         let i = rows.iter().position(|r| r.from == from && r.to == to)?;
-        u8::try_from(i).ok().map(MovementId)
+        u8::try_from(i + usize::from(first)).ok().map(MovementId)
     }
 
     /// The ids of the own movement's incoming and outgoing lane (what its `MSGENTER` carries).
@@ -440,6 +471,6 @@ mod tests {
     /// The view is a fixed-size table (docs/MEMORY.md).
     #[test]
     fn a_view_has_a_fixed_size() {
-        assert_eq!(core::mem::size_of::<JunctionView>(), 1_232);
+        assert_eq!(core::mem::size_of::<JunctionView>(), 1_248);
     }
 }

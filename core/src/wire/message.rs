@@ -47,6 +47,7 @@
 
 use crate::junction::cross;
 use crate::junction::geometry::Route;
+use crate::junction::model::MovementId;
 pub use crate::junction::model::{JunctionDigest, LaneId, LaneSet};
 use crate::junction::view::JunctionView;
 use core::fmt;
@@ -473,24 +474,25 @@ impl Frame {
     /// an `MSGENTER` names a movement of `j` by its lane ids, an `MSGACK`'s held set only lanes
     /// of `j`. A frame that does not fit is dropped like one that does not decode. The junction
     /// digest is checked before, by the receiver ([`crate::Event::OtherJunction`]).
-    pub fn fits(&self, j: &JunctionView) -> Result<(), MessageError> {
-        if let Some(e) = &self.enter {
-            if j.lane_of(e.from).is_none() {
-                return Err(MessageError::UnknownLane(e.from));
-            }
-            if j.out_lane_of(e.to).is_none() {
-                return Err(MessageError::UnknownLane(e.to));
-            }
-            if j.movement_by_ids(e.from, e.to).is_none() {
-                return Err(MessageError::NoMovement {
-                    from: e.from,
-                    to: e.to,
-                });
+    ///
+    /// Returns the `MSGENTER`'s movement, if the frame has one.
+    pub fn fits(&self, j: &JunctionView) -> Result<Option<MovementId>, MessageError> {
+        if let Some(a) = &self.ack {
+            if !a.held.within(j.lane_count()) {
+                return Err(MessageError::BadLaneSet);
             }
         }
-        match &self.ack {
-            Some(a) if !a.held.minus(j.lanes()).is_empty() => Err(MessageError::BadLaneSet),
-            _ => Ok(()),
+        let Some(e) = &self.enter else {
+            return Ok(None);
+        };
+        match j.movement_by_ids(e.from, e.to) {
+            Some(m) => Ok(Some(m)),
+            None if j.lane_of(e.from).is_none() => Err(MessageError::UnknownLane(e.from)),
+            None if j.out_lane_of(e.to).is_none() => Err(MessageError::UnknownLane(e.to)),
+            None => Err(MessageError::NoMovement {
+                from: e.from,
+                to: e.to,
+            }),
         }
     }
 
@@ -866,7 +868,8 @@ mod tests {
     #[test]
     fn a_frame_fits_the_junction_or_names_what_does_not() {
         let cross = JunctionView::cross(route(), 3.5);
-        assert_eq!(full(5).fits(&cross), Ok(()));
+        let m = crate::junction::cross::movement(route());
+        assert_eq!(full(5).fits(&cross), Ok(Some(m)));
         let with = |change: fn(&mut Frame)| {
             let mut f = full(5);
             change(&mut f);
