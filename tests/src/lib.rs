@@ -21,10 +21,12 @@ pub fn crossing_case(
 ) -> ftic_host_sim::check::CheckCase {
     ftic_host_sim::check::CheckCase {
         name: format!("2 crossing cars, {classes:?} x {budget}"),
-        routes: CROSSING
-            .iter()
-            .map(|&(c, n)| ftic_core::Route::from_lane_numbers(c, n).expect("route"))
-            .collect(),
+        cars: ftic_host_sim::check::CaseCars::Cross(
+            CROSSING
+                .iter()
+                .map(|&(c, n)| ftic_core::Route::from_lane_numbers(c, n).expect("route"))
+                .collect(),
+        ),
         params: p,
         horizon,
         loss: ftic_host_sim::check::LossModel::PerReceiver,

@@ -163,9 +163,12 @@ impl JunctionView {
             .rows
             .get(..usize::from(self.n_movements))
             .unwrap_or(&[]);
-        for (i, first) in (0u8..).zip(self.first_row.iter_mut()) {
-            let at = rows.iter().position(|r| r.from == InLane(i));
-            *first = at.map_or(self.n_movements, |k| k as u8);
+        // one pass from the last row back: each lane's first row is the one written last
+        self.first_row = [self.n_movements; MAX_INCOMING];
+        for (k, r) in (0..self.n_movements).zip(rows).rev() {
+            if let Some(first) = self.first_row.get_mut(usize::from(r.from.index())) {
+                *first = k;
+            }
         }
         self.longest_m = rows.iter().map(|r| r.length_m).fold(0.0, f32::max);
         self.shortest_m = rows

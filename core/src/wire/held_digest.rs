@@ -51,7 +51,10 @@ impl HeldDigest {
     {
         let mut h = Sha256::new();
         h.update(DOMAIN);
-        for m in by_lane(members) {
+        // by incoming lane id, ascending: the next lane after `last`, its first member
+        let mut last: Option<LaneId> = None;
+        while let Some(m) = next_lane(members.clone(), last) {
+            last = Some(m.from);
             let held = Held {
                 uid: m.uid,
                 msg_type: m.msg_type,
@@ -73,28 +76,17 @@ impl HeldDigest {
     }
 }
 
-/// Most members a digest covers: one per incoming lane of the largest junction.
-const MAX_HELD: usize = crate::junction::model::MAX_INCOMING;
-
-/// `members` by incoming lane id, ascending, the first found of each lane (one pass, a sorted
-/// insertion; a member past [`MAX_HELD`] lanes is left out: no round holds more).
-fn by_lane<'a>(
+/// The first member of the lowest incoming lane id above `last` (any, if `None`).
+fn next_lane<'a>(
     members: impl Iterator<Item = &'a MsgEnter>,
-) -> heapless::Vec<&'a MsgEnter, MAX_HELD> {
-    let mut sorted: heapless::Vec<&MsgEnter, MAX_HELD> = heapless::Vec::new();
-    for m in members {
-        let at = sorted.iter().position(|s| s.from >= m.from);
-        match at.map(|i| (i, sorted.get(i).map(|s| s.from))) {
-            Some((_, Some(from))) if from == m.from => {} // the lane's first one counts
-            Some((i, _)) => {
-                let _ = sorted.insert(i, m);
-            }
-            None => {
-                let _ = sorted.push(m);
-            }
-        }
-    }
-    sorted
+    last: Option<LaneId>,
+) -> Option<&'a MsgEnter> {
+    members
+        .filter(|m| last.is_none_or(|l| m.from > l))
+        .fold(None, |best: Option<&MsgEnter>, m| match best {
+            Some(b) if b.from <= m.from => Some(b),
+            _ => Some(m),
+        })
 }
 
 #[cfg(test)]

@@ -28,6 +28,7 @@ pub mod clock;
 pub mod follow;
 pub mod grid;
 pub mod holding;
+pub mod junction;
 pub mod map;
 pub mod mixed;
 pub mod parts;
@@ -41,10 +42,12 @@ use crate::check::grid::{Grid, GridReport};
 use crate::world::lockstep::{two_car_round, Lockstep, StateBytes};
 use ftic_core::alg::mainctrl::Agreement;
 use ftic_core::controller::{Event, Phase};
+use ftic_core::junction::model::{Junction, MovementId};
 use ftic_core::{Params, Route, SlotOutput};
 use rayon::prelude::*;
 use std::collections::HashMap;
 use std::fmt;
+use std::sync::Arc;
 
 /// How losses are enumerated per slot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -60,8 +63,8 @@ pub enum LossModel {
 pub struct CheckCase {
     /// Name for the report.
     pub name: String,
-    /// Routes of the cars (UIDs are 1..=n); car `i` starts `140 + 10 i` m out at 12 m/s.
-    pub routes: Vec<Route>,
+    /// The cars (UIDs are 1..=n); car `i` starts `140 + 10 i` m out at 12 m/s.
+    pub cars: CaseCars,
     /// The cars' parameters (`F` small, so that the horizon covers bursts longer than it).
     pub params: Params,
     /// Last slot in which losses are explored.
@@ -70,6 +73,46 @@ pub struct CheckCase {
     pub loss: LossModel,
     /// An adversary injecting frames on top of the losses, if any.
     pub adversary: Option<AdversarySpec>,
+}
+
+/// The cars of a [`CheckCase`]: their movements of one junction of the model.
+#[derive(Clone, Debug)]
+pub enum CaseCars {
+    /// Routes of the paper's cross: movements of [`Junction::four_arm_cross`] with the cars' lane
+    /// width (route `i` is movement `i`).
+    Cross(Vec<Route>),
+    /// Movements of a junction of the model.
+    On(Arc<Junction>, Vec<MovementId>),
+}
+
+impl CaseCars {
+    /// Number of cars.
+    pub fn len(&self) -> usize {
+        match self {
+            CaseCars::Cross(r) => r.len(),
+            CaseCars::On(_, m) => m.len(),
+        }
+    }
+
+    /// True without cars.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The junction and the cars' movements, for cars with `params`.
+    fn resolve(&self, params: &Params) -> Result<(Arc<Junction>, Vec<MovementId>), String> {
+        match self {
+            CaseCars::Cross(routes) => {
+                let j = Junction::four_arm_cross(params.vehicle.lane_width_m)
+                    .map_err(|e| e.to_string())?;
+                let m = routes
+                    .iter()
+                    .map(|&r| ftic_core::junction::cross::movement(r));
+                Ok((Arc::new(j), m.collect()))
+            }
+            CaseCars::On(j, m) => Ok((Arc::clone(j), m.clone())),
+        }
+    }
 }
 
 /// The adversary of a [`CheckCase`]: which classes it may inject and how many frames per path.
@@ -148,7 +191,7 @@ fn key(n: &Node) -> StateBytes {
 /// The children of `node` after its step: every loss pattern, and on top of each (with budget
 /// left) every single forged frame the adversary can put ahead of one receiver's inbox.
 fn children(case: &CheckCase, node: &Node, outs: &[SlotOutput], slot: u32) -> Vec<Node> {
-    let n = case.routes.len();
+    let n = case.cars.len();
     let bits = match case.loss {
         LossModel::PerReceiver => n,
         LossModel::PerLink => n * (n - 1),
@@ -200,6 +243,8 @@ fn lost(loss: LossModel, pat: u64, n: usize, s: usize, r: usize) -> bool {
 /// The properties checked on one state after its step; violations go to `report`.
 struct Checks<'a> {
     case: &'a CheckCase,
+    /// The junction and the cars' movements.
+    on: &'a (Arc<Junction>, Vec<MovementId>),
     report: &'a mut CheckReport,
 }
 
@@ -244,7 +289,7 @@ impl Checks<'_> {
                     let tau = |rank: u8| a.order.get(usize::from(rank)).map_or(0.0, |m| m.tau_mti);
                     if dx.proceed
                         && dy.proceed
-                        && self.case.routes[x].conflicts(self.case.routes[y])
+                        && self.on.0.conflicts(self.on.1[x], self.on.1[y])
                         && (tau(dx.rank) - tau(dy.rank)).abs() <= self.case.params.paper.tau_th_s
                     {
                         self.violate(format!(
@@ -305,13 +350,17 @@ fn record(node: &mut Node, slot: u32, outs: &[SlotOutput], report: &mut CheckRep
 
 /// Explores one case exhaustively.
 pub fn check(case: &CheckCase) -> CheckReport {
-    let n = case.routes.len();
+    let n = case.cars.len();
     let f = u32::from(case.params.paper.max_failures);
     let mut report = CheckReport {
         name: case.name.clone(),
         ..Default::default()
     };
-    let Ok(cars) = Lockstep::new(&case.routes, case.params) else {
+    let on = case.cars.resolve(&case.params);
+    let Some((on, cars)) = on.ok().and_then(|on| {
+        let cars = Lockstep::on_junction(&on.0, &on.1, case.params).ok()?;
+        Some((on, cars))
+    }) else {
         report.violation_count = 1;
         report.violations.push("invalid parameters".into());
         return report;
@@ -340,6 +389,7 @@ pub fn check(case: &CheckCase) -> CheckReport {
             record(&mut node, slot, &outs, &mut report);
             let mut checks = Checks {
                 case,
+                on: &on,
                 report: &mut report,
             };
             let agreed = checks.agreement(slot, &node).cloned();
@@ -360,6 +410,7 @@ pub fn check(case: &CheckCase) -> CheckReport {
         .collect();
     let mut checks = Checks {
         case,
+        on: &on,
         report: &mut report,
     };
     for i in never {
@@ -406,7 +457,7 @@ pub fn standard_cases(params: Params, horizon2: u32, horizon3: u32) -> Vec<Check
     let r = lanes;
     let case = |name: &str, routes: Vec<Route>, horizon, loss| CheckCase {
         name: name.into(),
-        routes,
+        cars: CaseCars::Cross(routes),
         params,
         horizon,
         loss,
@@ -463,7 +514,7 @@ pub fn adversary_cases(params: Params, horizon: u32) -> Vec<CheckCase> {
         };
         let case = |name: [&str; 2], routes: Vec<Route>, horizon, budget| CheckCase {
             name: name[usize::from(signed)].into(),
-            routes,
+            cars: CaseCars::Cross(routes),
             params,
             horizon,
             loss: LossModel::PerReceiver,

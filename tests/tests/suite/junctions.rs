@@ -197,3 +197,25 @@ fn two_cars_agree_on_every_pair_of_movements_of_every_junction() {
         assert!(pairs >= 12, "{name}: {pairs} pairs");
     }
 }
+
+/// The exhaustive protocol check on the junctions of the set (`ftic-sim check --junction`,
+/// short horizons here; the figures of docs/JUNCTIONS.md use the defaults): every pair of
+/// movements from different lanes and every conflicting triple agree, never let two conflicting
+/// cars proceed within `τ_TH` and decide or fall back in time, under every loss pattern.
+#[test]
+fn the_exhaustive_check_holds_on_every_junction_of_the_set() {
+    use ftic_host_sim::check;
+    let p = ftic_core::Params::unsigned().with_max_failures(3);
+    for name in ["t", "cross2", "five"] {
+        let map = junction::builtin(name).unwrap().unwrap();
+        let cases = check::junction::cases(&map, p, 6, 2);
+        let pairs = cases.iter().filter(|c| c.cars.len() == 2).count();
+        let n = map.junction.movements().len();
+        assert!(pairs >= n, "{name}: {pairs} pairs of {n} movements");
+        assert!(cases.iter().any(|c| c.cars.len() == 3), "{name}: no triple");
+        for r in check::junction::run(&cases) {
+            assert_eq!(r.violation_count, 0, "{r}");
+            assert!(r.max_t_en > 0, "{r}: no round completed");
+        }
+    }
+}

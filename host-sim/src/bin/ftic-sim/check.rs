@@ -26,6 +26,15 @@ pub struct CheckArgs {
     /// Alg. 2a exactly as the paper writes it: no ACK linger after MAINCTRL.
     #[arg(long)]
     no_linger: bool,
+    /// Check the protocol on this junction instead (a built-in name, a junction file or a SUMO
+    /// network, docs/JUNCTIONS.md): every pair of movements from different lanes and the
+    /// conflicting triples, with every loss pattern of the horizons (the cross's grids and the
+    /// physical check are not run).
+    #[arg(long, value_name = "SOURCE")]
+    junction: Option<String>,
+    /// The junction of a SUMO network given to `--junction`.
+    #[arg(long, value_name = "ID")]
+    junction_id: Option<String>,
 }
 
 impl CheckArgs {
@@ -38,6 +47,8 @@ impl CheckArgs {
             horizon_physical,
             horizon_adversary,
             no_linger,
+            junction,
+            junction_id,
         } = self;
         let params = Params {
             rules: ftic_core::Rules {
@@ -47,6 +58,21 @@ impl CheckArgs {
             ..Params::unsigned()
         }
         .with_max_failures(max_failures);
+        if let Some(source) = junction {
+            let map = ftic_host_sim::junction::load(&source, junction_id.as_deref())?;
+            let cases = check::junction::cases(&map, params, horizon2, horizon3);
+            let reports = check::junction::run(&cases);
+            for r in &reports {
+                say!("{r}");
+            }
+            let violations: u64 = reports.iter().map(|r| r.violation_count).sum();
+            say!(
+                "{}: {} cases, violations {violations}",
+                map.name,
+                reports.len()
+            );
+            return Ok(exit(violations == 0));
+        }
         let summary = check::run_all(&check::CheckConfig {
             params,
             horizon2,
