@@ -7,9 +7,10 @@
 //!
 //! A [`Controller`](crate::Controller) builds its view once, for its own movement, and every rule
 //! reads the junction through it instead of the four-arm constants: the rules never see a lane
-//! width. The view is a fixed-size table ([`MAX_MOVEMENTS`] rows, no allocation): 1 200 bytes
+//! width. The view is a fixed-size table ([`MAX_MOVEMENTS`] rows, no allocation): 1 248 bytes
 //! instead of the 6 480 of the whole [`Junction`], since a car needs the zones along its own
-//! path only, and every lookup is O(1). [`JunctionView::new`] reads any junction;
+//! path only, and every lookup by movement is O(1); a movement named by lane ids (a heard
+//! `MSGENTER`) is found from its lanes' ids and the lane's first row. [`JunctionView::new`] reads any junction;
 //! [`JunctionView::cross`] builds the view of the paper's cross directly from its routes (without
 //! building the 6 KB [`Junction`] on an MCU's stack), and its tests hold it equal to
 //! `JunctionView::new(&Junction::four_arm_cross(w), …)` bit for bit.
