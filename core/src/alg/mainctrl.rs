@@ -17,7 +17,9 @@ use crate::junction::view::JunctionView;
 use crate::wire::message::MsgEnter;
 use core::cmp::Ordering;
 
-/// Largest round: one car per arm.
+/// Largest round: one car per arm of the cross. On a junction with more incoming lanes a car
+/// past the fourth in the crossing order gets no decision and falls back to SD
+/// (docs/JUNCTIONS.md, "Limits").
 pub const MAX_ROUND: usize = 4;
 
 /// The agreed outcome of one MAINCTRL, identical at every car that initiates it.
@@ -84,8 +86,8 @@ impl Agreement {
         Agreement::with_movements(j, members, tau_th).0
     }
 
-    /// [`Agreement::new`], and the members' movements in its order ([`Agreement::movements`]),
-    /// looked up once.
+    /// [`Agreement::new`], and the members' movements of `j` in its order (`None` past the
+    /// order, or for a movement `j` does not have), looked up once for the rules that read them.
     pub fn with_movements(
         j: &JunctionView,
         members: impl Iterator<Item = MsgEnter>,
@@ -147,12 +149,6 @@ impl Agreement {
             members,
             max_proceeding_tau: max_tau,
         })
-    }
-
-    /// The movement of junction `j` of each car in the order (`None` past the order, or for
-    /// a movement `j` does not have): looked up once for the rules that read them.
-    pub fn movements(&self, j: &JunctionView) -> [Option<MovementId>; MAX_ROUND] {
-        movements(j, &self.order)
     }
 
     /// The incoming lane id of the `k`-th car in the order.

@@ -360,7 +360,7 @@ impl<const N: usize> Controller<N> {
     }
 }
 
-/// The members' movements of an agreement, in its order ([`Agreement::movements`]).
+/// The members' movements of an agreement, in its order ([`Agreement::with_movements`]).
 type Moves = [Option<MovementId>; MAX_ROUND];
 
 /// A decoded frame that fits the junction, with its `MSGENTER`'s incoming lane.

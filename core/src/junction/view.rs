@@ -19,8 +19,8 @@ use crate::junction::build::NO_MOVEMENT;
 use crate::junction::cross;
 use crate::junction::geometry::{Route, Turn, ROUTES};
 use crate::junction::model::{
-    InLane, Junction, LaneId, LaneSet, Movement, MovementId, OutLane, ZoneSet, MAX_INCOMING,
-    MAX_MOVEMENTS, MAX_OUTGOING,
+    InLane, Junction, LaneId, Movement, MovementId, OutLane, ZoneSet, MAX_INCOMING, MAX_MOVEMENTS,
+    MAX_OUTGOING,
 };
 
 /// What the rules ask of one movement of the junction, seen from the own movement.
@@ -293,11 +293,6 @@ impl JunctionView {
         lane.index() < self.n_incoming
     }
 
-    /// Every incoming lane of the junction.
-    pub fn lanes(&self) -> LaneSet {
-        (0..self.n_incoming).fold(LaneSet::EMPTY, |s, i| s.with(InLane(i)))
-    }
-
     /// The number of incoming lanes.
     pub const fn lane_count(&self) -> u8 {
         self.n_incoming
@@ -309,22 +304,10 @@ impl JunctionView {
         index_of(ids, id).map(InLane)
     }
 
-    /// The id of incoming lane `lane` in the description.
-    pub fn lane_id(&self, lane: InLane) -> Option<LaneId> {
-        let ids = self.in_ids.get(..usize::from(self.n_incoming))?;
-        ids.get(usize::from(lane.index())).copied()
-    }
-
     /// The outgoing lane whose id in the description is `id`.
     pub fn out_lane_of(&self, id: LaneId) -> Option<OutLane> {
         let ids = self.out_ids.get(..usize::from(self.n_outgoing))?;
         index_of(ids, id).map(OutLane)
-    }
-
-    /// The id of outgoing lane `lane` in the description.
-    pub fn out_id(&self, lane: OutLane) -> Option<LaneId> {
-        let ids = self.out_ids.get(..usize::from(self.n_outgoing))?;
-        ids.get(usize::from(lane.index())).copied()
     }
 
     /// The movement from the incoming lane with id `from` to the outgoing lane with id `to`
@@ -348,8 +331,12 @@ impl JunctionView {
 
     /// The ids of the own movement's incoming and outgoing lane (what its `MSGENTER` carries).
     pub fn own_ids(&self) -> (LaneId, LaneId) {
-        let from = self.lane_id(self.path.from()).unwrap_or(LaneId(0));
-        (from, self.out_id(self.path.to()).unwrap_or(LaneId(0)))
+        let from = self.in_ids.get(usize::from(self.path.from().index()));
+        let to = self.out_ids.get(usize::from(self.path.to().index()));
+        (
+            from.copied().unwrap_or(LaneId(0)),
+            to.copied().unwrap_or(LaneId(0)),
+        )
     }
 
     /// `x_S` of incoming lane `lane`: the distance from its stop line to the junction's centre,

@@ -78,11 +78,7 @@ impl<const N: usize> Lockstep<N> {
             .enumerate()
             .map(|(i, r)| Controller::new(i as u32 + 1, *r, params))
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(Lockstep {
-            inbox: vec![Vec::new(); cars.len()],
-            cars,
-            slot: 0,
-        })
+        Ok(Lockstep::of(cars))
     }
 
     /// Cars on `movements` of `junction` with UIDs `1..=n`, all with `params`
@@ -95,11 +91,16 @@ impl<const N: usize> Lockstep<N> {
         let cars = (movements.iter().enumerate())
             .map(|(i, &m)| Controller::on_junction(i as u32 + 1, junction, m, params))
             .collect::<Result<Vec<_>, _>>()?;
-        Ok(Lockstep {
+        Ok(Lockstep::of(cars))
+    }
+
+    /// `cars` before their first slot, with empty inboxes.
+    fn of(cars: Vec<Controller<N>>) -> Self {
+        Lockstep {
             inbox: vec![Vec::new(); cars.len()],
             cars,
             slot: 0,
-        })
+        }
     }
 
     /// Steps every car in the next slot with exact sensors (of the world at the start of the
