@@ -301,7 +301,7 @@ impl std::error::Error for HilError {}
 pub enum RangeError {
     /// A probability outside `[0, 1]`.
     Probability(f64),
-    /// A lane number outside `1..=4`.
+    /// A lane number outside `1..=16` (the most incoming lanes a junction has).
     Arm(u8),
     /// A clock offset beyond the slot counter's range.
     Offset(i64),
@@ -313,7 +313,7 @@ impl fmt::Display for RangeError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             RangeError::Probability(p) => write!(f, "probability {p} is not in [0, 1]"),
-            RangeError::Arm(a) => write!(f, "unknown arm {a} (lanes are 1..=4)"),
+            RangeError::Arm(a) => write!(f, "unknown lane {a} (lanes are 1..=16)"),
             RangeError::Offset(s) => write!(f, "offset {s} is beyond the slot counter's range"),
             RangeError::Step(by) => write!(f, "a step of {by} slots is beyond the counter's range"),
         }

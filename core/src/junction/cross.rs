@@ -46,6 +46,12 @@ pub const fn in_lane(arm: Arm) -> InLane {
     InLane(arm.index())
 }
 
+/// The outgoing lane of `arm` as a dense index of the cross (arm `k`'s lane is outgoing lane
+/// `k - 1`).
+pub const fn out_lane(arm: Arm) -> OutLane {
+    OutLane(arm.index())
+}
+
 /// The lane ids of route `r` (what its `MSGENTER` names): incoming `H_kR`, outgoing `H_lL`.
 pub const fn ids(r: Route) -> (LaneId, LaneId) {
     (incoming_id(r.clane()), outgoing_id(r.nlane()))

@@ -20,6 +20,8 @@
 //! bodies touch if any two of their rectangles overlap (the separating-axis test).
 
 use crate::car::motion::SlotMotion;
+use crate::car::way::Way;
+use crate::junction::plane::Plane;
 use crate::junction::polyline::Polyline;
 use ftic_core::junction::geometry::Turn;
 use ftic_core::{Params, Route};
@@ -164,19 +166,28 @@ pub fn bodies_touch(a: &[Quad; PIECES], b: &[Quad; PIECES]) -> bool {
     a.iter().any(|qa| b.iter().any(|qb| quads_overlap(qa, qb)))
 }
 
-/// True if two cars, on routes `ra` and `rb` and moving as `ma` and `mb` over one slot, touch at
-/// one of the slot's instants sampled every [`SAMPLE_STEP_M`] of the faster car's travel (and at
-/// its end). `at_end` says whether they touch at the slot's end.
-pub fn contact(ra: Route, ma: &SlotMotion, rb: Route, mb: &SlotMotion, p: &Params) -> Contact {
+/// True if two cars, on ways `wa` and `wb` drawn in `plane` and moving as `ma` and `mb` over one
+/// slot, touch at one of the slot's instants sampled every [`SAMPLE_STEP_M`] of the faster car's
+/// travel (and at its end). `at_end` says whether they touch at the slot's end.
+pub fn contact(
+    plane: &Plane,
+    (wa, ma): (&Way, &SlotMotion),
+    (wb, mb): (&Way, &SlotMotion),
+    p: &Params,
+) -> Contact {
     let travel = (ma.end() - ma.x0).max(mb.end() - mb.x0).max(0.0);
     let n = ((travel / SAMPLE_STEP_M).ceil() as usize).clamp(1, MAX_SAMPLES);
-    let reach = f64::from(p.vehicle.car_length_m) + CAR_WIDTH_M;
+    let length = f64::from(p.vehicle.car_length_m);
+    let reach = length + CAR_WIDTH_M;
     let touch = |t: f64| {
         let (xa, xb) = (ma.position_at(t), mb.position_at(t));
-        let (pa, pb) = (point(ra, xa, p), point(rb, xb, p));
+        let (pa, pb) = (plane.point(wa, xa, p), plane.point(wb, xb, p));
         // fronts farther apart than a length and a width: the bodies cannot touch
         (pa.0 - pb.0).hypot(pa.1 - pb.1) < 2.0 * reach
-            && bodies_touch(&body(ra, xa, p), &body(rb, xb, p))
+            && bodies_touch(
+                &body_along(|s| plane.point(wa, s, p), xa, length),
+                &body_along(|s| plane.point(wb, s, p), xb, length),
+            )
     };
     let at_end = touch(ma.dt);
     let during = at_end || (0..n).any(|k| touch(ma.dt * k as f64 / n as f64));
@@ -278,9 +289,10 @@ mod tests {
             dt: 0.1,
         };
         assert!(fast.end() - 4.5 > 6.0);
-        let c = contact(left, &fast, left, &still(6.0), &p);
+        let left = Way::on_cross(left, p.vehicle.lane_width_m);
+        let c = contact(&Plane::Cross, (&left, &fast), (&left, &still(6.0)), &p);
         assert!(c.during && !c.at_end, "{c:?}");
         let slow = SlotMotion { v0: 1.0, ..fast };
-        assert!(!contact(left, &slow, left, &still(6.0), &p).during);
+        assert!(!contact(&Plane::Cross, (&left, &slow), (&left, &still(6.0)), &p).during);
     }
 }

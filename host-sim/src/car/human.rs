@@ -188,8 +188,7 @@ impl Human {
     /// Seconds until its rear has left the intersection: from its speed, accelerating at
     /// `accel_max` to its speed of choice (or keeping a higher speed).
     pub fn clear_time(&self, me: &Vehicle, p: &Params) -> f64 {
-        let d = -me.x
-            + f64::from(me.route.path_length(p.vehicle.lane_width_m) + p.vehicle.car_length_m);
+        let d = -me.x + f64::from(me.way.path_m + p.vehicle.car_length_m);
         let (v, a) = (me.v.max(0.0), f64::from(p.vehicle.accel_max));
         let top = self.desired_speed.max(v).max(f64::from(STANDING_SPEED));
         let t_ramp = (top - v) / a;
@@ -247,7 +246,7 @@ mod tests {
     fn me(x: f64, v: f64) -> Vehicle {
         Vehicle {
             uid: 9,
-            route: Route::with_turn(Arm::A2, Turn::Straight),
+            way: crate::car::way::Way::on_cross(Route::with_turn(Arm::A2, Turn::Straight), 3.5),
             x,
             v,
             a: 0.0,

@@ -7,3 +7,4 @@ pub mod footprint;
 pub mod human;
 pub mod motion;
 pub mod vehicle;
+pub mod way;

@@ -1,22 +1,25 @@
-//! True vehicle state: 1-D longitudinal kinematics along the car's route, its zone and occupied
-//! subsections, and its position in the plane (for radio distances).
+//! True vehicle state: 1-D longitudinal kinematics along the car's way through its junction
+//! ([`Way`]), its zone and occupied zones, and its position in the plane (for radio distances,
+//! [`Plane`]).
 //!
-//! Route coordinate `x`: metres of the car's front past its stop line (negative before it). The
-//! intersection spans `0 .. n·w` (n subsections of side w); the car is fully out once
-//! `x − L ≥ n·w`. In the plane the intersection is the square `[−w, w]²` centred at the origin;
-//! arm `k` lies at angle `−90° + 90°·(k−1)` (arm 1 south, counter-clockwise), right-hand traffic.
+//! Path coordinate `x`: metres of the car's front past its stop line (negative before it). The
+//! junction spans `0 .. path` along the movement's path (on the paper's cross `n·w`, n
+//! subsections of side w); the car is fully out once `x − L ≥ path`.
 
 use crate::car::motion::SlotMotion;
+use crate::car::way::Way;
+use crate::junction::plane::Plane;
 use ftic_core::junction::kinematics;
-use ftic_core::{Light, Params, Route, SubsectionSet, Zone};
+use ftic_core::junction::model::{Junction, ZoneSet};
+use ftic_core::{Light, Params, Zone};
 
 /// One simulated car's true state.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Vehicle {
     /// V2V UID.
     pub uid: u32,
-    /// Its route.
-    pub route: Route,
+    /// Its way through the junction.
+    pub way: Way,
     /// Front position along the route, metres.
     pub x: f64,
     /// Speed, m/s.
@@ -33,7 +36,7 @@ impl Vehicle {
         if self.x <= 0.0 {
             Zone::Approaching
         } else if self.x - f64::from(p.vehicle.car_length_m)
-            < f64::from(self.route.path_length(p.vehicle.lane_width_m))
+            < f64::from(self.way.path_m)
         {
             Zone::Inside
         } else {
@@ -41,13 +44,13 @@ impl Vehicle {
         }
     }
 
-    /// The subsections its body covers.
-    pub fn occupied(&self, p: &Params) -> SubsectionSet {
-        self.route.occupied(
-            self.x as f32,
-            p.vehicle.car_length_m,
-            p.vehicle.lane_width_m,
-        )
+    /// The zones of `junction` its body covers.
+    pub fn occupied(&self, junction: &Junction, p: &Params) -> ZoneSet {
+        junction
+            .movement(self.way.movement)
+            .map_or(ZoneSet::EMPTY, |m| {
+                m.occupied(self.x as f32, p.vehicle.car_length_m)
+            })
     }
 
     /// Applies acceleration `a` (clamped to the limits) for one slot `dt`; returns the motion
@@ -76,40 +79,15 @@ impl Vehicle {
         motion
     }
 
-    /// Position in the plane, metres.
-    pub fn position_2d(&self, p: &Params) -> (f64, f64) {
-        let w = f64::from(p.vehicle.lane_width_m);
-        let path = f64::from(self.route.path_length(p.vehicle.lane_width_m));
-        let entry = arm_point(self.route.clane().index(), w, true, 0.0);
-        let exit = arm_point(self.route.nlane().index(), w, false, 0.0);
-        if self.x <= 0.0 {
-            arm_point(self.route.clane().index(), w, true, -self.x)
-        } else if self.x < path {
-            let f = self.x / path;
-            (
-                entry.0 + f * (exit.0 - entry.0),
-                entry.1 + f * (exit.1 - entry.1),
-            )
-        } else {
-            arm_point(self.route.nlane().index(), w, false, self.x - path)
-        }
+    /// Position in the plane, metres, for the radio ([`Plane::position`]).
+    pub fn position_2d(&self, plane: &Plane, p: &Params) -> (f64, f64) {
+        plane.position(&self.way, self.x, p)
     }
 }
 
-/// A point on arm `k` at `dist` metres from the intersection edge, on the incoming (right-hand,
-/// towards the centre) or outgoing lane.
-fn arm_point(k: u8, w: f64, incoming: bool, dist: f64) -> (f64, f64) {
-    // arm 1 (k = 0) is south: incoming northbound lane at x = +w/2, outgoing at x = −w/2
-    let lateral = if incoming { w / 2.0 } else { -w / 2.0 };
-    let (lx, ly) = (lateral, -w - dist);
-    let ang = f64::from(k) * std::f64::consts::FRAC_PI_2;
-    let (s, c) = ang.sin_cos();
-    (lx * c - ly * s, lx * s + ly * c)
-}
-
 /// Euclidean distance between two cars.
-pub fn distance(a: &Vehicle, b: &Vehicle, p: &Params) -> f64 {
-    planar_distance(a.position_2d(p), b.position_2d(p))
+pub fn distance(a: &Vehicle, b: &Vehicle, plane: &Plane, p: &Params) -> f64 {
+    planar_distance(a.position_2d(plane, p), b.position_2d(plane, p))
 }
 
 /// Euclidean distance between two points of the plane ([`Vehicle::position_2d`]).
@@ -121,11 +99,12 @@ pub fn planar_distance((ax, ay): (f64, f64), (bx, by): (f64, f64)) -> f64 {
 mod tests {
     use super::*;
     use ftic_core::junction::geometry::{Arm, Turn};
+    use ftic_core::Route;
 
     fn car(arm: Arm, turn: Turn, x: f64) -> Vehicle {
         Vehicle {
             uid: 1,
-            route: Route::with_turn(arm, turn),
+            way: Way::on_cross(Route::with_turn(arm, turn), 3.5),
             x,
             v: 10.0,
             a: 0.0,
@@ -151,10 +130,10 @@ mod tests {
         // opposite arms 100 m out: about 200 m + the intersection apart
         let a = car(Arm::A1, Turn::Straight, -100.0);
         let b = car(Arm::A3, Turn::Straight, -100.0);
-        let d = distance(&a, &b, &p);
+        let d = distance(&a, &b, &Plane::Cross, &p);
         assert!((d - (2.0 * 103.5f64).hypot(0.0)).abs() < 0.1, "{d}");
         // a straight car's exit point is on the opposite arm's outgoing lane
-        let out = car(Arm::A1, Turn::Straight, 7.0 + 10.0).position_2d(&p);
+        let out = car(Arm::A1, Turn::Straight, 7.0 + 10.0).position_2d(&Plane::Cross, &p);
         assert!(
             (out.0 - 1.75).abs() < 1e-9 && (out.1 - 13.5).abs() < 1e-9,
             "{out:?}"

@@ -12,7 +12,7 @@ pub use crate::judge::slot_view::SlotView;
 use ftic_core::alg::mainctrl::Agreement;
 use ftic_core::controller::Event;
 use ftic_core::junction::kinematics;
-use ftic_core::{Mode, Params, Route, Zone};
+use ftic_core::{Mode, Params, Zone};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -82,9 +82,9 @@ impl fmt::Display for Decided {
 pub struct CarReport {
     /// UID.
     pub uid: u32,
-    /// Route, written `H1R->H3L` in files.
-    #[serde(with = "route_name")]
-    pub route: Route,
+    /// Its movement by its lanes' names, `FROM->TO` (on the paper's cross the route, as
+    /// `H1R->H3L`).
+    pub route: String,
     /// `t_EN` of the car's first completed round.
     pub t_en: Option<u32>,
     /// `t_EN` of every completed round.
@@ -110,8 +110,9 @@ pub struct CarReport {
 }
 
 impl CarReport {
-    /// The report of car `uid` on `route` before its run: nothing decided, counted or crossed.
-    pub fn new(uid: u32, route: Route) -> CarReport {
+    /// The report of car `uid` on movement `route` (`FROM->TO`) before its run: nothing
+    /// decided, counted or crossed.
+    pub fn new(uid: u32, route: String) -> CarReport {
         CarReport {
             uid,
             route,
@@ -126,23 +127,6 @@ impl CarReport {
             max_f: 0,
             overshoots: 0,
         }
-    }
-}
-
-/// A [`Route`] in files as its name (`H1R->H3L`).
-mod route_name {
-    use ftic_core::Route;
-    use serde::{Deserialize, Deserializer, Serializer};
-
-    /// Writes `route`'s name.
-    pub fn serialize<S: Serializer>(route: &Route, s: S) -> Result<S::Ok, S::Error> {
-        s.collect_str(route)
-    }
-
-    /// Reads a route's name.
-    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Route, D::Error> {
-        let name = String::deserialize(d)?;
-        name.parse().map_err(serde::de::Error::custom)
     }
 }
 
@@ -355,8 +339,10 @@ impl Monitor {
 mod tests {
     use super::*;
     use crate::car::motion::SlotMotion;
+    use crate::car::way::Way;
     use ftic_core::controller::Phase;
     use ftic_core::junction::geometry::Turn;
+    use ftic_core::junction::model::Junction;
     use ftic_core::Arm;
     use ftic_core::{Light, Route};
 
@@ -369,7 +355,7 @@ mod tests {
         };
         let v = Vehicle {
             uid,
-            route: Route::with_turn(arm, turn),
+            way: Way::on_cross(Route::with_turn(arm, turn), 3.5),
             x: m.end(),
             v: v0,
             a: 0.0,
@@ -381,8 +367,10 @@ mod tests {
     fn run_one(cars: &[(Vehicle, SlotMotion)]) -> RunReport {
         let p = Params::default();
         let n = cars.len();
-        let route = ftic_core::Route::from_lane_numbers(1, 3).unwrap();
-        let reports = (0..n).map(|i| CarReport::new(i as u32, route)).collect();
+        let reports = (0..n)
+            .map(|i| CarReport::new(i as u32, "H1R->H3L".into()))
+            .collect();
+        let junction = ftic_core::junction::model::Junction::four_arm_cross(3.5).unwrap();
         let mut m = Monitor::new("t", 1, reports, vec![1; n], vec![1; n]);
         let vehicles: Vec<Vehicle> = cars.iter().map(|c| c.0.clone()).collect();
         let motion: Vec<SlotMotion> = cars.iter().map(|c| c.1).collect();
@@ -391,6 +379,8 @@ mod tests {
             motion: &motion,
             on_road: &(0..n).collect::<Vec<_>>(),
             phases: &vec![Phase::SdOnly; n],
+            junction: &junction,
+            plane: &crate::junction::plane::Plane::Cross,
         };
         m.on_slot(1, view, &p);
         m.finish()
@@ -403,7 +393,8 @@ mod tests {
         let a = car(1, Arm::A1, Turn::Straight, -10.0, 300.0);
         let b = car(2, Arm::A2, Turn::Straight, -10.0, 300.0);
         let p = Params::default();
-        assert!(a.0.occupied(&p).intersection(b.0.occupied(&p)).is_empty());
+        let j = Junction::four_arm_cross(3.5).unwrap();
+        assert!(a.0.occupied(&j, &p).intersection(b.0.occupied(&j, &p)).is_empty());
         let r = run_one(&[a.clone(), b]);
         assert_eq!(r.collisions, 1, "{r:?}");
         assert!(!r.is_safe());
@@ -422,10 +413,11 @@ mod tests {
         let lead = car(1, Arm::A1, Turn::Left, 7.3, 2.0);
         let close = car(2, Arm::A1, Turn::Left, 0.1, 2.0);
         let p = Params::default();
+        let j = Junction::four_arm_cross(3.5).unwrap();
         assert!(!lead
             .0
-            .occupied(&p)
-            .intersection(close.0.occupied(&p))
+            .occupied(&j, &p)
+            .intersection(close.0.occupied(&j, &p))
             .is_empty());
         let r = run_one(&[lead.clone(), close]);
         assert_eq!((r.collisions, r.rear_end), (0, 0), "{r:?}");

@@ -1,5 +1,6 @@
 //! The monitor's checks between pairs of cars, slot by slot ([`crate::judge::monitor`]): collisions in
-//! `S` (two cars in one subsection at one instant), rear-end contacts along a lane, and the
+//! the junction (two cars in one zone at one instant — on the paper's cross a subsection — or
+//! their bodies touching in the plane), rear-end contacts along a lane, and the
 //! V2V/SD inconsistency (one car fell back to SD while another still negotiates). Each is found
 //! over the slot's continuous motion ([`crate::car::motion`]), not only at slot ends.
 //!
@@ -14,20 +15,23 @@ use crate::car::footprint;
 use crate::car::motion::{intervals_overlap, min_separation, SlotMotion};
 use crate::car::vehicle::Vehicle;
 use crate::judge::slot_view::SlotView;
+use crate::junction::plane::Plane;
 use ftic_core::controller::Phase;
-use ftic_core::{Arm, Params, Subsection, SubsectionSet};
+use ftic_core::junction::model::{Junction, ZoneSet, MAX_VISITS};
+use ftic_core::Params;
 use serde::{Deserialize, Serialize};
 use std::collections::{HashMap, HashSet};
 
-/// Two cars found in one subsection.
+/// Two cars found in one zone, or touching in the junction.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Collision {
     /// First slot of the overlap.
     pub slot: u32,
     /// The two UIDs.
     pub uids: (u32, u32),
-    /// Shared subsections as a bit mask (bit i = S(i+1)).
-    pub subsections: u8,
+    /// Shared zones as a bit mask (bit i = zone i; on the paper's cross S(i+1)); 0 for bodies
+    /// that touched outside any shared zone.
+    pub subsections: u64,
 }
 
 /// What the pair checks found over the slots so far.
@@ -71,8 +75,8 @@ pub struct PairChecks {
     in_s: Vec<usize>,
     /// Per incoming lane, then per outgoing lane: the cars on it with the span their fronts
     /// covered along it during the slot (`Lane`), by the span's start.
-    by_clane: [Vec<Lane>; 4],
-    by_nlane: [Vec<Lane>; 4],
+    by_clane: Vec<Vec<Lane>>,
+    by_nlane: Vec<Vec<Lane>>,
     sd_only: Vec<usize>,
     negotiating: Vec<usize>,
     next_overlaps: HashSet<Pair>,
@@ -105,10 +109,12 @@ impl PairChecks {
         for g in self.by_clane.iter_mut().chain(self.by_nlane.iter_mut()) {
             g.clear();
         }
+        self.by_clane.resize_with(w.junction.incoming().len(), Vec::new);
+        self.by_nlane.resize_with(w.junction.outgoing().len(), Vec::new);
         self.at.resize(w.cars.len(), usize::MAX);
         for &i in w.on_road {
             let (v, m) = (&w.cars[i], &w.motion[i]);
-            let e = Extent::new(v, m, p);
+            let e = Extent::new(v, m, w.junction, p);
             if e.in_s() {
                 self.in_s.push(i);
             }
@@ -116,8 +122,12 @@ impl PairChecks {
                 e.range.0.min(e.range.1).min(v.x),
                 e.range.0.max(e.range.1).max(v.x),
             );
-            self.by_clane[usize::from(v.route.clane().index())].push((lo, hi, i));
-            self.by_nlane[usize::from(v.route.nlane().index())].push((lo - e.path, hi - e.path, i));
+            if let Some(g) = self.by_clane.get_mut(usize::from(v.way.from.index())) {
+                g.push((lo, hi, i));
+            }
+            if let Some(g) = self.by_nlane.get_mut(usize::from(v.way.to.index())) {
+                g.push((lo - e.path, hi - e.path, i));
+            }
             match w.phases.get(i) {
                 Some(Phase::SdOnly) => self.sd_only.push(i),
                 Some(Phase::Enter | Phase::Ack) => self.negotiating.push(i),
@@ -140,11 +150,11 @@ impl PairChecks {
         for (x, &i) in self.in_s.iter().enumerate() {
             for &j in &self.in_s[x + 1..] {
                 let (ci, cj) = (&w.cars[i], &w.cars[j]);
-                if ci.route.clane() == cj.route.clane() {
+                if ci.way.from == cj.way.from {
                     continue;
                 }
                 let (a, b) = (&self.extents[self.at[i]], &self.extents[self.at[j]]);
-                let (shared, open_at_end) = conflict(ci, a, cj, b, p);
+                let (shared, open_at_end) = conflict((ci, a), (cj, b), w.plane, p);
                 if shared.is_some() && !self.open_overlaps.contains(&(i, j)) {
                     self.found.collisions.push(Collision {
                         slot,
@@ -175,7 +185,7 @@ impl PairChecks {
                 if !one_path(ci, a, cj, b) {
                     continue;
                 }
-                let c = footprint::contact(ci.route, &a.motion, cj.route, &b.motion, p);
+                let c = footprint::contact(w.plane, (&ci.way, &a.motion), (&cj.way, &b.motion), p);
                 if c.during {
                     self.rear_now.insert((i, j));
                 }
@@ -194,7 +204,7 @@ impl PairChecks {
                         }
                         let (i, j) = (a.min(b), a.max(b));
                         let (ci, cj) = (&w.cars[i], &w.cars[j]);
-                        if same_clane_done && ci.route.clane() == cj.route.clane() {
+                        if same_clane_done && ci.way.from == cj.way.from {
                             continue;
                         }
                         let (ei, ej) = (&self.extents[self.at[i]], &self.extents[self.at[j]]);
@@ -232,20 +242,25 @@ impl PairChecks {
     }
 }
 
-/// Two cars of different incoming lanes in one slot: the subsections (bit mask) they shared at
-/// one instant, or `Some(0)` if they shared none but their bodies touched in the plane, or
-/// `None`; and whether they still share a subsection or touch at the slot's end.
-fn conflict(ci: &Vehicle, a: &Extent, cj: &Vehicle, b: &Extent, p: &Params) -> (Option<u8>, bool) {
+/// Two cars of different incoming lanes in one slot: the zones (bit mask) they shared at one
+/// instant, or `Some(0)` if they shared none but their bodies touched in the plane, or `None`;
+/// and whether they still share a zone or touch at the slot's end.
+fn conflict(
+    (ci, a): (&Vehicle, &Extent),
+    (cj, b): (&Vehicle, &Extent),
+    plane: &Plane,
+    p: &Params,
+) -> (Option<u64>, bool) {
     let at_end = a.occupied.intersection(b.occupied);
     let shared = at_end.bits() | shared_during(a, b);
     if shared != 0 {
         return (Some(shared), !at_end.is_empty());
     }
-    if ci.route.nlane() == cj.route.nlane() {
+    if ci.way.to == cj.way.to {
         // merged onto one lane: a contact is a rear-end one ([`one_path`])
         return (None, false);
     }
-    let c = footprint::contact(ci.route, &a.motion, cj.route, &b.motion, p);
+    let c = footprint::contact(plane, (&ci.way, &a.motion), (&cj.way, &b.motion), p);
     (c.during.then_some(0), c.at_end)
 }
 
@@ -254,23 +269,19 @@ fn conflict(ci: &Vehicle, a: &Extent, cj: &Vehicle, b: &Extent, p: &Params) -> (
 /// share no subsection in the slot (the one behind is still inside while the other has just
 /// merged out ahead of it).
 fn one_path(ci: &Vehicle, a: &Extent, cj: &Vehicle, b: &Extent) -> bool {
-    ci.route.clane() == cj.route.clane()
-        || (ci.route.nlane() == cj.route.nlane()
+    ci.way.from == cj.way.from
+        || (ci.way.to == cj.way.to
             && a.occupied.intersection(b.occupied).is_empty()
             && shared_during(a, b) == 0)
 }
 
-/// Subsections (bit mask) that the two cars occupied at one same instant of the slot.
-fn shared_during(a: &Extent, b: &Extent) -> u8 {
+/// Zones (bit mask) that the two cars occupied at one same instant of the slot.
+fn shared_during(a: &Extent, b: &Extent) -> u64 {
     let mut bits = 0;
-    for (s, (wa, wb)) in Arm::ALL
-        .map(Subsection::entry_of)
-        .iter()
-        .zip(a.windows.iter().zip(&b.windows))
-    {
-        if let (Some(wa), Some(wb)) = (wa, wb) {
-            if intervals_overlap(*wa, *wb) {
-                bits |= SubsectionSet::single(*s).bits();
+    for &(za, wa) in a.windows() {
+        for &(zb, wb) in b.windows() {
+            if za == zb && intervals_overlap(wa, wb) {
+                bits |= 1u64 << za;
             }
         }
     }
@@ -281,15 +292,15 @@ fn shared_during(a: &Extent, b: &Extent) -> u8 {
 /// fronts at or before the line) or the same outgoing lane (both fronts past their path).
 fn lane_contact_at_end(ci: &Vehicle, cj: &Vehicle, p: &Params) -> bool {
     let l = f64::from(p.vehicle.car_length_m);
-    let incoming = ci.route.clane() == cj.route.clane() && ci.x <= 0.0 && cj.x <= 0.0;
-    let (ui, uj) = (out_coordinate(ci, p), out_coordinate(cj, p));
-    let outgoing = ci.route.nlane() == cj.route.nlane() && ui > 0.0 && uj > 0.0;
+    let incoming = ci.way.from == cj.way.from && ci.x <= 0.0 && cj.x <= 0.0;
+    let (ui, uj) = (out_coordinate(ci), out_coordinate(cj));
+    let outgoing = ci.way.to == cj.way.to && ui > 0.0 && uj > 0.0;
     (incoming && (ci.x - cj.x).abs() < l) || (outgoing && (ui - uj).abs() < l)
 }
 
-/// Metres of the front past the end of the car's path through `S`.
-fn out_coordinate(c: &Vehicle, p: &Params) -> f64 {
-    c.x - f64::from(c.route.path_length(p.vehicle.lane_width_m))
+/// Metres of the front past the end of the car's path through the junction.
+fn out_coordinate(c: &Vehicle) -> f64 {
+    c.x - f64::from(c.way.path_m)
 }
 
 /// A rear-end contact at any instant of the slot: on the incoming lane while both fronts are
@@ -308,13 +319,13 @@ fn lane_contact_during(
         let gap = (b.range.0 - (a.range.1 + offset)).max(a.range.0 + offset - b.range.1);
         gap > l + 1e-6
     };
-    if ci.route.clane() == cj.route.clane() && !apart(0.0) {
+    if ci.way.from == cj.way.from && !apart(0.0) {
         let until = a.in_until.min(b.in_until).min(dt);
         if until >= 0.0 && min_separation(&a.motion, &b.motion, 0.0, 0.0, until).0 < l {
             return true;
         }
     }
-    if ci.route.nlane() == cj.route.nlane() && !apart(b.path - a.path) {
+    if ci.way.to == cj.way.to && !apart(b.path - a.path) {
         let from = a.out_from.max(b.out_from).max(0.0);
         if from <= dt && min_separation(&a.motion, &b.motion, b.path - a.path, from, dt).0 < l {
             return true;
@@ -328,10 +339,12 @@ fn lane_contact_during(
 #[derive(Clone, Copy, Debug)]
 struct Extent {
     motion: SlotMotion,
-    /// Subsections occupied at the slot's end.
-    occupied: SubsectionSet,
-    /// Per subsection `S(k)` (`Arm::ALL` order): when during the slot the body was in it.
-    windows: [Option<(f64, f64)>; 4],
+    /// Zones occupied at the slot's end.
+    occupied: ZoneSet,
+    /// Per zone its path passes (in driving order, the first `n_windows`): the zone and when
+    /// during the slot the body was in it.
+    windows: [(u8, (f64, f64)); MAX_VISITS],
+    n_windows: u8,
     /// Until when the front is before the line (−1: past it at the start).
     in_until: f64,
     /// From when the front is past its path through `S` (∞: not within the slot).
@@ -343,26 +356,34 @@ struct Extent {
 }
 
 impl Extent {
-    /// True if the body was in `S` during the slot or is at its end.
+    /// True if the body was in the junction during the slot or is at its end.
     fn in_s(&self) -> bool {
-        !self.occupied.is_empty() || self.windows.iter().any(Option::is_some)
+        !self.occupied.is_empty() || self.n_windows > 0
     }
 
-    fn new(v: &Vehicle, m: &SlotMotion, p: &Params) -> Extent {
-        let (w, l) = (
-            f64::from(p.vehicle.lane_width_m),
-            f64::from(p.vehicle.car_length_m),
-        );
-        let window = |s: Subsection| {
-            let i = (0..v.route.subsection_count()).find(|&i| v.route.subsection(i) == Some(s))?;
-            let start = f64::from(v.route.subsection_entry(i, p.vehicle.lane_width_m));
-            m.time_in(start, start + w + l)
-        };
-        let path = f64::from(v.route.path_length(p.vehicle.lane_width_m));
+    /// The zones the body was in during the slot, with when.
+    fn windows(&self) -> &[(u8, (f64, f64))] {
+        &self.windows[..usize::from(self.n_windows)]
+    }
+
+    fn new(v: &Vehicle, m: &SlotMotion, junction: &Junction, p: &Params) -> Extent {
+        let l = f64::from(p.vehicle.car_length_m);
+        let path = f64::from(v.way.path_m);
+        let mut windows = [(0, (0.0, 0.0)); MAX_VISITS];
+        let mut n_windows = 0;
+        let visits = junction.movement(v.way.movement).map_or(&[][..], |mv| mv.visits());
+        for z in visits {
+            let (entry, exit) = (f64::from(z.entry_m), f64::from(z.exit_m));
+            if let Some(t) = m.time_in(entry, exit + l) {
+                windows[usize::from(n_windows)] = (z.zone.index(), t);
+                n_windows += 1;
+            }
+        }
         Extent {
             motion: *m,
-            occupied: v.occupied(p),
-            windows: Arm::ALL.map(|a| window(Subsection::entry_of(a))),
+            occupied: v.occupied(junction, p),
+            windows,
+            n_windows,
             in_until: if m.x0 > 0.0 {
                 -1.0
             } else {
@@ -378,8 +399,9 @@ impl Extent {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::car::way::Way;
     use ftic_core::junction::geometry::Turn;
-    use ftic_core::{Light, Route};
+    use ftic_core::{Arm, Light, Route};
     use rand::{Rng, SeedableRng};
 
     /// Every pair checked, with per-pair state in n × n tables (the monitor before the groups).
@@ -401,7 +423,7 @@ mod tests {
                 };
             }
             let e: Vec<Extent> = (0..n)
-                .map(|i| Extent::new(&w.cars[i], &w.motion[i], p))
+                .map(|i| Extent::new(&w.cars[i], &w.motion[i], w.junction, p))
                 .collect();
             for i in 0..n {
                 for j in (i + 1)..n {
@@ -412,7 +434,7 @@ mod tests {
                     let both_in_s = e[i].in_s() && e[j].in_s();
                     let one_lane = one_path(ci, &e[i], cj, &e[j]);
                     if both_in_s && !one_lane {
-                        let (shared, open) = conflict(ci, &e[i], cj, &e[j], p);
+                        let (shared, open) = conflict((ci, &e[i]), (cj, &e[j]), w.plane, p);
                         if let Some(bits) = shared.filter(|_| !self.open_overlaps[k]) {
                             report.collisions.push(Collision {
                                 slot,
@@ -425,7 +447,7 @@ mod tests {
                         self.open_overlaps[k] = false;
                     }
                     let plane = (both_in_s && one_lane).then(|| {
-                        footprint::contact(ci.route, &e[i].motion, cj.route, &e[j].motion, p)
+                        footprint::contact(w.plane, (&ci.way, &e[i].motion), (&cj.way, &e[j].motion), p)
                     });
                     let end = lane_contact_at_end(ci, cj, p) || plane.is_some_and(|c| c.at_end);
                     let during = lane_contact_during((ci, &e[i]), (cj, &e[j]), 0.1, p)
@@ -452,6 +474,7 @@ mod tests {
     #[test]
     fn the_groups_find_what_every_pair_finds() {
         let p = Params::default();
+        let junction = Junction::four_arm_cross(p.vehicle.lane_width_m).unwrap();
         let phases = [Phase::SdOnly, Phase::Enter, Phase::Ack, Phase::Approach];
         let mut seen = (0, 0, 0);
         for seed in 0..200u64 {
@@ -460,9 +483,12 @@ mod tests {
             let mut cars: Vec<Vehicle> = (0..n)
                 .map(|k| Vehicle {
                     uid: k as u32 + 1,
-                    route: Route::with_turn(
-                        Arm::ALL[rng.random_range(0..4)],
-                        [Turn::Left, Turn::Straight, Turn::Right][rng.random_range(0..3)],
+                    way: Way::on_cross(
+                        Route::with_turn(
+                            Arm::ALL[rng.random_range(0..4)],
+                            [Turn::Left, Turn::Straight, Turn::Right][rng.random_range(0..3)],
+                        ),
+                        p.vehicle.lane_width_m,
                     ),
                     x: rng.random_range(-30.0..30.0),
                     v: rng.random_range(0.0..40.0),
@@ -489,6 +515,8 @@ mod tests {
                     motion: &motion,
                     on_road: &on_road,
                     phases: &ph,
+                    junction: &junction,
+                    plane: &Plane::Cross,
                 };
                 fast.on_slot(slot, &w, &p);
                 plain.on_slot(slot, &w, &p, &mut rp);

@@ -4,6 +4,7 @@
 //! intersection ([`Map::four_arm_cross`]). Zones come from the paths ([`zones`]) or are given.
 
 pub mod file;
+pub mod plane;
 pub mod polyline;
 pub mod report;
 pub mod sumo_net;
@@ -173,6 +174,30 @@ impl Map {
             notes: Vec::new(),
             junction,
         })
+    }
+
+    /// True if the junction is the paper's cross ([`Junction::four_arm_cross`] at some lane
+    /// width: the same description digest), whose movement `i` is route `i`.
+    pub fn is_cross(&self) -> bool {
+        let Some(m) = self.junction.movements().first() else {
+            return false;
+        };
+        let n = m.visits().len();
+        n > 0
+            && self.junction.digest()
+                == ftic_core::junction::cross::digest(m.length_m() / n as f32)
+    }
+
+    /// Movement `m` by its lanes' names, `FROM->TO` (`H1R->H3L` on the paper's cross).
+    pub fn movement_name(&self, m: MovementId) -> String {
+        let name = |id: Option<LaneId>| {
+            id.and_then(|id| self.lane(id))
+                .map_or_else(|| "?".to_string(), |l| l.name.clone())
+        };
+        let mv = self.junction.movement(m);
+        let from = mv.and_then(|mv| self.junction.incoming().get(usize::from(mv.from().index())));
+        let to = mv.and_then(|mv| self.junction.outgoing().get(usize::from(mv.to().index())));
+        format!("{}->{}", name(from.map(|l| l.id)), name(to.map(|l| l.id)))
     }
 
     /// The lane with this identifier.

@@ -177,6 +177,8 @@ impl Demand {
                 uid: t.id,
                 clane: t.clane,
                 nlane: t.nlane,
+                from: None,
+                to: None,
                 distance_m: ARM_M,
                 speed: DESIRED_SPEED,
                 arrival_slot: t.slot,

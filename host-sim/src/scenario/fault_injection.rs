@@ -31,8 +31,19 @@ pub fn sensor_faults(
 ) -> Scenario {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5E45_FA17);
     let mark = ("sensors", "a sensor fault");
+    let map = s.map().ok();
+    let lanes = map
+        .as_ref()
+        .map_or(4, |m| u8::try_from(m.junction.incoming().len()).unwrap_or(u8::MAX));
     draw_for_connected(&mut s, share, &mut rng, mark, |c, rng| {
-        c.sensor_fault = sensor_faults::random_fault(rng, c.clane, kind)
+        let own = map
+            .as_ref()
+            .and_then(|m| {
+                let mv = crate::scenario::lanes::movement(m, c).ok()?;
+                Some(m.junction.movement(mv)?.from().index() + 1)
+            })
+            .unwrap_or(c.clane);
+        c.sensor_fault = sensor_faults::random_fault(rng, (own, lanes), kind)
     });
     s
 }

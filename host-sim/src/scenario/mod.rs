@@ -3,6 +3,8 @@
 
 pub mod demand;
 pub mod fault_injection;
+pub mod lanes;
+mod map_cache;
 pub mod queues;
 pub mod seeded;
 pub mod source;
@@ -15,6 +17,7 @@ pub use crate::error::ScenarioError;
 use crate::security::keys::CertStatus;
 use crate::senses::sensor_faults::SensorFault;
 use crate::senses::sensors::SensorConfig;
+use crate::junction::Map;
 use ftic_core::{Params, Route, Rule};
 use serde::{Deserialize, Serialize};
 
@@ -30,10 +33,22 @@ pub const MAX_SPEED: f64 = 100.0;
 pub struct CarConfig {
     /// V2V UID.
     pub uid: u32,
-    /// Incoming lane number `k` of `H_kR` (1..=4).
+    /// Incoming lane number: on the paper's cross `k` of `H_kR` (1..=4); on another junction
+    /// the lane's place in its precedence order, from 1 (`ftic-sim junction` lists them). 0 (or
+    /// left out) when `from` names the lane.
+    #[serde(default, skip_serializing_if = "is_zero")]
     pub clane: u8,
-    /// Outgoing lane number `l` of `H_lL` (1..=4, `l ≠ k`).
+    /// Outgoing lane number: on the paper's cross `l` of `H_lL` (1..=4, `l ≠ k`); elsewhere the
+    /// lane's place among the outgoing lanes, from 1. 0 (or left out) when `to` names the lane.
+    #[serde(default, skip_serializing_if = "is_zero")]
     pub nlane: u8,
+    /// The incoming lane by its name in the junction's description (SUMO's lane id, the
+    /// junction file's name; `H1R` on the paper's cross), instead of `clane`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub from: Option<String>,
+    /// The outgoing lane by its name, instead of `nlane`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub to: Option<String>,
     /// Distance of the car's front to its stop line when it appears, metres (> 0).
     pub distance_m: f64,
     /// Speed when it appears, m/s (≥ 0).
@@ -69,6 +84,10 @@ fn is_false(b: &bool) -> bool {
     !*b
 }
 
+fn is_zero(n: &u8) -> bool {
+    *n == 0
+}
+
 impl CarConfig {
     /// [`CarConfig::new`] for the car driving `route`.
     pub fn on_route(uid: u32, route: Route, distance_m: f64, speed: f64) -> CarConfig {
@@ -82,6 +101,8 @@ impl CarConfig {
             uid,
             clane,
             nlane,
+            from: None,
+            to: None,
             distance_m,
             speed,
             arrival_slot: 1,
@@ -274,6 +295,11 @@ pub struct Scenario {
     /// Radio channel model.
     #[serde(default)]
     pub channel: ChannelConfig,
+    /// The junction the cars drive through: a built-in name (`ftic-sim list`), a SUMO network
+    /// (`*.net.xml`, its only junction of more than two arms) or a junction file (TOML), a path
+    /// read from the working directory; the paper's cross if left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub junction: Option<String>,
     /// The cars.
     pub cars: Vec<CarConfig>,
     /// A radio adversary injecting forged frames ([`crate::air::adversary`]), if any.
@@ -317,8 +343,13 @@ impl Scenario {
         toml::to_string(self).map_err(|e| err("toml", e.to_string()))
     }
 
-    /// Checks every field; the first problem is returned.
+    /// Checks every field against the scenario's junction; the first problem is returned.
     pub fn validate(&self) -> Result<(), ScenarioError> {
+        self.validate_on(&*self.map()?)
+    }
+
+    /// Checks every field, the cars' lanes against `map`; the first problem is returned.
+    pub fn validate_on(&self, map: &Map) -> Result<(), ScenarioError> {
         self.params.check_tables()?;
         if self.cars.is_empty() {
             return Err(err("cars", "at least one car is needed"));
@@ -332,20 +363,7 @@ impl Scenario {
             if !uids.insert(c.uid) {
                 return Err(err(f("uid"), format!("duplicate uid {}", c.uid)));
             }
-            if !(1..=4).contains(&c.clane) {
-                return Err(err(
-                    f("clane"),
-                    format!("unknown lane {} (lanes are 1..=4)", c.clane),
-                ));
-            }
-            if !(1..=4).contains(&c.nlane) {
-                return Err(err(
-                    f("nlane"),
-                    format!("unknown lane {} (lanes are 1..=4)", c.nlane),
-                ));
-            }
-            Route::from_lane_numbers(c.clane, c.nlane)
-                .map_err(|e| err(f("nlane"), e.to_string()))?;
+            lanes::movement(map, c).map_err(|(field, message)| err(f(field), message))?;
             finite_nonneg(f("distance_m"), c.distance_m)?;
             if c.distance_m <= 0.0 {
                 return Err(err(
@@ -381,6 +399,15 @@ impl Scenario {
             c.sensor_fault
                 .validate()
                 .map_err(|e| err(f("sensor_fault"), e.to_string()))?;
+            let lanes = map.junction.incoming().len();
+            if let SensorFault::Blind { arm } = c.sensor_fault {
+                if usize::from(arm) > lanes {
+                    return Err(err(
+                        f("sensor_fault.arm"),
+                        format!("unknown lane {arm} (lanes are 1..={lanes} on {})", map.name),
+                    ));
+                }
+            }
             if !c.driver.is_connected() && c.clock != ClockFault::None {
                 return Err(err(f("clock"), "a car without V2V has no slot clock"));
             }
@@ -454,9 +481,23 @@ impl Scenario {
             params: ParamsOverride::default(),
             sensors: SensorConfig::default(),
             channel: ChannelConfig::default(),
+            junction: None,
             cars,
             adversary: None,
         }
+    }
+
+    /// On this junction ([`Scenario::junction`]).
+    pub fn with_junction(self, junction: Option<String>) -> Scenario {
+        Scenario { junction, ..self }
+    }
+
+    /// The junction of the scenario, built with its parameters' lane width for the paper's
+    /// cross (loaded once per process and kept: sweeps build many worlds on one junction).
+    pub fn map(&self) -> Result<std::sync::Arc<Map>, ScenarioError> {
+        let spec = self.junction.as_deref().unwrap_or("cross");
+        let width = self.params().vehicle.lane_width_m;
+        map_cache::load(spec, width).map_err(|e| err("junction", e.to_string()))
     }
 
     /// With this description.

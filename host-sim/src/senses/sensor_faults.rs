@@ -21,7 +21,8 @@
 use crate::error::RangeError;
 use crate::senses::sensor_fusion::Fusion;
 use ftic_core::junction::geometry::Turn;
-use ftic_core::{Arm, DetectedCar, Light, Zone};
+use ftic_core::junction::model::{InLane, MAX_INCOMING};
+use ftic_core::{DetectedCar, Light, Zone};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -77,7 +78,9 @@ impl SensorFault {
             {
                 Err(RangeError::Probability(p))
             }
-            SensorFault::Blind { arm } if !(1..=4).contains(&arm) => Err(RangeError::Arm(arm)),
+            SensorFault::Blind { arm } if !(1..=MAX_INCOMING as u8).contains(&arm) => {
+                Err(RangeError::Arm(arm))
+            }
             _ => Ok(()),
         }
     }
@@ -94,11 +97,14 @@ pub struct CarSensors {
     fusion: Fusion,
     /// Per track, whether [`SensorFault::Turn`] misreads it.
     turns: std::collections::BTreeMap<u16, bool>,
+    /// The junction's incoming lanes (where a phantom can appear).
+    lanes: u8,
 }
 
 impl CarSensors {
-    /// The sensors of car `uid` in a scenario seeded with `seed`.
-    pub fn new(fault: SensorFault, seed: u64, uid: u32) -> CarSensors {
+    /// The sensors of car `uid` in a scenario seeded with `seed`, at a junction of `lanes`
+    /// incoming lanes.
+    pub fn new(fault: SensorFault, seed: u64, uid: u32, lanes: u8) -> CarSensors {
         let stream = seed ^ (u64::from(uid) << 32) ^ 0x5E45_0F17;
         CarSensors {
             fault,
@@ -107,6 +113,7 @@ impl CarSensors {
             noise: ChaCha8Rng::seed_from_u64(stream ^ 0x2C4A_77E1_0000_0000),
             fusion: Fusion::default(),
             turns: Default::default(),
+            lanes,
         }
     }
 
@@ -126,7 +133,7 @@ impl CarSensors {
     pub fn apply_fused(
         &mut self,
         t: u32,
-        own: Arm,
+        own: InLane,
         dets: &mut Vec<DetectedCar>,
         secondary: &[DetectedCar],
     ) {
@@ -134,8 +141,9 @@ impl CarSensors {
         self.fusion.fuse(dets, secondary);
     }
 
-    /// Applies the fault to world slot `t`'s detections of a car on arm `own` (one channel).
-    pub fn apply(&mut self, t: u32, own: Arm, dets: &mut Vec<DetectedCar>) {
+    /// Applies the fault to world slot `t`'s detections of a car on incoming lane `own` (one
+    /// channel).
+    pub fn apply(&mut self, t: u32, own: InLane, dets: &mut Vec<DetectedCar>) {
         match self.fault {
             SensorFault::None => {}
             SensorFault::Miss { p } => dets.retain(|_| !self.rng.random_bool(p.clamp(0.0, 1.0))),
@@ -174,12 +182,19 @@ impl CarSensors {
             .or_insert_with(|| rng.random_bool(p.clamp(0.0, 1.0)))
     }
 
-    fn phantom(&mut self, own: Arm) -> DetectedCar {
-        let others: Vec<Arm> = Arm::ALL.into_iter().filter(|a| *a != own).collect();
-        let arm = others[self.rng.random_range(0..others.len())];
+    /// A phantom car on another incoming lane than `own`.
+    fn phantom(&mut self, own: InLane) -> DetectedCar {
+        let others: Vec<InLane> = (0..self.lanes)
+            .filter_map(InLane::new)
+            .filter(|l| *l != own)
+            .collect();
+        let lane = match others.len() {
+            0 => own,
+            n => others[self.rng.random_range(0..n)],
+        };
         DetectedCar {
             track: PHANTOM_TRACK + self.rng.random_range(0..1000),
-            lane: arm.in_lane(),
+            lane,
             distance_m: self.rng.random_range(5.0..150.0),
             speed: self.rng.random_range(5.0..14.0),
             zone: Zone::Approaching,
@@ -253,7 +268,7 @@ impl std::str::FromStr for SensorFaultKind {
 /// if given.
 pub fn random_fault(
     rng: &mut impl Rng,
-    own_lane: u8,
+    (own_lane, lanes): (u8, u8),
     kind: Option<SensorFaultKind>,
 ) -> SensorFault {
     let k = rng.random_range(0..5);
@@ -279,7 +294,8 @@ pub fn random_fault(
             p: rng.random_range(0.3..=1.0),
         },
         _ => {
-            let arm = (own_lane + rng.random_range(1..=3) - 1) % 4 + 1;
+            let lanes = lanes.max(2);
+            let arm = (own_lane + rng.random_range(1..=lanes - 1) - 1) % lanes + 1;
             SensorFault::Blind { arm }
         }
     }
@@ -288,6 +304,7 @@ pub fn random_fault(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use ftic_core::Arm;
 
     fn det(track: u16, arm: Arm) -> DetectedCar {
         DetectedCar {
@@ -305,14 +322,14 @@ mod tests {
     fn each_fault_changes_the_detections_as_described() {
         let all = vec![det(1, Arm::A2), det(2, Arm::A3)];
         let run = |f: SensorFault, slots: u32| {
-            let mut s = CarSensors::new(f, 1, 1);
+            let mut s = CarSensors::new(f, 1, 1, 4);
             (1..=slots)
                 .map(|t| {
                     let mut d = all.clone();
                     if t >= 3 {
                         d[0].distance_m -= t as f32;
                     }
-                    s.apply(t, Arm::A1, &mut d);
+                    s.apply(t, Arm::A1.in_lane(), &mut d);
                     d
                 })
                 .collect::<Vec<_>>()
@@ -338,7 +355,8 @@ mod tests {
     #[test]
     fn out_of_range_faults_are_rejected() {
         assert!(SensorFault::Miss { p: -0.1 }.validate().is_err());
-        assert!(SensorFault::Blind { arm: 5 }.validate().is_err());
+        assert!(SensorFault::Blind { arm: 17 }.validate().is_err());
+        assert!(SensorFault::Blind { arm: 0 }.validate().is_err());
         assert!(SensorFault::Stuck { at: 9 }.validate().is_ok());
     }
 
@@ -346,7 +364,7 @@ mod tests {
     fn random_blind_arms_are_other_arms() {
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         for _ in 0..200 {
-            if let SensorFault::Blind { arm } = random_fault(&mut rng, 2, None) {
+            if let SensorFault::Blind { arm } = random_fault(&mut rng, (2, 4), None) {
                 assert!(arm != 2 && (1..=4).contains(&arm));
             }
         }

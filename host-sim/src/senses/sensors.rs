@@ -4,7 +4,8 @@
 
 use crate::car::vehicle::Vehicle;
 use crate::error::ScenarioError;
-use ftic_core::{DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Route, Zone};
+use crate::car::way::Way;
+use ftic_core::{DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Zone};
 use rand::Rng;
 use rand_distr::{Distribution, Normal};
 use serde::{Deserialize, Serialize};
@@ -170,7 +171,7 @@ struct Seen {
     out: f64,
     zone: Zone,
     light: Light,
-    route: Route,
+    way: Way,
     /// A car some rule of the core may act on: always seen ([`Road::visible`]).
     salient: bool,
 }
@@ -199,9 +200,11 @@ fn salient(zone: Zone, light: Light, away: f64, v: f64, p: &Params) -> bool {
 #[derive(Clone, Debug, Default)]
 pub struct Road {
     seen: Vec<Seen>,
-    /// Per lane, positions in `seen` nearest to the intersection first: the incoming lanes
-    /// (`Arm::ALL` order; cars not yet out of `S`), then the outgoing lanes (cars out of it).
-    lanes: [Vec<usize>; 8],
+    /// Per lane, positions in `seen` nearest to the junction first: the incoming lanes (in the
+    /// junction's order; cars not yet out of it), then the outgoing lanes (cars out of it).
+    lanes: Vec<Vec<usize>>,
+    /// How many of `lanes` are incoming.
+    incoming: usize,
     /// The buffer of [`Road::visible`], kept from car to car.
     visible: Vec<usize>,
 }
@@ -217,16 +220,17 @@ impl Road {
         self.seen.is_empty()
     }
 
-    /// The cars on the road, as (index, car) in the order of their indices (reusing the
-    /// buffers).
+    /// The cars on the road, as (index, car) in the order of their indices, on a junction of
+    /// `lanes` (incoming, outgoing) lanes (reusing the buffers).
     pub fn read<'a>(
         &mut self,
         on_road: impl IntoIterator<Item = (usize, &'a Vehicle)>,
+        (incoming, outgoing): (usize, usize),
         p: &Params,
     ) {
         self.seen.clear();
         for (j, c) in on_road {
-            let path = f64::from(c.route.path_length(p.vehicle.lane_width_m));
+            let path = f64::from(c.way.path_m);
             let away = if c.x <= 0.0 {
                 -c.x
             } else {
@@ -241,22 +245,26 @@ impl Road {
                 out: c.x - path,
                 zone,
                 light: c.light,
-                route: c.route,
+                way: c.way,
                 salient: salient(zone, c.light, away, c.v, p),
             });
         }
         for lane in self.lanes.iter_mut() {
             lane.clear();
         }
+        self.lanes.resize_with(incoming + outgoing, Vec::new);
+        self.incoming = incoming;
         for (k, c) in self.seen.iter().enumerate() {
             let lane = match c.zone {
-                Zone::Exited => 4 + c.route.nlane().index(),
-                _ => c.route.clane().index(),
+                Zone::Exited => incoming + usize::from(c.way.to.index()),
+                _ => usize::from(c.way.from.index()),
             };
-            self.lanes[usize::from(lane)].push(k);
+            if let Some(l) = self.lanes.get_mut(lane) {
+                l.push(k);
+            }
         }
         let seen = &self.seen;
-        let (incoming, outgoing) = self.lanes.split_at_mut(4);
+        let (incoming, outgoing) = self.lanes.split_at_mut(self.incoming);
         for lane in incoming {
             // the front-most first: the largest position along the route
             lane.sort_by(|&a, &b| seen[b].x.total_cmp(&seen[a].x).then(a.cmp(&b)));
@@ -317,13 +325,13 @@ fn push_detections<'a, R: Rng>(
     {
         out.push(DetectedCar {
             track: c.index as u16,
-            lane: c.route.clane().in_lane(),
+            lane: c.way.from,
             distance_m: noisy(-c.x, cfg.sigma_other_m, rng) as f32,
             speed: noisy(c.v, cfg.sigma_other_speed, rng).max(0.0) as f32,
             zone: c.zone,
             light: c.light,
             // every car shows its turn; the core trusts only a connected car's
-            indicator: Some(c.route.turn()),
+            indicator: Some(c.way.turn),
         });
     }
 }
@@ -377,7 +385,7 @@ fn front_on_incoming(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> 
         f64::from(p.vehicle.lane_width_m),
         f64::from(p.vehicle.car_length_m),
     );
-    let lane = &road.lanes[usize::from(me.route.clane().index())];
+    let lane = road.lanes.get(usize::from(me.way.from.index()))?;
     let ahead = lane.partition_point(|&s| road.seen[s].x > me.x);
     let mut best: Option<(f64, usize, f64)> = None;
     for o in lane[..ahead].iter().rev().map(|&s| &road.seen[s]) {
@@ -402,7 +410,7 @@ fn front_on_incoming(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> 
 /// it on one route), the lowest index among equal gaps.
 fn front_on_path(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Option<(f64, f64)> {
     let l = f64::from(p.vehicle.car_length_m);
-    let lane = &road.lanes[usize::from(me.route.clane().index())];
+    let lane = road.lanes.get(usize::from(me.way.from.index()))?;
     let ahead = lane.partition_point(|&s| road.seen[s].x > me.x);
     let mut best: Option<(f64, usize, f64)> = None;
     for o in lane[..ahead].iter().rev().map(|&s| &road.seen[s]) {
@@ -411,11 +419,10 @@ fn front_on_path(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Opti
             break;
         }
         let better = best.is_none_or(|(g, k, _)| gap < g || o.index < k);
-        let w = p.vehicle.lane_width_m;
-        let shared = if o.route == me.route {
+        let shared = if o.way.movement == me.way.movement {
             f64::INFINITY
         } else {
-            f64::from(me.route.path_length(w).min(o.route.path_length(w)))
+            f64::from(me.way.path_m.min(o.way.path_m))
         };
         if o.index != me_index && o.x - l < shared && better {
             best = Some((gap, o.index, o.v));
@@ -430,11 +437,11 @@ fn front_on_path(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Opti
 /// lowest index among equals.
 fn front_on_outgoing(me: &Vehicle, me_index: usize, road: &Road, p: &Params) -> Option<(f64, f64)> {
     let l = f64::from(p.vehicle.car_length_m);
-    let out_me = me.x - f64::from(me.route.path_length(p.vehicle.lane_width_m));
+    let out_me = me.x - f64::from(me.way.path_m);
     road.seen
         .iter()
         .filter(|o| o.index != me_index)
-        .filter(|o| o.route.nlane() == me.route.nlane() && o.out > 0.0 && o.out > out_me)
+        .filter(|o| o.way.to == me.way.to && o.out > 0.0 && o.out > out_me)
         .map(|o| (o.out - l - out_me, o.v))
         .min_by(|a, b| a.0.total_cmp(&b.0))
 }
@@ -449,7 +456,7 @@ mod tests {
     fn car(uid: u32, arm: Arm, turn: Turn, x: f64) -> Vehicle {
         Vehicle {
             uid,
-            route: Route::with_turn(arm, turn),
+            way: Way::on_cross(ftic_core::Route::with_turn(arm, turn), 3.5),
             x,
             v: 8.0,
             a: 0.0,
@@ -460,7 +467,7 @@ mod tests {
     fn detect_all(cars: &[Vehicle], me: usize, cfg: &SensorConfig) -> Vec<DetectedCar> {
         let p = Params::default();
         let mut road = Road::default();
-        road.read(cars.iter().enumerate(), &p);
+        road.read(cars.iter().enumerate(), (4, 4), &p);
         let mut out = Vec::new();
         detect(
             me,
@@ -578,7 +585,7 @@ mod tests {
         road.seen
             .iter()
             .filter(|o| o.index != me_index)
-            .filter(|o| o.route.clane() == me.route.clane() && o.x > me.x && o.x - l < w)
+            .filter(|o| o.way.from == me.way.from && o.x > me.x && o.x - l < w)
             .map(|o| (o.x - l - me.x, o.v))
             .min_by(|a, b| a.0.total_cmp(&b.0))
     }
@@ -603,7 +610,7 @@ mod tests {
                 })
                 .collect();
             let mut road = Road::default();
-            road.read(cars.iter().enumerate(), &p);
+            road.read(cars.iter().enumerate(), (4, 4), &p);
             for (i, me) in cars.iter().enumerate().filter(|(_, c)| c.x <= 0.0) {
                 let lanes = front_on_incoming(me, i, &road, &p);
                 assert_eq!(

@@ -326,8 +326,6 @@ struct Mover {
     /// Cars added to SUMO (by index), and those that appeared there.
     added: HashSet<usize>,
     seen: HashSet<usize>,
-    /// The run's lane width (ftic's path lengths), m.
-    lane_width_m: f32,
     /// Per car: metres of its ftic route per metre of the SUMO lane it is on (≠ 1 only on the
     /// junction's internal lanes, whose lengths differ from ftic's paths).
     scale: HashMap<usize, f64>,
@@ -352,8 +350,8 @@ impl Mover {
             let human = car.driver.is_human();
             if self.added.insert(rec.index) {
                 let (k, m) = (
-                    car.vehicle.route.clane().index() + 1,
-                    car.vehicle.route.nlane().index() + 1,
+                    car.vehicle.way.from.index() + 1,
+                    car.vehicle.way.to.index() + 1,
                 );
                 let pos = (self.lanes.in_len[usize::from(k)] + car.vehicle.x).max(0.0);
                 add_vehicle(c, &id, &format!("r{k}{m}"), pos, car.vehicle.v, human)?;
@@ -415,8 +413,8 @@ impl Mover {
             Some(read) => read,
             None => first_read(c, id)?,
         };
-        let path = f64::from(car.vehicle.route.path_length(self.lane_width_m));
-        let k = usize::from(car.vehicle.route.clane().index() + 1);
+        let path = f64::from(car.vehicle.way.path_m);
+        let k = usize::from(car.vehicle.way.from.index() + 1);
         if lane.starts_with("in") {
             return Ok((pos - self.lanes.in_len[k], speed, 1.0));
         }
@@ -729,7 +727,6 @@ pub fn run(opts: &CosimOptions) -> Result<CosimReport, SimError> {
     let mut world = World::new(&scenario, false)?;
     let session = start(&net, opts, &files)?;
     let mut mover = Mover {
-        lane_width_m: world.params.vehicle.lane_width_m,
         session,
         lanes,
         added: HashSet::new(),

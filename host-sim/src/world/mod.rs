@@ -19,6 +19,11 @@ use crate::car::clock::CarClock;
 use crate::car::human::{Human, HumanState, HumanView};
 use crate::car::motion::SlotMotion;
 use crate::car::vehicle::{self, Vehicle};
+use crate::car::way::Way;
+use crate::junction::plane::Plane;
+use crate::junction::Map;
+use crate::scenario::lanes;
+use std::sync::Arc;
 use crate::error::HilError;
 use crate::error::{ScenarioError, SimError};
 use crate::judge::monitor::{free_flow_slots, CarReport, Decided, Monitor, RunReport, SlotView};
@@ -34,7 +39,7 @@ use ftic_core::controller::{Event, Mode, Phase, SlotOutput, StepDecision};
 use ftic_core::ecu::link::{CarSetup, ECU_LINK_VERSION};
 use ftic_core::junction::model::JunctionDigest;
 use ftic_core::{
-    ecu::conformance, Controller, DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Route,
+    ecu::conformance, Controller, DetectedCar, FrontObstacle, Light, OwnMeasurement, Params,
     Zone,
 };
 use rand::SeedableRng;
@@ -76,6 +81,11 @@ pub struct SimCar {
     pub hold: Hold,
 }
 
+/// The number of incoming lanes of `map`.
+fn lane_count(map: &Map) -> u8 {
+    u8::try_from(map.junction.incoming().len()).unwrap_or(u8::MAX)
+}
+
 /// The bytes of one broadcast frame, shared by every receiver that got it (one allocation per
 /// sender and slot, not one per receiver).
 pub type FrameBytes = std::sync::Arc<[u8]>;
@@ -114,19 +124,25 @@ impl Hold {
 impl SimCar {
     /// Car `i` of a scenario of seed `seed`, `c`, as it waits to appear, and its report's start.
     fn new(
-        i: usize,
-        c: &CarConfig,
+        (i, c): (usize, &CarConfig),
+        map: &Map,
         seed: u64,
         params: &Params,
     ) -> Result<(SimCar, CarReport), ScenarioError> {
-        let route = Route::from_lane_numbers(c.clane, c.nlane).map_err(|e| ScenarioError {
-            field: format!("cars[{i}].nlane"),
-            message: e.to_string(),
+        let movement = lanes::movement(map, c).map_err(|(field, message)| ScenarioError {
+            field: format!("cars[{i}].{field}"),
+            message,
         })?;
-        let mut ctrl = Controller::new(c.uid, route, *params).map_err(|e| ScenarioError {
-            field: "params".into(),
-            message: e.to_string(),
+        let way = Way::new(&map.junction, movement, map.is_cross()).ok_or(ScenarioError {
+            field: format!("cars[{i}]"),
+            message: "no such movement".into(),
         })?;
+        let mut ctrl = Controller::on_junction(c.uid, &map.junction, movement, *params).map_err(
+            |e| ScenarioError {
+                field: "params".into(),
+                message: e.to_string(),
+            },
+        )?;
         if c.other_map {
             let d = ctrl.junction_digest();
             ctrl = ctrl.with_junction_digest(JunctionDigest(d.0.map(|b| !b)));
@@ -134,7 +150,7 @@ impl SimCar {
         let human = (!c.driver.is_connected()).then(|| Human::new(c.driver, c.speed));
         let report = CarReport {
             mode: human.as_ref().map(|_| Decided::Human(c.driver)),
-            ..CarReport::new(c.uid, route)
+            ..CarReport::new(c.uid, map.movement_name(movement))
         };
         let hold = Hold {
             accel: 0.0,
@@ -150,7 +166,7 @@ impl SimCar {
         let car = SimCar {
             vehicle: Vehicle {
                 uid: c.uid,
-                route,
+                way,
                 x: -c.distance_m,
                 v: c.speed,
                 a: 0.0,
@@ -162,7 +178,7 @@ impl SimCar {
             retired: false,
             inbox: Vec::new(),
             clock: CarClock::new(c.clock, seed, c.uid),
-            sensors: CarSensors::new(c.sensor_fault, seed, c.uid),
+            sensors: CarSensors::new(c.sensor_fault, seed, c.uid, lane_count(map)),
             hold,
         };
         Ok((car, report))
@@ -277,6 +293,10 @@ pub struct World {
     pki: Option<Pki>,
     /// The car driven by an ECU in the loop ([`World::attach_ecu`]).
     ecu: Option<EcuCar>,
+    /// The junction.
+    map: Arc<Map>,
+    /// Its movements in the plane.
+    plane: Arc<Plane>,
 }
 
 /// Records one car's conformance vector while the world runs.
@@ -292,16 +312,24 @@ struct VectorRecorder {
 impl World {
     /// Builds the world of a validated scenario; `trace` keeps per-slot records.
     pub fn new(scenario: &Scenario, trace: bool) -> Result<World, ScenarioError> {
-        scenario.validate()?;
+        let map = scenario.map()?;
+        scenario.validate_on(&map)?;
+        let plane = Arc::new(Plane::of(&map).ok_or(ScenarioError {
+            field: "junction".into(),
+            message: format!(
+                "{} gives zones but no paths: it can be checked (`ftic-sim check --junction`), \
+                 not simulated (the cars need paths in the plane)",
+                map.name
+            ),
+        })?);
         let params = scenario.params();
         let mut cars = Vec::new();
         let mut reports = Vec::new();
         let mut free = Vec::new();
         let mut arrival = Vec::new();
         for (i, c) in scenario.cars.iter().enumerate() {
-            let (car, report) = SimCar::new(i, c, scenario.seed, &params)?;
-            let clear = car.vehicle.route.path_length(params.vehicle.lane_width_m)
-                + params.vehicle.car_length_m;
+            let (car, report) = SimCar::new((i, c), &map, scenario.seed, &params)?;
+            let clear = car.vehicle.way.path_m + params.vehicle.car_length_m;
             free.push(free_flow_slots(
                 c.distance_m,
                 c.speed,
@@ -338,6 +366,8 @@ impl World {
             params,
             cars,
             slot: 0,
+            map,
+            plane,
         })
     }
 
@@ -463,7 +493,7 @@ impl World {
         };
         on_road.iter().all(|&j| {
             let o = &self.cars[j];
-            if j == i || !o.active || o.vehicle.route.clane() != me.route.clane() {
+            if j == i || !o.active || o.vehicle.way.from != me.way.from {
                 return true;
             }
             let (x, y) = (me.x, o.vehicle.x);
@@ -480,7 +510,11 @@ impl World {
     fn sense(&mut self, t: u32) -> Vec<(usize, Reading)> {
         let p = self.params;
         let mut road = std::mem::take(&mut self.road);
-        road.read(self.on_road.iter().map(|&i| (i, &self.cars[i].vehicle)), &p);
+        let lanes = (
+            self.map.junction.incoming().len(),
+            self.map.junction.outgoing().len(),
+        );
+        road.read(self.on_road.iter().map(|&i| (i, &self.cars[i].vehicle)), lanes, &p);
         let mut sensed = Vec::with_capacity(self.on_road.len());
         let lane_bound = self
             .scenario
@@ -498,7 +532,7 @@ impl World {
             let whole_path = me.light == Light::Crossing || self.cars[i].driver.is_human();
             let front = sensors::front(me, i, &road, &p, cfg, whole_path);
             let c = &mut self.cars[i];
-            let lane = c.vehicle.route.clane();
+            let lane = c.vehicle.way.from;
             if cfg.channels >= 2 && c.sensors.is_faulty() {
                 let noise = c.sensors.secondary_noise();
                 sensors::detect(i, &mut road, cfg, lane_bound, noise, &mut secondary);
@@ -696,7 +730,7 @@ impl World {
             .cars
             .iter()
             .map(|c| {
-                let arm = c.vehicle.route.clane().index();
+                let arm = c.vehicle.way.from.index();
                 match c.driver.human().map(|h| h.state) {
                     _ if !c.active => None,
                     Some(HumanState::Waiting { since }) => Some((since, arm)),
@@ -726,7 +760,7 @@ impl World {
         // every car's place in the plane, once per slot
         let places: Vec<(f64, f64)> = records
             .iter()
-            .map(|r| self.cars[r.index].vehicle.position_2d(&p))
+            .map(|r| self.cars[r.index].vehicle.position_2d(&self.plane, &p))
             .collect();
         let senders: Vec<(usize, FrameBytes)> = records
             .iter()
@@ -792,9 +826,7 @@ impl World {
         for rec in records.iter_mut() {
             let c = &mut self.cars[rec.index];
             self.motions[rec.index] = c.vehicle.advance(f64::from(rec.out.decision.accel), &p, dt);
-            let out = f64::from(
-                c.vehicle.route.path_length(p.vehicle.lane_width_m) + p.vehicle.car_length_m,
-            ) + RETIRE_AFTER_M;
+            let out = f64::from(c.vehicle.way.path_m + p.vehicle.car_length_m) + RETIRE_AFTER_M;
             if c.phase(&p) == Phase::Done && c.vehicle.x > out {
                 c.active = false;
                 c.retired = true;
@@ -838,6 +870,8 @@ impl World {
             motion: &self.motions,
             on_road: &self.on_road,
             phases: &self.view_phases,
+            junction: &self.map.junction,
+            plane: &self.plane,
         };
         self.monitor.on_slot(t, view, &p);
         if let Some(trace) = self.trace.as_mut() {
@@ -889,11 +923,15 @@ impl World {
             }
             _ => None,
         };
+        let route = c.vehicle.way.route.ok_or(SimError::Vector(
+            "conformance vectors are recorded on the paper's cross (their header names its route)"
+                .into(),
+        ))?;
         let header = conformance::VectorHeader {
             version: conformance::VECTOR_VERSION,
             uid: c.vehicle.uid,
-            clane: c.vehicle.route.clane(),
-            nlane: c.vehicle.route.nlane(),
+            clane: route.clane(),
+            nlane: route.nlane(),
             params: self.params,
             slots: v.count,
             key_bytes: keys.as_deref(),
@@ -954,7 +992,9 @@ impl World {
                 ));
             }
         }
-        let route = self.cars[index].vehicle.route;
+        let route = self.cars[index].vehicle.way.route.ok_or(HilError::Unsupported(
+            "a junction other than the paper's cross (the ECU link's set-up names a cross route)",
+        ))?;
         link.start(CarSetup {
             version: ECU_LINK_VERSION,
             uid,

@@ -66,6 +66,8 @@ fn scenario() -> impl Strategy<Value = Scenario> {
                         uid: i as u32 + 1,
                         clane,
                         nlane: (clane - 1 + turn) % 4 + 1,
+                        from: None,
+                        to: None,
                         distance_m: d,
                         speed: v,
                         arrival_slot: arr,
