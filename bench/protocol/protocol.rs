@@ -127,8 +127,8 @@ fn simulator(c: &mut Criterion) {
     // 64 random rounds over all cores vs one
     let rounds: u64 = (1..=64)
         .map(|seed| {
-            sweep::run_one(seeded::Kind::Rounds, faults, seed).slots as u64
-                * sweep::run_one(seeded::Kind::Rounds, faults, seed).cars as u64
+            sweep::run_one(seeded::Kind::Rounds, &faults, seed).slots as u64
+                * sweep::run_one(seeded::Kind::Rounds, &faults, seed).cars as u64
         })
         .sum();
     g.throughput(Throughput::Elements(rounds));
@@ -137,7 +137,7 @@ fn simulator(c: &mut Criterion) {
         .build()
         .unwrap();
     g.sample_size(10);
-    let sweep64 = || sweep::sweep(seeded::Kind::Rounds, faults, 1, 64, None, &Silent);
+    let sweep64 = || sweep::sweep(seeded::Kind::Rounds, &faults, 1, 64, None, &Silent);
     g.bench_function("sweep 64/1 core", |b| {
         b.iter(|| one.install(|| black_box(sweep64())))
     });

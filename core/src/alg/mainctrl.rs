@@ -93,18 +93,23 @@ impl Agreement {
         members: impl Iterator<Item = MsgEnter>,
         tau_th: f32,
     ) -> (Agreement, [Option<MovementId>; MAX_ROUND]) {
-        // Sorted insertion: at most MAX_ROUND members, and no sort routine in the image (the
-        // generic `sort_unstable_by` costs ~1 KiB of MCU flash). One member per lane makes
-        // `precedes` a total order, so the result is the order `sort` would give.
+        // Sorted insertion: no sort routine in the image (the generic `sort_unstable_by` costs
+        // ~1 KiB of MCU flash). One member per lane makes `precedes` a total order, so the
+        // result is the order `sort` would give. Of more than MAX_ROUND members the first
+        // MAX_ROUND in that order are kept, whatever order the members come in: every member
+        // keeps the same ones (a later one displaces the last; the rest fall back to SD).
         let mut order: heapless::Vec<MsgEnter, MAX_ROUND> = heapless::Vec::new();
         for m in members {
-            if order.is_full() {
-                break;
-            }
             let at = order
                 .iter()
                 .position(|o| precedes(&m, o) == Ordering::Less)
                 .unwrap_or(order.len());
+            if order.is_full() {
+                if at >= order.len() {
+                    continue;
+                }
+                order.pop();
+            }
             // Cannot fail: the vector is not full.
             let _ = order.insert(at, m);
         }
@@ -314,6 +319,38 @@ mod tests {
                 Agreement::new(&cross_view(), perm.iter().copied(), 1.0),
                 base
             );
+        }
+    }
+
+    /// Of more members than a round holds (a junction with more than four incoming lanes),
+    /// every car keeps the same first four in crossing order, whatever order it holds them in:
+    /// two cars that each kept another four would each proceed first (a crossing of
+    /// conflicting cars, seen on the two-lane cross before this rule).
+    #[test]
+    fn of_five_members_every_order_keeps_the_same_first_four() {
+        let fifth = MsgEnter::new(
+            11,
+            (crate::junction::model::LaneId(9), crate::junction::model::LaneId(10)),
+            crate::junction::cross::default_digest(),
+            0.5,
+        )
+        .unwrap();
+        let ms = [
+            e(7, Arm::A1, Turn::Left, 2.0),
+            e(3, Arm::A2, Turn::Right, 2.5),
+            e(5, Arm::A3, Turn::Straight, 1.0),
+            e(9, Arm::A4, Turn::Straight, 3.0),
+            fifth,
+        ];
+        let kept: [u32; 4] = [11, 5, 7, 3];
+        for r in 0..5 {
+            let mut m = ms;
+            m.rotate_left(r);
+            let a = Agreement::new(&cross_view(), m.iter().copied(), 1.0);
+            let uids: heapless::Vec<u32, MAX_ROUND> = a.order.iter().map(|o| o.uid).collect();
+            assert_eq!(uids.as_slice(), &kept, "rotation {r}");
+            m.reverse();
+            assert_eq!(Agreement::new(&cross_view(), m.iter().copied(), 1.0), a);
         }
     }
 }

@@ -354,10 +354,17 @@ impl JunctionView {
     }
 
     /// The movement leaving incoming lane `lane` with turn `turn` (what a car's indicator
-    /// signals), if the junction has one; the first one declared if several do.
+    /// signals), if the junction has exactly one. A lane with two movements of one turn (two
+    /// right turns onto different arms of a five-arm junction, say) leaves the indicator
+    /// ambiguous: `None`, the movement is unknown and every rule treats the car as one that may
+    /// conflict (docs/PROTOCOL.md §15).
     pub fn with_turn(&self, lane: InLane, turn: Turn) -> Option<MovementId> {
         let rows = self.rows.get(..usize::from(self.n_movements))?;
-        let i = rows.iter().position(|r| r.from == lane && r.turn == turn)?;
+        let same = |r: &Row| r.from == lane && r.turn == turn;
+        let i = rows.iter().position(same)?;
+        if rows.get(i + 1..)?.iter().any(same) {
+            return None;
+        }
         u8::try_from(i).ok().map(MovementId)
     }
 }
@@ -457,6 +464,22 @@ mod tests {
         // the stem's two movements share the first 6 m (the shorter path)
         assert_eq!(v.shared_m(MovementId(0), Some(MovementId(1))), 6.0);
         assert_eq!(v.from(MovementId(5)), Some(InLane(2)));
+    }
+
+    /// A lane with two movements of one turn leaves a car's indicator ambiguous: no movement
+    /// (the rules then treat the car as one that may conflict), where one of a kind names it.
+    #[test]
+    fn an_indicator_names_a_movement_only_when_its_lane_has_one_of_that_turn() {
+        let mut b = crate::junction::build::tests::t_junction();
+        // the stem gets a second right turn, onto the third outgoing lane (as a five-arm
+        // junction's lane has two right turns onto different arms)
+        let m = b.movement(LaneId(3), LaneId(13), Turn::Right, 8.0).unwrap();
+        b.zone(m, 2, 0.0, 4.0).unwrap();
+        let j = b.build().unwrap();
+        let v = JunctionView::new(&j, MovementId(0)).unwrap();
+        assert_eq!(v.with_turn(InLane(2), Turn::Right), None);
+        assert_eq!(v.with_turn(InLane(2), Turn::Straight), Some(MovementId(4)));
+        assert_eq!(v.with_turn(InLane(0), Turn::Right), Some(MovementId(0)));
     }
 
     /// The view is a fixed-size table (docs/MEMORY.md).

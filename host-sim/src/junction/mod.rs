@@ -200,6 +200,39 @@ impl Map {
         format!("{}->{}", name(from.map(|l| l.id)), name(to.map(|l| l.id)))
     }
 
+    /// What a car on each incoming lane can drive, for the demand generators: per incoming lane
+    /// (in the junction's order), the numbers (from 1) of the outgoing lanes its movements lead
+    /// to, counter-clockwise from the lane's own arm (on the paper's cross lane `k`'s are
+    /// `k + 1, k + 2, k + 3` modulo 4: right, straight, left), then by outgoing lane.
+    pub fn choices(&self) -> Vec<Vec<u8>> {
+        let j = &self.junction;
+        let arms = j
+            .incoming()
+            .iter()
+            .chain(j.outgoing())
+            .map(|l| u16::from(l.arm) + 1)
+            .max()
+            .unwrap_or(1);
+        j.incoming()
+            .iter()
+            .enumerate()
+            .map(|(k, lane)| {
+                let mut to: Vec<(u16, u8)> = j
+                    .movements()
+                    .iter()
+                    .filter(|m| usize::from(m.from().index()) == k)
+                    .filter_map(|m| {
+                        let out = j.outgoing().get(usize::from(m.to().index()))?;
+                        let turn = (u16::from(out.arm) + arms - u16::from(lane.arm)) % arms;
+                        Some((turn, m.to().index() + 1))
+                    })
+                    .collect();
+                to.sort_unstable();
+                to.into_iter().map(|(_, n)| n).collect()
+            })
+            .collect()
+    }
+
     /// The lane with this identifier.
     pub fn lane(&self, id: LaneId) -> Option<&MapLane> {
         self.lanes.iter().find(|l| l.id == id)

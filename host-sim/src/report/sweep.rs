@@ -71,7 +71,7 @@ impl Row {
 }
 
 /// Runs one seed.
-pub fn run_one(kind: Kind, faults: Faults, seed: u64) -> Row {
+pub fn run_one(kind: Kind, faults: &Faults, seed: u64) -> Row {
     let s = scenario_with(kind, faults, seed);
     let report = world::run(&s, false)
         .map(|(r, _)| r)
@@ -159,7 +159,7 @@ impl std::str::FromStr for Shard {
 /// Runs seeds `first .. first + count` (this shard's part), in parallel, sorted by seed.
 pub fn sweep(
     kind: Kind,
-    faults: Faults,
+    faults: &Faults,
     first: u64,
     count: u64,
     shard: Option<Shard>,
@@ -199,7 +199,7 @@ const SHARD_LINE: &str = "# ftic-sim sweep: ";
 impl ShardHeader {
     /// The header of shard `shard` of the sweep of `kind` with `faults` over `count` seeds from
     /// `first`.
-    pub fn new(kind: Kind, faults: Faults, first: u64, count: u64, shard: Shard) -> ShardHeader {
+    pub fn new(kind: Kind, faults: &Faults, first: u64, count: u64, shard: Shard) -> ShardHeader {
         ShardHeader {
             sweep: format!("{kind:?}; {faults:?}; seeds {first}..{}", first + count),
             shard,
@@ -446,14 +446,14 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let shard = |kind, k| {
             let s = Shard { k, n: 2 };
-            let rows = sweep(kind, Faults::NONE, 1, 6, Some(s), &Silent);
+            let rows = sweep(kind, &Faults::NONE, 1, 6, Some(s), &Silent);
             let path = dir.join(format!("{kind:?}-{k}.csv"));
-            let header = ShardHeader::new(kind, Faults::NONE, 1, 6, s);
+            let header = ShardHeader::new(kind, &Faults::NONE, 1, 6, s);
             write_csv(&path, &rows, Some(&header)).unwrap();
             path
         };
         let (a1, a2) = (shard(Kind::Rounds, 1), shard(Kind::Rounds, 2));
-        let whole = sweep(Kind::Rounds, Faults::NONE, 1, 6, None, &Silent);
+        let whole = sweep(Kind::Rounds, &Faults::NONE, 1, 6, None, &Silent);
         assert_eq!(merge(&[&a2, &a1]).unwrap(), whole);
         let other = shard(Kind::Traffic(0.1), 2);
         let refused = |paths: &[&Path]| matches!(merge(paths), Err(SimError::ShardSet(_)));

@@ -7,6 +7,7 @@ use crate::air::radio::ChannelConfig;
 use crate::error::XmlError;
 use crate::scenario::{CarConfig, ParamsOverride, Scenario};
 use ftic_core::Params;
+use crate::scenario::seeded;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::fmt::Write as _;
@@ -99,20 +100,37 @@ pub struct Demand {
 }
 
 impl Demand {
-    /// Poisson arrivals with `rate_per_lane` cars per second on each of the four lanes over
-    /// `duration_s`, at least [`MIN_HEADWAY_S`] apart per lane, uniformly random turns.
+    /// [`Demand::poisson_on`] the paper's cross.
     pub fn poisson(rate_per_lane: f64, duration_s: f64, seed: u64) -> Demand {
+        Demand::poisson_on(&seeded::choices(None), rate_per_lane, duration_s, seed)
+    }
+
+    /// Poisson arrivals with `rate_per_lane` cars per second on each incoming lane of a junction
+    /// whose lanes have `choices` ([`crate::junction::Map::choices`]) over `duration_s`, at least
+    /// [`MIN_HEADWAY_S`] apart per lane, each car's movement drawn uniformly from its lane's.
+    pub fn poisson_on(
+        choices: &[Vec<u8>],
+        rate_per_lane: f64,
+        duration_s: f64,
+        seed: u64,
+    ) -> Demand {
         let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xd3ad_0f10_75a1_0000);
         let mut trips = Vec::new();
-        for clane in 1..=4u8 {
+        for (clane, to) in (1..=u8::MAX).zip(choices) {
+            let Ok(n) = u8::try_from(to.len()) else {
+                continue;
+            };
+            if n == 0 {
+                continue;
+            }
             let mut lane = LaneArrivals::new(rate_per_lane, duration_s, 1);
             while let Some(slot) = lane.next_slot(&mut rng) {
-                let turn = rng.random_range(1..=3u8);
+                let turn = rng.random_range(1..=n);
                 trips.push(Trip {
                     id: 0,
                     slot,
                     clane,
-                    nlane: (clane - 1 + turn) % 4 + 1,
+                    nlane: to[usize::from(turn - 1)],
                 });
             }
         }

@@ -15,8 +15,6 @@ use crate::air::radio::Radio;
 use crate::car::human::{Driver, HUMAN_BRAKE};
 use crate::scenario::traffic::random_channel;
 use crate::scenario::{CarConfig, Scenario};
-use ftic_core::junction::geometry::{Arm, Turn};
-use ftic_core::Route;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -27,10 +25,21 @@ pub const QUEUE_SLOTS: u32 = 3000;
 /// One random queue scenario for `seed`, with each car a human driver with probability
 /// `humans` (at most one of them at constant speed).
 pub fn queue_scenario(seed: u64, humans: f64) -> Scenario {
+    queue_scenario_on(&crate::scenario::seeded::choices(None), seed, humans)
+}
+
+/// [`queue_scenario`] on a junction whose incoming lanes have `choices`
+/// ([`crate::junction::Map::choices`]): queues on two to four of its incoming lanes (on the cross
+/// its arms), each car's movement drawn from its lane's.
+pub fn queue_scenario_on(choices: &[Vec<u8>], seed: u64, humans: f64) -> Scenario {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x9e3e_5c0e);
-    let mut arms = Arm::ALL;
+    let mut arms: Vec<u8> = (1..=u8::MAX)
+        .zip(choices)
+        .filter(|(_, to)| !to.is_empty())
+        .map(|(k, _)| k)
+        .collect();
     arms.shuffle(&mut rng);
-    let n_arms = rng.random_range(2..=4usize);
+    let n_arms = rng.random_range(2..=4usize.min(arms.len()).max(2)).min(arms.len());
     let max_failures = [3u16, 10, 30][rng.random_range(0..3)];
     let mut cars = Vec::new();
     let mut constant_left = true;
@@ -47,7 +56,8 @@ pub fn queue_scenario(seed: u64, humans: f64) -> Scenario {
             rng.random_range(60.0..120.0)
         };
         for _ in 0..rng.random_range(1..=4usize) {
-            let turn = [Turn::Right, Turn::Straight, Turn::Left][rng.random_range(0..3)];
+            let to = &choices[usize::from(arm - 1)];
+            let nlane = to[rng.random_range(0..to.len())];
             let speed = if rng.random_bool(0.2) {
                 0.0
             } else {
@@ -56,7 +66,7 @@ pub fn queue_scenario(seed: u64, humans: f64) -> Scenario {
                 rng.random_range(1.0..14.0f64).min(stoppable)
             };
             let uid = cars.len() as u32 + 1;
-            let mut car = CarConfig::on_route(uid, Route::with_turn(arm, turn), distance, speed);
+            let mut car = CarConfig::new(uid, arm, nlane, distance, speed);
             car.arrival_slot = arrival;
             if rng.random_bool(humans.clamp(0.0, 1.0)) {
                 car.driver = crate::scenario::traffic::human_model(&mut rng, &mut constant_left);

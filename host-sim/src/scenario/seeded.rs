@@ -6,7 +6,9 @@ use crate::air::adversary::{AdversaryConfig, AttackClass};
 use crate::error::SimError;
 use crate::scenario::demand::{Demand, DURATION_S};
 use crate::scenario::{traffic, Scenario};
+use crate::junction::Map;
 use crate::senses::sensor_faults::SensorFaultKind;
+use std::sync::{Arc, OnceLock};
 
 /// What to generate per seed.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -39,9 +41,14 @@ pub enum Kind {
     },
 }
 
-/// Faults beyond the paper's model injected into every generated scenario.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// Faults beyond the paper's model injected into every generated scenario, and the junction the
+/// scenarios are drawn on.
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct Faults {
+    /// The junction every scenario is drawn on ([`Scenario::junction`]: a built-in name, a SUMO
+    /// network or a junction file); the paper's cross if `None`. Not a fault: where the cars
+    /// drive, carried with the faults because every generated scenario gets both.
+    pub junction: Option<String>,
     /// Share of connected cars with a random clock fault ([`crate::scenario::fault_injection::clock_faults`]; at least
     /// one per run when positive).
     pub clock: f64,
@@ -81,6 +88,7 @@ pub const ATTACK_BUDGET: u32 = 20;
 impl Faults {
     /// No faults beyond the model.
     pub const NONE: Faults = Faults {
+        junction: None,
         clock: 0.0,
         sensors: 0.0,
         sensor_kind: None,
@@ -136,8 +144,11 @@ impl Faults {
         s
     }
 
-    /// `Err` if a share is outside `0..=1`.
+    /// `Err` if a share is outside `0..=1`, or the junction cannot be loaded.
     pub fn validate(&self) -> Result<(), SimError> {
+        if let Some(spec) = &self.junction {
+            crate::scenario::map_cache::load(spec, ftic_core::Params::default().vehicle.lane_width_m)?;
+        }
         if !(0.0..=1.0).contains(&self.clock) {
             return Err(SimError::Usage("--clock-faults must be in 0..=1".into()));
         }
@@ -151,28 +162,54 @@ impl Faults {
     }
 }
 
-/// The scenario a sweep runs for `seed`.
+/// The scenario a sweep runs for `seed` on the paper's cross.
 pub fn scenario(kind: Kind, seed: u64) -> Scenario {
-    match kind {
-        Kind::Rounds => traffic::random_round(seed),
-        Kind::Traffic(rate) => traffic::poisson_traffic(seed, rate, 60.0, 10),
+    scenario_on(None, kind, seed)
+}
+
+/// The scenario a sweep runs for `seed` on `junction` (the paper's cross if `None`): the kind's
+/// generator draws each car's movement from the choices of its lane ([`Map::choices`]).
+pub fn scenario_on(junction: Option<&str>, kind: Kind, seed: u64) -> Scenario {
+    let c = &*choices(junction);
+    let s = match kind {
+        Kind::Rounds => traffic::random_round_on(c, seed),
+        Kind::Traffic(rate) => traffic::poisson_traffic_on(c, seed, rate, 60.0, 10),
         Kind::MixedRounds(share) => {
-            traffic::with_unconnected(traffic::random_round(seed), share, true, seed)
+            traffic::with_unconnected(traffic::random_round_on(c, seed), share, true, seed)
         }
         Kind::MixedTraffic { rate, unconnected } => traffic::with_unconnected(
-            traffic::poisson_traffic(seed, rate, 60.0, 10),
+            traffic::poisson_traffic_on(c, seed, rate, 60.0, 10),
             unconnected,
             false,
             seed,
         ),
-        Kind::Queues(humans) => crate::scenario::queues::queue_scenario(seed, humans),
-        Kind::Demand { rate, radio } => {
-            Demand::poisson(rate, DURATION_S, seed).scenario(radio.channel(), Default::default())
-        }
+        Kind::Queues(humans) => crate::scenario::queues::queue_scenario_on(c, seed, humans),
+        Kind::Demand { rate, radio } => Demand::poisson_on(c, rate, DURATION_S, seed)
+            .scenario(radio.channel(), Default::default()),
+    };
+    s.with_junction(junction.map(str::to_string))
+}
+
+/// What each incoming lane of `junction` can drive ([`Map::choices`]); the paper's cross's if
+/// the junction cannot be loaded (the scenario still names it, and building its world reports
+/// why it cannot be loaded).
+pub fn choices(junction: Option<&str>) -> Arc<Vec<Vec<u8>>> {
+    static CROSS: OnceLock<Arc<Vec<Vec<u8>>>> = OnceLock::new();
+    let w = ftic_core::Params::default().vehicle.lane_width_m;
+    let cross = || {
+        Arc::clone(CROSS.get_or_init(|| {
+            Arc::new(Map::four_arm_cross(w).map(|m| m.choices()).unwrap_or_default())
+        }))
+    };
+    match junction {
+        None => cross(),
+        Some(spec) => crate::scenario::map_cache::load(spec, w)
+            .map(|m| Arc::new(m.choices()))
+            .unwrap_or_else(|_| cross()),
     }
 }
 
-/// The scenario a sweep runs for `seed`, with `faults`.
-pub fn scenario_with(kind: Kind, faults: Faults, seed: u64) -> Scenario {
-    faults.apply(scenario(kind, seed), seed)
+/// The scenario a sweep runs for `seed`, with `faults` (on their junction).
+pub fn scenario_with(kind: Kind, faults: &Faults, seed: u64) -> Scenario {
+    faults.apply(scenario_on(faults.junction.as_deref(), kind, seed), seed)
 }

@@ -4,7 +4,7 @@
 
 use crate::air::radio::Radio;
 use crate::error::SimError;
-use crate::scenario::demand::{Demand, DURATION_S};
+
 use crate::scenario::seeded::{self, Faults, Kind};
 use crate::scenario::Scenario;
 use std::path::PathBuf;
@@ -93,23 +93,29 @@ impl Source {
         let mixed = unconnected > 0.0;
         let mut s = match self {
             Source::Random(seed) if mixed => {
-                seeded::scenario_with(Kind::MixedRounds(unconnected), faults, *seed)
+                seeded::scenario_with(Kind::MixedRounds(unconnected), &faults, *seed)
             }
-            Source::Random(seed) => seeded::scenario_with(Kind::Rounds, faults, *seed),
+            Source::Random(seed) => seeded::scenario_with(Kind::Rounds, &faults, *seed),
             Source::Traffic { rate, seed } if mixed => seeded::scenario_with(
                 Kind::MixedTraffic {
                     rate: *rate,
                     unconnected,
                 },
-                faults,
+                &faults,
                 *seed,
             ),
             Source::Traffic { rate, seed } => {
-                seeded::scenario_with(Kind::Traffic(*rate), faults, *seed)
+                seeded::scenario_with(Kind::Traffic(*rate), &faults, *seed)
             }
-            Source::Queues(seed) => seeded::scenario_with(Kind::Queues(unconnected), faults, *seed),
-            Source::Demand { rate, seed, radio } => Demand::poisson(*rate, DURATION_S, *seed)
-                .scenario(radio.channel(), Default::default()),
+            Source::Queues(seed) => seeded::scenario_with(Kind::Queues(unconnected), &faults, *seed),
+            Source::Demand { rate, seed, radio } => seeded::scenario_on(
+                faults.junction.as_deref(),
+                Kind::Demand {
+                    rate: *rate,
+                    radio: *radio,
+                },
+                *seed,
+            ),
             Source::Builtin(name) => Scenario::builtin(name).ok_or_else(|| {
                 SimError::Usage(format!(
                     "unknown built-in scenario `{name}` (try `ftic-sim list`)"

@@ -9,9 +9,31 @@ use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-fn random_nlane<R: Rng>(clane: u8, rng: &mut R) -> u8 {
-    let turn = rng.random_range(1..=3u8);
-    (clane - 1 + turn) % 4 + 1
+fn random_nlane<R: Rng>(choices: &[Vec<u8>], clane: u8, rng: &mut R) -> u8 {
+    let to = usize::from(clane)
+        .checked_sub(1)
+        .and_then(|k| choices.get(k))
+        .map_or(&[][..], Vec::as_slice);
+    let n = u8::try_from(to.len()).unwrap_or(u8::MAX);
+    if n == 0 {
+        return 0;
+    }
+    let k = rng.random_range(1..=n);
+    to[usize::from(k - 1)]
+}
+
+/// The first lane's middle choice (on the paper's cross `1 → 3`, straight on).
+fn first_straight(choices: &[Vec<u8>]) -> (u8, u8) {
+    let lane = lanes_with_movements(choices).first().copied().unwrap_or(1);
+    let to = &choices.get(usize::from(lane) - 1).map_or(&[][..], Vec::as_slice);
+    (lane, to.get(to.len() / 2).copied().unwrap_or(0))
+}
+
+/// The incoming lanes (numbers from 1) that have a movement.
+fn lanes_with_movements(choices: &[Vec<u8>]) -> Vec<u8> {
+    (1..=u8::try_from(choices.len()).unwrap_or(u8::MAX))
+        .filter(|&k| !choices[usize::from(k - 1)].is_empty())
+        .collect()
 }
 
 /// A random channel: perfect, bursts shorter and longer than `F`, independent or correlated
@@ -64,12 +86,18 @@ pub fn random_channel<R: Rng>(uids: &[u32], max_failures: u16, rng: &mut R) -> C
     }
 }
 
-/// One random round: 2–4 cars on distinct arms with random routes, distances, speeds and
-/// arrival slots, `F` from {3, 10, 30}, and a [`random_channel`].
+/// One random round on the paper's cross ([`random_round_on`]).
 pub fn random_round(seed: u64) -> Scenario {
+    random_round_on(&crate::scenario::seeded::choices(None), seed)
+}
+
+/// One random round on a junction whose lanes have `choices` ([`crate::junction::Map::choices`]):
+/// 2–4 cars on distinct incoming lanes (on the cross: arms) with random movements, distances,
+/// speeds and arrival slots, `F` from {3, 10, 30}, and a [`random_channel`].
+pub fn random_round_on(choices: &[Vec<u8>], seed: u64) -> Scenario {
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_f71c);
-    let n = rng.random_range(2..=4usize);
-    let mut arms = [1u8, 2, 3, 4];
+    let mut arms = lanes_with_movements(choices);
+    let n = rng.random_range(2..=4usize.min(arms.len()).max(2));
     arms.shuffle(&mut rng);
     let max_failures = [3u16, 10, 30][rng.random_range(0..3)];
     let cars: Vec<CarConfig> = arms
@@ -79,7 +107,7 @@ pub fn random_round(seed: u64) -> Scenario {
         .map(|(i, &clane)| CarConfig {
             uid: (i as u32 + 1) * 7 + rng.random_range(0..5),
             clane,
-            nlane: random_nlane(clane, &mut rng),
+            nlane: random_nlane(choices, clane, &mut rng),
             from: None,
             to: None,
             distance_m: rng.random_range(60.0..190.0),
@@ -176,10 +204,23 @@ pub fn draw_for_connected(
     );
 }
 
-/// Load: Poisson arrivals with `rate_per_lane` cars per second on each of the four lanes over
-/// `duration_s`, random routes, 200 m out at 8–14 m/s (a new car waits until its lane's entry is
-/// free), and a [`random_channel`].
+/// [`poisson_traffic_on`] the paper's cross.
 pub fn poisson_traffic(
+    seed: u64,
+    rate_per_lane: f64,
+    duration_s: f64,
+    max_failures: u16,
+) -> Scenario {
+    let c = crate::scenario::seeded::choices(None);
+    poisson_traffic_on(&c, seed, rate_per_lane, duration_s, max_failures)
+}
+
+/// Load: Poisson arrivals with `rate_per_lane` cars per second on each incoming lane (that has
+/// a movement, of a junction whose lanes have `choices`) over `duration_s`, random movements,
+/// 200 m out at 8–14 m/s (a new car waits until its lane's entry is free), and a
+/// [`random_channel`].
+pub fn poisson_traffic_on(
+    choices: &[Vec<u8>],
     seed: u64,
     rate_per_lane: f64,
     duration_s: f64,
@@ -188,14 +229,14 @@ pub fn poisson_traffic(
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x7aff_1c00);
     let mut cars = Vec::new();
     let mut uid = 1u32;
-    for clane in 1..=4u8 {
+    for clane in lanes_with_movements(choices) {
         // the first car of a lane no earlier than slot 30, as the generator always drew it
         let mut lane = LaneArrivals::new(rate_per_lane, duration_s, 30);
         while let Some(slot) = lane.next_slot(&mut rng) {
             cars.push(CarConfig {
                 uid,
                 clane,
-                nlane: random_nlane(clane, &mut rng),
+                nlane: random_nlane(choices, clane, &mut rng),
                 from: None,
                 to: None,
                 distance_m: 200.0,
@@ -211,10 +252,11 @@ pub fn poisson_traffic(
         }
     }
     if cars.is_empty() {
+        let (clane, nlane) = first_straight(choices);
         cars.push(CarConfig {
             uid: 1,
-            clane: 1,
-            nlane: 3,
+            clane,
+            nlane,
             from: None,
             to: None,
             distance_m: 200.0,

@@ -101,7 +101,7 @@ fn sweep_regressions_with_clock_faults() {
         ..Faults::NONE
     };
     for seed in [18595, 56758, 71924] {
-        assert_safe(&seeded::scenario_with(Kind::Rounds, faults, seed));
+        assert_safe(&seeded::scenario_with(Kind::Rounds, &faults, seed));
     }
 }
 
@@ -109,7 +109,7 @@ fn sweep_regressions_with_clock_faults() {
 fn a_sweep_with_clock_faults_is_safe_and_faults_were_injected() {
     let rows = sweep::sweep(
         Kind::Rounds,
-        Faults {
+        &Faults {
             clock: 0.5,
             ..Faults::NONE
         },

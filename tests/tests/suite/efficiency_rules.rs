@@ -165,7 +165,7 @@ fn the_demand_sweep_runs_the_benchmark_demand_and_reports_the_longest_wait() {
         let expected = Demand::poisson(0.05, ftic_host_sim::scenario::demand::DURATION_S, 4)
             .scenario(radio.channel(), Default::default());
         assert_eq!(s, expected);
-        let row = sweep::run_one(kind, Faults::NONE, 4);
+        let row = sweep::run_one(kind, &Faults::NONE, 4);
         assert_eq!(
             (row.collisions, row.rear_end, row.liveness_violations),
             (0, 0, 0)

@@ -85,7 +85,7 @@ fn missed_detections_are_filled_in() {
         sensor_channels: Some(1),
         ..Faults::NONE
     };
-    let rows = sweep::sweep(Kind::Rounds, faults, 1, 300, None, &Silent);
+    let rows = sweep::sweep(Kind::Rounds, &faults, 1, 300, None, &Silent);
     let s = sweep::summarize(&rows);
     assert!(s.is_safe(), "{s}");
     assert!(s.sensor_faults >= 300);
@@ -152,7 +152,7 @@ fn sweep_regressions_with_every_fault_class() {
         (faults(SensorFaultKind::Miss), 35611),
         (faults(SensorFaultKind::False), 17599),
     ] {
-        let s = seeded::scenario_with(mixed, faults, seed);
+        let s = seeded::scenario_with(mixed, &faults, seed);
         let r = report(&s);
         assert!(
             r.is_safe() && r.liveness_violations == 0,
@@ -193,10 +193,10 @@ fn every_sensor_fault_kind_with_two_channels_is_safe_and_live() {
         ..Faults::NONE
     };
     let mixed = Kind::MixedRounds(0.25);
-    let two = sweep::summarize(&sweep::sweep(mixed, faults(2), 1, 200, None, &Silent));
+    let two = sweep::summarize(&sweep::sweep(mixed, &faults(2), 1, 200, None, &Silent));
     assert!(two.is_safe() && two.liveness_violations == 0, "{two}");
     assert!(two.sensor_faults >= 200);
-    let one = sweep::summarize(&sweep::sweep(mixed, faults(1), 1, 200, None, &Silent));
+    let one = sweep::summarize(&sweep::sweep(mixed, &faults(1), 1, 200, None, &Silent));
     assert!(one.collisions > 0, "{one}");
 }
 

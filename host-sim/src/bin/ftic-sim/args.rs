@@ -119,6 +119,10 @@ impl HilArgs {
 /// What `sweep` draws beyond the paper's model (and `run`/`export` with --random or --traffic).
 #[derive(Args)]
 pub struct MixArgs {
+    /// The junction the generated scenarios are drawn on: a built-in name (`ftic-sim list`), a
+    /// SUMO network (`*.net.xml`) or a junction file; the paper's cross by default.
+    #[arg(long)]
+    junction: Option<String>,
     /// Share of cars without V2V (human drivers), 0..=1; a round then has at least one.
     #[arg(long, default_value_t = 0.0)]
     unconnected: f64,
@@ -186,6 +190,7 @@ impl MixArgs {
             return Err(SimError::Usage("--unconnected must be in 0..=1".into()));
         }
         let faults = seeded::Faults {
+            junction: self.junction.clone(),
             clock: self.clock_faults,
             sensors: self.sensor_faults,
             sensor_kind: self.sensor_fault_kind,
@@ -230,6 +235,13 @@ impl SourceArgs {
             }
         };
         let (unconnected, faults) = self.mix.parse()?;
+        if faults.junction.is_some() && matches!(src, Source::Builtin(_) | Source::File(_)) {
+            return Err(SimError::Usage(
+                "--junction draws a generated scenario (--random, --traffic, --demand, --queues) \
+                 on a junction; a scenario file names its own (`junction = \"t\"`)"
+                    .into(),
+            ));
+        }
         src.load(self.seed, unconnected, faults)
     }
 }

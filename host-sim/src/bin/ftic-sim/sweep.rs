@@ -72,9 +72,9 @@ impl SweepArgs {
         if queues {
             let bar = Bar::new(quiet, "{bar:40} {pos}/{len} runs  {per_sec}  eta {eta}");
             let kind = seeded::Kind::Queues(unconnected);
-            let rows = sweep::sweep(kind, faults, first_seed, runs, shard, &bar);
-            shrink_first_failure(kind, faults, &rows, &out)?;
-            let header = shard.map(|k| sweep::ShardHeader::new(kind, faults, first_seed, runs, k));
+            let rows = sweep::sweep(kind, &faults, first_seed, runs, shard, &bar);
+            shrink_first_failure(kind, &faults, &rows, &out)?;
+            let header = shard.map(|k| sweep::ShardHeader::new(kind, &faults, first_seed, runs, k));
             return write_sweep(&out, &rows, header.as_ref(), stops_allowed);
         }
         let kind = match (demand, traffic, unconnected > 0.0) {
@@ -93,8 +93,8 @@ impl SweepArgs {
             (None, Some(rate), true) => seeded::Kind::MixedTraffic { rate, unconnected },
         };
         let bar = Bar::new(quiet, "{bar:40} {pos}/{len} runs  {per_sec}  eta {eta}");
-        let rows = sweep::sweep(kind, faults, first_seed, runs, shard, &bar);
-        let header = shard.map(|k| sweep::ShardHeader::new(kind, faults, first_seed, runs, k));
+        let rows = sweep::sweep(kind, &faults, first_seed, runs, shard, &bar);
+        let header = shard.map(|k| sweep::ShardHeader::new(kind, &faults, first_seed, runs, k));
         write_sweep(&out, &rows, header.as_ref(), stops_allowed)
     }
 }
@@ -122,7 +122,7 @@ impl MergeArgs {
 /// `OUT.failing.toml`.
 fn shrink_first_failure(
     kind: seeded::Kind,
-    faults: seeded::Faults,
+    faults: &seeded::Faults,
     rows: &[sweep::Row],
     out: &Path,
 ) -> Result<(), SimError> {
