@@ -330,7 +330,10 @@ mod tests {
     fn of_five_members_every_order_keeps_the_same_first_four() {
         let fifth = MsgEnter::new(
             11,
-            (crate::junction::model::LaneId(9), crate::junction::model::LaneId(10)),
+            (
+                crate::junction::model::LaneId(9),
+                crate::junction::model::LaneId(10),
+            ),
             crate::junction::cross::default_digest(),
             0.5,
         )

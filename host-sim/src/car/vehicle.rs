@@ -35,9 +35,7 @@ impl Vehicle {
     pub fn zone(&self, p: &Params) -> Zone {
         if self.x <= 0.0 {
             Zone::Approaching
-        } else if self.x - f64::from(p.vehicle.car_length_m)
-            < f64::from(self.way.path_m)
-        {
+        } else if self.x - f64::from(p.vehicle.car_length_m) < f64::from(self.way.path_m) {
             Zone::Inside
         } else {
             Zone::Exited

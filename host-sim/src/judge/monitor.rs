@@ -394,7 +394,11 @@ mod tests {
         let b = car(2, Arm::A2, Turn::Straight, -10.0, 300.0);
         let p = Params::default();
         let j = Junction::four_arm_cross(3.5).unwrap();
-        assert!(a.0.occupied(&j, &p).intersection(b.0.occupied(&j, &p)).is_empty());
+        assert!(a
+            .0
+            .occupied(&j, &p)
+            .intersection(b.0.occupied(&j, &p))
+            .is_empty());
         let r = run_one(&[a.clone(), b]);
         assert_eq!(r.collisions, 1, "{r:?}");
         assert!(!r.is_safe());

@@ -109,8 +109,10 @@ impl PairChecks {
         for g in self.by_clane.iter_mut().chain(self.by_nlane.iter_mut()) {
             g.clear();
         }
-        self.by_clane.resize_with(w.junction.incoming().len(), Vec::new);
-        self.by_nlane.resize_with(w.junction.outgoing().len(), Vec::new);
+        self.by_clane
+            .resize_with(w.junction.incoming().len(), Vec::new);
+        self.by_nlane
+            .resize_with(w.junction.outgoing().len(), Vec::new);
         self.at.resize(w.cars.len(), usize::MAX);
         for &i in w.on_road {
             let (v, m) = (&w.cars[i], &w.motion[i]);
@@ -371,7 +373,9 @@ impl Extent {
         let path = f64::from(v.way.path_m);
         let mut windows = [(0, (0.0, 0.0)); MAX_VISITS];
         let mut n_windows = 0;
-        let visits = junction.movement(v.way.movement).map_or(&[][..], |mv| mv.visits());
+        let visits = junction
+            .movement(v.way.movement)
+            .map_or(&[][..], |mv| mv.visits());
         for z in visits {
             let (entry, exit) = (f64::from(z.entry_m), f64::from(z.exit_m));
             if let Some(t) = m.time_in(entry, exit + l) {
@@ -447,7 +451,12 @@ mod tests {
                         self.open_overlaps[k] = false;
                     }
                     let plane = (both_in_s && one_lane).then(|| {
-                        footprint::contact(w.plane, (&ci.way, &e[i].motion), (&cj.way, &e[j].motion), p)
+                        footprint::contact(
+                            w.plane,
+                            (&ci.way, &e[i].motion),
+                            (&cj.way, &e[j].motion),
+                            p,
+                        )
                     });
                     let end = lane_contact_at_end(ci, cj, p) || plane.is_some_and(|c| c.at_end);
                     let during = lane_contact_during((ci, &e[i]), (cj, &e[j]), 0.1, p)

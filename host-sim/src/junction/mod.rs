@@ -184,8 +184,7 @@ impl Map {
         };
         let n = m.visits().len();
         n > 0
-            && self.junction.digest()
-                == ftic_core::junction::cross::digest(m.length_m() / n as f32)
+            && self.junction.digest() == ftic_core::junction::cross::digest(m.length_m() / n as f32)
     }
 
     /// Movement `m` by its lanes' names, `FROM->TO` (`H1R->H3L` on the paper's cross).

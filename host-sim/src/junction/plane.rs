@@ -11,8 +11,8 @@
 
 use crate::car::footprint::{self, Point};
 use crate::car::way::Way;
-use crate::junction::{Map, MapPath};
 use crate::junction::polyline::Polyline;
+use crate::junction::{Map, MapPath};
 use ftic_core::junction::cross;
 use ftic_core::Params;
 

@@ -5,9 +5,9 @@
 
 use crate::air::radio::ChannelConfig;
 use crate::error::XmlError;
+use crate::scenario::seeded;
 use crate::scenario::{CarConfig, ParamsOverride, Scenario};
 use ftic_core::Params;
-use crate::scenario::seeded;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::fmt::Write as _;

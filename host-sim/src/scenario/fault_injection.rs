@@ -32,9 +32,9 @@ pub fn sensor_faults(
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5E45_FA17);
     let mark = ("sensors", "a sensor fault");
     let map = s.map().ok();
-    let lanes = map
-        .as_ref()
-        .map_or(4, |m| u8::try_from(m.junction.incoming().len()).unwrap_or(u8::MAX));
+    let lanes = map.as_ref().map_or(4, |m| {
+        u8::try_from(m.junction.incoming().len()).unwrap_or(u8::MAX)
+    });
     draw_for_connected(&mut s, share, &mut rng, mark, |c, rng| {
         let own = map
             .as_ref()

@@ -45,7 +45,9 @@ pub fn movement(map: &Map, c: &CarConfig) -> Result<MovementId, LaneError> {
 /// The dense index of lane number `n` (1-based) among `count` lanes.
 fn by_number(n: u8, count: usize) -> Result<usize, String> {
     match usize::from(n) {
-        0 => Err(format!("missing: a lane number 1..={count}, or the lane's name")),
+        0 => Err(format!(
+            "missing: a lane number 1..={count}, or the lane's name"
+        )),
         k if k > count => Err(format!("unknown lane {n} (lanes are 1..={count})")),
         k => Ok(k - 1),
     }
@@ -62,10 +64,7 @@ fn by_name(map: &Map, name: &str, incoming: bool) -> Option<usize> {
             .incoming_lane(lane.id)
             .map(|l: InLane| usize::from(l.index()))
     } else {
-        map.junction
-            .outgoing()
-            .iter()
-            .position(|l| l.id == lane.id)
+        map.junction.outgoing().iter().position(|l| l.id == lane.id)
     }
 }
 

@@ -17,14 +17,19 @@ fn cache() -> &'static Mutex<HashMap<Key, Arc<Map>>> {
 /// The junction `spec` ([`junction::load`]); `cross` with lanes `lane_width_m` wide.
 pub fn load(spec: &str, lane_width_m: f32) -> Result<Arc<Map>, crate::error::SimError> {
     let cross = spec == "cross";
-    let key = (spec.to_string(), if cross { lane_width_m.to_bits() } else { 0 });
+    let key = (
+        spec.to_string(),
+        if cross { lane_width_m.to_bits() } else { 0 },
+    );
     if let Some(map) = cache().lock().ok().and_then(|c| c.get(&key).cloned()) {
         return Ok(map);
     }
     let map = Arc::new(if cross {
-        Map::four_arm_cross(lane_width_m).map_err(|source| crate::error::SimError::JunctionFile {
-            path: spec.into(),
-            source,
+        Map::four_arm_cross(lane_width_m).map_err(|source| {
+            crate::error::SimError::JunctionFile {
+                path: spec.into(),
+                source,
+            }
         })?
     } else {
         junction::load(spec, None)?

@@ -14,10 +14,10 @@ use crate::air::radio::{Burst, ChannelConfig};
 use crate::car::clock::ClockFault;
 use crate::car::human::Driver;
 pub use crate::error::ScenarioError;
+use crate::junction::Map;
 use crate::security::keys::CertStatus;
 use crate::senses::sensor_faults::SensorFault;
 use crate::senses::sensors::SensorConfig;
-use crate::junction::Map;
 use ftic_core::{Params, Route, Rule};
 use serde::{Deserialize, Serialize};
 

@@ -39,7 +39,9 @@ pub fn queue_scenario_on(choices: &[Vec<u8>], seed: u64, humans: f64) -> Scenari
         .map(|(k, _)| k)
         .collect();
     arms.shuffle(&mut rng);
-    let n_arms = rng.random_range(2..=4usize.min(arms.len()).max(2)).min(arms.len());
+    let n_arms = rng
+        .random_range(2..=4usize.min(arms.len()).max(2))
+        .min(arms.len());
     let max_failures = [3u16, 10, 30][rng.random_range(0..3)];
     let mut cars = Vec::new();
     let mut constant_left = true;

@@ -4,9 +4,9 @@
 
 use crate::air::adversary::{AdversaryConfig, AttackClass};
 use crate::error::SimError;
+use crate::junction::Map;
 use crate::scenario::demand::{Demand, DURATION_S};
 use crate::scenario::{traffic, Scenario};
-use crate::junction::Map;
 use crate::senses::sensor_faults::SensorFaultKind;
 use std::sync::{Arc, OnceLock};
 
@@ -147,7 +147,10 @@ impl Faults {
     /// `Err` if a share is outside `0..=1`, or the junction cannot be loaded.
     pub fn validate(&self) -> Result<(), SimError> {
         if let Some(spec) = &self.junction {
-            crate::scenario::map_cache::load(spec, ftic_core::Params::default().vehicle.lane_width_m)?;
+            crate::scenario::map_cache::load(
+                spec,
+                ftic_core::Params::default().vehicle.lane_width_m,
+            )?;
         }
         if !(0.0..=1.0).contains(&self.clock) {
             return Err(SimError::Usage("--clock-faults must be in 0..=1".into()));
@@ -198,7 +201,11 @@ pub fn choices(junction: Option<&str>) -> Arc<Vec<Vec<u8>>> {
     let w = ftic_core::Params::default().vehicle.lane_width_m;
     let cross = || {
         Arc::clone(CROSS.get_or_init(|| {
-            Arc::new(Map::four_arm_cross(w).map(|m| m.choices()).unwrap_or_default())
+            Arc::new(
+                Map::four_arm_cross(w)
+                    .map(|m| m.choices())
+                    .unwrap_or_default(),
+            )
         }))
     };
     match junction {

@@ -29,7 +29,7 @@ pub enum Source {
     /// ([`crate::scenario::queues::queue_scenario`]).
     Queues(u64),
     /// The efficiency benchmark's demand ([`crate::scenario::demand::Demand::poisson`] over
-    /// [`DURATION_S`]) at `rate` cars/s per lane over `radio`, as
+    /// [`crate::scenario::demand::DURATION_S`]) at `rate` cars/s per lane over `radio`, as
     /// `ftic-sim efficiency` runs it.
     Demand {
         /// Cars per second per lane.
@@ -107,7 +107,9 @@ impl Source {
             Source::Traffic { rate, seed } => {
                 seeded::scenario_with(Kind::Traffic(*rate), &faults, *seed)
             }
-            Source::Queues(seed) => seeded::scenario_with(Kind::Queues(unconnected), &faults, *seed),
+            Source::Queues(seed) => {
+                seeded::scenario_with(Kind::Queues(unconnected), &faults, *seed)
+            }
             Source::Demand { rate, seed, radio } => seeded::scenario_on(
                 faults.junction.as_deref(),
                 Kind::Demand {

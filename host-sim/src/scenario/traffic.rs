@@ -25,7 +25,9 @@ fn random_nlane<R: Rng>(choices: &[Vec<u8>], clane: u8, rng: &mut R) -> u8 {
 /// The first lane's middle choice (on the paper's cross `1 → 3`, straight on).
 fn first_straight(choices: &[Vec<u8>]) -> (u8, u8) {
     let lane = lanes_with_movements(choices).first().copied().unwrap_or(1);
-    let to = &choices.get(usize::from(lane) - 1).map_or(&[][..], Vec::as_slice);
+    let to = &choices
+        .get(usize::from(lane) - 1)
+        .map_or(&[][..], Vec::as_slice);
     (lane, to.get(to.len() / 2).copied().unwrap_or(0))
 }
 

@@ -3,8 +3,8 @@
 //! obstacle ahead on the own lane (COND2). All noise comes from the run's seeded RNG.
 
 use crate::car::vehicle::Vehicle;
-use crate::error::ScenarioError;
 use crate::car::way::Way;
+use crate::error::ScenarioError;
 use ftic_core::{DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Zone};
 use rand::Rng;
 use rand_distr::{Distribution, Normal};

@@ -20,13 +20,12 @@ use crate::car::human::{Human, HumanState, HumanView};
 use crate::car::motion::SlotMotion;
 use crate::car::vehicle::{self, Vehicle};
 use crate::car::way::Way;
-use crate::junction::plane::Plane;
-use crate::junction::Map;
-use crate::scenario::lanes;
-use std::sync::Arc;
 use crate::error::HilError;
 use crate::error::{ScenarioError, SimError};
 use crate::judge::monitor::{free_flow_slots, CarReport, Decided, Monitor, RunReport, SlotView};
+use crate::junction::plane::Plane;
+use crate::junction::Map;
+use crate::scenario::lanes;
 use crate::scenario::{CarConfig, Scenario};
 use crate::security::keys::Pki;
 use crate::senses::sensor_faults::CarSensors;
@@ -39,11 +38,11 @@ use ftic_core::controller::{Event, Mode, Phase, SlotOutput, StepDecision};
 use ftic_core::ecu::link::{CarSetup, ECU_LINK_VERSION};
 use ftic_core::junction::model::JunctionDigest;
 use ftic_core::{
-    ecu::conformance, Controller, DetectedCar, FrontObstacle, Light, OwnMeasurement, Params,
-    Zone,
+    ecu::conformance, Controller, DetectedCar, FrontObstacle, Light, OwnMeasurement, Params, Zone,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use std::sync::Arc;
 
 /// Mixed into the scenario seed for the adversary's own random stream, so that adding an
 /// adversary leaves every other draw of the run as it was.
@@ -137,12 +136,13 @@ impl SimCar {
             field: format!("cars[{i}]"),
             message: "no such movement".into(),
         })?;
-        let mut ctrl = Controller::on_junction(c.uid, &map.junction, movement, *params).map_err(
-            |e| ScenarioError {
-                field: "params".into(),
-                message: e.to_string(),
-            },
-        )?;
+        let mut ctrl =
+            Controller::on_junction(c.uid, &map.junction, movement, *params).map_err(|e| {
+                ScenarioError {
+                    field: "params".into(),
+                    message: e.to_string(),
+                }
+            })?;
         if c.other_map {
             let d = ctrl.junction_digest();
             ctrl = ctrl.with_junction_digest(JunctionDigest(d.0.map(|b| !b)));
@@ -514,7 +514,11 @@ impl World {
             self.map.junction.incoming().len(),
             self.map.junction.outgoing().len(),
         );
-        road.read(self.on_road.iter().map(|&i| (i, &self.cars[i].vehicle)), lanes, &p);
+        road.read(
+            self.on_road.iter().map(|&i| (i, &self.cars[i].vehicle)),
+            lanes,
+            &p,
+        );
         let mut sensed = Vec::with_capacity(self.on_road.len());
         let lane_bound = self
             .scenario
@@ -992,7 +996,11 @@ impl World {
                 ));
             }
         }
-        let route = self.cars[index].vehicle.way.route.ok_or(HilError::Unsupported(
+        let route = self.cars[index]
+            .vehicle
+            .way
+            .route
+            .ok_or(HilError::Unsupported(
             "a junction other than the paper's cross (the ECU link's set-up names a cross route)",
         ))?;
         link.start(CarSetup {

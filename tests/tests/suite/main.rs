@@ -10,6 +10,7 @@ mod ecu_in_loop;
 mod efficiency_rules;
 mod exhaustive;
 mod insiders;
+mod junction_runs;
 mod junctions;
 mod mixed_traffic;
 mod path_following;
