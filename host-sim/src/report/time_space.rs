@@ -1,5 +1,6 @@
 //! What traffic engineers read first: a time–space diagram of a run (position of every car along
-//! its route against time, one panel per incoming arm, coloured by who decides — V2V or SD —
+//! its path against time, one panel per incoming lane of its junction, coloured by who decides —
+//! V2V or SD —
 //! with each commit and each stop-line crossing marked) as SVG, and the per-car table as CSV
 //! (`ftic-sim run … --time-space FILE.svg --cars-csv FILE.csv`).
 
@@ -91,20 +92,39 @@ pub struct Track {
     pub crossed_line_s: Option<f64>,
 }
 
-/// Per incoming arm (index 0..4), the tracks of its cars by UID, from a run's trace.
-pub fn tracks(s: &Scenario, records: &[TraceRecord]) -> [BTreeMap<u32, Track>; 4] {
+/// Per incoming lane of the scenario's junction (in its order), its name and the tracks of its
+/// cars by UID, from a run's trace.
+pub fn tracks(
+    s: &Scenario,
+    records: &[TraceRecord],
+) -> Result<Vec<(String, BTreeMap<u32, Track>)>, SimError> {
     let slot_s = f64::from(s.params().paper.slot_s);
+    let map = s.map().map_err(SimError::Scenario)?;
     let arm: BTreeMap<u32, usize> = s
         .cars
         .iter()
-        .map(|c| (c.uid, usize::from(c.clane.saturating_sub(1)).min(3)))
+        .filter_map(|c| {
+            let m = crate::scenario::lanes::movement(&map, c).ok()?;
+            Some((c.uid, usize::from(map.junction.movement(m)?.from().index())))
+        })
         .collect();
-    let mut out: [BTreeMap<u32, Track>; 4] = Default::default();
+    let name = |l: &ftic_core::junction::model::Lane| {
+        map.lane(l.id).map_or_else(String::new, |l| l.name.clone())
+    };
+    let mut out: Vec<(String, BTreeMap<u32, Track>)> = map
+        .junction
+        .incoming()
+        .iter()
+        .map(|l| (name(l), BTreeMap::new()))
+        .collect();
     let mut last_x: BTreeMap<u32, f64> = BTreeMap::new();
     for r in records {
         let Some(&a) = arm.get(&r.uid) else { continue };
         let t = f64::from(r.slot) * slot_s;
-        let track = out[a].entry(r.uid).or_default();
+        let Some((_, lane)) = out.get_mut(a) else {
+            continue;
+        };
+        let track = lane.entry(r.uid).or_default();
         let p = (t, r.x.clamp(FROM_M, TO_M));
         let beyond = |st: &Stroke| st.points.last().is_some_and(|q| q.1 >= TO_M);
         if r.x > TO_M && track.strokes.last().is_some_and(beyond) {
@@ -132,7 +152,7 @@ pub fn tracks(s: &Scenario, records: &[TraceRecord]) -> [BTreeMap<u32, Track>; 4
             track.crossed_line_s = Some(t);
         }
     }
-    out
+    Ok(out)
 }
 
 fn plot_err<T: std::fmt::Display>(x: T) -> SimError {
@@ -148,7 +168,9 @@ fn mode_color(m: Mode) -> RGBColor {
 
 /// The time–space diagram of a run as an SVG document.
 pub fn svg(s: &Scenario, records: &[TraceRecord]) -> Result<String, SimError> {
-    let panels = tracks(s, records);
+    let panels = tracks(s, records)?;
+    let cols = (panels.len() as f64).sqrt().ceil().max(1.0) as usize;
+    let rows = panels.len().div_ceil(cols).max(1);
     let t_max = records
         .iter()
         .map(|r| f64::from(r.slot) * f64::from(s.params().paper.slot_s))
@@ -166,9 +188,9 @@ pub fn svg(s: &Scenario, records: &[TraceRecord]) -> Result<String, SimError> {
                 ("sans-serif", 18),
             )
             .map_err(plot_err)?;
-        for (a, (area, cars)) in root.split_evenly((2, 2)).iter().zip(&panels).enumerate() {
+        for (area, (lane, cars)) in root.split_evenly((rows, cols)).iter().zip(&panels) {
             let mut chart = ChartBuilder::on(area)
-                .caption(format!("arm {}", a + 1), ("sans-serif", 15))
+                .caption(format!("incoming lane {lane}"), ("sans-serif", 15))
                 .margin(8)
                 .x_label_area_size(32)
                 .y_label_area_size(48)
@@ -231,9 +253,9 @@ mod tests {
     fn fig6b_draws_both_cars_with_their_commits_and_crossings() {
         let s = Scenario::builtin("fig6b").unwrap();
         let (report, records) = crate::world::run(&s, true).unwrap();
-        let panels = tracks(&s, &records);
+        let panels = tracks(&s, &records).unwrap();
         for c in &s.cars {
-            let track = &panels[usize::from(c.clane - 1)][&c.uid];
+            let track = &panels[usize::from(c.clane - 1)].1[&c.uid];
             assert_eq!(track.commits.len(), 1, "car {}", c.uid);
             assert!(track.crossed_line_s.is_some(), "car {}", c.uid);
             // positions only grow along the route
@@ -251,12 +273,12 @@ mod tests {
             .find(|c| c.mode == Some(crate::judge::monitor::Decided::V2v))
             .unwrap();
         let arm = s.cars.iter().find(|c| c.uid == v2v.uid).unwrap().clane;
-        assert!(panels[usize::from(arm - 1)][&v2v.uid]
+        assert!(panels[usize::from(arm - 1)].1[&v2v.uid]
             .strokes
             .iter()
             .any(|st| st.mode == Mode::V2v));
         let doc = svg(&s, &records).unwrap();
-        assert!(doc.starts_with("<svg") && doc.contains("arm 4"));
+        assert!(doc.starts_with("<svg") && doc.contains("incoming lane H4R"));
         let rows = car_rows(&report);
         assert_eq!(rows.len(), s.cars.len());
         assert_eq!(rows[0].uid, report.cars[0].uid);
