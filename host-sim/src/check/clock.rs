@@ -11,7 +11,7 @@
 
 use crate::car::clock::ClockFault;
 use crate::check::grid::grid;
-use crate::check::parts::{two_car_grid, Fault};
+use crate::check::parts::{two_car_grid_on, Fault, Site};
 use crate::scenario::Scenario;
 use ftic_core::Params;
 
@@ -31,12 +31,18 @@ fn faults(at: u32) -> Vec<ClockFault> {
 
 /// The scenarios of the grid, with `params` as overrides.
 pub fn grid(params: &Params) -> Vec<Scenario> {
+    grid_on(&Site::cross(), params)
+}
+
+/// The scenarios of the grid on `site`'s junction (every pair of its movements from two
+/// different lanes), with `params` as overrides.
+pub fn grid_on(site: &Site, params: &Params) -> Vec<Scenario> {
     let mut cases: Vec<(Fault, u64)> = (0..12)
         .flat_map(|k| faults(70 + 6 * k))
         .map(|f| (Fault::Clock(f), 1))
         .collect();
     cases.extend((1..=3).map(|seed| (Fault::Clock(ClockFault::Late { p: 0.3 }), seed)));
-    two_car_grid("clock", &cases, params)
+    two_car_grid_on(site, "clock", &cases, params)
 }
 
 grid!(

@@ -98,3 +98,31 @@ fn triples(j: &Junction) -> Vec<[MovementId; 3]> {
 pub fn run(cases: &[CheckCase]) -> Vec<CheckReport> {
     cases.par_iter().map(check).collect()
 }
+
+/// The simulator grids that run on any junction with paths, as `ftic-sim check --junction`
+/// runs them on `site`: the mixed-traffic, clock, sensor and map grids over every pair of its
+/// movements from two different lanes (the cross's other grids name the cross's routes).
+pub fn grids(
+    site: &super::parts::Site,
+    params: &Params,
+) -> Vec<(&'static str, super::grid::GridReport)> {
+    use super::grid::GridReport;
+    vec![
+        (
+            super::mixed::DESCRIPTION,
+            GridReport::run(&super::mixed::grid_on(site, params)),
+        ),
+        (
+            super::clock::DESCRIPTION,
+            GridReport::run(&super::clock::grid_on(site, params)),
+        ),
+        (
+            super::sensor::DESCRIPTION,
+            GridReport::run(&super::sensor::grid_on(site, params)),
+        ),
+        (
+            super::map::DESCRIPTION,
+            GridReport::run(&super::map::grid_on(site, params)),
+        ),
+    ]
+}

@@ -8,7 +8,7 @@
 //! across.
 
 use crate::check::grid::grid;
-use crate::check::parts::{two_car_grid, Fault};
+use crate::check::parts::{two_car_grid_on, Fault, Site};
 use crate::scenario::Scenario;
 use ftic_core::Params;
 
@@ -18,7 +18,13 @@ pub const DESCRIPTION: &str =
 
 /// The scenarios of the grid, with `params` as overrides.
 pub fn grid(params: &Params) -> Vec<Scenario> {
-    two_car_grid("map", &[(Fault::OtherMap, 1)], params)
+    grid_on(&Site::cross(), params)
+}
+
+/// The scenarios of the grid on `site`'s junction (every pair of its movements from two
+/// different lanes), with `params` as overrides.
+pub fn grid_on(site: &Site, params: &Params) -> Vec<Scenario> {
+    two_car_grid_on(site, "map", &[(Fault::OtherMap, 1)], params)
 }
 
 grid!(

@@ -7,6 +7,7 @@
 
 use crate::car::human::Driver;
 use crate::check::grid::grid;
+use crate::check::parts::{Move, Site};
 use crate::scenario::{CarConfig, Scenario};
 use ftic_core::junction::geometry::{Arm, Turn};
 use ftic_core::{Params, Route};
@@ -14,32 +15,23 @@ use ftic_core::{Params, Route};
 /// What the grid covers, as `ftic-sim check` prints it.
 pub const DESCRIPTION: &str = "mixed: 1 connected car and 1 without V2V (constant, stop-go, gap), every route pair, 2 speeds, offsets -40..=40 m";
 
-/// The scenarios of the grid, with `params` as overrides.
+/// The scenarios of the grid on the paper's cross, with `params` as overrides.
 pub fn grid(params: &Params) -> Vec<Scenario> {
+    grid_on(&Site::cross(), params)
+}
+
+/// The scenarios of the grid on `site`'s junction: every pair of movements from two different
+/// lanes ([`Site::pairs`]), every human model, two speeds, offsets −40..=40 m.
+pub fn grid_on(site: &Site, params: &Params) -> Vec<Scenario> {
     let mut out = Vec::new();
-    let turns = [Turn::Right, Turn::Straight, Turn::Left];
-    for own_arm in Arm::ALL {
-        for own_turn in turns {
-            for other_arm in Arm::ALL.into_iter().filter(|a| *a != own_arm) {
-                for other_turn in turns {
-                    for driver in Driver::HUMANS {
-                        for speed in [12.0, 8.0] {
-                            for k in 0..=20 {
-                                let offset = -40.0 + 4.0 * f64::from(k);
-                                let own = Route::with_turn(own_arm, own_turn);
-                                let other = Route::with_turn(other_arm, other_turn);
-                                out.push(scenario(
-                                    params,
-                                    own,
-                                    other,
-                                    driver,
-                                    speed,
-                                    offset,
-                                    out.len() as u64,
-                                ));
-                            }
-                        }
-                    }
+    for [own, other] in site.pairs() {
+        for driver in Driver::HUMANS {
+            for speed in [12.0, 8.0] {
+                for k in 0..=20 {
+                    let offset = -40.0 + 4.0 * f64::from(k);
+                    let seed = out.len() as u64;
+                    let s = scenario(params, (&own, &other), driver, speed, offset, seed);
+                    out.push(s.with_junction(site.junction.clone()));
                 }
             }
         }
@@ -49,16 +41,15 @@ pub fn grid(params: &Params) -> Vec<Scenario> {
 
 fn scenario(
     params: &Params,
-    own: Route,
-    other: Route,
+    (own, other): (&Move, &Move),
     driver: Driver,
     speed: f64,
     offset: f64,
     seed: u64,
 ) -> Scenario {
-    let car = |uid, r: Route, distance_m, driver| CarConfig {
+    let car = |uid, m: &Move, distance_m, driver| CarConfig {
         driver,
-        ..CarConfig::on_route(uid, r, distance_m, speed)
+        ..m.car(uid, distance_m, speed)
     };
     Scenario::new(
         format!("mixed-{seed}"),
@@ -68,7 +59,9 @@ fn scenario(
         ],
     )
     .with_description(format!(
-        "{own} connected, {other} {} at {speed} m/s, offset {offset} m",
+        "{} connected, {} {} at {speed} m/s, offset {offset} m",
+        own.name,
+        other.name,
         driver.name()
     ))
     .with_seed(seed)

@@ -51,6 +51,97 @@ pub fn channel_run(
         })
 }
 
+/// A movement a grid drives: its lane numbers on the grid's junction and its name (`FROM->TO`,
+/// on the paper's cross the route's, `H1R->H3L`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Move {
+    /// Incoming lane number ([`CarConfig::clane`]).
+    pub clane: u8,
+    /// Outgoing lane number ([`CarConfig::nlane`]).
+    pub nlane: u8,
+    /// Its name.
+    pub name: String,
+}
+
+impl Move {
+    /// A connected car `uid` on it, `distance_m` out at `speed`.
+    pub fn car(&self, uid: u32, distance_m: f64, speed: f64) -> CarConfig {
+        CarConfig::new(uid, self.clane, self.nlane, distance_m, speed)
+    }
+}
+
+/// Where a grid runs: its junction (`None`: the paper's cross) and its movements per incoming
+/// lane, in the junction's order and each lane's counter-clockwise from its arm
+/// ([`crate::junction::Map::choices`]; on the cross right, straight, left).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Site {
+    /// What the grid's scenarios name as their junction ([`Scenario::junction`]).
+    pub junction: Option<String>,
+    /// Per incoming lane, its movements.
+    pub moves: Vec<Vec<Move>>,
+}
+
+impl Site {
+    /// The paper's cross (at the default lane width).
+    pub fn cross() -> Site {
+        let w = Params::default().vehicle.lane_width_m;
+        let map = crate::junction::Map::four_arm_cross(w).ok();
+        map.map_or(
+            Site {
+                junction: None,
+                moves: Vec::new(),
+            },
+            |m| Site::of(None, &m),
+        )
+    }
+
+    /// The junction `spec` (a built-in name, a junction file or a SUMO network).
+    pub fn on(spec: &str) -> Result<Site, crate::error::SimError> {
+        let map = crate::junction::load(spec, None)?;
+        Ok(Site::of(Some(spec.to_string()), &map))
+    }
+
+    fn of(junction: Option<String>, map: &crate::junction::Map) -> Site {
+        let name = |clane: u8, nlane: u8| {
+            map.junction
+                .movements()
+                .iter()
+                .position(|m| m.from().index() + 1 == clane && m.to().index() + 1 == nlane)
+                .and_then(|k| map.junction.movement_id(k))
+                .map_or_else(String::new, |m| map.movement_name(m))
+        };
+        let moves = (1..=u8::MAX)
+            .zip(map.choices())
+            .map(|(clane, to)| {
+                to.into_iter()
+                    .map(|nlane| Move {
+                        clane,
+                        nlane,
+                        name: name(clane, nlane),
+                    })
+                    .collect()
+            })
+            .collect();
+        Site { junction, moves }
+    }
+
+    /// Every ordered pair of movements from two different incoming lanes (108 on the cross, in
+    /// the order of [`route_pairs`]).
+    pub fn pairs(&self) -> Vec<[Move; 2]> {
+        let mut pairs = Vec::new();
+        for (a, la) in self.moves.iter().enumerate() {
+            for ma in la {
+                for (_, lb) in self.moves.iter().enumerate().filter(|(b, _)| *b != a) {
+                    for mb in lb {
+                        pairs.push([ma.clone(), mb.clone()]);
+                    }
+                }
+            }
+        }
+        pairs
+    }
+}
+
 /// Every ordered pair of routes from two different arms (108).
 pub fn route_pairs() -> Vec<[Route; 2]> {
     let turns = [Turn::Right, Turn::Straight, Turn::Left];
@@ -80,10 +171,10 @@ pub enum Fault {
 
 /// One run of a two-car grid: two connected cars 100 m out at 10 m/s (the second `offset` m
 /// farther), car `faulted` (0 or 1) with `fault`, a perfect channel or every frame lost.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct TwoCars {
-    /// The cars' routes.
-    pub routes: [Route; 2],
+    /// The cars' movements.
+    pub routes: [Move; 2],
     /// The fault.
     pub fault: Fault,
     /// Which car has it.
@@ -97,7 +188,8 @@ pub struct TwoCars {
 }
 
 impl TwoCars {
-    /// The scenario, named `{prefix}-{n}`, with `params` as overrides.
+    /// The scenario, named `{prefix}-{n}`, with `params` as overrides (on the cross; the caller
+    /// names another junction).
     pub fn scenario(&self, prefix: &str, n: usize, params: &Params) -> Scenario {
         let cars: Vec<CarConfig> = self
             .routes
@@ -105,7 +197,7 @@ impl TwoCars {
             .enumerate()
             .map(|(i, r)| {
                 let d = 100.0 + if i == 1 { self.offset } else { 0.0 };
-                let mut c = CarConfig::on_route(i as u32 + 1, *r, d, 10.0);
+                let mut c = r.car(i as u32 + 1, d, 10.0);
                 match self.fault {
                     _ if i != self.faulted => {}
                     Fault::Clock(f) => c.clock = f,
@@ -123,8 +215,8 @@ impl TwoCars {
         Scenario::new(format!("{prefix}-{n}"), cars)
             .with_description(format!(
                 "{} and {}, car {} with {:?}, offset {} m",
-                self.routes[0],
-                self.routes[1],
+                self.routes[0].name,
+                self.routes[1].name,
                 self.faulted + 1,
                 self.fault,
                 self.offset
@@ -149,24 +241,30 @@ pub fn every_frame_lost(uids: &[u32]) -> ChannelConfig {
     }
 }
 
-/// Every [`TwoCars`] run over `pairs` × `faults` (each with its seed) × which car × offsets
-/// 0 and 6 m × both channels.
-pub fn two_car_grid(prefix: &str, faults: &[(Fault, u64)], params: &Params) -> Vec<Scenario> {
+/// Every [`TwoCars`] run over the pairs of movements of `site` ([`Site::pairs`]) × `faults`
+/// (each with its seed) × which car × offsets 0 and 6 m × both channels.
+pub fn two_car_grid_on(
+    site: &Site,
+    prefix: &str,
+    faults: &[(Fault, u64)],
+    params: &Params,
+) -> Vec<Scenario> {
     let mut out = Vec::new();
-    for routes in route_pairs() {
+    for routes in site.pairs() {
         for &(fault, seed) in faults {
             for faulted in [0, 1] {
                 for offset in [0.0, 6.0] {
                     for lost in [false, true] {
                         let case = TwoCars {
-                            routes,
+                            routes: routes.clone(),
                             fault,
                             faulted,
                             offset,
                             lost,
                             seed,
                         };
-                        out.push(case.scenario(prefix, out.len(), params));
+                        let s = case.scenario(prefix, out.len(), params);
+                        out.push(s.with_junction(site.junction.clone()));
                     }
                 }
             }

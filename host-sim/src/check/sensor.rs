@@ -8,7 +8,7 @@
 //! --sensor-channels 1`); a second channel covers them ([`crate::check::channel`]).
 
 use crate::check::grid::grid;
-use crate::check::parts::{two_car_grid, Fault};
+use crate::check::parts::{two_car_grid_on, Fault, Site};
 use crate::scenario::Scenario;
 use crate::senses::sensor_faults::SensorFault;
 use ftic_core::Params;
@@ -18,6 +18,12 @@ pub const DESCRIPTION: &str = "sensors: 2 connected cars with one sensor channel
 
 /// The scenarios of the grid, with `params` as overrides.
 pub fn grid(params: &Params) -> Vec<Scenario> {
+    grid_on(&Site::cross(), params)
+}
+
+/// The scenarios of the grid on `site`'s junction (every pair of its movements from two
+/// different lanes), with `params` as overrides.
+pub fn grid_on(site: &Site, params: &Params) -> Vec<Scenario> {
     let faults = [
         SensorFault::Miss { p: 0.3 },
         SensorFault::Miss { p: 0.5 },
@@ -29,7 +35,7 @@ pub fn grid(params: &Params) -> Vec<Scenario> {
         .collect();
     // one sensor channel: what the core's track memory guarantees on its own (a second,
     // healthy channel would fill every miss in: crate::check::channel)
-    let mut grid = two_car_grid("sensors", &cases, params);
+    let mut grid = two_car_grid_on(site, "sensors", &cases, params);
     for s in &mut grid {
         s.sensors.channels = 1;
     }

@@ -92,12 +92,11 @@ pub struct Track {
     pub crossed_line_s: Option<f64>,
 }
 
-/// Per incoming lane of the scenario's junction (in its order), its name and the tracks of its
-/// cars by UID, from a run's trace.
-pub fn tracks(
-    s: &Scenario,
-    records: &[TraceRecord],
-) -> Result<Vec<(String, BTreeMap<u32, Track>)>, SimError> {
+/// One panel of the diagram: an incoming lane's name and the tracks of its cars by UID.
+pub type Panel = (String, BTreeMap<u32, Track>);
+
+/// Per incoming lane of the scenario's junction (in its order), its panel, from a run's trace.
+pub fn tracks(s: &Scenario, records: &[TraceRecord]) -> Result<Vec<Panel>, SimError> {
     let slot_s = f64::from(s.params().paper.slot_s);
     let map = s.map().map_err(SimError::Scenario)?;
     let arm: BTreeMap<u32, usize> = s
@@ -111,7 +110,7 @@ pub fn tracks(
     let name = |l: &ftic_core::junction::model::Lane| {
         map.lane(l.id).map_or_else(String::new, |l| l.name.clone())
     };
-    let mut out: Vec<(String, BTreeMap<u32, Track>)> = map
+    let mut out: Vec<Panel> = map
         .junction
         .incoming()
         .iter()

@@ -120,3 +120,33 @@ fn generated_traffic_on_every_junction_of_the_set_is_safe() {
         }
     }
 }
+
+/// The simulator grids of `ftic-sim check --junction` on the T (a slice of each; the CLI runs
+/// them whole, docs/JUNCTIONS.md): the mixed-traffic, clock and map grids end with every car
+/// across and no collision, contact or disagreement; the one-channel sensor grid is safe (its
+/// phantom cases cost liveness on a junction, docs/JUNCTIONS.md, "Limits").
+#[test]
+fn the_simulator_grids_hold_on_a_junction() {
+    use ftic_host_sim::check::{clock, grid::GridReport, map, mixed, parts::Site, sensor};
+    let site = Site::on("t").unwrap();
+    let p = ftic_core::Params::unsigned().with_max_failures(3);
+    let slice = |g: Vec<Scenario>, every: usize| -> Vec<Scenario> {
+        assert!(g.iter().all(|s| s.junction.as_deref() == Some("t")));
+        g.into_iter().step_by(every).collect()
+    };
+    for (name, g) in [
+        ("mixed", slice(mixed::grid_on(&site, &p), 29)),
+        ("clock", slice(clock::grid_on(&site, &p), 113)),
+        ("maps", slice(map::grid_on(&site, &p), 3)),
+    ] {
+        let r = GridReport::run(&g);
+        assert!(r.runs >= 60, "{name}: {r}");
+        assert_eq!(r.violations(), 0, "{name}: {r}");
+    }
+    let r = GridReport::run(&slice(sensor::grid_on(&site, &p), 11));
+    assert_eq!(
+        (r.collisions, r.rear_end, r.disagreements),
+        (0, 0, 0),
+        "sensors: {r}"
+    );
+}

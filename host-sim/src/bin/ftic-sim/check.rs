@@ -28,13 +28,18 @@ pub struct CheckArgs {
     no_linger: bool,
     /// Check the protocol on this junction instead (a built-in name, a junction file or a SUMO
     /// network, docs/JUNCTIONS.md): every pair of movements from different lanes and the
-    /// conflicting triples, with every loss pattern of the horizons (the cross's grids and the
+    /// conflicting triples, with every loss pattern of the horizons, then the simulator's
+    /// mixed, clock, sensor and map grids on its movements (the cross's other grids and the
     /// physical check are not run).
     #[arg(long, value_name = "SOURCE")]
     junction: Option<String>,
     /// The junction of a SUMO network given to `--junction`.
     #[arg(long, value_name = "ID")]
     junction_id: Option<String>,
+    /// With --junction: only the protocol cases, not the simulator grids (mixed, clock, sensor,
+    /// map) on the junction.
+    #[arg(long, requires = "junction")]
+    no_grids: bool,
 }
 
 impl CheckArgs {
@@ -49,6 +54,7 @@ impl CheckArgs {
             no_linger,
             junction,
             junction_id,
+            no_grids,
         } = self;
         let params = Params {
             rules: ftic_core::Rules {
@@ -65,12 +71,25 @@ impl CheckArgs {
             for r in &reports {
                 say!("{r}");
             }
-            let violations: u64 = reports.iter().map(|r| r.violation_count).sum();
+            let mut violations: u64 = reports.iter().map(|r| r.violation_count).sum();
             say!(
                 "{}: {} cases, violations {violations}",
                 map.name,
                 reports.len()
             );
+            if no_grids {
+                return Ok(exit(violations == 0));
+            }
+            if junction_id.is_some() {
+                say!("the simulator grids run on a scenario's junction, which names no --junction-id: not run");
+                return Ok(exit(violations == 0));
+            }
+            let site = check::parts::Site::on(&source)?;
+            for (what, r) in check::junction::grids(&site, &params) {
+                say!("{what}: {r}");
+                violations += r.violations();
+            }
+            say!("violations {violations}");
             return Ok(exit(violations == 0));
         }
         let summary = check::run_all(&check::CheckConfig {
