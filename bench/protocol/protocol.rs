@@ -1,5 +1,6 @@
 //! criterion benchmarks: `Controller::step` per stage and capacity (the fixtures of
-//! `ftic_core::ecu::fixture`, which the firmware measures too), frame encode/decode, P-256 sign and
+//! `ftic_core::ecu::fixture`, which the firmware measures too), on the paper's cross and on the
+//! largest junction of the set, frame encode/decode, P-256 sign and
 //! verify of a frame, one estimator update, simulator throughput (car-slots per second) on one core and all cores,
 //! and Monte Carlo ENTER rounds per second. Figures and method: docs/PERFORMANCE.md.
 #![allow(missing_docs)] // criterion_group! generates an undocumented function
@@ -37,6 +38,45 @@ fn step(c: &mut Criterion) {
         bench_stage::<8>(&mut g, stage);
     }
     g.finish();
+}
+
+/// `Controller::step` in the SD, ENTER and ACK stages and per capacity on the largest junction
+/// of the set (`five`: five arms, 20 movements, 64 zones; the own car on its first movement,
+/// competitors on three other lanes), beside the cross's `step` group in the same run. (The
+/// fixture's EXIT stage is not reached on a junction: docs/PERFORMANCE.md.)
+fn step_on_five(c: &mut Criterion) {
+    let Some(Ok(five)) = ftic_host_sim::junction::builtin("five") else {
+        panic!("the built-in junction five does not load");
+    };
+    let j = &five.junction;
+    let Some(own) = j.movement_id(0) else {
+        panic!("five has no movement");
+    };
+    let mut g = c.benchmark_group("step on five");
+    for stage in [Stage::Sd, Stage::Enter, Stage::Ack] {
+        bench_on::<2>(&mut g, j, own, stage);
+        bench_on::<4>(&mut g, j, own, stage);
+        bench_on::<8>(&mut g, j, own, stage);
+    }
+    g.finish();
+}
+
+fn bench_on<const MAX: usize>(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    j: &ftic_core::junction::model::Junction,
+    own: ftic_core::junction::model::MovementId,
+    stage: Stage,
+) {
+    let Some(p) = fixture::prepare_on_junction::<MAX>(j, own, stage) else {
+        panic!("the fixture of {} does not prepare on five", stage.name());
+    };
+    g.bench_function(BenchmarkId::new(stage.name(), MAX), |b| {
+        b.iter_batched_ref(
+            || p.controller.clone(),
+            |c| black_box(p.step(c)),
+            BatchSize::SmallInput,
+        )
+    });
 }
 
 /// Competitor 0's `MSGENTER` frame, and that frame with its `MSGACK` (held: its own
@@ -168,6 +208,7 @@ fn monte_carlo(c: &mut Criterion) {
 criterion_group!(
     benches,
     step,
+    step_on_five,
     frames,
     crypto,
     estimator,

@@ -2,13 +2,15 @@
 //! with the inputs of its next step, so that the host's criterion benchmarks and the firmware's
 //! cycle counts measure the very same step.
 //!
-//! The car is on `A1` going straight; up to three competitors on `A2..A4` (as many as the
-//! geometry allows), and, for a capacity above three, frames of non-members (ignored `MSGACK`s)
-//! to fill the receive path up to the capacity.
+//! On the paper's cross ([`prepare`]) the car is on `A1` going straight, with up to three
+//! competitors on `A2..A4` (as many as the geometry allows), and, for a capacity above three,
+//! frames of non-members (ignored `MSGACK`s) to fill the receive path up to the capacity. On any
+//! junction ([`prepare_on_junction`]) the car drives a given movement and the competitors come
+//! from the first three other incoming lanes ([`Site::on`]).
 
-use crate::junction::cross::{in_lane, lanes_of};
+use crate::junction::cross::in_lane;
 use crate::junction::geometry::{Arm, Route, Turn};
-use crate::junction::model::LaneSet;
+use crate::junction::model::{InLane, Junction, JunctionDigest, LaneId, LaneSet, MovementId};
 use crate::perceive::sensor::{DetectedCar, Light, OwnMeasurement, SensorFrame, Zone};
 use crate::wire::message::{Frame, HeldDigest, MsgAck, MsgEnter, MAX_FRAME};
 use crate::{Controller, Params, SlotOutput};
@@ -23,6 +25,72 @@ pub fn arm(k: usize) -> Arm {
         0 => Arm::A2,
         1 => Arm::A3,
         _ => Arm::A4,
+    }
+}
+
+/// Where a fixture's cars drive: the own car's incoming lane and up to three competitors'
+/// lanes and movements (the lane ids their `MSGENTER`s name), on one junction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Site {
+    /// The own car's incoming lane.
+    pub own_lane: InLane,
+    /// Per competitor, its incoming lane and its movement's lane ids.
+    pub competitors: [(InLane, (LaneId, LaneId)); 3],
+    /// How many of `competitors` there are (1..=3).
+    pub n: usize,
+    /// The junction's description digest (what the frames carry).
+    pub digest: JunctionDigest,
+}
+
+impl Site {
+    /// The paper's cross at the default lane width: the own car on `A1`, competitor `k` on
+    /// [`arm`]`(k)` going straight.
+    pub fn cross() -> Site {
+        let comp = |k: usize| {
+            let route = Route::with_turn(arm(k), Turn::Straight);
+            (in_lane(arm(k)), crate::junction::cross::ids(route))
+        };
+        Site {
+            own_lane: in_lane(Arm::A1),
+            competitors: [comp(0), comp(1), comp(2)],
+            n: 3,
+            digest: crate::junction::cross::default_digest(),
+        }
+    }
+
+    /// Junction `j` with the own car on movement `own`: a competitor on each of the first three
+    /// other incoming lanes that have a movement (its first); `None` if `own` is not one of
+    /// `j`'s movements or no other lane has a movement.
+    pub fn on(j: &Junction, own: MovementId) -> Option<Site> {
+        let own_lane = j.movement(own)?.from();
+        let mut competitors = [(own_lane, (LaneId(0), LaneId(0))); 3];
+        let mut n = 0;
+        for (k, lane) in j.incoming().iter().enumerate() {
+            if n == 3 || k == usize::from(own_lane.index()) {
+                continue;
+            }
+            let first = j
+                .movements()
+                .iter()
+                .find(|m| usize::from(m.from().index()) == k);
+            if let (Some(m), Some(slot)) = (first, competitors.get_mut(n)) {
+                let to = j.outgoing().get(usize::from(m.to().index()))?.id;
+                *slot = (m.from(), (lane.id, to));
+                n += 1;
+            }
+        }
+        (n > 0).then_some(Site {
+            own_lane,
+            competitors,
+            n,
+            digest: j.digest(),
+        })
+    }
+
+    /// Competitor `k`'s lane and movement (cycling through the competitors).
+    fn competitor(&self, k: usize) -> (InLane, (LaneId, LaneId)) {
+        let c = self.competitors;
+        c.get(k % self.n.clamp(1, 3)).copied().unwrap_or(c[0])
     }
 }
 
@@ -63,12 +131,17 @@ pub fn own(slot: u32) -> OwnMeasurement {
     }
 }
 
-/// `n` detected competitors with `light`.
+/// `n` detected competitors with `light`, on the cross.
 pub fn others(n: usize, light: Light) -> heapless::Vec<DetectedCar, MAX_INPUTS> {
+    others_on(&Site::cross(), n, light)
+}
+
+/// `n` detected competitors with `light`, on `site`'s lanes.
+pub fn others_on(site: &Site, n: usize, light: Light) -> heapless::Vec<DetectedCar, MAX_INPUTS> {
     (0..n.min(MAX_INPUTS))
         .map(|k| DetectedCar {
             track: k as u16,
-            lane: in_lane(arm(k)),
+            lane: site.competitor(k).0,
             distance_m: 150.0 + k as f32,
             speed: 12.0,
             zone: Zone::Approaching,
@@ -82,22 +155,17 @@ fn encode(f: Frame) -> Bytes {
     f.encode_vec().unwrap_or_default()
 }
 
-/// Competitor `k`'s `MSGENTER` with `τ_MTI = tau`, sent in `slot`.
+/// Competitor `k`'s `MSGENTER` with `τ_MTI = tau`, sent in `slot`, on the cross.
 pub fn enter_frame(k: usize, tau: f32, slot: u32) -> Bytes {
+    enter_frame_on(&Site::cross(), k, tau, slot)
+}
+
+/// Competitor `k`'s `MSGENTER` with `τ_MTI = tau`, sent in `slot`, on `site`.
+pub fn enter_frame_on(site: &Site, k: usize, tau: f32, slot: u32) -> Bytes {
     let uid = 10 + k as u32;
-    let route = Route::with_turn(arm(k), Turn::Straight);
-    encode(Frame::new(
-        uid,
-        slot,
-        MsgEnter::new(
-            uid,
-            crate::junction::cross::ids(route),
-            crate::junction::cross::default_digest(),
-            tau,
-        )
-        .ok(),
-        None,
-    ))
+    let ids = site.competitor(k).1;
+    let enter = MsgEnter::new(uid, ids, site.digest, tau).ok();
+    encode(Frame::new(uid, slot, enter, None))
 }
 
 /// Competitor `k`'s `MSGACK` certifying the lanes `held` with contents `digest`, sent in `slot`.
@@ -115,8 +183,13 @@ pub fn ack_frame(k: usize, held: LaneSet, digest: HeldDigest, slot: u32) -> Byte
 /// receive path without changing the outcome. (An `MSGENTER` of a non-competing car would come
 /// from an arm that already has a competitor, or from the own lane, which ends V2V.)
 pub fn noise_frame(k: usize, slot: u32) -> Bytes {
+    noise_frame_on(&Site::cross(), k, slot)
+}
+
+/// [`noise_frame`] on `site` (certifying the own lane).
+pub fn noise_frame_on(site: &Site, k: usize, slot: u32) -> Bytes {
     let uid = 100 + k as u32;
-    let ack = MsgAck::new(uid, lanes_of(&[Arm::A1]), HeldDigest::default());
+    let ack = MsgAck::new(uid, LaneSet::single(site.own_lane), HeldDigest::default());
     encode(Frame::new(uid, slot, None, Some(ack)))
 }
 
@@ -173,19 +246,45 @@ pub fn fixture_params() -> Params {
     }
 }
 
-/// The controller with capacity `N` brought to `stage`; `None` only if `N` is not a valid
-/// capacity.
+/// The controller with capacity `N` brought to `stage` on the paper's cross; `None` only if
+/// `N` is not a valid capacity.
 pub fn prepare<const N: usize>(stage: Stage) -> Option<Prepared<N>> {
     let route = Route::with_turn(Arm::A1, Turn::Straight);
-    let mut c: Controller<N> = Controller::new(1, route, fixture_params()).ok()?;
-    let comp = N.min(3);
-    let held = (0..comp).fold(lanes_of(&[Arm::A1]), |s, k| s.with(in_lane(arm(k))));
+    let c: Controller<N> = Controller::new(1, route, fixture_params()).ok()?;
+    prepare_from(c, &Site::cross(), stage)
+}
+
+/// The controller with capacity `N` on movement `own` of junction `j` brought to `stage`, its
+/// competitors from [`Site::on`]; `None` if `N` is not a valid capacity or `j` has no such
+/// movement or no other lane.
+pub fn prepare_on_junction<const N: usize>(
+    j: &Junction,
+    own: MovementId,
+    stage: Stage,
+) -> Option<Prepared<N>> {
+    let site = Site::on(j, own)?;
+    let c: Controller<N> = Controller::on_junction(1, j, own, fixture_params()).ok()?;
+    prepare_from(c, &site, stage)
+}
+
+/// Controller `c` brought to `stage` on `site`.
+fn prepare_from<const N: usize>(
+    mut c: Controller<N>,
+    site: &Site,
+    stage: Stage,
+) -> Option<Prepared<N>> {
+    let comp = N.min(site.n);
+    let held = (0..comp).fold(LaneSet::single(site.own_lane), |s, k| {
+        s.with(site.competitor(k).0)
+    });
     let mut rx: heapless::Vec<Bytes, MAX_INPUTS> = heapless::Vec::new();
     let noise = |rx: &mut heapless::Vec<Bytes, MAX_INPUTS>, slot: u32| {
-        for k in 0..N.saturating_sub(3) {
-            let _ = rx.push(noise_frame(k, slot));
+        for k in 0..N.saturating_sub(comp) {
+            let _ = rx.push(noise_frame_on(site, k, slot));
         }
     };
+    let others = |n: usize, light: Light| others_on(site, n, light);
+    let enter_frame = |k: usize, tau: f32, slot: u32| enter_frame_on(site, k, tau, slot);
     // the digest this car certifies once it holds every competitor's MSGENTER
     let digest = |c: &Controller<N>| c.round().map(|r| r.held_digest()).unwrap_or_default();
     let d = others(comp, Light::Negotiating);
@@ -291,5 +390,29 @@ mod tests {
             Phase::Approach
         );
         assert_eq!(prepare::<8>(Stage::Sd).unwrap().rx.len(), 5);
+    }
+
+    /// On another junction (the builder's T) the ENTER and ACK stages are reached as on the
+    /// cross, with the competitors its other two lanes hold and the rest of the capacity filled
+    /// with noise. (Its EXIT stage is not: the yielding car ends in `SdOnly` there, not `Yield`;
+    /// docs/PERFORMANCE.md measures ENTER and ACK on a junction.)
+    #[test]
+    fn stages_reach_their_phase_on_a_junction() {
+        let j = crate::junction::build::tests::t_junction().build().unwrap();
+        // the stem's left turn: it conflicts with both competitors' movements (lanes 2 and 3)
+        let own = MovementId(1);
+        let p = prepare_on_junction::<4>(&j, own, Stage::Ack).unwrap();
+        let mut c = p.controller.clone();
+        assert_eq!(c.phase(), Phase::Ack);
+        let out = p.step(&mut c);
+        assert!(out
+            .decision
+            .events
+            .iter()
+            .any(|e| matches!(e, crate::Event::MainCtrl { .. })));
+        assert_eq!(p.rx.len(), 2 + 2, "two ACKs and two noise frames");
+        let enter = prepare_on_junction::<2>(&j, own, Stage::Enter).unwrap();
+        assert_eq!(enter.controller.phase(), Phase::Enter);
+        assert!(prepare_on_junction::<4>(&j, MovementId(40), Stage::Ack).is_none());
     }
 }
