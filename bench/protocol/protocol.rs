@@ -40,10 +40,9 @@ fn step(c: &mut Criterion) {
     g.finish();
 }
 
-/// `Controller::step` in the SD, ENTER and ACK stages and per capacity on the largest junction
-/// of the set (`five`: five arms, 20 movements, 64 zones; the own car on its first movement,
-/// competitors on three other lanes), beside the cross's `step` group in the same run. (The
-/// fixture's EXIT stage is not reached on a junction: docs/PERFORMANCE.md.)
+/// `Controller::step` per stage and capacity on the largest junction of the set (`five`: five
+/// arms, 20 movements, 64 zones; the own car on its first movement, competitors on three other
+/// lanes), beside the cross's `step` group in the same run.
 fn step_on_five(c: &mut Criterion) {
     let Some(Ok(five)) = ftic_host_sim::junction::builtin("five") else {
         panic!("the built-in junction five does not load");
@@ -53,7 +52,7 @@ fn step_on_five(c: &mut Criterion) {
         panic!("five has no movement");
     };
     let mut g = c.benchmark_group("step on five");
-    for stage in [Stage::Sd, Stage::Enter, Stage::Ack] {
+    for stage in Stage::ALL {
         bench_on::<2>(&mut g, j, own, stage);
         bench_on::<4>(&mut g, j, own, stage);
         bench_on::<8>(&mut g, j, own, stage);
@@ -70,6 +69,14 @@ fn bench_on<const MAX: usize>(
     let Some(p) = fixture::prepare_on_junction::<MAX>(j, own, stage) else {
         panic!("the fixture of {} does not prepare on five", stage.name());
     };
+    if stage == Stage::Exit {
+        // the measured step is the yielding car's wait for the exits
+        assert_eq!(
+            p.controller.phase(),
+            ftic_core::Phase::Yield,
+            "EXIT on five"
+        );
+    }
     g.bench_function(BenchmarkId::new(stage.name(), MAX), |b| {
         b.iter_batched_ref(
             || p.controller.clone(),

@@ -40,6 +40,10 @@ pub struct Site {
     pub n: usize,
     /// The junction's description digest (what the frames carry).
     pub digest: JunctionDigest,
+    /// How far out the competitors are sensed, metres (competitor `k` `k` m farther): on the
+    /// cross 150; on another junction 120, so that the `τ_MTI`s the stages claim stay plausible
+    /// (§16 of docs/PROTOCOL.md: a junction's `x_S` lies farther past the line than the cross's).
+    pub distance_m: f32,
 }
 
 impl Site {
@@ -55,6 +59,7 @@ impl Site {
             competitors: [comp(0), comp(1), comp(2)],
             n: 3,
             digest: crate::junction::cross::default_digest(),
+            distance_m: 150.0,
         }
     }
 
@@ -84,6 +89,7 @@ impl Site {
             competitors,
             n,
             digest: j.digest(),
+            distance_m: 120.0,
         })
     }
 
@@ -142,7 +148,7 @@ pub fn others_on(site: &Site, n: usize, light: Light) -> heapless::Vec<DetectedC
         .map(|k| DetectedCar {
             track: k as u16,
             lane: site.competitor(k).0,
-            distance_m: 150.0 + k as f32,
+            distance_m: site.distance_m + k as f32,
             speed: 12.0,
             zone: Zone::Approaching,
             light,
@@ -392,10 +398,8 @@ mod tests {
         assert_eq!(prepare::<8>(Stage::Sd).unwrap().rx.len(), 5);
     }
 
-    /// On another junction (the builder's T) the ENTER and ACK stages are reached as on the
-    /// cross, with the competitors its other two lanes hold and the rest of the capacity filled
-    /// with noise. (Its EXIT stage is not: the yielding car ends in `SdOnly` there, not `Yield`;
-    /// docs/PERFORMANCE.md measures ENTER and ACK on a junction.)
+    /// On another junction (the builder's T) the stages are reached as on the cross, with the
+    /// competitors its other two lanes hold and the rest of the capacity filled with noise.
     #[test]
     fn stages_reach_their_phase_on_a_junction() {
         let j = crate::junction::build::tests::t_junction().build().unwrap();
@@ -411,6 +415,8 @@ mod tests {
             .iter()
             .any(|e| matches!(e, crate::Event::MainCtrl { .. })));
         assert_eq!(p.rx.len(), 2 + 2, "two ACKs and two noise frames");
+        let exit = prepare_on_junction::<4>(&j, own, Stage::Exit).unwrap();
+        assert_eq!(exit.controller.phase(), Phase::Yield);
         let enter = prepare_on_junction::<2>(&j, own, Stage::Enter).unwrap();
         assert_eq!(enter.controller.phase(), Phase::Enter);
         assert!(prepare_on_junction::<4>(&j, MovementId(40), Stage::Ack).is_none());
