@@ -148,6 +148,7 @@ impl JunctionFile {
                 name: l.name.clone().unwrap_or_else(|| l.id.to_string()),
                 arm: l.arm,
                 incoming: l.direction == Direction::In,
+                shape: None,
             })
             .collect();
         let movements = self

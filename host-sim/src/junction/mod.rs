@@ -31,6 +31,10 @@ pub struct MapLane {
     pub arm: u8,
     /// True for an incoming lane, false for an outgoing one.
     pub incoming: bool,
+    /// Its centre line in the plane, in driving direction (SUMO's lane `shape`), if the
+    /// description gives one: where a car is before its stop line or after its movement's path
+    /// ([`plane`]).
+    pub shape: Option<Polyline>,
 }
 
 /// How a movement's zones are known.
@@ -144,6 +148,7 @@ impl Map {
             name: format!("{arm}{}", if incoming { 'R' } else { 'L' }),
             arm: arm.index(),
             incoming,
+            shape: None,
         };
         let lanes = [true, false]
             .into_iter()

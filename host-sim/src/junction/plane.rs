@@ -2,9 +2,12 @@
 //! ([`crate::car::footprint`]) and the radio's distances read of a car's position along its way.
 //!
 //! A junction read from a SUMO network or a junction file with paths is drawn by its movements'
-//! polylines (SUMO's internal lanes followed through internal junctions, or the file's `path`),
-//! each extended straight before its start along the incoming lane and after its end along the
-//! outgoing lane. The paper's cross ([`Map::four_arm_cross`]) is drawn to scale by
+//! polylines (SUMO's internal lanes followed through internal junctions, or the file's `path`);
+//! before its stop line a car is on its incoming lane's shape and past its path on its outgoing
+//! lane's (SUMO's lane shapes), and beyond a lane's shape — or, without lane shapes (a junction
+//! file), beyond the path — the line goes on straight. (A straight extension of an internal
+//! lane's last segment is not the outgoing lane: on `five` it drifted 1.6 m across in 5 m, into
+//! the incoming lane beside it, and the monitor saw a collision there that no road holds.) The paper's cross ([`Map::four_arm_cross`]) is drawn to scale by
 //! [`crate::car::footprint::point`] (one piece per subsection, so that the plane agrees with
 //! `S1..S4`). A junction whose description gives zones but no paths has no plane: it can be
 //! checked, not simulated.
@@ -21,8 +24,32 @@ use ftic_core::Params;
 pub enum Plane {
     /// The paper's cross, drawn to scale with the parameters' lane width.
     Cross,
-    /// One polyline per movement, in the junction's order.
-    Paths(Vec<Polyline>),
+    /// One path per movement, in the junction's order.
+    Paths(Vec<LanePath>),
+}
+
+/// A movement's line in the plane: its path through the junction and, where known, the shapes
+/// of its incoming and outgoing lanes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LanePath {
+    /// From the stop line to the outgoing lane.
+    pub path: Polyline,
+    /// The incoming lane, ending at the stop line.
+    pub before: Option<Polyline>,
+    /// The outgoing lane, starting where the path ends.
+    pub after: Option<Polyline>,
+}
+
+impl LanePath {
+    /// The point `s` metres along the path past the stop line (negative: before it).
+    pub fn point(&self, s: f64) -> Point {
+        let len = self.path.length();
+        match (&self.before, &self.after) {
+            (Some(b), _) if s < 0.0 => footprint::path_point(b, b.length() + s),
+            (_, Some(a)) if s > len => footprint::path_point(a, s - len),
+            _ => footprint::path_point(&self.path, s),
+        }
+    }
 }
 
 impl Plane {
@@ -31,10 +58,15 @@ impl Plane {
         if map.is_cross() {
             return Some(Plane::Cross);
         }
+        let shape = |id| map.lane(id).and_then(|l| l.shape.clone());
         map.movements
             .iter()
             .map(|m| match &m.path {
-                MapPath::Shape(p) => Some(p.clone()),
+                MapPath::Shape(p) => Some(LanePath {
+                    path: p.clone(),
+                    before: shape(m.from),
+                    after: shape(m.to),
+                }),
                 MapPath::Given { .. } => None,
             })
             .collect::<Option<Vec<_>>>()
@@ -47,7 +79,7 @@ impl Plane {
         match self {
             Plane::Cross => footprint::point(cross_route(way), s, p),
             Plane::Paths(paths) => match paths.get(usize::from(way.movement.index())) {
-                Some(path) => footprint::path_point(path, s),
+                Some(path) => path.point(s),
                 None => (f64::NAN, f64::NAN),
             },
         }

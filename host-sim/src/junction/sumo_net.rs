@@ -358,6 +358,10 @@ fn lanes(
         .map(|(k, ((arm, _, name), incoming))| MapLane {
             // past 255 lanes `fits` refuses the junction
             id: LaneId(u8::try_from(k + 1).unwrap_or(u8::MAX)),
+            shape: net
+                .lanes
+                .get(name.as_str())
+                .and_then(|n| shape(n, &name).ok()),
             name,
             arm,
             incoming,

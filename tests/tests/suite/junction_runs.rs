@@ -150,3 +150,43 @@ fn the_simulator_grids_hold_on_a_junction() {
         "sensors: {r}"
     );
 }
+
+/// Past its path a car is on its outgoing lane, before its line on its incoming lane — SUMO's
+/// lane shapes, not the path's last segment drawn on: on `five` the straight extension of
+/// `din_0 -> gout_0` drifted 1.6 m in 5 m towards `gin_0`, and the monitor saw a car leaving
+/// touch one entering beside it (seed 76690 of the sweep below; 1 collision in 100 000 runs).
+#[test]
+fn cars_off_the_junction_are_on_their_lanes() {
+    use ftic_host_sim::car::way::Way;
+    use ftic_host_sim::junction::plane::Plane;
+    let map = ftic_host_sim::junction::builtin("five").unwrap().unwrap();
+    let plane = Plane::of(&map).unwrap();
+    let p = ftic_core::Params::default();
+    for (k, m) in map.movements.iter().enumerate() {
+        let id = map.junction.movement_id(k).unwrap();
+        let way = Way::new(&map.junction, id, false).unwrap();
+        let (from, to) = (map.lane(m.from).unwrap(), map.lane(m.to).unwrap());
+        let on = |lane: &ftic_host_sim::junction::MapLane, s: f64| {
+            let (x, y) = plane.point(&way, s, &p);
+            lane.shape.as_ref().unwrap().distance_to([x, y])
+        };
+        for d in [1.0, 5.0, 10.0] {
+            assert!(
+                on(to, f64::from(way.path_m) + d) < 0.05,
+                "{} {d} m out",
+                from.name
+            );
+            assert!(on(from, -d) < 0.05, "{} {d} m before", from.name);
+        }
+    }
+    let faults = Faults {
+        junction: Some("five".into()),
+        clock: 0.25,
+        sensors: 0.25,
+        signed: Some(false),
+        ..Faults::NONE
+    };
+    let s = seeded::scenario_with(Kind::MixedRounds(0.25), &faults, 76690);
+    let (r, _) = ftic_host_sim::run(&s, false).unwrap();
+    assert!(r.is_safe(), "{r:?}");
+}
