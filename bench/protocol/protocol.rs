@@ -41,15 +41,21 @@ fn step(c: &mut Criterion) {
 }
 
 /// `Controller::step` per stage and capacity on the largest junction of the set (`five`: five
-/// arms, 20 movements, 64 zones; the own car on its first movement, competitors on three other
-/// lanes), beside the cross's `step` group in the same run.
+/// arms, 20 movements, 64 zones; the own car on the first movement that conflicts with its
+/// competitors', competitors on three other lanes), beside the cross's `step` group in the
+/// same run.
 fn step_on_five(c: &mut Criterion) {
     let Some(Ok(five)) = ftic_host_sim::junction::builtin("five") else {
         panic!("the built-in junction five does not load");
     };
     let j = &five.junction;
-    let Some(own) = j.movement_id(0) else {
-        panic!("five has no movement");
+    // the first movement whose EXIT stage waits: its competitors' movements conflict with it
+    let waits = |m| {
+        fixture::prepare_on_junction::<4>(j, m, Stage::Exit)
+            .is_some_and(|p| p.controller.phase() == ftic_core::Phase::Yield)
+    };
+    let Some(own) = j.movement_ids().find(|&m| waits(m)) else {
+        panic!("no movement of five waits in the EXIT fixture");
     };
     let mut g = c.benchmark_group("step on five");
     for stage in Stage::ALL {
