@@ -366,23 +366,24 @@ mod tests {
     use super::*;
     use crate::Phase;
 
+    /// The ACK stage's step runs MAINCTRL and decides.
+    fn completes<const N: usize>(p: Prepared<N>) {
+        let mut c = p.controller.clone();
+        assert_eq!(c.phase(), Phase::Ack);
+        let out = p.step(&mut c);
+        assert!(out
+            .decision
+            .events
+            .iter()
+            .any(|e| matches!(e, crate::Event::MainCtrl { .. })));
+        assert!(matches!(c.phase(), Phase::Proceed | Phase::Yield));
+    }
+
     #[test]
     fn stages_reach_their_phase() {
-        fn completes<const N: usize>() {
-            let p = prepare::<N>(Stage::Ack).unwrap();
-            let mut c = p.controller.clone();
-            assert_eq!(c.phase(), Phase::Ack);
-            let out = p.step(&mut c);
-            assert!(out
-                .decision
-                .events
-                .iter()
-                .any(|e| matches!(e, crate::Event::MainCtrl { .. })));
-            assert!(matches!(c.phase(), Phase::Proceed | Phase::Yield));
-        }
-        completes::<2>();
-        completes::<4>();
-        completes::<8>();
+        completes(prepare::<2>(Stage::Ack).unwrap());
+        completes(prepare::<4>(Stage::Ack).unwrap());
+        completes(prepare::<8>(Stage::Ack).unwrap());
         assert_eq!(
             prepare::<4>(Stage::Exit).unwrap().controller.phase(),
             Phase::Yield
@@ -406,15 +407,8 @@ mod tests {
         // the stem's left turn: it conflicts with both competitors' movements (lanes 2 and 3)
         let own = MovementId(1);
         let p = prepare_on_junction::<4>(&j, own, Stage::Ack).unwrap();
-        let mut c = p.controller.clone();
-        assert_eq!(c.phase(), Phase::Ack);
-        let out = p.step(&mut c);
-        assert!(out
-            .decision
-            .events
-            .iter()
-            .any(|e| matches!(e, crate::Event::MainCtrl { .. })));
         assert_eq!(p.rx.len(), 2 + 2, "two ACKs and two noise frames");
+        completes(p);
         let exit = prepare_on_junction::<4>(&j, own, Stage::Exit).unwrap();
         assert_eq!(exit.controller.phase(), Phase::Yield);
         let enter = prepare_on_junction::<2>(&j, own, Stage::Enter).unwrap();

@@ -105,6 +105,15 @@ impl OutLane {
     pub const fn index(self) -> u8 {
         self.0
     }
+
+    /// Outgoing lane `index`; `None` at [`MAX_OUTGOING`] or more (no junction has it).
+    pub const fn new(index: u8) -> Option<OutLane> {
+        if (index as usize) < MAX_OUTGOING {
+            Some(OutLane(index))
+        } else {
+            None
+        }
+    }
 }
 
 /// A movement by its dense index `0..movements().len()`.

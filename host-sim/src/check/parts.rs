@@ -103,11 +103,7 @@ impl Site {
 
     fn of(junction: Option<String>, map: &crate::junction::Map) -> Site {
         let name = |clane: u8, nlane: u8| {
-            map.junction
-                .movements()
-                .iter()
-                .position(|m| m.from().index() + 1 == clane && m.to().index() + 1 == nlane)
-                .and_then(|k| map.junction.movement_id(k))
+            crate::scenario::lanes::by_numbers(map, clane, nlane)
                 .map_or_else(String::new, |m| map.movement_name(m))
         };
         let moves = (1..=u8::MAX)

@@ -4,7 +4,7 @@
 
 use crate::junction::{Map, MovementId};
 use crate::scenario::CarConfig;
-use ftic_core::junction::model::InLane;
+use ftic_core::junction::model::{InLane, OutLane};
 
 /// The field at fault and what is wrong with it.
 pub type LaneError = (&'static str, String);
@@ -22,12 +22,7 @@ pub fn movement(map: &Map, c: &CarConfig) -> Result<MovementId, LaneError> {
         Some(name) => by_name(map, name, false).ok_or_else(|| ("to", unknown(map, name, false)))?,
         None => by_number(c.nlane, j.outgoing().len()).map_err(|m| ("nlane", m))?,
     };
-    let found = j
-        .movements()
-        .iter()
-        .position(|m| usize::from(m.from().index()) == from && usize::from(m.to().index()) == to)
-        .and_then(|k| j.movement_id(k));
-    found.ok_or_else(|| {
+    between(map, from, to).ok_or_else(|| {
         let field = if c.to.is_some() { "to" } else { "nlane" };
         let name = |incoming: bool, k: usize| lane_name(map, incoming, k);
         (
@@ -40,6 +35,20 @@ pub fn movement(map: &Map, c: &CarConfig) -> Result<MovementId, LaneError> {
             ),
         )
     })
+}
+
+/// The movement of `map` from incoming lane index `from` to outgoing lane index `to`.
+fn between(map: &Map, from: usize, to: usize) -> Option<MovementId> {
+    let from = InLane::new(u8::try_from(from).ok()?)?;
+    let to = OutLane::new(u8::try_from(to).ok()?)?;
+    map.junction.movement_between(from, to)
+}
+
+/// The movement of `map` from incoming lane number `clane` to outgoing lane number `nlane`
+/// (from 1, as [`CarConfig::clane`] and [`CarConfig::nlane`] number them).
+pub fn by_numbers(map: &Map, clane: u8, nlane: u8) -> Option<MovementId> {
+    let index = |n: u8| n.checked_sub(1).map(usize::from);
+    between(map, index(clane)?, index(nlane)?)
 }
 
 /// The dense index of lane number `n` (1-based) among `count` lanes.
@@ -59,13 +68,12 @@ fn by_name(map: &Map, name: &str, incoming: bool) -> Option<usize> {
         .lanes
         .iter()
         .find(|l| l.incoming == incoming && l.name == name)?;
-    if incoming {
-        map.junction
-            .incoming_lane(lane.id)
-            .map(|l: InLane| usize::from(l.index()))
+    let index = if incoming {
+        map.junction.incoming_lane(lane.id).map(InLane::index)
     } else {
-        map.junction.outgoing().iter().position(|l| l.id == lane.id)
-    }
+        map.junction.outgoing_lane(lane.id).map(OutLane::index)
+    };
+    index.map(usize::from)
 }
 
 /// The name of the `k`-th incoming (or outgoing) lane.

@@ -121,10 +121,11 @@ impl Hold {
 }
 
 impl SimCar {
-    /// Car `i` of a scenario of seed `seed`, `c`, as it waits to appear, and its report's start.
+    /// Car `i` of a scenario of seed `seed`, `c`, on `map` (`cross`: the paper's cross,
+    /// [`Map::is_cross`]), as it waits to appear, and its report's start.
     fn new(
         (i, c): (usize, &CarConfig),
-        map: &Map,
+        (map, cross): (&Map, bool),
         seed: u64,
         params: &Params,
     ) -> Result<(SimCar, CarReport), ScenarioError> {
@@ -132,7 +133,7 @@ impl SimCar {
             field: format!("cars[{i}].{field}"),
             message,
         })?;
-        let way = Way::new(&map.junction, movement, map.is_cross()).ok_or(ScenarioError {
+        let way = Way::new(&map.junction, movement, cross).ok_or(ScenarioError {
             field: format!("cars[{i}]"),
             message: "no such movement".into(),
         })?;
@@ -314,6 +315,8 @@ impl World {
     pub fn new(scenario: &Scenario, trace: bool) -> Result<World, ScenarioError> {
         let map = scenario.map()?;
         scenario.validate_on(&map)?;
+        // the cross's digest once per world, not once per car
+        let cross = map.is_cross();
         let plane = Arc::new(Plane::of(&map).ok_or(ScenarioError {
             field: "junction".into(),
             message: format!(
@@ -328,7 +331,7 @@ impl World {
         let mut free = Vec::new();
         let mut arrival = Vec::new();
         for (i, c) in scenario.cars.iter().enumerate() {
-            let (car, report) = SimCar::new((i, c), &map, scenario.seed, &params)?;
+            let (car, report) = SimCar::new((i, c), (&map, cross), scenario.seed, &params)?;
             let clear = car.vehicle.way.path_m + params.vehicle.car_length_m;
             free.push(free_flow_slots(
                 c.distance_m,
