@@ -225,6 +225,13 @@ pub enum SumoError {
         /// What is wrong.
         message: String,
     },
+    /// A junction that SUMO cannot run as ftic needs it ([`crate::sumo::site`]).
+    Site {
+        /// The junction.
+        junction: String,
+        /// What is missing or wrong.
+        message: String,
+    },
     /// A SUMO file does not parse, or is not what ftic can use.
     Xml {
         /// The file.
@@ -244,6 +251,7 @@ impl fmt::Display for SumoError {
             SumoError::Failed { tool, message } => write!(f, "{tool} failed: {message}"),
             SumoError::Output { path, message } => write!(f, "{}: {message}", path.display()),
             SumoError::Xml { path, source } => write!(f, "{}: {source}", path.display()),
+            SumoError::Site { junction, message } => write!(f, "junction {junction}: {message}"),
         }
     }
 }
@@ -323,7 +331,7 @@ impl fmt::Display for RangeError {
 impl std::error::Error for RangeError {}
 
 /// What is wrong with a SUMO XML file: a network, a route file, an output
-/// ([`crate::sumo`], [`crate::scenario::demand::Demand::from_sumo_routes`], [`crate::sumo::cosim::Lanes::from_net`]).
+/// ([`crate::sumo`], [`crate::scenario::demand::Demand::from_sumo_routes`], [`crate::sumo::site`]).
 #[derive(Clone, Debug, PartialEq)]
 pub enum XmlError {
     /// Not well-formed XML.
@@ -353,15 +361,8 @@ pub enum XmlError {
         /// The route it names, if any.
         route: Option<String>,
     },
-    /// A route that is not `in<k> out<m>` of the four-arm network.
-    NotAnArmRoute {
-        /// The vehicle.
-        vehicle: String,
-        /// Its edges.
-        edges: String,
-    },
-    /// A route back onto its own arm.
-    UTurn {
+    /// A route that drives no movement of the junction.
+    NotAMovement {
         /// The vehicle.
         vehicle: String,
         /// Its edges.
@@ -374,34 +375,6 @@ pub enum XmlError {
     },
     /// A route file without vehicles or trips.
     NoVehicles,
-    /// A network lane without a length.
-    LaneWithoutLength(String),
-    /// A lane the four-arm network has and this one does not.
-    MissingLane(String),
-    /// An arm's edge with more lanes than the one the co-simulation drives (`docs/SUMO.md`).
-    LaneCount {
-        /// The edge.
-        edge: String,
-        /// Its lanes.
-        lanes: usize,
-    },
-    /// No connection through the junction for a route of the four-arm network.
-    NoConnection {
-        /// The incoming arm.
-        from: usize,
-        /// The outgoing arm.
-        to: usize,
-    },
-    /// A junction of type `unregulated`: SUMO detects no junction collisions there, so it
-    /// could not be the oracle.
-    Unregulated(String),
-    /// An internal path `in{from} → out{to}` whose `via` chain does not end.
-    EndlessPath {
-        /// The incoming arm.
-        from: usize,
-        /// The outgoing arm.
-        to: usize,
-    },
 }
 
 impl fmt::Display for XmlError {
@@ -420,32 +393,14 @@ impl fmt::Display for XmlError {
                 write!(f, "vehicle {vehicle}: no route `{r}`")
             }
             XmlError::NoRoute { vehicle, route: None } => write!(f, "vehicle {vehicle}: no route"),
-            XmlError::NotAnArmRoute { vehicle, edges } => write!(
+            XmlError::NotAMovement { vehicle, edges } => write!(
                 f,
-                "vehicle {vehicle}: route `{edges}` is not `in<k> out<m>` of the four-arm network (docs/SUMO.md)"
+                "vehicle {vehicle}: route `{edges}` drives no movement of the junction (an incoming lane's edge, then an outgoing one's: `ftic-sim junction` lists them; U-turns are none)"
             ),
-            XmlError::UTurn { vehicle, edges } => write!(f, "vehicle {vehicle}: a U-turn (`{edges}`)"),
             XmlError::BadDepart { vehicle } => {
                 write!(f, "vehicle {vehicle}: `depart` is not a time in seconds")
             }
             XmlError::NoVehicles => write!(f, "no vehicles or trips"),
-            XmlError::LaneWithoutLength(id) => write!(f, "lane {id} without a length"),
-            XmlError::MissingLane(id) => write!(f, "no lane {id}: not the four-arm network"),
-            XmlError::LaneCount { edge, lanes } => write!(
-                f,
-                "edge {edge} has {lanes} lanes: the co-simulation drives the four-arm network with one lane per arm and direction (docs/SUMO.md)"
-            ),
-            XmlError::NoConnection { from, to } => write!(
-                f,
-                "no connection from in{from} to out{to}: the four-arm network needs every route but U-turns"
-            ),
-            XmlError::Unregulated(id) => write!(
-                f,
-                "junction {id} is `unregulated`: SUMO detects no collisions there, so it cannot be the oracle (use priority or allway_stop)"
-            ),
-            XmlError::EndlessPath { from, to } => {
-                write!(f, "the path in{from} -> out{to} does not end")
-            }
         }
     }
 }

@@ -252,7 +252,8 @@ pub fn queue_loss(
     let report = World::new(&s, false)
         .expect("a demand scenario is valid")
         .run_to_retirement();
-    let o = ftic_host_sim::sumo::efficiency::ftic_outcome(demand, &report, &p);
+    let map = s.map().expect("the demand's junction loads");
+    let o = ftic_host_sim::sumo::efficiency::ftic_outcome(demand, &report, &p, &map);
     assert_eq!((o.collisions, o.rear_end, o.unfinished()), (0, 0, 0));
     o.trips.iter().map(|t| t.loss_s).sum::<f64>() / o.trips.len().max(1) as f64
 }

@@ -311,21 +311,42 @@ pub const BUILTINS: [(&str, &str); 4] = [
 
 /// A built-in junction by name.
 pub fn builtin(name: &str) -> Option<Result<Map, JunctionFileError>> {
-    let net = |xml: &str| sumo_net::read(xml, None, &ZoneOptions::default());
-    match name {
-        "cross" => Some(Map::four_arm_cross(
+    if name == "cross" {
+        return Some(Map::four_arm_cross(
             ftic_core::Params::default().vehicle.lane_width_m,
-        )),
-        "t" => Some(net(include_str!("../../junctions/sumo/t.net.xml"))),
-        "cross2" => Some(net(include_str!("../../junctions/sumo/cross2.net.xml"))),
-        "five" => Some(net(include_str!("../../junctions/sumo/five.net.xml"))),
+        ));
+    }
+    builtin_net(name).map(|xml| sumo_net::read(xml, None, &ZoneOptions::default()))
+}
+
+/// The SUMO network a built-in junction other than `cross` is read from (what `make.sh`
+/// writes); `None` for `cross`, whose network the co-simulation builds ([`crate::sumo::Sumo::network`]),
+/// and for names that are not built in.
+pub fn builtin_net(name: &str) -> Option<&'static str> {
+    match name {
+        "t" => Some(include_str!("../../junctions/sumo/t.net.xml")),
+        "cross2" => Some(include_str!("../../junctions/sumo/cross2.net.xml")),
+        "five" => Some(include_str!("../../junctions/sumo/five.net.xml")),
         _ => None,
     }
 }
 
-/// A junction from a built-in name, a SUMO network (`*.net.xml`, junction `id` or the only one
-/// with more than two arms) or a junction file (TOML).
+/// Splits `NET.net.xml#ID` (one junction of a SUMO network, as scenario files and the
+/// co-simulation name it) into the network's path and the junction's id; any other spec is
+/// returned whole.
+pub fn split_spec(spec: &str) -> (&str, Option<&str>) {
+    match spec.rsplit_once('#') {
+        Some((net, id)) if net.ends_with(".net.xml") && !id.is_empty() => (net, Some(id)),
+        _ => (spec, None),
+    }
+}
+
+/// A junction from a built-in name, a SUMO network (`*.net.xml`, junction `id` — or the one
+/// `NET.net.xml#ID` names, [`split_spec`] — or the only one with more than two arms) or a
+/// junction file (TOML).
 pub fn load(spec: &str, id: Option<&str>) -> Result<Map, crate::error::SimError> {
+    let (spec, named_id) = split_spec(spec);
+    let id = id.or(named_id);
     let path = std::path::Path::new(spec);
     let named = |source| crate::error::SimError::JunctionFile {
         path: path.to_path_buf(),

@@ -125,8 +125,8 @@ impl<'a, 'i> Net<'a, 'i> {
             .collect()
     }
 
-    /// The path of connection `c`: its internal lanes, through internal junctions.
-    fn path(&self, c: &Node<'a, 'i>, what: &str) -> Result<Polyline> {
+    /// The internal lanes of connection `c`, in driving order, through internal junctions.
+    fn vias(&self, c: &Node<'a, 'i>, what: &str) -> Result<Vec<&'a str>> {
         let mut via = attr(c, "via", what).map_err(|_| {
             JunctionFileError::new(
                 what,
@@ -134,16 +134,9 @@ impl<'a, 'i> Net<'a, 'i> {
                  (was the network built with --no-internal-links?)",
             )
         })?;
-        let mut path: Option<Polyline> = None;
+        let mut lanes = Vec::new();
         for _ in 0..8 {
-            let lane = self.lanes.get(via).ok_or_else(|| {
-                JunctionFileError::new(what, format!("internal lane {via} is not in the network"))
-            })?;
-            let piece = shape(lane, &format!("lane {via}"))?;
-            path = Some(match path {
-                Some(p) => p.then(&piece),
-                None => piece,
-            });
+            lanes.push(via);
             let next = self
                 .connections(via)
                 .into_iter()
@@ -153,7 +146,80 @@ impl<'a, 'i> Net<'a, 'i> {
                 None => break,
             }
         }
+        Ok(lanes)
+    }
+
+    /// The path of connection `c`: its internal lanes' shapes joined.
+    fn path(&self, c: &Node<'a, 'i>, what: &str) -> Result<Polyline> {
+        let mut path: Option<Polyline> = None;
+        for via in self.vias(c, what)? {
+            let lane = self.lanes.get(via).ok_or_else(|| {
+                JunctionFileError::new(what, format!("internal lane {via} is not in the network"))
+            })?;
+            let piece = shape(lane, &format!("lane {via}"))?;
+            path = Some(match path {
+                Some(p) => p.then(&piece),
+                None => piece,
+            });
+        }
         path.ok_or_else(|| JunctionFileError::new(what, "no path"))
+    }
+
+    /// Lane `id`'s length.
+    fn length(&self, id: &str) -> Result<f64> {
+        self.lanes
+            .get(id)
+            .and_then(|l| l.attribute("length"))
+            .and_then(|l| l.parse().ok())
+            .ok_or_else(|| JunctionFileError::new(format!("lane {id}"), "no length"))
+    }
+}
+
+/// What the co-simulation reads of a junction of a network besides its [`Map`]: SUMO's names
+/// and lengths of the lanes it drives.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Lanes {
+    /// The junction's id.
+    pub junction: String,
+    /// Its type (`priority`, `allway_stop`, `traffic_light`, `unregulated` …).
+    pub kind: String,
+    /// Every lane's length, internal lanes included, by id.
+    pub length: BTreeMap<String, f64>,
+    /// The internal lanes of each connection `(from lane, to lane)` leaving one of the
+    /// junction's incoming lanes, in driving order (a left turn that waits inside the junction
+    /// passes two); connections without internal lanes are left out.
+    pub via: BTreeMap<(String, String), Vec<String>>,
+}
+
+impl Lanes {
+    /// Reads junction `id` (or the only junction with more than two arms) of `xml`.
+    pub fn read(xml: &str, id: Option<&str>) -> Result<Lanes> {
+        let doc = Document::parse(xml).map_err(|e| JunctionFileError::new("net.xml", e))?;
+        let net = Net::new(&doc);
+        let j = pick(&net, id)?;
+        let mut length = BTreeMap::new();
+        for &l in net.lanes.keys() {
+            length.insert(l.to_string(), net.length(l)?);
+        }
+        let mut via = BTreeMap::new();
+        for from in j.attribute("incLanes").unwrap_or("").split_whitespace() {
+            for c in net.connections(from) {
+                let (Some(edge), Some(lane)) = (c.attribute("to"), c.attribute("toLane")) else {
+                    continue;
+                };
+                let to = format!("{edge}_{lane}");
+                if let Ok(lanes) = net.vias(&c, "") {
+                    let lanes = lanes.into_iter().map(str::to_string).collect();
+                    via.insert((from.to_string(), to), lanes);
+                }
+            }
+        }
+        Ok(Lanes {
+            junction: attr(&j, "id", "junction")?.to_string(),
+            kind: j.attribute("type").unwrap_or("?").to_string(),
+            length,
+            via,
+        })
     }
 }
 

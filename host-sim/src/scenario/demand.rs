@@ -10,7 +10,6 @@ use crate::scenario::{CarConfig, ParamsOverride, Scenario};
 use ftic_core::Params;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use std::fmt::Write as _;
 
 /// Seconds of demand of the benchmark's default plan (`ftic-sim efficiency --duration`).
 pub const DURATION_S: f64 = 300.0;
@@ -65,6 +64,11 @@ impl LaneArrivals {
         Some(slot)
     }
 }
+
+/// The lanes, by number ([`Trip::clane`], [`Trip::nlane`]), of the movement a SUMO route drives
+/// from its first edge to its second, on the given lane of the first if the vehicle names one
+/// (`departLane`); `None` if it drives none of the junction's movements.
+pub type RouteLanes<'a> = dyn Fn(&str, &str, Option<&str>) -> Option<(u8, u8)> + 'a;
 
 /// One car: when it is due at its entry point, and where it goes.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -146,12 +150,19 @@ impl Demand {
         }
     }
 
-    /// The demand of a SUMO route file on the four-arm network: every `<vehicle>` (its route
-    /// inline or named) and every `<trip from= to=>` that drives `in{k}` then `out{m}`, due at
-    /// its `depart` time; UIDs 1.. in departure order. Anything else — another edge, a route
-    /// through more edges, a U-turn, a `depart` that is not a time — is an error naming the
-    /// vehicle. `seed` seeds the ftic side (sensor noise, radio).
-    pub fn from_sumo_routes(xml: &str, seed: u64) -> Result<Demand, XmlError> {
+    /// The demand of a SUMO route file on a junction with `lanes` incoming lanes: every
+    /// `<vehicle>` (its route inline or named) and every `<trip from= to=>` that drives one of
+    /// the junction's movements (two edges, which `movement` turns into the lanes' numbers —
+    /// [`crate::sumo::site::Site::trip_lanes`], given the vehicle's numeric `departLane` if it
+    /// has one), due at its `depart` time; UIDs 1.. in departure order. Anything else —
+    /// another edge, a route through more edges, a U-turn, a `depart` that is not a time — is an
+    /// error naming the vehicle. `seed` seeds the ftic side (sensor noise, radio).
+    pub fn from_sumo_routes(
+        xml: &str,
+        seed: u64,
+        lanes: usize,
+        movement: &RouteLanes<'_>,
+    ) -> Result<Demand, XmlError> {
         let doc = roxmltree::Document::parse(xml).map_err(XmlError::Syntax)?;
         let named: std::collections::HashMap<&str, &str> = doc
             .descendants()
@@ -163,7 +174,7 @@ impl Demand {
             .descendants()
             .filter(|n| n.has_tag_name("vehicle") || n.has_tag_name("trip"))
         {
-            trips.push(vehicle_trip(v, &named)?);
+            trips.push(vehicle_trip(v, &named, movement)?);
         }
         if trips.is_empty() {
             return Err(XmlError::NoVehicles);
@@ -178,7 +189,7 @@ impl Demand {
             .fold(0.0, f64::max)
             .max(STEP_S);
         Ok(Demand {
-            rate_per_lane: trips.len() as f64 / 4.0 / duration_s,
+            rate_per_lane: trips.len() as f64 / lanes.max(1) as f64 / duration_s,
             duration_s,
             seed,
             trips,
@@ -219,33 +230,18 @@ impl Demand {
             .with_channel(channel)
     }
 
-    /// SUMO's route file for this demand: one vehicle type with ftic's car (length, limits and
-    /// desired speed of [`Params::default`], a 1 s headway and 2 m gap as ftic's follow law, no
-    /// driver imperfection),
-    /// one vehicle per trip on `in{clane} out{nlane}`, entering at full speed.
-    pub fn sumo_routes(&self) -> String {
+    /// SUMO's vehicle type of the demand's cars (`car`): ftic's car (length, limits and desired
+    /// speed of [`Params::default`]), a 1 s headway and 2 m gap as ftic's follow law, no driver
+    /// imperfection. The route file itself is the junction's ([`crate::sumo::site::Site::demand_routes`]).
+    pub fn sumo_vtype() -> String {
         let p = Params::default();
-        let mut s = String::from("<routes>\n");
-        let _ = writeln!(
-            s,
-            r#"  <vType id="car" length="{}" minGap="2.0" accel="{}" decel="{}" emergencyDecel="9.0" maxSpeed="{}" speedFactor="1" speedDev="0" sigma="0" tau="1.0"/>"#,
+        format!(
+            r#"<vType id="car" length="{}" minGap="2.0" accel="{}" decel="{}" emergencyDecel="9.0" maxSpeed="{}" speedFactor="1" speedDev="0" sigma="0" tau="1.0"/>"#,
             p.vehicle.car_length_m,
             p.vehicle.accel_max,
             p.vehicle.brake_max,
             p.vehicle.cruise_speed
-        );
-        for t in &self.trips {
-            let _ = writeln!(
-                s,
-                r#"  <vehicle id="v{}" type="car" depart="{:.1}" departSpeed="max" departLane="first"><route edges="in{} out{}"/></vehicle>"#,
-                t.id,
-                t.depart_s(),
-                t.clane,
-                t.nlane
-            );
-        }
-        s.push_str("</routes>\n");
-        s
+        )
     }
 
     /// Cars that arrive, per hour, over the whole intersection.
@@ -259,13 +255,8 @@ impl Demand {
 fn vehicle_trip(
     v: roxmltree::Node<'_, '_>,
     named: &std::collections::HashMap<&str, &str>,
+    movement: &RouteLanes<'_>,
 ) -> Result<Trip, XmlError> {
-    let arm = |edge: &str, prefix: &str| -> Option<u8> {
-        edge.strip_prefix(prefix)?
-            .parse()
-            .ok()
-            .filter(|k| (1..=4).contains(k))
-    };
     let id = v.attribute("id").unwrap_or("?");
     let edges = if v.has_tag_name("trip") {
         format!(
@@ -292,22 +283,19 @@ fn vehicle_trip(
             .to_string()
     };
     let e: Vec<&str> = edges.split_whitespace().collect();
-    let (clane, nlane) = match e.as_slice() {
-        [a, b] => (arm(a, "in"), arm(b, "out")),
-        _ => (None, None),
+    let lane = v
+        .attribute("departLane")
+        .filter(|l| l.parse::<u32>().is_ok());
+    let lanes = match e.as_slice() {
+        [a, b] => movement(a, b, lane),
+        _ => None,
     };
-    let (Some(clane), Some(nlane)) = (clane, nlane) else {
-        return Err(XmlError::NotAnArmRoute {
+    let Some((clane, nlane)) = lanes else {
+        return Err(XmlError::NotAMovement {
             vehicle: id.to_string(),
             edges,
         });
     };
-    if clane == nlane {
-        return Err(XmlError::UTurn {
-            vehicle: id.to_string(),
-            edges,
-        });
-    }
     let depart: f64 = v
         .attribute("depart")
         .and_then(|d| d.parse().ok())
@@ -354,23 +342,7 @@ mod tests {
         let p = Params::default();
         assert_eq!(DESIRED_SPEED, f64::from(p.vehicle.cruise_speed));
         assert_eq!(STEP_S as f32, p.paper.slot_s);
-        assert!(Demand::poisson(0.1, 60.0, 1)
-            .sumo_routes()
-            .contains(r#"length="4.5" minGap="2.0" accel="2" decel="6""#));
-    }
-
-    #[test]
-    fn sumo_routes_carry_every_trip_at_its_time() {
-        let d = Demand::poisson(0.05, 60.0, 1);
-        let xml = d.sumo_routes();
-        assert_eq!(xml.matches("<vehicle ").count(), d.trips.len());
-        let t = d.trips[0];
-        assert!(xml.contains(&format!(
-            r#"id="v{}" type="car" depart="{:.1}""#,
-            t.id,
-            t.depart_s()
-        )));
-        assert!(xml.contains(&format!(r#"edges="in{} out{}""#, t.clane, t.nlane)));
+        assert!(Demand::sumo_vtype().contains(r#"length="4.5" minGap="2.0" accel="2" decel="6""#));
     }
 }
 
@@ -378,14 +350,20 @@ mod tests {
 mod route_file_tests {
     use super::*;
 
+    /// The paper's cross as the co-simulation names it: `in<k>` to `out<m>`, `m ≠ k`.
+    fn cross(from: &str, to: &str, _lane: Option<&str>) -> Option<(u8, u8)> {
+        let k: u8 = from.strip_prefix("in")?.parse().ok()?;
+        let m: u8 = to.strip_prefix("out")?.parse().ok()?;
+        ((1..=4).contains(&k) && (1..=4).contains(&m) && k != m).then_some((k, m))
+    }
+
     #[test]
-    fn a_route_file_gives_back_the_demand_it_was_written_from() {
-        let d = Demand::poisson(0.1, 120.0, 4);
-        let back = Demand::from_sumo_routes(&d.sumo_routes(), 4).unwrap();
-        assert_eq!(back.trips, d.trips);
+    fn a_route_file_gives_its_trips_at_their_times() {
         let named = r#"<routes><route id="a" edges="in3 out1"/>
             <vehicle id="x" depart="2.5" route="a"/><trip id="y" depart="0" from="in2" to="out4"/></routes>"#;
-        let t = Demand::from_sumo_routes(named, 1).unwrap().trips;
+        let d = Demand::from_sumo_routes(named, 1, 4, &cross).unwrap();
+        assert!((d.rate_per_lane - 2.0 / 4.0 / 2.5).abs() < 1e-9);
+        let t = d.trips;
         assert_eq!((t[0].clane, t[0].nlane, t[0].slot), (2, 4, 1));
         assert_eq!((t[1].clane, t[1].nlane, t[1].slot), (3, 1, 26));
     }
@@ -399,7 +377,7 @@ mod route_file_tests {
             ),
             (
                 r#"<routes><trip id="t" depart="1" from="in1" to="out1"/></routes>"#,
-                "U-turn",
+                "no movement",
             ),
             (
                 r#"<routes><trip id="t" depart="soon" from="in1" to="out2"/></routes>"#,
@@ -407,11 +385,13 @@ mod route_file_tests {
             ),
             (
                 r#"<routes><trip id="t" depart="1" from="in5" to="out2"/></routes>"#,
-                "in<k> out<m>",
+                "in5 out2",
             ),
             ("<routes/>", "no vehicles"),
         ] {
-            let err = Demand::from_sumo_routes(xml, 1).unwrap_err().to_string();
+            let err = Demand::from_sumo_routes(xml, 1, 4, &cross)
+                .unwrap_err()
+                .to_string();
             assert!(err.contains(what), "{err}");
         }
     }

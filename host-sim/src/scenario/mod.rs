@@ -4,7 +4,7 @@
 pub mod demand;
 pub mod fault_injection;
 pub mod lanes;
-mod map_cache;
+pub(crate) mod map_cache;
 pub mod queues;
 pub mod seeded;
 pub mod source;
@@ -296,8 +296,9 @@ pub struct Scenario {
     #[serde(default)]
     pub channel: ChannelConfig,
     /// The junction the cars drive through: a built-in name (`ftic-sim list`), a SUMO network
-    /// (`*.net.xml`, its only junction of more than two arms) or a junction file (TOML), a path
-    /// read from the working directory; the paper's cross if left out.
+    /// (`*.net.xml`, its only junction of more than two arms, or `NET.net.xml#ID` for junction
+    /// `ID`) or a junction file (TOML), a path read from the working directory; the paper's cross
+    /// if left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub junction: Option<String>,
     /// The cars.

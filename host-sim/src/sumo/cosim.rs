@@ -26,10 +26,13 @@ use crate::air::radio::Radio;
 use crate::car::motion::SlotMotion;
 use crate::error::{SimError, SumoError, XmlError};
 use crate::judge::monitor::RunReport;
+use crate::junction::{MovementId, Turn};
 use crate::scenario::demand::{Demand, STEP_S};
 use crate::scenario::ParamsOverride;
-use crate::sumo::{JunctionControl, Sumo};
+use crate::sumo::site::{Site, SumoLane};
+use crate::sumo::Sumo;
 use crate::world::{CarSlot, SimCar, World};
+use ftic_core::junction::model::Relation;
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -37,25 +40,79 @@ use std::time::{Duration, Instant};
 use traci_rs::constants::{
     CMD_SUBSCRIBE_VEHICLE_VARIABLE, INVALID_DOUBLE_VALUE, VAR_LANEPOSITION, VAR_LANE_ID, VAR_SPEED,
 };
-use traci_rs::{LaneScope, TraciClient, TraciValue, VehicleScope};
+use traci_rs::{TraciClient, TraciValue, VehicleScope};
 
 /// What to co-simulate.
 #[derive(Clone, Debug)]
 pub struct CosimOptions {
-    /// The demand (Poisson arrivals per arm, as `ftic-sim efficiency` draws them).
-    pub demand: Demand,
+    /// The demand.
+    pub demand: CosimDemand,
     /// The radio channel of the ftic cars.
     pub radio: Radio,
     /// Start `sumo-gui` instead of `sumo`.
     pub gui: bool,
-    /// The user's network (the four-arm junction, docs/SUMO.md) instead of the one built here.
+    /// The user's SUMO network (docs/SUMO.md) instead of a built-in junction's.
     pub net: Option<PathBuf>,
+    /// With `net`: the id of its junction to run (else its only one with more than two arms);
+    /// without: a built-in junction (`ftic-sim list`; the paper's cross if `None`).
+    pub junction: Option<String>,
     /// Where SUMO's network, routes and outputs (tripinfo, FCD, SSM, statistics) go.
     pub dir: PathBuf,
     /// The share of the demand's vehicles that SUMO drives itself (its car-following model and
     /// the junction's right of way, [`HUMAN_TYPE`]): cars without V2V next to the ftic cars,
     /// drawn with the demand's seed ([`human_drivers`]).
     pub humans: f64,
+}
+
+/// The demand of a co-simulation.
+#[derive(Clone, Debug)]
+pub enum CosimDemand {
+    /// Poisson arrivals on every incoming lane of the junction, as `ftic-sim efficiency` draws
+    /// them ([`Demand::poisson_on`]).
+    Poisson {
+        /// Cars per second per incoming lane.
+        rate: f64,
+        /// Seconds of demand.
+        duration_s: f64,
+        /// The seed of the arrivals (and of ftic's sensor noise and radio).
+        seed: u64,
+    },
+    /// The vehicles of a SUMO route file ([`Demand::from_sumo_routes`]).
+    Routes {
+        /// The route file.
+        path: PathBuf,
+        /// The seed of ftic's sensor noise and radio.
+        seed: u64,
+    },
+}
+
+impl CosimDemand {
+    /// The demand on `site`.
+    pub fn on(&self, site: &Site) -> Result<Demand, SimError> {
+        match self {
+            CosimDemand::Poisson {
+                rate,
+                duration_s,
+                seed,
+            } => Ok(Demand::poisson_on(
+                &site.map.choices(),
+                *rate,
+                *duration_s,
+                *seed,
+            )),
+            CosimDemand::Routes { path, seed } => {
+                let xml = std::fs::read_to_string(path).map_err(|e| SimError::io(path, e))?;
+                let lanes = site.map.junction.incoming().len();
+                let movement = |a: &str, b: &str, l: Option<&str>| site.trip_lanes(a, b, l);
+                Demand::from_sumo_routes(&xml, *seed, lanes, &movement).map_err(|source| {
+                    SimError::Sumo(SumoError::Xml {
+                        path: path.clone(),
+                        source,
+                    })
+                })
+            }
+        }
+    }
 }
 
 /// SUMO's vehicle type of the cars it drives itself: SUMO's default passenger car (Krauss
@@ -195,139 +252,15 @@ impl Drop for Session {
     }
 }
 
-/// Where one ftic car is in SUMO's network.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Lanes {
-    /// `in{k}_0`'s length per arm `k` (1..=4; index 0 unused).
-    pub in_len: [f64; 5],
-    /// Per internal lane: the length of the internal path it belongs to and its offset along it
-    /// (a left turn may cross the junction on two internal lanes, split where it waits for the
-    /// oncoming traffic).
-    pub internal: HashMap<String, (f64, f64)>,
-}
-
-impl Lanes {
-    /// Reads the lanes of the four-arm network `net` (netconvert's output): the in-lanes'
-    /// lengths and every internal path `in{k} → out{m}` followed through its `via` lanes.
-    pub fn from_net(net: &str) -> Result<Lanes, XmlError> {
-        let doc = roxmltree::Document::parse(net).map_err(XmlError::Syntax)?;
-        let mut length = HashMap::new();
-        for lane in doc.descendants().filter(|n| n.has_tag_name("lane")) {
-            let id = lane.attribute("id").unwrap_or_default();
-            let len: f64 = lane
-                .attribute("length")
-                .and_then(|l| l.parse().ok())
-                .ok_or_else(|| XmlError::LaneWithoutLength(id.to_string()))?;
-            length.insert(id.to_string(), len);
-        }
-        let mut via = HashMap::new();
-        for c in doc.descendants().filter(|n| n.has_tag_name("connection")) {
-            if let (Some(from), Some(v)) = (c.attribute("from"), c.attribute("via")) {
-                via.insert(
-                    (
-                        from.to_string(),
-                        c.attribute("to").unwrap_or_default().to_string(),
-                    ),
-                    v.to_string(),
-                );
-            }
-        }
-        check_shape(&doc, &length, &via)?;
-        let mut lanes = Lanes::default();
-        for k in 1..=4usize {
-            let id = format!("in{k}_0");
-            lanes.in_len[k] = *length
-                .get(&id)
-                .ok_or_else(|| XmlError::MissingLane(id.clone()))?;
-            for m in (1..=4).filter(|&m| m != k) {
-                let to = format!("out{m}");
-                let mut chain = Vec::new();
-                let mut from = format!("in{k}");
-                while let Some(v) = via.get(&(from.clone(), to.clone())) {
-                    chain.push(v.clone());
-                    from = v.rsplit_once('_').map_or(v.clone(), |(e, _)| e.to_string());
-                    if chain.len() > 4 {
-                        return Err(XmlError::EndlessPath { from: k, to: m });
-                    }
-                }
-                let total: f64 = chain
-                    .iter()
-                    .map(|l| length.get(l).copied().unwrap_or(0.0))
-                    .sum();
-                let mut offset = 0.0;
-                for l in chain {
-                    let len = length.get(&l).copied().unwrap_or(0.0);
-                    lanes.internal.insert(l, (total, offset));
-                    offset += len;
-                }
-            }
-        }
-        Ok(lanes)
-    }
-}
-
-/// What the co-simulation needs of a network besides its lanes' lengths: the arms' edges
-/// `in1..in4` and `out1..out4` with one lane each, a connection from every `in{k}` to every
-/// `out{m}` (`m ≠ k`), and no `unregulated` junction (SUMO detects junction collisions only on
-/// regulated ones, so it could not be the oracle there).
-fn check_shape(
-    doc: &roxmltree::Document<'_>,
-    length: &HashMap<String, f64>,
-    via: &HashMap<(String, String), String>,
-) -> Result<(), XmlError> {
-    for k in 1..=4usize {
-        for edge in [format!("in{k}"), format!("out{k}")] {
-            let lane0 = format!("{edge}_0");
-            if !length.contains_key(&lane0) {
-                return Err(XmlError::MissingLane(lane0));
-            }
-            let lanes = length
-                .keys()
-                .filter(|id| {
-                    id.rsplit_once('_')
-                        .is_some_and(|(e, n)| e == edge && n.parse::<u32>().is_ok())
-                })
-                .count();
-            if lanes != 1 {
-                return Err(XmlError::LaneCount { edge, lanes });
-            }
-        }
-    }
-    let connected: std::collections::HashSet<(&str, &str)> = doc
-        .descendants()
-        .filter(|n| n.has_tag_name("connection"))
-        .filter_map(|c| Some((c.attribute("from")?, c.attribute("to")?)))
-        .collect();
-    for k in 1..=4usize {
-        for m in (1..=4).filter(|&m| m != k) {
-            let (from, to) = (format!("in{k}"), format!("out{m}"));
-            if !connected.contains(&(from.as_str(), to.as_str())) && !via.contains_key(&(from, to))
-            {
-                return Err(XmlError::NoConnection { from: k, to: m });
-            }
-        }
-    }
-    if let Some(j) = doc
-        .descendants()
-        .filter(|n| n.has_tag_name("junction"))
-        .find(|j| j.attribute("type") == Some("unregulated"))
-    {
-        return Err(XmlError::Unregulated(
-            j.attribute("id").unwrap_or("?").to_string(),
-        ));
-    }
-    Ok(())
-}
-
 /// The co-simulation's side of each slot: SUMO's vehicles and the mapping of positions.
 struct Mover {
     session: Session,
-    lanes: Lanes,
+    site: Site,
     /// Cars added to SUMO (by index), and those that appeared there.
     added: HashSet<usize>,
     seen: HashSet<usize>,
-    /// Per car: metres of its ftic route per metre of the SUMO lane it is on (≠ 1 only on the
-    /// junction's internal lanes, whose lengths differ from ftic's paths).
+    /// Per car: metres of its ftic path per metre of the SUMO lane it is on (≠ 1 only on the
+    /// junction's internal lanes, whose lengths may differ from ftic's paths).
     scale: HashMap<usize, f64>,
 }
 
@@ -336,6 +269,16 @@ fn vid(uid: u32) -> String {
 }
 
 impl Mover {
+    /// The SUMO lanes car `car` starts on and ends on.
+    fn ends(&self, car: &SimCar) -> Result<(&SumoLane, &SumoLane), SumoError> {
+        self.site
+            .ends(car.vehicle.way.movement)
+            .ok_or_else(|| SumoError::Site {
+                junction: self.site.map.name.clone(),
+                message: format!("car {}: its movement has no lanes", car.vehicle.uid),
+            })
+    }
+
     /// One slot: insert the cars that entered, apply the commands, step SUMO, read it back.
     fn step(
         &mut self,
@@ -343,42 +286,41 @@ impl Mover {
         records: &[CarSlot],
     ) -> Result<Vec<SlotMotion>, SumoError> {
         let dt = STEP_S;
-        let c = &mut self.session.client;
-        for rec in records {
-            let car = &cars[rec.index];
-            let id = vid(car.vehicle.uid);
-            let human = car.driver.is_human();
-            if self.added.insert(rec.index) {
-                let (k, m) = (
-                    car.vehicle.way.from.index() + 1,
-                    car.vehicle.way.to.index() + 1,
-                );
-                let pos = (self.lanes.in_len[usize::from(k)] + car.vehicle.x).max(0.0);
-                add_vehicle(c, &id, &format!("r{k}{m}"), pos, car.vehicle.v, human)?;
-            }
-            if human {
-                continue; // SUMO drives it
-            }
-            let scale = self.scale.get(&rec.index).copied().unwrap_or(1.0);
-            let target = (car.vehicle.v + f64::from(rec.out.decision.accel) * dt).max(0.0) / scale;
-            if self.seen.contains(&rec.index) {
-                VehicleScope::default()
-                    .set_speed(c, &id, target)
-                    .map_err(traci)?;
-            }
-        }
-        c.simulation_step(0.0).map_err(traci)?;
-        let present: HashSet<String> = VehicleScope::default()
-            .get_id_list(c)
-            .map_err(traci)?
-            .into_iter()
-            .collect();
         let mut motions: Vec<SlotMotion> = cars
             .iter()
             .map(|car| SlotMotion::still(car.vehicle.x, dt))
             .collect();
         for rec in records {
             let i = rec.index;
+            let accel = f64::from(rec.out.decision.accel);
+            if self.added.insert(i) {
+                let length = self.ends(&cars[i])?.0.length_m;
+                self.insert(&cars[i], length)?;
+            }
+            let car = &cars[i];
+            if car.driver.is_human() || !self.seen.contains(&i) {
+                continue; // SUMO drives it, or it is not on the road yet
+            }
+            let scale = self.scale.get(&i).copied().unwrap_or(1.0);
+            let target = (car.vehicle.v + accel * dt).max(0.0) / scale;
+            let c = &mut self.session.client;
+            VehicleScope::default()
+                .set_speed(c, &vid(car.vehicle.uid), target)
+                .map_err(traci)?;
+        }
+        let c = &mut self.session.client;
+        c.simulation_step(0.0).map_err(traci)?;
+        let present: HashSet<String> = VehicleScope::default()
+            .get_id_list(c)
+            .map_err(traci)?
+            .into_iter()
+            .collect();
+        let added: Vec<usize> = records
+            .iter()
+            .map(|r| r.index)
+            .filter(|i| self.added.contains(i))
+            .collect();
+        for i in added {
             let id = vid(cars[i].vehicle.uid);
             if !present.contains(&id) {
                 if self.seen.contains(&i) {
@@ -402,33 +344,47 @@ impl Mover {
         Ok(motions)
     }
 
-    /// Car `car`'s position along its ftic route (0 at the stop line) and speed in ftic's
-    /// coordinates, from SUMO, and the scale of the lane it is on. Inside the junction SUMO's
-    /// internal lane is mapped onto ftic's path in proportion, and its speed with it: the car
-    /// then takes as long to cross in SUMO's geometry as in ftic's, which is what the protocol
-    /// planned.
-    fn read(&mut self, car: &SimCar, id: &str) -> Result<(f64, f64, f64), SumoError> {
+    /// Adds car `car` to SUMO on its movement's route, its front where it is on its incoming
+    /// lane (`length` long).
+    fn insert(&mut self, car: &SimCar, length: f64) -> Result<(), SumoError> {
+        let (from, to) = self.ends(car)?;
+        let lanes = (from.index().to_string(), to.index().to_string());
+        let route = Site::route_id(car.vehicle.way.movement);
         let c = &mut self.session.client;
-        let (lane, pos, speed) = match subscribed(c, id) {
+        let vehicle = Vehicle {
+            id: &vid(car.vehicle.uid),
+            route: &route,
+            lanes: (&lanes.0, &lanes.1),
+            pos: (length + car.vehicle.x).max(0.0),
+            speed: car.vehicle.v,
+            human: car.driver.is_human(),
+        };
+        add_vehicle(c, &vehicle)
+    }
+
+    /// Car `car`'s position along its ftic way (0 at the stop line) and speed in ftic's
+    /// coordinates, from SUMO, and the scale of the lane it is on. Inside the junction SUMO's
+    /// internal path is mapped onto ftic's path in proportion, and its speed with it: the car
+    /// then takes as long to cross in SUMO's geometry as in ftic's, which is what the protocol
+    /// planned. A car on a lane that is not its movement's is an error naming both.
+    fn read(&mut self, car: &SimCar, id: &str) -> Result<(f64, f64, f64), SumoError> {
+        let (lane, pos, speed) = match subscribed(&self.session.client, id) {
             Some(read) => read,
-            None => first_read(c, id)?,
+            None => first_read(&mut self.session.client, id)?,
         };
         let path = f64::from(car.vehicle.way.path_m);
-        let k = usize::from(car.vehicle.way.from.index() + 1);
-        if lane.starts_with("in") {
-            return Ok((pos - self.lanes.in_len[k], speed, 1.0));
+        let m = car.vehicle.way.movement;
+        if let Some((x, scale)) = self.site.position(m, path, &lane, pos) {
+            return Ok((x, speed * scale, scale));
         }
-        if !lane.starts_with(':') {
-            return Ok((path + pos, speed, 1.0));
-        }
-        let Some(&(len, offset)) = self.lanes.internal.get(&lane) else {
-            return Err(SumoError::Output {
-                path: PathBuf::from(lane),
-                message: "an internal lane that is on no path of the network".into(),
-            });
-        };
-        let scale = path / len.max(1e-6);
-        Ok(((offset + pos) * scale, speed * scale, scale))
+        let (from, to) = self.ends(car)?;
+        Err(SumoError::Site {
+            junction: self.site.map.name.clone(),
+            message: format!(
+                "vehicle {id} is on lane {lane}, which is not on its movement {} -> {}",
+                from.id, to.id
+            ),
+        })
     }
 }
 
@@ -468,10 +424,10 @@ fn first_read(c: &mut TraciClient, id: &str) -> Result<(String, f64, f64), SumoE
     Ok((lane, pos, speed))
 }
 
-/// SUMO's route file for the co-simulation: ftic's car as a vehicle type, and the 12 routes
-/// `r{k}{m}` (in-arm `k`, out-arm `m`); the vehicles are added over TraCI when the world lets
-/// them enter.
-fn routes() -> String {
+/// SUMO's route file for the co-simulation on `site`: ftic's car as a vehicle type, SUMO's
+/// own ([`HUMAN_TYPE`]), and a route per movement ([`Site::routes`]); the vehicles are added
+/// over TraCI when they reach their lane.
+fn routes(site: &Site) -> String {
     let p = ftic_core::Params::default();
     let mut s = String::from("<routes>\n");
     s.push_str(&format!(
@@ -482,24 +438,16 @@ fn routes() -> String {
         "  <vType id=\"{HUMAN_TYPE}\" length=\"{}\" accel=\"2.6\" decel=\"4.5\" sigma=\"0.5\" maxSpeed=\"{}\"/>\n",
         p.vehicle.car_length_m, p.vehicle.cruise_speed
     ));
-    for k in 1..=4 {
-        for m in 1..=4 {
-            if k != m {
-                s.push_str(&format!(
-                    "  <route id=\"r{k}{m}\" edges=\"in{k} out{m}\"/>\n"
-                ));
-            }
-        }
-    }
+    s.push_str(&site.routes());
     s.push_str("</routes>\n");
     s
 }
 
 /// SUMO's options of a co-simulation: the network and routes, a TraCI server on `port`, 100 ms
 /// ballistic steps, no teleporting, and the oracle — collisions on lanes and in the junction,
-/// counted when the shapes touch (`mingap-factor 0`), and the SSM device on every vehicle (TTC
-/// below 3 s and PET below 10 s logged to `ssm`).
-fn oracle_args(cmd: &mut Command, net: &Path, routes: &Path, port: u16, ssm: &Path) {
+/// counted when the shapes touch (`mingap-factor 0`), and, given `ssm`, the SSM device on every
+/// vehicle (TTC below 3 s and PET below 10 s logged to it).
+fn oracle_args(cmd: &mut Command, net: &Path, routes: &Path, port: u16, ssm: Option<&Path>) {
     cmd.arg("-n").arg(net).arg("-r").arg(routes);
     cmd.args([
         "--remote-port",
@@ -520,19 +468,21 @@ fn oracle_args(cmd: &mut Command, net: &Path, routes: &Path, port: u16, ssm: &Pa
         "warn",
     ]);
     cmd.args(["--collision.mingap-factor", "0"]);
-    cmd.args([
-        "--device.ssm.probability",
-        "1",
-        "--device.ssm.measures",
-        "TTC PET",
-    ]);
-    cmd.args([
-        "--device.ssm.thresholds",
-        "3.0 10.0",
-        "--device.ssm.range",
-        "100",
-    ]);
-    cmd.arg("--device.ssm.file").arg(ssm);
+    if let Some(ssm) = ssm {
+        cmd.args([
+            "--device.ssm.probability",
+            "1",
+            "--device.ssm.measures",
+            "TTC PET",
+        ]);
+        cmd.args([
+            "--device.ssm.thresholds",
+            "3.0 10.0",
+            "--device.ssm.range",
+            "100",
+        ]);
+        cmd.arg("--device.ssm.file").arg(ssm);
+    }
     cmd.args([
         "--no-step-log",
         "true",
@@ -544,9 +494,9 @@ fn oracle_args(cmd: &mut Command, net: &Path, routes: &Path, port: u16, ssm: &Pa
 }
 
 /// Writes the co-simulation's route file into `dir`.
-fn write_routes(dir: &Path) -> Result<PathBuf, SumoError> {
+fn write_routes(site: &Site, dir: &Path) -> Result<PathBuf, SumoError> {
     let path = dir.join("cosim.rou.xml");
-    std::fs::write(&path, routes()).map_err(|e| SumoError::Output {
+    std::fs::write(&path, routes(site)).map_err(|e| SumoError::Output {
         path: path.clone(),
         message: e.to_string(),
     })?;
@@ -599,60 +549,156 @@ fn launch(
     }
 }
 
-/// Adds vehicle `id` on `route` now, its front `pos` metres down its first lane at `speed`: of
-/// ftic's type with every one of SUMO's own checks off (speed mode 0), or a `human` that SUMO
-/// drives ([`HUMAN_TYPE`]).
-fn add_vehicle(
-    c: &mut TraciClient,
-    id: &str,
-    route: &str,
+/// A vehicle to add to SUMO.
+struct Vehicle<'a> {
+    /// Its id.
+    id: &'a str,
+    /// Its route.
+    route: &'a str,
+    /// Its lane on the route's first edge and on its last.
+    lanes: (&'a str, &'a str),
+    /// Its front's position on its first lane, metres.
     pos: f64,
+    /// Its speed, m/s.
     speed: f64,
+    /// Driven by SUMO itself ([`HUMAN_TYPE`]), or by ftic.
     human: bool,
-) -> Result<(), SumoError> {
-    let v = VehicleScope::default();
-    let (pos, speed) = (format!("{pos:.3}"), format!("{speed:.3}"));
-    v.add(
-        c,
-        id,
-        route,
-        if human { HUMAN_TYPE } else { "ftic" },
-        "now".into(),
-        "first",
-        &pos,
-        &speed,
-        "current",
-        "max",
-        "current",
-        "",
-        "",
-        "",
-        0,
-        0,
-    )
-    .map_err(traci)?;
-    if human {
-        return Ok(());
-    }
-    v.set_speed_mode(c, id, 0).map_err(traci)
 }
 
-/// The oracle's own check: with the co-simulation's options on `net`, two cars on crossing
-/// routes (arm 1 straight, arm 2 straight) are driven into each other at 10 m/s with speed mode
-/// 0. Returns SUMO's collision count and the PET it measured; fails unless SUMO saw the crash.
-pub fn oracle_self_test(net: &Path, dir: &Path) -> Result<OracleCheck, SumoError> {
-    let routes = write_routes(dir)?;
+/// Adds `v` now: of ftic's type with every one of SUMO's own checks off (speed mode 0), or a
+/// `human` that SUMO drives ([`HUMAN_TYPE`]); neither changes lanes (lane-change mode 0: the
+/// movement fixes its lanes, as in ftic's world).
+fn add_vehicle(c: &mut TraciClient, v: &Vehicle<'_>) -> Result<(), SumoError> {
+    let scope = VehicleScope::default();
+    let (pos, speed) = (format!("{:.3}", v.pos), format!("{:.3}", v.speed));
+    scope
+        .add(
+            c,
+            v.id,
+            v.route,
+            if v.human { HUMAN_TYPE } else { "ftic" },
+            "now".into(),
+            v.lanes.0,
+            &pos,
+            &speed,
+            v.lanes.1,
+            "max",
+            "current",
+            "",
+            "",
+            "",
+            0,
+            0,
+        )
+        .map_err(traci)?;
+    scope.set_lane_change_mode(c, v.id, 0).map_err(traci)?;
+    if v.human {
+        return Ok(());
+    }
+    scope.set_speed_mode(c, v.id, 0).map_err(traci)
+}
+
+/// Pairs of movements of `site` whose paths cross (both straight first), each with the distance
+/// its front drives from its stop line until it is in the middle of its visit of the first zone
+/// the two share (front in, rear out: half-way).
+fn crossing_pairs(site: &Site) -> Vec<[(MovementId, f64); 2]> {
+    let j = &site.map.junction;
+    let straight = |m: MovementId| j.movement(m).is_some_and(|m| m.turn() == Turn::Straight);
+    let mut pairs: Vec<(MovementId, MovementId)> = j
+        .movement_ids()
+        .flat_map(|a| j.movement_ids().map(move |b| (a, b)))
+        .filter(|&(a, b)| a.index() < b.index() && j.relation(a, b) == Relation::Crossing)
+        .collect();
+    pairs.sort_by_key(|&(a, b)| !(straight(a) && straight(b)));
+    pairs
+        .into_iter()
+        .filter_map(|(a, b)| {
+            let col = j.col(a, b);
+            let middle = |m: MovementId| {
+                let v = j
+                    .movement(m)?
+                    .visits()
+                    .iter()
+                    .find(|v| col.contains(v.zone))?;
+                Some(f64::from(v.entry_m + v.exit_m) / 2.0)
+            };
+            Some([(a, middle(a)?), (b, middle(b)?)])
+        })
+        .collect()
+}
+
+/// The oracle's own check: with the co-simulation's options on `site`'s network, two cars on
+/// crossing movements are driven into each other at 10 m/s with speed mode 0, each placed to be
+/// in the middle of the zone they share at the same moment. Returns SUMO's collision count and
+/// the PET it measured; fails unless SUMO saw the crash.
+///
+/// SUMO 1.15's SSM device aborts on some crash geometries (an assertion in
+/// `MSDevice_SSM::updatePassedEncounter`; on `cross2` every one tried): a try that SUMO does not
+/// survive is repeated without the SSM device (its collision check is SUMO's own, not the
+/// device's; the check's PET is then `None`), and up to three crossing pairs are tried; the
+/// first crash SUMO reports is the check's, and if none is reported the run fails with the last
+/// try's outcome.
+pub fn oracle_self_test(site: &Site, dir: &Path) -> Result<OracleCheck, SumoError> {
+    let failed = |message: String| SumoError::Failed {
+        tool: "sumo",
+        message: format!("the oracle's self-test: {message}"),
+    };
+    let mut last = failed("the junction has no crossing paths".into());
+    for pair in crossing_pairs(site).iter().take(3) {
+        for ssm in [true, false] {
+            match crash(site, dir, pair, ssm) {
+                Ok(check) if check.collisions > 0 => return Ok(check),
+                Ok(_) => {
+                    last = failed(
+                        "two cars driven into each other inside the junction, and SUMO reported no collision".into(),
+                    );
+                    break;
+                }
+                Err(e) => last = e,
+            }
+        }
+    }
+    Err(last)
+}
+
+/// One try of [`oracle_self_test`]: the two cars of `pair`, with SUMO's SSM device or without.
+fn crash(
+    site: &Site,
+    dir: &Path,
+    pair: &[(MovementId, f64); 2],
+    with_ssm: bool,
+) -> Result<OracleCheck, SumoError> {
+    let routes = write_routes(site, dir)?;
     let ssm = dir.join("oracle-ssm.xml");
     let stats = dir.join("oracle-stats.xml");
+    let _ = std::fs::remove_file(&ssm);
     let mut session = launch("sumo", |cmd, port| {
-        oracle_args(cmd, net, &routes, port, &ssm);
+        oracle_args(
+            cmd,
+            &site.net,
+            &routes,
+            port,
+            with_ssm.then_some(ssm.as_path()),
+        );
         cmd.arg("--statistic-output").arg(&stats);
     })?;
     let c = &mut session.client;
     let v = VehicleScope::default();
-    let len = LaneScope::default().get_length(c, "in1_0").map_err(traci)?;
-    for (id, route) in [("crash-a", "r13"), ("crash-b", "r24")] {
-        add_vehicle(c, id, route, len - 20.0, 10.0, false)?;
+    let last = pair[0].1.max(pair[1].1);
+    for (k, &(m, entry)) in pair.iter().enumerate() {
+        let Some((from, to)) = site.ends(m) else {
+            continue;
+        };
+        let back = 20.0 + last - entry;
+        let vehicle = Vehicle {
+            id: if k == 0 { "crash-a" } else { "crash-b" },
+            route: &Site::route_id(m),
+            lanes: (from.index(), to.index()),
+            pos: (from.length_m - back).max(0.0),
+            speed: 10.0,
+            human: false,
+        };
+        add_vehicle(c, &vehicle)?;
     }
     for _ in 0..100 {
         c.simulation_step(0.0).map_err(traci)?;
@@ -662,13 +708,7 @@ pub fn oracle_self_test(net: &Path, dir: &Path) -> Result<OracleCheck, SumoError
     }
     drop(session);
     let collisions = crate::sumo::read_statistics(&stats)?.0;
-    let (_, pet, _) = parse_ssm(&ssm)?;
-    if collisions == 0 {
-        return Err(SumoError::Failed {
-            tool: "sumo",
-            message: "the oracle's self-test: two cars driven into each other inside the junction, and SUMO reported no collision".into(),
-        });
-    }
+    let pet = if with_ssm { parse_ssm(&ssm)?.1 } else { None };
     Ok(OracleCheck {
         collisions,
         pet_s: pet,
@@ -685,11 +725,11 @@ pub struct OracleCheck {
 }
 
 /// Starts SUMO for the co-simulation and connects.
-fn start(net: &Path, opts: &CosimOptions, files: &CosimFiles) -> Result<Session, SumoError> {
-    let routes = write_routes(&opts.dir)?;
+fn start(site: &Site, opts: &CosimOptions, files: &CosimFiles) -> Result<Session, SumoError> {
+    let routes = write_routes(site, &opts.dir)?;
     let tool = if opts.gui { "sumo-gui" } else { "sumo" };
     launch(tool, |cmd, port| {
-        oracle_args(cmd, net, &routes, port, &files.ssm);
+        oracle_args(cmd, &site.net, &routes, port, Some(&files.ssm));
         cmd.arg("--tripinfo-output").arg(&files.tripinfo);
         cmd.arg("--fcd-output").arg(&files.fcd);
         cmd.arg("--statistic-output")
@@ -705,30 +745,40 @@ pub fn run(opts: &CosimOptions) -> Result<CosimReport, SimError> {
     let t0 = Instant::now();
     std::fs::create_dir_all(&opts.dir).map_err(|e| SimError::io(&opts.dir, e))?;
     let sumo = Sumo::find()?;
-    let net = match &opts.net {
-        Some(net) => net.clone(),
-        None => sumo.network(&opts.dir, JunctionControl::Priority)?,
+    let site = match &opts.net {
+        Some(net) => {
+            let spec = match &opts.junction {
+                Some(id) => format!("{}#{id}", net.display()),
+                None => net.display().to_string(),
+            };
+            Site::open(&sumo, Some(&spec), &opts.dir, None)?
+        }
+        None => Site::open(&sumo, opts.junction.as_deref(), &opts.dir, None)?,
     };
-    let net_xml = std::fs::read_to_string(&net).map_err(|e| SimError::io(&net, e))?;
-    let lanes = Lanes::from_net(&net_xml).map_err(|source| SumoError::Xml {
-        path: net.clone(),
-        source,
-    })?;
-    let oracle = oracle_self_test(&net, &opts.dir)?;
+    if site.kind == "unregulated" {
+        return Err(SumoError::Site {
+            junction: site.node.clone(),
+            message: "is `unregulated`: SUMO detects no collisions there, so it cannot be the oracle (use priority or allway_stop)".into(),
+        }
+        .into());
+    }
+    let oracle = oracle_self_test(&site, &opts.dir)?;
     let files = CosimFiles {
         tripinfo: opts.dir.join("cosim-tripinfo.xml"),
         fcd: opts.dir.join("cosim-fcd.xml"),
         ssm: opts.dir.join("cosim-ssm.xml"),
     };
-    let mut scenario = opts
-        .demand
-        .scenario(opts.radio.channel(), ParamsOverride::default());
-    let humans = human_drivers(&mut scenario, opts.humans, opts.demand.seed);
+    let demand = opts.demand.on(&site)?;
+    let mut scenario = demand
+        .scenario(opts.radio.channel(), ParamsOverride::default())
+        .with_junction(site.spec.clone());
+    start_on_lanes(&mut scenario, &demand, &site)?;
+    let humans = human_drivers(&mut scenario, opts.humans, demand.seed);
     let mut world = World::new(&scenario, false)?;
-    let session = start(&net, opts, &files)?;
+    let session = start(&site, opts, &files)?;
     let mut mover = Mover {
         session,
-        lanes,
+        site,
         added: HashSet::new(),
         seen: HashSet::new(),
         scale: HashMap::new(),
@@ -750,7 +800,7 @@ pub fn run(opts: &CosimOptions) -> Result<CosimReport, SimError> {
     let (min_ttc_s, min_pet_s, ssm_conflicts) = parse_ssm(&files.ssm)?;
     Ok(CosimReport {
         sumo: sumo.version,
-        vehicles: opts.demand.trips.len(),
+        vehicles: demand.trips.len(),
         humans,
         arrived: sumo_run.trips.len(),
         sumo_collisions: sumo_run.collisions,
@@ -764,6 +814,36 @@ pub fn run(opts: &CosimOptions) -> Result<CosimReport, SimError> {
         oracle,
         files,
     })
+}
+
+/// The shortest incoming lane the co-simulation drives, metres: a car must be able to stop at
+/// the line from its desired speed after it appears, with room to spare for the protocol.
+pub const MIN_LANE_M: f64 = 30.0;
+
+/// Starts each car of `scenario` (the cars of `demand`, in order) where SUMO can insert it: at
+/// the start of its incoming lane if that lies closer than the demand's 200 m, so that SUMO moves
+/// every car from the moment it appears. A lane shorter than [`MIN_LANE_M`] is refused by name.
+fn start_on_lanes(
+    scenario: &mut crate::scenario::Scenario,
+    demand: &Demand,
+    site: &Site,
+) -> Result<(), SumoError> {
+    for (car, trip) in scenario.cars.iter_mut().zip(&demand.trips) {
+        let Some((from, _)) = site.movement(trip).and_then(|m| site.ends(m)) else {
+            continue; // the world refuses it by its lanes' numbers
+        };
+        if from.length_m < MIN_LANE_M {
+            return Err(SumoError::Site {
+                junction: site.map.name.clone(),
+                message: format!(
+                    "lane {} is {:.1} m long: the co-simulation needs at least {MIN_LANE_M} m before the line, for a car to appear and still stop",
+                    from.id, from.length_m
+                ),
+            });
+        }
+        car.distance_m = car.distance_m.min(from.length_m);
+    }
+    Ok(())
 }
 
 /// Takes the collisions between two cars of `sumo_driven` out of `report` and returns how many
@@ -828,31 +908,6 @@ pub fn parse_ssm(path: &Path) -> Result<(Option<f64>, Option<f64>, usize), SumoE
 mod tests {
     use super::*;
 
-    /// A netconvert-shaped network: the four arms, a split left turn (in1 → out4 through two
-    /// internal lanes) and the straight paths.
-    fn net() -> String {
-        let mut s = String::from("<net>\n");
-        for k in 1..=4 {
-            s += &format!("<edge id=\"in{k}\"><lane id=\"in{k}_0\" length=\"192.5\"/></edge>\n");
-            s += &format!("<edge id=\"out{k}\"><lane id=\"out{k}_0\" length=\"192.5\"/></edge>\n");
-        }
-        s +=
-            "<edge id=\":C_8\" function=\"internal\"><lane id=\":C_8_0\" length=\"4.5\"/></edge>\n";
-        s += "<edge id=\":C_13\" function=\"internal\"><lane id=\":C_13_0\" length=\"9.63\"/></edge>\n";
-        s += "<edge id=\":C_7\" function=\"internal\"><lane id=\":C_7_0\" length=\"15\"/></edge>\n";
-        s += "<connection from=\"in1\" to=\"out4\" via=\":C_8_0\"/>\n";
-        s += "<connection from=\":C_8\" to=\"out4\" via=\":C_13_0\"/>\n";
-        s += "<connection from=\":C_13\" to=\"out4\"/>\n";
-        s += "<connection from=\"in1\" to=\"out3\" via=\":C_7_0\"/>\n";
-        for (k, m) in (1..=4).flat_map(|k| (1..=4).map(move |m| (k, m))) {
-            if k != m && !(k == 1 && (m == 3 || m == 4)) {
-                s += &format!("<connection from=\"in{k}\" to=\"out{m}\"/>\n");
-            }
-        }
-        s += "</net>\n";
-        s
-    }
-
     /// Only overlaps of two SUMO-driven cars are left to SUMO; one with an ftic car stays.
     #[test]
     fn only_pairs_of_two_sumo_driven_cars_are_left_to_sumo() {
@@ -897,57 +952,29 @@ mod tests {
         assert_eq!(draw(0.25), (n, which));
     }
 
+    /// A lane too short for a car to appear on and still stop is refused by name; on longer
+    /// ones each car starts at its lane's start, or 200 m out.
     #[test]
-    fn internal_paths_are_followed_through_their_via_lanes() {
-        let lanes = Lanes::from_net(&net()).unwrap();
-        assert_eq!(lanes.in_len[1], 192.5);
-        let total = 4.5 + 9.63;
-        assert_eq!(lanes.internal[":C_8_0"], (total, 0.0));
-        assert_eq!(lanes.internal[":C_13_0"], (total, 4.5));
-        assert_eq!(lanes.internal[":C_7_0"], (15.0, 0.0));
-    }
-
-    /// A network the co-simulation cannot drive is refused with what it lacks: a second lane on
-    /// an arm, a missing route, an unregulated junction.
-    #[test]
-    fn a_network_that_is_not_the_four_arm_cross_says_what_it_lacks() {
-        let two_lanes = net().replace(
-            "<lane id=\"in2_0\" length=\"192.5\"/>",
-            "<lane id=\"in2_0\" length=\"192.5\"/><lane id=\"in2_1\" length=\"192.5\"/>",
+    fn cars_start_on_their_lanes_and_a_short_lane_is_refused() {
+        let site = crate::sumo::site::tests::cross_site();
+        let demand = Demand::poisson(0.1, 60.0, 1);
+        let mut s = demand.scenario(
+            crate::air::radio::ChannelConfig::Perfect,
+            ParamsOverride::default(),
         );
-        let e = Lanes::from_net(&two_lanes).unwrap_err();
-        assert_eq!(
-            e,
-            XmlError::LaneCount {
-                edge: "in2".into(),
-                lanes: 2
-            }
-        );
-        assert!(e.to_string().contains("one lane per arm"), "{e}");
-        let no_route = net().replace("<connection from=\"in2\" to=\"out4\"/>\n", "");
-        assert_eq!(
-            Lanes::from_net(&no_route).unwrap_err(),
-            XmlError::NoConnection { from: 2, to: 4 }
-        );
-        let unregulated =
-            net().replace("</net>", "<junction id=\"C\" type=\"unregulated\"/></net>");
-        assert_eq!(
-            Lanes::from_net(&unregulated).unwrap_err(),
-            XmlError::Unregulated("C".into())
-        );
-    }
-
-    #[test]
-    fn another_network_is_refused_by_name() {
-        let err =
-            Lanes::from_net("<net><edge id=\"a\"><lane id=\"a_0\" length=\"5\"/></edge></net>")
-                .unwrap_err();
-        assert_eq!(err, XmlError::MissingLane("in1_0".into()));
-        assert!(err.to_string().contains("four-arm"), "{err}");
-        assert!(matches!(
-            Lanes::from_net("not xml"),
-            Err(XmlError::Syntax(_))
-        ));
+        start_on_lanes(&mut s, &demand, &site).unwrap();
+        let first = site.lanes[0].length_m;
+        assert!(first < 200.0, "{first}");
+        for (car, t) in s.cars.iter().zip(&demand.trips) {
+            let lane = site.lanes[usize::from(t.clane - 1)].length_m;
+            assert_eq!(car.distance_m, lane.min(200.0));
+        }
+        let mut short = site.clone();
+        short.lanes[0].length_m = 20.0;
+        let e = start_on_lanes(&mut s, &demand, &short)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("lane in1_0 is 20.0 m long"), "{e}");
     }
 
     #[test]

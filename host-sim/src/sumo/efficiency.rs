@@ -17,11 +17,15 @@
 use crate::air::radio::Radio;
 use crate::error::SimError;
 use crate::judge::monitor::{Decided, RunReport};
+use crate::junction::Map;
 use crate::scenario::demand::{Demand, ARM_M, DESIRED_SPEED, STEP_S};
+use crate::scenario::lanes::by_numbers;
+use crate::scenario::seeded;
 use crate::scenario::ParamsOverride;
+use crate::sumo::site::Site;
 use crate::sumo::{JunctionControl, Sumo, SumoRun};
 use crate::world::RETIRE_AFTER_M;
-use ftic_core::{Arm, Params, Route};
+use ftic_core::Params;
 use plotters::prelude::*;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -100,20 +104,23 @@ impl Outcome {
 }
 
 /// ftic's free-flow time from the entry point to where a car retires, seconds: 200 m, its
-/// path through the intersection, its length and 200 m out, at its desired (cruise) speed.
-fn ftic_free_flow_s(route: Route, p: &Params) -> f64 {
-    let path = f64::from(route.path_length(p.vehicle.lane_width_m) + p.vehicle.car_length_m);
+/// path `path_m` through the junction, its length and 200 m out, at its desired (cruise) speed.
+fn ftic_free_flow_s(path_m: f32, p: &Params) -> f64 {
+    let path = f64::from(path_m + p.vehicle.car_length_m);
     (ARM_M + path + RETIRE_AFTER_M) / f64::from(p.vehicle.cruise_speed)
 }
 
-/// The ftic outcome of a run's report (its cars in demand order).
-pub fn ftic_outcome(demand: &Demand, report: &RunReport, p: &Params) -> Outcome {
+/// The ftic outcome of a run's report on junction `map` (its cars in demand order).
+pub fn ftic_outcome(demand: &Demand, report: &RunReport, p: &Params, map: &Map) -> Outcome {
     let mut trips = Vec::new();
     for (t, c) in demand.trips.iter().zip(&report.cars) {
-        let (Some(r), Some(route)) = (c.retired_slot, route_of(t.clane, t.nlane)) else {
+        let path = by_numbers(map, t.clane, t.nlane)
+            .and_then(|m| map.junction.movement(m))
+            .map(|m| m.length_m());
+        let (Some(r), Some(path)) = (c.retired_slot, path) else {
             continue;
         };
-        let ff = ftic_free_flow_s(route, p);
+        let ff = ftic_free_flow_s(path, p);
         let took = f64::from(r.saturating_sub(t.slot) + 1) * STEP_S;
         trips.push(CarTrip {
             due_s: t.depart_s(),
@@ -135,21 +142,25 @@ pub fn ftic_outcome(demand: &Demand, report: &RunReport, p: &Params) -> Outcome 
     }
 }
 
-fn route_of(clane: u8, nlane: u8) -> Option<Route> {
-    let arm = |k: u8| Arm::from_index(k.checked_sub(1)?);
-    Route::new(arm(clane)?, arm(nlane)?).ok()
-}
-
-/// Runs `demand` with ftic's cars over `radio`, in paper mode if `paper`.
-pub fn run_ftic(demand: &Demand, radio: Radio, paper: bool) -> Result<Outcome, SimError> {
+/// Runs `demand` on `junction` (a scenario's name of it; `None`: the paper's cross) with ftic's
+/// cars over `radio`, in paper mode if `paper`.
+pub fn run_ftic(
+    demand: &Demand,
+    junction: Option<&str>,
+    radio: Radio,
+    paper: bool,
+) -> Result<Outcome, SimError> {
     let params = ParamsOverride {
         paper_mode: Some(paper),
         ..Default::default()
     };
-    let scenario = demand.scenario(radio.channel(), params);
+    let scenario = demand
+        .scenario(radio.channel(), params)
+        .with_junction(junction.map(str::to_string));
     let p = scenario.params();
+    let map = scenario.map()?;
     let report = crate::world::World::new(&scenario, false)?.run_to_retirement();
-    Ok(ftic_outcome(demand, &report, &p))
+    Ok(ftic_outcome(demand, &report, &p, &map))
 }
 
 /// The SUMO outcome of a run.
@@ -174,22 +185,21 @@ pub fn sumo_outcome(demand: &Demand, run: &SumoRun) -> Outcome {
     }
 }
 
-/// Runs `demand` in SUMO under `control`, in a fresh directory under `work`.
+/// Runs `demand` in SUMO on `site` (the junction under one control), in a fresh directory
+/// under `work`.
 pub fn run_sumo(
     sumo: &Sumo,
     demand: &Demand,
-    control: JunctionControl,
+    site: &Site,
     work: &Path,
 ) -> Result<Outcome, SimError> {
     let dir = work.join(format!(
         "{}-{}-{}",
-        control.node_type(),
-        demand.rate_per_lane,
-        demand.seed
+        site.kind, demand.rate_per_lane, demand.seed
     ));
     std::fs::create_dir_all(&dir).map_err(|e| SimError::io(&dir, e))?;
-    let net = sumo.network(&dir, control)?;
-    let run = sumo.run(&net, demand, &dir)?;
+    let routes = site.demand_routes(demand, &Demand::sumo_vtype())?;
+    let run = sumo.run(&site.net, &routes, demand.duration_s, &dir)?;
     Ok(sumo_outcome(demand, &run))
 }
 
@@ -204,6 +214,9 @@ pub struct Plan {
     pub duration_s: f64,
     /// ftic in the paper's model ([`Params::paper`]) instead of the defaults.
     pub paper: bool,
+    /// The junction ([`Site::open`]'s spec: a built-in name or `NET.net.xml[#ID]`; `None`:
+    /// the paper's cross).
+    pub junction: Option<String>,
 }
 
 impl Plan {
@@ -306,10 +319,22 @@ pub fn cell(rate: f64, control: Control, demands: &[Demand], outcomes: &[Outcome
 
 /// Runs the whole plan: every rate, seed and control; SUMO's files go under `work`.
 pub fn run(plan: &Plan, sumo: &Sumo, work: &Path) -> Result<Vec<Cell>, SimError> {
+    let junction = plan.junction.as_deref();
+    let sites: Vec<(JunctionControl, Site)> = JunctionControl::ALL
+        .iter()
+        .map(|&c| {
+            Ok((
+                c,
+                Site::open(sumo, junction, &work.join(c.node_type()), Some(c))?,
+            ))
+        })
+        .collect::<Result<_, SimError>>()?;
+    let site = |c: JunctionControl| sites.iter().find(|(k, _)| *k == c).map(|(_, s)| s);
+    let choices = seeded::choices(junction);
     let mut cells = Vec::new();
     for &rate in &plan.rates {
         let demands: Vec<Demand> = (0..plan.seeds)
-            .map(|s| Demand::poisson(rate, plan.duration_s, s))
+            .map(|s| Demand::poisson_on(&choices, rate, plan.duration_s, s))
             .collect();
         let jobs: Vec<(Control, usize)> = Control::ALL
             .iter()
@@ -318,8 +343,11 @@ pub fn run(plan: &Plan, sumo: &Sumo, work: &Path) -> Result<Vec<Cell>, SimError>
         let outcomes: Vec<Outcome> = jobs
             .par_iter()
             .map(|&(c, i)| match c {
-                Control::Ftic(radio) => run_ftic(&demands[i], radio, plan.paper),
-                Control::Sumo(j) => run_sumo(sumo, &demands[i], j, work),
+                Control::Ftic(radio) => run_ftic(&demands[i], junction, radio, plan.paper),
+                Control::Sumo(j) => match site(j) {
+                    Some(s) => run_sumo(sumo, &demands[i], s, work),
+                    None => Err(SimError::Usage(format!("no site for {}", j.node_type()))),
+                },
             })
             .collect::<Result<_, _>>()?;
         for &c in &Control::ALL {
@@ -445,8 +473,37 @@ fn ratio_target(
     }
 }
 
-/// The goals and floors, each met or not.
-pub fn verdicts(cells: &[Cell]) -> Vec<Verdict> {
+/// The longest loss of `who` against twice `peer`'s at every rate up to `max_rate`.
+fn longest_wait_target(cells: &[Cell], who: Control, peer: Control, max_rate: f64) -> Verdict {
+    let mut met = true;
+    let mut detail = Vec::new();
+    for rate in rates(cells).into_iter().filter(|&r| r <= max_rate + 1e-9) {
+        if let (Some(a), Some(b)) = (find(cells, rate, who), find(cells, rate, peer)) {
+            let ok = a.max_loss_s <= 2.0 * b.max_loss_s;
+            met &= ok;
+            detail.push(format!(
+                "{rate}: {:.1} vs {:.1} ({})",
+                a.max_loss_s,
+                2.0 * b.max_loss_s,
+                if ok { "met" } else { "not met" }
+            ));
+        }
+    }
+    Verdict {
+        target: format!(
+            "{} longest loss ≤ 2 × {}'s up to {max_rate} cars/s per lane",
+            who.name(),
+            peer.name()
+        ),
+        level: "floor",
+        met,
+        detail: detail.join("; "),
+    }
+}
+
+/// The goals and floors, each met or not; the throughput goal at 0.2 cars/s per lane is
+/// 600 cars/h per incoming lane of a junction with `lanes` (2 400 on the paper's cross).
+pub fn verdicts(cells: &[Cell], lanes: usize) -> Vec<Verdict> {
     use Control::{Ftic, Sumo};
     use JunctionControl::{AllwayStop, TrafficLight};
     let mut v: Vec<Verdict> = [
@@ -460,11 +517,23 @@ pub fn verdicts(cells: &[Cell]) -> Vec<Verdict> {
     .into_iter()
     .map(|t| ratio_target(cells, t))
     .collect();
+    v.push(longest_wait_target(
+        cells,
+        Ftic(Radio::Perfect),
+        Sumo(AllwayStop),
+        0.15,
+    ));
     if let Some(c) = find(cells, 0.2, Ftic(Radio::Perfect)) {
-        let ok = c.throughput_per_h >= 2400.0 && c.unfinished == 0;
+        let goal = 600 * lanes;
+        let ok = c.throughput_per_h >= goal as f64 && c.unfinished == 0;
+        let goal = match goal {
+            g if g >= 1000 => format!("{} {:03}", g / 1000, g % 1000),
+            g => g.to_string(),
+        };
         v.push(Verdict {
-            target: "ftic perfect throughput ≥ 2 400 cars/h at 0.2 cars/s per lane, queue bounded"
-                .into(),
+            target: format!(
+                "ftic perfect throughput ≥ {goal} cars/h at 0.2 cars/s per lane, queue bounded"
+            ),
             level: "goal",
             met: ok,
             detail: format!(
@@ -504,15 +573,17 @@ pub fn verdict_list(v: &[Verdict]) -> String {
 
 /// The report `ftic-sim efficiency` prints: the mean-loss table, every cell, the verdicts.
 pub fn report(plan: &Plan, sumo: &Sumo, cells: &[Cell]) -> String {
+    let lanes = seeded::choices(plan.junction.as_deref()).len();
     format!(
-        "Mean time loss per car [s] ({} seeds × {} s of demand per rate, ftic {}, {}):\n\n{}\n{}\nTargets:\n{}",
+        "Mean time loss per car [s] on {} ({} seeds × {} s of demand per rate, ftic {}, {}):\n\n{}\n{}\nTargets:\n{}",
+        plan.junction.as_deref().unwrap_or("cross"),
         plan.seeds,
         plan.duration_s,
         if plan.paper { "in paper mode" } else { "with its defaults" },
         sumo.version,
         loss_table(cells),
         detail_table(cells),
-        verdict_list(&verdicts(cells))
+        verdict_list(&verdicts(cells, lanes))
     )
 }
 
@@ -648,14 +719,14 @@ mod tests {
                 nlane: 4,
             }],
         };
-        let o = run_ftic(&lone, Radio::Perfect, false).unwrap();
+        let o = run_ftic(&lone, None, Radio::Perfect, false).unwrap();
         assert_eq!(o.trips.len(), 1);
         let loss = o.trips[0].loss_s;
         assert!((0.0..STEP_S + 1e-9).contains(&loss), "{loss}");
         assert_eq!(o.served(60.0), 1);
         // a busy demand: someone waits, nobody collides
         let busy = Demand::poisson(0.1, 120.0, 3);
-        let o = run_ftic(&busy, Radio::Perfect, false).unwrap();
+        let o = run_ftic(&busy, None, Radio::Perfect, false).unwrap();
         assert_eq!(o.unfinished(), 0);
         assert_eq!((o.collisions, o.rear_end), (0, 0));
         assert!(o.trips.iter().any(|t| t.loss_s > 1.0));
@@ -684,7 +755,7 @@ mod tests {
             &[d],
             &[o(&[5.0, 5.0])],
         );
-        let v = verdicts(&[a, b]);
+        let v = verdicts(&[a, b], 4);
         let floor = v
             .iter()
             .find(|x| x.level == "floor" && x.target.contains("perfect"))

@@ -7,9 +7,10 @@
 
 pub mod cosim;
 pub mod efficiency;
+pub mod site;
 
 use crate::error::XmlError;
-use crate::scenario::demand::{Demand, ARM_M, STEP_S};
+use crate::scenario::demand::{ARM_M, STEP_S};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -174,14 +175,57 @@ impl Sumo {
         Ok(net)
     }
 
-    /// Runs `demand` on `net` in `dir` (headless, 100 ms steps, no teleporting, junction
-    /// collisions checked) and reads the trip records and the safety statistics back.
-    pub fn run(&self, net: &Path, demand: &Demand, dir: &Path) -> Result<SumoRun, SumoError> {
-        let routes = dir.join("demand.rou.xml");
+    /// Network `net` with junction `node` under `control`, written to `dir`: netconvert loads
+    /// it with a node file that sets the junction's type (its geometry, lanes and connections
+    /// stay), with turning speeds not limited by curvature as in [`Sumo::network`].
+    pub fn with_control(
+        &self,
+        net: &Path,
+        node: &str,
+        control: JunctionControl,
+        dir: &Path,
+    ) -> Result<PathBuf, SumoError> {
+        let name = control.node_type();
+        let patch = dir.join(format!("{name}.nod.xml"));
+        let out = dir.join(format!("{name}.net.xml"));
+        let node = node.replace('&', "&amp;").replace('"', "&quot;");
+        write(
+            &patch,
+            &format!("<nodes>\n  <node id=\"{node}\" type=\"{name}\"/>\n</nodes>\n"),
+        )?;
+        run_tool("netconvert", |c| {
+            c.arg("--sumo-net-file")
+                .arg(net)
+                .arg("--node-files")
+                .arg(&patch)
+                .args([
+                    "--junctions.limit-turn-speed",
+                    "-1",
+                    "--no-warnings",
+                    "true",
+                    "-o",
+                ])
+                .arg(&out);
+        })?;
+        Ok(out)
+    }
+
+    /// Runs the route file `routes` (`duration_s` of demand) on `net` in `dir` (headless,
+    /// 100 ms steps, no teleporting, junction collisions checked) and reads the trip records and
+    /// the safety statistics back.
+    pub fn run(
+        &self,
+        net: &Path,
+        routes: &str,
+        duration_s: f64,
+        dir: &Path,
+    ) -> Result<SumoRun, SumoError> {
         let tripinfo = dir.join("tripinfo.xml");
         let stats = dir.join("stats.xml");
-        write(&routes, &demand.sumo_routes())?;
-        let end = demand.duration_s + 3600.0;
+        let text = routes;
+        let routes = dir.join("demand.rou.xml");
+        write(&routes, text)?;
+        let end = duration_s + 3600.0;
         run_tool("sumo", |c| {
             c.arg("-n")
                 .arg(net)

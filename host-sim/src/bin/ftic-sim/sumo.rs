@@ -5,6 +5,7 @@ use crate::{exit, say, say_raw};
 use clap::Args;
 use ftic_host_sim::scenario::demand;
 use ftic_host_sim::scenario::source::Source;
+use ftic_host_sim::sumo::cosim::CosimDemand;
 use ftic_host_sim::{sumo::efficiency, SimError};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -18,12 +19,16 @@ pub struct SumoArgs {
     /// Seconds of demand.
     #[arg(long, default_value_t = 120.0)]
     duration: f64,
-    /// Your SUMO route file instead of --demand: every vehicle or trip must drive
-    /// `in<k> out<m>` (docs/SUMO.md); --demand's SEED and RADIO still apply.
+    /// Your SUMO route file instead of --demand: every vehicle or trip must drive one movement
+    /// of the junction (two edges, docs/SUMO.md); --demand's SEED and RADIO still apply.
     #[arg(long)]
     routes: Option<PathBuf>,
-    /// Your SUMO network instead of the one built here: the four-arm junction with edges
-    /// in1..in4, out1..out4 of one lane each (docs/SUMO.md).
+    /// A built-in junction (`ftic-sim list`; the paper's cross by default), or with --net the id
+    /// of the network's junction to run (default: its only one with more than two arms).
+    #[arg(long)]
+    junction: Option<String>,
+    /// Your SUMO network: ftic runs on its junction (`ftic-sim junction FILE` shows what it
+    /// reads), SUMO on the network itself.
     #[arg(long)]
     net: Option<PathBuf>,
     /// Start sumo-gui instead of sumo.
@@ -48,6 +53,7 @@ impl SumoArgs {
             demand,
             duration,
             routes,
+            junction,
             net,
             gui,
             humans,
@@ -64,24 +70,19 @@ impl SumoArgs {
             return Err(SimError::Usage("--duration must be positive".into()));
         }
         let demand = match routes {
-            Some(path) => {
-                let xml = std::fs::read_to_string(&path).map_err(|e| SimError::io(&path, e))?;
-                ftic_host_sim::scenario::demand::Demand::from_sumo_routes(&xml, seed).map_err(
-                    |source| {
-                        SimError::Sumo(ftic_host_sim::error::SumoError::Xml {
-                            path: path.clone(),
-                            source,
-                        })
-                    },
-                )?
-            }
-            None => ftic_host_sim::scenario::demand::Demand::poisson(rate, duration, seed),
+            Some(path) => CosimDemand::Routes { path, seed },
+            None => CosimDemand::Poisson {
+                rate,
+                duration_s: duration,
+                seed,
+            },
         };
         let opts = ftic_host_sim::sumo::cosim::CosimOptions {
             demand,
             radio,
             gui,
             net,
+            junction,
             dir: out,
             humans,
         };
@@ -115,6 +116,11 @@ pub struct EfficiencyArgs {
     /// Keep SUMO's network, route, tripinfo and statistics files under OUT/sumo.
     #[arg(long)]
     keep_sumo: bool,
+    /// The junction: a built-in one (`ftic-sim list`) or a SUMO network (`NET.net.xml`, or
+    /// `NET.net.xml#ID` for its junction ID); the paper's cross by default. ftic and SUMO's three
+    /// controls run it with the same demand per incoming lane.
+    #[arg(long)]
+    junction: Option<String>,
 }
 
 impl EfficiencyArgs {
@@ -127,12 +133,14 @@ impl EfficiencyArgs {
             paper_rules,
             out,
             keep_sumo,
+            junction,
         } = self;
         let plan = efficiency::Plan {
             rates,
             seeds,
             duration_s: duration,
             paper: paper_rules,
+            junction,
         };
         plan.validate()?;
         let sumo = ftic_host_sim::sumo::Sumo::find()?;
