@@ -1,6 +1,7 @@
-//! Eclipse SUMO as a peer: the same four-arm intersection as ftic's (one lane in and one out
-//! per arm, 200 m arms, 3.5 m lanes) under one of SUMO's own junction controls, driven by a
-//! [`Demand`]'s route file, headless, with its trip records read back. SUMO is a real
+//! Eclipse SUMO as a peer: a junction (the paper's cross, built here with one lane in and one
+//! out per arm, 200 m arms, 3.5 m lanes; or any junction of a SUMO network, [`site`]) under one
+//! of SUMO's own junction controls, driven by a [`crate::scenario::demand::Demand`]'s route
+//! file, headless, with its trip records read back; and ftic in SUMO ([`cosim`]). SUMO is a real
 //! dependency: `bench/sumo/run.sh` and `bench/efficiency/run.sh` install it from the
 //! distribution's packages; without it every function here fails with
 //! [`SumoError::NotInstalled`], never silently.
