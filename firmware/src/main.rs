@@ -16,6 +16,8 @@ mod board;
 mod conformance;
 #[cfg(feature = "signed")]
 mod crypto;
+#[cfg(feature = "cost")]
+mod five;
 #[cfg(feature = "hil")]
 mod hil;
 #[allow(dead_code)]

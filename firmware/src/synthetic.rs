@@ -5,6 +5,7 @@
 
 use crate::time_driver;
 use ftic_core::ecu::fixture::{self, Stage};
+use ftic_core::junction::model::{Junction, MovementId};
 
 /// Time counts of the measured step of `stage` at capacity `N` (0 if the fixture cannot be built).
 fn measure<const N: usize>(stage: Stage) -> u64 {
@@ -17,7 +18,29 @@ fn measure<const N: usize>(stage: Stage) -> u64 {
     time_driver::counts() - t0
 }
 
-/// Logs the costs in instructions (valid under `-icount shift=0`).
+/// Time counts of the measured step of `stage` at capacity `N` on movement `own` of junction
+/// `j` (0 if the fixture cannot be built).
+fn measure_on<const N: usize>(j: &Junction, own: MovementId, stage: Stage) -> u64 {
+    let Some(p) = fixture::prepare_on_junction::<N>(j, own, stage) else {
+        return 0;
+    };
+    let mut c = p.controller.clone();
+    let t0 = time_driver::counts();
+    let _ = p.step(&mut c);
+    time_driver::counts() - t0
+}
+
+/// The own movement of the `step on five` fixture (as the host's criterion group picks it): the
+/// first whose EXIT stage waits, its competitors' movements conflicting with it.
+fn own_on(j: &Junction) -> Option<MovementId> {
+    j.movement_ids().find(|&m| {
+        fixture::prepare_on_junction::<4>(j, m, Stage::Exit)
+            .is_some_and(|p| p.controller.phase() == ftic_core::Phase::Yield)
+    })
+}
+
+/// Logs the costs in instructions (valid under `-icount shift=0`): on the paper's cross, then on
+/// the largest junction of the set (`five`, built on the MCU from `five.rs`).
 pub fn report(ns_per_count: u64) {
     for stage in [Stage::Sd, Stage::Enter, Stage::Ack, Stage::Exit] {
         defmt::info!(
@@ -25,6 +48,23 @@ pub fn report(ns_per_count: u64) {
             stage.name(),
             measure::<2>(stage) * ns_per_count,
             measure::<8>(stage) * ns_per_count,
+            ns_per_count
+        );
+    }
+    let Some(j) = crate::five::build() else {
+        defmt::error!("the junction five does not build");
+        return;
+    };
+    let Some(own) = own_on(&j) else {
+        defmt::error!("no movement of five waits in the EXIT fixture");
+        return;
+    };
+    for stage in [Stage::Sd, Stage::Enter, Stage::Ack, Stage::Exit] {
+        defmt::info!(
+            "step on five {} cost: 2 peers {} instructions, 8 peers {} instructions (±{} at -icount shift=0)",
+            stage.name(),
+            measure_on::<2>(&j, own, stage) * ns_per_count,
+            measure_on::<8>(&j, own, stage) * ns_per_count,
             ns_per_count
         );
     }

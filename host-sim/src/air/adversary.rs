@@ -23,6 +23,7 @@
 //! signed frames are for (`docs/SECURITY.md`).
 
 use ftic_core::junction::geometry::Turn;
+use ftic_core::junction::model::{Junction, LaneId};
 use ftic_core::wire::message::{Sealed, Signature};
 use ftic_core::{Arm, Frame, MsgAck, MsgEnter, Route};
 use rand::{Rng, RngCore};
@@ -103,6 +104,9 @@ pub struct Heard<'a> {
     pub before: &'a [Option<Vec<u8>>],
     /// Per car, the first `MSGENTER` it sent (its round's), as bytes.
     pub first: &'a [Option<Vec<u8>>],
+    /// The junction the cars cross, if not the paper's cross (the map is public: a Sybil on a
+    /// free lane names one of its movements).
+    pub junction: Option<&'a Junction>,
 }
 
 /// What an adversary remembers from earlier slots: per car, the frame it sent in the last slot
@@ -129,6 +133,7 @@ impl Overheard {
             now,
             before: &self.before,
             first: &self.first,
+            junction: None,
         }
     }
 
@@ -251,17 +256,45 @@ fn sybils(heard: &Heard<'_>, r: usize) -> Vec<Option<Vec<u8>>> {
         };
         out.push(encode(uid, heard.slot, sybil, f.seal));
     }
-    if let Some(&arm) = Arm::ALL.iter().find(|a| !used.contains(a)) {
+    let free = match heard.junction {
+        Some(j) => free_movement(j, heard),
+        None => Arm::ALL
+            .iter()
+            .find(|a| !used.contains(a))
+            .map(|&arm| ftic_core::junction::cross::ids(Route::with_turn(arm, Turn::Straight))),
+    };
+    if let Some(ids) = free {
         let uid = SYBIL_UID + 100;
         // the map is public: the Sybil names the junction the cars it heard name
         let junction = (0..heard.now.len())
             .find_map(known)
             .map_or_else(ftic_core::junction::cross::default_digest, |e| e.junction);
-        let ids = ftic_core::junction::cross::ids(Route::with_turn(arm, Turn::Straight));
         let e = MsgEnter::new(uid, ids, junction, 0.0).ok();
         out.push(e.and_then(|e| encode(uid, heard.slot, e, None)));
     }
     out
+}
+
+/// A movement of junction `j` from an incoming lane no heard `MSGENTER` names (its lane ids),
+/// straight if that lane has one.
+fn free_movement(j: &Junction, heard: &Heard<'_>) -> Option<(LaneId, LaneId)> {
+    let used: Vec<LaneId> = (0..heard.now.len())
+        .filter_map(|k| known_frame(heard, k).and_then(|f| f.frame.enter))
+        .map(|e| e.from)
+        .collect();
+    let lane = j.incoming().iter().position(|l| !used.contains(&l.id))?;
+    let from = j.incoming().get(lane)?.id;
+    let of_lane: Vec<&ftic_core::junction::model::Movement> = j
+        .movements()
+        .iter()
+        .filter(|m| usize::from(m.from().index()) == lane)
+        .collect();
+    let m = of_lane
+        .iter()
+        .find(|m| m.turn() == Turn::Straight)
+        .or(of_lane.first())?;
+    let to = j.outgoing().get(usize::from(m.to().index()))?.id;
+    Some((from, to))
 }
 
 /// [`AttackClass::ForgedAck`]: `MSGACK`s of the other cars certifying what receiver `r`
@@ -320,6 +353,8 @@ pub struct AdversaryConfig {
 pub struct Adversary {
     config: AdversaryConfig,
     overheard: Overheard,
+    /// The junction, if not the paper's cross ([`Heard::junction`]).
+    junction: Option<std::sync::Arc<crate::junction::Map>>,
     /// Frames injected so far.
     pub injected: u32,
 }
@@ -330,7 +365,16 @@ impl Adversary {
         Adversary {
             config,
             overheard: Overheard::new(cars),
+            junction: None,
             injected: 0,
+        }
+    }
+
+    /// The same adversary on junction `map` (`None`: the paper's cross).
+    pub fn on_junction(self, map: Option<std::sync::Arc<crate::junction::Map>>) -> Adversary {
+        Adversary {
+            junction: map,
+            ..self
         }
     }
 
@@ -342,7 +386,8 @@ impl Adversary {
         now: &[Option<Vec<u8>>],
         rng: &mut impl RngCore,
     ) -> Vec<Vec<Vec<u8>>> {
-        let heard = self.overheard.heard(slot, now);
+        let mut heard = self.overheard.heard(slot, now);
+        heard.junction = self.junction.as_deref().map(|m| &m.junction);
         let mut inject = vec![Vec::new(); now.len()];
         for (r, inbox) in inject.iter_mut().enumerate() {
             if self.config.classes.is_empty() || self.injected >= self.config.budget {
@@ -400,6 +445,7 @@ mod tests {
             now: &now,
             before: &before,
             first: &first,
+            junction: None,
         };
         let decode = |b: &Vec<u8>| Frame::decode(b).unwrap();
         let replays = forgeries(&heard, 0, AttackClass::Replay);
@@ -425,5 +471,41 @@ mod tests {
             .collect();
         assert_eq!(lanes, vec![Arm::A2, Arm::A3]);
         assert!(sybils.iter().all(|b| decode(b).sender >= SYBIL_UID));
+    }
+
+    /// On another junction the Sybil on a free lane names a movement of that junction, from an
+    /// incoming lane no heard car names (not a cross lane, which the cars would drop unread).
+    #[test]
+    fn a_sybil_on_a_free_lane_names_a_movement_of_the_junction() {
+        let Some(Ok(t)) = crate::junction::builtin("t") else {
+            panic!("t does not load");
+        };
+        let j = &t.junction;
+        let m = j.movements()[0];
+        let ids = (
+            j.incoming()[usize::from(m.from().index())].id,
+            j.outgoing()[usize::from(m.to().index())].id,
+        );
+        let e = MsgEnter::new(1, ids, j.digest(), 4.0).unwrap();
+        let now = [encode(1, 3, e, None)];
+        let heard = Heard {
+            slot: 3,
+            now: &now,
+            before: &now,
+            first: &now,
+            junction: Some(j),
+        };
+        let sybils = forgeries(&heard, 1, AttackClass::Sybil);
+        let free: Vec<MsgEnter> = sybils
+            .iter()
+            .filter_map(|b| Frame::decode(b).ok()?.enter)
+            .filter(|e| e.uid == SYBIL_UID + 100)
+            .collect();
+        assert_eq!(free.len(), 1, "{sybils:?}");
+        let (from, to) = (free[0].from, free[0].to);
+        assert_ne!(from, ids.0);
+        let (fin, tout) = (j.incoming_lane(from).unwrap(), j.outgoing_lane(to).unwrap());
+        assert!(j.movement_between(fin, tout).is_some());
+        assert_eq!(free[0].junction, j.digest());
     }
 }

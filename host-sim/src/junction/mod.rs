@@ -7,6 +7,7 @@ pub mod file;
 pub mod plane;
 pub mod polyline;
 pub mod report;
+pub mod rust_source;
 pub mod sumo_net;
 
 pub mod zones;

@@ -363,7 +363,11 @@ impl World {
             view_phases: Vec::new(),
             adversary: scenario.adversary.clone().map(|a| {
                 let rng = ChaCha8Rng::seed_from_u64(scenario.seed ^ ADVERSARY_SEED);
-                (Adversary::new(a, scenario.cars.len()), rng)
+                let junction = (!cross).then(|| Arc::clone(&map));
+                (
+                    Adversary::new(a, scenario.cars.len()).on_junction(junction),
+                    rng,
+                )
             }),
             scenario: scenario.clone(),
             params,

@@ -56,6 +56,7 @@ fn forged(h: &Harness, first: &[Option<Vec<u8>>], r: usize, class: AttackClass) 
         now: &h.sent,
         before: &[None, None],
         first,
+        junction: None,
     };
     forgeries(&heard, r, class)
 }

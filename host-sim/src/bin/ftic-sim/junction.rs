@@ -18,6 +18,10 @@ pub struct JunctionArgs {
     /// Write an SVG of the lanes, paths and zones here.
     #[arg(long)]
     svg: Option<PathBuf>,
+    /// Write the junction as Rust source for a `no_std` target here (constant tables and a
+    /// `build()` through the core's builder: what the firmware's cost image measures on).
+    #[arg(long)]
+    rust: Option<PathBuf>,
 }
 
 impl JunctionArgs {
@@ -33,6 +37,11 @@ impl JunctionArgs {
                 ))
             })?;
             std::fs::write(path, svg).map_err(|e| SimError::io(path, e))?;
+        }
+        if let Some(path) = &self.rust {
+            let command = format!("ftic-sim junction {} --rust", self.source);
+            let text = junction::rust_source::rust_source(&map, &command);
+            std::fs::write(path, text).map_err(|e| SimError::io(path, e))?;
         }
         Ok(ExitCode::SUCCESS)
     }
