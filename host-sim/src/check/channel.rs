@@ -9,11 +9,11 @@
 use crate::air::radio::ChannelConfig;
 use crate::car::human::Driver;
 use crate::check::grid::grid;
-use crate::check::parts::{every_frame_lost, route_pairs};
-use crate::scenario::{CarConfig, Scenario};
+use crate::check::parts::{every_frame_lost, Move, Site};
+use crate::scenario::Scenario;
 use crate::senses::sensor_faults::SensorFault;
 use crate::senses::sensors::{SensorConfig, SENSOR_CHANNELS};
-use ftic_core::{Params, Route};
+use ftic_core::Params;
 
 /// What the grid covers, as `ftic-sim check` prints it.
 pub const DESCRIPTION: &str = "channels: 1 connected car with a sensor channel stuck (slot 1, 40) or blind to the other's arm, a healthy second channel, the other car connected (perfect, lost) or without V2V, every route pair, 4 offsets";
@@ -32,30 +32,34 @@ enum Other {
 /// Arrival offsets of the other car, metres farther out.
 const OFFSETS: [f64; 4] = [-10.0, 0.0, 6.0, 15.0];
 
-/// The scenarios of the grid with `channels` sensor channels per car, `params` as overrides.
+/// The scenarios of the grid on the paper's cross with `channels` sensor channels per car,
+/// `params` as overrides.
 pub fn grid(params: &Params, channels: u8) -> Vec<Scenario> {
+    grid_on(&Site::cross(), params, channels)
+}
+
+/// The scenarios of the grid on `site`'s junction (every ordered pair of movements from two
+/// lanes; the blind fault blinds the own car to the other's incoming lane).
+pub fn grid_on(site: &Site, params: &Params, channels: u8) -> Vec<Scenario> {
     let mut out = Vec::new();
-    for [own, other] in route_pairs() {
+    for [own, other] in site.pairs() {
         let faults = [
             SensorFault::Stuck { at: 1 },
             SensorFault::Stuck { at: 40 },
-            SensorFault::Blind {
-                arm: other.clane().index() + 1,
-            },
+            SensorFault::Blind { arm: other.clane },
         ];
         for fault in faults {
             for kind in [Other::Connected, Other::Lost, Other::Human] {
                 for offset in OFFSETS {
                     let n = out.len();
-                    out.push(scenario(
-                        params,
+                    let run = Run {
                         channels,
-                        [own, other],
+                        moves: [&own, &other],
                         fault,
-                        kind,
+                        other: kind,
                         offset,
-                        n,
-                    ));
+                    };
+                    out.push(run.scenario(params, n).with_junction(site.junction.clone()));
                 }
             }
         }
@@ -63,39 +67,43 @@ pub fn grid(params: &Params, channels: u8) -> Vec<Scenario> {
     out
 }
 
-fn scenario(
-    params: &Params,
+/// One run of the grid.
+struct Run<'a> {
     channels: u8,
-    routes: [Route; 2],
+    moves: [&'a Move; 2],
     fault: SensorFault,
     other: Other,
     offset: f64,
-    n: usize,
-) -> Scenario {
-    let mut own = CarConfig::on_route(1, routes[0], 100.0, 10.0);
-    own.sensor_fault = fault;
-    let mut second = CarConfig::on_route(2, routes[1], 100.0 + offset, 10.0);
-    if other == Other::Human {
-        second.driver = Driver::Constant;
+}
+
+impl Run<'_> {
+    fn scenario(&self, params: &Params, n: usize) -> Scenario {
+        let (fault, other, offset, channels) = (self.fault, self.other, self.offset, self.channels);
+        let mut own = self.moves[0].car(1, 100.0, 10.0);
+        own.sensor_fault = fault;
+        let mut second = self.moves[1].car(2, 100.0 + offset, 10.0);
+        if other == Other::Human {
+            second.driver = Driver::Constant;
+        }
+        let channel = if other == Other::Lost {
+            every_frame_lost(&[1, 2])
+        } else {
+            ChannelConfig::Perfect
+        };
+        Scenario::new(format!("channels-{n}"), vec![own, second])
+            .with_description(format!(
+                "{} with {fault:?}, {} {other:?} offset {offset} m, {channels} channels",
+                self.moves[0].name, self.moves[1].name
+            ))
+            .with_seed(n as u64)
+            .with_max_slots(1500)
+            .with_params(crate::check::parts::overrides(params))
+            .with_sensors(SensorConfig {
+                channels,
+                ..SensorConfig::default()
+            })
+            .with_channel(channel)
     }
-    let channel = if other == Other::Lost {
-        every_frame_lost(&[1, 2])
-    } else {
-        ChannelConfig::Perfect
-    };
-    Scenario::new(format!("channels-{n}"), vec![own, second])
-        .with_description(format!(
-            "{} with {fault:?}, {} {other:?} offset {offset} m, {channels} channels",
-            routes[0], routes[1]
-        ))
-        .with_seed(n as u64)
-        .with_max_slots(1500)
-        .with_params(crate::check::parts::overrides(params))
-        .with_sensors(SensorConfig {
-            channels,
-            ..SensorConfig::default()
-        })
-        .with_channel(channel)
 }
 
 grid!(

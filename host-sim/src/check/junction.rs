@@ -100,8 +100,9 @@ pub fn run(cases: &[CheckCase]) -> Vec<CheckReport> {
 }
 
 /// The simulator grids that run on any junction with paths, as `ftic-sim check --junction`
-/// runs them on `site`: the mixed-traffic, clock, sensor and map grids over every pair of its
-/// movements from two different lanes (the cross's other grids name the cross's routes).
+/// runs them on `site`: the mixed-traffic, clock, sensor, map, sensor-channel and route grids
+/// over every pair of its movements from two different lanes (the cross's pipeline, sight,
+/// follow, standing and holding grids still name the cross's routes).
 pub fn grids(
     site: &super::parts::Site,
     params: &Params,
@@ -123,6 +124,18 @@ pub fn grids(
         (
             super::map::DESCRIPTION,
             GridReport::run(&super::map::grid_on(site, params)),
+        ),
+        (
+            super::channel::DESCRIPTION,
+            GridReport::run(&super::channel::grid_on(
+                site,
+                params,
+                crate::senses::sensors::SENSOR_CHANNELS,
+            )),
+        ),
+        (
+            super::route::DESCRIPTION,
+            GridReport::run(&super::route::grid_on(site, params)),
         ),
     ]
 }

@@ -61,6 +61,8 @@ pub struct Move {
     pub nlane: u8,
     /// Its name.
     pub name: String,
+    /// Its turn.
+    pub turn: Turn,
 }
 
 impl Move {
@@ -102,18 +104,22 @@ impl Site {
     }
 
     fn of(junction: Option<String>, map: &crate::junction::Map) -> Site {
-        let name = |clane: u8, nlane: u8| {
+        let movement = |clane: u8, nlane: u8| {
             crate::scenario::lanes::by_numbers(map, clane, nlane)
-                .map_or_else(String::new, |m| map.movement_name(m))
+                .and_then(|m| Some((map.movement_name(m), map.junction.movement(m)?.turn())))
         };
         let moves = (1..=u8::MAX)
             .zip(map.choices())
             .map(|(clane, to)| {
                 to.into_iter()
-                    .map(|nlane| Move {
-                        clane,
-                        nlane,
-                        name: name(clane, nlane),
+                    .filter_map(|nlane| {
+                        let (name, turn) = movement(clane, nlane)?;
+                        Some(Move {
+                            clane,
+                            nlane,
+                            name,
+                            turn,
+                        })
                     })
                     .collect()
             })

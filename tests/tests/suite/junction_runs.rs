@@ -127,7 +127,9 @@ fn generated_traffic_on_every_junction_of_the_set_is_safe() {
 /// phantom cases cost liveness on a junction, docs/JUNCTIONS.md, "Limits").
 #[test]
 fn the_simulator_grids_hold_on_a_junction() {
-    use ftic_host_sim::check::{clock, grid::GridReport, map, mixed, parts::Site, sensor};
+    use ftic_host_sim::check::{
+        channel, clock, grid::GridReport, map, mixed, parts::Site, route, sensor,
+    };
     let site = Site::on("t").unwrap();
     let p = ftic_core::Params::unsigned().with_max_failures(3);
     let slice = |g: Vec<Scenario>, every: usize| -> Vec<Scenario> {
@@ -138,6 +140,8 @@ fn the_simulator_grids_hold_on_a_junction() {
         ("mixed", slice(mixed::grid_on(&site, &p), 29)),
         ("clock", slice(clock::grid_on(&site, &p), 113)),
         ("maps", slice(map::grid_on(&site, &p), 3)),
+        ("channels", slice(channel::grid_on(&site, &p, 2), 13)),
+        ("routes", slice(route::grid_on(&site, &p), 97)),
     ] {
         let r = GridReport::run(&g);
         assert!(r.runs >= 60, "{name}: {r}");
@@ -149,6 +153,10 @@ fn the_simulator_grids_hold_on_a_junction() {
         (0, 0, 0),
         "sensors: {r}"
     );
+    // the channel grid can fail on a junction: with one sensor channel a stuck or blind sensor
+    // is the car's whole view, and it collides; the second channel is what passes it
+    let one = GridReport::run(&slice(channel::grid_on(&site, &p, 1), 13));
+    assert!(one.collisions > 0, "channels, one: {one}");
 }
 
 /// Past its path a car is on its outgoing lane, before its line on its incoming lane — SUMO's

@@ -80,11 +80,12 @@ impl CheckArgs {
             if no_grids {
                 return Ok(exit(violations == 0));
             }
-            if junction_id.is_some() {
-                say!("the simulator grids run on a scenario's junction, which names no --junction-id: not run");
-                return Ok(exit(violations == 0));
-            }
-            let site = check::parts::Site::on(&source)?;
+            // a scenario names one junction of a network as NET.net.xml#ID
+            let spec = match &junction_id {
+                Some(id) => format!("{source}#{id}"),
+                None => source.clone(),
+            };
+            let site = check::parts::Site::on(&spec)?;
             for (what, r) in check::junction::grids(&site, &params) {
                 say!("{what}: {r}");
                 violations += r.violations();
