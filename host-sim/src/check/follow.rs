@@ -4,15 +4,15 @@
 //! constant 1 or 3 m/s, a stop-and-go human, a gap-accepting human, a connected car slowed
 //! inside by a human at 1 m/s that merges onto its outgoing lane ahead of it), the follower 10 to
 //! 60 m behind at 10 m/s, no radio and a perfect channel: one run of the full simulator (noisy
-//! sensors, the monitor's footprints in the plane). Every run must end with no collision, no
+//! sensors, the monitor's footprints in the plane). On the cross arm 1's routes (the other arms
+//! are turned copies); on another junction ([`grid_on`]) every incoming lane. Every run must end with no collision, no
 //! rear-end contact and every car across.
 
 use crate::car::human::Driver;
 use crate::check::grid::grid;
-use crate::check::parts::channel_run;
+use crate::check::parts::{channel_run, Move, Site};
 use crate::scenario::{CarConfig, Scenario};
-use ftic_core::junction::geometry::{Arm, Turn};
-use ftic_core::{Params, Route};
+use ftic_core::Params;
 
 /// What the grid covers, as `ftic-sim check` prints it.
 pub const DESCRIPTION: &str = "path following: a connected follower behind a slow leader of its own arm, every pair of routes of one arm, the leader a human (constant 1 or 3 m/s, stop-and-go, gap-accepting) or a connected car slowed inside by a 1 m/s human ahead, follower 10..=60 m behind, no radio and perfect";
@@ -42,15 +42,18 @@ impl Leader {
     ];
 }
 
-/// The turns in the grid's order.
-const TURNS: [Turn; 3] = [Turn::Right, Turn::Straight, Turn::Left];
-
 /// The cars of one run: the leader 1 on `lead`, 20 m before its line; the connected follower 2
-/// on `follow`, `behind` metres farther at 10 m/s; for [`Leader::Slowed`] the slow human 3 from
-/// the next arm whose route leads onto the leader's outgoing lane, 6 m before its line.
-fn cars(lead: Route, follow: Route, leader: Leader, behind: f64) -> Vec<CarConfig> {
+/// on `follow`, `behind` metres farther at 10 m/s; for [`Leader::Slowed`] the slow human 3 on
+/// `onto` (a movement of another lane onto the leader's outgoing lane), 6 m before its line.
+fn cars(
+    lead: &Move,
+    follow: &Move,
+    leader: Leader,
+    behind: f64,
+    onto: Option<&Move>,
+) -> Vec<CarConfig> {
     let human = |d: Driver, v: f64| {
-        let mut c = CarConfig::on_route(1, lead, 20.0, v);
+        let mut c = lead.car(1, 20.0, v);
         c.driver = d;
         c
     };
@@ -58,39 +61,54 @@ fn cars(lead: Route, follow: Route, leader: Leader, behind: f64) -> Vec<CarConfi
         Leader::Constant(v) => human(Driver::Constant, f64::from(v)),
         Leader::StopGo => human(Driver::StopGo, 3.0),
         Leader::Gap => human(Driver::Gap, 5.0),
-        Leader::Slowed => CarConfig::on_route(1, lead, 20.0, 8.0),
+        Leader::Slowed => lead.car(1, 20.0, 8.0),
     }];
-    cars.push(CarConfig::on_route(2, follow, 20.0 + behind, 10.0));
-    if leader == Leader::Slowed {
-        let onto = Arm::ALL
-            .into_iter()
-            .filter(|&a| a != lead.clane())
-            .flat_map(|a| TURNS.map(|t| Route::with_turn(a, t)))
-            .find(|r| r.nlane() == lead.nlane());
-        if let Some(r) = onto {
-            let mut h = CarConfig::on_route(3, r, 6.0, 1.0);
-            h.driver = Driver::Constant;
-            cars.push(h);
-        }
+    cars.push(follow.car(2, 20.0 + behind, 10.0));
+    if let (Leader::Slowed, Some(r)) = (leader, onto) {
+        let mut h = r.car(3, 6.0, 1.0);
+        h.driver = Driver::Constant;
+        cars.push(h);
     }
     cars
 }
 
-/// The scenarios of the grid, with `params` as overrides.
+/// The first movement of another lane than `lead`'s that ends on `lead`'s outgoing lane.
+fn onto<'a>(site: &'a Site, lead: &Move) -> Option<&'a Move> {
+    site.moves
+        .iter()
+        .flatten()
+        .find(|m| m.clane != lead.clane && m.nlane == lead.nlane)
+}
+
+/// The scenarios of the grid on the paper's cross (arm 1's routes: the others are turned
+/// copies), with `params` as overrides.
 pub fn grid(params: &Params) -> Vec<Scenario> {
+    grid_on(&Site::cross(), &[1], params)
+}
+
+/// The scenarios of the grid on `site`'s junction, for the incoming lanes numbered `lanes`
+/// (every pair of movements of one lane, leader and follower).
+pub fn grid_on(site: &Site, lanes: &[u8], params: &Params) -> Vec<Scenario> {
     let mut out = Vec::new();
-    for lead in TURNS.map(|t| Route::with_turn(Arm::A1, t)) {
-        for follow in TURNS.map(|t| Route::with_turn(Arm::A1, t)) {
-            for leader in Leader::ALL {
-                for silent in [true, false] {
-                    for k in 0..=10 {
-                        let behind = 10.0 + 5.0 * f64::from(k);
-                        let n = out.len();
-                        let what = format!(
-                            "leader {leader:?} on {lead}, follower on {follow} {behind} m behind"
-                        );
-                        let cars = cars(lead, follow, leader, behind);
-                        out.push(channel_run("follow", n, what, silent, params, cars));
+    for &lane in lanes {
+        let Some(moves) = site.moves.get(usize::from(lane.saturating_sub(1))) else {
+            continue;
+        };
+        for lead in moves {
+            for follow in moves {
+                for leader in Leader::ALL {
+                    for silent in [true, false] {
+                        for k in 0..=10 {
+                            let behind = 10.0 + 5.0 * f64::from(k);
+                            let n = out.len();
+                            let what = format!(
+                                "leader {leader:?} on {}, follower on {} {behind} m behind",
+                                lead.name, follow.name
+                            );
+                            let cars = cars(lead, follow, leader, behind, onto(site, lead));
+                            let s = channel_run("follow", n, what, silent, params, cars);
+                            out.push(s.with_junction(site.junction.clone()));
+                        }
                     }
                 }
             }

@@ -101,13 +101,15 @@ pub fn run(cases: &[CheckCase]) -> Vec<CheckReport> {
 
 /// The simulator grids that run on any junction with paths, as `ftic-sim check --junction`
 /// runs them on `site`: the mixed-traffic, clock, sensor, map, sensor-channel and route grids
-/// over every pair of its movements from two different lanes (the cross's pipeline, sight,
-/// follow, standing and holding grids still name the cross's routes).
+/// over every pair of its movements from two different lanes, and path following on every
+/// incoming lane (the cross's pipeline, sight, standing and holding grids still name the
+/// cross's routes).
 pub fn grids(
     site: &super::parts::Site,
     params: &Params,
 ) -> Vec<(&'static str, super::grid::GridReport)> {
     use super::grid::GridReport;
+    let every_lane: Vec<u8> = (1..=u8::MAX).take(site.moves.len()).collect();
     vec![
         (
             super::mixed::DESCRIPTION,
@@ -136,6 +138,10 @@ pub fn grids(
         (
             super::route::DESCRIPTION,
             GridReport::run(&super::route::grid_on(site, params)),
+        ),
+        (
+            super::follow::DESCRIPTION,
+            GridReport::run(&super::follow::grid_on(site, &every_lane, params)),
         ),
     ]
 }

@@ -128,7 +128,7 @@ fn generated_traffic_on_every_junction_of_the_set_is_safe() {
 #[test]
 fn the_simulator_grids_hold_on_a_junction() {
     use ftic_host_sim::check::{
-        channel, clock, grid::GridReport, map, mixed, parts::Site, route, sensor,
+        channel, clock, follow, grid::GridReport, map, mixed, parts::Site, route, sensor,
     };
     let site = Site::on("t").unwrap();
     let p = ftic_core::Params::unsigned().with_max_failures(3);
@@ -142,6 +142,7 @@ fn the_simulator_grids_hold_on_a_junction() {
         ("maps", slice(map::grid_on(&site, &p), 3)),
         ("channels", slice(channel::grid_on(&site, &p, 2), 13)),
         ("routes", slice(route::grid_on(&site, &p), 97)),
+        ("follow", slice(follow::grid_on(&site, &[1, 2, 3], &p), 5)),
     ] {
         let r = GridReport::run(&g);
         assert!(r.runs >= 60, "{name}: {r}");
@@ -197,4 +198,31 @@ fn cars_off_the_junction_are_on_their_lanes() {
     let s = seeded::scenario_with(Kind::MixedRounds(0.25), &faults, 76690);
     let (r, _) = ftic_host_sim::run(&s, false).unwrap();
     assert!(r.is_safe(), "{r:?}");
+}
+
+/// On a junction too it is the path-following rule (PROTOCOL §17) that keeps a follower off a
+/// slow leader of its own lane inside the junction: without it a slice of the grid on `t`
+/// collides or runs into its leader.
+#[test]
+fn path_following_keeps_a_follower_off_its_leader_on_a_junction() {
+    use ftic_host_sim::check::{follow, grid::GridReport, parts::Site};
+    let site = Site::on("t").unwrap();
+    let on = ftic_core::Params::unsigned();
+    let off = ftic_core::Params {
+        rules: ftic_core::Rules {
+            path_following: false,
+            ..on.rules
+        },
+        ..on
+    };
+    let slice = |p: &ftic_core::Params| -> Vec<Scenario> {
+        follow::grid_on(&site, &[1, 2, 3], p)
+            .into_iter()
+            .step_by(7)
+            .collect()
+    };
+    let with = GridReport::run(&slice(&on));
+    assert_eq!(with.violations(), 0, "{with}");
+    let without = GridReport::run(&slice(&off));
+    assert!(without.collisions + without.rear_end > 0, "{without}");
 }
