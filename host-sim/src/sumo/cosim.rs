@@ -8,13 +8,15 @@
 //! SUMO — and `setSpeed(v + a·T)` with ballistic integration, the world's own kinematics),
 //! steps SUMO, and reads the positions back.
 //!
-//! The junction is built as `priority`, not `unregulated`: on an `unregulated` junction SUMO
-//! 1.15 computes no foe lanes, and then neither its collision check nor its SSM device sees two
-//! cars that cross each other inside the junction (tried: two cars driven into each other at
-//! 10 m/s, 0 collisions reported). With speed mode 0 the priority rules bind nobody, and the foe
-//! lanes are there for the oracle; [`oracle_self_test`] drives that very crash before every
-//! co-simulation and fails the run if SUMO does not see it. A car gets its controller when it
-//! enters the 200 m arm and loses it when SUMO lets it leave at the end of its route.
+//! The junction runs on its [`Site`] (the paper's cross on the network built here, any other on
+//! its own). It must not be `unregulated` (the cross's is built as `priority`; another is
+//! refused): on an `unregulated` junction SUMO 1.15 computes no foe lanes, and then neither its
+//! collision check nor its SSM device sees two cars that cross each other inside the junction
+//! (tried: two cars driven into each other at 10 m/s, 0 collisions reported). With speed mode 0
+//! the priority rules bind nobody, and the foe lanes are there for the oracle;
+//! [`oracle_self_test`] drives such a crash before every co-simulation and fails the run if SUMO
+//! does not see it. A car gets its controller when it appears at the start of its incoming lane
+//! (200 m before the line at most) and loses it when SUMO lets it leave at the end of its route.
 //!
 //! SUMO checks every pair for collisions, junctions included (`--collision.check-junctions`,
 //! `--collision.mingap-factor 0`: only touching counts, as in ftic's monitor), and its SSM
@@ -148,8 +150,9 @@ pub struct CosimReport {
     /// ftic's own monitor on the same run (without the pairs of [`CosimReport::sumo_pairs`]).
     pub ftic: RunReport,
     /// Overlaps ftic's monitor saw between two cars that SUMO drives itself, left out of
-    /// `ftic`: nothing ftic decided, and ftic sees them on its own subsection grid, onto which
-    /// their positions in SUMO's larger junction are mapped; SUMO's oracle judges them.
+    /// `ftic`: nothing ftic decided, and on the paper's cross ftic sees them on the paper's
+    /// paths, onto which their positions in SUMO's larger junction are mapped; SUMO's oracle
+    /// judges them.
     pub sumo_pairs: usize,
     /// The oracle's self-test before the run ([`oracle_self_test`]).
     pub oracle: OracleCheck,
@@ -294,8 +297,7 @@ impl Mover {
             let i = rec.index;
             let accel = f64::from(rec.out.decision.accel);
             if self.added.insert(i) {
-                let length = self.ends(&cars[i])?.0.length_m;
-                self.insert(&cars[i], length)?;
+                self.insert(&cars[i])?;
             }
             let car = &cars[i];
             if car.driver.is_human() || !self.seen.contains(&i) {
@@ -345,9 +347,10 @@ impl Mover {
     }
 
     /// Adds car `car` to SUMO on its movement's route, its front where it is on its incoming
-    /// lane (`length` long).
-    fn insert(&mut self, car: &SimCar, length: f64) -> Result<(), SumoError> {
+    /// lane.
+    fn insert(&mut self, car: &SimCar) -> Result<(), SumoError> {
         let (from, to) = self.ends(car)?;
+        let length = from.length_m;
         let lanes = (from.index().to_string(), to.index().to_string());
         let route = Site::route_id(car.vehicle.way.movement);
         let c = &mut self.session.client;

@@ -41,6 +41,8 @@ impl SumoLane {
 /// with its length.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SumoPath {
+    /// Its incoming and outgoing lane, as indices into [`Site::lanes`].
+    pub ends: (usize, usize),
     /// The internal lanes and their lengths, metres.
     pub lanes: Vec<(String, f64)>,
 }
@@ -163,12 +165,13 @@ impl Site {
                 .ok_or_else(|| at(&format!("lane {id} is not in {}", net.display())))?;
             lanes.push(SumoLane { id, length_m });
         }
-        let lane = |id| map.lanes.iter().position(|l| l.id == id).map(|i| &lanes[i]);
+        let index = |id| map.lanes.iter().position(|l| l.id == id);
         let mut paths = Vec::new();
         for (k, m) in map.movements.iter().enumerate() {
-            let (Some(from), Some(to)) = (lane(m.from), lane(m.to)) else {
+            let (Some(a), Some(b)) = (index(m.from), index(m.to)) else {
                 return Err(at(&format!("movement {k} names a lane the map lacks")));
             };
+            let (from, to) = (&lanes[a], &lanes[b]);
             let via = net_lanes
                 .via
                 .get(&(from.id.clone(), to.id.clone()))
@@ -184,7 +187,10 @@ impl Site {
                 .iter()
                 .map(|v| (v.clone(), net_lanes.length.get(v).copied().unwrap_or(0.0)))
                 .collect();
-            paths.push(SumoPath { lanes });
+            paths.push(SumoPath {
+                ends: (a, b),
+                lanes,
+            });
         }
         Ok(Site {
             spec,
@@ -199,12 +205,8 @@ impl Site {
 
     /// Movement `m`'s incoming and outgoing lanes in SUMO.
     pub fn ends(&self, m: MovementId) -> Option<(&SumoLane, &SumoLane)> {
-        let mv = self.map.movements.get(usize::from(m.index()))?;
-        let lane = |id| {
-            let i = self.map.lanes.iter().position(|l| l.id == id)?;
-            self.lanes.get(i)
-        };
-        Some((lane(mv.from)?, lane(mv.to)?))
+        let (a, b) = self.paths.get(usize::from(m.index()))?.ends;
+        Some((self.lanes.get(a)?, self.lanes.get(b)?))
     }
 
     /// The movement of a demand's trip (its lanes by number, [`crate::scenario::lanes::by_numbers`]).
