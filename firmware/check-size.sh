@@ -1,23 +1,24 @@
 #!/usr/bin/env bash
-# Fixed-memory audit of the release image: compares text/data/bss with the checked-in
-# ftic-firmware.size (fails on growth past MARGIN percent) and checks the budgets:
-# application flash (text minus the golden vectors) <= 64 KiB, static RAM (data + bss) <= 16 KiB.
-# Usage: firmware/check-size.sh [--update | --budget-only]   (BUDGET=bytes overrides the 64 KiB
-# application flash budget — the signed and the ECU-in-the-loop images' is 128 KiB, docs/MEMORY.md; ELF=path overrides the image; with
+# Fixed-memory audit of the release image (the signed product image, `cargo build --release`):
+# compares text/data/bss with the checked-in ftic-firmware.size (fails on growth past MARGIN
+# percent) and checks the budgets (docs/MEMORY.md): application flash (text minus the golden
+# vectors) <= 128 KiB, static RAM (data + bss) <= 16 KiB.
+# Usage: firmware/check-size.sh [--update | --budget-only]   (BUDGET=bytes overrides the 128 KiB
+# application flash budget — the unsigned image's is 64 KiB; ELF=path overrides the image; with
 # --budget-only only the budgets are checked, not the growth against ftic-firmware.size; NO_VECTORS=1
-# for an image without the golden vectors, such as the ECU-in-the-loop image; SIGNED=1 for the signed
-# image, which also holds the signed runs' vectors, vectors/*_signed.bin)
+# for an image without the golden vectors, such as the ECU-in-the-loop image; UNSIGNED=1 for the
+# unsigned image, which holds only the unsigned runs' vectors, not vectors/*_signed.bin)
 set -euo pipefail
 cd "$(dirname "$0")"
 MARGIN="${MARGIN:-5}"
-BUDGET="${BUDGET:-65536}"
+BUDGET="${BUDGET:-131072}"
 elf=${ELF:-target/thumbv7em-none-eabihf/release/ftic-firmware}
 size_tool=$(command -v arm-none-eabi-size || command -v llvm-size)
 read -r text data bss _ < <("$size_tool" "$elf" | awk 'NR==2 {print $1, $2, $3, $4}')
-if [ "${SIGNED:-0}" = 1 ]; then
-  vectors=$(cat vectors/*.bin | wc -c)
-else
+if [ "${UNSIGNED:-0}" = 1 ]; then
   vectors=$(find vectors -name '*.bin' ! -name '*_signed.bin' -exec cat {} + | wc -c)
+else
+  vectors=$(cat vectors/*.bin | wc -c)
 fi
 [ "${NO_VECTORS:-0}" = 1 ] && vectors=0
 app_flash=$((text + data - vectors))

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Firmware CI: installs QEMU, binutils, flip-link and defmt-print if missing; checks the golden
 # vectors (unsigned and signed runs) are what the simulator exports; replays them in QEMU on both
-# boards; checks that a corrupted vector fails; runs the fixed-memory audit; and runs the signed
-# image, which replays the signed runs' vectors too (every frame signed bit for bit as the host
-# signed it, every peer's signature verified) and checks that altered signatures are rejected.
+# boards with the product image — signed frames, built for speed: every frame signed bit for bit
+# as the host signed it, every peer's signature verified, altered signatures rejected; checks that
+# a corrupted vector fails; runs the fixed-memory audit; and replays the unsigned runs' vectors with
+# the unsigned image (the paper's model) within its 64 KiB.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source firmware/install-tools.sh
@@ -23,32 +24,30 @@ $sim vector --random 15831 --uid 32 --signed --out target/vectors/random15831_ca
 cmp target/vectors/random15831_car32_signed.bin firmware/vectors/random15831_car32_signed.bin
 
 cd firmware
-echo "--- replay on mps2-an386 (Cortex-M4F)"
-FTIC_QEMU_TIMEOUT=120 cargo run --release
+echo "--- the product image (signed frames, built for speed) on mps2-an386 (Cortex-M4F): every vector"
+echo "    replayed bit for bit, the signed runs' too (the MCU's P-256 signs as the host signs and"
+echo "    verifies the host's signatures), and altered signatures rejected after each signed run"
+FTIC_QEMU_TIMEOUT=300 cargo run --release
 
-echo "--- fixed-memory audit"
+echo "--- fixed-memory audit of the product image (128 KiB flash, 16 KiB static RAM)"
 cargo build --release
 ./check-size.sh
 
-echo "--- replay on netduinoplus2 (STM32F405)"
-cargo build --release --no-default-features --features board-netduinoplus2
-FTIC_QEMU_MACHINE=netduinoplus2 FTIC_QEMU_TIMEOUT=120 ./qemu-run.sh target/thumbv7em-none-eabihf/release/ftic-firmware
+echo "--- the product image on netduinoplus2 (STM32F405)"
+cargo build --release --no-default-features --features board-netduinoplus2,signed
+FTIC_QEMU_MACHINE=netduinoplus2 FTIC_QEMU_TIMEOUT=300 ./qemu-run.sh target/thumbv7em-none-eabihf/release/ftic-firmware
 
 echo "--- the cost images of docs/PERFORMANCE.md still build (they run under -icount there, not here)"
 cargo check -q --release --features cost
-cargo check -q --profile release-signed --features cost,signed
+cargo check -q --release --no-default-features --features board-mps2-an386,cost
 
 echo "--- a corrupted vector must fail"
-if FTIC_QEMU_TIMEOUT=120 cargo run --release --features corrupt-vector; then
+if FTIC_QEMU_TIMEOUT=300 cargo run --release --features corrupt-vector; then
   echo "the corrupted vector was accepted" >&2
   exit 1
 fi
 
-echo "--- signed frames: the signed runs' vectors replay bit for bit (the MCU's P-256 signs as the"
-echo "    host signs and verifies the host's signatures), altered signatures are rejected, and the"
-echo "    size-optimized signed image fits its 128 KiB flash budget"
-FTIC_QEMU_TIMEOUT=300 cargo run --profile release-signed --features signed
-cargo build --profile release-signed --features signed
-# the signed image's budget is 128 KiB (docs/MEMORY.md; it no longer fits 64 KiB since PROTOCOL §17)
-SIGNED=1 BUDGET=131072 ELF=target/thumbv7em-none-eabihf/release-signed/ftic-firmware ./check-size.sh --budget-only
-
+echo "--- the unsigned image (the paper's model, no P-256): the unsigned runs' vectors, 64 KiB flash"
+FTIC_QEMU_TIMEOUT=120 cargo run --release --no-default-features --features board-mps2-an386
+cargo build --release --no-default-features --features board-mps2-an386
+UNSIGNED=1 BUDGET=65536 ./check-size.sh --budget-only

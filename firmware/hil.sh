@@ -45,7 +45,7 @@ realtime_run() {
 }
 
 if [ "$parts" = only ]; then
-  (cd firmware && cargo build -q --profile release-hil --features hil)
+  (cd firmware && cargo build -q --profile release-hil --no-default-features --features board-mps2-an386,hil)
   cp "$built" "$image"
   realtime_run
   echo "ECU in the loop in real time OK"
@@ -55,11 +55,11 @@ fi
 echo "--- the hil images and their memory budgets"
 # each image copied aside after its build: one target directory, so the second build reuses the
 # first one's dependencies (and the mps2-an386 one is fresh after a real-time run built it)
-(cd firmware && cargo build -q --profile release-hil --features hil)
+(cd firmware && cargo build -q --profile release-hil --no-default-features --features board-mps2-an386,hil)
 cp "$built" "$image"
 (cd firmware && cargo build -q --profile release-hil --no-default-features --features board-netduinoplus2,hil)
 cp "$built" "$out/ftic-firmware-netduinoplus2"
-# budget: 128 KiB, as for the signed image (docs/MEMORY.md; the goal, 64 KiB, is not met)
+# budget: 128 KiB, as for the product image (docs/MEMORY.md; the goal, 64 KiB, is not met)
 elf="$PWD/$image"
 (cd firmware && NO_VECTORS=1 BUDGET=131072 ELF="$elf" ./check-size.sh --budget-only)
 

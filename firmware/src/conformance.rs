@@ -1,4 +1,4 @@
-//! The conformance run (the default image): every golden vector of `replay::VECTORS` through a
+//! The conformance run (every image but the ECU in the loop's): every golden vector of `replay::VECTORS` through a
 //! fresh controller in the slot loop — a timer at each slot's start → read the sensors →
 //! `Controller::step` → hand the frame to the radio if the slot has not ended
 //! (`ftic_core::ecu::slot_clock`; a late step sends nothing and counts as a deadline miss) — every
@@ -118,7 +118,7 @@ fn step(
     ctrl.step_with(slot, frame, rx, auth)
 }
 
-/// The controller's unsigned step (the default image): `Controller::step`, the call whose cost
+/// The controller's unsigned step (the unsigned image): `Controller::step`, the call whose cost
 /// docs/PERFORMANCE.md gives (the generic `step_with` would be instantiated in this crate, whose
 /// `opt-level` is not the core's).
 #[cfg(not(feature = "signed"))]

@@ -51,7 +51,7 @@ async fn main(_spawner: Spawner) {
 
 /// A panic (none is expected: the core has none on any input) logs where it happened and exits
 /// with 101. Only the location, not the message: formatting the message would link
-/// `core::fmt` (about 1.6 KB of flash, which the signed image does not have to spare).
+/// `core::fmt` (about 1.6 KB of flash, which the unsigned image does not have to spare).
 #[panic_handler]
 fn panic(info: &core::panic::PanicInfo) -> ! {
     if let Some(l) = info.location() {

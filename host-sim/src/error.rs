@@ -288,7 +288,7 @@ impl fmt::Display for HilError {
             ),
             HilError::ImageMissing(p) => write!(
                 f,
-                "no firmware image at {}: build it with `cd firmware && cargo build --profile release-hil --features hil` (firmware/hil.sh does)",
+                "no firmware image at {}: build it with `cd firmware && cargo build --profile release-hil --no-default-features --features board-mps2-an386,hil` (firmware/hil.sh does)",
                 p.display()
             ),
             HilError::Io(m) => write!(f, "{m}"),

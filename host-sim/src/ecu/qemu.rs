@@ -12,7 +12,8 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-/// Where `cargo build --profile release-hil --features hil` in `firmware/` puts the image.
+/// Where `cargo build --profile release-hil --no-default-features --features board-mps2-an386,hil`
+/// in `firmware/` puts the image.
 pub fn default_image() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../firmware/target/thumbv7em-none-eabihf/release-hil/ftic-firmware")
