@@ -5,7 +5,7 @@
 use crate::air::adversary::{AdversaryConfig, AttackClass};
 use crate::error::SimError;
 use crate::junction::Map;
-use crate::scenario::demand::{Demand, DURATION_S};
+use crate::scenario::demand::Demand;
 use crate::scenario::{traffic, Scenario};
 use crate::senses::sensor_faults::SensorFaultKind;
 use std::sync::{Arc, OnceLock};
@@ -31,13 +31,15 @@ pub enum Kind {
     /// [`crate::scenario::queues::queue_scenario`] with this share of human drivers: queues of one to
     /// four cars on two to four arms.
     Queues(f64),
-    /// The efficiency benchmark's demand ([`crate::scenario::demand::Demand::poisson`], 300 s) at `rate`
-    /// over `radio`, as `ftic-sim efficiency` runs it for ftic.
+    /// The efficiency benchmark's demand ([`crate::scenario::demand::Demand::poisson`]) at `rate`
+    /// over `radio` for `duration_s` seconds, as `ftic-sim efficiency` runs it for ftic.
     Demand {
         /// Cars/s per lane.
         rate: f64,
         /// The channel.
         radio: crate::air::radio::Radio,
+        /// Seconds of demand ([`crate::scenario::demand::DURATION_S`] in the benchmark's default).
+        duration_s: f64,
     },
 }
 
@@ -187,7 +189,11 @@ pub fn scenario_on(junction: Option<&str>, kind: Kind, seed: u64) -> Scenario {
             seed,
         ),
         Kind::Queues(humans) => crate::scenario::queues::queue_scenario_on(c, seed, humans),
-        Kind::Demand { rate, radio } => Demand::poisson_on(c, rate, DURATION_S, seed)
+        Kind::Demand {
+            rate,
+            radio,
+            duration_s,
+        } => Demand::poisson_on(c, rate, duration_s, seed)
             .scenario(radio.channel(), Default::default()),
     };
     s.with_junction(junction.map(str::to_string))

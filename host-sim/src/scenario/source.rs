@@ -5,6 +5,7 @@
 use crate::air::radio::Radio;
 use crate::error::SimError;
 
+use crate::scenario::demand::DURATION_S;
 use crate::scenario::seeded::{self, Faults, Kind};
 use crate::scenario::Scenario;
 use std::path::PathBuf;
@@ -29,7 +30,7 @@ pub enum Source {
     /// ([`crate::scenario::queues::queue_scenario`]).
     Queues(u64),
     /// The efficiency benchmark's demand ([`crate::scenario::demand::Demand::poisson`] over
-    /// [`crate::scenario::demand::DURATION_S`]) at `rate` cars/s per lane over `radio`, as
+    /// `duration_s`, by default [`DURATION_S`]) at `rate` cars/s per lane over `radio`, as
     /// `ftic-sim efficiency` runs it.
     Demand {
         /// Cars per second per lane.
@@ -38,6 +39,8 @@ pub enum Source {
         seed: u64,
         /// The radio.
         radio: Radio,
+        /// Seconds of demand.
+        duration_s: f64,
     },
 }
 
@@ -56,7 +59,7 @@ impl Source {
     pub fn demand(spec: &str) -> Result<Source, SimError> {
         let usage = |m: &str| {
             SimError::Usage(format!(
-                "--demand takes RATE:SEED[:perfect|harsh|silent] ({m})"
+                "--demand takes RATE:SEED[:perfect|harsh|silent[:SECONDS]] ({m})"
             ))
         };
         let mut parts = spec.split(':');
@@ -73,10 +76,23 @@ impl Source {
             None => Radio::Perfect,
             Some(r) => r.parse().map_err(|_| usage("bad RADIO"))?,
         };
+        let duration_s = match parts.next() {
+            None => DURATION_S,
+            Some(d) => d
+                .parse()
+                .ok()
+                .filter(|d: &f64| d.is_finite() && *d > 0.0)
+                .ok_or_else(|| usage("bad SECONDS"))?,
+        };
         if parts.next().is_some() {
             return Err(usage("too many fields"));
         }
-        Ok(Source::Demand { rate, seed, radio })
+        Ok(Source::Demand {
+            rate,
+            seed,
+            radio,
+            duration_s,
+        })
     }
 
     /// Loads the scenario; `seed` overrides its seed. A random round or traffic run gets the
@@ -110,11 +126,17 @@ impl Source {
             Source::Queues(seed) => {
                 seeded::scenario_with(Kind::Queues(unconnected), &faults, *seed)
             }
-            Source::Demand { rate, seed, radio } => seeded::scenario_on(
+            Source::Demand {
+                rate,
+                seed,
+                radio,
+                duration_s,
+            } => seeded::scenario_on(
                 faults.junction.as_deref(),
                 Kind::Demand {
                     rate: *rate,
                     radio: *radio,
+                    duration_s: *duration_s,
                 },
                 *seed,
             ),

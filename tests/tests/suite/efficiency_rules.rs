@@ -160,7 +160,11 @@ fn in_queues_the_rules_cut_the_time_loss() {
 fn the_demand_sweep_runs_the_benchmark_demand_and_reports_the_longest_wait() {
     use ftic_host_sim::scenario::seeded::{self, Faults, Kind};
     for radio in [Radio::Perfect, Radio::Harsh, Radio::Silent] {
-        let kind = Kind::Demand { rate: 0.05, radio };
+        let kind = Kind::Demand {
+            rate: 0.05,
+            radio,
+            duration_s: ftic_host_sim::scenario::demand::DURATION_S,
+        };
         let s = seeded::scenario(kind, 4);
         let expected = Demand::poisson(0.05, ftic_host_sim::scenario::demand::DURATION_S, 4)
             .scenario(radio.channel(), Default::default());

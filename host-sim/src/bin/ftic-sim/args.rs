@@ -22,8 +22,8 @@ pub struct SourceArgs {
     /// Poisson traffic `RATE:SEED` as in `ftic-sim sweep --traffic RATE`.
     #[arg(long, conflicts_with_all = ["file", "builtin", "random"])]
     traffic: Option<String>,
-    /// The efficiency benchmark's demand `RATE:SEED[:perfect|harsh|silent]` (300 s), as
-    /// `ftic-sim efficiency` runs it.
+    /// The efficiency benchmark's demand `RATE:SEED[:perfect|harsh|silent[:SECONDS]]` (300 s
+    /// unless SECONDS says otherwise), as `ftic-sim efficiency` runs it.
     #[arg(long, conflicts_with_all = ["file", "builtin", "random", "traffic"])]
     demand: Option<String>,
     /// The random queues of `ftic-sim sweep --queues` for this seed (with --unconnected: the

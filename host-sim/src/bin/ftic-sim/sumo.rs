@@ -63,8 +63,17 @@ impl SumoArgs {
         if !(0.0..=1.0).contains(&humans) {
             return Err(SimError::Usage("--humans must be in 0..=1".into()));
         }
-        let Source::Demand { rate, seed, radio } = Source::demand(&demand)? else {
-            return Err(SimError::Usage("--demand takes RATE:SEED[:RADIO]".into()));
+        let usage = || {
+            SimError::Usage("--demand takes RATE:SEED[:RADIO] (and --duration the seconds)".into())
+        };
+        if demand.split(':').count() > 3 {
+            return Err(usage());
+        }
+        let Source::Demand {
+            rate, seed, radio, ..
+        } = Source::demand(&demand)?
+        else {
+            return Err(usage());
         };
         if !(duration.is_finite() && duration > 0.0) {
             return Err(SimError::Usage("--duration must be positive".into()));
@@ -104,9 +113,10 @@ pub struct EfficiencyArgs {
     /// Seeds per rate.
     #[arg(long, default_value_t = 3)]
     seeds: u64,
-    /// Seconds of demand.
-    #[arg(long, default_value_t = demand::DURATION_S)]
-    duration: f64,
+    /// Seconds of demand, comma-separated: every rate runs once per duration, and with more than
+    /// one the report says whether ftic's longest wait grows with the duration (e.g. `300,1800`).
+    #[arg(long, value_delimiter = ',', default_values_t = [demand::DURATION_S])]
+    duration: Vec<f64>,
     /// ftic in the paper's model (every departure of ours off).
     #[arg(long)]
     paper_rules: bool,
@@ -138,7 +148,7 @@ impl EfficiencyArgs {
         let plan = efficiency::Plan {
             rates,
             seeds,
-            duration_s: duration,
+            durations_s: duration,
             paper: paper_rules,
             junction,
         };

@@ -86,7 +86,11 @@ impl SweepArgs {
             (Some(rate), _, false) if !(rate.is_finite() && rate > 0.0) => {
                 return Err(SimError::Usage("--demand must be a positive rate".into()))
             }
-            (Some(rate), _, false) => seeded::Kind::Demand { rate, radio },
+            (Some(rate), _, false) => seeded::Kind::Demand {
+                rate,
+                radio,
+                duration_s: ftic_host_sim::scenario::demand::DURATION_S,
+            },
             (None, None, false) => seeded::Kind::Rounds,
             (None, None, true) => seeded::Kind::MixedRounds(unconnected),
             (None, Some(rate), false) => seeded::Kind::Traffic(rate),

@@ -12,7 +12,17 @@
 //!
 //! Rows: ftic over a perfect channel, over the paper's harsh correlated channel (ξ = 0.9) and
 //! with no radio (every frame lost: SD only), and SUMO `allway_stop`, `traffic_light` and
-//! `priority`. `docs/EFFICIENCY.md` holds the figures with their command.
+//! `priority`. Every cell also holds the mean loss per incoming lane, and a plan may run several
+//! durations of demand, so that a queue that keeps growing shows (the longest wait grows with
+//! the duration; [`verdict`]). `docs/EFFICIENCY.md` holds the figures with their command.
+
+mod plot;
+mod table;
+mod verdict;
+
+pub use plot::plot;
+pub use table::{detail_table, lane_table, loss_table};
+pub use verdict::{ftic_is_safe, verdict_list, verdicts, Verdict};
 
 use crate::air::radio::Radio;
 use crate::error::SimError;
@@ -26,7 +36,6 @@ use crate::sumo::site::Site;
 use crate::sumo::{JunctionControl, Sumo, SumoRun};
 use crate::world::RETIRE_AFTER_M;
 use ftic_core::Params;
-use plotters::prelude::*;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::path::Path;
@@ -71,6 +80,8 @@ pub struct CarTrip {
     pub due_s: f64,
     /// Time loss against free flow, seconds.
     pub loss_s: f64,
+    /// Its incoming lane (the demand's number, 1 up).
+    pub lane: u8,
 }
 
 /// One run of one demand under one control.
@@ -125,6 +136,7 @@ pub fn ftic_outcome(demand: &Demand, report: &RunReport, p: &Params, map: &Map) 
         trips.push(CarTrip {
             due_s: t.depart_s(),
             loss_s: took - ff,
+            lane: t.clane,
         });
     }
     Outcome {
@@ -165,6 +177,8 @@ pub fn run_ftic(
 
 /// The SUMO outcome of a run.
 pub fn sumo_outcome(demand: &Demand, run: &SumoRun) -> Outcome {
+    let lanes: std::collections::HashMap<u32, u8> =
+        demand.trips.iter().map(|t| (t.id, t.clane)).collect();
     let trips = run
         .trips
         .iter()
@@ -173,6 +187,7 @@ pub fn sumo_outcome(demand: &Demand, run: &SumoRun) -> Outcome {
             CarTrip {
                 due_s: t.due_s,
                 loss_s: t.arrival_s - t.due_s - ff,
+                lane: lanes.get(&t.id).copied().unwrap_or(0),
             }
         })
         .collect();
@@ -210,8 +225,9 @@ pub struct Plan {
     pub rates: Vec<f64>,
     /// Seeds per rate (0..seeds).
     pub seeds: u64,
-    /// Seconds of demand.
-    pub duration_s: f64,
+    /// Seconds of demand: every rate runs once per duration (the same seeds), so that the
+    /// longest wait of a short and a long demand can be compared ([`verdicts`]).
+    pub durations_s: Vec<f64>,
     /// ftic in the paper's model ([`Params::paper`]) instead of the defaults.
     pub paper: bool,
     /// The junction ([`Site::open`]'s spec: a built-in name or `NET.net.xml[#ID]`; `None`:
@@ -220,16 +236,17 @@ pub struct Plan {
 }
 
 impl Plan {
-    /// Rejects a plan with a rate that is not positive and finite, no seeds, or no demand.
+    /// Rejects a plan with a rate or a duration that is not positive and finite, or no seeds.
     pub fn validate(&self) -> Result<(), SimError> {
-        let rate_ok = |r: &f64| r.is_finite() && *r > 0.0;
-        if self.rates.is_empty() || !self.rates.iter().all(rate_ok) {
+        let positive = |r: &f64| r.is_finite() && *r > 0.0;
+        if self.rates.is_empty() || !self.rates.iter().all(positive) {
             return Err(SimError::Usage("--rates must be positive".into()));
         }
-        if self.seeds == 0 || !self.duration_s.is_finite() || self.duration_s <= 0.0 {
-            return Err(SimError::Usage(
-                "--seeds and --duration must be above 0".into(),
-            ));
+        if self.durations_s.is_empty() || !self.durations_s.iter().all(positive) {
+            return Err(SimError::Usage("--duration must be above 0".into()));
+        }
+        if self.seeds == 0 {
+            return Err(SimError::Usage("--seeds must be above 0".into()));
         }
         Ok(())
     }
@@ -238,6 +255,8 @@ impl Plan {
 /// One control at one rate, over every seed (cars pooled).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Cell {
+    /// Seconds of demand.
+    pub duration_s: f64,
     /// Cars per second per lane.
     pub rate: f64,
     /// Who ran it (written as [`Control::name`]).
@@ -265,6 +284,11 @@ pub struct Cell {
     pub rear_end: usize,
     /// Share of cars decided in V2V, percent (ftic).
     pub v2v_pct: Option<f64>,
+    /// Mean time loss per incoming lane, seconds, in lane order, space-separated.
+    pub lane_loss_s: String,
+    /// The largest per-lane mean loss over the smallest, both at least 1 s (so that lanes that
+    /// barely wait do not make a ratio of noise): 1 when every lane waits alike.
+    pub lane_spread: f64,
 }
 
 fn percentile(sorted: &[f64], q: f64) -> f64 {
@@ -279,7 +303,18 @@ fn round3(x: f64) -> f64 {
     (x * 1000.0).round() / 1000.0
 }
 
-/// Pools the outcomes of one control at one rate.
+/// The mean loss per incoming lane (in lane order) of `outcomes`' trips.
+fn lane_means(outcomes: &[Outcome]) -> Vec<f64> {
+    let mut by: std::collections::BTreeMap<u8, (f64, usize)> = Default::default();
+    for t in outcomes.iter().flat_map(|o| &o.trips) {
+        let e = by.entry(t.lane).or_default();
+        e.0 += t.loss_s;
+        e.1 += 1;
+    }
+    by.values().map(|(sum, n)| sum / *n as f64).collect()
+}
+
+/// Pools the outcomes of one control at one rate (the demands all of one duration).
 pub fn cell(rate: f64, control: Control, demands: &[Demand], outcomes: &[Outcome]) -> Cell {
     let mut losses: Vec<f64> = outcomes
         .iter()
@@ -300,7 +335,12 @@ pub fn cell(rate: f64, control: Control, demands: &[Demand], outcomes: &[Outcome
         .map(|o| o.v2v)
         .sum::<Option<usize>>()
         .map(|v| round3(100.0 * v as f64 / cars.max(1) as f64));
+    let lanes = lane_means(outcomes);
+    let floor1 = |x: f64| x.max(1.0);
+    let spread = lanes.iter().copied().map(floor1).fold(f64::NAN, f64::max)
+        / lanes.iter().copied().map(floor1).fold(f64::NAN, f64::min);
     Cell {
+        duration_s: demands.first().map_or(0.0, |d| d.duration_s),
         rate,
         control,
         seeds: outcomes.len() as u64,
@@ -314,6 +354,12 @@ pub fn cell(rate: f64, control: Control, demands: &[Demand], outcomes: &[Outcome
         collisions: outcomes.iter().map(|o| o.collisions).sum(),
         rear_end: outcomes.iter().map(|o| o.rear_end).sum(),
         v2v_pct: v2v,
+        lane_loss_s: lanes
+            .iter()
+            .map(|x| format!("{x:.1}"))
+            .collect::<Vec<_>>()
+            .join(" "),
+        lane_spread: round3(spread),
     }
 }
 
@@ -332,9 +378,13 @@ pub fn run(plan: &Plan, sumo: &Sumo, work: &Path) -> Result<Vec<Cell>, SimError>
     let site = |c: JunctionControl| sites.iter().find(|(k, _)| *k == c).map(|(_, s)| s);
     let choices = seeded::choices(junction);
     let mut cells = Vec::new();
-    for &rate in &plan.rates {
+    let runs = plan
+        .durations_s
+        .iter()
+        .flat_map(|&d| plan.rates.iter().map(move |&r| (d, r)));
+    for (duration_s, rate) in runs {
         let demands: Vec<Demand> = (0..plan.seeds)
-            .map(|s| Demand::poisson_on(&choices, rate, plan.duration_s, s))
+            .map(|s| Demand::poisson_on(&choices, rate, duration_s, s))
             .collect();
         let jobs: Vec<(Control, usize)> = Control::ALL
             .iter()
@@ -376,53 +426,6 @@ fn find(cells: &[Cell], rate: f64, c: Control) -> Option<&Cell> {
     cells.iter().find(|x| x.rate == rate && x.control == c)
 }
 
-/// The table of mean time loss per car (rows: rates; columns: controls), as Markdown.
-pub fn loss_table(cells: &[Cell]) -> String {
-    let mut s = String::from("| cars/s per lane | cars/h |");
-    for c in Control::ALL {
-        s.push_str(&format!(" {} |", c.name()));
-    }
-    s.push_str("\n|---|---|");
-    s.push_str(&"---|".repeat(Control::ALL.len()));
-    s.push('\n');
-    for rate in rates(cells) {
-        let demand = find(cells, rate, Control::ALL[0]).map_or(0.0, |c| c.demand_per_h);
-        s.push_str(&format!("| {rate} | {demand:.0} |"));
-        for c in Control::ALL {
-            match find(cells, rate, c) {
-                Some(x) => s.push_str(&format!(" {:.1} |", x.mean_loss_s)),
-                None => s.push_str(" – |"),
-            }
-        }
-        s.push('\n');
-    }
-    s
-}
-
-/// Every cell in full (loss mean/p95/max, throughput, safety), as Markdown.
-pub fn detail_table(cells: &[Cell]) -> String {
-    let mut s = String::from(
-        "| rate | control | cars | mean loss [s] | p95 [s] | max [s] | throughput [cars/h] | unfinished | collisions | rear-end | V2V [%] |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
-    );
-    for c in cells {
-        s.push_str(&format!(
-            "| {} | {} | {} | {:.1} | {:.1} | {:.1} | {:.0} | {} | {} | {} | {} |\n",
-            c.rate,
-            c.control.name(),
-            c.cars,
-            c.mean_loss_s,
-            c.p95_loss_s,
-            c.max_loss_s,
-            c.throughput_per_h,
-            c.unfinished,
-            c.collisions,
-            c.rear_end,
-            c.v2v_pct.map_or("–".into(), |v| format!("{v:.0}"))
-        ));
-    }
-    s
-}
-
 fn rates(cells: &[Cell]) -> Vec<f64> {
     let mut r: Vec<f64> = cells.iter().map(|c| c.rate).collect();
     r.sort_by(f64::total_cmp);
@@ -430,165 +433,57 @@ fn rates(cells: &[Cell]) -> Vec<f64> {
     r
 }
 
-/// One of the targets, judged on the cells.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Verdict {
-    /// What is asked.
-    pub target: String,
-    /// Goal or floor.
-    pub level: &'static str,
-    /// Met at every rate it applies to.
-    pub met: bool,
-    /// The figures it was judged on.
-    pub detail: String,
-}
-
-fn ratio_target(
-    cells: &[Cell],
-    (level, who, peer, factor, max_rate): (&'static str, Control, Control, f64, f64),
-) -> Verdict {
-    let mut met = true;
-    let mut detail = Vec::new();
-    for rate in rates(cells).into_iter().filter(|&r| r <= max_rate + 1e-9) {
-        if let (Some(a), Some(b)) = (find(cells, rate, who), find(cells, rate, peer)) {
-            let ok = a.mean_loss_s <= factor * b.mean_loss_s;
-            met &= ok;
-            detail.push(format!(
-                "{rate}: {:.1} vs {:.1} ({})",
-                a.mean_loss_s,
-                factor * b.mean_loss_s,
-                if ok { "met" } else { "not met" }
-            ));
-        }
-    }
-    Verdict {
-        target: format!(
-            "{} mean loss ≤ {factor} × {} up to {max_rate} cars/s per lane",
-            who.name(),
-            peer.name()
-        ),
-        level,
-        met,
-        detail: detail.join("; "),
-    }
-}
-
-/// The longest loss of `who` against twice `peer`'s at every rate up to `max_rate`.
-fn longest_wait_target(cells: &[Cell], who: Control, peer: Control, max_rate: f64) -> Verdict {
-    let mut met = true;
-    let mut detail = Vec::new();
-    for rate in rates(cells).into_iter().filter(|&r| r <= max_rate + 1e-9) {
-        if let (Some(a), Some(b)) = (find(cells, rate, who), find(cells, rate, peer)) {
-            let ok = a.max_loss_s <= 2.0 * b.max_loss_s;
-            met &= ok;
-            detail.push(format!(
-                "{rate}: {:.1} vs {:.1} ({})",
-                a.max_loss_s,
-                2.0 * b.max_loss_s,
-                if ok { "met" } else { "not met" }
-            ));
-        }
-    }
-    Verdict {
-        target: format!(
-            "{} longest loss ≤ 2 × {}'s up to {max_rate} cars/s per lane",
-            who.name(),
-            peer.name()
-        ),
-        level: "floor",
-        met,
-        detail: detail.join("; "),
-    }
-}
-
-/// The goals and floors, each met or not; the throughput goal at 0.2 cars/s per lane is
-/// 600 cars/h per incoming lane of a junction with `lanes` (2 400 on the paper's cross).
-pub fn verdicts(cells: &[Cell], lanes: usize) -> Vec<Verdict> {
-    use Control::{Ftic, Sumo};
-    use JunctionControl::{AllwayStop, TrafficLight};
-    let mut v: Vec<Verdict> = [
-        ("goal", Ftic(Radio::Perfect), Sumo(AllwayStop), 0.5, 0.15),
-        ("goal", Ftic(Radio::Perfect), Sumo(TrafficLight), 0.5, 0.15),
-        ("goal", Ftic(Radio::Harsh), Sumo(AllwayStop), 1.0, 0.15),
-        ("goal", Ftic(Radio::Silent), Sumo(AllwayStop), 1.25, 0.15),
-        ("floor", Ftic(Radio::Perfect), Sumo(AllwayStop), 1.0, 0.15),
-        ("floor", Ftic(Radio::Silent), Sumo(AllwayStop), 2.0, 0.15),
-    ]
-    .into_iter()
-    .map(|t| ratio_target(cells, t))
-    .collect();
-    v.push(longest_wait_target(
-        cells,
-        Ftic(Radio::Perfect),
-        Sumo(AllwayStop),
-        0.15,
-    ));
-    if let Some(c) = find(cells, 0.2, Ftic(Radio::Perfect)) {
-        let goal = 600 * lanes;
-        let ok = c.throughput_per_h >= goal as f64 && c.unfinished == 0;
-        let goal = match goal {
-            g if g >= 1000 => format!("{} {:03}", g / 1000, g % 1000),
-            g => g.to_string(),
-        };
-        v.push(Verdict {
-            target: format!(
-                "ftic perfect throughput ≥ {goal} cars/h at 0.2 cars/s per lane, queue bounded"
-            ),
-            level: "goal",
-            met: ok,
-            detail: format!(
-                "{:.0} cars/h of {:.0} demanded, {} unfinished",
-                c.throughput_per_h, c.demand_per_h, c.unfinished
-            ),
-        });
-    }
-    let unsafe_cells = unsafe_ftic_cells(cells);
-    v.push(Verdict {
-        target: "ftic: 0 collisions, 0 rear-end contacts".into(),
-        level: "floor",
-        met: unsafe_cells.is_empty(),
-        detail: if unsafe_cells.is_empty() {
-            "every cell".into()
-        } else {
-            unsafe_cells.join(", ")
-        },
-    });
-    v
-}
-
-/// The verdicts as a Markdown list.
-pub fn verdict_list(v: &[Verdict]) -> String {
-    v.iter()
-        .map(|x| {
-            format!(
-                "- **{}** ({}): {} — {}\n",
-                if x.met { "met" } else { "not met" },
-                x.level,
-                x.target,
-                x.detail
-            )
-        })
+/// The cells of one duration of demand.
+pub fn of_duration(cells: &[Cell], duration_s: f64) -> Vec<Cell> {
+    cells
+        .iter()
+        .filter(|c| c.duration_s == duration_s)
+        .cloned()
         .collect()
 }
 
-/// The report `ftic-sim efficiency` prints: the mean-loss table, every cell, the verdicts.
+/// The report `ftic-sim efficiency` prints: per duration the mean-loss table, every cell, the
+/// per-lane losses and the verdicts; with more than one duration, whether the longest wait
+/// grows with it ([`verdict::stable_queue`]).
 pub fn report(plan: &Plan, sumo: &Sumo, cells: &[Cell]) -> String {
     let lanes = seeded::choices(plan.junction.as_deref()).len();
-    format!(
-        "Mean time loss per car [s] on {} ({} seeds × {} s of demand per rate, ftic {}, {}):\n\n{}\n{}\nTargets:\n{}",
-        plan.junction.as_deref().unwrap_or("cross"),
-        plan.seeds,
-        plan.duration_s,
-        if plan.paper { "in paper mode" } else { "with its defaults" },
-        sumo.version,
-        loss_table(cells),
-        detail_table(cells),
-        verdict_list(&verdicts(cells, lanes))
-    )
+    let mut out = String::new();
+    for &d in &plan.durations_s {
+        let of = of_duration(cells, d);
+        out.push_str(&format!(
+            "Mean time loss per car [s] on {} ({} seeds × {} s of demand per rate, ftic {}, {}):\n\n{}\n{}\nMean time loss per incoming lane [s]:\n\n{}\nTargets:\n{}\n",
+            plan.junction.as_deref().unwrap_or("cross"),
+            plan.seeds,
+            d,
+            if plan.paper { "in paper mode" } else { "with its defaults" },
+            sumo.version,
+            loss_table(&of),
+            detail_table(&of),
+            lane_table(&of),
+            verdict_list(&verdicts(&of, lanes))
+        ));
+    }
+    if plan.durations_s.len() > 1 {
+        out.push_str(&format!(
+            "Over the durations:\n{}",
+            verdict_list(&[verdict::stable_queue(cells, &plan.durations_s)])
+        ));
+    }
+    out
 }
 
-/// Runs `plan` and writes `efficiency.csv` and `efficiency.svg` to `out` (SUMO's own files
-/// under `out/sumo`, removed unless `keep_sumo`); returns the cells.
+/// The plot file of duration `d` in a plan of `durations`: `efficiency.svg` for the first,
+/// `efficiency-{d}s.svg` for the others.
+pub fn plot_name(durations: &[f64], d: f64) -> String {
+    if durations.first() == Some(&d) {
+        "efficiency.svg".into()
+    } else {
+        format!("efficiency-{d}s.svg")
+    }
+}
+
+/// Runs `plan` and writes `efficiency.csv` and a plot per duration ([`plot_name`]) to `out`
+/// (SUMO's own files under `out/sumo`, removed unless `keep_sumo`); returns the cells.
 pub fn write_all(
     plan: &Plan,
     sumo: &Sumo,
@@ -603,103 +498,15 @@ pub fn write_all(
     }
     let cells = cells?;
     write_csv(&out.join("efficiency.csv"), &cells)?;
-    plot(&out.join("efficiency.svg"), &cells)?;
+    for &d in &plan.durations_s {
+        let name = plot_name(&plan.durations_s, d);
+        plot(&out.join(name), &of_duration(&cells, d), d)?;
+    }
     Ok(cells)
-}
-
-/// The ftic cells with a collision or a rear-end contact, as `control at rate`.
-fn unsafe_ftic_cells(cells: &[Cell]) -> Vec<String> {
-    cells
-        .iter()
-        .filter(|c| matches!(c.control, Control::Ftic(_)) && (c.collisions > 0 || c.rear_end > 0))
-        .map(|c| format!("{} at {}", c.control.name(), c.rate))
-        .collect()
-}
-
-/// True if no ftic cell had a collision or a rear-end contact.
-pub fn ftic_is_safe(cells: &[Cell]) -> bool {
-    unsafe_ftic_cells(cells).is_empty()
 }
 
 fn control_name<S: serde::Serializer>(c: &Control, s: S) -> Result<S::Ok, S::Error> {
     s.serialize_str(c.name())
-}
-
-fn color(c: Control) -> RGBColor {
-    match c {
-        Control::Ftic(Radio::Perfect) => RGBColor(31, 119, 180),
-        Control::Ftic(Radio::Harsh) => RGBColor(255, 127, 14),
-        Control::Ftic(Radio::Silent) => RGBColor(214, 39, 40),
-        Control::Sumo(JunctionControl::AllwayStop) => RGBColor(44, 160, 44),
-        Control::Sumo(JunctionControl::TrafficLight) => RGBColor(148, 103, 189),
-        Control::Sumo(JunctionControl::Priority) => RGBColor(127, 127, 127),
-    }
-}
-
-fn plot_err<T: std::fmt::Display>(x: T) -> SimError {
-    SimError::Plot(x.to_string())
-}
-
-/// Mean time loss per car against demand, one line per control (ftic solid, SUMO dashed).
-pub fn plot(path: &Path, cells: &[Cell]) -> Result<(), SimError> {
-    let root = SVGBackend::new(path, (900, 560)).into_drawing_area();
-    root.fill(&WHITE).map_err(plot_err)?;
-    let xs = rates(cells);
-    let xmax = xs.last().copied().unwrap_or(0.2) * 1.05;
-    let ymax = cells
-        .iter()
-        .map(|c| c.mean_loss_s)
-        .filter(|v| v.is_finite())
-        .fold(10.0f64, f64::max)
-        * 1.05;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "Mean time loss per car against demand (same arrivals in ftic and SUMO)",
-            ("sans-serif", 18),
-        )
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(55)
-        .build_cartesian_2d(0f64..xmax, 0f64..ymax)
-        .map_err(plot_err)?;
-    chart
-        .configure_mesh()
-        .x_desc("demand [cars/s per lane]")
-        .y_desc("mean time loss [s]")
-        .draw()
-        .map_err(plot_err)?;
-    for c in Control::ALL {
-        let col = color(c);
-        let pts: Vec<(f64, f64)> = xs
-            .iter()
-            .filter_map(|&r| find(cells, r, c).map(|x| (r, x.mean_loss_s)))
-            .collect();
-        let style = col.stroke_width(2);
-        let series = chart
-            .draw_series(LineSeries::new(pts.clone(), style))
-            .map_err(plot_err)?;
-        series
-            .label(c.name())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-        let marker = |(x, y)| -> DynElement<'static, SVGBackend<'_>, (f64, f64)> {
-            if matches!(c, Control::Ftic(_)) {
-                Circle::new((x, y), 4, col.filled()).into_dyn()
-            } else {
-                TriangleMarker::new((x, y), 5, col.filled()).into_dyn()
-            }
-        };
-        chart
-            .draw_series(pts.into_iter().map(marker))
-            .map_err(plot_err)?;
-    }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()
-        .map_err(plot_err)?;
-    root.present().map_err(plot_err)
 }
 
 #[cfg(test)]
@@ -735,7 +542,11 @@ mod tests {
     #[test]
     fn cells_pool_cars_and_judge_targets() {
         let d = Demand::poisson(0.05, 60.0, 1);
-        let trip = |loss_s| CarTrip { due_s: 0.0, loss_s };
+        let trip = |loss_s| CarTrip {
+            due_s: 0.0,
+            loss_s,
+            lane: 1,
+        };
         let o = |losses: &[f64]| Outcome {
             cars: losses.len(),
             trips: losses.iter().map(|&l| trip(l)).collect(),
@@ -768,5 +579,43 @@ mod tests {
         assert!(half.met);
         assert!(percentile(&[], 0.5).is_nan());
         assert_eq!(percentile(&[1.0, 2.0, 3.0, 4.0], 0.95), 4.0);
+    }
+
+    /// A queue whose longest wait grows with the duration is not stable; per-lane means are
+    /// pooled per lane and their spread floors both ends at 1 s.
+    #[test]
+    fn long_demand_and_lanes_are_judged() {
+        let trip = |lane, loss_s| CarTrip {
+            due_s: 0.0,
+            loss_s,
+            lane,
+        };
+        let o = |trips: Vec<CarTrip>| Outcome {
+            cars: trips.len(),
+            trips,
+            ..Default::default()
+        };
+        let at = |duration_s: f64, losses: &[(u8, f64)]| {
+            let d = Demand::poisson(0.15, duration_s, 1);
+            let trips = losses.iter().map(|&(l, x)| trip(l, x)).collect();
+            cell(0.15, Control::Ftic(Radio::Perfect), &[d], &[o(trips)])
+        };
+        let short = at(300.0, &[(1, 0.2), (2, 4.0), (2, 8.0)]);
+        assert_eq!(short.duration_s, 300.0);
+        assert_eq!(short.lane_loss_s, "0.2 6.0");
+        assert_eq!(short.lane_spread, 6.0);
+        let steady = at(1800.0, &[(1, 2.0), (2, 18.0)]);
+        let growing = at(1800.0, &[(1, 2.0), (2, 30.0)]);
+        let v = verdict::stable_queue(&[short.clone(), steady], &[300.0, 1800.0]);
+        assert!(v.met, "{v:?}");
+        let v = verdict::stable_queue(&[short.clone(), growing], &[300.0, 1800.0]);
+        assert!(!v.met, "{v:?}");
+        let lanes = verdicts(std::slice::from_ref(&short), 4)
+            .into_iter()
+            .find(|x| x.target.contains("per-lane"))
+            .unwrap();
+        assert!(!lanes.met, "{lanes:?}");
+        assert_eq!(of_duration(&[short], 1800.0), vec![]);
+        assert_eq!(plot_name(&[300.0, 1800.0], 1800.0), "efficiency-1800s.svg");
     }
 }
