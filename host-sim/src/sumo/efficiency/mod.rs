@@ -14,7 +14,7 @@
 //! with no radio (every frame lost: SD only), and SUMO `allway_stop`, `traffic_light` and
 //! `priority`. Every cell also holds the mean loss per incoming lane, and a plan may run several
 //! durations of demand, so that a queue that keeps growing shows (the longest wait grows with
-//! the duration; [`verdict`]). `docs/EFFICIENCY.md` holds the figures with their command.
+//! the duration; [`stable_queue`]). `docs/EFFICIENCY.md` holds the figures with their command.
 
 mod plot;
 mod table;
@@ -22,7 +22,9 @@ mod verdict;
 
 pub use plot::plot;
 pub use table::{detail_table, lane_table, loss_table};
-pub use verdict::{ftic_is_safe, verdict_list, verdicts, Verdict};
+pub use verdict::{
+    ftic_is_safe, stable_queue, verdict_list, verdicts, Verdict, STABLE_GROWTH, STABLE_SLACK_S,
+};
 
 use crate::air::radio::Radio;
 use crate::error::SimError;
@@ -444,7 +446,7 @@ pub fn of_duration(cells: &[Cell], duration_s: f64) -> Vec<Cell> {
 
 /// The report `ftic-sim efficiency` prints: per duration the mean-loss table, every cell, the
 /// per-lane losses and the verdicts; with more than one duration, whether the longest wait
-/// grows with it ([`verdict::stable_queue`]).
+/// grows with it ([`stable_queue`]).
 pub fn report(plan: &Plan, sumo: &Sumo, cells: &[Cell]) -> String {
     let lanes = seeded::choices(plan.junction.as_deref()).len();
     let mut out = String::new();
@@ -466,7 +468,7 @@ pub fn report(plan: &Plan, sumo: &Sumo, cells: &[Cell]) -> String {
     if plan.durations_s.len() > 1 {
         out.push_str(&format!(
             "Over the durations:\n{}",
-            verdict_list(&[verdict::stable_queue(cells, &plan.durations_s)])
+            verdict_list(&[stable_queue(cells, &plan.durations_s)])
         ));
     }
     out
@@ -606,9 +608,9 @@ mod tests {
         assert_eq!(short.lane_spread, 6.0);
         let steady = at(1800.0, &[(1, 2.0), (2, 18.0)]);
         let growing = at(1800.0, &[(1, 2.0), (2, 30.0)]);
-        let v = verdict::stable_queue(&[short.clone(), steady], &[300.0, 1800.0]);
+        let v = stable_queue(&[short.clone(), steady], &[300.0, 1800.0]);
         assert!(v.met, "{v:?}");
-        let v = verdict::stable_queue(&[short.clone(), growing], &[300.0, 1800.0]);
+        let v = stable_queue(&[short.clone(), growing], &[300.0, 1800.0]);
         assert!(!v.met, "{v:?}");
         let lanes = verdicts(std::slice::from_ref(&short), 4)
             .into_iter()
