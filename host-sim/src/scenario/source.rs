@@ -39,8 +39,8 @@ pub enum Source {
         seed: u64,
         /// The radio.
         radio: Radio,
-        /// Seconds of demand.
-        duration_s: f64,
+        /// Seconds of demand, if the spec gives them ([`DURATION_S`] otherwise).
+        duration_s: Option<f64>,
     },
 }
 
@@ -77,12 +77,13 @@ impl Source {
             Some(r) => r.parse().map_err(|_| usage("bad RADIO"))?,
         };
         let duration_s = match parts.next() {
-            None => DURATION_S,
-            Some(d) => d
-                .parse()
-                .ok()
-                .filter(|d: &f64| d.is_finite() && *d > 0.0)
-                .ok_or_else(|| usage("bad SECONDS"))?,
+            None => None,
+            Some(d) => Some(
+                d.parse()
+                    .ok()
+                    .filter(|d: &f64| d.is_finite() && *d > 0.0)
+                    .ok_or_else(|| usage("bad SECONDS"))?,
+            ),
         };
         if parts.next().is_some() {
             return Err(usage("too many fields"));
@@ -136,7 +137,7 @@ impl Source {
                 Kind::Demand {
                     rate: *rate,
                     radio: *radio,
-                    duration_s: *duration_s,
+                    duration_s: duration_s.unwrap_or(DURATION_S),
                 },
                 *seed,
             ),
@@ -160,5 +161,25 @@ impl Source {
             s.params.signed_frames = Some(signed);
         }
         Ok(s)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `--demand` names its seconds only when given, so that a command with a `--duration` of
+    /// its own (`ftic-sim sumo`) can refuse a fourth field instead of ignoring it.
+    #[test]
+    fn a_demand_spec_gives_seconds_only_when_it_names_them() {
+        let secs = |spec: &str| match Source::demand(spec) {
+            Ok(Source::Demand { duration_s, .. }) => Ok(duration_s),
+            Ok(_) => unreachable!("demand parses to Source::Demand"),
+            Err(e) => Err(e.to_string()),
+        };
+        assert_eq!(secs("0.1:1"), Ok(None));
+        assert_eq!(secs("0.1:1:harsh:900"), Ok(Some(900.0)));
+        assert!(secs("0.1:1:harsh:-3").unwrap_err().contains("SECONDS"));
+        assert!(secs("0.1:1:harsh:900:1").unwrap_err().contains("too many"));
     }
 }

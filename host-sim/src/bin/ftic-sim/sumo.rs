@@ -63,17 +63,16 @@ impl SumoArgs {
         if !(0.0..=1.0).contains(&humans) {
             return Err(SimError::Usage("--humans must be in 0..=1".into()));
         }
-        let usage = || {
-            SimError::Usage("--demand takes RATE:SEED[:RADIO] (and --duration the seconds)".into())
-        };
-        if demand.split(':').count() > 3 {
-            return Err(usage());
-        }
         let Source::Demand {
-            rate, seed, radio, ..
+            rate,
+            seed,
+            radio,
+            duration_s: None,
         } = Source::demand(&demand)?
         else {
-            return Err(usage());
+            return Err(SimError::Usage(
+                "--demand takes RATE:SEED[:RADIO] (and --duration the seconds)".into(),
+            ));
         };
         if !(duration.is_finite() && duration > 0.0) {
             return Err(SimError::Usage("--duration must be positive".into()));
