@@ -1,8 +1,9 @@
 //! The sensor-channel part of `ftic-sim check` (`docs/PROTOCOL.md` §12, [`crate::senses::sensor_fusion`]):
 //! the sensor faults that no rule inside a car with one sensor can tell from a true road — a
 //! sensor frozen on an empty road (stuck from slot 1), frozen on whatever it saw in slot 40, or
-//! blind to the arm of the other car — on one connected car, with a second, healthy channel
-//! fused in. The other car is connected (perfect channel, or every frame lost) or a human at
+//! blind to the arm of the other car — and the faults one sensor can tell but only at a cost:
+//! phantoms in a third of the slots (which one channel keeps for 2 s, docs/PROTOCOL.md §12) and
+//! half the detections missed — on one connected car, with a second, healthy channel fused in. The other car is connected (perfect channel, or every frame lost) or a human at
 //! constant speed who never yields; every ordered route pair, four arrival offsets. Every run
 //! must end with no collision, no rear-end contact and both cars across.
 
@@ -16,7 +17,7 @@ use crate::senses::sensors::{SensorConfig, SENSOR_CHANNELS};
 use ftic_core::Params;
 
 /// What the grid covers, as `ftic-sim check` prints it.
-pub const DESCRIPTION: &str = "channels: 1 connected car with a sensor channel stuck (slot 1, 40) or blind to the other's arm, a healthy second channel, the other car connected (perfect, lost) or without V2V, every route pair, 4 offsets";
+pub const DESCRIPTION: &str = "channels: 1 connected car with a sensor channel stuck (slot 1, 40), blind to the other's arm, with phantoms (p 0.3) or misses (p 0.5), a healthy second channel, the other car connected (perfect, lost) or without V2V, every route pair, 4 offsets";
 
 /// The other car of a run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -38,6 +39,16 @@ pub fn grid(params: &Params, channels: u8) -> Vec<Scenario> {
     grid_on(&Site::cross(), params, channels)
 }
 
+/// [`grid`] with track confirmation on or off ([`SensorConfig::confirm_tracks`]), to show what
+/// it buys.
+pub fn grid_confirming(params: &Params, confirm: bool) -> Vec<Scenario> {
+    let mut out = grid(params, SENSOR_CHANNELS);
+    for s in &mut out {
+        s.sensors.confirm_tracks = confirm;
+    }
+    out
+}
+
 /// The scenarios of the grid on `site`'s junction (every ordered pair of movements from two
 /// lanes; the blind fault blinds the own car to the other's incoming lane).
 pub fn grid_on(site: &Site, params: &Params, channels: u8) -> Vec<Scenario> {
@@ -47,6 +58,8 @@ pub fn grid_on(site: &Site, params: &Params, channels: u8) -> Vec<Scenario> {
             SensorFault::Stuck { at: 1 },
             SensorFault::Stuck { at: 40 },
             SensorFault::Blind { arm: other.clane },
+            SensorFault::False { p: 0.3 },
+            SensorFault::Miss { p: 0.5 },
         ];
         for fault in faults {
             for kind in [Other::Connected, Other::Lost, Other::Human] {
@@ -129,5 +142,23 @@ mod tests {
         assert!(one.collisions > 0, "{one}");
         let two = GridReport::run(&slice(2));
         assert_eq!(two.violations(), 0, "{two}");
+    }
+
+    /// Without track confirmation a phantom of the faulty channel is fused in and held for
+    /// 2 s, and the phantom runs of the grid leave cars standing: the grid can fail on
+    /// liveness, and it is the confirmation that passes it.
+    #[test]
+    fn without_track_confirmation_phantoms_stop_cars() {
+        let p = Params::unsigned();
+        let phantoms = |confirm| -> Vec<Scenario> {
+            grid_confirming(&p, confirm)
+                .into_iter()
+                .filter(|s| s.cars[0].sensor_fault == SensorFault::False { p: 0.3 })
+                .collect()
+        };
+        let without = GridReport::run(&phantoms(false));
+        assert!(without.liveness_violations > 0, "{without}");
+        let with = GridReport::run(&phantoms(true));
+        assert_eq!(with.violations(), 0, "{with}");
     }
 }

@@ -129,16 +129,18 @@ impl CarSensors {
     }
 
     /// Applies the fault to the primary channel's `dets` ([`CarSensors::apply`]) and fuses the
-    /// healthy `secondary` channel's detections in.
+    /// healthy `secondary` channel's detections in, with `confirm` a track of one channel only
+    /// from its second report in a row ([`Fusion::fuse`]).
     pub fn apply_fused(
         &mut self,
         t: u32,
         own: InLane,
         dets: &mut Vec<DetectedCar>,
         secondary: &[DetectedCar],
+        confirm: bool,
     ) {
         self.apply(t, own, dets);
-        self.fusion.fuse(dets, secondary);
+        self.fusion.fuse(dets, secondary, confirm);
     }
 
     /// Applies the fault to world slot `t`'s detections of a car on incoming lane `own` (one

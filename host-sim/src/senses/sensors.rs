@@ -43,6 +43,16 @@ pub struct SensorConfig {
     /// ([`crate::senses::sensor_fusion`], docs/PROTOCOL.md §12). Without faults two channels give
     /// exactly the detections of one.
     pub channels: u8,
+    /// With two channels: a track that only one channel reports counts from that channel's
+    /// second report in a row (the first slot of the fusion takes every track), so a faulty
+    /// channel's one-slot phantoms are not fused in ([`crate::senses::sensor_fusion`],
+    /// docs/PROTOCOL.md §12). On by default; `false` keeps the plain union.
+    #[serde(skip_serializing_if = "is_true")]
+    pub confirm_tracks: bool,
+}
+
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 /// The sensor channels of a car when a scenario does not say ([`SensorConfig::channels`]).
@@ -60,6 +70,7 @@ impl Default for SensorConfig {
             front_range_m: 200.0,
             nearest_per_lane: None,
             channels: SENSOR_CHANNELS,
+            confirm_tracks: true,
         }
     }
 }

@@ -547,7 +547,8 @@ impl World {
             if cfg.channels >= 2 && c.sensors.is_faulty() {
                 let noise = c.sensors.secondary_noise();
                 sensors::detect(i, &mut road, cfg, lane_bound, noise, &mut secondary);
-                c.sensors.apply_fused(t, lane, &mut others, &secondary);
+                c.sensors
+                    .apply_fused(t, lane, &mut others, &secondary, cfg.confirm_tracks);
             } else {
                 c.sensors.apply(t, lane, &mut others);
             }

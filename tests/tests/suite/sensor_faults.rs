@@ -229,3 +229,70 @@ fn a_misread_indicator_collides_on_one_channel_and_not_on_two() {
     assert!(unsafe_on(1) > 20, "{}", unsafe_on(1));
     assert_eq!(unsafe_on(2), 0);
 }
+
+/// A channel that sees a phantom in every third slot (PROTOCOL §12): one channel keeps each
+/// phantom for 2 s and the car waits for a gap; with the second channel fused in, a track only
+/// the faulty channel reports counts from its second report in a row (`confirm_tracks`), so
+/// its one-slot phantoms never count and the car crosses as with healthy sensors. Without the
+/// confirmation the phantoms are fused in and the car waits as with one channel.
+#[test]
+fn a_phantom_channel_does_not_hold_a_car_with_two_channels() {
+    let delays = |channels: u8, confirm: bool| -> (f64, usize) {
+        (1..=20).fold((0.0, 0), |(d, l), seed| {
+            let mut s = crossing(SensorFault::False { p: 0.3 }, true, seed);
+            s.sensors.channels = channels;
+            s.sensors.confirm_tracks = confirm;
+            let r = report(&s);
+            assert_eq!(r.collisions + r.rear_end, 0, "seed {seed}: {r}");
+            let car2 = r.cars.iter().find(|c| c.uid == 2).and_then(|c| c.delay_s);
+            (d + car2.unwrap_or(60.0), l + r.liveness_violations)
+        })
+    };
+    let healthy = (1..=20)
+        .map(|seed| report(&crossing(SensorFault::None, true, seed)))
+        .filter_map(|r| r.cars.iter().find(|c| c.uid == 2).and_then(|c| c.delay_s))
+        .sum::<f64>();
+    let (two, stopped) = delays(2, true);
+    assert_eq!((two, stopped), (healthy, 0), "two channels, confirmed");
+    let (one, one_stopped) = delays(1, true);
+    let (unconfirmed, unconfirmed_stopped) = delays(2, false);
+    // a car left standing counts 60 s, the scenario's length
+    assert!(
+        one > healthy + 100.0 && one_stopped > 0,
+        "one channel: {one} s"
+    );
+    assert!(
+        unconfirmed > healthy + 100.0 && unconfirmed_stopped > 0,
+        "two channels unconfirmed: {unconfirmed} s"
+    );
+}
+
+/// Where the confirmation's assumption breaks (ROBUSTNESS.md): a human that never yields,
+/// placed 10–70 m before its line after the first slot (slots 80–130, around the other car's
+/// decision point), which only the healthy channel sees (the primary is blind to its arm), counts
+/// one slot late. Such a placement is outside every sensing assumption: with healthy sensors
+/// some of these runs collide too. The confirmation adds none: the runs that collide with the
+/// blind channel and confirmed tracks are exactly those that collide with healthy sensors.
+#[test]
+fn a_car_placed_near_its_line_collides_with_confirmation_only_where_healthy_sensors_do() {
+    let collided = |fault: SensorFault| -> Vec<(u32, u32)> {
+        let mut out = Vec::new();
+        for k in (80..=130).step_by(2) {
+            for d in (10..=70).step_by(4) {
+                let mut s = silent_crossing(fault, 2, u64::from(k));
+                s.cars[0].arrival_slot = k;
+                s.cars[0].distance_m = f64::from(d);
+                if report(&s).collisions > 0 {
+                    out.push((k, d));
+                }
+            }
+        }
+        out
+    };
+    let healthy = collided(SensorFault::None);
+    assert!(
+        !healthy.is_empty(),
+        "the placement is outside the sensing assumptions"
+    );
+    assert_eq!(collided(SensorFault::Blind { arm: 1 }), healthy);
+}
