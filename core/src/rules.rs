@@ -85,6 +85,13 @@ macro_rules! with_rules {
             /// model, in which COND2 follows the car ahead on the own lane only and the own
             /// arm's cars inside are left to it.
             path_following: PathFollowing,
+            /// Follow in order (ours, docs/PROTOCOL.md §18, `crate::mainctrl`): MAINCTRL lets a
+            /// member proceed behind every earlier conflicting member of the round, however close
+            /// their `τ_MTI`, instead of making it wait for an exit and a new round; the order
+            /// guard (`crate::guard::member_cleared`) keeps it before its line until each of them
+            /// has committed and left, or surely leaves, their collision area. Off is the paper's
+            /// model: a conflicting member within `τ_TH` of an earlier proceeding one waits.
+            follow_in_order: FollowInOrder,
         }
     };
 }

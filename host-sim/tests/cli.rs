@@ -57,8 +57,10 @@ fn fig6_scenarios_report_the_papers_t_en() {
     assert_eq!(v["collisions"], 0);
     assert_eq!(v["liveness_violations"], 0);
     assert_eq!(t_en(&v, 1), vec![3]);
-    assert_eq!(t_en(&v, 2), vec![3, 3]);
-    assert_eq!(t_en(&v, 3), vec![3], "the late third car's own round");
+    // C2 follows C1 in their round (follow in order, PROTOCOL §18); the late C3 waits for an
+    // exit and crosses by the SD rule (the paper's two rounds: tests/tests/suite/time_diagrams.rs)
+    assert_eq!(t_en(&v, 2), vec![3]);
+    assert_eq!(t_en(&v, 3), Vec::<u64>::new());
 }
 
 #[test]

@@ -75,23 +75,28 @@ fn movements(j: &JunctionView, order: &[MsgEnter]) -> [Option<MovementId>; MAX_R
 }
 
 impl Agreement {
-    /// Orders the members and decides who proceeds with threshold `τ_TH = tau_th`, their
-    /// conflicts read from junction `j` (any member's view: every view holds every pair). At
-    /// most [`MAX_ROUND`] members are used (one per lane); extra ones are ignored.
+    /// Orders the members and decides who proceeds with threshold `τ_TH = tau_th` (the paper's
+    /// proceed rule, pairwise in crossing order: `docs/PROTOCOL.md` §5), their conflicts read
+    /// from junction `j` (any member's view: every view holds every pair). At most
+    /// [`MAX_ROUND`] members are used (one per lane); extra ones are ignored.
     pub fn new(
         j: &JunctionView,
         members: impl Iterator<Item = MsgEnter>,
         tau_th: f32,
     ) -> Agreement {
-        Agreement::with_movements(j, members, tau_th).0
+        Agreement::with_movements(j, members, tau_th, false).0
     }
 
     /// [`Agreement::new`], and the members' movements of `j` in its order (`None` past the
     /// order, or for a movement `j` does not have), looked up once for the rules that read them.
+    /// With `in_order` ([`crate::rules::Rules::follow_in_order`]) a member also proceeds behind
+    /// an earlier conflicting proceeding member within `τ_TH` of it: it follows that member
+    /// (the order guard, [`crate::alg::guard::member_cleared`]), and so every member proceeds.
     pub fn with_movements(
         j: &JunctionView,
         members: impl Iterator<Item = MsgEnter>,
         tau_th: f32,
+        in_order: bool,
     ) -> (Agreement, [Option<MovementId>; MAX_ROUND]) {
         // Sorted insertion: no sort routine in the image (the generic `sort_unstable_by` costs
         // ~1 KiB of MCU flash). One member per lane makes `precedes` a total order, so the
@@ -119,7 +124,8 @@ impl Agreement {
             let mk = moves.get(k).copied().flatten();
             let ok = order.iter().take(k).enumerate().all(|(i, ci)| {
                 !conflict(j, moves.get(i).copied().flatten(), mk)
-                    || (proceed & (1 << i) != 0 && (ck.tau_mti - ci.tau_mti).abs() > tau_th)
+                    || (proceed & (1 << i) != 0
+                        && (in_order || (ck.tau_mti - ci.tau_mti).abs() > tau_th))
             });
             if ok {
                 proceed |= 1 << k;
@@ -278,6 +284,24 @@ mod tests {
             2.0,
         );
         assert_eq!(a.proceed, 0b11);
+    }
+
+    /// Following in order, a conflicting member within `τ_TH` of an earlier one proceeds behind
+    /// it (the order guard makes it wait for that car), and so does one behind it: every member
+    /// proceeds, in the same order; without the rule the later ones wait.
+    #[test]
+    fn in_order_every_member_proceeds_behind_the_earlier_ones() {
+        let ms = [
+            e(1, Arm::A1, Turn::Straight, 1.0),
+            e(2, Arm::A2, Turn::Straight, 1.5),
+            e(3, Arm::A3, Turn::Left, 2.0),
+        ];
+        let (paper, _) = Agreement::with_movements(&cross_view(), ms.into_iter(), 2.0, false);
+        let (ours, _) = Agreement::with_movements(&cross_view(), ms.into_iter(), 2.0, true);
+        assert_eq!(paper.order, ours.order);
+        assert_eq!(paper.proceed, 0b001);
+        assert_eq!(ours.proceed, 0b111);
+        assert_eq!(Agreement::new(&cross_view(), ms.into_iter(), 2.0), paper);
     }
 
     /// The three-car case where the paper's `min_{i≠j}` rule would let the last car go although

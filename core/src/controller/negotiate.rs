@@ -170,8 +170,12 @@ impl<const N: usize> Controller<N> {
         out: &mut SlotOutput,
     ) -> Transition<N> {
         let p = self.params;
-        let (agreement, moves) =
-            Agreement::with_movements(&self.view, round.members(), p.paper.tau_th_s);
+        let (agreement, moves) = Agreement::with_movements(
+            &self.view,
+            round.members(),
+            p.paper.tau_th_s,
+            p.rules.follow_in_order,
+        );
         // keep confirming the agreed set for F + 1 slots (docs/PROTOCOL.md, "ACK linger")
         self.linger = if p.rules.ack_linger {
             Linger::Confirming {
@@ -201,14 +205,21 @@ impl<const N: usize> Controller<N> {
                 .iter()
                 .map(|m| m.tau_mti)
                 .fold(0.0f32, f32::max);
+            let ahead = self.ahead(&agreement, &moves, &d);
+            // following in order, each conflicting car ahead may take its clearing time first
+            let clearing = if p.rules.follow_in_order {
+                clear * (2 + ahead.len()) as f32
+            } else {
+                2.0 * clear
+            };
             Transition::Proceed(Priority {
                 tracks,
                 trusted: self.trusted_lanes(&agreement, &moves, &d),
-                ahead: self.ahead(&agreement, &moves, &d),
+                ahead,
                 deadline: ExitWait::deadline(
                     slot,
                     latest,
-                    2.0 * clear,
+                    clearing,
                     p.paper.slot_s,
                     p.tuning.exit_margin_slots,
                 ),

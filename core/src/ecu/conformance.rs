@@ -26,8 +26,9 @@ use core::fmt;
 use serde::{Deserialize, Serialize};
 
 /// Version of the vector format (2: the header carries the keys of a signed run; 3: its frames
-/// are of wire version 4, lanes by id and the junction's digest in every `MSGENTER`).
-pub const VECTOR_VERSION: u8 = 3;
+/// are of wire version 4, lanes by id and the junction's digest in every `MSGENTER`; 4: the
+/// header's `Params` carry the follow-in-order switch, [`crate::rules::Rules::follow_in_order`]).
+pub const VECTOR_VERSION: u8 = 4;
 /// Most detected cars one record holds.
 pub const MAX_OTHERS: usize = 8;
 /// Most received frames one record holds.

@@ -237,15 +237,18 @@ fn run<const N: usize>(c: &mut Controller<N>, slot: u32, others: &[DetectedCar],
     c.step(slot, &frame, &rx);
 }
 
-/// The fixtures' parameters: the defaults with yield to SD off ([`crate::rules::Rules::yield_to_sd`]), so
-/// that the car without priority waits for an exit as Alg. 2b has it — the step [`Stage::Exit`]
-/// measures (with the default it falls back to SD instead, a cheaper step) — and unsigned
+/// The fixtures' parameters: the defaults with yield to SD and follow in order off
+/// ([`crate::rules::Rules::yield_to_sd`], [`crate::rules::Rules::follow_in_order`]), so that a
+/// car without priority exists and waits for an exit as Alg. 2b has it — the step [`Stage::Exit`]
+/// measures (with the defaults every member proceeds, or one without priority falls back to SD,
+/// a cheaper step) — and unsigned
 /// frames: the fixtures measure the protocol's step; the signed step's cost is the firmware's
 /// `synthetic` measurement (which switches signing on).
 pub fn fixture_params() -> Params {
     Params {
         rules: crate::Rules {
             yield_to_sd: false,
+            follow_in_order: false,
             ..Params::unsigned().rules
         },
         ..Params::unsigned()

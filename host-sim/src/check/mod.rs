@@ -276,7 +276,10 @@ impl Checks<'_> {
         Some(a0)
     }
 
-    /// No two conflicting cars both proceed within `τ_TH`; V2V/SD inconsistency bounded.
+    /// No two conflicting cars both proceed within `τ_TH` — with follow in order
+    /// ([`ftic_core::Rules::follow_in_order`]) they may, but the later one in the order never
+    /// commits while the earlier one still holds its priority uncommitted; V2V/SD inconsistency
+    /// bounded.
     fn pairs(&mut self, slot: u32, node: &mut Node, agreed: Option<&Agreement>) {
         let n = node.cars.cars.len();
         let f = u32::from(self.case.params.paper.max_failures);
@@ -292,11 +295,22 @@ impl Checks<'_> {
                         && self.on.0.conflicts(self.on.1[x], self.on.1[y])
                         && (tau(dx.rank) - tau(dy.rank)).abs() <= self.case.params.paper.tau_th_s
                     {
-                        self.violate(format!(
-                            "slot {slot}: conflicting cars {} and {} both proceed",
-                            x + 1,
-                            y + 1
-                        ));
+                        let (early, late) = if dx.rank < dy.rank { (x, y) } else { (y, x) };
+                        if !self.case.params.rules.follow_in_order {
+                            self.violate(format!(
+                                "slot {slot}: conflicting cars {} and {} both proceed",
+                                x + 1,
+                                y + 1
+                            ));
+                        } else if cars[late].phase() == Phase::Crossing
+                            && cars[early].phase() == Phase::Proceed
+                        {
+                            self.violate(format!(
+                                "slot {slot}: car {} committed before car {}, ahead of it in the order",
+                                late + 1,
+                                early + 1
+                            ));
+                        }
                     }
                 }
                 let neg = |p: Phase| matches!(p, Phase::Enter | Phase::Ack);

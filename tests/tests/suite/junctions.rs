@@ -191,7 +191,12 @@ fn two_cars_agree_on_every_pair_of_movements_of_every_junction() {
                 let taus: Vec<f32> = agreed.order.iter().map(|m| m.tau_mti).collect();
                 let apart = (taus[1] - taus[0]).abs() > p.paper.tau_th_s;
                 let both = cars.cars.iter().all(|c| c.decision().unwrap().proceed);
-                assert_eq!(both, !j.conflicts(a, b) || apart, "{name}: {a:?} {b:?}");
+                let in_order = p.rules.follow_in_order;
+                assert_eq!(
+                    both,
+                    in_order || !j.conflicts(a, b) || apart,
+                    "{name}: {a:?} {b:?}"
+                );
             }
         }
         assert!(pairs >= 12, "{name}: {pairs} pairs");

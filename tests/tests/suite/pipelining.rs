@@ -107,6 +107,8 @@ fn yield_to_sd_lets_a_car_without_priority_cross_by_the_sd_rule() {
             ChannelConfig::Perfect,
             ParamsOverride {
                 yield_to_sd: Some(on),
+                // the paper's proceed rule, under which car 2 gets no priority (PROTOCOL §18)
+                follow_in_order: Some(false),
                 ..Default::default()
             },
         );
@@ -137,9 +139,12 @@ fn yield_to_sd_lets_a_car_without_priority_cross_by_the_sd_rule() {
 fn in_queues_each_pipelining_rule_cuts_the_time_loss() {
     let demand = Demand::poisson(0.2, 120.0, 0);
     let mean_loss = |channel, params| ftic_tests::queue_loss(&demand, channel, params);
+    // yield to SD acts on cars a round gives no priority: the paper's proceed rule makes them
+    // (with follow in order every member proceeds, PROTOCOL §18)
     let off = |timed, yielding| ParamsOverride {
         timed_clearance: Some(timed),
         yield_to_sd: Some(yielding),
+        follow_in_order: Some(false),
         ..Default::default()
     };
     let timed = (
@@ -154,6 +159,27 @@ fn in_queues_each_pipelining_rule_cuts_the_time_loss() {
     assert!(
         1.2 * yielding.0 < yielding.1,
         "perfect channel: {yielding:?}"
+    );
+}
+
+/// Follow in order (PROTOCOL §18): in a saturated queue, a car that MAINCTRL would make wait for
+/// an exit follows the earlier conflicting members instead, and the perfect channel serves the
+/// queue faster (docs/EFFICIENCY.md: 1 804 against 1 640 cars/h at 0.2 over 300 s).
+#[test]
+fn in_queues_following_in_order_cuts_the_time_loss() {
+    let demand = Demand::poisson(0.2, 300.0, 0);
+    let mean_loss = |channel, params| ftic_tests::queue_loss(&demand, channel, params);
+    let rule = |on| ParamsOverride {
+        follow_in_order: Some(on),
+        ..Default::default()
+    };
+    let (on, off) = (
+        mean_loss(ChannelConfig::Perfect, rule(true)),
+        mean_loss(ChannelConfig::Perfect, rule(false)),
+    );
+    assert!(
+        1.2 * on < off,
+        "perfect channel: with {on} s, without {off} s"
     );
 }
 

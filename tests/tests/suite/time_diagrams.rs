@@ -3,6 +3,7 @@
 //! receive-omission bursts (car `i` loses every frame delivered in slots `1..=f_i`).
 
 use ftic_host_sim::judge::monitor::Decided;
+use ftic_host_sim::scenario::ParamsOverride;
 use ftic_host_sim::{run, Scenario};
 use ftic_tests::{agreed, first_round, paper_t_en, two_cars, Outcome};
 
@@ -146,7 +147,12 @@ fn closed_form_of_the_state_machine() {
 #[test]
 fn fig6a_three_cars_with_a_late_third() {
     let s = Scenario::builtin("fig6a").unwrap();
-    let (report, _) = run(&s, false).unwrap();
+    // the paper's proceed rule (follow in order off, PROTOCOL §18): C2 is within τ_TH of C1
+    let paper_proceed = ParamsOverride {
+        follow_in_order: Some(false),
+        ..s.params.clone()
+    };
+    let (report, _) = run(&s.clone().with_params(paper_proceed), false).unwrap();
     assert_eq!(report.collisions, 0);
     assert_eq!(report.liveness_violations, 0);
     let c = |uid: u32| report.cars.iter().find(|c| c.uid == uid).unwrap();
@@ -158,4 +164,12 @@ fn fig6a_three_cars_with_a_late_third() {
     assert_eq!(c(1).mode, Some(Decided::V2v));
     // C1 first; in the second round C3, arriving at speed, precedes C2, which stopped at its line.
     assert!(c(1).crossed_slot < c(3).crossed_slot && c(3).crossed_slot < c(2).crossed_slot);
+    // with the defaults C2 follows C1 from the first round on; C3 waits for an exit (COND3) and
+    // then, with nobody left to compete with, crosses by the SD rule (COND1) after both
+    let (report, _) = run(&s, false).unwrap();
+    assert_eq!((report.collisions, report.liveness_violations), (0, 0));
+    let c = |uid: u32| report.cars.iter().find(|c| c.uid == uid).unwrap();
+    assert_eq!(c(2).t_en_all, vec![3]);
+    assert_eq!(c(2).mode, Some(Decided::V2v));
+    assert!(c(1).crossed_slot < c(2).crossed_slot && c(2).crossed_slot < c(3).crossed_slot);
 }
