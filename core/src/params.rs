@@ -251,7 +251,7 @@ mod tests {
     /// docs/MEMORY.md: four groups padded each, and the rules.
     #[test]
     fn params_have_a_fixed_size() {
-        assert_eq!(core::mem::size_of::<Params>(), 88);
+        assert_eq!(core::mem::size_of::<Params>(), 92);
     }
 
     #[test]

@@ -92,6 +92,12 @@ macro_rules! with_rules {
             /// has committed and left, or surely leaves, their collision area. Off is the paper's
             /// model: a conflicting member within `τ_TH` of an earlier proceeding one waits.
             follow_in_order: FollowInOrder,
+            /// Confirmed tracks (ours, docs/PROTOCOL.md §12, `crate::track_memory`): the track
+            /// memory fills in only a track the sensors have reported in two slots within its
+            /// 2 s (or in the memory's first slot), so a one-slot phantom blocks in its own slot
+            /// and is not held for 2 s. Needs the sensor checks (the memory is one of them).
+            /// Off: every track reported once is filled in.
+            confirmed_tracks: ConfirmedTracks requires SensorChecks,
         }
     };
 }

@@ -512,7 +512,7 @@ mod tests {
     use crate::perceive::sensor::SensorFrame;
 
     /// Fixed memory of one car (docs/MEMORY.md): `Controller<N>` ≤ 2 072 + 24·N bytes on a 64-bit
-    /// host (2 064 + 24·N measured, of which 1 248 B are the junction view, 392 B the track
+    /// host (2 072 + 24·N measured, of which 1 248 B are the junction view, 392 B the track
     /// memory, 24 B the sensor cross-checks and 56 B the held-set digests of the round and the
     /// ACK linger; a peer's 24 B are mostly its 20-byte `MSGENTER`, the junction digest
     /// included); a 2¼ KiB budget holds for N ≤ 8.

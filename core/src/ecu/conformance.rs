@@ -27,7 +27,8 @@ use serde::{Deserialize, Serialize};
 
 /// Version of the vector format (2: the header carries the keys of a signed run; 3: its frames
 /// are of wire version 4, lanes by id and the junction's digest in every `MSGENTER`; 4: the
-/// header's `Params` carry the follow-in-order switch, [`crate::rules::Rules::follow_in_order`]).
+/// header's `Params` carry the follow-in-order and confirmed-tracks switches,
+/// [`crate::rules::Rules::follow_in_order`], [`crate::rules::Rules::confirmed_tracks`]).
 pub const VECTOR_VERSION: u8 = 4;
 /// Most detected cars one record holds.
 pub const MAX_OTHERS: usize = 8;

@@ -5,8 +5,11 @@
 //! inside, once it could have reached it; a car inside kept where it was last seen; a car last
 //! seen deciding by SD shows the `Crossing` light (see the reasons at `ghost`). Every rule that blocks on a detected car (the SD rule, the V2V guards,
 //! the mixed-traffic rules) blocks on the ghost at least as much as on the real car.
-//! Cars that have left the intersection are not remembered. In the paper's model no track
-//! drops out before it has left, so nothing changes there.
+//! Cars that have left the intersection are not remembered. With
+//! [`crate::rules::Rules::confirmed_tracks`] only a *confirmed* track is filled in: one reported
+//! in two slots within the memory (or in the memory's first slot); a track reported in one slot
+//! only — a phantom — blocks in that slot and is not held. In the paper's model no track drops
+//! out before it has left, so nothing changes there.
 
 use crate::params::Params;
 use crate::perceive::sensor::{DetectedCar, Light, Zone};
@@ -26,16 +29,22 @@ pub type Merged = heapless::Vec<DetectedCar, MERGED_MAX>;
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Remembered {
     det: DetectedCar,
-    /// Slots since it was seen, at least (it is forgotten after [`MEMORY_SLOTS`]).
-    age: u32,
+    /// Slots since it was seen, at least (it is forgotten after [`MEMORY_SLOTS`]; `u16`,
+    /// saturating, so that the flag below fits the entry's padding).
+    age: u16,
     /// Slots since it was seen, at most (its ghost is moved this far).
-    reach: u32,
+    reach: u16,
+    /// Reported in two slots within [`MEMORY_SLOTS`] (or in the memory's first slot): only a
+    /// confirmed track is filled in ([`crate::rules::Rules::confirmed_tracks`]).
+    confirmed: bool,
 }
 
 /// The remembered tracks of one car.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct TrackMemory {
-    entries: heapless::Vec<Remembered, TRACK_MEMORY>,
+    entries: heapless::Vec<Remembered, TRACK_MEMORY, u8>,
+    /// A slot has been merged: the tracks of the first one count as confirmed.
+    started: bool,
 }
 
 impl TrackMemory {
@@ -43,6 +52,7 @@ impl TrackMemory {
     pub const fn new() -> TrackMemory {
         TrackMemory {
             entries: heapless::Vec::new(),
+            started: false,
         }
     }
 
@@ -60,18 +70,38 @@ impl TrackMemory {
         p: &Params,
     ) -> (Merged, usize) {
         for e in self.entries.iter_mut() {
-            e.age = e.age.saturating_add(elapsed);
-            e.reach = e.reach.saturating_add(elapsed).saturating_add(uncertain);
+            let sat = |v: u32| u16::try_from(v).unwrap_or(u16::MAX);
+            e.age = e.age.saturating_add(sat(elapsed));
+            e.reach = e
+                .reach
+                .saturating_add(sat(elapsed))
+                .saturating_add(sat(uncertain));
         }
         let seen = self.seen_in(now);
+        // a track seen again within the memory is confirmed; in the first slot every track is
+        let confirm = p.rules.confirmed_tracks && p.rules.sensor_checks;
+        let first = !core::mem::replace(&mut self.started, true);
+        let mut again = heapless::Vec::<u16, TRACK_MEMORY, u8>::new();
+        for (k, e) in self.entries.iter().enumerate() {
+            if seen & 1 << k != 0 {
+                // at most TRACK_MEMORY entries: never full
+                let _ = again.push(e.det.track);
+            }
+        }
         let mut k = 0;
         self.entries.retain(|e| {
             k += 1;
-            e.age <= MEMORY_SLOTS && seen & 1 << (k - 1) == 0
+            u32::from(e.age) <= MEMORY_SLOTS && seen & 1 << (k - 1) == 0
         });
-        let ghosts = self.entries.iter().map(|e| ghost(&e.det, e.reach, p));
+        let filled = |e: &&Remembered| e.confirmed || !confirm;
+        let ghosts = self
+            .entries
+            .iter()
+            .filter(filled)
+            .map(|e| ghost(&e.det, e.reach, p));
+        let n_ghosts = self.entries.iter().filter(filled).count();
         let mut out = Merged::new();
-        let left_out = if now.len() + self.entries.len() <= MERGED_MAX {
+        let left_out = if now.len() + n_ghosts <= MERGED_MAX {
             // the usual case, in the order the sensors gave
             out.extend(now.iter().copied().chain(ghosts));
             0
@@ -81,7 +111,8 @@ impl TrackMemory {
         };
         let mut far = None;
         for d in now {
-            self.remember(*d, &mut far);
+            let confirmed = first || !confirm || again.contains(&d.track);
+            self.remember(*d, confirmed, &mut far);
         }
         (out, left_out)
     }
@@ -113,15 +144,17 @@ impl TrackMemory {
             crate::wire::digest::write_f32(h, e.det.speed);
             h.write_u8(e.det.zone as u8);
             h.write_u8(e.det.light as u8);
-            h.write_u32(e.age);
-            h.write_u32(e.reach);
+            h.write_u32(u32::from(e.age));
+            h.write_u32(u32::from(e.reach));
+            h.write_u8(u8::from(e.confirmed));
         }
+        h.write_u8(u8::from(self.started));
     }
 
     /// Remembers `d`; when the memory is full, in place of the farthest track if that is
     /// farther than `d`. `far` caches the farthest track's index and distance between the calls
     /// of one slot (`None`: not known yet).
-    fn remember(&mut self, d: DetectedCar, far: &mut Option<(usize, f32)>) {
+    fn remember(&mut self, d: DetectedCar, confirmed: bool, far: &mut Option<(usize, f32)>) {
         if d.zone == Zone::Exited || !d.is_finite() {
             return;
         }
@@ -129,6 +162,7 @@ impl TrackMemory {
             det: d,
             age: 0,
             reach: 0,
+            confirmed,
         };
         if !self.entries.is_full() {
             let _ = self.entries.push(new);
@@ -162,8 +196,8 @@ impl TrackMemory {
 /// for by `member_cleared` whatever it did. Nearer, faster, inside or committed blocks more
 /// under every approach rule; not moving a car that is inside keeps `member_cleared` from
 /// taking a guess for "cleared".
-fn ghost(d: &DetectedCar, age: u32, p: &Params) -> DetectedCar {
-    let t = p.paper.slot_s * age as f32;
+fn ghost(d: &DetectedCar, age: u16, p: &Params) -> DetectedCar {
+    let t = p.paper.slot_s * f32::from(age);
     let ahead = d.distance_m - (d.speed * t + 0.5 * p.vehicle.accel_max * t * t);
     let (distance_m, zone) = match d.zone {
         Zone::Approaching if ahead > 0.0 => (ahead, Zone::Approaching),
@@ -242,6 +276,37 @@ mod tests {
         let g = m.merge(&[], 1, 20, &p).0;
         assert_eq!(g.len(), 1, "not forgotten: only one slot passed for sure");
         assert!(g[0].distance_m < 50.0 - 21.0, "{}", g[0].distance_m);
+    }
+
+    /// A track first reported after the memory's first slot is filled in only once it has
+    /// been reported again within the memory ([`crate::rules::Rules::confirmed_tracks`]): a
+    /// one-slot phantom blocks in its own slot only; with the rule off it is held for 2 s.
+    #[test]
+    fn a_track_reported_once_is_filled_in_only_when_confirmed() {
+        for confirm in [true, false] {
+            let mut p = Params::default();
+            p.rules.confirmed_tracks = confirm;
+            let mut m = TrackMemory::new();
+            m.merge(&[det(1, 80.0)], 1, 0, &p);
+            // a phantom in one slot beside the real car, then gone
+            assert_eq!(m.merge(&[det(1, 79.0), det(7, 20.0)], 1, 0, &p).0.len(), 2);
+            let after = m.merge(&[det(1, 78.0)], 1, 0, &p).0;
+            assert_eq!(
+                after.len(),
+                if confirm { 1 } else { 2 },
+                "confirm {confirm}"
+            );
+            // a track reported in two slots (not in a row) within the memory is filled in
+            m.merge(&[det(1, 77.0), det(9, 60.0)], 1, 0, &p);
+            m.merge(&[det(1, 76.0)], 1, 0, &p);
+            m.merge(&[det(1, 75.0), det(9, 58.0)], 1, 0, &p);
+            let g = m.merge(&[det(1, 74.0)], 1, 0, &p).0;
+            assert!(g.iter().any(|d| d.track == 9), "confirm {confirm}");
+            // the first slot's tracks count at once
+            let mut fresh = TrackMemory::new();
+            fresh.merge(&[det(3, 30.0)], 1, 0, &p);
+            assert_eq!(fresh.merge(&[], 1, 0, &p).0.len(), 1);
+        }
     }
 
     #[test]

@@ -39,8 +39,8 @@ pub fn grid(params: &Params, channels: u8) -> Vec<Scenario> {
     grid_on(&Site::cross(), params, channels)
 }
 
-/// [`grid`] with track confirmation on or off ([`SensorConfig::confirm_tracks`]), to show what
-/// it buys.
+/// [`grid`] with the fusion's track confirmation on or off ([`SensorConfig::confirm_tracks`]),
+/// to show what it buys.
 pub fn grid_confirming(params: &Params, confirm: bool) -> Vec<Scenario> {
     let mut out = grid(params, SENSOR_CHANNELS);
     for s in &mut out {
@@ -144,12 +144,14 @@ mod tests {
         assert_eq!(two.violations(), 0, "{two}");
     }
 
-    /// Without track confirmation a phantom of the faulty channel is fused in and held for
-    /// 2 s, and the phantom runs of the grid leave cars standing: the grid can fail on
-    /// liveness, and it is the confirmation that passes it.
+    /// Without the fusion's track confirmation a phantom of the faulty channel is fused in, and
+    /// with the core's confirmed tracks off too (`Rules::confirmed_tracks`) it is held for 2 s:
+    /// the phantom runs of the grid leave cars standing. The grid can fail on liveness, and
+    /// the fusion's confirmation alone passes it.
     #[test]
     fn without_track_confirmation_phantoms_stop_cars() {
-        let p = Params::unsigned();
+        let mut p = Params::unsigned();
+        p.rules.confirmed_tracks = false;
         let phantoms = |confirm| -> Vec<Scenario> {
             grid_confirming(&p, confirm)
                 .into_iter()

@@ -61,6 +61,7 @@ mod tests {
         let p = Params {
             rules: ftic_core::Rules {
                 sensor_checks: false,
+                confirmed_tracks: false,
                 ..Params::unsigned().rules
             },
             ..Params::unsigned()

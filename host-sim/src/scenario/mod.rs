@@ -674,7 +674,10 @@ speed = 12.0
             let field = field_of(&GOOD.replace("[params]\n", &both));
             assert_eq!(field, format!("params.{}", rule.name()));
         }
-        assert_eq!(dependencies, 2, "sd_only_light and timed_clearance");
+        assert_eq!(
+            dependencies, 3,
+            "sd_only_light, timed_clearance and confirmed_tracks"
+        );
     }
 
     /// Every parameter of the core's list that `[params]` takes is set by it (the override is

@@ -123,8 +123,9 @@ fn generated_traffic_on_every_junction_of_the_set_is_safe() {
 
 /// The simulator grids of `ftic-sim check --junction` on the T (a slice of each; the CLI runs
 /// them whole, docs/JUNCTIONS.md): the mixed-traffic, clock and map grids end with every car
-/// across and no collision, contact or disagreement; the one-channel sensor grid is safe (its
-/// phantom cases cost liveness on a junction, docs/JUNCTIONS.md, "Limits").
+/// across and no collision, contact or disagreement, and so does the one-channel sensor grid —
+/// with confirmed tracks (`Rules::confirmed_tracks`, docs/PROTOCOL.md §12); without, its
+/// phantom cases leave cars standing on a junction's longer paths.
 #[test]
 fn the_simulator_grids_hold_on_a_junction() {
     use ftic_host_sim::check::{
@@ -143,17 +144,21 @@ fn the_simulator_grids_hold_on_a_junction() {
         ("channels", slice(channel::grid_on(&site, &p, 2), 13)),
         ("routes", slice(route::grid_on(&site, &p), 97)),
         ("follow", slice(follow::grid_on(&site, &[1, 2, 3], &p), 5)),
+        ("sensors", slice(sensor::grid_on(&site, &p), 11)),
     ] {
         let r = GridReport::run(&g);
         assert!(r.runs >= 60, "{name}: {r}");
         assert_eq!(r.violations(), 0, "{name}: {r}");
     }
-    let r = GridReport::run(&slice(sensor::grid_on(&site, &p), 11));
+    let mut unconfirmed = p;
+    unconfirmed.rules.confirmed_tracks = false;
+    let r = GridReport::run(&slice(sensor::grid_on(&site, &unconfirmed), 11));
     assert_eq!(
         (r.collisions, r.rear_end, r.disagreements),
         (0, 0, 0),
-        "sensors: {r}"
+        "sensors, unconfirmed: {r}"
     );
+    assert!(r.liveness_violations > 0, "sensors, unconfirmed: {r}");
     // the channel grid can fail on a junction: with one sensor channel a stuck or blind sensor
     // is the car's whole view, and it collides; the second channel is what passes it
     let one = GridReport::run(&slice(channel::grid_on(&site, &p, 1), 13));

@@ -91,15 +91,25 @@ fn missed_detections_are_filled_in() {
     assert!(s.sensor_faults >= 300);
 }
 
-/// Phantoms never cause a collision; with the track memory a phantom seen once is waited for
-/// up to 2 s, so a sensor that sees one in every third slot stops traffic for a long time (4 of
-/// the 40 cars were not across within the Fig. 6 scenario's 60 s), one in every tenth does not.
+/// Phantoms never cause a collision. With confirmed tracks (`Rules::confirmed_tracks`,
+/// PROTOCOL §12) a phantom seen in one slot blocks in that slot only, and even a sensor that
+/// sees one in every third slot lets every car across; without, the track memory holds each
+/// for 2 s, and some of the 20 cars with such a sensor are not across within the Fig. 6
+/// scenario's 60 s.
 #[test]
 fn phantom_detections_only_delay() {
-    let (collisions, _) = totals(SensorFault::False { p: 0.3 }, true);
-    assert_eq!(collisions, 0);
-    let (collisions, liveness) = totals(SensorFault::False { p: 0.1 }, true);
-    assert_eq!((collisions, liveness), (0, 0));
+    for p in [0.1, 0.3] {
+        let (collisions, liveness) = totals(SensorFault::False { p }, true);
+        assert_eq!((collisions, liveness), (0, 0), "p {p}");
+    }
+    let unconfirmed = (1..=20).fold((0, 0), |(c, l), seed| {
+        let mut s = crossing(SensorFault::False { p: 0.3 }, true, seed);
+        s.params.confirmed_tracks = Some(false);
+        let r = report(&s);
+        (c + r.collisions, l + r.liveness_violations)
+    });
+    assert_eq!(unconfirmed.0, 0);
+    assert!(unconfirmed.1 > 0, "{unconfirmed:?}");
 }
 
 /// A sensor frozen while the other car moves: the frozen view is caught in the next slot and
@@ -230,11 +240,12 @@ fn a_misread_indicator_collides_on_one_channel_and_not_on_two() {
     assert_eq!(unsafe_on(2), 0);
 }
 
-/// A channel that sees a phantom in every third slot (PROTOCOL §12): one channel keeps each
-/// phantom for 2 s and the car waits for a gap; with the second channel fused in, a track only
-/// the faulty channel reports counts from its second report in a row (`confirm_tracks`), so
-/// its one-slot phantoms never count and the car crosses as with healthy sensors. Without the
-/// confirmation the phantoms are fused in and the car waits as with one channel.
+/// A channel that sees a phantom in every third slot (PROTOCOL §12), with the core's confirmed
+/// tracks off (`Rules::confirmed_tracks`, which hides one-slot phantoms too): one channel keeps
+/// each phantom for 2 s and the car waits for a gap; with the second channel fused in, a track
+/// only the faulty channel reports counts from its second report in a row (`confirm_tracks`),
+/// so its one-slot phantoms never count and the car crosses as with healthy sensors. Without
+/// the fusion's confirmation the phantoms are fused in and the car waits as with one channel.
 #[test]
 fn a_phantom_channel_does_not_hold_a_car_with_two_channels() {
     let delays = |channels: u8, confirm: bool| -> (f64, usize) {
@@ -242,6 +253,8 @@ fn a_phantom_channel_does_not_hold_a_car_with_two_channels() {
             let mut s = crossing(SensorFault::False { p: 0.3 }, true, seed);
             s.sensors.channels = channels;
             s.sensors.confirm_tracks = confirm;
+            // the fusion's rule alone: the core's confirmed tracks would hide the phantoms too
+            s.params.confirmed_tracks = Some(false);
             let r = report(&s);
             assert_eq!(r.collisions + r.rear_end, 0, "seed {seed}: {r}");
             let car2 = r.cars.iter().find(|c| c.uid == 2).and_then(|c| c.delay_s);
@@ -249,7 +262,11 @@ fn a_phantom_channel_does_not_hold_a_car_with_two_channels() {
         })
     };
     let healthy = (1..=20)
-        .map(|seed| report(&crossing(SensorFault::None, true, seed)))
+        .map(|seed| {
+            let mut s = crossing(SensorFault::None, true, seed);
+            s.params.confirmed_tracks = Some(false);
+            report(&s)
+        })
         .filter_map(|r| r.cars.iter().find(|c| c.uid == 2).and_then(|c| c.delay_s))
         .sum::<f64>();
     let (two, stopped) = delays(2, true);
