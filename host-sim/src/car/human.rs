@@ -16,7 +16,9 @@
 //!   otherwise it stops and continues as a stop-and-go driver.
 //!
 //! Among themselves the models are safe except for two constant-speed drivers on conflicting
-//! arms, which the generators never put into one scenario.
+//! arms, which the generators never put into one scenario, and a gap-taker crawling through the
+//! intersection at walking pace into which a constant-speed driver enters (seed 11930 of the
+//! random queues with faults, docs/ROBUSTNESS.md).
 
 use crate::car::vehicle::Vehicle;
 use ftic_core::junction::kinematics;
