@@ -100,10 +100,10 @@ pub fn run(cases: &[CheckCase]) -> Vec<CheckReport> {
 }
 
 /// The simulator grids that run on any junction with paths, as `ftic-sim check --junction`
-/// runs them on `site`: the mixed-traffic, clock, sensor, map, sensor-channel and route grids
-/// over every pair of its movements from two different lanes, and path following on every
-/// incoming lane (the cross's pipeline, sight, standing and holding grids still name the
-/// cross's routes).
+/// runs them on `site`: the mixed-traffic, clock, sensor, map, sensor-channel, route and
+/// standing-humans grids over every pair of its movements from two different lanes, and path
+/// following on every incoming lane (the cross's pipeline, sight and holding grids still name
+/// the cross's routes).
 pub fn grids(
     site: &super::parts::Site,
     params: &Params,
@@ -142,6 +142,10 @@ pub fn grids(
         (
             super::follow::DESCRIPTION,
             GridReport::run(&super::follow::grid_on(site, &every_lane, params)),
+        ),
+        (
+            super::mixed::STANDING_DESCRIPTION,
+            GridReport::run(&super::mixed::standing_grid_on(site, params)),
         ),
     ]
 }

@@ -9,8 +9,7 @@ use crate::car::human::Driver;
 use crate::check::grid::grid;
 use crate::check::parts::{Move, Site};
 use crate::scenario::{CarConfig, Scenario};
-use ftic_core::junction::geometry::{Arm, Turn};
-use ftic_core::{Params, Route};
+use ftic_core::Params;
 
 /// What the grid covers, as `ftic-sim check` prints it.
 pub const DESCRIPTION: &str = "mixed: 1 connected car and 1 without V2V (constant, stop-go, gap), every route pair, 2 speeds, offsets -40..=40 m";
@@ -79,50 +78,47 @@ grid!(
 /// What the standing-humans grid covers, as `ftic-sim check` prints it.
 pub const STANDING_DESCRIPTION: &str = "mixed, standing: a stop-go human at rest at its line, 1 connected car on every other route 10..=90 m out at 10 m/s, alone or with a constant-speed human queued behind it";
 
-/// The standing-humans grid (`docs/ROBUSTNESS.md`): a stop-and-go human at rest 1 m before its
-/// line on every route; a connected car on every route of another arm, 10 to 90 m out in 4 m
-/// steps at 10 m/s; alone, or with a human at a constant 10 m/s 20 m behind it on its route
-/// (the deadlock: the connected car waits for the standing human, who must not wait for
-/// the queued one). Every car must cross.
+/// The standing-humans grid (`docs/ROBUSTNESS.md`) on the paper's cross.
 pub fn standing_grid(params: &Params) -> Vec<Scenario> {
-    let turns = [Turn::Right, Turn::Straight, Turn::Left];
-    let routes = || {
-        Arm::ALL
-            .into_iter()
-            .flat_map(move |a| turns.map(|t| Route::with_turn(a, t)))
-    };
+    standing_grid_on(&Site::cross(), params)
+}
+
+/// The standing-humans grid on `site`'s junction: a stop-and-go human at rest 1 m before its
+/// line on every movement; a connected car on every movement of another lane
+/// ([`Site::pairs`]), 10 to 90 m out in 4 m steps at 10 m/s; alone, or with a human at a
+/// constant 10 m/s 20 m behind it on its movement (the deadlock: the connected car
+/// waits for the standing human, who must not wait for the queued one). Every car must cross.
+pub fn standing_grid_on(site: &Site, params: &Params) -> Vec<Scenario> {
     let mut out = Vec::new();
-    for human in routes() {
-        for own in routes().filter(|r| r.clane() != human.clane()) {
-            for queued in [false, true] {
-                for k in 0..=20 {
-                    let d = 10.0 + 4.0 * f64::from(k);
-                    let n = out.len();
-                    let mut cars = vec![
-                        CarConfig::on_route(1, own, d, 10.0),
-                        CarConfig {
-                            driver: Driver::StopGo,
-                            ..CarConfig::on_route(2, human, 1.0, 0.0)
-                        },
-                    ];
-                    if queued {
-                        cars.push(CarConfig {
-                            driver: Driver::Constant,
-                            ..CarConfig::on_route(3, own, d + 20.0, 10.0)
-                        });
-                    }
-                    let what = format!(
-                        "{human} stop-go at rest at its line, {own} connected {d} m out{}",
-                        if queued {
-                            ", a constant human behind it"
-                        } else {
-                            ""
-                        }
-                    );
-                    out.push(crate::check::parts::channel_run(
-                        "standing", n, what, false, params, cars,
-                    ));
+    for [human, own] in site.pairs() {
+        for queued in [false, true] {
+            for k in 0..=20 {
+                let d = 10.0 + 4.0 * f64::from(k);
+                let n = out.len();
+                let mut cars = vec![
+                    own.car(1, d, 10.0),
+                    CarConfig {
+                        driver: Driver::StopGo,
+                        ..human.car(2, 1.0, 0.0)
+                    },
+                ];
+                if queued {
+                    cars.push(CarConfig {
+                        driver: Driver::Constant,
+                        ..own.car(3, d + 20.0, 10.0)
+                    });
                 }
+                let behind = if queued {
+                    ", a constant human behind it"
+                } else {
+                    ""
+                };
+                let what = format!(
+                    "{} stop-go at rest at its line, {} connected {d} m out{behind}",
+                    human.name, own.name
+                );
+                let s = crate::check::parts::channel_run("standing", n, what, false, params, cars);
+                out.push(s.with_junction(site.junction.clone()));
             }
         }
     }

@@ -122,7 +122,7 @@ fn generated_traffic_on_every_junction_of_the_set_is_safe() {
 }
 
 /// The simulator grids of `ftic-sim check --junction` on the T (a slice of each; the CLI runs
-/// them whole, docs/JUNCTIONS.md): the mixed-traffic, clock and map grids end with every car
+/// them whole, docs/JUNCTIONS.md): the mixed-traffic, clock, map and standing-humans grids end with every car
 /// across and no collision, contact or disagreement, and so does the one-channel sensor grid —
 /// with confirmed tracks (`Rules::confirmed_tracks`, docs/PROTOCOL.md §12); without, its
 /// phantom cases leave cars standing on a junction's longer paths.
@@ -145,6 +145,7 @@ fn the_simulator_grids_hold_on_a_junction() {
         ("routes", slice(route::grid_on(&site, &p), 97)),
         ("follow", slice(follow::grid_on(&site, &[1, 2, 3], &p), 5)),
         ("sensors", slice(sensor::grid_on(&site, &p), 11)),
+        ("standing", slice(mixed::standing_grid_on(&site, &p), 7)),
     ] {
         let r = GridReport::run(&g);
         assert!(r.runs >= 60, "{name}: {r}");

@@ -29,15 +29,15 @@ pub struct CheckArgs {
     /// Check the protocol on this junction instead (a built-in name, a junction file or a SUMO
     /// network, docs/JUNCTIONS.md): every pair of movements from different lanes and the
     /// conflicting triples, with every loss pattern of the horizons, then the simulator's
-    /// mixed, clock, sensor and map grids on its movements (the cross's other grids and the
-    /// physical check are not run).
+    /// mixed, clock, sensor, map, sensor-channel, route, path-following and standing-humans
+    /// grids on its movements (the cross's pipeline, sight and holding grids and the physical
+    /// check are not run).
     #[arg(long, value_name = "SOURCE")]
     junction: Option<String>,
     /// The junction of a SUMO network given to `--junction`.
     #[arg(long, value_name = "ID")]
     junction_id: Option<String>,
-    /// With --junction: only the protocol cases, not the simulator grids (mixed, clock, sensor,
-    /// map) on the junction.
+    /// With --junction: only the protocol cases, not the simulator grids on the junction.
     #[arg(long, requires = "junction")]
     no_grids: bool,
 }
