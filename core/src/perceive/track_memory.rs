@@ -69,17 +69,16 @@ impl TrackMemory {
         uncertain: u32,
         p: &Params,
     ) -> (Merged, usize) {
+        let sat = |v: u32| u16::try_from(v).unwrap_or(u16::MAX);
+        let (elapsed, uncertain) = (sat(elapsed), sat(uncertain));
         for e in self.entries.iter_mut() {
-            let sat = |v: u32| u16::try_from(v).unwrap_or(u16::MAX);
-            e.age = e.age.saturating_add(sat(elapsed));
-            e.reach = e
-                .reach
-                .saturating_add(sat(elapsed))
-                .saturating_add(sat(uncertain));
+            e.age = e.age.saturating_add(elapsed);
+            e.reach = e.reach.saturating_add(elapsed).saturating_add(uncertain);
         }
         let seen = self.seen_in(now);
         // a track seen again within the memory is confirmed; in the first slot every track is
-        let confirm = p.rules.confirmed_tracks && p.rules.sensor_checks;
+        // (the memory runs only with the sensor checks, which the rule needs)
+        let confirm = p.rules.confirmed_tracks;
         let first = !core::mem::replace(&mut self.started, true);
         let mut again = heapless::Vec::<u16, TRACK_MEMORY, u8>::new();
         for (k, e) in self.entries.iter().enumerate() {

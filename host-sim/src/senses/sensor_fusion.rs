@@ -24,8 +24,9 @@
 //!   reported it in the previous slot too (in the fusion's first slot every track counts). A
 //!   healthy channel reports a car in every slot from the one it comes into sight, so a car
 //!   only it sees counts from its second slot in sight; a phantom of a faulty channel (a track
-//!   that is there for one slot) never counts. Without it a phantom, held by the core's track
-//!   memory for 2 s (docs/PROTOCOL.md §12), stopped a car for minutes.
+//!   that is there for one slot) never counts. Without it, and without the core's confirmed
+//!   tracks, a phantom was held by the core's track memory for 2 s (docs/PROTOCOL.md §12) and
+//!   stopped a car for minutes.
 //!
 //! Guarantee (docs/PROTOCOL.md §12): with at most one faulty channel per car (the single-point
 //! fault of ISO 26262), the fused list holds every car the healthy channel sees, and no reading
@@ -77,19 +78,18 @@ impl Fusion {
         if self.frozen.is_none() {
             self.frozen = self.find_frozen(primary, secondary, confirm);
         }
-        match self.frozen {
-            Some(Channel::Primary) => {
-                self.remember(primary, secondary);
-                primary.clear();
-                primary.extend_from_slice(secondary);
-            }
-            Some(Channel::Secondary) => self.remember(primary, secondary),
-            None => {
-                let fused = self.union(primary, secondary, confirm && self.started);
-                self.remember(primary, secondary);
-                *primary = fused;
-            }
-        }
+        let fused = match self.frozen {
+            Some(Channel::Primary) => secondary.to_vec(),
+            Some(Channel::Secondary) => primary.clone(),
+            None => self.union(primary, secondary, confirm && self.started),
+        };
+        self.remember(primary, secondary);
+        *primary = fused;
+    }
+
+    /// True if channel `ch` (0 primary, 1 secondary) reported `track` in the last slot.
+    fn reported_last(&self, ch: usize, track: u16) -> bool {
+        self.last[ch].iter().any(|l| l.track == track)
     }
 
     /// The union of the two lists, the primary's reading where both report a track; with
@@ -100,11 +100,10 @@ impl Fusion {
         secondary: &[DetectedCar],
         confirm: bool,
     ) -> Vec<DetectedCar> {
-        let had = |ch: usize, d: &DetectedCar| self.last[ch].iter().any(|l| l.track == d.track);
         let mut out = Vec::with_capacity(primary.len() + secondary.len());
         for p in primary {
             let other = secondary.iter().find(|s| s.track == p.track);
-            if other.is_none() && confirm && !had(0, p) {
+            if other.is_none() && confirm && !self.reported_last(0, p.track) {
                 continue;
             }
             let mut d = *p;
@@ -118,7 +117,7 @@ impl Fusion {
             secondary
                 .iter()
                 .filter(|s| primary.iter().all(|p| p.track != s.track))
-                .filter(|s| !confirm || had(1, s))
+                .filter(|s| !confirm || self.reported_last(1, s.track))
                 .copied(),
         );
         out
@@ -149,7 +148,7 @@ impl Fusion {
         let confirmed = |i: usize| {
             lists[i]
                 .iter()
-                .any(|d| d.speed > MOVING_MPS && self.last[i].iter().any(|l| l.track == d.track))
+                .any(|d| d.speed > MOVING_MPS && self.reported_last(i, d.track))
         };
         // a moving car in a list that changed is live evidence against a list that did not
         let live = [0, 1].map(|i| !repeats[i] && moves[i] && (!confirm || confirmed(i)));

@@ -108,6 +108,11 @@ fn phantom_detections_only_delay() {
         let r = report(&s);
         (c + r.collisions, l + r.liveness_violations)
     });
+    // ROBUSTNESS.md's figure (`-- --nocapture` shows it)
+    eprintln!(
+        "without confirmed tracks: {} of 20 not across",
+        unconfirmed.1
+    );
     assert_eq!(unconfirmed.0, 0);
     assert!(unconfirmed.1 > 0, "{unconfirmed:?}");
 }
@@ -273,6 +278,12 @@ fn a_phantom_channel_does_not_hold_a_car_with_two_channels() {
     assert_eq!((two, stopped), (healthy, 0), "two channels, confirmed");
     let (one, one_stopped) = delays(1, true);
     let (unconfirmed, unconfirmed_stopped) = delays(2, false);
+    // the figures of PROTOCOL §12 (`-- --nocapture` shows them)
+    eprintln!(
+        "car 2's delay over 20 seeds: healthy {healthy:.1} s; two channels {two:.1} s; one \
+         channel {one:.1} s, {one_stopped} stopped; two unconfirmed {unconfirmed:.1} s, \
+         {unconfirmed_stopped} stopped"
+    );
     // a car left standing counts 60 s, the scenario's length
     assert!(
         one > healthy + 100.0 && one_stopped > 0,
